@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.22)
+project(gecco_bench VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+option(GECCO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GECCO_BUILD_BENCH "Build the Google Benchmark perf suite" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
+# Debian ships Bullet built in double precision as a separate set of libraries (bullet-float64.pc).
+pkg_check_modules(BULLET_DOUBLE REQUIRED IMPORTED_TARGET bullet-float64)
+
+# The git revision is stamped into every result file so that merges can refuse foreign parts.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GECCO_GIT_REV
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GECCO_GIT_REV)
+  set(GECCO_GIT_REV "unknown")
+endif()
+
+# One library per module: sources are globbed so that modules can grow without touching this file.
+function(gecco_module name)
+  cmake_parse_arguments(M "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT srcs)
+    # A module still being written: headers only.
+    add_library(gecco_${name} INTERFACE)
+    add_library(gecco::${name} ALIAS gecco_${name})
+    target_include_directories(gecco_${name} INTERFACE ${CMAKE_SOURCE_DIR}/include)
+    target_link_libraries(gecco_${name} INTERFACE ${M_PUBLIC_DEPS})
+    return()
+  endif()
+  add_library(gecco_${name} STATIC ${srcs})
+  add_library(gecco::${name} ALIAS gecco_${name})
+  target_include_directories(gecco_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(gecco_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+endfunction()
+
+gecco_module(core    PUBLIC_DEPS Eigen3::Eigen fmt::fmt PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+gecco_module(robot   PUBLIC_DEPS gecco::core PRIVATE_DEPS urdfdom::urdfdom_model assimp::assimp)
+gecco_module(terrain PUBLIC_DEPS gecco::core PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
+gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE_DEPS PkgConfig::BULLET_DOUBLE onnx_proto protobuf::libprotobuf)
+gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::sim gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp)
+gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
+gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(gecco_core PRIVATE GECCO_GIT_REV="${GECCO_GIT_REV}"
+  GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB_RECURSE app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+add_executable(gecco-bench ${app_srcs})
+target_link_libraries(gecco-bench PRIVATE gecco::report gecco::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(GECCO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GECCO_BUILD_BENCH)
+  add_subdirectory(bench/perf)
+endif()

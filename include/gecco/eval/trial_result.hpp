@@ -1,0 +1,38 @@
+#pragma once
+// TrialResult: the record one trial leaves, written as a JSON line as soon as the trial ends.
+#include <cstdint>
+#include <string>
+
+namespace gecco::eval {
+
+/// Why a trial ended. "none" means it reached the goal.
+enum class Outcome {
+  Success,        ///< progressed goal_distance along the course without a termination
+  BodyContact,    ///< a termination body (robot.yaml) touched the terrain
+  StageStall,     ///< the contact stage did not progress for the stall time (8 s)
+  TimeLimit,      ///< the trial's time limit ran out before the goal
+  InvalidState,   ///< NaN state, robot far outside the course, or base below the terrain
+  InvalidAction,  ///< the policy returned NaN or infinity
+  PlanExhausted,  ///< a contact plan ran out of stages before the goal
+};
+
+const char* outcomeName(Outcome o);
+/// Parses outcomeName() output; returns false on an unknown name.
+bool parseOutcome(const std::string& s, Outcome* out);
+
+struct TrialResult {
+  std::string terrain;
+  std::string policy;
+  std::uint32_t seed_index = 0;
+  std::uint32_t trial_index = 0;
+  std::uint64_t key = 0;        ///< TrialKey::hash(): the same for every policy on this trial
+  bool success = false;
+  Outcome outcome = Outcome::TimeLimit;
+  double distance = 0.0;        ///< progress along the course at the end, m
+  double time = 0.0;            ///< simulated time at the end, s
+  int stages_reached = 0;       ///< contact plans: stages completed; velocity policies: 0
+  double mean_tracking_error = 0.0;  ///< contact: mean foot-target error at stage ends, m; velocity: mean |v - v_cmd|, m/s
+  double step_length = 0.0;     ///< the planner's step length for this trial (contact plans), m
+};
+
+}  // namespace gecco::eval

@@ -1,0 +1,64 @@
+#pragma once
+// RobotConfig: robot.yaml, the harness-side description of a robot that the URDF does not carry:
+// the policy joint order, default pose, feet, termination bodies, nominal heights and the actuator.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gecco/core/types.hpp"
+#include "gecco/robot/model.hpp"
+
+namespace gecco::robot {
+
+struct FootConfig {
+  std::string name;                 ///< e.g. LF_FOOT
+  std::string frame;                ///< URDF link whose frame carries the contact sphere
+  Vec3 offset_F = Vec3::Zero();     ///< sphere centre in that frame
+  double radius = 0.03;             ///< m
+};
+
+struct ActuatorConfig {
+  std::string type = "pd";          ///< "pd", "dc_motor" or "lstm"
+  double kp = 80.0;                 ///< pd, dc_motor: N m / rad
+  double kd = 2.0;                  ///< pd, dc_motor: N m s / rad
+  double effort_limit = 80.0;       ///< N m
+  double saturation_effort = 120.0; ///< dc_motor and lstm's output clip
+  double velocity_limit = 7.5;      ///< rad/s (dc_motor and lstm's output clip)
+  std::filesystem::path network;    ///< lstm: ONNX file of the actuator network
+  double input_scale_pos = 2.0;     ///< lstm: multiplies (q_des - q)
+  double input_scale_vel = 0.25;    ///< lstm: multiplies qd
+  double output_scale = 20.0;       ///< lstm: multiplies the network output
+};
+
+struct RobotConfig {
+  std::filesystem::path file;             ///< the robot.yaml it was read from
+  std::string name;
+  std::filesystem::path urdf;             ///< resolved relative to robot.yaml
+  std::vector<std::filesystem::path> package_paths;
+  std::string base;                       ///< base link name
+  std::vector<std::string> joint_order;   ///< the policy joint order
+  VecX default_joint_pos;                 ///< in joint_order, rad
+  std::vector<FootConfig> feet;
+  std::vector<std::string> termination_bodies;  ///< bodies whose terrain contact ends a trial
+  double spawn_height = 0.6;              ///< base height above the ground at reset, m
+  double nominal_base_height = 0.5;       ///< standing base height, m (planners, controllers)
+  double foot_contact_threshold = 1.0;    ///< N: a foot touches when its normal force exceeds this
+  ActuatorConfig actuator;
+};
+
+/// Reads and validates robot.yaml (unknown keys, wrong types, bad ranges are ConfigErrors).
+RobotConfig loadRobotConfig(const std::filesystem::path& file);
+/// Checks a config against a model: every joint, foot frame, base and termination body exists.
+/// Throws ConfigError naming robot.yaml and the offending key.
+void validateAgainstModel(const RobotConfig& config, const RobotModel& model);
+
+/// A robot ready to simulate: model + config, validated together, plus the policy<->model joint map.
+struct Robot {
+  RobotModel model;
+  RobotConfig config;
+  std::vector<int> policy_to_body;  ///< policy joint i -> body index whose joint it is
+};
+/// Loads robot.yaml, its URDF, and validates them together.
+Robot loadRobot(const std::filesystem::path& robot_yaml);
+
+}  // namespace gecco::robot
