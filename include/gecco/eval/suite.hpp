@@ -1,0 +1,81 @@
+#pragma once
+// Suite: a benchmark as a file (bench/paper.yaml, bench/smoke.yaml): which terrains, which policies,
+// how many seeds and trials, what success means, and the simulation settings. A suite expands into
+// TrialSpecs; every random draw of a trial comes from its TrialKey, never from the policy, so every
+// policy meets the same trials (paired comparison).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gecco/core/rng.hpp"
+
+namespace gecco::eval {
+
+struct SuitePolicy {
+  std::string name;                 ///< the name reports use (e.g. "contact_ref")
+  std::filesystem::path file;       ///< policies/<x>.yaml, resolved
+};
+
+struct SuiteTerrain {
+  std::string name;                 ///< the name reports use (e.g. "stairs_up")
+  std::string spec;                 ///< a terrain name (terrains/<spec>.yaml) or a path to a terrain file
+};
+
+struct Suite {
+  std::filesystem::path file;       ///< the suite file it came from ("" when built in code)
+  std::string name;
+  std::uint64_t seed = 0;           ///< suite seed: first part of every trial key
+  int num_seeds = 3;                ///< seeds per terrain (the paper: 3)
+  int trials_per_seed = 500;        ///< trials per seed (the paper: 500)
+  std::filesystem::path robot;      ///< robot.yaml, resolved
+  std::vector<SuiteTerrain> terrains;
+  std::vector<SuitePolicy> policies;
+  double success_distance = 5.0;    ///< m of progress along the course (the paper: 5 m)
+  double time_limit = 60.0;         ///< s per trial
+  double stall_time = 8.0;          ///< s without stage progress ends a contact-plan trial (the paper: 8 s)
+  double start_xy_jitter = 0.05;    ///< m, uniform, per trial (from the key's "start" stream)
+  double start_yaw_jitter = 0.05;   ///< rad, uniform, per trial
+  double out_of_course_margin = 1.0;  ///< m beyond the course half-width that counts as "left the course"
+  int batch_size = 16;              ///< environments stepped in lockstep per worker
+  int solver_iterations = -1;       ///< physics override (-1: the World's default)
+
+  /// A digest of everything that changes results (canonical text of the resolved suite and the
+  /// content of every file it names). Runs and shards of different digests never mix.
+  std::string digest() const;
+  /// The canonical resolved text the digest is taken of (also stored in run directories).
+  std::string canonicalText() const;
+};
+
+/// Reads and validates a suite file. Paths inside are resolved relative to the suite file, then to
+/// the project root. Unknown keys, a terrain or policy that does not exist -> ConfigError naming the key.
+Suite loadSuite(const std::filesystem::path& file);
+
+/// Command-line overrides (empty/negative fields leave the suite's value).
+struct SuiteOverrides {
+  std::vector<std::string> policies;  ///< "name=path.yaml" (replaces the policy list), or "name" to keep only it
+  std::vector<std::string> terrains;  ///< terrain names or files (replaces the list)
+  int trials_per_seed = -1;
+  int num_seeds = -1;
+  int batch_size = -1;
+  double time_limit = -1.0;
+};
+void applyOverrides(Suite& suite, const SuiteOverrides& o);
+
+/// One trial of one policy.
+struct TrialSpec {
+  TrialKey key;            ///< (suite seed, terrain name, seed index, trial index)
+  int terrain_index = 0;   ///< into Suite::terrains
+  int policy_index = 0;    ///< into Suite::policies
+  std::size_t ordinal = 0; ///< position in the canonical enumeration (terrain, policy, seed, trial)
+};
+
+/// Every trial of the suite in canonical order: terrain, policy, seed, trial.
+std::vector<TrialSpec> enumerateTrials(const Suite& suite);
+
+/// "i/N" -> (i, N) with 0 <= i < N; throws gecco::Error on bad text.
+std::pair<int, int> parseShard(const std::string& text);
+/// The trials of shard i of N (by canonical ordinal modulo N, so shards interleave terrains evenly).
+std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, int i, int n);
+
+}  // namespace gecco::eval

@@ -1,0 +1,152 @@
+#include "gecco/eval/runner.hpp"
+
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "gecco/core/error.hpp"
+
+namespace gecco::eval {
+namespace {
+
+/// Trials of one policy, handed out one at a time to whichever worker asks.
+struct PolicyQueue {
+  int policy_index = 0;
+  std::vector<std::size_t> positions;  // into the caller's `trials`
+  std::atomic<std::size_t> next{0};
+};
+
+struct Shared {
+  const std::vector<TrialSpec>* trials;
+  EnvironmentFactory* factory;
+  const RunnerOptions* options;
+  std::vector<std::unique_ptr<PolicyQueue>> queues;
+  std::vector<TrialResult> results;
+  std::mutex result_mutex;
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+
+  bool stopping() const {
+    return failed.load(std::memory_order_relaxed) ||
+           (options->stop && options->stop->load(std::memory_order_relaxed));
+  }
+};
+
+struct Slot {
+  std::unique_ptr<Environment> env;
+  std::size_t position = 0;
+};
+
+bool refill(Shared& sh, PolicyQueue& q, Slot& slot) {
+  const std::size_t i = q.next.fetch_add(1);
+  if (i >= q.positions.size()) {
+    slot.env.reset();
+    return false;
+  }
+  slot.position = q.positions[i];
+  slot.env = sh.factory->makeEnvironment((*sh.trials)[slot.position]);
+  return true;
+}
+
+void runQueue(Shared& sh, PolicyQueue& q, int batch) {
+  std::unique_ptr<BatchPolicy> policy;
+  std::vector<Slot> slots(static_cast<std::size_t>(batch));
+  std::vector<int> fresh;
+  for (int s = 0; s < batch; ++s) {
+    if (!refill(sh, q, slots[s])) break;
+    fresh.push_back(s);
+  }
+  if (fresh.empty()) return;
+  policy = sh.factory->makePolicy(q.policy_index);
+
+  const int n_obs = slots[0].env->observationSize();
+  MatX obs, actions;
+  VecX row(n_obs);
+  std::vector<int> active;  // slot index of each row of this step's batch
+  while (!sh.stopping()) {
+    active.clear();
+    for (int s = 0; s < batch; ++s)
+      if (slots[s].env) active.push_back(s);
+    if (active.empty()) break;
+    // Rows follow slot order; the policy is told which rows start new trials. A policy whose rows
+    // are independent (every policy here) gives each trial the same actions whatever its row.
+    if (!fresh.empty()) {
+      std::vector<int> rows;
+      for (int s : fresh)
+        for (std::size_t r = 0; r < active.size(); ++r)
+          if (active[r] == s) rows.push_back(static_cast<int>(r));
+      policy->reset(rows);
+      fresh.clear();
+    }
+    obs.resize(static_cast<Eigen::Index>(active.size()), n_obs);
+    for (std::size_t r = 0; r < active.size(); ++r) {
+      slots[active[r]].env->observe(row);
+      obs.row(static_cast<Eigen::Index>(r)) = row.transpose();
+    }
+    policy->act(obs, actions);
+    for (std::size_t r = 0; r < active.size(); ++r) {
+      Slot& slot = slots[active[r]];
+      slot.env->act(actions.row(static_cast<Eigen::Index>(r)).transpose());
+      if (slot.env->done()) {
+        TrialResult res = slot.env->result();
+        {
+          std::lock_guard<std::mutex> lock(sh.result_mutex);
+          sh.results[slot.position] = res;
+          if (sh.options->on_result) sh.options->on_result(res);
+        }
+        if (refill(sh, q, slot)) fresh.push_back(active[r]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<TrialResult> runTrials(const std::vector<TrialSpec>& trials, EnvironmentFactory& factory,
+                                   const RunnerOptions& options) {
+  Shared sh;
+  sh.trials = &trials;
+  sh.factory = &factory;
+  sh.options = &options;
+  sh.results.resize(trials.size());
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const int p = trials[i].policy_index;
+    PolicyQueue* q = nullptr;
+    for (auto& existing : sh.queues)
+      if (existing->policy_index == p) q = existing.get();
+    if (!q) {
+      sh.queues.push_back(std::make_unique<PolicyQueue>());
+      q = sh.queues.back().get();
+      q->policy_index = p;
+    }
+    q->positions.push_back(i);
+  }
+  const int batch = std::max(1, options.batch_size);
+  const int threads = std::max(1, options.threads);
+
+  auto worker = [&sh, batch] {
+    try {
+      // Every worker walks the queues in the same order; a queue empties when all its trials are taken.
+      for (auto& q : sh.queues) {
+        if (sh.stopping()) break;
+        runQueue(sh, *q, batch);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(sh.error_mutex);
+      if (!sh.error) sh.error = std::current_exception();
+      sh.failed = true;
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  }
+  if (sh.error) std::rethrow_exception(sh.error);
+  return sh.results;
+}
+
+}  // namespace gecco::eval

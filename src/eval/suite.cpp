@@ -1,0 +1,195 @@
+#include "gecco/eval/suite.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <set>
+
+#include "gecco/core/config.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+
+namespace gecco::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Suite paths are relative to the suite file first, then to the project root.
+fs::path resolveSuitePath(const ConfigNode& at, const std::string& p) {
+  const fs::path local = at.resolvePath(p);
+  if (fs::exists(local)) return local;
+  const fs::path in_project = findProjectFile(p);
+  if (fs::exists(in_project)) return in_project;
+  at.fail("file '" + p + "' not found (looked in " + local.parent_path().string() + " and " +
+          projectRoot().string() + ")");
+}
+
+/// A terrain named in a suite is a terrains/<name>.yaml of the project, or a path to a terrain file.
+std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
+  if (spec.find('/') != std::string::npos || (spec.size() > 5 && spec.substr(spec.size() - 5) == ".yaml")) {
+    return resolveSuitePath(at, spec).string();
+  }
+  const fs::path named = findProjectFile(fs::path("terrains") / (spec + ".yaml"));
+  if (!fs::exists(named)) at.fail("unknown terrain '" + spec + "' (no terrains/" + spec + ".yaml)");
+  return named.string();
+}
+
+std::string fileDigest(const fs::path& p) {
+  if (!fs::exists(p)) return "missing";
+  return fmt::format("{:016x}", hashString(readTextFile(p)));
+}
+
+}  // namespace
+
+Suite loadSuite(const fs::path& file) {
+  const ConfigNode cfg = ConfigNode::loadFile(file);
+  cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
+                 "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
+                 "out_of_course_margin", "batch_size", "solver_iterations"});
+  Suite s;
+  s.file = file;
+  s.name = cfg.getString("name");
+  s.seed = static_cast<std::uint64_t>(cfg.getInt("seed", 0, 0));
+  s.num_seeds = static_cast<int>(cfg.getInt("seeds", 3, 1, 1000));
+  s.trials_per_seed = static_cast<int>(cfg.getInt("trials", 500, 1, 1000000));
+  s.robot = cfg.has("robot") ? resolveSuitePath(cfg.at("robot"), cfg.getString("robot"))
+                             : findProjectFile("robots/anymal_c/robot.yaml");
+  s.success_distance = cfg.getDouble("success_distance", 5.0, 0.1, 1000.0);
+  s.time_limit = cfg.getDouble("time_limit", 60.0, 0.1, 3600.0);
+  s.stall_time = cfg.getDouble("stall_time", 8.0, 0.1, 3600.0);
+  s.start_xy_jitter = cfg.getDouble("start_xy_jitter", 0.05, 0.0, 1.0);
+  s.start_yaw_jitter = cfg.getDouble("start_yaw_jitter", 0.05, 0.0, 3.2);
+  s.out_of_course_margin = cfg.getDouble("out_of_course_margin", 1.0, 0.0, 100.0);
+  s.batch_size = static_cast<int>(cfg.getInt("batch_size", 16, 1, 4096));
+  s.solver_iterations = static_cast<int>(cfg.getInt("solver_iterations", -1, -1, 1000));
+
+  const ConfigNode terrains = cfg.at("terrains");
+  if (!terrains.isSequence() || terrains.size() == 0) terrains.fail("expected a non-empty list of terrains");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < terrains.size(); ++i) {
+    const ConfigNode t = terrains[i];
+    SuiteTerrain st;
+    if (t.isMap()) {
+      t.allowKeys({"name", "spec"});
+      st.name = t.getString("name");
+      st.spec = resolveTerrainSpec(t.at("spec"), t.getString("spec"));
+    } else {
+      st.name = t.asString();
+      st.spec = resolveTerrainSpec(t, st.name);
+    }
+    if (!seen.insert(st.name).second) t.fail("terrain '" + st.name + "' is listed twice");
+    s.terrains.push_back(st);
+  }
+
+  const ConfigNode policies = cfg.at("policies");
+  if (!policies.isMap() || policies.size() == 0) policies.fail("expected a map of policy name: file");
+  for (const std::string& name : policies.keys()) {
+    const ConfigNode p = policies.at(name);
+    s.policies.push_back({name, resolveSuitePath(p, p.asString())});
+  }
+  return s;
+}
+
+void applyOverrides(Suite& suite, const SuiteOverrides& o) {
+  if (!o.policies.empty()) {
+    std::vector<SuitePolicy> out;
+    for (const std::string& p : o.policies) {
+      const auto eq = p.find('=');
+      if (eq == std::string::npos) {
+        auto it = std::find_if(suite.policies.begin(), suite.policies.end(),
+                               [&](const SuitePolicy& sp) { return sp.name == p; });
+        if (it == suite.policies.end()) {
+          throw Error("--policy " + p + ": the suite " + suite.file.string() + " has no policy named '" + p +
+                      "' (give name=path.yaml to add one)");
+        }
+        out.push_back(*it);
+      } else {
+        const std::string name = p.substr(0, eq), path = p.substr(eq + 1);
+        if (name.empty()) throw Error("--policy " + p + ": empty policy name");
+        const fs::path f = findProjectFile(path);
+        if (!fs::exists(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
+        out.push_back({name, f});
+      }
+    }
+    suite.policies = out;
+  }
+  if (!o.terrains.empty()) {
+    const ConfigNode cli = ConfigNode::loadString("terrains: []", "--terrain");
+    suite.terrains.clear();
+    for (const std::string& t : o.terrains) {
+      SuiteTerrain st;
+      st.name = fs::path(t).stem().string();
+      try {
+        st.spec = resolveTerrainSpec(cli, t);
+      } catch (const ConfigError&) {
+        throw Error("--terrain " + t + ": unknown terrain (no terrains/" + t + ".yaml and no such file)");
+      }
+      suite.terrains.push_back(st);
+    }
+  }
+  if (o.trials_per_seed > 0) suite.trials_per_seed = o.trials_per_seed;
+  if (o.num_seeds > 0) suite.num_seeds = o.num_seeds;
+  if (o.batch_size > 0) suite.batch_size = o.batch_size;
+  if (o.time_limit > 0) suite.time_limit = o.time_limit;
+}
+
+std::string Suite::canonicalText() const {
+  // Batch size is deliberately absent: results do not depend on it.
+  std::string s = fmt::format(
+      "name: {}\nseed: {}\nseeds: {}\ntrials: {}\nsuccess_distance: {:.17g}\ntime_limit: {:.17g}\n"
+      "stall_time: {:.17g}\nstart_xy_jitter: {:.17g}\nstart_yaw_jitter: {:.17g}\n"
+      "out_of_course_margin: {:.17g}\nsolver_iterations: {}\nrobot: {}\n",
+      name, seed, num_seeds, trials_per_seed, success_distance, time_limit, stall_time, start_xy_jitter,
+      start_yaw_jitter, out_of_course_margin, solver_iterations, fileDigest(robot));
+  s += "terrains:\n";
+  for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
+  s += "policies:\n";
+  for (const auto& p : policies) s += fmt::format("  - {}: {}\n", p.name, fileDigest(p.file));
+  return s;
+}
+
+std::string Suite::digest() const { return fmt::format("{:016x}", hashString(canonicalText())); }
+
+std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
+  std::vector<TrialSpec> out;
+  out.reserve(suite.terrains.size() * suite.policies.size() * suite.num_seeds * suite.trials_per_seed);
+  for (std::size_t t = 0; t < suite.terrains.size(); ++t) {
+    for (std::size_t p = 0; p < suite.policies.size(); ++p) {
+      for (int s = 0; s < suite.num_seeds; ++s) {
+        for (int i = 0; i < suite.trials_per_seed; ++i) {
+          TrialSpec spec;
+          spec.key = TrialKey{suite.seed, suite.terrains[t].name, static_cast<std::uint32_t>(s),
+                              static_cast<std::uint32_t>(i)};
+          spec.terrain_index = static_cast<int>(t);
+          spec.policy_index = static_cast<int>(p);
+          spec.ordinal = out.size();
+          out.push_back(std::move(spec));
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    std::size_t a = 0, b = 0;
+    const int i = std::stoi(text.substr(0, slash), &a);
+    const int n = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1 || n < 1 || i < 0 || i >= n) throw std::invalid_argument(text);
+    return {i, n};
+  } catch (const std::exception&) {
+    throw Error("--shard '" + text + "': expected i/N with 0 <= i < N, e.g. 0/3");
+  }
+}
+
+std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, int i, int n) {
+  std::vector<TrialSpec> out;
+  for (const auto& t : all)
+    if (static_cast<int>(t.ordinal % n) == i) out.push_back(t);
+  return out;
+}
+
+}  // namespace gecco::eval
