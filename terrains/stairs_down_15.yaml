@@ -1,0 +1,6 @@
+description: "stairs down: tread 0.25 m, riser 0.15 m"
+generator: stairs
+stairs:
+  direction: down
+  tread: 0.25
+  riser: 0.15
