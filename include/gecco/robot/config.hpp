@@ -2,11 +2,16 @@
 // RobotConfig: robot.yaml, the harness-side description of a robot that the URDF does not carry:
 // the policy joint order, default pose, feet, termination bodies, nominal heights and the actuator.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "gecco/core/types.hpp"
 #include "gecco/robot/model.hpp"
+
+namespace gecco {
+class ConfigNode;
+}
 
 namespace gecco::robot {
 
@@ -44,7 +49,15 @@ struct RobotConfig {
   double nominal_base_height = 0.5;       ///< standing base height, m (planners, controllers)
   double foot_contact_threshold = 1.0;    ///< N: a foot touches when its normal force exceeds this
   ActuatorConfig actuator;
+  /// Line in robot.yaml of every name-valued key ("base", "joint_order[3]", "feet[1].frame", ...), so
+  /// that validateAgainstModel can name the line of a name the URDF lacks.
+  std::map<std::string, int> key_lines;
 };
+
+/// Reads an `actuator:` map (robot.yaml, or a policy yaml overriding the robot's actuator) on top
+/// of `defaults`; keys absent from the map keep their default. A relative `network` path is resolved
+/// against the file the node comes from.
+ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults = {});
 
 /// Reads and validates robot.yaml (unknown keys, wrong types, bad ranges are ConfigErrors).
 RobotConfig loadRobotConfig(const std::filesystem::path& file);
@@ -58,6 +71,12 @@ struct Robot {
   RobotConfig config;
   std::vector<int> policy_to_body;  ///< policy joint i -> body index whose joint it is
 };
+/// A policy-order joint vector re-indexed by body (entry b = body b's joint, 0 for the base), the
+/// form bodyPosesInBase takes.
+VecX policyToBodyOrder(const Robot& robot, const VecX& q_policy);
+/// Contact-sphere centre of foot `i` in the base frame at policy-order joint positions `q_policy`.
+Vec3 footPositionInBase(const Robot& robot, std::size_t i, const VecX& q_policy);
+
 /// Loads robot.yaml, its URDF, and validates them together.
 Robot loadRobot(const std::filesystem::path& robot_yaml);
 

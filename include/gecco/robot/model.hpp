@@ -23,8 +23,9 @@ struct Shape {
   ShapeType type = ShapeType::Box;
   Iso3 T_BS = Iso3::Identity();  ///< pose of the shape in its body frame (cylinders along local z)
   Vec3 size = Vec3::Zero();      ///< Box: full extents; Cylinder: (radius, length, -); Sphere: (radius, -, -)
-  std::vector<Vec3> points;      ///< ConvexHull: vertices in the shape frame (scale applied)
+  std::vector<Vec3> points;      ///< ConvexHull: vertices in the shape frame (scale applied, duplicates removed)
   std::string source_link;       ///< URDF link the shape came from (before merging)
+  std::filesystem::path mesh_file;  ///< ConvexHull: the resolved mesh file it was read from
 };
 
 struct Inertial {
@@ -83,5 +84,15 @@ struct UrdfOptions {
 /// Loads and merges a URDF. Throws gecco::Error naming the file and problem (parse failure,
 /// missing mesh, no root link, ...).
 RobotModel loadUrdf(const std::filesystem::path& urdf, const UrdfOptions& options = {});
+
+/// Pose of every body frame in the base frame for joint positions `q_body` indexed by BODY
+/// (q_body[b] is body b's joint; entry 0, the base, is ignored). Size must be bodies.size().
+std::vector<Iso3> bodyPosesInBase(const RobotModel& model, const VecX& q_body);
+
+/// The model as a compact URDF: one link per body with its merged inertial (at the COM, body axes)
+/// and its collision shapes (repeated as primitive visuals); each link in `keep_frames` stays as a
+/// massless link on a fixed joint carrying the shapes that came from it. Loading the result gives
+/// the same bodies, inertials, joints and shapes.
+std::string toUrdf(const RobotModel& model, const std::vector<std::string>& keep_frames = {});
 
 }  // namespace gecco::robot

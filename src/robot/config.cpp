@@ -1,0 +1,210 @@
+#include "gecco/robot/config.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "gecco/core/config.hpp"
+#include "gecco/core/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gecco::robot {
+
+ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults) {
+  node.allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit", "network",
+                  "input_scale_pos", "input_scale_vel", "output_scale"});
+  ActuatorConfig a = defaults;
+  a.type = node.getEnum("type", {"pd", "dc_motor", "lstm"}, defaults.type);
+  a.kp = node.getDouble("kp", defaults.kp, 0.0);
+  a.kd = node.getDouble("kd", defaults.kd, 0.0);
+  a.effort_limit = node.getDouble("effort_limit", defaults.effort_limit, 0.0);
+  a.saturation_effort = node.getDouble("saturation_effort", defaults.saturation_effort, 0.0);
+  a.velocity_limit = node.getDouble("velocity_limit", defaults.velocity_limit, 1e-9);
+  a.input_scale_pos = node.getDouble("input_scale_pos", defaults.input_scale_pos);
+  a.input_scale_vel = node.getDouble("input_scale_vel", defaults.input_scale_vel);
+  a.output_scale = node.getDouble("output_scale", defaults.output_scale);
+  if (auto n = node.find("network")) a.network = n->resolvePath(n->asString());
+  if (a.type == "lstm") {
+    if (a.network.empty()) node.fail("type 'lstm' needs a 'network' file");
+    if (!fs::is_regular_file(a.network)) {
+      node.at("network").fail("actuator network file '" + a.network.string() + "' not found");
+    }
+  }
+  if (a.type == "dc_motor" && a.saturation_effort < a.effort_limit) {
+    node.fail("saturation_effort must be >= effort_limit for a DC motor");
+  }
+  return a;
+}
+
+RobotConfig loadRobotConfig(const fs::path& file) {
+  const ConfigNode root = ConfigNode::loadFile(file);
+  if (!root.isMap()) root.fail("robot.yaml must be a map");
+  root.allowKeys({"name", "urdf", "package_paths", "base", "joint_order", "default_joint_pos", "feet",
+                  "termination_bodies", "spawn_height", "nominal_base_height", "foot_contact_threshold",
+                  "actuator"});
+  RobotConfig c;
+  c.file = file;
+  auto remember = [&](const ConfigNode& n) { c.key_lines[n.keyPath()] = n.line(); };
+
+  c.name = root.getString("name");
+  {
+    const ConfigNode u = root.at("urdf");
+    c.urdf = u.resolvePath(u.asString());
+    if (!fs::is_regular_file(c.urdf)) u.fail("URDF file '" + c.urdf.string() + "' not found");
+  }
+  if (auto pp = root.find("package_paths")) {
+    for (std::size_t i = 0; i < pp->size(); ++i) {
+      const ConfigNode p = (*pp)[i];
+      c.package_paths.push_back(p.resolvePath(p.asString()));
+    }
+    if (!pp->isSequence()) pp->fail("expected a list of directories");
+  }
+  {
+    const ConfigNode b = root.at("base");
+    c.base = b.asString();
+    remember(b);
+  }
+
+  const ConfigNode order = root.at("joint_order");
+  if (!order.isSequence() || order.size() == 0) order.fail("expected a non-empty list of joint names");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const ConfigNode j = order[i];
+    const std::string name = j.asString();
+    if (!seen.insert(name).second) j.fail("joint '" + name + "' listed twice");
+    c.joint_order.push_back(name);
+    remember(j);
+  }
+
+  // Either a list in joint_order or a map joint -> value (every joint named exactly once).
+  const ConfigNode dp = root.at("default_joint_pos");
+  c.default_joint_pos = VecX::Zero(static_cast<Eigen::Index>(c.joint_order.size()));
+  if (dp.isSequence()) {
+    const auto v = dp.asDoubleVector(static_cast<long>(c.joint_order.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) c.default_joint_pos[static_cast<Eigen::Index>(i)] = v[i];
+  } else if (dp.isMap()) {
+    dp.allowKeys(c.joint_order);
+    for (std::size_t i = 0; i < c.joint_order.size(); ++i) {
+      c.default_joint_pos[static_cast<Eigen::Index>(i)] = dp.getDouble(c.joint_order[i]);
+    }
+  } else {
+    dp.fail("expected a list (in joint_order) or a map joint: position");
+  }
+
+  const ConfigNode feet = root.at("feet");
+  if (!feet.isSequence() || feet.size() == 0) feet.fail("expected a non-empty list of feet");
+  for (std::size_t i = 0; i < feet.size(); ++i) {
+    const ConfigNode f = feet[i];
+    f.allowKeys({"name", "frame", "offset", "radius"});
+    FootConfig fc;
+    fc.name = f.getString("name");
+    const ConfigNode fr = f.at("frame");
+    fc.frame = fr.asString();
+    remember(fr);
+    if (auto o = f.find("offset")) {
+      const auto v = o->asDoubleVector(3);
+      fc.offset_F = Vec3(v[0], v[1], v[2]);
+    }
+    fc.radius = f.getDouble("radius", fc.radius, 1e-4, 1.0);
+    for (const auto& other : c.feet)
+      if (other.name == fc.name) f.at("name").fail("foot '" + fc.name + "' listed twice");
+    c.feet.push_back(fc);
+  }
+
+  if (auto tb = root.find("termination_bodies")) {
+    if (!tb->isSequence()) tb->fail("expected a list of body names");
+    for (std::size_t i = 0; i < tb->size(); ++i) {
+      const ConfigNode t = (*tb)[i];
+      c.termination_bodies.push_back(t.asString());
+      remember(t);
+    }
+  }
+  c.spawn_height = root.getDouble("spawn_height", c.spawn_height, 0.0, 100.0);
+  c.nominal_base_height = root.getDouble("nominal_base_height", c.nominal_base_height, 0.0, 100.0);
+  c.foot_contact_threshold = root.getDouble("foot_contact_threshold", c.foot_contact_threshold, 0.0);
+  if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator);
+  return c;
+}
+
+namespace {
+
+[[noreturn]] void failAt(const RobotConfig& c, const std::string& key, const std::string& problem) {
+  const auto it = c.key_lines.find(key);
+  throw ConfigError(c.file.string(), it == c.key_lines.end() ? 0 : it->second, key, problem);
+}
+
+}  // namespace
+
+void validateAgainstModel(const RobotConfig& c, const RobotModel& m) {
+  const std::string urdf = m.source.filename().string();
+  if (m.bodies.empty() || m.bodies[0].name != c.base) {
+    const auto f = m.frames.find(c.base);
+    if (f == m.frames.end())
+      failAt(c, "base", "link '" + c.base + "' is not in " + urdf);
+    failAt(c, "base", "link '" + c.base + "' is not the root of " + urdf + " (the root is '" +
+                          (m.bodies.empty() ? std::string("?") : m.bodies[0].name) + "')");
+  }
+  for (std::size_t i = 0; i < c.joint_order.size(); ++i) {
+    const std::string key = "joint_order[" + std::to_string(i) + "]";
+    const int b = m.bodyOfJoint(c.joint_order[i]);
+    if (b < 0) failAt(c, key, "joint '" + c.joint_order[i] + "' is not a moving joint of " + urdf);
+    const Body& body = m.bodies[static_cast<std::size_t>(b)];
+    const double q = c.default_joint_pos[static_cast<Eigen::Index>(i)];
+    if (q < body.lower || q > body.upper)
+      failAt(c, key, "default position " + std::to_string(q) + " of joint '" + c.joint_order[i] +
+                         "' is outside its URDF limits [" + std::to_string(body.lower) + ", " +
+                         std::to_string(body.upper) + "]");
+  }
+  for (const std::string& j : m.jointNames()) {
+    if (std::find(c.joint_order.begin(), c.joint_order.end(), j) == c.joint_order.end())
+      failAt(c, "joint_order", "moving joint '" + j + "' of " + urdf + " is missing from joint_order");
+  }
+  for (std::size_t i = 0; i < c.feet.size(); ++i) {
+    if (m.frames.find(c.feet[i].frame) == m.frames.end())
+      failAt(c, "feet[" + std::to_string(i) + "].frame", "link '" + c.feet[i].frame + "' is not in " + urdf);
+  }
+  for (std::size_t i = 0; i < c.termination_bodies.size(); ++i) {
+    const std::string& t = c.termination_bodies[i];
+    if (m.bodyIndex(t) < 0) {
+      const std::string key = "termination_bodies[" + std::to_string(i) + "]";
+      if (m.frames.count(t))
+        failAt(c, key, "link '" + t + "' is merged into body '" + m.bodies[m.frames.at(t).body].name +
+                           "'; name the body");
+      failAt(c, key, "body '" + t + "' is not in " + urdf);
+    }
+  }
+}
+
+Robot loadRobot(const fs::path& robot_yaml) {
+  Robot r;
+  r.config = loadRobotConfig(robot_yaml);
+  UrdfOptions opt;
+  opt.package_paths = r.config.package_paths;
+  r.model = loadUrdf(r.config.urdf, opt);
+  validateAgainstModel(r.config, r.model);
+  for (const std::string& j : r.config.joint_order) r.policy_to_body.push_back(r.model.bodyOfJoint(j));
+  return r;
+}
+
+}  // namespace gecco::robot
+
+namespace gecco::robot {
+
+VecX policyToBodyOrder(const Robot& r, const VecX& q_policy) {
+  if (static_cast<std::size_t>(q_policy.size()) != r.policy_to_body.size())
+    throw Error("policyToBodyOrder: " + std::to_string(q_policy.size()) + " values for " +
+                std::to_string(r.policy_to_body.size()) + " joints");
+  VecX q = VecX::Zero(static_cast<Eigen::Index>(r.model.bodies.size()));
+  for (std::size_t i = 0; i < r.policy_to_body.size(); ++i)
+    q[r.policy_to_body[i]] = q_policy[static_cast<Eigen::Index>(i)];
+  return q;
+}
+
+Vec3 footPositionInBase(const Robot& r, std::size_t i, const VecX& q_policy) {
+  const FootConfig& f = r.config.feet.at(i);
+  const Frame& fr = r.model.frame(f.frame);
+  const auto T = bodyPosesInBase(r.model, policyToBodyOrder(r, q_policy));
+  return T[static_cast<std::size_t>(fr.body)] * (fr.T_BF * f.offset_F);
+}
+
+}  // namespace gecco::robot
