@@ -1,0 +1,179 @@
+#pragma once
+// Results files: a run directory holds `trials.jsonl`, written while the run goes.
+//
+//   line 1   the header: {"format":"gecco-bench-trials","version":1,"suite":...,"suite_digest":...,
+//            "revision":...,"sim_params":...,"shard":"i/N","created":...,"terrains":[...],
+//            "policies":[...],"seeds":S,"trials":T}
+//   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
+//
+// A killed run therefore keeps every finished line; at worst its last line is cut short, which the
+// reader tolerates (and a resumed writer cuts off before appending). Anything else that does not
+// parse is an error naming the file and line: finished work is never silently dropped.
+//
+// Canonical order of trials (used when sorting and merging): terrain in the suite's order (header
+// "terrains"), then policy in the suite's order (header "policies"), then seed index, then trial
+// index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
+// split that produced them, apart from the header's "created" time.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "gecco/eval/trial_result.hpp"
+
+namespace gecco::eval {
+
+/// Format version of trials.jsonl this binary writes and reads.
+inline constexpr int kResultsFormatVersion = 1;
+/// The file name inside a run directory.
+inline constexpr const char* kTrialsFileName = "trials.jsonl";
+
+/// Part `index` of `count` (1-based: "1/3", "2/3", "3/3"); "1/1" is a whole run.
+struct Shard {
+  std::uint32_t index = 1;
+  std::uint32_t count = 1;
+
+  /// Parses "i/N" with 1 <= i <= N; throws gecco::Error naming `what` (e.g. "--shard") otherwise.
+  static Shard parse(const std::string& s, const std::string& what = "shard");
+  std::string str() const;
+  /// Round-robin split: the trial at position `ordinal` of the run's enumeration belongs to this
+  /// shard. Enumerate per (terrain, seed, trial) rather than per policy, so that every policy of one
+  /// trial lands in the same shard.
+  bool owns(std::size_t ordinal) const { return ordinal % count == index - 1; }
+  bool operator==(const Shard& o) const { return index == o.index && count == o.count; }
+  bool operator!=(const Shard& o) const { return !(*this == o); }
+};
+
+/// What a run is: the first line of trials.jsonl.
+struct RunHeader {
+  int format_version = kResultsFormatVersion;
+  std::string suite_name;
+  std::string suite_digest;       ///< hash of the canonical resolved suite, given by the runner
+  std::string revision;           ///< gecco::gitRevision() of the binary that wrote the file
+  std::string sim_params;         ///< simulator parameters (time steps, solver, ...) as one string
+  Shard shard;
+  std::string created;            ///< UTC, ISO 8601; filled by ResultsWriter when empty
+  std::vector<std::string> terrains;  ///< suite order: the canonical order of terrains
+  std::vector<std::string> policies;  ///< suite order: the canonical order of policies
+  std::uint32_t seeds = 0;            ///< seeds per terrain x policy cell (0: not known)
+  std::uint32_t trials = 0;           ///< trials per seed (0: not known)
+
+  /// Total trials of the whole run (all shards), 0 when seeds or trials are not known.
+  std::size_t expectedTrials() const {
+    return terrains.size() * policies.size() * std::size_t(seeds) * std::size_t(trials);
+  }
+};
+
+/// Identifies one trial of one policy in a run (the key of a results line).
+struct TrialId {
+  std::string terrain;
+  std::string policy;
+  std::uint32_t seed_index = 0;
+  std::uint32_t trial_index = 0;
+
+  static TrialId of(const TrialResult& r) { return {r.terrain, r.policy, r.seed_index, r.trial_index}; }
+  std::string str() const;  ///< "terrain/policy/s<seed>/t<trial>"
+  bool operator<(const TrialId& o) const {
+    return std::tie(terrain, policy, seed_index, trial_index) <
+           std::tie(o.terrain, o.policy, o.seed_index, o.trial_index);
+  }
+  bool operator==(const TrialId& o) const {
+    return terrain == o.terrain && policy == o.policy && seed_index == o.seed_index &&
+           trial_index == o.trial_index;
+  }
+};
+
+/// The content of a trials.jsonl.
+struct ResultsFile {
+  std::filesystem::path path;
+  RunHeader header;
+  std::vector<TrialResult> trials;  ///< in file order
+  bool truncated_tail = false;      ///< the last line was cut short (a killed run) and was skipped
+  std::size_t valid_bytes = 0;      ///< length of the file up to the end of its last complete record
+};
+
+/// One trial as its JSON line (no newline). Non-finite doubles are written as null.
+std::string trialToJson(const TrialResult& r);
+std::string headerToJson(const RunHeader& h);
+
+/// Reads `path` (a trials.jsonl, or a run directory holding one). Throws gecco::Error naming the
+/// file and line for a missing file, a foreign file (no header), a wrong format version, a corrupt
+/// line that is not the last one, a trial of a terrain or policy the header does not list, and a
+/// trial that appears twice. A last line cut short is skipped (truncated_tail).
+ResultsFile readResults(const std::filesystem::path& path);
+
+/// Sorts in the canonical order (see the top of this file) given the suite's terrain and policy
+/// order; names missing from the lists sort after the listed ones, by name.
+void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
+                   const std::vector<std::string>& policy_order);
+
+/// Writes a whole trials.jsonl (header + `trials` in the given order) atomically: a temporary file
+/// beside it is renamed over `file`, so a failure never leaves half a file.
+void writeResultsFile(const std::filesystem::path& file, const RunHeader& header,
+                      const std::vector<TrialResult>& trials);
+
+/// Rewrites a run's trials.jsonl in canonical order (e.g. at the end of a run), atomically.
+void sortResultsFile(const std::filesystem::path& run_dir_or_file);
+
+/// Appends trials to `<dir>/trials.jsonl` as they finish. Thread-safe: append() may be called from
+/// any worker thread; each record is one write(2) of one line followed by a flush to the kernel
+/// (and fsync when asked), so a kill keeps every record append() returned from.
+class ResultsWriter {
+ public:
+  /// Creates `dir` when needed and opens the file before any work starts, so an unwritable folder
+  /// fails here with a message naming it.
+  /// - resume = false: refuses a directory that already holds a non-empty trials.jsonl (nothing
+  ///   written is ever overwritten); writes `header` as the first line.
+  /// - resume = true: when the file exists, reads it, refuses it when its suite digest, revision,
+  ///   simulator parameters or shard differ from `header`, cuts a truncated last line, and appends
+  ///   after the existing records (the file keeps its original header). When it does not exist,
+  ///   starts a new file as without resume.
+  ResultsWriter(const std::filesystem::path& dir, RunHeader header, bool resume, bool fsync = false);
+  ~ResultsWriter();
+  ResultsWriter(const ResultsWriter&) = delete;
+  ResultsWriter& operator=(const ResultsWriter&) = delete;
+
+  /// Trials already in the file when it was opened (resume), and every trial appended since.
+  bool isDone(const TrialId& id) const;
+  /// The trials found in the file when it was opened with resume (file order).
+  const std::vector<TrialResult>& resumed() const { return resumed_; }
+  /// Their ids (what a resumed runner skips).
+  const std::set<TrialId>& doneAtOpen() const { return done_at_open_; }
+  const RunHeader& header() const { return header_; }
+  const std::filesystem::path& path() const { return path_; }
+  std::size_t written() const;  ///< records appended by this writer
+
+  /// Appends one record. Throws gecco::Error on a write failure (disk full, ...) or when the trial
+  /// is already in the file (a runner bug that would double-count it).
+  void append(const TrialResult& r);
+  /// Flushes and closes; further appends throw. The destructor closes too.
+  void close();
+
+ private:
+  std::filesystem::path path_;
+  RunHeader header_;
+  bool fsync_ = false;
+  int fd_ = -1;
+  mutable std::mutex mutex_;
+  std::vector<TrialResult> resumed_;
+  std::set<TrialId> done_at_open_;
+  std::set<TrialId> done_;
+  std::size_t written_ = 0;
+};
+
+/// Joins shard parts into `out_dir`/trials.jsonl, sorted canonically, with a "1/1" header: the
+/// trial lines are identical to those of one unsharded run of the same suite and binary (sorted).
+/// Refuses (gecco::Error, nothing written) parts of different suites (name or digest), binaries
+/// (revision) or simulator parameters, shard counts that differ, a shard given twice or missing, a
+/// trial present in two parts, a run that is incomplete (when the header knows its counts), and an
+/// output folder that already holds a trials.jsonl. Returns the merged file.
+ResultsFile merge(const std::vector<std::filesystem::path>& part_dirs, const std::filesystem::path& out_dir);
+
+/// Current UTC time as ISO 8601 ("2024-05-01T12:00:00Z").
+std::string utcNowIso8601();
+
+}  // namespace gecco::eval

@@ -1,0 +1,76 @@
+#pragma once
+// Summary: what a run says per terrain x policy cell, the way the paper reports it (success rate as
+// mean +- std over seeds), plus what a reader needs to trust it (pooled rate with a 95 % Wilson
+// interval, trial counts) and what the regression gate needs (each trial's success, keyed by its
+// TrialKey hash, so a later run can be compared trial by trial).
+//
+// Conventions:
+//  - a seed's success rate is successes / trials of that seed; `mean_rate` and `std_rate` are the
+//    mean and the *sample* standard deviation (ddof = 1, numpy's std(ddof=1)) of the per-seed rates.
+//    With a single seed the std is undefined (NaN; "null" in JSON, "-" in tables).
+//  - rates are fractions in [0, 1] in data files (json, csv) and percent in tables and the chart.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gecco/eval/results_file.hpp"
+#include "gecco/report/stats.hpp"
+
+namespace gecco::report {
+
+inline constexpr int kSummaryFormatVersion = 1;
+
+struct SeedRate {
+  std::uint32_t seed = 0;
+  std::int64_t n = 0;
+  std::int64_t successes = 0;
+  double rate = 0.0;
+};
+
+struct CellSummary {
+  std::string terrain;
+  std::string policy;
+  std::vector<SeedRate> seeds;  ///< by seed index
+  double mean_rate = 0.0;       ///< mean over seeds of the per-seed rate
+  double std_rate = 0.0;        ///< sample std (ddof = 1) over seeds; NaN with one seed
+  std::int64_t n = 0;
+  std::int64_t successes = 0;
+  double pooled_rate = 0.0;     ///< successes / n over all seeds
+  Interval wilson95;            ///< of the pooled rate
+  double mean_distance = 0.0;   ///< m, over all trials of the cell
+  double mean_time = 0.0;       ///< s, over all trials of the cell
+  std::map<std::string, std::int64_t> failures;  ///< outcome name -> count, failed trials only
+  std::map<std::uint64_t, bool> trials;          ///< TrialKey hash -> success
+};
+
+struct Summary {
+  std::string suite_name;
+  std::string suite_digest;
+  std::string revision;
+  std::string sim_params;
+  std::vector<std::string> terrains;  ///< suite order
+  std::vector<std::string> policies;  ///< suite order
+  std::uint32_t seeds = 0;            ///< per cell, from the run header (0: not known)
+  std::uint32_t trials_per_seed = 0;  ///< from the run header (0: not known)
+  std::int64_t total_trials = 0;      ///< trials summarised
+  std::int64_t expected_trials = 0;   ///< trials of the complete run (0: not known)
+  int std_ddof = 1;
+  std::vector<CellSummary> cells;     ///< cells with at least one trial, canonical order
+
+  const CellSummary* find(const std::string& terrain, const std::string& policy) const;
+};
+
+/// Summarises a run's trials (any order; a partial run gives the cells it has).
+Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials);
+inline Summary summarize(const eval::ResultsFile& rf) { return summarize(rf.header, rf.trials); }
+
+/// summary.json text (stable key order; the file the regression gate reads).
+std::string summaryToJson(const Summary& s);
+/// Reads a summary.json; errors name the file and the key.
+Summary readSummaryJson(const std::filesystem::path& file);
+/// A run directory (or a trials.jsonl) is summarised; a .json file is read as a summary.json.
+Summary loadSummary(const std::filesystem::path& run_dir_or_summary);
+
+}  // namespace gecco::report

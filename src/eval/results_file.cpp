@@ -1,0 +1,551 @@
+#include "gecco/eval/results_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/log.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace gecco::eval {
+
+namespace {
+
+constexpr const char* kFormatName = "gecco-bench-trials";
+
+std::string hex16(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+bool parseHex16(const std::string& s, std::uint64_t* out) {
+  if (s.size() != 16) return false;
+  std::uint64_t v = 0;
+  for (char c : s) {
+    int d;
+    if (c >= '0' && c <= '9') d = c - '0';
+    else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
+    else if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
+    else return false;
+    v = (v << 4) | std::uint64_t(d);
+  }
+  *out = v;
+  return true;
+}
+
+// JSON has no NaN or infinity; a non-finite value (e.g. a tracking error with no stage ended) is
+// written as null and read back as NaN.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+fs::path trialsPath(const fs::path& p) {
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) return p / kTrialsFileName;
+  return p;
+}
+
+std::string where(const fs::path& file, std::size_t line) {
+  return file.string() + ":" + std::to_string(line);
+}
+
+// Field readers that name the file, line and key of a bad value.
+struct LineReader {
+  const json& j;
+  const fs::path& file;
+  std::size_t line;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw Error(where(file, line) + ": key '" + key + "': " + problem);
+  }
+  const json& at(const char* key) const {
+    auto it = j.find(key);
+    if (it == j.end()) fail(key, "missing");
+    return *it;
+  }
+  std::string str(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_string()) fail(key, "expected a string");
+    return v.get<std::string>();
+  }
+  std::uint32_t u32(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() > std::numeric_limits<std::uint32_t>::max())
+      fail(key, "expected a non-negative integer");
+    return static_cast<std::uint32_t>(v.get<std::uint64_t>());
+  }
+  int i32(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_number_integer()) fail(key, "expected an integer");
+    return v.get<int>();
+  }
+  double num(const char* key) const {
+    const json& v = at(key);
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) fail(key, "expected a number");
+    return v.get<double>();
+  }
+  bool boolean(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_boolean()) fail(key, "expected true or false");
+    return v.get<bool>();
+  }
+  std::vector<std::string> strings(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_array()) fail(key, "expected a list of names");
+    std::vector<std::string> out;
+    for (const auto& e : v) {
+      if (!e.is_string()) fail(key, "expected a list of names");
+      out.push_back(e.get<std::string>());
+    }
+    return out;
+  }
+};
+
+RunHeader headerFromJson(const json& j, const fs::path& file) {
+  LineReader r{j, file, 1};
+  RunHeader h;
+  h.format_version = r.i32("version");
+  if (h.format_version != kResultsFormatVersion)
+    throw Error(where(file, 1) + ": results format version " + std::to_string(h.format_version) +
+                "; this binary reads version " + std::to_string(kResultsFormatVersion));
+  h.suite_name = r.str("suite");
+  h.suite_digest = r.str("suite_digest");
+  h.revision = r.str("revision");
+  h.sim_params = r.str("sim_params");
+  try {
+    h.shard = Shard::parse(r.str("shard"));
+  } catch (const Error& e) {
+    r.fail("shard", e.what());
+  }
+  h.created = r.str("created");
+  h.terrains = r.strings("terrains");
+  h.policies = r.strings("policies");
+  h.seeds = r.u32("seeds");
+  h.trials = r.u32("trials");
+  return h;
+}
+
+TrialResult trialFromJson(const json& j, const fs::path& file, std::size_t line) {
+  LineReader r{j, file, line};
+  if (!j.is_object()) throw Error(where(file, line) + ": corrupt trial record: not a JSON object");
+  TrialResult t;
+  t.terrain = r.str("terrain");
+  t.policy = r.str("policy");
+  t.seed_index = r.u32("seed");
+  t.trial_index = r.u32("trial");
+  if (!parseHex16(r.str("key"), &t.key)) r.fail("key", "expected 16 hex digits");
+  t.success = r.boolean("success");
+  const std::string outcome = r.str("outcome");
+  if (!parseOutcome(outcome, &t.outcome)) r.fail("outcome", "unknown outcome '" + outcome + "'");
+  if (t.success != (t.outcome == Outcome::Success))
+    r.fail("success", "disagrees with outcome '" + outcome + "'");
+  t.distance = r.num("distance");
+  t.time = r.num("time");
+  t.stages_reached = r.i32("stages");
+  t.mean_tracking_error = r.num("tracking_error");
+  t.step_length = r.num("step_length");
+  return t;
+}
+
+void writeAll(int fd, const std::string& data, const fs::path& file) {
+  const char* p = data.data();
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(file.string() + ": write failed: " + std::strerror(errno));
+    }
+    p += n;
+    left -= std::size_t(n);
+  }
+}
+
+// Creates `dir` and proves it writable, or throws naming it.
+void prepareDirectory(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw Error("output folder '" + dir.string() + "' is not a folder (a file of that name exists)");
+  fs::create_directories(dir, ec);
+  if (ec) throw Error("cannot create output folder '" + dir.string() + "': " + ec.message());
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw Error("output folder '" + dir.string() + "' is not writable: " + std::strerror(errno));
+}
+
+std::map<std::string, std::size_t> orderMap(const std::vector<std::string>& names) {
+  std::map<std::string, std::size_t> m;
+  for (std::size_t i = 0; i < names.size(); ++i) m.emplace(names[i], i);
+  return m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+Shard Shard::parse(const std::string& s, const std::string& what) {
+  const auto slash = s.find('/');
+  auto bad = [&]() -> Error {
+    return Error(what + " '" + s + "': expected i/N with 1 <= i <= N (e.g. 2/3)");
+  };
+  if (slash == std::string::npos || slash == 0 || slash + 1 >= s.size()) throw bad();
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() < 10 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const std::string a = s.substr(0, slash), b = s.substr(slash + 1);
+  if (!digits(a) || !digits(b)) throw bad();
+  Shard sh{static_cast<std::uint32_t>(std::stoul(a)), static_cast<std::uint32_t>(std::stoul(b))};
+  if (sh.count < 1 || sh.index < 1 || sh.index > sh.count) throw bad();
+  return sh;
+}
+
+std::string Shard::str() const { return std::to_string(index) + "/" + std::to_string(count); }
+
+std::string TrialId::str() const {
+  return terrain + "/" + policy + "/s" + std::to_string(seed_index) + "/t" + std::to_string(trial_index);
+}
+
+std::string utcNowIso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string trialToJson(const TrialResult& r) {
+  // ordered_json keeps the field order fixed, so files are byte-comparable.
+  nlohmann::ordered_json j;
+  j["terrain"] = r.terrain;
+  j["policy"] = r.policy;
+  j["seed"] = r.seed_index;
+  j["trial"] = r.trial_index;
+  j["key"] = hex16(r.key);
+  j["success"] = r.success;
+  j["outcome"] = outcomeName(r.outcome);
+  j["distance"] = number(r.distance);
+  j["time"] = number(r.time);
+  j["stages"] = r.stages_reached;
+  j["tracking_error"] = number(r.mean_tracking_error);
+  j["step_length"] = number(r.step_length);
+  return j.dump();
+}
+
+std::string headerToJson(const RunHeader& h) {
+  nlohmann::ordered_json j;
+  j["format"] = kFormatName;
+  j["version"] = h.format_version;
+  j["suite"] = h.suite_name;
+  j["suite_digest"] = h.suite_digest;
+  j["revision"] = h.revision;
+  j["sim_params"] = h.sim_params;
+  j["shard"] = h.shard.str();
+  j["created"] = h.created;
+  j["terrains"] = h.terrains;
+  j["policies"] = h.policies;
+  j["seeds"] = h.seeds;
+  j["trials"] = h.trials;
+  return j.dump();
+}
+
+ResultsFile readResults(const fs::path& path) {
+  ResultsFile out;
+  out.path = trialsPath(path);
+  const fs::path& file = out.path;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw Error(file.string() + ": no such results file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string() + ": cannot open results file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.empty()) throw Error(file.string() + ":1: empty file: not a gecco-bench results file (no header)");
+
+  std::set<TrialId> seen;
+  std::map<std::string, std::size_t> terrains, policies;
+  std::size_t pos = 0, line = 0;
+  while (pos < text.size()) {
+    ++line;
+    const std::size_t nl = text.find('\n', pos);
+    const bool last_without_newline = nl == std::string::npos;
+    const std::size_t end = last_without_newline ? text.size() : nl;
+    const std::string content = text.substr(pos, end - pos);
+    json j;
+    std::string parse_error;
+    try {
+      j = json::parse(content);
+    } catch (const json::parse_error& e) {
+      parse_error = e.what();
+    }
+    if (line == 1) {
+      if (!parse_error.empty() || !j.is_object() || !j.contains("format") || j["format"] != kFormatName)
+        throw Error(where(file, 1) + ": not a gecco-bench results file (the first line is not a '" +
+                    kFormatName + "' header)");
+      out.header = headerFromJson(j, file);
+      terrains = orderMap(out.header.terrains);
+      policies = orderMap(out.header.policies);
+    } else if (!parse_error.empty()) {
+      // A record cut short by a kill can only be the last one, and only without its newline.
+      if (last_without_newline) {
+        out.truncated_tail = true;
+        log::warn("{}: the last line is cut short (an interrupted run); ignoring it", where(file, line));
+        break;
+      }
+      throw Error(where(file, line) + ": corrupt trial record" +
+                  (content.empty() ? std::string(" (empty line)") : ": " + parse_error));
+    } else {
+      TrialResult t = trialFromJson(j, file, line);
+      if (!terrains.count(t.terrain))
+        throw Error(where(file, line) + ": terrain '" + t.terrain + "' is not one of the header's terrains");
+      if (!policies.count(t.policy))
+        throw Error(where(file, line) + ": policy '" + t.policy + "' is not one of the header's policies");
+      if (!seen.insert(TrialId::of(t)).second)
+        throw Error(where(file, line) + ": trial " + TrialId::of(t).str() + " appears twice");
+      out.trials.push_back(std::move(t));
+    }
+    out.valid_bytes = end + (last_without_newline ? 0 : 1);
+    pos = end + 1;
+  }
+  return out;
+}
+
+void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
+                   const std::vector<std::string>& policy_order) {
+  const auto t_ord = orderMap(terrain_order), p_ord = orderMap(policy_order);
+  auto rank = [](const std::map<std::string, std::size_t>& m, const std::string& name) {
+    auto it = m.find(name);
+    return it == m.end() ? m.size() : it->second;
+  };
+  std::stable_sort(trials.begin(), trials.end(), [&](const TrialResult& a, const TrialResult& b) {
+    return std::make_tuple(rank(t_ord, a.terrain), std::cref(a.terrain), rank(p_ord, a.policy),
+                           std::cref(a.policy), a.seed_index, a.trial_index) <
+           std::make_tuple(rank(t_ord, b.terrain), std::cref(b.terrain), rank(p_ord, b.policy),
+                           std::cref(b.policy), b.seed_index, b.trial_index);
+  });
+}
+
+void writeResultsFile(const fs::path& file, const RunHeader& header, const std::vector<TrialResult>& trials) {
+  std::string data = headerToJson(header) + "\n";
+  for (const auto& t : trials) data += trialToJson(t) + "\n";
+  const fs::path tmp = file.string() + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  try {
+    writeAll(fd, data, tmp);
+    if (::fsync(fd) != 0) throw Error(tmp.string() + ": fsync failed: " + std::strerror(errno));
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    ::unlink(tmp.c_str());
+    throw Error("cannot replace '" + file.string() + "': " + ec.message());
+  }
+}
+
+void sortResultsFile(const fs::path& run_dir_or_file) {
+  ResultsFile rf = readResults(run_dir_or_file);
+  sortCanonical(rf.trials, rf.header.terrains, rf.header.policies);
+  // A cut-short tail is dropped here, as the reader does.
+  writeResultsFile(rf.path, rf.header, rf.trials);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume, bool fsync)
+    : path_(dir / kTrialsFileName), header_(std::move(header)), fsync_(fsync) {
+  if (header_.terrains.empty() || header_.policies.empty())
+    throw Error("results header for '" + path_.string() + "' lists no terrains or no policies");
+  if (header_.created.empty()) header_.created = utcNowIso8601();
+  prepareDirectory(dir);
+
+  std::error_code ec;
+  const bool exists = fs::exists(path_, ec) && fs::file_size(path_, ec) > 0;
+  bool need_newline = false;
+  if (exists && !resume)
+    throw Error("'" + path_.string() + "' already holds results; pass --resume to continue that run, "
+                "or choose another output folder");
+  if (exists) {
+    ResultsFile rf = readResults(path_);
+    const RunHeader& old = rf.header;
+    auto refuse = [&](const std::string& what, const std::string& was, const std::string& now) {
+      throw Error("cannot resume '" + path_.string() + "': it was written with " + what + " '" + was +
+                  "', this run has '" + now + "'; use a new output folder");
+    };
+    if (old.suite_digest != header_.suite_digest) refuse("suite digest", old.suite_digest, header_.suite_digest);
+    if (old.revision != header_.revision) refuse("binary revision", old.revision, header_.revision);
+    if (old.sim_params != header_.sim_params) refuse("simulator parameters", old.sim_params, header_.sim_params);
+    if (old.shard != header_.shard) refuse("shard", old.shard.str(), header_.shard.str());
+    if (old.suite_name != header_.suite_name) refuse("suite", old.suite_name, header_.suite_name);
+    header_ = old;
+    resumed_ = std::move(rf.trials);
+    for (const auto& t : resumed_) done_at_open_.insert(TrialId::of(t));
+    done_ = done_at_open_;
+    // Cut a record left half-written by a kill, so the next record starts on its own line.
+    if (rf.truncated_tail) {
+      fs::resize_file(path_, rf.valid_bytes, ec);
+      if (ec) throw Error("cannot cut the interrupted last line of '" + path_.string() + "': " + ec.message());
+      log::info("{}: removed the interrupted last line; resuming after {} trials", path_.string(),
+                resumed_.size());
+    }
+    // A last record complete but without its newline (killed between the two) needs one.
+    std::ifstream in(path_, std::ios::binary);
+    in.seekg(-1, std::ios::end);
+    need_newline = in.get() != '\n';
+  }
+
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error("cannot write results file '" + path_.string() + "': " + std::strerror(errno));
+  try {
+    if (!exists) {
+      if (::ftruncate(fd_, 0) != 0) throw Error(path_.string() + ": cannot truncate: " + std::strerror(errno));
+      writeAll(fd_, headerToJson(header_) + "\n", path_);
+    } else if (need_newline) {
+      writeAll(fd_, "\n", path_);
+    }
+    if (fsync_) ::fsync(fd_);
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+}
+
+ResultsWriter::~ResultsWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+bool ResultsWriter::isDone(const TrialId& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return done_.count(id) > 0;
+}
+
+std::size_t ResultsWriter::written() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return written_;
+}
+
+void ResultsWriter::append(const TrialResult& r) {
+  const std::string line = trialToJson(r) + "\n";
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fd_ < 0) throw Error(path_.string() + ": results writer is closed");
+  const TrialId id = TrialId::of(r);
+  if (!done_.insert(id).second) throw Error(path_.string() + ": trial " + id.str() + " was already written");
+  writeAll(fd_, line, path_);
+  if (fsync_ && ::fsync(fd_) != 0) throw Error(path_.string() + ": fsync failed: " + std::strerror(errno));
+  ++written_;
+}
+
+void ResultsWriter::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fd_ < 0) return;
+  const int fd = fd_;
+  fd_ = -1;
+  if (fsync_) ::fsync(fd);
+  if (::close(fd) != 0) throw Error(path_.string() + ": close failed: " + std::strerror(errno));
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_dir) {
+  if (part_dirs.empty()) throw Error("merge: no parts given");
+  std::vector<ResultsFile> parts;
+  parts.reserve(part_dirs.size());
+  for (const auto& p : part_dirs) parts.push_back(readResults(p));
+
+  const RunHeader& first = parts.front().header;
+  const std::string first_name = parts.front().path.string();
+  auto mismatch = [&](const ResultsFile& part, const std::string& what, const std::string& a, const std::string& b) {
+    throw Error("merge: '" + part.path.string() + "' is from a different " + what + " ('" + b + "') than '" +
+                first_name + "' ('" + a + "'); refusing to join them");
+  };
+  std::map<std::uint32_t, std::string> shard_owner;
+  for (const auto& part : parts) {
+    const RunHeader& h = part.header;
+    if (h.suite_name != first.suite_name) mismatch(part, "suite", first.suite_name, h.suite_name);
+    if (h.suite_digest != first.suite_digest) mismatch(part, "suite (digest)", first.suite_digest, h.suite_digest);
+    if (h.revision != first.revision) mismatch(part, "binary (revision)", first.revision, h.revision);
+    if (h.sim_params != first.sim_params) mismatch(part, "simulator setup", first.sim_params, h.sim_params);
+    if (h.shard.count != first.shard.count)
+      mismatch(part, "shard split", first.shard.str(), h.shard.str());
+    if (h.terrains != first.terrains || h.policies != first.policies || h.seeds != first.seeds ||
+        h.trials != first.trials)
+      throw Error("merge: '" + part.path.string() + "' lists other terrains, policies or counts than '" +
+                  first_name + "'; refusing to join them");
+    if (part.truncated_tail)
+      throw Error("merge: '" + part.path.string() +
+                  "' was interrupted (its last line is cut short); resume that part before merging");
+    auto [it, inserted] = shard_owner.emplace(h.shard.index, part.path.string());
+    if (!inserted)
+      throw Error("merge: shard " + h.shard.str() + " is given twice ('" + it->second + "' and '" +
+                  part.path.string() + "')");
+  }
+  for (std::uint32_t i = 1; i <= first.shard.count; ++i)
+    if (!shard_owner.count(i))
+      throw Error("merge: shard " + Shard{i, first.shard.count}.str() + " is missing (" +
+                  std::to_string(parts.size()) + " of " + std::to_string(first.shard.count) + " parts given)");
+
+  std::map<TrialId, std::string> owner;
+  std::vector<TrialResult> all;
+  for (const auto& part : parts) {
+    for (const auto& t : part.trials) {
+      auto [it, inserted] = owner.emplace(TrialId::of(t), part.path.string());
+      if (!inserted)
+        throw Error("merge: trial " + it->first.str() + " is in both '" + it->second + "' and '" +
+                    part.path.string() + "' (overlapping shards)");
+      all.push_back(t);
+    }
+  }
+  if (const std::size_t expected = first.expectedTrials(); expected > 0 && all.size() != expected) {
+    // Name one missing trial so the user can tell which part is short.
+    std::string example;
+    for (const auto& terrain : first.terrains)
+      for (const auto& policy : first.policies)
+        for (std::uint32_t s = 0; s < first.seeds && example.empty(); ++s)
+          for (std::uint32_t t = 0; t < first.trials && example.empty(); ++t)
+            if (!owner.count(TrialId{terrain, policy, s, t})) example = TrialId{terrain, policy, s, t}.str();
+    throw Error("merge: the parts hold " + std::to_string(all.size()) + " of the run's " + std::to_string(expected) +
+                " trials" + (example.empty() ? std::string() : " (e.g. " + example + " is missing)") +
+                "; finish the parts (--resume) before merging");
+  }
+
+  prepareDirectory(out_dir);
+  const fs::path out_file = out_dir / kTrialsFileName;
+  std::error_code ec;
+  if (fs::exists(out_file, ec))
+    throw Error("merge: '" + out_file.string() + "' already exists; choose an empty output folder");
+
+  ResultsFile merged;
+  merged.path = out_file;
+  merged.header = first;
+  merged.header.shard = Shard{1, 1};
+  merged.header.created = utcNowIso8601();
+  merged.trials = std::move(all);
+  sortCanonical(merged.trials, merged.header.terrains, merged.header.policies);
+  writeResultsFile(out_file, merged.header, merged.trials);
+  merged.valid_bytes = fs::file_size(out_file, ec);
+  return merged;
+}
+
+}  // namespace gecco::eval

@@ -1,0 +1,316 @@
+#include "gecco/report/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gecco::report {
+
+namespace {
+
+constexpr const char* kFormatName = "gecco-bench-summary";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+std::string hex16(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+// Strict readers for summary.json that name the file and the key path of a bad value.
+struct JsonAt {
+  const nlohmann::json& j;
+  std::string path;
+  const std::string& file;
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw Error(file + ": key '" + path + "': " + problem);
+  }
+  JsonAt operator[](const char* key) const {
+    if (!j.is_object()) fail("expected an object");
+    auto it = j.find(key);
+    const std::string p = path.empty() ? key : path + "." + key;
+    if (it == j.end()) throw Error(file + ": key '" + p + "': missing");
+    return {*it, p, file};
+  }
+  JsonAt operator[](std::size_t i) const { return {j[i], path + "[" + std::to_string(i) + "]", file}; }
+  std::string str() const {
+    if (!j.is_string()) fail("expected a string");
+    return j.get<std::string>();
+  }
+  double num() const {
+    if (j.is_null()) return kNaN;
+    if (!j.is_number()) fail("expected a number");
+    return j.get<double>();
+  }
+  std::int64_t integer() const {
+    if (!j.is_number_integer() || j.get<std::int64_t>() < 0) fail("expected a non-negative integer");
+    return j.get<std::int64_t>();
+  }
+  std::vector<std::string> strings() const {
+    if (!j.is_array()) fail("expected a list of names");
+    std::vector<std::string> v;
+    for (std::size_t i = 0; i < j.size(); ++i) v.push_back((*this)[i].str());
+    return v;
+  }
+  std::size_t size() const {
+    if (!j.is_array()) fail("expected a list");
+    return j.size();
+  }
+};
+
+}  // namespace
+
+const CellSummary* Summary::find(const std::string& terrain, const std::string& policy) const {
+  for (const auto& c : cells)
+    if (c.terrain == terrain && c.policy == policy) return &c;
+  return nullptr;
+}
+
+Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in) {
+  Summary s;
+  s.suite_name = header.suite_name;
+  s.suite_digest = header.suite_digest;
+  s.revision = header.revision;
+  s.sim_params = header.sim_params;
+  s.terrains = header.terrains;
+  s.policies = header.policies;
+  s.seeds = header.seeds;
+  s.trials_per_seed = header.trials;
+  s.expected_trials = static_cast<std::int64_t>(header.expectedTrials());
+  s.total_trials = static_cast<std::int64_t>(trials_in.size());
+
+  std::vector<eval::TrialResult> trials = trials_in;
+  eval::sortCanonical(trials, header.terrains, header.policies);
+  for (std::size_t i = 0; i < trials.size();) {
+    std::size_t j = i;
+    while (j < trials.size() && trials[j].terrain == trials[i].terrain && trials[j].policy == trials[i].policy) ++j;
+    CellSummary c;
+    c.terrain = trials[i].terrain;
+    c.policy = trials[i].policy;
+    double dist = 0.0, time = 0.0;
+    for (std::size_t k = i; k < j; ++k) {
+      const auto& t = trials[k];
+      if (c.seeds.empty() || c.seeds.back().seed != t.seed_index) c.seeds.push_back({t.seed_index, 0, 0, 0.0});
+      ++c.seeds.back().n;
+      ++c.n;
+      if (t.success) {
+        ++c.seeds.back().successes;
+        ++c.successes;
+      } else {
+        ++c.failures[eval::outcomeName(t.outcome)];
+      }
+      dist += t.distance;
+      time += t.time;
+      c.trials[t.key] = t.success;
+    }
+    std::vector<double> rates;
+    for (auto& sr : c.seeds) {
+      sr.rate = double(sr.successes) / double(sr.n);
+      rates.push_back(sr.rate);
+    }
+    c.mean_rate = mean(rates);
+    c.std_rate = stddev(rates, s.std_ddof);
+    c.pooled_rate = double(c.successes) / double(c.n);
+    c.wilson95 = wilsonInterval(c.successes, c.n);
+    c.mean_distance = dist / double(c.n);
+    c.mean_time = time / double(c.n);
+    s.cells.push_back(std::move(c));
+    i = j;
+  }
+  return s;
+}
+
+std::string summaryToJson(const Summary& s) {
+  using oj = nlohmann::ordered_json;
+  oj j;
+  j["format"] = kFormatName;
+  j["version"] = kSummaryFormatVersion;
+  j["suite"] = s.suite_name;
+  j["suite_digest"] = s.suite_digest;
+  j["revision"] = s.revision;
+  j["sim_params"] = s.sim_params;
+  j["terrains"] = s.terrains;
+  j["policies"] = s.policies;
+  j["seeds"] = s.seeds;
+  j["trials_per_seed"] = s.trials_per_seed;
+  j["counts"] = {{"trials", s.total_trials}, {"expected_trials", s.expected_trials}, {"cells", s.cells.size()}};
+  j["std_ddof"] = s.std_ddof;
+  j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
+               "wilson95 is the 95% Wilson interval of pooled_rate; success_bits[i] is the success ('1'), "
+               "failure ('0') or absence ('-') of the trial trial_keys[terrain][i]";
+
+  // Collect every terrain's keys from the cells' trial maps, ordered as the trials were: the cells
+  // only keep key -> success, so the order comes from a pass over keys sorted by the trial they
+  // belong to. Keys are unique per (suite seed, terrain, seed, trial), so sorting the union of the
+  // cells' keys by value is a fixed, reproducible order.
+  std::map<std::string, std::vector<std::uint64_t>> keys;
+  for (const auto& c : s.cells) {
+    auto& v = keys[c.terrain];
+    for (const auto& kv : c.trials) v.push_back(kv.first);
+  }
+  for (auto& [t, v] : keys) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+
+  oj cells = oj::array();
+  for (const auto& c : s.cells) {
+    oj cj;
+    cj["terrain"] = c.terrain;
+    cj["policy"] = c.policy;
+    cj["n"] = c.n;
+    cj["successes"] = c.successes;
+    cj["mean_rate"] = number(c.mean_rate);
+    cj["std_rate"] = number(c.std_rate);
+    cj["pooled_rate"] = number(c.pooled_rate);
+    cj["wilson95"] = {number(c.wilson95.lo), number(c.wilson95.hi)};
+    cj["mean_distance"] = number(c.mean_distance);
+    cj["mean_time"] = number(c.mean_time);
+    oj seeds = oj::array();
+    for (const auto& sr : c.seeds)
+      seeds.push_back({{"seed", sr.seed}, {"n", sr.n}, {"successes", sr.successes}, {"rate", number(sr.rate)}});
+    cj["seeds"] = seeds;
+    oj fails = oj::object();
+    for (const auto& [name, count] : c.failures) fails[name] = count;
+    cj["failures"] = fails;
+    std::string bits;
+    for (std::uint64_t k : keys[c.terrain]) {
+      auto it = c.trials.find(k);
+      bits += it == c.trials.end() ? '-' : (it->second ? '1' : '0');
+    }
+    cj["success_bits"] = bits;
+    cells.push_back(cj);
+  }
+  j["cells"] = cells;
+  oj tk = oj::object();
+  for (const auto& terrain : s.terrains) {
+    auto it = keys.find(terrain);
+    if (it == keys.end()) continue;
+    std::string joined;
+    for (std::uint64_t k : it->second) joined += (joined.empty() ? "" : " ") + hex16(k);
+    tk[terrain] = joined;
+  }
+  j["trial_keys"] = tk;
+  return j.dump(2) + "\n";
+}
+
+Summary readSummaryJson(const fs::path& path) {
+  const std::string file = path.string();
+  const std::string text = readTextFile(path);
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(file + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!root.is_object() || !root.contains("format") || root["format"] != kFormatName)
+    throw Error(file + ": not a gecco-bench summary (no \"format\": \"" + kFormatName + "\")");
+  JsonAt r{root, "", file};
+  if (r["version"].integer() != kSummaryFormatVersion)
+    throw Error(file + ": summary format version " + std::to_string(r["version"].integer()) +
+                "; this binary reads version " + std::to_string(kSummaryFormatVersion));
+  Summary s;
+  s.suite_name = r["suite"].str();
+  s.suite_digest = r["suite_digest"].str();
+  s.revision = r["revision"].str();
+  s.sim_params = r["sim_params"].str();
+  s.terrains = r["terrains"].strings();
+  s.policies = r["policies"].strings();
+  s.seeds = static_cast<std::uint32_t>(r["seeds"].integer());
+  s.trials_per_seed = static_cast<std::uint32_t>(r["trials_per_seed"].integer());
+  s.total_trials = r["counts"]["trials"].integer();
+  s.expected_trials = r["counts"]["expected_trials"].integer();
+  s.std_ddof = static_cast<int>(r["std_ddof"].integer());
+
+  std::map<std::string, std::vector<std::uint64_t>> keys;
+  const JsonAt tk = r["trial_keys"];
+  if (!tk.j.is_object()) tk.fail("expected an object");
+  for (auto it = tk.j.begin(); it != tk.j.end(); ++it) {
+    const JsonAt e{it.value(), "trial_keys." + it.key(), file};
+    std::istringstream ss(e.str());
+    std::string word;
+    auto& v = keys[it.key()];
+    while (ss >> word) {
+      std::size_t used = 0;
+      std::uint64_t k = 0;
+      try {
+        k = std::stoull(word, &used, 16);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != word.size() || word.size() != 16) e.fail("'" + word + "' is not a 16-digit hex trial key");
+      v.push_back(k);
+    }
+  }
+
+  const JsonAt cells = r["cells"];
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const JsonAt cj = cells[i];
+    CellSummary c;
+    c.terrain = cj["terrain"].str();
+    c.policy = cj["policy"].str();
+    c.n = cj["n"].integer();
+    c.successes = cj["successes"].integer();
+    c.mean_rate = cj["mean_rate"].num();
+    c.std_rate = cj["std_rate"].num();
+    c.pooled_rate = cj["pooled_rate"].num();
+    const JsonAt w = cj["wilson95"];
+    if (w.size() != 2) w.fail("expected [lo, hi]");
+    c.wilson95 = Interval{w[std::size_t(0)].num(), w[std::size_t(1)].num()};
+    c.mean_distance = cj["mean_distance"].num();
+    c.mean_time = cj["mean_time"].num();
+    const JsonAt seeds = cj["seeds"];
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      const JsonAt sj = seeds[k];
+      c.seeds.push_back({static_cast<std::uint32_t>(sj["seed"].integer()), sj["n"].integer(),
+                         sj["successes"].integer(), sj["rate"].num()});
+    }
+    const JsonAt fails = cj["failures"];
+    if (!fails.j.is_object()) fails.fail("expected an object");
+    for (auto it = fails.j.begin(); it != fails.j.end(); ++it)
+      c.failures[it.key()] = JsonAt{it.value(), fails.path + "." + it.key(), file}.integer();
+    const JsonAt bits_at = cj["success_bits"];
+    const std::string bits = bits_at.str();
+    const auto& tkeys = keys[c.terrain];
+    if (bits.size() != tkeys.size())
+      bits_at.fail(std::to_string(bits.size()) + " bits for the " + std::to_string(tkeys.size()) +
+                   " keys of trial_keys." + c.terrain);
+    std::int64_t present = 0, ok = 0;
+    for (std::size_t k = 0; k < bits.size(); ++k) {
+      if (bits[k] == '-') continue;
+      if (bits[k] != '0' && bits[k] != '1') bits_at.fail("expected only '0', '1' and '-'");
+      c.trials[tkeys[k]] = bits[k] == '1';
+      ++present;
+      ok += bits[k] == '1';
+    }
+    if (present != c.n || ok != c.successes)
+      bits_at.fail("holds " + std::to_string(ok) + " of " + std::to_string(present) + " trials, but n = " +
+                   std::to_string(c.n) + " and successes = " + std::to_string(c.successes));
+    s.cells.push_back(std::move(c));
+  }
+  return s;
+}
+
+Summary loadSummary(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::exists(p, ec)) throw Error(p.string() + ": no such file or run folder");
+  if (!fs::is_directory(p, ec) && p.extension() == ".json") return readSummaryJson(p);
+  return summarize(eval::readResults(p));
+}
+
+}  // namespace gecco::report

@@ -1,0 +1,456 @@
+// trials.jsonl: writing as trials finish, reading back (with a killed run's cut-short last line),
+// refusing corrupt and foreign files, resuming, and merging shard parts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/rng.hpp"
+#include "gecco/eval/results_file.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / "results_file" / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+RunHeader header(const std::string& digest = "digest-A", Shard shard = {1, 1}) {
+  RunHeader h;
+  h.suite_name = "unit";
+  h.suite_digest = digest;
+  h.revision = "rev-1";
+  h.sim_params = "dt=0.005 substeps=4";
+  h.shard = shard;
+  h.terrains = {"stairs_up", "flat"};  // deliberately not alphabetical: canonical = suite order
+  h.policies = {"gecco", "baseline"};
+  h.seeds = 2;
+  h.trials = 3;
+  return h;
+}
+
+TrialResult trial(const std::string& terrain, const std::string& policy, std::uint32_t s, std::uint32_t t) {
+  TrialResult r;
+  r.terrain = terrain;
+  r.policy = policy;
+  r.seed_index = s;
+  r.trial_index = t;
+  r.key = TrialKey{7, terrain, s, t}.hash();
+  r.success = (s + t + policy.size()) % 3 != 0;
+  r.outcome = r.success ? Outcome::Success : Outcome::BodyContact;
+  r.distance = 0.1 + 0.2 * t + s;  // 0.1 + 0.2 is not exact in binary: tests the round trip
+  r.time = 1.0 / 3.0 + t;
+  r.stages_reached = int(t * 2);
+  r.mean_tracking_error = 0.01 * (s + 1);
+  r.step_length = 0.15 + 0.01 * t;
+  return r;
+}
+
+// Every trial of header(): terrain x policy x seed x trial, in canonical order.
+std::vector<TrialResult> allTrials(const RunHeader& h) {
+  std::vector<TrialResult> v;
+  for (const auto& terrain : h.terrains)
+    for (const auto& policy : h.policies)
+      for (std::uint32_t s = 0; s < h.seeds; ++s)
+        for (std::uint32_t t = 0; t < h.trials; ++t) v.push_back(trial(terrain, policy, s, t));
+  return v;
+}
+
+std::vector<std::string> lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+void writeText(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const gecco::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void expectSame(const TrialResult& a, const TrialResult& b) {
+  EXPECT_EQ(a.terrain, b.terrain);
+  EXPECT_EQ(a.policy, b.policy);
+  EXPECT_EQ(a.seed_index, b.seed_index);
+  EXPECT_EQ(a.trial_index, b.trial_index);
+  EXPECT_EQ(a.key, b.key);
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.distance, b.distance);  // bit-identical, not approximately
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.stages_reached, b.stages_reached);
+  if (std::isnan(a.mean_tracking_error)) EXPECT_TRUE(std::isnan(b.mean_tracking_error));
+  else EXPECT_EQ(a.mean_tracking_error, b.mean_tracking_error);
+  EXPECT_EQ(a.step_length, b.step_length);
+}
+
+// Writes header() and `n` trials through a writer into a fresh dir.
+fs::path writeRun(const std::string& name, std::size_t n) {
+  const fs::path d = freshDir(name);
+  ResultsWriter w(d, header(), false);
+  const auto all = allTrials(header());
+  for (std::size_t i = 0; i < n; ++i) w.append(all[i]);
+  return d;
+}
+
+}  // namespace
+
+TEST(Shard, ParsesOneBasedPartsAndRejectsNonsense) {
+  EXPECT_EQ(Shard::parse("2/3"), (Shard{2, 3}));
+  EXPECT_EQ(Shard::parse("1/1").str(), "1/1");
+  for (const char* bad : {"0/3", "4/3", "3", "a/b", "/3", "1/", "1/0", "-1/3", "1/3/4"})
+    EXPECT_THROW(Shard::parse(bad, "--shard"), gecco::Error) << bad;
+  EXPECT_NE(errorOf([] { Shard::parse("4/3", "--shard"); }).find("--shard '4/3'"), std::string::npos);
+}
+
+TEST(Shard, RoundRobinGivesEveryOrdinalToExactlyOneShard) {
+  for (std::size_t ord = 0; ord < 20; ++ord) {
+    int owners = 0;
+    for (std::uint32_t i = 1; i <= 3; ++i) owners += Shard{i, 3}.owns(ord);
+    EXPECT_EQ(owners, 1);
+  }
+  EXPECT_TRUE((Shard{1, 3}.owns(3)));
+  EXPECT_TRUE((Shard{3, 3}.owns(5)));
+}
+
+TEST(ResultsFile, RoundTripKeepsEveryFieldBitForBit) {
+  const fs::path d = freshDir("roundtrip");
+  auto all = allTrials(header());
+  all[1].mean_tracking_error = std::nan("");  // e.g. no stage ended: written as null
+  all[2].key = 0xffffffffffffffffULL;          // beyond double precision: written as hex
+  all[3].outcome = Outcome::StageStall;
+  all[3].success = false;
+  {
+    ResultsWriter w(d, header(), false);
+    for (const auto& t : all) w.append(t);
+    EXPECT_EQ(w.written(), all.size());
+  }
+  const ResultsFile rf = readResults(d);
+  EXPECT_FALSE(rf.truncated_tail);
+  EXPECT_EQ(rf.header.suite_name, "unit");
+  EXPECT_EQ(rf.header.suite_digest, "digest-A");
+  EXPECT_EQ(rf.header.revision, "rev-1");
+  EXPECT_EQ(rf.header.sim_params, "dt=0.005 substeps=4");
+  EXPECT_EQ(rf.header.shard, (Shard{1, 1}));
+  EXPECT_EQ(rf.header.terrains, header().terrains);
+  EXPECT_EQ(rf.header.policies, header().policies);
+  EXPECT_EQ(rf.header.seeds, 2u);
+  EXPECT_EQ(rf.header.trials, 3u);
+  EXPECT_EQ(rf.header.created.size(), 20u);  // 2024-05-01T12:00:00Z, filled by the writer
+  ASSERT_EQ(rf.trials.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) expectSame(rf.trials[i], all[i]);
+  // One header line + one line per trial, each a complete JSON object.
+  EXPECT_EQ(lines(d / kTrialsFileName).size(), all.size() + 1);
+}
+
+TEST(ResultsFile, EveryAppendedTrialIsOnDiskBeforeTheWriterCloses) {
+  // A kill leaves what append() wrote: read the file while the writer is still open.
+  const fs::path d = freshDir("flushed");
+  ResultsWriter w(d, header(), false);
+  const auto all = allTrials(header());
+  for (int i = 0; i < 4; ++i) w.append(all[i]);
+  EXPECT_EQ(readResults(d).trials.size(), 4u);
+}
+
+TEST(ResultsFile, ConcurrentAppendsGiveWholeLines) {
+  const fs::path d = freshDir("threads");
+  RunHeader h = header();
+  h.trials = 200;
+  const auto all = allTrials(h);
+  {
+    ResultsWriter w(d, h, false);
+    std::vector<std::thread> threads;
+    for (int k = 0; k < 4; ++k)
+      threads.emplace_back([&, k] {
+        for (std::size_t i = k; i < all.size(); i += 4) w.append(all[i]);
+      });
+    for (auto& t : threads) t.join();
+  }
+  auto rf = readResults(d);
+  ASSERT_EQ(rf.trials.size(), all.size());
+  sortCanonical(rf.trials, h.terrains, h.policies);
+  for (std::size_t i = 0; i < all.size(); ++i) expectSame(rf.trials[i], all[i]);
+}
+
+TEST(ResultsFile, TruncatedLastLineOfAKilledRunIsSkipped) {
+  const fs::path d = writeRun("truncated", 5);
+  const std::string full = trialToJson(allTrials(header())[5]);
+  std::ofstream(d / kTrialsFileName, std::ios::app | std::ios::binary) << full.substr(0, full.size() / 2);
+  const ResultsFile rf = readResults(d);
+  EXPECT_TRUE(rf.truncated_tail);
+  EXPECT_EQ(rf.trials.size(), 5u);
+}
+
+TEST(ResultsFile, CompleteLastRecordWithoutNewlineIsKept) {
+  const fs::path d = writeRun("no_newline", 2);
+  std::ofstream(d / kTrialsFileName, std::ios::app | std::ios::binary) << trialToJson(allTrials(header())[2]);
+  const ResultsFile rf = readResults(d);
+  EXPECT_FALSE(rf.truncated_tail);
+  EXPECT_EQ(rf.trials.size(), 3u);
+}
+
+TEST(ResultsFile, CorruptMiddleLineIsAnErrorNamingFileAndLine) {
+  const fs::path d = writeRun("corrupt", 5);
+  auto l = lines(d / kTrialsFileName);
+  l[3] = l[3].substr(0, 20);  // line 4 cut short, but lines follow it: not a kill, a corruption
+  std::string text;
+  for (const auto& s : l) text += s + "\n";
+  writeText(d / kTrialsFileName, text);
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find((d / kTrialsFileName).string() + ":4:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
+}
+
+TEST(ResultsFile, RecordWithABadFieldNamesLineAndKey) {
+  const fs::path d = writeRun("badfield", 3);
+  auto l = lines(d / kTrialsFileName);
+  const auto pos = l[2].find("\"outcome\":\"");
+  ASSERT_NE(pos, std::string::npos);
+  l[2].replace(pos, 11, "\"outcome\":\"fell_");
+  std::string text;
+  for (const auto& s : l) text += s + "\n";
+  writeText(d / kTrialsFileName, text);
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find(":3: key 'outcome'"), std::string::npos) << msg;
+}
+
+TEST(ResultsFile, ForeignFileIsRefusedAtLineOne) {
+  const fs::path d = freshDir("foreign");
+  writeText(d / kTrialsFileName, "terrain,policy,success\nflat,gecco,1\n");
+  std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find(kTrialsFileName + std::string(":1:")), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not a gecco-bench results file"), std::string::npos) << msg;
+
+  // Valid JSON lines, but no header: the first line is a trial.
+  writeText(d / kTrialsFileName, trialToJson(allTrials(header())[0]) + "\n");
+  msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find("not a gecco-bench results file"), std::string::npos) << msg;
+
+  writeText(d / kTrialsFileName, "");
+  EXPECT_NE(errorOf([&] { readResults(d); }).find("empty file"), std::string::npos);
+  EXPECT_NE(errorOf([&] { readResults(d / "missing"); }).find("no such results file"), std::string::npos);
+}
+
+TEST(ResultsFile, WrongFormatVersionOrIncompleteHeaderIsRefused) {
+  const fs::path d = freshDir("version");
+  std::string h = headerToJson(header());
+  std::string v2 = h;
+  v2.replace(v2.find("\"version\":1"), 11, "\"version\":2");
+  writeText(d / kTrialsFileName, v2 + "\n");
+  std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find(":1: results format version 2"), std::string::npos) << msg;
+
+  std::string no_digest = h;
+  no_digest.replace(no_digest.find("\"suite_digest\""), 14, "\"suite_digestX\"");
+  writeText(d / kTrialsFileName, no_digest + "\n");
+  msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find(":1: key 'suite_digest': missing"), std::string::npos) << msg;
+}
+
+TEST(ResultsFile, TrialOutsideTheHeaderOrTwiceIsRefused) {
+  const fs::path d = freshDir("outside");
+  auto t = allTrials(header());
+  TrialResult stranger = t[0];
+  stranger.terrain = "lava";
+  writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(stranger) + "\n");
+  EXPECT_NE(errorOf([&] { readResults(d); }).find(":3: terrain 'lava'"), std::string::npos);
+  writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(t[1]) +
+                                     "\n" + trialToJson(t[0]) + "\n");
+  EXPECT_NE(errorOf([&] { readResults(d); }).find(":4: trial stairs_up/gecco/s0/t0 appears twice"),
+            std::string::npos);
+}
+
+TEST(ResultsWriter, RefusesToOverwriteAnExistingRunWithoutResume) {
+  const fs::path d = writeRun("no_overwrite", 4);
+  const std::string before = lines(d / kTrialsFileName).back();
+  const std::string msg = errorOf([&] { ResultsWriter w(d, header(), false); });
+  EXPECT_NE(msg.find("--resume"), std::string::npos) << msg;
+  EXPECT_EQ(readResults(d).trials.size(), 4u);  // nothing lost
+  EXPECT_EQ(lines(d / kTrialsFileName).back(), before);
+}
+
+TEST(ResultsWriter, ResumeReportsDoneTrialsAndAppendsTheRest) {
+  const fs::path d = writeRun("resume", 7);
+  // The kill cut the 8th record short.
+  const auto all = allTrials(header());
+  const std::string eighth = trialToJson(all[7]);
+  std::ofstream(d / kTrialsFileName, std::ios::app | std::ios::binary) << eighth.substr(0, 30);
+  {
+    RunHeader h = header();
+    h.created = "";  // the resumed file keeps its original header
+    ResultsWriter w(d, h, true);
+    EXPECT_EQ(w.resumed().size(), 7u);
+    EXPECT_EQ(w.doneAtOpen().size(), 7u);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      EXPECT_EQ(w.isDone(TrialId::of(all[i])), i < 7) << i;
+      if (!w.isDone(TrialId::of(all[i]))) w.append(all[i]);
+    }
+    EXPECT_THROW(w.append(all[0]), gecco::Error);  // would double-count
+  }
+  const ResultsFile rf = readResults(d);
+  EXPECT_FALSE(rf.truncated_tail);
+  ASSERT_EQ(rf.trials.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) expectSame(rf.trials[i], all[i]);
+  // Identical to an uninterrupted run's file, header aside.
+  const fs::path ref = writeRun("resume_reference", all.size());
+  auto a = lines(d / kTrialsFileName), b = lines(ref / kTrialsFileName);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 1; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+}
+
+TEST(ResultsWriter, ResumeOfAMissingFileStartsANewRun) {
+  const fs::path d = freshDir("resume_new");
+  ResultsWriter w(d, header(), true);
+  EXPECT_TRUE(w.resumed().empty());
+  w.append(allTrials(header())[0]);
+  w.close();
+  EXPECT_EQ(readResults(d).trials.size(), 1u);
+}
+
+TEST(ResultsWriter, ResumeRefusesADifferentSuiteBinaryOrShard) {
+  const fs::path d = writeRun("resume_refuse", 3);
+  std::string msg = errorOf([&] { ResultsWriter w(d, header("digest-B"), true); });
+  EXPECT_NE(msg.find("suite digest 'digest-A'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'digest-B'"), std::string::npos) << msg;
+  RunHeader other_bin = header();
+  other_bin.revision = "rev-2";
+  msg = errorOf([&] { ResultsWriter w(d, other_bin, true); });
+  EXPECT_NE(msg.find("binary revision 'rev-1'"), std::string::npos) << msg;
+  msg = errorOf([&] { ResultsWriter w(d, header("digest-A", {2, 3}), true); });
+  EXPECT_NE(msg.find("shard '1/1'"), std::string::npos) << msg;
+  EXPECT_EQ(readResults(d).trials.size(), 3u);  // untouched
+}
+
+TEST(ResultsWriter, UnwritableOutputFolderFailsBeforeAnyWork) {
+  // chmod does not stop root, so use paths no one can create: below a regular file, and in /proc.
+  const fs::path d = freshDir("unwritable");
+  writeText(d / "a_file", "x");
+  std::string msg = errorOf([&] { ResultsWriter w(d / "a_file" / "sub", header(), false); });
+  EXPECT_NE(msg.find("cannot create output folder '" + (d / "a_file" / "sub").string() + "'"), std::string::npos)
+      << msg;
+  msg = errorOf([&] { ResultsWriter w(d / "a_file", header(), false); });
+  EXPECT_NE(msg.find("is not a folder"), std::string::npos) << msg;
+  msg = errorOf([&] { ResultsWriter w("/proc/gecco_bench_no_such_dir", header(), false); });
+  EXPECT_NE(msg.find("/proc/gecco_bench_no_such_dir"), std::string::npos) << msg;
+}
+
+TEST(ResultsFile, SortCanonicalUsesSuiteOrderThenSeedThenTrial) {
+  auto all = allTrials(header());
+  auto shuffled = all;
+  std::mt19937 g(3);
+  std::shuffle(shuffled.begin(), shuffled.end(), g);
+  sortCanonical(shuffled, header().terrains, header().policies);
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(TrialId::of(shuffled[i]), TrialId::of(all[i])) << i;
+  EXPECT_EQ(shuffled.front().terrain, "stairs_up");  // suite order, not alphabetical
+  EXPECT_EQ(shuffled.front().policy, "gecco");
+}
+
+namespace {
+
+// Runs the whole suite as shard `sh` in a scrambled finishing order (as threads would).
+fs::path writeShard(const std::string& name, Shard sh, const std::string& digest = "digest-A",
+                    const std::string& revision = "rev-1") {
+  const fs::path d = freshDir(name);
+  RunHeader h = header(digest, sh);
+  h.revision = revision;
+  std::vector<TrialResult> mine;
+  std::size_t ordinal = 0;
+  for (const auto& terrain : h.terrains)
+    for (std::uint32_t s = 0; s < h.seeds; ++s)
+      for (std::uint32_t t = 0; t < h.trials; ++t, ++ordinal)
+        if (sh.owns(ordinal))
+          for (const auto& policy : h.policies) mine.push_back(trial(terrain, policy, s, t));
+  std::mt19937 g(sh.index);
+  std::shuffle(mine.begin(), mine.end(), g);
+  ResultsWriter w(d, h, false);
+  for (const auto& t : mine) w.append(t);
+  return d;
+}
+
+}  // namespace
+
+TEST(Merge, ThreeShardsEqualTheSortedUnshardedRun) {
+  const fs::path whole = writeShard("merge_whole", {1, 1});
+  sortResultsFile(whole);
+  std::vector<fs::path> parts = {writeShard("merge_p3", {3, 3}), writeShard("merge_p1", {1, 3}),
+                                 writeShard("merge_p2", {2, 3})};
+  const fs::path out = freshDir("merge_out");
+  const ResultsFile merged = merge(parts, out);
+  EXPECT_EQ(merged.trials.size(), header().expectedTrials());
+  auto a = lines(out / kTrialsFileName), b = lines(whole / kTrialsFileName);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 1; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "line " << i + 1;
+  const RunHeader ha = readResults(out).header, hb = readResults(whole).header;
+  EXPECT_EQ(ha.shard, (Shard{1, 1}));
+  EXPECT_EQ(ha.suite_digest, hb.suite_digest);
+  EXPECT_EQ(ha.revision, hb.revision);
+}
+
+TEST(Merge, RefusesMismatchedOrIncompleteParts) {
+  const fs::path p1 = writeShard("mm_p1", {1, 3}), p2 = writeShard("mm_p2", {2, 3}), p3 = writeShard("mm_p3", {3, 3});
+  const fs::path other_suite = writeShard("mm_suite", {3, 3}, "digest-B");
+  const fs::path other_bin = writeShard("mm_bin", {3, 3}, "digest-A", "rev-2");
+  const fs::path out = freshDir("mm_out");
+  auto expectRefused = [&](const std::vector<fs::path>& parts, const std::string& needle) {
+    const std::string msg = errorOf([&] { merge(parts, out); });
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    EXPECT_FALSE(fs::exists(out / kTrialsFileName)) << "nothing may be written on refusal";
+  };
+  expectRefused({p1, p2, other_suite}, "different suite (digest)");
+  expectRefused({p1, p2, other_bin}, "different binary (revision)");
+  expectRefused({p1, p2}, "shard 3/3 is missing");
+  expectRefused({p1, p2, p2}, "shard 2/3 is given twice");
+  expectRefused({p1, p2, p3, writeShard("mm_whole", {1, 1})}, "different shard split");
+
+  // A part whose header claims shard 3/3 but holds shard 2's trials: overlapping content.
+  const fs::path fake3 = freshDir("mm_fake3");
+  fs::create_directories(fake3);
+  {
+    auto rf = readResults(p2);
+    rf.header.shard = {3, 3};
+    writeResultsFile(fake3 / kTrialsFileName, rf.header, rf.trials);
+  }
+  expectRefused({p1, p2, fake3}, "overlapping shards");
+
+  // A part that lost trials (its run was stopped early): the union is incomplete.
+  const fs::path short3 = freshDir("mm_short3");
+  fs::create_directories(short3);
+  {
+    auto rf = readResults(p3);
+    rf.trials.pop_back();
+    writeResultsFile(short3 / kTrialsFileName, rf.header, rf.trials);
+  }
+  expectRefused({p1, p2, short3}, "of the run's 24 trials");
+
+  // An interrupted part.
+  const fs::path cut3 = freshDir("mm_cut3");
+  fs::create_directories(cut3);
+  fs::copy_file(p3 / kTrialsFileName, cut3 / kTrialsFileName);
+  std::ofstream(cut3 / kTrialsFileName, std::ios::app) << "{\"terrain\":";
+  expectRefused({p1, p2, cut3}, "interrupted");
+
+  // Existing output is never overwritten.
+  merge({p1, p2, p3}, out);
+  const std::string msg = errorOf([&] { merge({p1, p2, p3}, out); });
+  EXPECT_NE(msg.find("already exists"), std::string::npos) << msg;
+}

@@ -1,0 +1,134 @@
+// Summary numbers against hand counts of the fixture run (report_fixture.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gecco/core/error.hpp"
+#include "gecco/report/summary.hpp"
+#include "report_fixture.hpp"
+
+using namespace gecco;
+using namespace gecco::report;
+
+TEST(Summary, StairsGeccoCellMatchesHandCounts) {
+  const Summary s = summarize(test::fixtureHeader(), test::fixtureTrials());
+  ASSERT_EQ(s.cells.size(), 4u);
+  const CellSummary* c = s.find("stairs_up", "gecco");
+  ASSERT_NE(c, nullptr);
+  ASSERT_EQ(c->seeds.size(), 3u);
+  EXPECT_EQ(c->seeds[1].successes, 7);
+  EXPECT_DOUBLE_EQ(c->seeds[1].rate, 0.7);
+  EXPECT_NEAR(c->mean_rate, 0.8, 1e-12);  // (0.8 + 0.7 + 0.9) / 3
+  EXPECT_NEAR(c->std_rate, 0.1, 1e-12);   // sqrt((0 + 0.01 + 0.01) / 2)
+  EXPECT_EQ(c->n, 30);
+  EXPECT_EQ(c->successes, 24);
+  EXPECT_DOUBLE_EQ(c->pooled_rate, 0.8);
+  // Wilson 24/30: centre (24 + 1.920729) / 33.841459 = 0.765942, half 0.139003.
+  EXPECT_NEAR(c->wilson95.lo, 0.626943, 1e-6);
+  EXPECT_NEAR(c->wilson95.hi, 0.904949, 1e-6);
+  EXPECT_NEAR(c->mean_distance, (24 * 5.0 + 6 * 1.0) / 30, 1e-12);  // 4.2
+  EXPECT_NEAR(c->mean_time, (24 * 10.0 + 6 * 4.0) / 30, 1e-12);     // 8.8
+  // Failures: seed 0 fails t = 8, 9; seed 1 t = 7, 8, 9; seed 2 t = 9 -> 3 time limits, 3 contacts.
+  EXPECT_EQ(c->failures.at("time_limit"), 3);
+  EXPECT_EQ(c->failures.at("body_contact"), 3);
+  EXPECT_EQ(c->failures.count("success"), 0u);
+  EXPECT_EQ(c->trials.size(), 30u);
+}
+
+TEST(Summary, OtherCellsMatchHandCounts) {
+  const Summary s = summarize(test::fixtureHeader(), test::fixtureTrials());
+  const CellSummary* b = s.find("stairs_up", "baseline");
+  EXPECT_NEAR(b->mean_rate, 0.1, 1e-12);
+  EXPECT_NEAR(b->std_rate, std::sqrt(0.03), 1e-12);  // deviations 0.2, -0.1, -0.1
+  const CellSummary* fg = s.find("flat", "gecco");
+  EXPECT_EQ(fg->mean_rate, 1.0);
+  EXPECT_EQ(fg->std_rate, 0.0);
+  EXPECT_TRUE(fg->failures.empty());
+  const CellSummary* fb = s.find("flat", "baseline");
+  EXPECT_NEAR(fb->mean_rate, 29.0 / 30.0, 1e-12);
+  EXPECT_NEAR(fb->std_rate, std::sqrt(3.0 / 900.0), 1e-12);
+  EXPECT_EQ(fb->failures.at("time_limit"), 1);
+}
+
+TEST(Summary, CellsFollowTheSuiteOrder) {
+  const Summary s = summarize(test::fixtureHeader(), test::fixtureTrials());
+  EXPECT_EQ(s.cells[0].terrain, "stairs_up");
+  EXPECT_EQ(s.cells[0].policy, "gecco");
+  EXPECT_EQ(s.cells[1].policy, "baseline");
+  EXPECT_EQ(s.cells[2].terrain, "flat");
+  EXPECT_EQ(s.total_trials, 120);
+  EXPECT_EQ(s.expected_trials, 120);
+}
+
+TEST(Summary, OneSeedHasNoStandardDeviation) {
+  auto h = test::fixtureHeader();
+  std::vector<eval::TrialResult> seed0;
+  for (const auto& t : test::fixtureTrials())
+    if (t.seed_index == 0) seed0.push_back(t);
+  const Summary s = summarize(h, seed0);
+  EXPECT_TRUE(std::isnan(s.find("stairs_up", "gecco")->std_rate));
+  EXPECT_DOUBLE_EQ(s.find("stairs_up", "gecco")->mean_rate, 0.8);
+}
+
+TEST(SummaryJson, RoundTripsAndHoldsHandComputedNumbers) {
+  const Summary s = summarize(test::fixtureHeader(), test::fixtureTrials());
+  const auto file = test::outputDir("summary_json") / "summary.json";
+  std::ofstream(file) << summaryToJson(s);
+
+  // Parsed as plain JSON, the way a CI script would.
+  nlohmann::json j;
+  std::ifstream(file) >> j;
+  EXPECT_EQ(j["suite"], "fixture");
+  EXPECT_EQ(j["suite_digest"], "d1");
+  EXPECT_EQ(j["revision"], "r1");
+  EXPECT_EQ(j["counts"]["trials"], 120);
+  EXPECT_EQ(j["std_ddof"], 1);
+  const auto& c0 = j["cells"][0];
+  EXPECT_EQ(c0["terrain"], "stairs_up");
+  EXPECT_NEAR(c0["mean_rate"].get<double>(), 0.8, 1e-12);
+  EXPECT_NEAR(c0["std_rate"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(c0["wilson95"][0].get<double>(), 0.626943, 1e-6);
+  EXPECT_EQ(c0["failures"]["body_contact"], 3);
+  const std::string bits = c0["success_bits"];
+  EXPECT_EQ(bits.size(), 30u);
+  EXPECT_EQ(std::count(bits.begin(), bits.end(), '1'), 24);
+  EXPECT_EQ(j["trial_keys"]["stairs_up"].get<std::string>().size(), 30u * 17 - 1);
+
+  const Summary r = readSummaryJson(file);
+  ASSERT_EQ(r.cells.size(), s.cells.size());
+  for (std::size_t i = 0; i < s.cells.size(); ++i) {
+    EXPECT_EQ(r.cells[i].terrain, s.cells[i].terrain);
+    EXPECT_EQ(r.cells[i].policy, s.cells[i].policy);
+    EXPECT_EQ(r.cells[i].n, s.cells[i].n);
+    EXPECT_EQ(r.cells[i].mean_rate, s.cells[i].mean_rate);
+    EXPECT_EQ(r.cells[i].trials, s.cells[i].trials);  // every trial key and success bit
+    EXPECT_EQ(r.cells[i].failures, s.cells[i].failures);
+  }
+  EXPECT_EQ(r.terrains, s.terrains);
+  EXPECT_EQ(r.seeds, 3u);
+}
+
+TEST(SummaryJson, BadFilesNameTheFileAndKey) {
+  const auto d = test::outputDir("summary_json_bad");
+  auto errorOf = [](const std::filesystem::path& p) {
+    try {
+      readSummaryJson(p);
+    } catch (const gecco::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::ofstream(d / "garbage.json") << "{ not json";
+  EXPECT_NE(errorOf(d / "garbage.json").find("garbage.json: not valid JSON"), std::string::npos);
+  std::ofstream(d / "foreign.json") << R"({"name": "x"})";
+  EXPECT_NE(errorOf(d / "foreign.json").find("not a gecco-bench summary"), std::string::npos);
+
+  std::string text = summaryToJson(summarize(test::fixtureHeader(), test::fixtureTrials()));
+  std::string no_n = text;
+  no_n.replace(no_n.find("\"n\":"), 4, "\"N\":");
+  std::ofstream(d / "no_n.json") << no_n;
+  EXPECT_NE(errorOf(d / "no_n.json").find("key 'cells[0].n': missing"), std::string::npos) << errorOf(d / "no_n.json");
+  EXPECT_NE(errorOf(d / "missing.json").find("missing.json"), std::string::npos);
+}
