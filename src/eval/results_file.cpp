@@ -199,7 +199,7 @@ std::map<std::string, std::size_t> orderMap(const std::vector<std::string>& name
 Shard Shard::parse(const std::string& s, const std::string& what) {
   const auto slash = s.find('/');
   auto bad = [&]() -> Error {
-    return Error(what + " '" + s + "': expected i/N with 1 <= i <= N (e.g. 2/3)");
+    return Error(what + " '" + s + "': expected i/N with 0 <= i < N (e.g. 0/3)");
   };
   if (slash == std::string::npos || slash == 0 || slash + 1 >= s.size()) throw bad();
   auto digits = [](const std::string& t) {
@@ -208,7 +208,7 @@ Shard Shard::parse(const std::string& s, const std::string& what) {
   const std::string a = s.substr(0, slash), b = s.substr(slash + 1);
   if (!digits(a) || !digits(b)) throw bad();
   Shard sh{static_cast<std::uint32_t>(std::stoul(a)), static_cast<std::uint32_t>(std::stoul(b))};
-  if (sh.count < 1 || sh.index < 1 || sh.index > sh.count) throw bad();
+  if (sh.count < 1 || sh.index >= sh.count) throw bad();
   return sh;
 }
 
@@ -501,7 +501,7 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
       throw Error("merge: shard " + h.shard.str() + " is given twice ('" + it->second + "' and '" +
                   part.path.string() + "')");
   }
-  for (std::uint32_t i = 1; i <= first.shard.count; ++i)
+  for (std::uint32_t i = 0; i < first.shard.count; ++i)
     if (!shard_owner.count(i))
       throw Error("merge: shard " + Shard{i, first.shard.count}.str() + " is missing (" +
                   std::to_string(parts.size()) + " of " + std::to_string(first.shard.count) + " parts given)");
@@ -539,7 +539,7 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
   ResultsFile merged;
   merged.path = out_file;
   merged.header = first;
-  merged.header.shard = Shard{1, 1};
+  merged.header.shard = Shard{0, 1};
   merged.header.created = utcNowIso8601();
   merged.trials = std::move(all);
   sortCanonical(merged.trials, merged.header.terrains, merged.header.policies);

@@ -26,7 +26,7 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-RunHeader header(const std::string& digest = "digest-A", Shard shard = {1, 1}) {
+RunHeader header(const std::string& digest = "digest-A", Shard shard = {0, 1}) {
   RunHeader h;
   h.suite_name = "unit";
   h.suite_digest = digest;
@@ -115,22 +115,22 @@ fs::path writeRun(const std::string& name, std::size_t n) {
 
 }  // namespace
 
-TEST(Shard, ParsesOneBasedPartsAndRejectsNonsense) {
+TEST(Shard, ParsesZeroBasedPartsAndRejectsNonsense) {
   EXPECT_EQ(Shard::parse("2/3"), (Shard{2, 3}));
-  EXPECT_EQ(Shard::parse("1/1").str(), "1/1");
-  for (const char* bad : {"0/3", "4/3", "3", "a/b", "/3", "1/", "1/0", "-1/3", "1/3/4"})
+  EXPECT_EQ(Shard::parse("0/1").str(), "0/1");
+  for (const char* bad : {"3/3", "4/3", "3", "a/b", "/3", "1/", "0/0", "-1/3", "1/3/4", " 1/3"})
     EXPECT_THROW(Shard::parse(bad, "--shard"), gecco::Error) << bad;
-  EXPECT_NE(errorOf([] { Shard::parse("4/3", "--shard"); }).find("--shard '4/3'"), std::string::npos);
+  EXPECT_NE(errorOf([] { Shard::parse("3/3", "--shard"); }).find("--shard '3/3'"), std::string::npos);
 }
 
 TEST(Shard, RoundRobinGivesEveryOrdinalToExactlyOneShard) {
   for (std::size_t ord = 0; ord < 20; ++ord) {
     int owners = 0;
-    for (std::uint32_t i = 1; i <= 3; ++i) owners += Shard{i, 3}.owns(ord);
+    for (std::uint32_t i = 0; i < 3; ++i) owners += Shard{i, 3}.owns(ord);
     EXPECT_EQ(owners, 1);
   }
-  EXPECT_TRUE((Shard{1, 3}.owns(3)));
-  EXPECT_TRUE((Shard{3, 3}.owns(5)));
+  EXPECT_TRUE((Shard{0, 3}.owns(3)));
+  EXPECT_TRUE((Shard{2, 3}.owns(5)));
 }
 
 TEST(ResultsFile, RoundTripKeepsEveryFieldBitForBit) {
@@ -151,7 +151,7 @@ TEST(ResultsFile, RoundTripKeepsEveryFieldBitForBit) {
   EXPECT_EQ(rf.header.suite_digest, "digest-A");
   EXPECT_EQ(rf.header.revision, "rev-1");
   EXPECT_EQ(rf.header.sim_params, "dt=0.005 substeps=4");
-  EXPECT_EQ(rf.header.shard, (Shard{1, 1}));
+  EXPECT_EQ(rf.header.shard, (Shard{0, 1}));
   EXPECT_EQ(rf.header.terrains, header().terrains);
   EXPECT_EQ(rf.header.policies, header().policies);
   EXPECT_EQ(rf.header.seeds, 2u);
@@ -337,7 +337,7 @@ TEST(ResultsWriter, ResumeRefusesADifferentSuiteBinaryOrShard) {
   msg = errorOf([&] { ResultsWriter w(d, other_bin, true); });
   EXPECT_NE(msg.find("binary revision 'rev-1'"), std::string::npos) << msg;
   msg = errorOf([&] { ResultsWriter w(d, header("digest-A", {2, 3}), true); });
-  EXPECT_NE(msg.find("shard '1/1'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("shard '0/1'"), std::string::npos) << msg;
   EXPECT_EQ(readResults(d).trials.size(), 3u);  // untouched
 }
 
@@ -376,10 +376,10 @@ fs::path writeShard(const std::string& name, Shard sh, const std::string& digest
   std::vector<TrialResult> mine;
   std::size_t ordinal = 0;
   for (const auto& terrain : h.terrains)
-    for (std::uint32_t s = 0; s < h.seeds; ++s)
-      for (std::uint32_t t = 0; t < h.trials; ++t, ++ordinal)
-        if (sh.owns(ordinal))
-          for (const auto& policy : h.policies) mine.push_back(trial(terrain, policy, s, t));
+    for (const auto& policy : h.policies)
+      for (std::uint32_t s = 0; s < h.seeds; ++s)
+        for (std::uint32_t t = 0; t < h.trials; ++t, ++ordinal)
+          if (sh.owns(ordinal)) mine.push_back(trial(terrain, policy, s, t));
   std::mt19937 g(sh.index);
   std::shuffle(mine.begin(), mine.end(), g);
   ResultsWriter w(d, h, false);
@@ -390,10 +390,10 @@ fs::path writeShard(const std::string& name, Shard sh, const std::string& digest
 }  // namespace
 
 TEST(Merge, ThreeShardsEqualTheSortedUnshardedRun) {
-  const fs::path whole = writeShard("merge_whole", {1, 1});
+  const fs::path whole = writeShard("merge_whole", {0, 1});
   sortResultsFile(whole);
-  std::vector<fs::path> parts = {writeShard("merge_p3", {3, 3}), writeShard("merge_p1", {1, 3}),
-                                 writeShard("merge_p2", {2, 3})};
+  std::vector<fs::path> parts = {writeShard("merge_p3", {2, 3}), writeShard("merge_p1", {0, 3}),
+                                 writeShard("merge_p2", {1, 3})};
   const fs::path out = freshDir("merge_out");
   const ResultsFile merged = merge(parts, out);
   EXPECT_EQ(merged.trials.size(), header().expectedTrials());
@@ -401,15 +401,15 @@ TEST(Merge, ThreeShardsEqualTheSortedUnshardedRun) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 1; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "line " << i + 1;
   const RunHeader ha = readResults(out).header, hb = readResults(whole).header;
-  EXPECT_EQ(ha.shard, (Shard{1, 1}));
+  EXPECT_EQ(ha.shard, (Shard{0, 1}));
   EXPECT_EQ(ha.suite_digest, hb.suite_digest);
   EXPECT_EQ(ha.revision, hb.revision);
 }
 
 TEST(Merge, RefusesMismatchedOrIncompleteParts) {
-  const fs::path p1 = writeShard("mm_p1", {1, 3}), p2 = writeShard("mm_p2", {2, 3}), p3 = writeShard("mm_p3", {3, 3});
-  const fs::path other_suite = writeShard("mm_suite", {3, 3}, "digest-B");
-  const fs::path other_bin = writeShard("mm_bin", {3, 3}, "digest-A", "rev-2");
+  const fs::path p1 = writeShard("mm_p1", {0, 3}), p2 = writeShard("mm_p2", {1, 3}), p3 = writeShard("mm_p3", {2, 3});
+  const fs::path other_suite = writeShard("mm_suite", {2, 3}, "digest-B");
+  const fs::path other_bin = writeShard("mm_bin", {2, 3}, "digest-A", "rev-2");
   const fs::path out = freshDir("mm_out");
   auto expectRefused = [&](const std::vector<fs::path>& parts, const std::string& needle) {
     const std::string msg = errorOf([&] { merge(parts, out); });
@@ -418,16 +418,16 @@ TEST(Merge, RefusesMismatchedOrIncompleteParts) {
   };
   expectRefused({p1, p2, other_suite}, "different suite (digest)");
   expectRefused({p1, p2, other_bin}, "different binary (revision)");
-  expectRefused({p1, p2}, "shard 3/3 is missing");
-  expectRefused({p1, p2, p2}, "shard 2/3 is given twice");
-  expectRefused({p1, p2, p3, writeShard("mm_whole", {1, 1})}, "different shard split");
+  expectRefused({p1, p2}, "shard 2/3 is missing");
+  expectRefused({p1, p2, p2}, "shard 1/3 is given twice");
+  expectRefused({p1, p2, p3, writeShard("mm_whole", {0, 1})}, "different shard split");
 
-  // A part whose header claims shard 3/3 but holds shard 2's trials: overlapping content.
+  // A part whose header claims shard 2/3 but holds shard 1's trials: overlapping content.
   const fs::path fake3 = freshDir("mm_fake3");
   fs::create_directories(fake3);
   {
     auto rf = readResults(p2);
-    rf.header.shard = {3, 3};
+    rf.header.shard = {2, 3};
     writeResultsFile(fake3 / kTrialsFileName, rf.header, rf.trials);
   }
   expectRefused({p1, p2, fake3}, "overlapping shards");

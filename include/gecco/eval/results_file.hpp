@@ -32,18 +32,18 @@ inline constexpr int kResultsFormatVersion = 1;
 /// The file name inside a run directory.
 inline constexpr const char* kTrialsFileName = "trials.jsonl";
 
-/// Part `index` of `count` (1-based: "1/3", "2/3", "3/3"); "1/1" is a whole run.
+/// Part `index` of `count`, 0-based as `--shard` (eval::parseShard): "0/3", "1/3", "2/3"; "0/1" is a
+/// whole run.
 struct Shard {
-  std::uint32_t index = 1;
+  std::uint32_t index = 0;
   std::uint32_t count = 1;
 
-  /// Parses "i/N" with 1 <= i <= N; throws gecco::Error naming `what` (e.g. "--shard") otherwise.
+  /// Parses "i/N" with 0 <= i < N; throws gecco::Error naming `what` (e.g. "--shard") otherwise.
   static Shard parse(const std::string& s, const std::string& what = "shard");
   std::string str() const;
-  /// Round-robin split: the trial at position `ordinal` of the run's enumeration belongs to this
-  /// shard. Enumerate per (terrain, seed, trial) rather than per policy, so that every policy of one
-  /// trial lands in the same shard.
-  bool owns(std::size_t ordinal) const { return ordinal % count == index - 1; }
+  /// Round-robin split (as eval::shardTrials): the trial at position `ordinal` of the canonical
+  /// enumeration belongs to this shard.
+  bool owns(std::size_t ordinal) const { return ordinal % count == index; }
   bool operator==(const Shard& o) const { return index == o.index && count == o.count; }
   bool operator!=(const Shard& o) const { return !(*this == o); }
 };
@@ -165,7 +165,7 @@ class ResultsWriter {
   std::size_t written_ = 0;
 };
 
-/// Joins shard parts into `out_dir`/trials.jsonl, sorted canonically, with a "1/1" header: the
+/// Joins shard parts into `out_dir`/trials.jsonl, sorted canonically, with a "0/1" header: the
 /// trial lines are identical to those of one unsharded run of the same suite and binary (sorted).
 /// Refuses (gecco::Error, nothing written) parts of different suites (name or digest), binaries
 /// (revision) or simulator parameters, shard counts that differ, a shard given twice or missing, a
