@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <set>
@@ -18,6 +19,8 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/robot/model.hpp"
+
+#include "convex_hull.hpp"
 
 namespace fs = std::filesystem;
 
@@ -57,7 +60,7 @@ struct Loader {
   UrdfOptions options;
   RobotModel model;
   std::unordered_map<std::string, std::size_t> joint_file_order;
-  // Accumulated inertials per body, as (mass, COM, inertia about the body origin... no: about COM).
+  // The inertials of the links merged into each body, in body coordinates.
   struct Part {
     double m;
     Vec3 c;   // COM in body frame
@@ -192,6 +195,12 @@ struct Loader {
         out.mesh_file = file;
         out.points = loadMeshPoints(file, toVec(m->scale), what);
         if (out.points.size() < 4) fail(what + ": mesh '" + m->filename + "' has fewer than 4 distinct vertices");
+        if (collision) {
+          const std::size_t all = out.points.size();
+          out.points = detail::convexHullVertices(out.points);
+          if (all > 4 && out.points.size() == all && all > 1000)
+            warn(what + ": mesh '" + m->filename + "' is flat or its hull keeps all " + std::to_string(all) + " vertices");
+        }
         return true;
       }
     }
@@ -281,6 +290,28 @@ struct Loader {
     }
   }
 
+  /// urdfdom skips elements it does not know without a word; say which ones were skipped.
+  void warnIgnoredElements(std::string text) {
+    static const std::regex comment(R"(<!--[\s\S]*?-->)");
+    text = std::regex_replace(text, comment, "");
+    for (const char* block : {"gazebo", "transmission"}) {
+      const std::regex re(std::string("<") + block + R"((\s[^>]*)?>[\s\S]*?</)" + block + R"(\s*>)");
+      const auto n = std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator());
+      if (n > 0) warn("<" + std::string(block) + "> elements ignored (" + std::to_string(n) + ")");
+      text = std::regex_replace(text, re, "");
+    }
+    static const std::set<std::string> known = {
+        "robot", "link", "joint", "inertial", "origin", "mass", "inertia", "visual", "collision",
+        "geometry", "box", "cylinder", "sphere", "mesh", "material", "color", "texture", "parent",
+        "child", "axis", "calibration", "dynamics", "limit", "safety_controller", "mimic"};
+    static const std::regex tag(R"(<([A-Za-z_][\w:.\-]*))");
+    std::map<std::string, int> unknown;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), tag); it != std::sregex_iterator(); ++it)
+      if (!known.count((*it)[1].str())) ++unknown[(*it)[1].str()];
+    for (const auto& [name, count] : unknown)
+      warn("<" + name + "> elements ignored (" + std::to_string(count) + ")");
+  }
+
   std::size_t fileOrder(const std::string& joint) const {
     const auto it = joint_file_order.find(joint);
     return it == joint_file_order.end() ? std::numeric_limits<std::size_t>::max() : it->second;
@@ -336,9 +367,7 @@ struct Loader {
       for (const auto& m : messages) why += (why.empty() ? "" : "; ") + m;
       fail("URDF does not parse" + (why.empty() ? std::string() : ": " + why));
     }
-    for (const char* tag : {"<transmission", "<gazebo"})
-      if (text.find(tag) != std::string::npos)
-        warn(std::string(tag) + "> elements ignored");
+    warnIgnoredElements(text);
 
     model.name = urdf->getName();
     model.source = urdf_path;

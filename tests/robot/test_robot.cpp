@@ -510,3 +510,81 @@ TEST(Cli, RobotInfoPrintsMassJointsInPolicyOrderAndFeet) {
   EXPECT_LT(text.find("[ 0]  LF_HAA"), text.find("[ 1]  LH_HAA")) << text;
   EXPECT_TRUE(contains(text, "RH_FOOT")) << text;
 }
+
+// --- convex hulls, joint types, warnings -----------------------------------------------------------
+
+TEST(UrdfLoader, CollisionMeshBecomesItsConvexHullVertices) {
+  // A unit cube's 8 corners plus points that are not hull vertices: face centres, edge midpoints
+  // and interior points. Only the corners may remain, scaled.
+  std::ostringstream obj;
+  std::vector<Vec3> corners;
+  for (int i = 0; i < 8; ++i) corners.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  for (const Vec3& c : corners) obj << "v " << c.x() << " " << c.y() << " " << c.z() << "\n";
+  const std::vector<Vec3> extra = {{0.5, 0.5, 0}, {0.5, 0.5, 1}, {0, 0.5, 0.5}, {1, 0.5, 0.5}, {0.5, 0, 0.5},
+                                   {0.5, 1, 0.5}, {0.5, 0, 0},   {0.2, 0.3, 0.4}, {0.9, 0.1, 0.5}, {0.5, 0.5, 0.5}};
+  for (const Vec3& c : extra) obj << "v " << c.x() << " " << c.y() << " " << c.z() << "\n";
+  const int faces[12][3] = {{1, 2, 4}, {1, 4, 3}, {5, 8, 6}, {5, 7, 8}, {1, 6, 2}, {1, 5, 6},
+                            {3, 4, 8}, {3, 8, 7}, {1, 3, 7}, {1, 7, 5}, {2, 6, 8}, {2, 8, 4}};
+  for (const auto& f : faces) obj << "f " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  obj << "f 9 10 11\nf 12 13 14\nf 15 16 17\nf 18 9 10\n";  // the extra points, in some faces
+  const fs::path dir = outDir("hull");
+  writeFile(dir / "cube.obj", obj.str());
+  writeFile(dir / "cube.urdf", meshUrdf("cube.obj"));
+  const RobotModel m = loadUrdf(dir / "cube.urdf");
+  const Shape& s = m.bodies[0].collisions.at(0);
+  ASSERT_EQ(s.points.size(), 8u);
+  for (const Vec3& c : corners) {
+    const Vec3 scaled(2 * c.x(), c.y(), 0.5 * c.z());
+    bool found = false;
+    for (const Vec3& p : s.points) found = found || p.isApprox(scaled, 1e-12) || (p - scaled).norm() < 1e-12;
+    EXPECT_TRUE(found) << scaled.transpose();
+  }
+}
+
+TEST(UrdfLoader, ContinuousAndPrismaticJointsAndWorldRoot) {
+  const fs::path p = outDir("types") / "types.urdf";
+  writeFile(p, R"(<robot name="types">
+  <link name="world"/>
+  <joint name="world_to_base" type="fixed"><parent link="world"/><child link="base"/></joint>
+  <link name="base"><inertial><mass value="3"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <self_filter><geometry><box size="1 1 1"/></geometry></self_filter></link>
+  <joint name="wheel" type="continuous"><parent link="base"/><child link="w"/><axis xyz="0 1 0"/></joint>
+  <link name="w"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="slider" type="prismatic"><parent link="base"/><child link="s"/><axis xyz="0 0 1"/>
+    <limit lower="-0.1" upper="0.2" effort="100" velocity="1"/><dynamics damping="0.5"/></joint>
+  <link name="s"/>
+  <gazebo reference="base"><mu1>0.8</mu1></gazebo>
+</robot>
+)");
+  const RobotModel m = loadUrdf(p);
+  ASSERT_EQ(m.bodies.size(), 3u);
+  EXPECT_EQ(m.bodies[0].name, "base");
+  const Body& w = m.bodies[m.bodyOfJoint("wheel")];
+  EXPECT_EQ(w.joint_type, JointType::Continuous);
+  EXPECT_TRUE(std::isinf(w.lower) && w.lower < 0);
+  EXPECT_TRUE(std::isinf(w.upper) && w.upper > 0);
+  const Body& s = m.bodies[m.bodyOfJoint("slider")];
+  EXPECT_EQ(s.joint_type, JointType::Prismatic);
+  EXPECT_DOUBLE_EQ(s.upper, 0.2);
+  VecX q = VecX::Zero(3);
+  q[m.bodyOfJoint("slider")] = 0.15;
+  EXPECT_TRUE(bodyPosesInBase(m, q)[m.bodyOfJoint("slider")].translation().isApprox(Vec3(0, 0, 0.15), 1e-12));
+  auto warned = [&](const std::string& part) {
+    for (const auto& wn : m.warnings)
+      if (contains(wn, part)) return true;
+    return false;
+  };
+  EXPECT_TRUE(warned("'world'")) << "dropped world root";
+  EXPECT_TRUE(warned("<self_filter>"));
+  EXPECT_TRUE(warned("<gazebo>"));
+  EXPECT_FALSE(warned("<mu1>"));  // inside <gazebo>: covered by that warning
+  EXPECT_TRUE(warned("body 's' has no mass"));
+  EXPECT_TRUE(warned("'slider': <dynamics>"));
+  EXPECT_TRUE(warned("'wheel': no effort limit"));
+}
+
+TEST(UrdfLoader, OfficialAnymalWarnsAboutItsSelfFilterOnly) {
+  const RobotModel m = loadOfficial();
+  ASSERT_EQ(m.warnings.size(), 1u) << (m.warnings.empty() ? "" : m.warnings[0]);
+  EXPECT_TRUE(contains(m.warnings[0], "<self_filter>")) << m.warnings[0];
+}
