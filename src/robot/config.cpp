@@ -81,11 +81,16 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   c.default_joint_pos = VecX::Zero(static_cast<Eigen::Index>(c.joint_order.size()));
   if (dp.isSequence()) {
     const auto v = dp.asDoubleVector(static_cast<long>(c.joint_order.size()));
-    for (std::size_t i = 0; i < v.size(); ++i) c.default_joint_pos[static_cast<Eigen::Index>(i)] = v[i];
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      c.default_joint_pos[static_cast<Eigen::Index>(i)] = v[i];
+      c.key_lines["default_joint_pos." + c.joint_order[i]] = dp[i].line();
+    }
   } else if (dp.isMap()) {
     dp.allowKeys(c.joint_order);
     for (std::size_t i = 0; i < c.joint_order.size(); ++i) {
-      c.default_joint_pos[static_cast<Eigen::Index>(i)] = dp.getDouble(c.joint_order[i]);
+      const ConfigNode q = dp.at(c.joint_order[i]);
+      c.default_joint_pos[static_cast<Eigen::Index>(i)] = q.asDouble();
+      c.key_lines["default_joint_pos." + c.joint_order[i]] = q.line();
     }
   } else {
     dp.fail("expected a list (in joint_order) or a map joint: position");
@@ -151,7 +156,7 @@ void validateAgainstModel(const RobotConfig& c, const RobotModel& m) {
     const Body& body = m.bodies[static_cast<std::size_t>(b)];
     const double q = c.default_joint_pos[static_cast<Eigen::Index>(i)];
     if (q < body.lower || q > body.upper)
-      failAt(c, key, "default position " + std::to_string(q) + " of joint '" + c.joint_order[i] +
+      failAt(c, "default_joint_pos." + c.joint_order[i], "default position " + std::to_string(q) + " of joint '" + c.joint_order[i] +
                          "' is outside its URDF limits [" + std::to_string(body.lower) + ", " +
                          std::to_string(body.upper) + "]");
   }

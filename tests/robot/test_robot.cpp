@@ -479,7 +479,8 @@ TEST(BadInput, FootFrameAndDefaultOutsideLimitsAreNamed) {
     loadRobot(q);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.key(), "joint_order[0]");
+    EXPECT_EQ(e.key(), "default_joint_pos.LF_HAA");
+    EXPECT_EQ(e.line(), lineOf(q, "LF_HAA: 1.0"));
     EXPECT_TRUE(contains(e.what(), "limits")) << e.what();
   }
 }
