@@ -1,0 +1,42 @@
+#pragma once
+// The report of a run: report.md (for people), summary.csv (for spreadsheets and pandas),
+// summary.json (for the regression gate), table.tex (booktabs, for papers) and success_rates.png
+// (a grouped bar chart in the style of the paper's results figure).
+#include <filesystem>
+#include <string>
+
+#include "gecco/report/summary.hpp"
+
+namespace gecco::report {
+
+struct ReportFiles {
+  std::filesystem::path markdown;  ///< report.md
+  std::filesystem::path csv;       ///< summary.csv
+  std::filesystem::path json;      ///< summary.json
+  std::filesystem::path tex;       ///< table.tex
+  std::filesystem::path png;       ///< success_rates.png
+};
+
+/// "stepping_stones_easy" -> "Stepping-Stones-Easy" (the paper's spelling of terrain names).
+std::string displayName(const std::string& name);
+
+std::string reportMarkdown(const Summary& s, const std::string& chart_file = "success_rates.png");
+/// One row per cell; rates as fractions; an undefined value (std of one seed) is an empty field.
+/// Columns: terrain, policy, n, successes, seeds, mean_rate, std_rate, pooled_rate, wilson_lo,
+/// wilson_hi, mean_distance, mean_time, seed_rates (';'-separated), then fail_<outcome> per outcome.
+std::string summaryCsv(const Summary& s);
+/// A booktabs table (needs \usepackage{booktabs}): terrains as rows, policies as columns, success
+/// rate in percent as mean +- std over seeds, the best mean of each row in bold.
+std::string tableTex(const Summary& s);
+/// The grouped bar chart: terrains on x, one bar per policy, mean +- std over seeds, in percent.
+/// Throws gecco::Error when the PNG cannot be written.
+void writeBarChart(const Summary& s, const std::filesystem::path& png);
+
+/// Writes every report file into `out_dir` (created when needed). Throws gecco::Error naming the
+/// folder or file that cannot be written.
+ReportFiles writeReport(const Summary& s, const std::filesystem::path& out_dir);
+/// Reads `<run_dir>/trials.jsonl`, summarises it and writes the report into `out_dir` (the run
+/// directory when empty). What `gecco-bench report` and the end of `gecco-bench run` call.
+Summary writeRunReport(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir = {});
+
+}  // namespace gecco::report

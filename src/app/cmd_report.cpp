@@ -1,0 +1,95 @@
+// gecco-bench report | merge | compare: everything downstream of a run's trials.jsonl.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "command.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/core/log.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/report/compare.hpp"
+#include "gecco/report/report.hpp"
+
+namespace {
+
+using namespace gecco;
+namespace fs = std::filesystem;
+
+struct ReportArgs {
+  std::string run_dir;
+  std::string out;
+};
+
+struct MergeArgs {
+  std::vector<std::string> parts;
+  std::string out;
+  bool report = true;
+};
+
+struct CompareArgs {
+  std::string reference;
+  std::string candidate;
+  double tolerance = 0.05;
+  double alpha = 0.05;
+  std::string markdown_out;
+};
+
+gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "report", "Write report.md, summary.csv, summary.json, table.tex and success_rates.png of a run");
+  cmd->add_option("run_dir", args->run_dir, "Run folder (holding trials.jsonl) or a trials.jsonl")->required();
+  cmd->add_option("--out", args->out, "Folder for the report files (default: the run folder)");
+  cmd->callback([args] {
+    const report::Summary s = report::writeRunReport(args->run_dir, args->out);
+    const fs::path run(args->run_dir);
+    const fs::path out = !args->out.empty() ? fs::path(args->out) : fs::is_directory(run) ? run : run.parent_path();
+    std::printf("%s", report::reportMarkdown(s, "").c_str());
+    std::printf("\nreport written to %s\n", out.string().c_str());
+  });
+});
+
+gecco::app::RegisterCommand reg_merge(71, [](CLI::App& root) {
+  auto args = std::make_shared<MergeArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "merge", "Join the shard parts of one run (--shard i/N) into one run folder, refusing mismatched parts");
+  cmd->add_option("parts", args->parts, "The part run folders")->required();
+  cmd->add_option("--out", args->out, "Output run folder (must not hold a trials.jsonl yet)")->required();
+  cmd->add_flag("!--no-report", args->report, "Do not write the report files of the merged run");
+  cmd->callback([args] {
+    std::vector<fs::path> parts(args->parts.begin(), args->parts.end());
+    const eval::ResultsFile merged = eval::merge(parts, args->out);
+    std::printf("merged %zu parts: %zu trials -> %s\n", parts.size(), merged.trials.size(), merged.path.string().c_str());
+    if (args->report) report::writeRunReport(args->out, args->out);
+  });
+});
+
+gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "compare",
+      "Regression gate: judge every terrain x policy cell of a candidate run against a reference summary. "
+      "Exit 0: no regression, 1: regression, 2: bad input");
+  cmd->add_option("--reference", args->reference, "Reference summary.json (or run folder)")->required();
+  cmd->add_option("--candidate", args->candidate, "Candidate run folder (or its summary.json)")->required();
+  cmd->add_option("--tolerance", args->tolerance,
+                  "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
+      ->capture_default_str();
+  cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
+  cmd->add_option("--markdown", args->markdown_out, "Also write the verdict to this file (e.g. for a CI comment)");
+  cmd->callback([args] {
+    const report::Summary ref = report::loadSummary(args->reference);
+    const report::Summary cand = report::loadSummary(args->candidate);
+    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha});
+    const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
+    std::printf("%s", md.c_str());
+    if (!args->markdown_out.empty()) {
+      std::ofstream out(args->markdown_out, std::ios::binary | std::ios::trunc);
+      out << md;
+      if (!out) throw Error("cannot write '" + args->markdown_out + "'");
+    }
+    gecco::app::exitCode() = r.regression() ? 1 : 0;
+  });
+});
+
+}  // namespace

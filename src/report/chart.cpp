@@ -1,0 +1,183 @@
+// The grouped bar chart of success rates, drawn with OpenCV (kept out of the public header).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gecco/core/error.hpp"
+#include "gecco/report/report.hpp"
+
+namespace gecco::report {
+
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+const cv::Scalar kBlack(0, 0, 0), kWhite(255, 255, 255), kGrid(225, 225, 225), kAxis(60, 60, 60),
+    kText(40, 40, 40);
+
+// Matplotlib's "tab10" colours (BGR), so the chart reads like the usual paper figures.
+const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44},   {40, 39, 214}, {189, 103, 148},
+                               {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
+
+cv::Size textSize(const std::string& s, double scale, int thick) {
+  int base = 0;
+  return cv::getTextSize(s, kFont, scale, thick, &base);
+}
+
+// Draws `s` with its centre at x and its baseline at y.
+void textCentered(cv::Mat& img, const std::string& s, int x, int y, double scale, int thick, const cv::Scalar& c) {
+  const cv::Size sz = textSize(s, scale, thick);
+  cv::putText(img, s, {x - sz.width / 2, y}, kFont, scale, c, thick, cv::LINE_AA);
+}
+
+// Splits a display name at '-' into lines no wider than `width` (a single long word stays whole).
+std::vector<std::string> wrap(const std::string& name, int width, double scale, int thick) {
+  std::vector<std::string> words, lines;
+  std::string w;
+  for (char ch : name) {
+    w += ch;
+    if (ch == '-') {
+      words.push_back(w);
+      w.clear();
+    }
+  }
+  if (!w.empty()) words.push_back(w);
+  std::string line;
+  for (const auto& word : words) {
+    if (!line.empty() && textSize(line + word, scale, thick).width > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += word;
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+cv::Scalar darker(const cv::Scalar& c) { return {c[0] * 0.6, c[1] * 0.6, c[2] * 0.6}; }
+
+}  // namespace
+
+void writeBarChart(const Summary& s, const std::filesystem::path& png) {
+  const int n_groups = std::max<int>(1, int(s.terrains.size()));
+  const int n_bars = std::max<int>(1, int(s.policies.size()));
+  const int bar_w = std::clamp(260 / n_bars, 26, 60);
+  const int group_w = n_bars * bar_w + 2 * 28;
+  const int left = 110, right = 40, top = 150, bottom = 110;
+  const int plot_w = std::max(n_groups * group_w, 900);
+  const int plot_h = 520;
+  const int W = left + plot_w + right, H = top + plot_h + bottom;
+  cv::Mat img(H, W, CV_8UC3, kWhite);
+  const int x0 = left, y0 = top + plot_h;  // plot origin (bottom-left)
+  auto yOf = [&](double rate) { return int(std::lround(y0 - std::clamp(rate, 0.0, 1.0) * plot_h)); };
+
+  // Title.
+  std::string title = "Success rate per terrain";
+  if (s.seeds > 0 && s.trials_per_seed > 0)
+    title += fmt::format(" ({} x {} trials, mean +/- std over seeds)", s.seeds, s.trials_per_seed);
+  else
+    title += " (mean +/- std over seeds)";
+  double title_scale = 0.9;
+  while (title_scale > 0.5 && textSize(title, title_scale, 2).width > W - 40) title_scale -= 0.05;
+  textCentered(img, title, W / 2, 42, title_scale, 2, kText);
+  const std::string sub = fmt::format("suite {}   revision {}", s.suite_name, s.revision);
+  textCentered(img, sub, W / 2, 68, 0.5, 1, cv::Scalar(110, 110, 110));
+
+  // Legend: one row above the plot, centred.
+  {
+    const double ls = 0.6;
+    const int box = 18, gap = 10, spacing = 34;
+    int total = 0;
+    for (const auto& p : s.policies) total += box + gap + textSize(p, ls, 1).width + spacing;
+    total -= spacing;
+    int x = x0 + (plot_w - total) / 2;
+    const int y = 108;
+    for (std::size_t i = 0; i < s.policies.size(); ++i) {
+      const cv::Scalar col = kPalette[i % std::size(kPalette)];
+      cv::rectangle(img, {x, y - box + 3}, {x + box, y + 3}, col, cv::FILLED);
+      cv::rectangle(img, {x, y - box + 3}, {x + box, y + 3}, darker(col), 1);
+      x += box + gap;
+      cv::putText(img, s.policies[i], {x, y}, kFont, ls, kText, 1, cv::LINE_AA);
+      x += textSize(s.policies[i], ls, 1).width + spacing;
+    }
+  }
+
+  // Grid, y ticks and axes.
+  for (int pctv = 0; pctv <= 100; pctv += 20) {
+    const int y = yOf(pctv / 100.0);
+    if (pctv > 0) cv::line(img, {x0, y}, {x0 + plot_w, y}, kGrid, 1, cv::LINE_AA);
+    cv::line(img, {x0 - 6, y}, {x0, y}, kAxis, 1, cv::LINE_AA);
+    const std::string lab = std::to_string(pctv);
+    const cv::Size sz = textSize(lab, 0.55, 1);
+    cv::putText(img, lab, {x0 - 12 - sz.width, y + sz.height / 2}, kFont, 0.55, kText, 1, cv::LINE_AA);
+  }
+  cv::line(img, {x0, yOf(1.0) - 8}, {x0, y0}, kAxis, 2, cv::LINE_AA);
+  cv::line(img, {x0, y0}, {x0 + plot_w, y0}, kAxis, 2, cv::LINE_AA);
+
+  // Y label, rotated: drawn on its own canvas and turned a quarter.
+  {
+    const std::string lab = "Success rate [%]";
+    const cv::Size sz = textSize(lab, 0.7, 2);
+    cv::Mat t(sz.height + 14, sz.width + 8, CV_8UC3, kWhite);
+    cv::putText(t, lab, {4, sz.height + 5}, kFont, 0.7, kText, 2, cv::LINE_AA);
+    cv::Mat r;
+    cv::rotate(t, r, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int ry = std::max(0, top + plot_h / 2 - r.rows / 2);
+    r.copyTo(img(cv::Rect(22, ry, r.cols, std::min(r.rows, H - ry))));
+  }
+
+  // Bars, error bars and values.
+  const int slot_w = plot_w / n_groups;
+  for (int g = 0; g < int(s.terrains.size()); ++g) {
+    const int gx = x0 + g * slot_w + (slot_w - n_bars * bar_w) / 2;
+    for (int b = 0; b < int(s.policies.size()); ++b) {
+      const int bx = gx + b * bar_w;
+      const int cx = bx + bar_w / 2;
+      const CellSummary* c = s.find(s.terrains[g], s.policies[b]);
+      if (!c) {
+        textCentered(img, "n/a", cx, y0 - 6, 0.4, 1, cv::Scalar(130, 130, 130));
+        continue;
+      }
+      const cv::Scalar col = kPalette[b % std::size(kPalette)];
+      const int yt = yOf(c->mean_rate);
+      if (yt < y0) {
+        cv::rectangle(img, {bx + 3, yt}, {bx + bar_w - 3, y0 - 1}, col, cv::FILLED);
+        cv::rectangle(img, {bx + 3, yt}, {bx + bar_w - 3, y0 - 1}, darker(col), 1, cv::LINE_AA);
+      }
+      int label_y = yt;
+      if (std::isfinite(c->std_rate) && c->std_rate > 0.0) {
+        const int ylo = yOf(c->mean_rate - c->std_rate), yhi = yOf(c->mean_rate + c->std_rate);
+        const int cap = std::max(4, bar_w / 5);
+        cv::line(img, {cx, ylo}, {cx, yhi}, kBlack, 2, cv::LINE_AA);
+        cv::line(img, {cx - cap, ylo}, {cx + cap, ylo}, kBlack, 2, cv::LINE_AA);
+        cv::line(img, {cx - cap, yhi}, {cx + cap, yhi}, kBlack, 2, cv::LINE_AA);
+        label_y = std::min(label_y, yhi);
+      }
+      const std::string val = fmt::format("{:.1f}", 100.0 * c->mean_rate);
+      double vs = 0.45;
+      while (vs > 0.3 && textSize(val, vs, 1).width > bar_w + 4) vs -= 0.03;
+      textCentered(img, val, cx, label_y - 7, vs, 1, kText);
+    }
+    // Terrain label, wrapped at '-' to fit its slot.
+    const auto lines = wrap(displayName(s.terrains[g]), slot_w - 10, 0.6, 1);
+    int ly = y0 + 30;
+    for (const auto& l : lines) {
+      textCentered(img, l, x0 + g * slot_w + slot_w / 2, ly, 0.6, 1, kText);
+      ly += 24;
+    }
+  }
+  textCentered(img, "Terrain", x0 + plot_w / 2, H - 22, 0.7, 2, kText);
+
+  bool ok = false;
+  try {
+    ok = cv::imwrite(png.string(), img);
+  } catch (const cv::Exception& e) {
+    throw Error("cannot write chart '" + png.string() + "': " + e.what());
+  }
+  if (!ok) throw Error("cannot write chart '" + png.string() + "'");
+}
+
+}  // namespace gecco::report

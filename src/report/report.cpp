@@ -1,0 +1,236 @@
+#include "gecco/report/report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/log.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gecco::report {
+
+namespace {
+
+std::string pct(double v, int decimals = 1) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", 100.0 * v, decimals) : std::string("-");
+}
+
+std::string meanStdPct(const CellSummary& c) {
+  return std::isfinite(c.std_rate) ? pct(c.mean_rate) + " ± " + pct(c.std_rate) : pct(c.mean_rate);
+}
+
+std::string csvNumber(double v, int decimals) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string();
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string texEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '_': case '&': case '%': case '#': case '$': case '{': case '}': o += '\\'; o += c; break;
+      case '~': o += "\\textasciitilde{}"; break;
+      case '^': o += "\\textasciicircum{}"; break;
+      case '\\': o += "\\textbackslash{}"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string mdEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += "\\|";
+    else o += c;
+  }
+  return o;
+}
+
+// Every outcome a trial can fail with, in the enum's order, plus any other name found in the data
+// (a newer binary's outcome), so no failure is dropped from a table.
+std::vector<std::string> failureNames(const Summary& s) {
+  std::vector<std::string> names;
+  for (int i = 0;; ++i) {
+    const auto o = static_cast<eval::Outcome>(i);
+    if (o != eval::Outcome::Success) names.push_back(eval::outcomeName(o));
+    if (o == eval::Outcome::PlanExhausted) break;
+  }
+  std::set<std::string> extra;
+  for (const auto& c : s.cells)
+    for (const auto& [name, n] : c.failures)
+      if (std::find(names.begin(), names.end(), name) == names.end()) extra.insert(name);
+  names.insert(names.end(), extra.begin(), extra.end());
+  return names;
+}
+
+std::string countsLine(const Summary& s) {
+  std::string line = fmt::format("{} trials", s.total_trials);
+  if (s.seeds > 0 && s.trials_per_seed > 0)
+    line += fmt::format(" ({} terrains x {} policies x {} seeds x {} trials)", s.terrains.size(), s.policies.size(),
+                        s.seeds, s.trials_per_seed);
+  if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
+    line += fmt::format(" — **incomplete: {} of {} trials**", s.total_trials, s.expected_trials);
+  return line;
+}
+
+void writeText(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error("cannot write '" + file.string() + "'");
+  out << text;
+  out.close();
+  if (!out) throw Error("write failed: '" + file.string() + "'");
+}
+
+}  // namespace
+
+std::string displayName(const std::string& name) {
+  std::string o;
+  bool start = true;
+  for (char c : name) {
+    if (c == '_' || c == '-' || c == ' ') {
+      o += '-';
+      start = true;
+    } else {
+      o += start ? char(std::toupper(static_cast<unsigned char>(c))) : c;
+      start = false;
+    }
+  }
+  return o;
+}
+
+std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
+  std::string md;
+  md += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
+  md += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
+                    s.suite_digest, s.revision, s.sim_params.empty() ? "-" : s.sim_params, countsLine(s));
+
+  md += "## Success rate (%), mean ± std over seeds\n\n| terrain |";
+  for (const auto& p : s.policies) md += " " + mdEscape(p) + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < s.policies.size(); ++i) md += "---:|";
+  md += "\n";
+  for (const auto& t : s.terrains) {
+    md += "| " + mdEscape(t) + " |";
+    for (const auto& p : s.policies) {
+      const CellSummary* c = s.find(t, p);
+      md += " " + (c ? meanStdPct(*c) : std::string("n/a")) + " |";
+    }
+    md += "\n";
+  }
+  if (!chart_file.empty()) md += "\n![success rates](" + chart_file + ")\n";
+
+  md += "\n## Per terrain and policy\n\n"
+        "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
+        "mean time (s) | failures |\n|---|---|---:|---:|---|---|---:|---:|---|\n";
+  for (const auto& c : s.cells) {
+    std::string seeds, fails;
+    for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
+    for (const auto& [name, n] : c.failures) fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", name, n);
+    md += fmt::format("| {} | {} | {} | {} % ({}/{}) | [{}, {}] | {} | {:.2f} | {:.2f} | {} |\n", mdEscape(c.terrain),
+                      mdEscape(c.policy), c.n, pct(c.pooled_rate), c.successes, c.n, pct(c.wilson95.lo),
+                      pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time, fails.empty() ? "-" : fails);
+  }
+  md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
+        "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
+        "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds.\n";
+  return md;
+}
+
+std::string summaryCsv(const Summary& s) {
+  const auto fails = failureNames(s);
+  std::string csv = "terrain,policy,n,successes,seeds,mean_rate,std_rate,pooled_rate,wilson_lo,wilson_hi,"
+                    "mean_distance,mean_time,seed_rates";
+  for (const auto& f : fails) csv += ",fail_" + f;
+  csv += "\n";
+  for (const auto& c : s.cells) {
+    std::string seeds;
+    for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : ";") + csvNumber(sr.rate, 6);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", csvField(c.terrain), csvField(c.policy), c.n,
+                       c.successes, c.seeds.size(), csvNumber(c.mean_rate, 6), csvNumber(c.std_rate, 6),
+                       csvNumber(c.pooled_rate, 6), csvNumber(c.wilson95.lo, 6), csvNumber(c.wilson95.hi, 6),
+                       csvNumber(c.mean_distance, 4), csvNumber(c.mean_time, 4), seeds);
+    for (const auto& f : fails) {
+      auto it = c.failures.find(f);
+      csv += fmt::format(",{}", it == c.failures.end() ? 0 : it->second);
+    }
+    csv += "\n";
+  }
+  return csv;
+}
+
+std::string tableTex(const Summary& s) {
+  std::string tex;
+  tex += fmt::format("% gecco-bench: suite {}, revision {}, {}.\n% Requires \\usepackage{{booktabs}}.\n",
+                     s.suite_name, s.revision, countsLine(s));
+  tex += "\\begin{table}[t]\n\\centering\n";
+  const std::string trials = s.seeds > 0 && s.trials_per_seed > 0
+                                 ? fmt::format("{}$\\times${} trials", s.seeds, s.trials_per_seed)
+                                 : fmt::format("{} trials", s.total_trials);
+  tex += "\\caption{Success rate (\\%) over " + trials +
+         " per terrain: mean $\\pm$ standard deviation over seeds. Success counts as walking the goal "
+         "distance without terminating.}\n\\label{tab:success_rates}\n";
+  tex += "\\begin{tabular}{l" + std::string(s.policies.size(), 'c') + "}\n\\toprule\nTerrain";
+  for (const auto& p : s.policies) tex += " & " + texEscape(p);
+  tex += " \\\\\n\\midrule\n";
+  for (const auto& t : s.terrains) {
+    double best = -1.0;
+    for (const auto& p : s.policies)
+      if (const CellSummary* c = s.find(t, p)) best = std::max(best, c->mean_rate);
+    tex += texEscape(displayName(t));
+    for (const auto& p : s.policies) {
+      const CellSummary* c = s.find(t, p);
+      if (!c) {
+        tex += " & --";
+        continue;
+      }
+      // Bold the best mean of the row, compared at the printed precision so ties are all bold.
+      const std::string m = pct(c->mean_rate);
+      const std::string mean = m == pct(best) ? "\\textbf{" + m + "}" : m;
+      tex += " & " + mean + (std::isfinite(c->std_rate) ? " $\\pm$ " + pct(c->std_rate) : std::string());
+    }
+    tex += " \\\\\n";
+  }
+  tex += "\\bottomrule\n\\end{tabular}\n\\end{table}\n";
+  return tex;
+}
+
+ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir))
+    throw Error("cannot create report folder '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+  ReportFiles f{out_dir / "report.md", out_dir / "summary.csv", out_dir / "summary.json", out_dir / "table.tex",
+                out_dir / "success_rates.png"};
+  writeText(f.json, summaryToJson(s));
+  writeText(f.csv, summaryCsv(s));
+  writeText(f.tex, tableTex(s));
+  writeText(f.markdown, reportMarkdown(s, f.png.filename().string()));
+  writeBarChart(s, f.png);
+  return f;
+}
+
+Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir) {
+  const eval::ResultsFile rf = eval::readResults(run_dir);
+  if (rf.truncated_tail)
+    log::warn("{}: the run was interrupted; reporting the {} finished trials", rf.path.string(), rf.trials.size());
+  Summary s = summarize(rf);
+  const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
+  writeReport(s, out);
+  log::info("report of {} trials written to {}", s.total_trials, out.string());
+  return s;
+}
+
+}  // namespace gecco::report
