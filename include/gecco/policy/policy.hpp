@@ -1,0 +1,135 @@
+#pragma once
+// Policies: a batched function from observations to raw actions, plus the policy file
+// (policies/*.yaml) that says which observation layout it reads, how its actions become joint
+// targets, which joint order it uses, which command it follows and which actuator it needs.
+//
+//   auto lp = policy::loadPolicy("policies/isaaclab_anymal_c_flat.yaml", robot.config);
+//   ObservationBuilder obs = lp.observation;       // one per worker thread
+//   auto net = lp.policy->clone();                 // one per worker thread
+//   obs.build(ctx_i, O, i) for each env row i;  net->act(O, A);  lp.action_map.apply(A.row(i)...)
+//
+// Threading: a Policy object is used by one thread at a time; clone() gives another thread its own.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gecco/core/config.hpp"
+#include "gecco/core/types.hpp"
+#include "gecco/policy/action_map.hpp"
+#include "gecco/policy/observation.hpp"
+#include "gecco/robot/config.hpp"
+
+namespace gecco::policy {
+
+/// What the policy follows: a contact plan (GeCCo) or a base velocity command (IsaacLab baselines).
+enum class CommandKind { ContactPlan, Velocity };
+const char* commandKindName(CommandKind c);
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+
+  /// Observation values per row (n).
+  virtual int inputSize() const = 0;
+  /// Action values per row (m).
+  virtual int outputSize() const = 0;
+  /// The most rows evaluated in one inner call (1 for static batch-1 ONNX exports). act() accepts
+  /// any number of rows regardless and splits internally; runners may use this to size batches.
+  virtual int maxBatch() const = 0;
+
+  /// obs: B x n, one row per environment slot; actions: resized to B x m. Row i of the output
+  /// belongs to row i of the input (and, for recurrent policies, to recurrent slot i).
+  virtual void act(const MatX& obs, MatX& actions) = 0;
+  /// Like act(), with each row's context (borrowed, size B). Reference controllers that need more
+  /// than the observation (world positions, the plan) override this; the default ignores contexts.
+  /// Runners call this one.
+  virtual void actWithContext(const MatX& obs, const std::vector<const ObservationContext*>& contexts,
+                              MatX& actions) {
+    act(obs, actions);
+  }
+
+  /// Recurrent state: the number of environment slots to keep state for (default: none kept).
+  virtual void setNumEnvs(int num_envs) {}
+  /// Clears the recurrent state of the given slots (episode start). Stateless policies ignore it.
+  virtual void reset(const std::vector<int>& env_ids) {}
+  virtual bool isRecurrent() const { return false; }
+
+  /// An independent copy (own network instance and state) for another thread.
+  virtual std::unique_ptr<Policy> clone() const = 0;
+  /// One line for `policy info` and logs.
+  virtual std::string describe() const = 0;
+};
+
+/// The action part of a policy file (before it meets a robot).
+struct ActionSpec {
+  std::vector<double> scale;        ///< size 1 (broadcast) or one per checkpoint joint
+  bool offset_is_default_pose = true;
+  std::vector<double> offset;       ///< when not the default pose: checkpoint order
+  std::optional<std::pair<double, double>> clip;
+};
+
+/// A policy file, parsed and validated (paths resolved, layout loaded).
+struct PolicySpec {
+  std::filesystem::path file;
+  std::string name;
+  std::string kind;                       ///< "onnx" or a registered kind
+  std::filesystem::path checkpoint;       ///< resolved; empty for kinds without one
+  ObservationLayout layout;
+  ActionSpec action;
+  std::vector<std::string> joint_order;   ///< checkpoint joint order; empty = the robot's
+  CommandKind command = CommandKind::Velocity;
+  /// Overrides robot.yaml's actuator (only the keys given; the rest come from robot.yaml).
+  std::optional<ConfigNode> actuator_node;
+  /// Kind-specific settings, validated by the kind's factory.
+  std::optional<ConfigNode> params;
+  int threads = 1;                        ///< inference threads per network (the runner parallelises)
+};
+
+/// Everything needed to run a policy on one robot.
+struct LoadedPolicy {
+  PolicySpec spec;
+  std::unique_ptr<Policy> policy;
+  ObservationBuilder observation;         ///< copy one per worker thread
+  ActionMap action_map;
+  robot::ActuatorConfig actuator;         ///< robot.yaml's, overridden by the policy file
+  std::vector<int> checkpoint_to_robot;   ///< checkpoint joint i -> robot policy-order index
+};
+
+/// Creates a policy of a registered kind. Called after the spec is validated; `spec.params` holds
+/// the kind's own settings (the factory should allowKeys them).
+using PolicyFactory =
+    std::function<std::unique_ptr<Policy>(const PolicySpec& spec, const robot::RobotConfig& robot)>;
+
+/// Adds a policy kind (e.g. registerPolicyKind("contact_ref", ...)). Replacing "onnx" is refused.
+/// Thread-safe. Note: a static registrar object in a static library is dropped by the linker
+/// unless something references its file; register from code that is called (see registry.cpp).
+void registerPolicyKind(const std::string& kind, PolicyFactory factory);
+bool hasPolicyKind(const std::string& kind);
+std::vector<std::string> policyKinds();
+
+struct LoadOptions {
+  /// Replaces the file's checkpoint path (command line --checkpoint).
+  std::optional<std::filesystem::path> checkpoint;
+};
+
+/// Reads and validates a policy file (no checkpoint is opened). Paths in it are relative to the
+/// file; `${NAME}` expands to the environment variable NAME, and ${GECCO_SHARED_DIR} defaults to
+/// `../shared` beside the project checkout (where the shared checkpoints live).
+PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& options = {});
+
+/// Loads a policy for a robot: the spec, the network (sizes checked against the layout and the
+/// action map: a mismatch is an error naming both numbers), the joint map (by name), the builder,
+/// the action map and the effective actuator.
+LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
+                        const LoadOptions& options = {});
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot);
+
+/// `${NAME}` expansion used for paths in policy files (see loadPolicySpec).
+std::string expandPathVariables(const std::string& text, const ConfigNode& where);
+/// The shared folder: $GECCO_SHARED_DIR, else projectRoot()/../shared.
+std::filesystem::path sharedDir();
+
+}  // namespace gecco::policy

@@ -1,0 +1,217 @@
+// gecco-bench policy info|check <policy.yaml>: what the harness makes of a policy file, and one
+// observation through it (compared with the checkpoint's reference_io.json when one is beside it).
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "command.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/robot/config.hpp"
+
+namespace gecco::app {
+namespace {
+
+struct PolicyArgs {
+  std::string file;
+  std::string robot = "robots/anymal_c/robot.yaml";
+  std::string checkpoint;
+  std::string reference;
+  double tolerance = 1e-5;
+};
+
+policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
+  *robot_out = robot::loadRobot(findProjectFile(a.robot));
+  policy::LoadOptions opt;
+  if (!a.checkpoint.empty()) opt.checkpoint = std::filesystem::path(a.checkpoint);
+  return policy::loadPolicy(findProjectFile(a.file), robot_out->config, opt);
+}
+
+std::string range(double lo, double hi) {
+  if (!std::isfinite(lo) && !std::isfinite(hi)) return "none";
+  char b[64];
+  std::snprintf(b, sizeof b, "[%g, %g]", lo, hi);
+  return b;
+}
+
+std::string vecSummary(const VecX& v) {
+  if (v.size() == 0) return "-";
+  if ((v.array() == v[0]).all()) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v[0]);
+    return b;
+  }
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%g", i ? ", " : "", v[i]);
+    s += b;
+  }
+  return s + "]";
+}
+
+void info(const PolicyArgs& a) {
+  robot::Robot robot;
+  const policy::LoadedPolicy lp = load(a, &robot);
+  const auto& s = lp.spec;
+  std::printf("policy %s (%s)\n", s.name.c_str(), s.file.string().c_str());
+  std::printf("  kind %s, follows a %s command, robot %s\n", s.kind.c_str(),
+              policy::commandKindName(s.command), robot.config.name.c_str());
+  std::printf("  network: %s\n", lp.policy->describe().c_str());
+  std::printf("  checked sizes: %d observation values -> %d actions (batch up to %d per call)\n",
+              lp.policy->inputSize(), lp.policy->outputSize(), lp.policy->maxBatch());
+  const auto& L = s.layout;
+  std::printf("observation layout %s (%s), %d values; y = scale * clip(raw - offset):\n",
+              L.name.c_str(), L.file.string().c_str(), L.size());
+  for (std::size_t i = 0; i < L.terms.size(); ++i) {
+    const auto& t = L.terms[i];
+    const int o = L.offsetOf(i);
+    std::printf("  [%3d, %3d) %-28s size %3d  scale %s  offset %s  clip %s", o, o + t.size,
+                t.name.c_str(), t.size, vecSummary(t.scale).c_str(), vecSummary(t.offset).c_str(),
+                range(t.clip_lo, t.clip_hi).c_str());
+    if (t.name == "height_scan")
+      std::printf("  grid %.2f x %.2f m every %.2f m, yaw-aligned, x fastest, rays from +%.1f m",
+                  t.extent.x(), t.extent.y(), t.resolution, t.ray_start_height);
+    std::printf("\n");
+  }
+  const auto& am = lp.action_map;
+  std::printf("action map: q_des[robot joint] = offset + scale * %s\n",
+              am.hasClip() ? ("clip(a, " + range(am.clipLo(), am.clipHi()) + ")").c_str() : "a");
+  std::printf("  joint order: checkpoint %s\n",
+              s.joint_order.empty() ? "= robot policy order" : "given by the policy file, mapped by name");
+  const auto& names = robot.config.joint_order;
+  for (int i = 0; i < am.size(); ++i) {
+    const int r = am.checkpointToRobot()[i];
+    std::printf("  action %2d %-8s -> robot joint %2d %-8s scale %g  offset %+.4f\n", i,
+                s.joint_order.empty() ? names[r].c_str() : s.joint_order[i].c_str(), r,
+                names[r].c_str(), am.scale()[i], am.offset()[i]);
+  }
+  const auto& act = lp.actuator;
+  std::printf("actuator (%s): %s", s.actuator_node ? "policy file over robot.yaml" : "robot.yaml",
+              act.type.c_str());
+  if (act.type == "lstm")
+    std::printf(" network %s, inputs x (%g, %g), output x %g, then DC clip %g/%g N m at %g rad/s\n",
+                act.network.string().c_str(), act.input_scale_pos, act.input_scale_vel,
+                act.output_scale, act.saturation_effort, act.effort_limit, act.velocity_limit);
+  else
+    std::printf(" kp %g kd %g, effort limit %g N m%s\n", act.kp, act.kd, act.effort_limit,
+                act.type == "dc_motor" ? " (DC torque-speed clip)" : "");
+}
+
+void check(const PolicyArgs& a) {
+  robot::Robot robot;
+  policy::LoadedPolicy lp = load(a, &robot);
+  const auto& cfg = robot.config;
+  // The robot standing still in its default pose, on flat ground, with a zero command, and every
+  // contact target satisfied where the feet are.
+  robot::RobotState st;
+  st.p_WB = Vec3(0, 0, cfg.nominal_base_height);
+  st.q = cfg.default_joint_pos;
+  st.qd = VecX::Zero(st.q.size());
+  plan::TrackerOutput tr;
+  for (std::size_t f = 0; f < cfg.feet.size(); ++f) {
+    robot::FootState fs;
+    fs.p_B = robot::footPositionInBase(robot, f, st.q);
+    fs.p_W = st.p_WB + fs.p_B;
+    fs.contact = true;
+    st.feet.push_back(fs);
+    tr.error_B.push_back(Vec3::Zero());
+    tr.satisfied.push_back(true);
+    tr.in_contact.push_back(true);
+  }
+  plan::VelocityCommand cmd;
+  policy::FlatGroundScanner ground(0.0);
+  policy::ObservationContext ctx;
+  ctx.state = &st;
+  ctx.tracker = &tr;
+  ctx.velocity_command = &cmd;
+  ctx.height_scanner = &ground;
+  ctx.robot = &cfg;
+  MatX obs(1, lp.observation.size()), act;
+  lp.observation.build(ctx, obs, 0);
+  lp.policy->actWithContext(obs, {&ctx}, act);
+  std::printf("policy %s: one observation (standing in the default pose, zero command)\n",
+              lp.spec.name.c_str());
+  std::printf("  observation (%d):", static_cast<int>(obs.cols()));
+  for (Eigen::Index j = 0; j < obs.cols(); ++j) std::printf("%s%.4g", j % 12 ? " " : "\n    ", obs(0, j));
+  std::printf("\n  action (%d):", static_cast<int>(act.cols()));
+  for (Eigen::Index j = 0; j < act.cols(); ++j) std::printf(" %+.5f", act(0, j));
+  VecX q_des(lp.action_map.size());
+  lp.action_map.apply(act.row(0).transpose(), q_des);
+  std::printf("\n  joint targets (robot order):");
+  for (Eigen::Index j = 0; j < q_des.size(); ++j) std::printf(" %+.4f", q_des[j]);
+  std::printf("\n");
+  if (!policy::allFinite(act.row(0))) {
+    std::printf("FAIL: the action is not finite\n");
+    exitCode() = 1;
+    return;
+  }
+
+  std::filesystem::path ref = a.reference;
+  if (ref.empty() && !lp.spec.checkpoint.empty()) {
+    const auto beside = lp.spec.checkpoint.parent_path() / "reference_io.json";
+    if (std::filesystem::exists(beside)) ref = beside;
+  }
+  if (ref.empty()) {
+    std::printf("no reference_io.json beside the checkpoint: nothing to compare\n");
+    return;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readTextFile(ref));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ref.string() + ": not valid JSON: " + e.what());
+  }
+  if (!j.contains("cases") || !j["cases"].is_array())
+    throw Error(ref.string() + ": expected a 'cases' list of {name, obs, actions}");
+  double worst = 0.0;
+  int n = 0;
+  for (const auto& c : j["cases"]) {
+    const auto o = c.at("obs").get<std::vector<double>>();
+    const auto want = c.at("actions").get<std::vector<double>>();
+    if (static_cast<int>(o.size()) != lp.policy->inputSize() ||
+        static_cast<int>(want.size()) != lp.policy->outputSize())
+      throw Error(ref.string() + ": case '" + c.value("name", "?") + "' has " +
+                  std::to_string(o.size()) + " -> " + std::to_string(want.size()) +
+                  " values, the policy " + std::to_string(lp.policy->inputSize()) + " -> " +
+                  std::to_string(lp.policy->outputSize()));
+    MatX x(1, o.size()), y;
+    for (std::size_t k = 0; k < o.size(); ++k) x(0, k) = o[k];
+    lp.policy->act(x, y);
+    double d = 0.0;
+    for (std::size_t k = 0; k < want.size(); ++k) d = std::max(d, std::abs(y(0, k) - want[k]));
+    std::printf("  reference case %-36s max |diff| %.3g\n", c.value("name", "?").c_str(), d);
+    worst = std::max(worst, d);
+    ++n;
+  }
+  const bool ok = worst <= a.tolerance;
+  std::printf("%s: %d reference cases from %s, max |diff| %.3g (tolerance %g)\n", ok ? "OK" : "FAIL", n,
+              ref.string().c_str(), worst, a.tolerance);
+  if (!ok) exitCode() = 1;
+}
+
+RegisterCommand reg(60, [](CLI::App& root) {
+  auto* cmd = root.add_subcommand("policy", "Inspect and check policy files (policies/*.yaml)");
+  cmd->require_subcommand(1);
+  auto args = std::make_shared<PolicyArgs>();
+  auto common = [args](CLI::App* sub) {
+    sub->add_option("policy", args->file, "Policy file (policies/*.yaml)")->required();
+    sub->add_option("--robot", args->robot, "robot.yaml the policy runs on")->capture_default_str();
+    sub->add_option("--checkpoint", args->checkpoint, "Replace the policy file's checkpoint path");
+  };
+  auto* i = cmd->add_subcommand("info", "Layout with index ranges, action map, joint mapping, checked network sizes");
+  common(i);
+  i->callback([args] { info(*args); });
+  auto* c = cmd->add_subcommand("check", "Run one observation through the policy; compare with reference_io.json");
+  common(c);
+  c->add_option("--reference", args->reference, "reference_io.json (default: beside the checkpoint)");
+  c->add_option("--tolerance", args->tolerance, "Largest accepted |action difference|")->capture_default_str();
+  c->callback([args] { check(*args); });
+});
+
+}  // namespace
+}  // namespace gecco::app

@@ -1,0 +1,320 @@
+#include "gecco/policy/policy.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/policy/onnx_policy.hpp"
+
+namespace gecco::policy {
+
+const char* commandKindName(CommandKind c) {
+  return c == CommandKind::ContactPlan ? "contact_plan" : "velocity";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Built-in kinds
+
+namespace {
+
+/// A test kind: a constant action, with NaN or infinity on chosen rows (batch slots), so that
+/// runners can be tested on invalid actions without a broken network.
+class ConstantPolicy final : public Policy {
+ public:
+  ConstantPolicy(int n, int m, double value, std::vector<int> nan_rows, std::vector<int> inf_rows)
+      : n_(n), m_(m), value_(value), nan_rows_(std::move(nan_rows)), inf_rows_(std::move(inf_rows)) {}
+  int inputSize() const override { return n_; }
+  int outputSize() const override { return m_; }
+  int maxBatch() const override { return 1 << 20; }
+  void act(const MatX& obs, MatX& actions) override {
+    actions.setConstant(obs.rows(), m_, value_);
+    for (int r : nan_rows_)
+      if (r < obs.rows()) actions.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
+    for (int r : inf_rows_)
+      if (r < obs.rows()) actions(r, 0) = std::numeric_limits<double>::infinity();
+  }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ConstantPolicy>(*this); }
+  std::string describe() const override {
+    std::string s = "test_constant: every action " + std::to_string(value_);
+    if (!nan_rows_.empty()) s += ", NaN on " + std::to_string(nan_rows_.size()) + " row(s)";
+    if (!inf_rows_.empty()) s += ", inf on " + std::to_string(inf_rows_.size()) + " row(s)";
+    return s;
+  }
+
+ private:
+  int n_, m_;
+  double value_;
+  std::vector<int> nan_rows_, inf_rows_;
+};
+
+std::vector<int> intList(const ConfigNode& p, const char* key) {
+  std::vector<int> out;
+  if (auto n = p.find(key)) {
+    for (double v : n->asDoubleVector()) {
+      if (v < 0 || v != std::floor(v)) n->fail("expected non-negative row indices");
+      out.push_back(static_cast<int>(v));
+    }
+  }
+  return out;
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, PolicyFactory> kinds;
+};
+
+Registry& registry() {
+  static Registry* r = [] {
+    auto* reg = new Registry();
+    reg->kinds["onnx"] = [](const PolicySpec& spec, const robot::RobotConfig& robot) {
+      const int m = spec.joint_order.empty() ? static_cast<int>(robot.joint_order.size())
+                                              : static_cast<int>(spec.joint_order.size());
+      return std::unique_ptr<Policy>(
+          OnnxPolicy::load(spec.checkpoint, spec.layout.size(), m, spec.threads));
+    };
+    reg->kinds["test_constant"] = [](const PolicySpec& spec, const robot::RobotConfig& robot) {
+      double value = 0.0;
+      std::vector<int> nan_rows, inf_rows;
+      if (spec.params) {
+        spec.params->allowKeys({"value", "nan_rows", "inf_rows"});
+        value = spec.params->getDouble("value", 0.0);
+        nan_rows = intList(*spec.params, "nan_rows");
+        inf_rows = intList(*spec.params, "inf_rows");
+      }
+      return std::unique_ptr<Policy>(std::make_unique<ConstantPolicy>(
+          spec.layout.size(), static_cast<int>(robot.joint_order.size()), value, nan_rows, inf_rows));
+    };
+    // Reference controllers (contact_ref, velocity_ref) register here when their module lands.
+    return reg;
+  }();
+  return *r;
+}
+
+}  // namespace
+
+void registerPolicyKind(const std::string& kind, PolicyFactory factory) {
+  if (kind.empty()) throw Error("registerPolicyKind: empty kind name");
+  if (kind == "onnx") throw Error("registerPolicyKind: 'onnx' is built in and cannot be replaced");
+  if (!factory) throw Error("registerPolicyKind: no factory for '" + kind + "'");
+  auto& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.kinds[kind] = std::move(factory);
+}
+
+bool hasPolicyKind(const std::string& kind) {
+  auto& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.kinds.count(kind) > 0;
+}
+
+std::vector<std::string> policyKinds() {
+  auto& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  std::vector<std::string> out;
+  for (const auto& kv : r.kinds) out.push_back(kv.first);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Policy files
+
+std::filesystem::path sharedDir() {
+  if (const char* s = std::getenv("GECCO_SHARED_DIR"); s && *s) return s;
+  return (projectRoot() / ".." / "shared").lexically_normal();
+}
+
+std::string expandPathVariables(const std::string& text, const ConfigNode& where) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t a = text.find("${", i);
+    if (a == std::string::npos) {
+      out += text.substr(i);
+      break;
+    }
+    const std::size_t b = text.find('}', a);
+    if (b == std::string::npos) where.fail("unterminated '${' in '" + text + "'");
+    out += text.substr(i, a - i);
+    const std::string name = text.substr(a + 2, b - a - 2);
+    const char* v = std::getenv(name.c_str());
+    if (v && *v) out += v;
+    else if (name == "GECCO_SHARED_DIR") out += sharedDir().string();
+    else if (name == "GECCO_HOME") out += projectRoot().string();
+    else where.fail("environment variable '" + name + "' is not set (used in '" + text + "')");
+    i = b + 1;
+  }
+  return out;
+}
+
+namespace {
+
+std::filesystem::path resolvedPath(const ConfigNode& n) {
+  return n.resolvePath(expandPathVariables(n.asString(), n));
+}
+
+}  // namespace
+
+PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& options) {
+  const ConfigNode root = ConfigNode::loadFile(file);
+  root.allowKeys({"name", "description", "kind", "checkpoint", "layout", "action", "joint_order",
+                  "command", "actuator", "params", "threads"});
+  PolicySpec spec;
+  spec.file = file;
+  spec.name = root.getString("name", file.stem().string());
+  const ConfigNode kind = root.at("kind");
+  spec.kind = kind.asString();
+  if (!hasPolicyKind(spec.kind)) {
+    std::string list;
+    for (const auto& k : policyKinds()) list += (list.empty() ? "" : ", ") + k;
+    kind.fail("unknown policy kind '" + spec.kind + "' (known: " + list + ")");
+  }
+  if (options.checkpoint) {
+    spec.checkpoint = *options.checkpoint;
+  } else if (auto c = root.find("checkpoint")) {
+    spec.checkpoint = resolvedPath(*c);
+  } else if (spec.kind == "onnx") {
+    root.at("checkpoint");  // throws "required key is missing"
+  }
+  const ConfigNode layout = root.at("layout");
+  spec.layout = loadObservationLayout(resolvedPath(layout));
+
+  if (auto a = root.find("action")) {
+    a->allowKeys({"scale", "offset", "clip"});
+    if (auto s = a->find("scale")) {
+      spec.action.scale = s->isScalar() ? std::vector<double>{s->asDouble()} : s->asDoubleVector();
+      if (spec.action.scale.empty()) s->fail("expected a number or a list");
+    } else {
+      spec.action.scale = {1.0};
+    }
+    if (auto o = a->find("offset")) {
+      if (o->isScalar() && o->asString() == "default_pose") {
+        spec.action.offset_is_default_pose = true;
+      } else if (o->isScalar()) {
+        o->fail("expected 'default_pose' or a list of joint offsets (checkpoint order)");
+      } else {
+        spec.action.offset_is_default_pose = false;
+        spec.action.offset = o->asDoubleVector();
+      }
+    }
+    if (auto c = a->find("clip")) {
+      const auto v = c->asDoubleVector(2);
+      if (!(v[0] <= v[1])) c->fail("clip must be [low, high] with low <= high");
+      spec.action.clip = std::make_pair(v[0], v[1]);
+    }
+  } else {
+    spec.action.scale = {1.0};
+  }
+  if (auto j = root.find("joint_order")) {
+    spec.joint_order = j->asStringVector();
+    if (spec.joint_order.empty()) j->fail("expected a list of joint names");
+  }
+  spec.command = root.getEnum("command", {"velocity", "contact_plan"}) == "contact_plan"
+                     ? CommandKind::ContactPlan
+                     : CommandKind::Velocity;
+  if (auto act = root.find("actuator")) {
+    act->allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit",
+                    "network", "input_scale_pos", "input_scale_vel", "output_scale"});
+    if (act->has("type")) act->getEnum("type", {"pd", "dc_motor", "lstm"});
+    spec.actuator_node = *act;
+  }
+  if (auto p = root.find("params")) spec.params = *p;
+  spec.threads = static_cast<int>(root.getInt("threads", 1, 1, 256));
+  return spec;
+}
+
+namespace {
+
+robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
+                                        const std::optional<ConfigNode>& node) {
+  robot::ActuatorConfig a = base;
+  if (!node) return a;
+  const ConfigNode& n = *node;
+  if (n.has("type")) a.type = n.getEnum("type", {"pd", "dc_motor", "lstm"});
+  a.kp = n.getDouble("kp", a.kp, 0.0);
+  a.kd = n.getDouble("kd", a.kd, 0.0);
+  a.effort_limit = n.getDouble("effort_limit", a.effort_limit, 0.0);
+  a.saturation_effort = n.getDouble("saturation_effort", a.saturation_effort, 0.0);
+  a.velocity_limit = n.getDouble("velocity_limit", a.velocity_limit, 1e-9);
+  if (auto net = n.find("network")) {
+    a.network = resolvedPath(*net);
+    if (!std::filesystem::exists(a.network))
+      net->fail("actuator network not found: " + a.network.string());
+  }
+  a.input_scale_pos = n.getDouble("input_scale_pos", a.input_scale_pos);
+  a.input_scale_vel = n.getDouble("input_scale_vel", a.input_scale_vel);
+  a.output_scale = n.getDouble("output_scale", a.output_scale);
+  return a;
+}
+
+}  // namespace
+
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
+  LoadedPolicy lp;
+  const int nj = static_cast<int>(robot.joint_order.size());
+  const std::string where = spec.file.string();
+  if (!spec.joint_order.empty()) {
+    lp.checkpoint_to_robot = mapByName(spec.joint_order, robot.joint_order,
+                                       where + ": joint_order (robot '" + robot.name + "')");
+  } else {
+    lp.checkpoint_to_robot.resize(nj);
+    for (int i = 0; i < nj; ++i) lp.checkpoint_to_robot[i] = i;
+  }
+  if (robot.default_joint_pos.size() != nj)
+    throw Error("robot '" + robot.name + "': default pose has " +
+                std::to_string(robot.default_joint_pos.size()) + " values for " +
+                std::to_string(nj) + " joints");
+
+  // Action map, in checkpoint order.
+  VecX scale(nj), offset(nj);
+  if (spec.action.scale.size() == 1) {
+    scale.setConstant(spec.action.scale[0]);
+  } else if (static_cast<int>(spec.action.scale.size()) == nj) {
+    scale = Eigen::Map<const VecX>(spec.action.scale.data(), nj);
+  } else {
+    throw Error(where + ": action.scale has " + std::to_string(spec.action.scale.size()) +
+                " values, expected 1 or " + std::to_string(nj) + " (one per joint)");
+  }
+  if (spec.action.offset_is_default_pose) {
+    for (int i = 0; i < nj; ++i) offset[i] = robot.default_joint_pos[lp.checkpoint_to_robot[i]];
+  } else if (static_cast<int>(spec.action.offset.size()) == nj) {
+    offset = Eigen::Map<const VecX>(spec.action.offset.data(), nj);
+  } else {
+    throw Error(where + ": action.offset has " + std::to_string(spec.action.offset.size()) +
+                " values, expected " + std::to_string(nj) + " (one per joint)");
+  }
+  const auto clip = spec.action.clip.value_or(std::make_pair(-std::numeric_limits<double>::infinity(),
+                                                             std::numeric_limits<double>::infinity()));
+  lp.action_map = ActionMap(scale, offset, lp.checkpoint_to_robot, clip.first, clip.second);
+  lp.observation = ObservationBuilder(spec.layout, robot, lp.checkpoint_to_robot);
+  lp.actuator = effectiveActuator(robot.actuator, spec.actuator_node);
+
+  PolicyFactory factory;
+  {
+    auto& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    const auto it = r.kinds.find(spec.kind);
+    if (it == r.kinds.end()) throw Error(where + ": unknown policy kind '" + spec.kind + "'");
+    factory = it->second;
+  }
+  lp.policy = factory(spec, robot);
+  if (!lp.policy) throw Error(where + ": policy kind '" + spec.kind + "' returned no policy");
+  if (lp.policy->inputSize() != lp.observation.size())
+    throw Error(where + ": the policy takes " + std::to_string(lp.policy->inputSize()) +
+                " observation values but the layout " + spec.layout.file.string() + " has " +
+                std::to_string(lp.observation.size()));
+  if (lp.policy->outputSize() != nj)
+    throw Error(where + ": the policy returns " + std::to_string(lp.policy->outputSize()) +
+                " actions but the robot has " + std::to_string(nj) + " joints");
+  lp.spec = std::move(spec);
+  return lp;
+}
+
+LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
+                        const LoadOptions& options) {
+  return loadPolicy(loadPolicySpec(file, options), robot);
+}
+
+}  // namespace gecco::policy

@@ -1,0 +1,374 @@
+// Policy files, ONNX inference, observation layouts and action maps.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/policy/onnx_policy.hpp"
+#include "gecco/policy/policy.hpp"
+#include "policy_test_support.hpp"
+
+namespace gp = gecco::policy;
+using namespace gecco;
+using gp::testing::anymalConfig;
+using gp::testing::outDir;
+using gp::testing::sourceFile;
+
+namespace {
+
+const std::filesystem::path kFlatPolicy = sourceFile("policies/isaaclab_anymal_c_flat.yaml");
+
+nlohmann::json referenceIo() {
+  std::ifstream in(std::filesystem::path(GECCO_SHARED_DIR) /
+                   "checkpoints/isaaclab_anymal_c_flat/reference_io.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string expectError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const gecco::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no gecco::Error thrown";
+  return {};
+}
+
+/// A policy file next to the test outputs, with the layouts of the source tree.
+std::filesystem::path writePolicyFile(const std::string& name, const std::string& body) {
+  const auto p = outDir() / (name + ".yaml");
+  // `command` is required; the error cases here are about other keys.
+  gp::testing::writeText(p, body.find("command:") == std::string::npos ? body + "command: velocity\n" : body);
+  return p;
+}
+
+std::string layoutPath(const std::string& name) {
+  return sourceFile("policies/layouts/" + name + ".yaml").string();
+}
+
+}  // namespace
+
+TEST(PolicyFile, ShippedFlatPolicyReproducesReferenceIoThroughTheHarnessPath) {
+  gp::testing::useSharedDir();
+  const auto robot = anymalConfig();
+  gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
+  ASSERT_EQ(lp.policy->inputSize(), 48);
+  ASSERT_EQ(lp.policy->outputSize(), 12);
+  const auto ref = referenceIo();
+  const auto& cases = ref.at("cases");
+  ASSERT_GE(cases.size(), 6u);
+  // One row at a time and all cases in one batch: both must match the TorchScript reference.
+  MatX all(cases.size(), 48);
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const auto obs = cases[c].at("obs").get<std::vector<double>>();
+    ASSERT_EQ(obs.size(), 48u);
+    for (int j = 0; j < 48; ++j) all(c, j) = obs[j];
+  }
+  MatX batched;
+  lp.policy->act(all, batched);
+  ASSERT_EQ(batched.rows(), static_cast<Eigen::Index>(cases.size()));
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const auto want = cases[c].at("actions").get<std::vector<double>>();
+    MatX one;
+    lp.policy->act(all.row(c), one);
+    for (int j = 0; j < 12; ++j) {
+      EXPECT_NEAR(one(0, j), want[j], 1e-5) << cases[c].at("name") << " action " << j;
+      EXPECT_NEAR(batched(c, j), want[j], 1e-5) << cases[c].at("name") << " action " << j;
+    }
+  }
+  // The checkpoint declares a dynamic batch: one forward per call.
+  auto* onnx = dynamic_cast<gp::OnnxPolicy*>(lp.policy.get());
+  ASSERT_NE(onnx, nullptr);
+  EXPECT_TRUE(onnx->batched());
+  EXPECT_EQ(onnx->graph().input_name, "obs");
+  EXPECT_EQ(onnx->graph().output_name, "actions");
+}
+
+TEST(PolicyFile, ShippedFlatPolicyMapsActionsToDefaultPlusHalfAction) {
+  gp::testing::useSharedDir();
+  const auto robot = anymalConfig();
+  gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
+  EXPECT_EQ(lp.spec.command, gp::CommandKind::Velocity);
+  EXPECT_EQ(lp.actuator.type, "lstm");
+  VecX a(12), q(12);
+  for (int i = 0; i < 12; ++i) a[i] = 0.1 * (i + 1);
+  lp.action_map.apply(a, q);
+  for (int i = 0; i < 12; ++i) EXPECT_DOUBLE_EQ(q[i], robot.default_joint_pos[i] + 0.05 * (i + 1));
+}
+
+TEST(PolicyFile, ClonesRunIndependentlyAndAgree) {
+  gp::testing::useSharedDir();
+  gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, anymalConfig());
+  auto other = lp.policy->clone();
+  MatX obs = MatX::Constant(3, 48, 0.2), a1, a2;
+  lp.policy->act(obs, a1);
+  other->act(obs, a2);
+  EXPECT_EQ(a1, a2);
+}
+
+TEST(PolicyFile, CheckpointOverrideReplacesThePath) {
+  gp::testing::useSharedDir();
+  gp::LoadOptions opt;
+  opt.checkpoint = outDir() / "does_not_exist.onnx";
+  const std::string msg = expectError([&] { gp::loadPolicy(kFlatPolicy, anymalConfig(), opt); });
+  EXPECT_NE(msg.find("does_not_exist.onnx"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checkpoint not found"), std::string::npos) << msg;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ONNX: static and dynamic batches
+
+TEST(OnnxPolicy, StaticBatchOneExportIsEvaluatedRowByRowWithTheSameResults) {
+  const auto mlp = gp::testing::randomMlp({10, 16, 16, 3}, false, 7);
+  const auto stat = outDir() / "static_b1.onnx";
+  const auto dyn = outDir() / "dynamic.onnx";
+  gp::testing::writeOnnx(mlp, stat, 11, 1);
+  gp::testing::writeOnnx(mlp, dyn, 11, 0);
+  auto ps = gp::OnnxPolicy::load(stat, 10, 3);
+  auto pd = gp::OnnxPolicy::load(dyn, 10, 3);
+  EXPECT_FALSE(ps->batched());
+  EXPECT_EQ(ps->maxBatch(), 1);
+  EXPECT_TRUE(pd->batched());
+  EXPECT_GT(pd->maxBatch(), 1);
+  Rng rng(3);
+  MatX obs(5, 10);
+  for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = rng.uniform(-1, 1);
+  MatX as, ad;
+  ps->act(obs, as);
+  pd->act(obs, ad);
+  ASSERT_EQ(as.rows(), 5);
+  for (int r = 0; r < 5; ++r) {
+    const VecX want = gp::testing::forward(mlp, obs.row(r).transpose());
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(as(r, j), want[j], 1e-5);
+      EXPECT_NEAR(ad(r, j), want[j], 1e-5);
+    }
+  }
+}
+
+TEST(OnnxPolicy, LibraryWriterProducesNetworksOpenCvEvaluatesLikeEigen) {
+  const auto mlp = gp::testing::randomMlp({6, 8, 4}, true, 11);
+  gp::MlpWeights w{mlp.W, mlp.b, "mish"};
+  for (long long opset : {11, 13, 17}) {
+    const auto f = outDir() / ("writer_mish_" + std::to_string(opset) + ".onnx");
+    gp::OnnxExportOptions o;
+    o.opset = opset;
+    gp::writeMlpOnnx(w, f, o);
+    auto p = gp::OnnxPolicy::load(f, 6, 4);
+    EXPECT_EQ(p->graph().opset, opset);
+    MatX obs = MatX::Constant(1, 6, 0.7), a;
+    p->act(obs, a);
+    const VecX want = gp::testing::forward(mlp, obs.row(0).transpose());
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(a(0, j), want[j], 1e-5) << "opset " << opset;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: one clear error, no crash
+
+TEST(PolicyErrors, MissingCheckpointNamesTheFile) {
+  const auto f = writePolicyFile("missing_ckpt", "kind: onnx\ncheckpoint: nowhere/missing.onnx\nlayout: " +
+                                                     layoutPath("isaaclab_velocity_flat_48") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  EXPECT_NE(msg.find("missing.onnx"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
+  const auto bogus = outDir() / "not_a_model.onnx";
+  gp::testing::writeText(bogus, "this is a text file, not a protobuf\n");
+  const auto f = writePolicyFile("not_onnx", "kind: onnx\ncheckpoint: not_a_model.onnx\nlayout: " +
+                                                 layoutPath("isaaclab_velocity_flat_48") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  EXPECT_NE(msg.find("not an ONNX model"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not_a_model.onnx"), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
+  gp::testing::useSharedDir();
+  const auto f = writePolicyFile(
+      "wrong_inputs", "kind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
+                          "/checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx\nlayout: " +
+                          layoutPath("gecco_actor_77") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  EXPECT_NE(msg.find("48"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("77"), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, WrongOutputSizeSaysBothNumbers) {
+  const auto net = outDir() / "ten_outputs.onnx";
+  gp::testing::writeOnnx(gp::testing::randomMlp({48, 8, 10}, false, 5), net);
+  const auto f = writePolicyFile("wrong_outputs", "kind: onnx\ncheckpoint: ten_outputs.onnx\nlayout: " +
+                                                      layoutPath("isaaclab_velocity_flat_48") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  EXPECT_NE(msg.find("returns 10"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("12"), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, UnknownTermInALayoutNamesFileLineAndKey) {
+  const auto layout = outDir() / "bad_layout.yaml";
+  gp::testing::writeText(layout,
+                         "name: bad\nterms:\n  - {name: base_lin_vel, size: 3}\n"
+                         "  - {name: base_lin_acc, size: 3}\n");
+  try {
+    gp::loadObservationLayout(layout);
+    FAIL() << "no error";
+  } catch (const gecco::ConfigError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.key(), "terms[1].name");
+    EXPECT_NE(std::string(e.what()).find("bad_layout.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("base_lin_acc"), std::string::npos);
+  }
+}
+
+TEST(PolicyErrors, JointOrderNamingAnUnknownJointIsRefused) {
+  const auto robot = anymalConfig();
+  std::string order = "[LF_HAA, LH_HAA, RF_HAA, RH_HAA, LF_HFE, LH_HFE, RF_HFE, RH_HFE, LF_KFE, LH_KFE, RF_KFE, XX_KNEE]";
+  const auto f = writePolicyFile("bad_joints", "kind: test_constant\nlayout: " +
+                                                   layoutPath("isaaclab_velocity_flat_48") +
+                                                   "\njoint_order: " + order + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicy(f, robot); });
+  EXPECT_NE(msg.find("XX_KNEE"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad_joints.yaml"), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, UnknownKeysAndKindsAreConfigErrors) {
+  const auto f1 = writePolicyFile("bad_key", "kind: onnx\nchekpoint: x.onnx\nlayout: x.yaml\n");
+  const std::string m1 = expectError([&] { gp::loadPolicySpec(f1); });
+  EXPECT_NE(m1.find("chekpoint"), std::string::npos) << m1;
+  const auto f2 = writePolicyFile("bad_kind", "kind: tensorflow\nlayout: x.yaml\n");
+  const std::string m2 = expectError([&] { gp::loadPolicySpec(f2); });
+  EXPECT_NE(m2.find("tensorflow"), std::string::npos) << m2;
+}
+
+TEST(PolicyErrors, LayoutSizeThatDisagreesWithTheRobotIsRefused) {
+  const auto layout = outDir() / "short_joints.yaml";
+  gp::testing::writeText(layout, "terms:\n  - {name: joint_pos_rel, size: 11}\n");
+  const auto spec = gp::loadObservationLayout(layout);
+  try {
+    gp::ObservationBuilder b(spec, anymalConfig());
+    FAIL() << "no error";
+  } catch (const gecco::ConfigError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find("12"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Invalid actions and registered kinds
+
+TEST(PolicyKinds, TestConstantKindReturnsNanOnChosenRowsAndAllFiniteFlagsThem) {
+  const auto f = writePolicyFile("nan_rows", "kind: test_constant\nlayout: " +
+                                                 layoutPath("isaaclab_velocity_flat_48") +
+                                                 "\nparams: {value: 0.25, nan_rows: [1], inf_rows: [3]}\n");
+  auto lp = gp::loadPolicy(f, anymalConfig());
+  MatX obs = MatX::Zero(4, 48), a;
+  lp.policy->act(obs, a);
+  const auto ok = gp::finiteRows(a);
+  EXPECT_EQ(ok, (std::vector<bool>{true, false, true, false}));
+  EXPECT_TRUE(gp::allFinite(a.row(0)));
+  EXPECT_DOUBLE_EQ(a(2, 5), 0.25);
+}
+
+TEST(PolicyKinds, RegisteredKindIsCreatedFromItsPolicyFile) {
+  struct Echo : gp::Policy {
+    int n;
+    explicit Echo(int n_) : n(n_) {}
+    int inputSize() const override { return n; }
+    int outputSize() const override { return 12; }
+    int maxBatch() const override { return 4; }
+    void act(const MatX& obs, MatX& a) override { a = obs.leftCols(12); }
+    std::unique_ptr<gp::Policy> clone() const override { return std::make_unique<Echo>(*this); }
+    std::string describe() const override { return "echo"; }
+  };
+  gp::registerPolicyKind("echo_test", [](const gp::PolicySpec& s, const robot::RobotConfig&) {
+    if (s.params) s.params->allowKeys({"gain"});
+    return std::unique_ptr<gp::Policy>(std::make_unique<Echo>(s.layout.size()));
+  });
+  EXPECT_TRUE(gp::hasPolicyKind("echo_test"));
+  EXPECT_THROW(gp::registerPolicyKind("onnx", nullptr), gecco::Error);
+  const auto f = writePolicyFile("echo", "kind: echo_test\ncommand: contact_plan\nlayout: " +
+                                             layoutPath("gecco_actor_77") + "\nparams: {gain: 2}\n");
+  auto lp = gp::loadPolicy(f, anymalConfig());
+  EXPECT_EQ(lp.policy->describe(), "echo");
+  EXPECT_EQ(lp.spec.command, gp::CommandKind::ContactPlan);
+  const auto bad = writePolicyFile("echo_bad", "kind: echo_test\nlayout: " + layoutPath("gecco_actor_77") +
+                                                   "\nparams: {gian: 2}\n");
+  EXPECT_THROW(gp::loadPolicy(bad, anymalConfig()), gecco::ConfigError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Action maps
+
+TEST(ActionMap, ReordersByNameScalesOffsetsAndClipsTheRawAction) {
+  const auto robot = anymalConfig();
+  // A checkpoint listing joints leg by leg (URDF order).
+  const std::vector<std::string> ckpt = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                                         "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+  const auto map = gp::mapByName(ckpt, robot.joint_order, "test");
+  // LF_HFE is robot index 4, RH_KFE robot index 11.
+  EXPECT_EQ(map[1], 4);
+  EXPECT_EQ(map[11], 11);
+  EXPECT_EQ(map[6], 1);
+  VecX offset(12);
+  for (int i = 0; i < 12; ++i) offset[i] = robot.default_joint_pos[map[i]];
+  gp::ActionMap am(VecX::Constant(12, 0.5), offset, map, -1.0, 1.0);
+  VecX a = VecX::Zero(12), q(12);
+  a[1] = 0.2;   // LF_HFE
+  a[6] = 3.0;   // LH_HAA, clipped to 1
+  a[8] = -0.4;  // LH_KFE
+  am.apply(a, q);
+  EXPECT_DOUBLE_EQ(q[4], 0.4 + 0.1);
+  EXPECT_DOUBLE_EQ(q[1], 0.0 + 0.5);
+  EXPECT_DOUBLE_EQ(q[9], 0.8 - 0.2);
+  EXPECT_DOUBLE_EQ(q[0], 0.0);
+  EXPECT_DOUBLE_EQ(q[10], -0.8);
+  EXPECT_THROW(gp::mapByName({"LF_HAA"}, robot.joint_order, "short"), gecco::Error);
+  EXPECT_THROW(gp::mapByName(std::vector<std::string>(12, "LF_HAA"), robot.joint_order, "dup"),
+               gecco::Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command line
+
+namespace {
+
+int runCli(const std::string& args, std::string* out) {
+  const std::string cmd = "GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' '" +
+                          std::string(GECCO_BENCH_EXE) + "' " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  out->clear();
+  while (std::fgets(buf, sizeof buf, p)) *out += buf;
+  const int st = pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+}  // namespace
+
+TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
+  std::string out;
+  const int rc = runCli("policy check '" + kFlatPolicy.string() + "'", &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("OK: 6 reference cases"), std::string::npos) << out;
+}
+
+TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {
+  std::string out;
+  const int rc = runCli("policy info '" + kFlatPolicy.string() + "'", &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("[ 36,  48) last_action"), std::string::npos) << out;
+  EXPECT_NE(out.find("action  5 LH_HFE   -> robot joint  5 LH_HFE"), std::string::npos) << out;
+  EXPECT_NE(out.find("checked sizes: 48 observation values -> 12 actions"), std::string::npos) << out;
+}
+
+TEST(PolicyCli, BadPolicyFileExitsWithOneClearMessage) {
+  const auto f = writePolicyFile("cli_bad", "kind: onnx\ncheckpoint: nowhere.onnx\nlayout: " +
+                                                layoutPath("isaaclab_velocity_flat_48") + "\n");
+  std::string out;
+  const int rc = runCli("policy check '" + f.string() + "'", &out);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("nowhere.onnx: checkpoint not found"), std::string::npos) << out;
+}
