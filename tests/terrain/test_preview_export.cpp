@@ -1,0 +1,178 @@
+// Previews (written into the build tree for a look), mesh export round trips, and the CLI.
+#include <gtest/gtest.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "gecco/core/error.hpp"
+#include "gecco/terrain/export.hpp"
+#include "gecco/terrain/preview.hpp"
+#include "gecco/terrain/terrain.hpp"
+
+using namespace gecco;
+using namespace gecco::terrain;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path outDir(const std::string& sub) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / sub;
+  fs::create_directories(d);
+  return d;
+}
+
+Terrain make(const std::string& name, std::uint32_t trial = 0) {
+  return generate(loadTerrainSpec(name), TrialKey{1, name, 0, trial});
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(TerrainPreview, EverySuiteTerrainRendersWithCourseGoalAndPits) {
+  const fs::path dir = outDir("terrain_previews");
+  for (const auto& name : terrainNames()) {
+    const Terrain t = make(name);
+    PreviewCanvas c(t);
+    const RgbImage& img = c.image();
+    ASSERT_GT(img.width, 500) << name;
+    ASSERT_EQ(img.pixels.size(), 3u * img.width * img.height);
+    // The goal line is red at x = 5 m, away from the text.
+    const Vec2 g = c.toPixel(Vec2(5.0, -0.3));
+    const Rgb red = img.at(static_cast<int>(g.x()), static_cast<int>(g.y()));
+    EXPECT_GT(red.r, 200) << name;
+    EXPECT_LT(red.g, 60) << name;
+    // Beside the course (0.2 m outside the platforms) the pit shows in its dark hatch, not a height colour.
+    const Vec2 pit = c.toPixel(Vec2(3.03, t.course.half_width + 0.2));
+    const Rgb pp = img.at(static_cast<int>(pit.x()), static_cast<int>(pit.y()));
+    EXPECT_LE(std::max({pp.r, pp.g, pp.b}), 70) << name;
+    // A drawing callers can use, at a known pixel.
+    c.drawCircle(Vec2(1.0, 0.5), 0.05, Rgb{255, 0, 255});
+    const Vec2 d = c.toPixel(Vec2(1.0, 0.5));
+    const Rgb dot = c.image().at(static_cast<int>(std::lround(d.x())), static_cast<int>(std::lround(d.y())));
+    EXPECT_EQ(dot.r, 255);
+    EXPECT_EQ(dot.g, 0);
+    EXPECT_EQ(dot.b, 255);
+    writePreviewPng(t, dir / (name + ".png"));
+    EXPECT_GT(fs::file_size(dir / (name + ".png")), 1000u) << name;
+  }
+}
+
+TEST(TerrainPreview, StairsColourRisesWithHeight) {
+  // Viridis runs dark blue (low) to yellow (high): a higher step is brighter in green.
+  const Terrain t = make("stairs_up");
+  PreviewCanvas c(t);
+  auto green = [&](double x) {
+    const Vec2 p = c.toPixel(Vec2(x, 0.5));
+    return c.image().at(static_cast<int>(p.x()), static_cast<int>(p.y())).g;
+  };
+  EXPECT_LT(green(0.9), green(2.9));
+  EXPECT_LT(green(2.9), green(4.9));
+}
+
+TEST(TerrainExport, ObjRoundTripKeepsVerticesTrianglesAndBounds) {
+  for (const char* name : {"stepping_stones", "rough", "slope_up"}) {
+    const Terrain t = make(name, 4);
+    const auto meshes = toTriangleMeshes(t.geometry);
+    std::size_t nv = 0, nt = 0;
+    Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+    for (const auto& m : meshes) {
+      nv += m.vertices.size();
+      nt += m.triangles.size();
+      for (const auto& v : m.vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+    }
+    // Independent counts: 8 vertices and 12 triangles per box; nx*ny and 2(nx-1)(ny-1) per field.
+    std::size_t ev = 8 * t.geometry.boxes.size(), et = 12 * t.geometry.boxes.size();
+    for (const auto& f : t.geometry.heightfields) {
+      ev += static_cast<std::size_t>(f.nx) * f.ny;
+      et += 2 * static_cast<std::size_t>(f.nx - 1) * (f.ny - 1);
+    }
+    EXPECT_EQ(nv, ev);
+    EXPECT_EQ(nt, et);
+
+    const fs::path p = outDir("terrain_export") / (std::string(name) + ".obj");
+    exportMesh(t.geometry, p, meshFormatFromPath(p));
+    Assimp::Importer imp;
+    const aiScene* s = imp.ReadFile(p.string(), aiProcess_JoinIdenticalVertices);
+    ASSERT_NE(s, nullptr) << imp.GetErrorString();
+    std::size_t iv = 0, it = 0;
+    Vec3 ilo = Vec3::Constant(1e9), ihi = Vec3::Constant(-1e9);
+    for (unsigned i = 0; i < s->mNumMeshes; ++i) {
+      const aiMesh* m = s->mMeshes[i];
+      iv += m->mNumVertices;
+      it += m->mNumFaces;
+      for (unsigned k = 0; k < m->mNumVertices; ++k) {
+        const Vec3 v(m->mVertices[k].x, m->mVertices[k].y, m->mVertices[k].z);
+        ilo = ilo.cwiseMin(v);
+        ihi = ihi.cwiseMax(v);
+      }
+    }
+    EXPECT_EQ(s->mNumMeshes, meshes.size()) << name;
+    EXPECT_EQ(iv, ev) << name;
+    EXPECT_EQ(it, et) << name;
+    EXPECT_TRUE(ilo.isApprox(lo, 1e-5)) << name << " " << ilo.transpose() << " vs " << lo.transpose();
+    EXPECT_TRUE(ihi.isApprox(hi, 1e-5)) << name << " " << ihi.transpose() << " vs " << hi.transpose();
+  }
+}
+
+TEST(TerrainExport, EveryFormatWritesAFileAssimpReadsBack) {
+  const Terrain t = make("stairs_up");
+  for (const char* ext : {".stl", ".ply", ".glb"}) {
+    const fs::path p = outDir("terrain_export") / (std::string("stairs_up") + ext);
+    exportMesh(t.geometry, p, meshFormatFromPath(p));
+    Assimp::Importer imp;
+    const aiScene* s = imp.ReadFile(p.string(), 0);
+    ASSERT_NE(s, nullptr) << ext << ": " << imp.GetErrorString();
+    std::size_t faces = 0;
+    for (unsigned i = 0; i < s->mNumMeshes; ++i) faces += s->mMeshes[i]->mNumFaces;
+    EXPECT_EQ(faces, 12 * t.geometry.boxes.size()) << ext;
+  }
+  EXPECT_THROW(meshFormatFromPath("terrain.fbx"), Error);
+}
+
+TEST(TerrainCli, ListNamesTheSuiteAndPreviewWritesAPng) {
+  const fs::path dir = outDir("terrain_cli");
+  const fs::path out = dir / "list.txt";
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain list > \"" + out.string() + "\" 2>&1").c_str()), 0);
+  const std::string text = slurp(out);
+  for (const char* n : {"stairs_up", "stepping_stones_easy", "narrow_beam", "rough"})
+    EXPECT_NE(text.find(n), std::string::npos) << text;
+  const fs::path png = dir / "beam.png";
+  fs::remove(png);
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain preview narrow_beam --seed 3 --png \"" +
+                         png.string() + "\" > /dev/null 2>&1").c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(png));
+  const fs::path obj = dir / "beam.obj";
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain export narrow_beam --seed 3 --trial 2 --out \"" +
+                         obj.string() + "\" > /dev/null 2>&1").c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(obj));
+}
+
+TEST(TerrainCli, PreviewOfAnUnknownTerrainExitsNonZeroNamingIt) {
+  const fs::path err = outDir("terrain_cli") / "bad_stderr.txt";
+  const int status = std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain preview no_such_terrain --seed 1 --png " +
+                                  (outDir("terrain_cli") / "x.png").string() + " > /dev/null 2> \"" + err.string() + "\"")
+                                     .c_str());
+  ASSERT_NE(status, -1);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  const std::string text = slurp(err);
+  EXPECT_NE(text.find("unknown terrain 'no_such_terrain'"), std::string::npos) << text;
+}
