@@ -32,6 +32,7 @@ struct CompareArgs {
   double tolerance = 0.05;
   double alpha = 0.05;
   std::string markdown_out;
+  std::vector<std::string> policies;
 };
 
 gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
@@ -76,11 +77,13 @@ gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
                   "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
       ->capture_default_str();
   cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
+  cmd->add_option("--policy", args->policies,
+                  "Judge only this policy's cells (repeatable; default: every cell of the reference)");
   cmd->add_option("--markdown", args->markdown_out, "Also write the verdict to this file (e.g. for a CI comment)");
   cmd->callback([args] {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand = report::loadSummary(args->candidate);
-    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha});
+    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha, args->policies});
     const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
     std::printf("%s", md.c_str());
     if (!args->markdown_out.empty()) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gecco/core/error.hpp"
@@ -33,9 +34,16 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
   if (ref.suite_name != cand.suite_name)
     throw Error("the reference is a summary of suite '" + ref.suite_name + "' but the candidate ran suite '" +
                 cand.suite_name + "'; compare runs of the same suite");
+  for (const auto& p : opt.policies)
+    if (std::find(ref.policies.begin(), ref.policies.end(), p) == ref.policies.end())
+      throw Error("--policy '" + p + "': the reference has no policy of that name");
+  auto gated = [&](const std::string& policy) {
+    return opt.policies.empty() || std::find(opt.policies.begin(), opt.policies.end(), policy) != opt.policies.end();
+  };
   std::string missing;
   for (const auto& rc : ref.cells)
-    if (!cand.find(rc.terrain, rc.policy)) missing += (missing.empty() ? "" : ", ") + rc.terrain + "/" + rc.policy;
+    if (gated(rc.policy) && !cand.find(rc.terrain, rc.policy))
+      missing += (missing.empty() ? "" : ", ") + rc.terrain + "/" + rc.policy;
   if (!missing.empty())
     throw Error("the candidate has no trials for reference cell(s) " + missing +
                 "; run the same terrains and policies (and a complete run) before gating");
@@ -47,11 +55,15 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
     r.notes.push_back("The suite digests differ (reference `" + ref.suite_digest + "`, candidate `" +
                       cand.suite_digest + "`): expected when the candidate swaps a policy checkpoint; trials are "
                       "still paired by trial key.");
+  if (cand.expected_trials > 0 && cand.total_trials < cand.expected_trials)
+    r.notes.push_back(fmt::format("The candidate run is incomplete ({} of {} trials): it is judged on the trials it "
+                                  "has.", cand.total_trials, cand.expected_trials));
   for (const auto& cc : cand.cells)
-    if (!ref.find(cc.terrain, cc.policy)) r.untested.push_back(cc.terrain + "/" + cc.policy);
+    if (!ref.find(cc.terrain, cc.policy) || !gated(cc.policy)) r.untested.push_back(cc.terrain + "/" + cc.policy);
 
   bool any_unpaired = false;
   for (const auto& rc : ref.cells) {
+    if (!gated(rc.policy)) continue;
     const CellSummary& cc = *cand.find(rc.terrain, rc.policy);
     CellComparison x;
     x.terrain = rc.terrain;

@@ -127,7 +127,7 @@ TEST(Gate, PolicyThatLoses30PercentOnOneTerrainIsFlagged) {
                                                       std::uint32_t k) {
                                    return t == "narrow_beam" && p == "gecco" && (s * 7 + k) % 10 < 3;
                                  }));
-  const GateResult r = compareSummaries(ref, weak, {0.05, 0.05});
+  const GateResult r = compareSummaries(ref, weak, {0.05, 0.05, {}});
   EXPECT_TRUE(r.regression());
   EXPECT_EQ(r.regressions(), 1);
   for (const auto& c : r.cells) {
@@ -148,28 +148,28 @@ TEST(Gate, PolicyThatLoses30PercentOnOneTerrainIsFlagged) {
 TEST(Gate, RegressionNeedsBothALargeDropAndSignificance) {
   // 20 trials, reference all pass. 6 lost: drop 30 pp, McNemar p = 2 / 2^6 = 0.03125 < 0.05.
   auto [r6, c6] = pairTable(14, 6, 0, 0);
-  auto g6 = compareSummaries(r6, c6, {0.05, 0.05});
+  auto g6 = compareSummaries(r6, c6, {0.05, 0.05, {}});
   EXPECT_EQ(g6.cells[0].verdict, Verdict::Regression);
   EXPECT_NEAR(g6.cells[0].p, 0.03125, 1e-15);
   // 5 lost: drop 25 pp but p = 2 / 2^5 = 0.0625: not significant, so not a regression.
   auto [r5, c5] = pairTable(15, 5, 0, 0);
-  auto g5 = compareSummaries(r5, c5, {0.05, 0.05});
+  auto g5 = compareSummaries(r5, c5, {0.05, 0.05, {}});
   EXPECT_EQ(g5.cells[0].verdict, Verdict::Ok);
   EXPECT_NEAR(g5.cells[0].p, 0.0625, 1e-15);
   // 1000 trials, 40 lost: p is tiny but the drop (4 pp) is within the 5 pp tolerance.
   auto [r40, c40] = pairTable(900, 40, 0, 60);
-  auto g40 = compareSummaries(r40, c40, {0.05, 0.05});
+  auto g40 = compareSummaries(r40, c40, {0.05, 0.05, {}});
   EXPECT_EQ(g40.cells[0].verdict, Verdict::Ok);
   EXPECT_LT(g40.cells[0].p, 1e-10);
-  EXPECT_EQ(compareSummaries(r40, c40, {0.03, 0.05}).cells[0].verdict, Verdict::Regression);
+  EXPECT_EQ(compareSummaries(r40, c40, {0.03, 0.05, {}}).cells[0].verdict, Verdict::Regression);
   // Discordant pairs both ways: b = 9, c = 1 on 10 -> delta -40 pp, p = 22 / 1024.
   auto [rm, cm] = pairTable(0, 9, 1, 0);
-  auto gm = compareSummaries(rm, cm, {0.05, 0.05});
+  auto gm = compareSummaries(rm, cm, {0.05, 0.05, {}});
   EXPECT_NEAR(gm.cells[0].delta, -0.8, 1e-12);
   EXPECT_NEAR(gm.cells[0].p, 22.0 / 1024.0, 1e-15);
   EXPECT_EQ(gm.cells[0].verdict, Verdict::Regression);
   // The mirror image is an improvement, which never fails the gate.
-  auto gi = compareSummaries(cm, rm, {0.05, 0.05});
+  auto gi = compareSummaries(cm, rm, {0.05, 0.05, {}});
   EXPECT_EQ(gi.cells[0].verdict, Verdict::Improvement);
   EXPECT_FALSE(gi.regression());
 }
@@ -204,13 +204,13 @@ TEST(Gate, BadInputIsRefused) {
   h2.suite_name = "other";
   EXPECT_NE(errorOf([&] { compareSummaries(ref, summarize(h2, gateTrials(h2, noFail)), {}); }).find("suite 'other'"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05}); }).find("--tolerance"), std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0}); }).find("--alpha"), std::string::npos);
+  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05, {}}); }).find("--tolerance"), std::string::npos);
+  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0, {}}); }).find("--alpha"), std::string::npos);
 }
 
 TEST(Gate, MarkdownVerdictListsEveryCell) {
   auto [r6, c6] = pairTable(14, 6, 0, 0);
-  const GateResult g = compareSummaries(r6, c6, {0.05, 0.05});
+  const GateResult g = compareSummaries(r6, c6, {0.05, 0.05, {}});
   const std::string md = gateMarkdown(g, "ref.json", r6, "run/", c6);
   EXPECT_NE(md.find("FAIL (1 of 1 cells regressed)"), std::string::npos) << md;
   EXPECT_NE(md.find("| flat | p | 100.0 % | 70.0 % | -30.0 pp | 20 | 6 | 0 | 0.0312 | **REGRESSION** |"),
@@ -340,4 +340,40 @@ TEST(MergeCli, JoinsShardsAndRefusesMismatchedOnes) {
   r = cli("merge " + parts[0] + " " + parts[1] + " " + parts[2] + " --out " + (base / "a_file" / "sub").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("cannot create output folder"), std::string::npos) << r.out;
+}
+
+TEST(Gate, IncompleteCandidateIsJudgedOnItsSharedTrialsAndSaysSo) {
+  const auto h = gateHeader(100);
+  const Summary ref = summarize(h, gateTrials(h, noFail));
+  auto two_seeds = gateTrials(h, noFail);
+  two_seeds.erase(std::remove_if(two_seeds.begin(), two_seeds.end(),
+                                 [](const eval::TrialResult& t) { return t.seed_index == 2; }),
+                  two_seeds.end());
+  const Summary cand = summarize(h, two_seeds);
+  const GateResult r = compareSummaries(ref, cand, {});
+  EXPECT_EQ(r.cells[0].shared, 200);
+  const std::string md = gateMarkdown(r, "ref", ref, "cand", cand);
+  EXPECT_NE(md.find("incomplete (800 of 1200 trials)"), std::string::npos) << md;
+  EXPECT_NE(md.find("stairs_up/gecco: paired on the 200 trials both runs share"), std::string::npos) << md;
+}
+
+TEST(Gate, PolicyOptionGatesOneCheckpointAgainstAReferenceOfSeveral) {
+  const auto h = gateHeader(20);
+  const Summary ref = summarize(h, gateTrials(h, noFail));
+  auto only_gecco = gateTrials(h, noFail);
+  only_gecco.erase(std::remove_if(only_gecco.begin(), only_gecco.end(),
+                                  [](const eval::TrialResult& t) { return t.policy != "gecco"; }),
+                   only_gecco.end());
+  auto h1 = h;
+  h1.policies = {"gecco"};
+  const Summary cand = summarize(h1, only_gecco);
+  EXPECT_THROW(compareSummaries(ref, cand, {}), gecco::Error);  // baseline cells missing
+  GateOptions opt;
+  opt.policies = {"gecco"};
+  const GateResult r = compareSummaries(ref, cand, opt);
+  ASSERT_EQ(r.cells.size(), 2u);
+  EXPECT_EQ(r.cells[0].policy, "gecco");
+  EXPECT_FALSE(r.regression());
+  opt.policies = {"nonexistent"};
+  EXPECT_NE(errorOf([&] { compareSummaries(ref, cand, opt); }).find("--policy 'nonexistent'"), std::string::npos);
 }

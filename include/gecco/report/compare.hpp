@@ -12,7 +12,7 @@
 //  - A cell REGRESSES when -delta > tolerance AND p < alpha: the drop must be both larger than the
 //    tolerance and statistically significant. It IMPROVES on the mirror condition; otherwise OK.
 // Bad input (gecco::Error; the CLI exits 2): different suite names, reference cells the candidate
-// lacks, tolerance or alpha out of range.
+// lacks, a --policy the reference lacks, tolerance or alpha out of range.
 #include <string>
 #include <vector>
 
@@ -23,6 +23,9 @@ namespace gecco::report {
 struct GateOptions {
   double tolerance = 0.05;  ///< largest allowed drop of the success rate (fraction: 0.05 = 5 points)
   double alpha = 0.05;      ///< significance level of the test
+  /// Judge only the cells of these policies (empty: every reference cell). For gating one new
+  /// checkpoint run under a reference policy's name against a reference summary of several.
+  std::vector<std::string> policies;
 };
 
 enum class Verdict { Ok, Regression, Improvement };
