@@ -130,7 +130,8 @@ ContactPlan planEvaluation(const terrain::Course& course, const FootholdProjecto
         for (int ii : phase) {
           const auto i = static_cast<std::size_t>(ii);
           if (next[i] == foothold[i]) continue;
-          const double d = (next[i] + Vec3(0, 0, P.contact_height) - b.p_W).norm();
+          const Vec3 off = next[i] + Vec3(0, 0, P.contact_height) - b.p_W;
+          const double d = P.body_distance_horizontal ? std::hypot(off.x(), off.y()) : off.norm();
           if (d >= P.max_body_distance && d > worst) worst = d, wi = i;
         }
         if (wi == nf) break;

@@ -15,8 +15,8 @@
 //   a 0.25 m stair tread keeps its footholds 0.05 m from both the nosing and the next riser.
 // - A foothold is projected onto the nearest horizontal surface (SurfaceMap::nearestFoothold) within
 //   `search_radius` of its nominal place; a projection that lands in a pit, steps more than
-//   `max_step_height` up or down, moves the foot backwards, or ends >= 1 m from the stage's base
-//   target is dropped: the foot keeps its previous foothold for that stage, and its next step
+//   `max_step_height` up or down, moves the foot backwards, or ends >= 1 m (horizontally, see
+//   body_distance_horizontal) from the stage's base target is dropped: the foot keeps its previous foothold for that stage, and its next step
 //   aims one step further (so it catches up). Stages that change nothing are merged away.
 // - The base target of a stage sits at the mean progress of the feet along the course,
 //   `base_height` above the mean foothold height.
@@ -70,6 +70,11 @@ struct EvaluationPlannerParams {
   double search_radius = 0.3;     ///< m, how far a foothold may move from its nominal place
   double max_step_height = 0.3;   ///< m, largest height change between a foot's footholds
   double max_body_distance = 1.0; ///< m, contacts at or beyond this from the base target are dropped
+  /// Measure that distance horizontally (default): the base target's height is only a model (mean
+  /// foothold + base_height * cos(pitch)), and on the paper's 0.20/0.25 m stairs (38.7 deg) the
+  /// leading fore foot going down lies ~0.9 m below it: a 3-D test would drop every such step and
+  /// stall the plan. false: the 3-D distance, as the training-style sampler uses it.
+  bool body_distance_horizontal = true;
   double merge_distance = 1.0;    ///< m, travel over which a start offset converges to the course line
   double beyond_goal = 0.5;       ///< m, the last base target lies this far past the goal
 };
