@@ -50,7 +50,6 @@ bool refill(Shared& sh, PolicyQueue& q, Slot& slot) {
 }
 
 void runQueue(Shared& sh, PolicyQueue& q, int batch) {
-  std::unique_ptr<BatchPolicy> policy;
   std::vector<Slot> slots(static_cast<std::size_t>(batch));
   std::vector<int> fresh;
   for (int s = 0; s < batch; ++s) {
@@ -58,36 +57,44 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
     fresh.push_back(s);
   }
   if (fresh.empty()) return;
-  policy = sh.factory->makePolicy(q.policy_index);
+  // Rows of the policy batch ARE slots, for the whole queue: policies that keep per-environment
+  // state (recurrent networks, reference controllers) key it by row, so a trial keeps its row from
+  // start to end. A slot whose trial ended and that has no new one is fed a copy of a live row and
+  // its output is ignored (only at the tail of a queue).
+  const int rows = static_cast<int>(fresh.size());
+  std::unique_ptr<BatchPolicy> policy = sh.factory->makePolicy(q.policy_index);
 
   const int n_obs = slots[0].env->observationSize();
-  MatX obs, actions;
+  MatX obs(rows, n_obs), actions;
   VecX row(n_obs);
-  std::vector<int> active;  // slot index of each row of this step's batch
+  std::vector<const policy::ObservationContext*> contexts(static_cast<std::size_t>(rows));
   while (!sh.stopping()) {
-    active.clear();
-    for (int s = 0; s < batch; ++s)
-      if (slots[s].env) active.push_back(s);
-    if (active.empty()) break;
-    // Rows follow slot order; the policy is told which rows start new trials. A policy whose rows
-    // are independent (every policy here) gives each trial the same actions whatever its row.
+    int live = -1;
+    for (int s = 0; s < rows; ++s)
+      if (slots[s].env) live = s;
+    if (live < 0) break;
     if (!fresh.empty()) {
-      std::vector<int> rows;
-      for (int s : fresh)
-        for (std::size_t r = 0; r < active.size(); ++r)
-          if (active[r] == s) rows.push_back(static_cast<int>(r));
-      policy->reset(rows);
+      policy->reset(fresh);
       fresh.clear();
     }
-    obs.resize(static_cast<Eigen::Index>(active.size()), n_obs);
-    for (std::size_t r = 0; r < active.size(); ++r) {
-      slots[active[r]].env->observe(row);
-      obs.row(static_cast<Eigen::Index>(r)) = row.transpose();
+    for (int s = 0; s < rows; ++s) {
+      if (slots[s].env) {
+        slots[s].env->observe(row);
+        obs.row(s) = row.transpose();
+        contexts[s] = slots[s].env->context();
+      }
     }
-    policy->act(obs, actions);
-    for (std::size_t r = 0; r < active.size(); ++r) {
-      Slot& slot = slots[active[r]];
-      slot.env->act(actions.row(static_cast<Eigen::Index>(r)).transpose());
+    for (int s = 0; s < rows; ++s) {
+      if (!slots[s].env) {
+        obs.row(s) = obs.row(live);
+        contexts[s] = contexts[live];
+      }
+    }
+    policy->act(obs, contexts, actions);
+    for (int s = 0; s < rows; ++s) {
+      Slot& slot = slots[s];
+      if (!slot.env) continue;
+      slot.env->act(actions.row(s).transpose());
       if (slot.env->done()) {
         TrialResult res = slot.env->result();
         {
@@ -95,7 +102,7 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
           sh.results[slot.position] = res;
           if (sh.options->on_result) sh.options->on_result(res);
         }
-        if (refill(sh, q, slot)) fresh.push_back(active[r]);
+        if (refill(sh, q, slot)) fresh.push_back(s);
       }
     }
   }

@@ -8,6 +8,7 @@
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/terrain/terrain.hpp"
 
 namespace gecco::eval {
 namespace fs = std::filesystem;
@@ -30,7 +31,11 @@ std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
     return resolveSuitePath(at, spec).string();
   }
   const fs::path named = findProjectFile(fs::path("terrains") / (spec + ".yaml"));
-  if (!fs::exists(named)) at.fail("unknown terrain '" + spec + "' (no terrains/" + spec + ".yaml)");
+  if (!fs::exists(named)) {
+    std::string known;
+    for (const auto& n : terrain::terrainNames()) known += (known.empty() ? "" : ", ") + n;
+    at.fail("unknown terrain '" + spec + "' (no terrains/" + spec + ".yaml; known: " + known + ")");
+  }
   return named.string();
 }
 
@@ -45,7 +50,7 @@ Suite loadSuite(const fs::path& file) {
   const ConfigNode cfg = ConfigNode::loadFile(file);
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
                  "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
-                 "out_of_course_margin", "batch_size", "solver_iterations"});
+                 "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command"});
   Suite s;
   s.file = file;
   s.name = cfg.getString("name");
@@ -62,6 +67,36 @@ Suite loadSuite(const fs::path& file) {
   s.out_of_course_margin = cfg.getDouble("out_of_course_margin", 1.0, 0.0, 100.0);
   s.batch_size = static_cast<int>(cfg.getInt("batch_size", 16, 1, 4096));
   s.solver_iterations = static_cast<int>(cfg.getInt("solver_iterations", -1, -1, 1000));
+
+  if (auto p = cfg.find("planner")) {
+    p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
+                  "initial_duration", "edge_margin", "base_height", "radius"});
+    auto& pl = s.planner;
+    if (p->has("gait")) {
+      try {
+        pl.gait = plan::gaitFromName(p->getString("gait"));
+      } catch (const Error& e) {
+        p->at("gait").fail(e.what());
+      }
+    }
+    pl.step_length_min = p->getDouble("step_length_min", pl.step_length_min, 0.01, 1.0);
+    pl.step_length_max = p->getDouble("step_length_max", pl.step_length_max, pl.step_length_min, 1.0);
+    pl.stance_width = p->getDouble("stance_width", pl.stance_width, 0.0, 1.0);
+    pl.duration = static_cast<int>(p->getInt("duration", pl.duration, 1, 1000));
+    pl.initial_duration = static_cast<int>(p->getInt("initial_duration", pl.initial_duration, 1, 10000));
+    pl.edge_margin = p->getDouble("edge_margin", pl.edge_margin, 0.0, 0.5);
+    pl.base_height = p->getDouble("base_height", pl.base_height, 0.1, 2.0);
+    pl.radius = p->getDouble("radius", pl.radius, 0.001, 1.0);
+  }
+  if (auto c = cfg.find("velocity_command")) {
+    c->allowKeys({"speed", "heading_stiffness", "max_yaw_rate", "lateral_gain", "max_lateral_speed"});
+    auto& cm = s.command;
+    cm.speed = c->getDouble("speed", cm.speed, -5.0, 5.0);
+    cm.heading_stiffness = c->getDouble("heading_stiffness", cm.heading_stiffness, 0.0, 100.0);
+    cm.max_yaw_rate = c->getDouble("max_yaw_rate", cm.max_yaw_rate, 0.0, 100.0);
+    cm.lateral_gain = c->getDouble("lateral_gain", cm.lateral_gain, 0.0, 100.0);
+    cm.max_lateral_speed = c->getDouble("max_lateral_speed", cm.max_lateral_speed, 0.0, 10.0);
+  }
 
   const ConfigNode terrains = cfg.at("terrains");
   if (!terrains.isSequence() || terrains.size() == 0) terrains.fail("expected a non-empty list of terrains");
@@ -141,6 +176,16 @@ std::string Suite::canonicalText() const {
       "out_of_course_margin: {:.17g}\nsolver_iterations: {}\nrobot: {}\n",
       name, seed, num_seeds, trials_per_seed, success_distance, time_limit, stall_time, start_xy_jitter,
       start_yaw_jitter, out_of_course_margin, solver_iterations, fileDigest(robot));
+  s += fmt::format(
+      "planner: {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} "
+      "{:.17g}\n",
+      plan::gaitName(planner.gait), planner.step_length_min, planner.step_length_max, planner.stance_width,
+      planner.stance_length, planner.base_height, planner.duration, planner.initial_duration,
+      planner.edge_margin, planner.search_radius, planner.max_step_height, planner.max_body_distance,
+      planner.contact_height, planner.radius);
+  s += fmt::format("velocity_command: {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", command.speed,
+                   command.heading_stiffness, command.max_yaw_rate, command.lateral_gain,
+                   command.max_lateral_speed);
   s += "terrains:\n";
   for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
   s += "policies:\n";

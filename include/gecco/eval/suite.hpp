@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "gecco/core/rng.hpp"
+#include "gecco/plan/evaluation_planner.hpp"
+#include "gecco/plan/velocity_command.hpp"
 
 namespace gecco::eval {
 
@@ -39,6 +41,10 @@ struct Suite {
   double out_of_course_margin = 1.0;  ///< m beyond the course half-width that counts as "left the course"
   int batch_size = 16;              ///< environments stepped in lockstep per worker
   int solver_iterations = -1;       ///< physics override (-1: the World's default)
+  /// The fixed evaluation planner, the same for every trial (contact-plan policies).
+  plan::EvaluationPlannerParams planner;
+  /// The velocity command along the course (velocity-tracking policies).
+  plan::CourseCommandParams command;
 
   /// A digest of everything that changes results (canonical text of the resolved suite and the
   /// content of every file it names). Runs and shards of different digests never mix.

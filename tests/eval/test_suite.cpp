@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/eval/suite.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path writeSuite(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "suites";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string policyFile() {
+  const fs::path p = fs::path(GECCO_TEST_OUTPUT_DIR) / "suites" / "dummy_policy.yaml";
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << "kind: onnx\n";
+  return p.string();
+}
+
+std::string expectConfigError(const fs::path& p) {
+  try {
+    loadSuite(p);
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), p.string());
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for " << p;
+  return "";
+}
+}  // namespace
+
+TEST(Suite, ReadsCountsTerrainsAndPolicies) {
+  const auto p = writeSuite("ok.yaml", "name: t\nseed: 7\nseeds: 2\ntrials: 3\nterrains: [flat, stairs_up]\n"
+                                       "policies:\n  a: " + policyFile() + "\nplanner:\n  step_length_min: 0.16\n");
+  const Suite s = loadSuite(p);
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.num_seeds, 2);
+  EXPECT_EQ(s.trials_per_seed, 3);
+  ASSERT_EQ(s.terrains.size(), 2u);
+  EXPECT_EQ(s.terrains[1].name, "stairs_up");
+  ASSERT_EQ(s.policies.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.planner.step_length_min, 0.16);
+  EXPECT_EQ(enumerateTrials(s).size(), 2u * 1u * 2u * 3u);
+}
+
+TEST(Suite, UnknownTerrainIsAnErrorNamingIt) {
+  const auto p = writeSuite("bad_terrain.yaml", "name: t\nterrains: [flat, stairs_sideways]\npolicies:\n  a: " + policyFile() + "\n");
+  const std::string msg = expectConfigError(p);
+  EXPECT_NE(msg.find("stairs_sideways"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(":2:"), std::string::npos) << msg;
+}
+
+TEST(Suite, UnknownPolicyFileIsAnError) {
+  const auto p = writeSuite("bad_policy.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: no_such_policy.yaml\n");
+  const std::string msg = expectConfigError(p);
+  EXPECT_NE(msg.find("no_such_policy.yaml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("policies.a"), std::string::npos) << msg;
+}
+
+TEST(Suite, UnknownKeyAndBadRangeAreErrors) {
+  const std::string pol = policyFile();
+  EXPECT_NE(expectConfigError(writeSuite("k.yaml", "name: t\ntrails: 3\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"))
+                .find("trails"),
+            std::string::npos);
+  EXPECT_NE(expectConfigError(writeSuite("r.yaml", "name: t\ntrials: 0\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"))
+                .find("trials"),
+            std::string::npos);
+  EXPECT_NE(expectConfigError(writeSuite("g.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol +
+                                                       "\nplanner:\n  gait: moonwalk\n"))
+                .find("planner.gait"),
+            std::string::npos);
+}
+
+TEST(Suite, DigestChangesWithWhatChangesResultsOnly) {
+  const std::string pol = policyFile();
+  const Suite a = loadSuite(writeSuite("d1.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\nbatch_size: 4\n"));
+  const Suite b = loadSuite(writeSuite("d2.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\nbatch_size: 32\n"));
+  const Suite c = loadSuite(writeSuite("d3.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\ntrials: 9\n"));
+  EXPECT_EQ(a.digest(), b.digest());  // batch size never changes results
+  EXPECT_NE(a.digest(), c.digest());
+}
+
+TEST(Suite, CommandLineOverrides) {
+  const std::string pol = policyFile();
+  Suite s = loadSuite(writeSuite("o.yaml", "name: t\nterrains: [flat, stairs_up]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
+  SuiteOverrides o;
+  o.policies = {"b"};
+  o.terrains = {"narrow_beam"};
+  o.trials_per_seed = 2;
+  o.num_seeds = 1;
+  applyOverrides(s, o);
+  ASSERT_EQ(s.policies.size(), 1u);
+  EXPECT_EQ(s.policies[0].name, "b");
+  ASSERT_EQ(s.terrains.size(), 1u);
+  EXPECT_EQ(s.terrains[0].name, "narrow_beam");
+  EXPECT_EQ(enumerateTrials(s).size(), 2u);
+  SuiteOverrides bad;
+  bad.policies = {"zzz"};
+  EXPECT_THROW(applyOverrides(s, bad), Error);
+  SuiteOverrides bad_t;
+  bad_t.terrains = {"lava"};
+  EXPECT_THROW(applyOverrides(s, bad_t), Error);
+}
