@@ -1,0 +1,128 @@
+// gecco-bench plan show | check: the fixed evaluation planner (or a user's plan file) on a terrain.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "command.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/plan/evaluation_planner.hpp"
+#include "gecco/plan/plan_io.hpp"
+#include "gecco/terrain/preview.hpp"
+#include "gecco/terrain/terrain.hpp"
+
+namespace gecco::app {
+namespace {
+
+struct ShowArgs {
+  std::string terrain;
+  std::uint64_t seed = 0;
+  std::uint32_t seed_index = 0;
+  std::uint32_t trial = 0;
+  std::string png, json, yaml, plan_file, gait = "single_step";
+  double ppm = 150.0;
+  bool labels = true;
+};
+
+// Feet by leg: fore feet warm, hind feet cool; left darker, right lighter.
+terrain::Rgb footColor(const std::string& name) {
+  try {
+    const plan::FootRole r = plan::footRole(name);
+    if (r.fore) return r.left ? terrain::Rgb{200, 0, 0} : terrain::Rgb{255, 140, 0};
+    return r.left ? terrain::Rgb{0, 60, 220} : terrain::Rgb{0, 190, 220};
+  } catch (const Error&) {
+    return terrain::Rgb{255, 0, 255};
+  }
+}
+
+void show(const ShowArgs& a) {
+  const terrain::TerrainSpec spec = terrain::loadTerrainSpec(a.terrain);
+  const TrialKey key{a.seed, spec.name, a.seed_index, a.trial};
+  const terrain::Terrain tr = terrain::generate(spec, key);
+  plan::EvaluationPlannerParams params;
+  params.gait = plan::gaitFromName(a.gait);
+  plan::ContactPlan p;
+  std::string what;
+  if (!a.plan_file.empty()) {
+    p = plan::loadPlan(a.plan_file);
+    what = a.plan_file;
+  } else {
+    const double L = plan::drawStepLength(key, params);
+    p = plan::planEvaluation(tr.course, plan::SurfaceFootholds(tr.surface), L, params);
+    what = std::string("evaluation plan, ") + plan::gaitName(params.gait) + ", step " + std::to_string(L).substr(0, 5) + " m";
+  }
+  double reach = 0.0;
+  if (!p.stages.empty() && p.stages.back().base) reach = plan::courseProgress(tr.course, p.stages.back().base->p_W);
+  std::printf("%s (%s): %s: %zu stages, %zu feet, last base target %.3f m along the course\n", tr.name.c_str(),
+              key.str().c_str(), what.c_str(), p.stages.size(), p.numFeet(), reach);
+  if (!a.json.empty()) plan::savePlan(p, a.json);
+  if (!a.yaml.empty()) plan::savePlan(p, a.yaml);
+  if (a.png.empty()) return;
+
+  terrain::PreviewOptions o;
+  o.pixels_per_metre = a.ppm;
+  o.title = tr.name + " " + key.str() + ": " + what;
+  terrain::PreviewCanvas canvas(tr, o);
+  // Base targets as a white path, footholds as dots in the foot's colour with the stage that
+  // commands them (a foot that stays put is drawn once).
+  for (std::size_t s = 1; s < p.stages.size(); ++s)
+    if (p.stages[s].base && p.stages[s - 1].base)
+      canvas.drawLine(Vec2(p.stages[s - 1].base->p_W.x(), p.stages[s - 1].base->p_W.y()),
+                      Vec2(p.stages[s].base->p_W.x(), p.stages[s].base->p_W.y()), terrain::Rgb{255, 255, 255}, 1);
+  for (std::size_t s = 0; s < p.stages.size(); ++s)
+    for (std::size_t i = 0; i < p.numFeet(); ++i) {
+      const auto& t = p.stages[s].feet[i];
+      if (s > 0 && t.center_W == p.stages[s - 1].feet[i].center_W) continue;
+      const Vec2 c(t.center_W.x(), t.center_W.y());
+      const auto col = footColor(p.foot_names[i]);
+      canvas.drawCircle(c, 0.022, col, true);
+      if (t.mode == plan::ContactMode::Manipulation) canvas.drawCircle(c, t.radius, col, false);
+      if (a.labels) canvas.drawText(c + Vec2(0.02, (i % 2 ? -0.05 : 0.03)), std::to_string(s), col, 0.3);
+    }
+  // Legend.
+  Vec2 at(tr.course.start.x() - 0.9, tr.course.start.y() - 0.75);
+  for (const auto& n : p.foot_names) {
+    canvas.drawCircle(at, 0.03, footColor(n), true);
+    canvas.drawText(at + Vec2(0.05, -0.02), n, footColor(n), 0.35);
+    at.y() -= 0.12;
+  }
+  canvas.writePng(a.png);
+  std::printf("-> %s\n", a.png.c_str());
+}
+
+RegisterCommand reg(40, [](CLI::App& root) {
+  auto* pl = root.add_subcommand("plan", "Contact plans: the fixed evaluation planner, plan files");
+  pl->require_subcommand(1);
+
+  auto a = std::make_shared<ShowArgs>();
+  auto* s = pl->add_subcommand("show", "A trial's evaluation plan (or --plan file) drawn on the terrain preview");
+  s->add_option("terrain", a->terrain, "Terrain name (see 'terrain list') or a terrain .yaml file")->required();
+  s->add_option("--seed", a->seed, "Suite seed of the trial key")->capture_default_str();
+  s->add_option("--seed-index", a->seed_index, "Seed index of the trial key")->capture_default_str();
+  s->add_option("--trial", a->trial, "Trial index of the trial key")->capture_default_str();
+  s->add_option("--png", a->png, "Write the footholds on the terrain preview (PNG)");
+  s->add_option("--json", a->json, "Save the plan as JSON");
+  s->add_option("--yaml", a->yaml, "Save the plan as YAML");
+  s->add_option("--plan", a->plan_file, "Draw this plan file (.json/.yaml) instead of planning");
+  s->add_option("--gait", a->gait, "Evaluation gait: single_step (default), trot, pace, bound, pronk")
+      ->capture_default_str();
+  s->add_option("--ppm", a->ppm, "Pixels per metre")->capture_default_str()->check(CLI::PositiveNumber);
+  s->add_flag("!--no-labels", a->labels, "Do not print stage numbers");
+  s->callback([a] { show(*a); });
+
+  auto file = std::make_shared<std::string>();
+  auto* c = pl->add_subcommand("check", "Validate a plan file (.json/.yaml) and summarise it");
+  c->add_option("file", *file, "Plan file")->required();
+  c->callback([file] {
+    const plan::ContactPlan p = plan::loadPlan(*file);
+    int manip = 0, indep = 0;
+    for (const auto& st : p.stages) {
+      indep += st.independent;
+      for (const auto& f : st.feet) manip += f.mode == plan::ContactMode::Manipulation;
+    }
+    std::printf("%s: valid: %zu stages, %zu feet, %d independent stages, %d manipulation targets\n", file->c_str(),
+                p.stages.size(), p.numFeet(), indep, manip);
+  });
+});
+
+}  // namespace
+}  // namespace gecco::app
