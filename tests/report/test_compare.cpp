@@ -259,6 +259,10 @@ TEST(GateCli, ExitCodesZeroOneTwo) {
   CliRun r = cli("report " + ref.string());
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(ref / "summary.json"));
+  std::ofstream(base / "a_file") << "x";
+  r = cli("report " + ref.string() + " --out " + (base / "a_file" / "sub").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot create report folder"), std::string::npos) << r.out;
 
   r = cli("compare --reference " + (ref / "summary.json").string() + " --candidate " + same.string());
   EXPECT_EQ(r.code, 0) << r.out;
