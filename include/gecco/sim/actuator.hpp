@@ -1,0 +1,118 @@
+#pragma once
+// Actuator models: joint targets -> joint torques, evaluated every physics step (200 Hz) by
+// sim::World, which applies the torques explicitly (Bullet's own joint motors are never used: they
+// are stiff velocity servos, not PD laws).
+//
+// Every vector here is in the robot's POLICY joint order (robot.yaml `joint_order`). compute() must
+// not allocate: it runs 200 times per simulated second for every joint of every environment.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "gecco/core/types.hpp"
+#include "gecco/robot/config.hpp"
+
+namespace gecco::sim {
+
+class Actuator {
+ public:
+  virtual ~Actuator() = default;
+  /// Clears internal state (the LSTM's hidden and cell states); called on every robot reset.
+  virtual void reset() {}
+  /// Joint torques `tau` (resized by the caller to num_joints) from the position targets `q_des`,
+  /// the joint positions `q` and velocities `qd`. Position targets only: the velocity target is 0.
+  virtual void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) = 0;
+  /// One line naming the model and every parameter, for result files.
+  virtual std::string describe() const = 0;
+  virtual int numJoints() const = 0;
+};
+
+/// IsaacLab's DC-motor torque-speed clip (actuator_pd.py, DCMotor._clip_effort): the torque is
+/// bounded above by sat*(1 - qd/v_lim) clipped to [0, effort_limit] and below by
+/// sat*(-1 - qd/v_lim) clipped to [-effort_limit, 0]. Clipping each bound at 0 matters: without it a
+/// joint turning faster than v_lim would get up to effort_limit of braking torque it did not ask for.
+double dcMotorClip(double tau, double qd, double saturation_effort, double effort_limit,
+                   double velocity_limit);
+
+/// Ideal PD: tau = kp (q_des - q) - kd qd, clipped to +-effort_limit.
+class PdActuator final : public Actuator {
+ public:
+  PdActuator(int num_joints, double kp, double kd, double effort_limit);
+  void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
+  std::string describe() const override;
+  int numJoints() const override { return n_; }
+
+ private:
+  int n_;
+  double kp_, kd_, effort_limit_;
+};
+
+/// IsaacLab's DCMotor: the PD law of PdActuator, then dcMotorClip.
+class DcMotorActuator final : public Actuator {
+ public:
+  DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, double effort_limit,
+                  double velocity_limit);
+  void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
+  std::string describe() const override;
+  int numJoints() const override { return n_; }
+
+ private:
+  int n_;
+  double kp_, kd_, sat_, effort_limit_, vlim_;
+};
+
+/// Weights of a stacked single-direction LSTM followed by Linear(hidden -> 1), as read from ONNX.
+/// Gate blocks are stored in ONNX's order (i, o, f, c), each `hidden` rows.
+struct LstmWeights {
+  int hidden = 0;
+  int input = 0;
+  struct Layer {
+    MatX W;   ///< (4 hidden) x in
+    MatX R;   ///< (4 hidden) x hidden
+    VecX b;   ///< 4 hidden: Wb + Rb summed
+  };
+  std::vector<Layer> layers;
+  VecX head_w;            ///< hidden
+  double head_b = 0.0;
+  Vec2 in_scale = Vec2::Ones();  ///< multiplies (q_des - q, qd) before the first layer
+  double out_scale = 1.0;        ///< multiplies the Linear output
+  bool has_in_scale = false;     ///< the graph carries in_scale (else the config's scales apply)
+  bool has_out_scale = false;    ///< the graph carries out_scale
+};
+
+/// Reads an actuator network exported as Mul(in_scale) -> LSTM -> ... -> LSTM -> MatMul + Add ->
+/// Mul(out_scale), the layout of ../shared/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx.
+/// Throws gecco::Error naming the file when it is missing, does not parse, or has another layout.
+LstmWeights loadLstmOnnx(const std::filesystem::path& onnx_file);
+
+/// IsaacLab's ActuatorNetLSTM: each joint runs through the same network independently with its own
+/// (h, c) state; input (q_des - q, qd) scaled by in_scale, output times out_scale, then the DC-motor
+/// torque-speed clip. The state is zeroed by reset().
+class LstmActuator final : public Actuator {
+ public:
+  LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, double effort_limit,
+               double velocity_limit, std::string source = {});
+  void reset() override;
+  void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
+  std::string describe() const override;
+  int numJoints() const override { return n_; }
+  /// The network torque before the DC clip, for tests.
+  const VecX& rawTorque() const { return raw_; }
+
+ private:
+  int n_;
+  LstmWeights w_;
+  double sat_, effort_limit_, vlim_;
+  std::string source_;
+  // Per layer: hidden and cell state, hidden x num_joints (one column per joint).
+  std::vector<MatX> h_, c_;
+  MatX gates_;  // 4 hidden x num_joints, scratch
+  MatX x_;      // input of the current layer, scratch
+  VecX raw_;
+};
+
+/// The model robot.yaml asks for ("pd", "dc_motor" or "lstm"). A relative `network` path is
+/// resolved through gecco::findProjectFile. Throws gecco::Error for an unknown type or a bad file.
+std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& config, int num_joints);
+
+}  // namespace gecco::sim

@@ -1,0 +1,291 @@
+#include "gecco/sim/actuator.hpp"
+
+#include <onnx/onnx_pb.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+
+namespace gecco::sim {
+
+double dcMotorClip(double tau, double qd, double sat, double effort_limit, double vlim) {
+  // IsaacLab first clips qd to +-vlim (1 + effort_limit/sat); past that speed both bounds are
+  // already saturated (upper 0, lower -effort_limit, or mirrored), so the clip changes nothing and
+  // is omitted here.
+  const double upper = std::clamp(sat * (1.0 - qd / vlim), 0.0, effort_limit);
+  const double lower = std::clamp(sat * (-1.0 - qd / vlim), -effort_limit, 0.0);
+  return std::clamp(tau, lower, upper);
+}
+
+// ---------------------------------------------------------------------------------------------
+PdActuator::PdActuator(int n, double kp, double kd, double effort_limit)
+    : n_(n), kp_(kp), kd_(kd), effort_limit_(effort_limit) {
+  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0))
+    throw Error(fmt::format("pd actuator: need joints > 0, kp >= 0, kd >= 0, effort_limit > 0 "
+                            "(got {}, {}, {}, {})", n, kp, kd, effort_limit));
+}
+
+void PdActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
+  for (int i = 0; i < n_; ++i)
+    tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_limit_, effort_limit_);
+}
+
+std::string PdActuator::describe() const {
+  return fmt::format("pd kp={} kd={} effort_limit={}", kp_, kd_, effort_limit_);
+}
+
+// ---------------------------------------------------------------------------------------------
+DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, double effort_limit,
+                                 double vlim)
+    : n_(n), kp_(kp), kd_(kd), sat_(sat), effort_limit_(effort_limit), vlim_(vlim) {
+  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0) || !(sat > 0) || !(vlim > 0))
+    throw Error(fmt::format("dc_motor actuator: need joints > 0, kp, kd >= 0 and positive "
+                            "saturation_effort, effort_limit, velocity_limit (got {}, {}, {}, {}, {}, {})",
+                            n, kp, kd, sat, effort_limit, vlim));
+}
+
+void DcMotorActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
+  for (int i = 0; i < n_; ++i)
+    tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_limit_, vlim_);
+}
+
+std::string DcMotorActuator::describe() const {
+  return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", kp_,
+                     kd_, sat_, effort_limit_, vlim_);
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+std::vector<float> tensorFloats(const onnx::TensorProto& t, const std::string& file) {
+  if (t.data_type() != onnx::TensorProto::FLOAT)
+    throw Error(fmt::format("{}: tensor '{}' is not float32 (data type {})", file, t.name(), t.data_type()));
+  std::size_t count = 1;
+  for (auto d : t.dims()) count *= static_cast<std::size_t>(d);
+  std::vector<float> v(count);
+  if (!t.raw_data().empty()) {
+    if (t.raw_data().size() != count * sizeof(float))
+      throw Error(fmt::format("{}: tensor '{}' has {} bytes for {} floats", file, t.name(),
+                              t.raw_data().size(), count));
+    std::memcpy(v.data(), t.raw_data().data(), count * sizeof(float));  // ONNX raw data is little endian
+  } else {
+    if (static_cast<std::size_t>(t.float_data_size()) != count)
+      throw Error(fmt::format("{}: tensor '{}' has {} values for {} elements", file, t.name(),
+                              t.float_data_size(), count));
+    std::copy(t.float_data().begin(), t.float_data().end(), v.begin());
+  }
+  return v;
+}
+
+std::vector<long> dims(const onnx::TensorProto& t) { return {t.dims().begin(), t.dims().end()}; }
+
+}  // namespace
+
+LstmWeights loadLstmOnnx(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot open the actuator network", file));
+  onnx::ModelProto model;
+  if (!model.ParseFromIstream(&in)) throw Error(fmt::format("{}: not an ONNX model (protobuf parse failed)", file));
+  const auto& g = model.graph();
+  std::map<std::string, const onnx::TensorProto*> init;
+  for (const auto& t : g.initializer()) init[t.name()] = &t;
+  auto tensor = [&](const std::string& name) -> const onnx::TensorProto& {
+    auto it = init.find(name);
+    if (it == init.end())
+      throw Error(fmt::format("{}: expected '{}' to be an initializer (constant weights)", file, name));
+    return *it->second;
+  };
+  // The first input of a binary Mul/Add that is a weight, whichever side it is on.
+  auto constantOperand = [&](const onnx::NodeProto& n) -> const onnx::TensorProto& {
+    for (const auto& s : n.input())
+      if (init.count(s)) return *init[s];
+    throw Error(fmt::format("{}: node '{}' ({}) has no constant operand", file, n.name(), n.op_type()));
+  };
+
+  LstmWeights w;
+  bool saw_in_scale = false, saw_head = false, saw_bias = false, saw_out_scale = false;
+  for (const auto& n : g.node()) {
+    const std::string& op = n.op_type();
+    if (op == "LSTM") {
+      if (saw_head) throw Error(fmt::format("{}: an LSTM after the output layer is not supported", file));
+      int hidden = 0;
+      for (const auto& a : n.attribute()) {
+        if (a.name() == "hidden_size") hidden = static_cast<int>(a.i());
+        else if (a.name() == "direction" && a.s() != "forward")
+          throw Error(fmt::format("{}: LSTM '{}' direction '{}' not supported", file, n.name(), a.s()));
+        else if (a.name() == "activations" || a.name() == "clip" || a.name() == "input_forget")
+          throw Error(fmt::format("{}: LSTM '{}' attribute '{}' not supported", file, n.name(), a.name()));
+      }
+      if (n.input_size() < 4 || n.input(3).empty())
+        throw Error(fmt::format("{}: LSTM '{}' needs a bias input", file, n.name()));
+      if (n.input_size() > 7 && !n.input(7).empty())
+        throw Error(fmt::format("{}: LSTM '{}' has peepholes, not supported", file, n.name()));
+      const auto& W = tensor(n.input(1));
+      const auto& R = tensor(n.input(2));
+      const auto& B = tensor(n.input(3));
+      const auto dW = dims(W), dR = dims(R), dB = dims(B);
+      const int in_size = dW.size() == 3 ? static_cast<int>(dW[2]) : -1;
+      if (hidden <= 0 || dW.size() != 3 || dW[0] != 1 || dW[1] != 4 * hidden || dR.size() != 3 ||
+          dR[0] != 1 || dR[1] != 4 * hidden || dR[2] != hidden || dB.size() != 2 || dB[0] != 1 ||
+          dB[1] != 8 * hidden)
+        throw Error(fmt::format("{}: LSTM '{}' weight shapes do not match hidden_size {}", file, n.name(), hidden));
+      if (w.layers.empty()) {
+        w.hidden = hidden;
+        w.input = in_size;
+      } else if (hidden != w.hidden || in_size != w.hidden) {
+        throw Error(fmt::format("{}: stacked LSTM '{}' does not take the previous layer's {} outputs", file,
+                                n.name(), w.hidden));
+      }
+      const auto wv = tensorFloats(W, file), rv = tensorFloats(R, file), bv = tensorFloats(B, file);
+      LstmWeights::Layer L;
+      L.W.resize(4 * hidden, in_size);
+      L.R.resize(4 * hidden, hidden);
+      L.b.resize(4 * hidden);
+      // ONNX stores W as [num_directions, 4*hidden, input] row-major and B as [Wb | Rb].
+      for (int r = 0; r < 4 * hidden; ++r) {
+        for (int c = 0; c < in_size; ++c) L.W(r, c) = wv[static_cast<std::size_t>(r) * in_size + c];
+        for (int c = 0; c < hidden; ++c) L.R(r, c) = rv[static_cast<std::size_t>(r) * hidden + c];
+        L.b[r] = static_cast<double>(bv[r]) + static_cast<double>(bv[4 * hidden + r]);
+      }
+      w.layers.push_back(std::move(L));
+    } else if (op == "Mul") {
+      const auto& t = constantOperand(n);
+      const auto v = tensorFloats(t, file);
+      if (w.layers.empty()) {
+        if (v.size() != 2) throw Error(fmt::format("{}: input scale '{}' must have 2 values", file, t.name()));
+        w.in_scale = Vec2(v[0], v[1]);
+        saw_in_scale = true;
+      } else {
+        if (v.size() != 1) throw Error(fmt::format("{}: output scale '{}' must be a scalar", file, t.name()));
+        w.out_scale = v[0];
+        saw_out_scale = true;
+      }
+    } else if (op == "MatMul" || op == "Gemm") {
+      if (op == "Gemm")
+        throw Error(fmt::format("{}: output layer as Gemm is not supported (expected MatMul + Add)", file));
+      const auto& t = constantOperand(n);
+      const auto d = dims(t);
+      if (d.size() != 2 || d[0] != w.hidden || d[1] != 1)
+        throw Error(fmt::format("{}: output layer '{}' must be {} x 1", file, t.name(), w.hidden));
+      const auto v = tensorFloats(t, file);
+      w.head_w = Eigen::Map<const Eigen::VectorXf>(v.data(), w.hidden).cast<double>();
+      saw_head = true;
+    } else if (op == "Add") {
+      if (!saw_head) throw Error(fmt::format("{}: Add before the output layer is not supported", file));
+      const auto v = tensorFloats(constantOperand(n), file);
+      if (v.size() != 1) throw Error(fmt::format("{}: output bias must be a scalar", file));
+      w.head_b = v[0];
+      saw_bias = true;
+    } else if (op != "Transpose" && op != "Squeeze" && op != "Unsqueeze" && op != "Slice" &&
+               op != "Concat" && op != "Constant" && op != "Identity") {
+      throw Error(fmt::format("{}: operator {} ('{}') is not part of the supported LSTM layout", file, op, n.name()));
+    }
+  }
+  if (w.layers.empty() || !saw_head)
+    throw Error(fmt::format("{}: expected LSTM layers followed by a MatMul output layer", file));
+  if (w.input != 2) throw Error(fmt::format("{}: the network takes {} inputs per joint, expected 2", file, w.input));
+  (void)saw_bias;
+  w.has_in_scale = saw_in_scale;
+  w.has_out_scale = saw_out_scale;
+  return w;
+}
+
+LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
+                           std::string source)
+    : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)) {
+  if (n <= 0 || w_.layers.empty() || w_.input != 2)
+    throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
+  const int H = w_.hidden;
+  h_.assign(w_.layers.size(), MatX::Zero(H, n));
+  c_.assign(w_.layers.size(), MatX::Zero(H, n));
+  gates_.resize(4 * H, n);
+  x_.resize(std::max(2, H), n);
+  raw_.setZero(n);
+}
+
+void LstmActuator::reset() {
+  for (auto& m : h_) m.setZero();
+  for (auto& m : c_) m.setZero();
+}
+
+namespace {
+inline double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+}  // namespace
+
+void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
+  const int H = w_.hidden;
+  for (int j = 0; j < n_; ++j) {
+    x_(0, j) = (q_des[j] - q[j]) * w_.in_scale[0];
+    x_(1, j) = qd[j] * w_.in_scale[1];
+  }
+  for (std::size_t l = 0; l < w_.layers.size(); ++l) {
+    const auto& L = w_.layers[l];
+    auto& h = h_[l];
+    auto& c = c_[l];
+    const auto x = x_.topRows(L.W.cols());
+    // Coefficient-based products: the sizes are tiny and this keeps the call allocation-free.
+    gates_.noalias() = L.W.lazyProduct(x);
+    gates_.noalias() += L.R.lazyProduct(h);
+    gates_.colwise() += L.b;
+    for (int j = 0; j < n_; ++j) {
+      for (int k = 0; k < H; ++k) {
+        // ONNX gate blocks: input, output, forget, cell.
+        const double i_g = sigmoid(gates_(k, j));
+        const double o_g = sigmoid(gates_(H + k, j));
+        const double f_g = sigmoid(gates_(2 * H + k, j));
+        const double c_g = std::tanh(gates_(3 * H + k, j));
+        c(k, j) = f_g * c(k, j) + i_g * c_g;
+        h(k, j) = o_g * std::tanh(c(k, j));
+      }
+    }
+    x_.topRows(H) = h;
+  }
+  for (int j = 0; j < n_; ++j) {
+    raw_[j] = (w_.head_w.dot(h_.back().col(j)) + w_.head_b) * w_.out_scale;
+    tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_limit_, vlim_);
+  }
+}
+
+std::string LstmActuator::describe() const {
+  return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
+                     "saturation_effort={} effort_limit={} velocity_limit={}",
+                     source_, w_.layers.size(), w_.hidden, w_.in_scale[0], w_.in_scale[1], w_.out_scale,
+                     sat_, effort_limit_, vlim_);
+}
+
+// ---------------------------------------------------------------------------------------------
+std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num_joints) {
+  if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  if (cfg.type == "dc_motor")
+    return std::make_unique<DcMotorActuator>(num_joints, cfg.kp, cfg.kd, cfg.saturation_effort,
+                                             cfg.effort_limit, cfg.velocity_limit);
+  if (cfg.type == "lstm") {
+    if (cfg.network.empty()) throw Error("lstm actuator: no network file given (actuator.network)");
+    const auto file = findProjectFile(cfg.network);
+    LstmWeights w = loadLstmOnnx(file);
+    // The scales are baked into the exported graph; a robot.yaml that says otherwise describes a
+    // different network, and silently using either value would hide that.
+    auto differs = [](double a, double b) { return std::abs(a - b) > 1e-6 * std::max(1.0, std::abs(b)); };
+    if (!w.has_in_scale) w.in_scale = Vec2(cfg.input_scale_pos, cfg.input_scale_vel);
+    if (!w.has_out_scale) w.out_scale = cfg.output_scale;
+    if (differs(w.in_scale[0], cfg.input_scale_pos) || differs(w.in_scale[1], cfg.input_scale_vel) ||
+        differs(w.out_scale, cfg.output_scale))
+      throw Error(fmt::format("{}: the network's scales (in {}, {}; out {}) differ from the actuator config "
+                              "(input_scale_pos {}, input_scale_vel {}, output_scale {})",
+                              file.string(), w.in_scale[0], w.in_scale[1], w.out_scale, cfg.input_scale_pos,
+                              cfg.input_scale_vel, cfg.output_scale));
+    return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, cfg.effort_limit,
+                                          cfg.velocity_limit, file.string());
+  }
+  throw Error(fmt::format("unknown actuator type '{}' (expected pd, dc_motor or lstm)", cfg.type));
+}
+
+}  // namespace gecco::sim

@@ -1,0 +1,153 @@
+// Actuator models against hand-derived numbers and the shared LSTM reference sequences.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/sim/actuator.hpp"
+
+using namespace gecco;
+using namespace gecco::sim;
+
+namespace {
+const std::filesystem::path kLstmDir = std::filesystem::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm";
+}
+
+// sat 120, effort 80, vlim 7.5 (ANYdrive 3 in IsaacLab). Bounds by hand:
+//   upper = clip(120 (1 - qd/7.5), 0, 80), lower = clip(120 (-1 - qd/7.5), -80, 0).
+TEST(DcMotorClip, AtRestTheEffortLimitBindsBothWays) {
+  EXPECT_DOUBLE_EQ(dcMotorClip(100.0, 0.0, 120, 80, 7.5), 80.0);
+  EXPECT_DOUBLE_EQ(dcMotorClip(-100.0, 0.0, 120, 80, 7.5), -80.0);
+  EXPECT_DOUBLE_EQ(dcMotorClip(30.0, 0.0, 120, 80, 7.5), 30.0);
+}
+
+TEST(DcMotorClip, ForwardSpeedLowersTheDrivingBoundAlongTheCurve) {
+  // qd = 3: upper = 120 (1 - 0.4) = 72; lower = 120 (-1.4) = -168 -> -80.
+  EXPECT_NEAR(dcMotorClip(100.0, 3.0, 120, 80, 7.5), 72.0, 1e-12);
+  EXPECT_NEAR(dcMotorClip(-100.0, 3.0, 120, 80, 7.5), -80.0, 1e-12);
+  // qd = -6: upper = 120 (1.8) = 216 -> 80; lower = 120 (-1 + 0.8) = -24.
+  EXPECT_NEAR(dcMotorClip(100.0, -6.0, 120, 80, 7.5), 80.0, 1e-12);
+  EXPECT_NEAR(dcMotorClip(-100.0, -6.0, 120, 80, 7.5), -24.0, 1e-12);
+}
+
+TEST(DcMotorClip, AboveTheVelocityLimitTheDrivingBoundIsZeroNotBraking) {
+  // qd = 9 > 7.5: 120 (1 - 1.2) = -24 would be a braking bound; IsaacLab clips it to 0.
+  EXPECT_DOUBLE_EQ(dcMotorClip(50.0, 9.0, 120, 80, 7.5), 0.0);
+  // A commanded braking torque stays allowed: lower = 120 (-2.2) = -264 -> -80.
+  EXPECT_DOUBLE_EQ(dcMotorClip(-50.0, 9.0, 120, 80, 7.5), -50.0);
+  // Mirrored: qd = -9, a negative command gets 0.
+  EXPECT_DOUBLE_EQ(dcMotorClip(-50.0, -9.0, 120, 80, 7.5), 0.0);
+  EXPECT_DOUBLE_EQ(dcMotorClip(50.0, -9.0, 120, 80, 7.5), 50.0);
+}
+
+TEST(DcMotorActuator, AppliesPdThenTheTorqueSpeedCurve) {
+  DcMotorActuator a(2, 40.0, 5.0, 120.0, 80.0, 7.5);
+  VecX q_des(2), q(2), qd(2), tau(2);
+  q_des << 1.0, 0.1;
+  q << 0.0, 0.0;
+  qd << 5.0, 0.0;
+  a.compute(q_des, q, qd, tau);
+  // Joint 0: PD 40 - 25 = 15; upper bound 120 (1 - 2/3) = 40 -> 15 passes.
+  EXPECT_NEAR(tau[0], 15.0, 1e-12);
+  // Joint 1: PD 4.
+  EXPECT_NEAR(tau[1], 4.0, 1e-12);
+  q_des[0] = 3.0;  // PD 120 - 25 = 95 -> upper bound 40.
+  a.compute(q_des, q, qd, tau);
+  EXPECT_NEAR(tau[0], 40.0, 1e-12);
+}
+
+TEST(PdActuator, ClipsAtTheEffortLimit) {
+  PdActuator a(3, 80.0, 2.0, 80.0);
+  VecX q_des(3), q(3), qd(3), tau(3);
+  q_des << 0.5, -2.0, 0.0;
+  q.setZero();
+  qd << 1.0, 0.0, 3.0;
+  a.compute(q_des, q, qd, tau);
+  EXPECT_NEAR(tau[0], 38.0, 1e-12);
+  EXPECT_NEAR(tau[1], -80.0, 1e-12);
+  EXPECT_NEAR(tau[2], -6.0, 1e-12);
+}
+
+TEST(LstmOnnx, ReadsTwoLayersOfHiddenEightAndTheBakedScales) {
+  const auto w = loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx");
+  EXPECT_EQ(w.layers.size(), 2u);
+  EXPECT_EQ(w.hidden, 8);
+  EXPECT_EQ(w.input, 2);
+  EXPECT_TRUE(w.has_in_scale);
+  EXPECT_NEAR(w.in_scale[0], 2.0, 1e-7);   // README: inputs times (2.0, 0.25), output times 20
+  EXPECT_NEAR(w.in_scale[1], 0.25, 1e-7);
+  EXPECT_NEAR(w.out_scale, 20.0, 1e-6);
+}
+
+// The shared reference: 20 calls from zero state with constant inputs, torque per call, from torch.
+TEST(LstmActuator, MatchesTheReferenceSequencesTo1e4) {
+  std::ifstream f(kLstmDir / "reference_io.json");
+  ASSERT_TRUE(f) << "missing reference_io.json";
+  const auto ref = nlohmann::json::parse(f);
+  ASSERT_GE(ref["sequences"].size(), 3u);
+  robot::ActuatorConfig cfg;
+  cfg.type = "lstm";
+  cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
+  // All sequences at once, one per joint: the joints must not leak into each other.
+  const int n = static_cast<int>(ref["sequences"].size());
+  auto act = makeActuator(cfg, n);
+  VecX q_des(n), q = VecX::Zero(n), qd(n), tau(n);
+  for (int j = 0; j < n; ++j) {
+    q_des[j] = ref["sequences"][j]["pos_error"].get<double>();
+    qd[j] = ref["sequences"][j]["joint_vel"].get<double>();
+  }
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass checks reset()
+    const std::size_t steps = ref["sequences"][0]["torque_per_step"].size();
+    ASSERT_EQ(steps, 20u);
+    for (std::size_t k = 0; k < steps; ++k) {
+      act->compute(q_des, q, qd, tau);
+      for (int j = 0; j < n; ++j) {
+        const double expected = ref["sequences"][j]["torque_per_step"][k].get<double>();
+        ASSERT_LE(std::abs(expected), 80.0);  // inside the clip, so the raw net output is compared
+        EXPECT_NEAR(tau[j], expected, 1e-4) << ref["sequences"][j]["name"] << " step " << k << " pass " << pass;
+      }
+    }
+    act->reset();
+  }
+}
+
+TEST(LstmActuator, ClipsTheNetworkOutputWithTheDcCurve) {
+  robot::ActuatorConfig cfg;
+  cfg.type = "lstm";
+  cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
+  auto act = makeActuator(cfg, 1);
+  auto* lstm = dynamic_cast<LstmActuator*>(act.get());
+  ASSERT_NE(lstm, nullptr);
+  VecX q_des(1), q = VecX::Zero(1), qd(1), tau(1);
+  q_des << 2.0;  // a large error: the net asks for far more than the curve allows at qd = 6
+  qd << 6.0;
+  for (int k = 0; k < 10; ++k) act->compute(q_des, q, qd, tau);
+  const double upper = 120.0 * (1.0 - 6.0 / 7.5);  // 24
+  EXPECT_GT(lstm->rawTorque()[0], upper);
+  EXPECT_NEAR(tau[0], upper, 1e-12);
+}
+
+TEST(MakeActuator, RejectsUnknownTypesAndMissingNetworks) {
+  robot::ActuatorConfig cfg;
+  cfg.type = "hydraulic";
+  EXPECT_THROW(makeActuator(cfg, 12), Error);
+  cfg.type = "lstm";
+  cfg.network = "/nonexistent/net.onnx";
+  try {
+    makeActuator(cfg, 12);
+    FAIL() << "no error for a missing network";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/net.onnx"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
+  robot::ActuatorConfig cfg;
+  cfg.type = "lstm";
+  cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
+  cfg.output_scale = 10.0;
+  EXPECT_THROW(makeActuator(cfg, 12), Error);
+}
