@@ -1,0 +1,596 @@
+// sim::World on Bullet's btMultiBody (Featherstone) in double precision.
+//
+// Read ../shared/reference/bullet_pitfalls.md before changing anything here: every setting below
+// that looks redundant replaces one of Bullet's hidden defaults.
+#include "gecco/sim/world.hpp"
+
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "gecco/core/error.hpp"
+
+static_assert(sizeof(btScalar) == sizeof(double), "gecco-bench needs Bullet built in double precision (BT_USE_DOUBLE_PRECISION)");
+
+namespace gecco::sim {
+
+std::string WorldOptions::describe() const {
+  return fmt::format(
+      "bullet {} double; dt={} gravity={} solver=btMultiBodyConstraintSolver iterations={} contact_erp={} "
+      "joint_erp={} friction_erp={} global_cfm={} linear_slop={} warmstarting={} two_friction_dirs={} "
+      "split_impulse=0 friction=robot {} x ground {} (combined {}; robot dynamic {} unused) restitution={} "
+      "friction_anchors={} self_collision={} (parent-child excluded) link_damping={} max_joint_velocity={} "
+      "max_applied_impulse={} joint_limits={} joint_limit_max_impulse={} gyro={} hull_margin={} "
+      "explicit joint torques every step, no joint motors",
+      BT_BULLET_VERSION, dt, gravity, solver_iterations, contact_erp, joint_erp, friction_erp, global_cfm,
+      linear_slop, warmstarting_factor, two_friction_directions ? 1 : 0, friction_robot_static,
+      friction_ground, friction_robot_static * friction_ground, friction_robot_dynamic, restitution,
+      friction_anchors ? 1 : 0, self_collision ? 1 : 0, link_damping, max_joint_velocity, max_applied_impulse,
+      joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin);
+}
+
+namespace {
+
+btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+btQuaternion bt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+btTransform bt(const Iso3& T) {
+  Quat q(T.rotation());
+  q.normalize();
+  return btTransform(bt(q), bt(Vec3(T.translation())));
+}
+Iso3 eig(const btTransform& T) {
+  Iso3 out = Iso3::Identity();
+  out.linear() = eig(T.getRotation()).normalized().toRotationMatrix();
+  out.translation() = eig(T.getOrigin());
+  return out;
+}
+
+// Collision filter groups: the terrain is static, the robot default; rays look at static only.
+constexpr int kTerrainGroup = btBroadphaseProxy::StaticFilter;
+constexpr int kTerrainMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
+constexpr int kRobotGroup = btBroadphaseProxy::DefaultFilter;
+constexpr int kRobotMask = btBroadphaseProxy::AllFilter;
+constexpr int kTerrainTag = 1;  // btCollisionObject user index marking terrain
+
+// A moving body as Bullet needs it: its COM principal-axes frame C relative to the URDF body frame B.
+struct BodyInfo {
+  Iso3 T_BC = Iso3::Identity();
+  double mass = 0.0;
+  Vec3 inertia_C = Vec3::Zero();   // principal moments
+  btCompoundShape* shape = nullptr;  // owned by Impl::shapes
+  std::vector<Vec3> shape_origins_C;  // for body_min_z
+};
+
+struct FootInfo {
+  int body = -1;
+  Vec3 p_C = Vec3::Zero();  // contact-sphere centre in the body's COM frame
+  double radius = 0.03;
+};
+
+struct TerrainObject {
+  btCollisionShape* shape = nullptr;
+  btTransform T_W;
+};
+
+}  // namespace
+
+struct World::Impl {
+  // Static: built once.
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<std::vector<double>>> heightfield_data;  // Bullet keeps pointers, not copies
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;
+  std::vector<BodyInfo> bodies;
+  std::vector<FootInfo> feet;
+  std::vector<int> policy_to_link;   // policy joint i -> Bullet link index
+  std::vector<int> termination_bodies;
+  std::vector<TerrainObject> terrain;
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
+
+  // The scene: everything with state, rebuilt by reset().
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> mb;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // base first
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::vector<std::unique_ptr<btCollisionObject>> terrain_objects;
+
+  // Scratch, sized once.
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_v;
+  mutable btAlignedObjectArray<btVector3> link_omega, link_vel;
+
+  void destroyScene() {
+    if (world) {
+      for (auto& c : limits) world->removeMultiBodyConstraint(c.get());
+      if (mb) world->removeMultiBody(mb.get());
+      for (auto& c : colliders) world->removeCollisionObject(c.get());
+      for (auto& o : terrain_objects) world->removeCollisionObject(o.get());
+    }
+    limits.clear();
+    colliders.clear();
+    terrain_objects.clear();
+    mb.reset();
+    world.reset();
+    solver.reset();
+    broadphase.reset();
+    dispatcher.reset();
+  }
+
+  void addTerrainObject(const TerrainObject& t, const WorldOptions& o) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(t.shape);
+    obj->setWorldTransform(t.T_W);
+    obj->setFriction(o.friction_ground);
+    obj->setRestitution(o.restitution);
+    obj->setRollingFriction(0);
+    obj->setSpinningFriction(0);
+    obj->setUserIndex(kTerrainTag);
+    obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    world->addCollisionObject(obj.get(), kTerrainGroup, kTerrainMask);
+    terrain_objects.push_back(std::move(obj));
+  }
+};
+
+World::World(const robot::Robot& robot, const WorldOptions& options)
+    : robot_(robot), options_(options), impl_(std::make_unique<Impl>()) {
+  const auto& model = robot_.model;
+  const auto& cfg = robot_.config;
+  if (model.bodies.empty()) throw Error(fmt::format("{}: robot model has no bodies", model.source.string()));
+  if (!(options_.dt > 0)) throw Error("sim::WorldOptions: dt must be positive");
+  if (options_.solver_iterations < 1) throw Error("sim::WorldOptions: solver_iterations must be >= 1");
+  auto& I = *impl_;
+  I.collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+
+  // Bodies: COM principal-axes frames and compound collision shapes.
+  I.bodies.resize(model.bodies.size());
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    const auto& body = model.bodies[b];
+    if (b > 0 && (body.parent < 0 || body.parent >= static_cast<int>(b)))
+      throw Error(fmt::format("{}: body '{}' is not in topological order", model.source.string(), body.name));
+    if (b == 0 && body.parent != -1)
+      throw Error(fmt::format("{}: body 0 ('{}') must be the floating base", model.source.string(), body.name));
+    auto& info = I.bodies[b];
+    info.mass = body.inertial.mass;
+    if (!(info.mass > 0))
+      throw Error(fmt::format("{}: body '{}' has no mass; Bullet needs a positive mass for every moving body",
+                              model.source.string(), body.name));
+    Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (body.inertial.I_Com_B + body.inertial.I_Com_B.transpose()));
+    Mat3 R = es.eigenvectors();
+    if (R.determinant() < 0) R.col(2) = -R.col(2);
+    info.T_BC.linear() = R;
+    info.T_BC.translation() = body.inertial.p_BCom;
+    info.inertia_C = es.eigenvalues().cwiseMax(1e-9);
+
+    auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/true,
+                                                      static_cast<int>(body.collisions.size()));
+    const Iso3 T_CB = info.T_BC.inverse();
+    for (const auto& s : body.collisions) {
+      std::unique_ptr<btCollisionShape> child;
+      switch (s.type) {
+        case robot::ShapeType::Box:
+          child = std::make_unique<btBoxShape>(bt(Vec3(0.5 * s.size)));
+          break;
+        case robot::ShapeType::Cylinder:
+          child = std::make_unique<btCylinderShapeZ>(btVector3(s.size[0], s.size[0], 0.5 * s.size[1]));
+          break;
+        case robot::ShapeType::Sphere:
+          child = std::make_unique<btSphereShape>(s.size[0]);
+          break;
+        case robot::ShapeType::ConvexHull: {
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const auto& p : s.points) hull->addPoint(bt(p), false);
+          hull->setMargin(options_.convex_hull_margin);
+          hull->recalcLocalAabb();
+          child = std::move(hull);
+          break;
+        }
+      }
+      const Iso3 T_CS = T_CB * s.T_BS;
+      compound->addChildShape(bt(T_CS), child.get());
+      info.shape_origins_C.push_back(T_CS.translation());
+      I.shapes.push_back(std::move(child));
+    }
+    info.shape = compound.get();
+    I.shapes.push_back(std::move(compound));
+  }
+
+  // Policy joint order -> Bullet link, by name.
+  num_joints_ = static_cast<int>(cfg.joint_order.size());
+  for (const auto& name : cfg.joint_order) {
+    const int b = model.bodyOfJoint(name);
+    if (b <= 0)
+      throw Error(fmt::format("{}: joint '{}' of joint_order is not a moving joint of {}", cfg.file.string(), name,
+                              model.source.string()));
+    I.policy_to_link.push_back(b - 1);
+  }
+  for (const auto& f : cfg.feet) {
+    const auto& fr = model.frame(f.frame);
+    FootInfo fi;
+    fi.body = fr.body;
+    fi.p_C = I.bodies[fr.body].T_BC.inverse() * (fr.T_BF * f.offset_F);
+    fi.radius = f.radius;
+    I.feet.push_back(fi);
+  }
+  for (const auto& name : cfg.termination_bodies) I.termination_bodies.push_back(model.frame(name).body);
+
+  q_des_ = cfg.default_joint_pos.size() == num_joints_ ? cfg.default_joint_pos : VecX::Zero(num_joints_);
+  q_.setZero(num_joints_);
+  qd_.setZero(num_joints_);
+  tau_.setZero(num_joints_);
+  actuator_ = makeActuator(cfg.actuator, num_joints_);
+  reset(Vec3(0, 0, cfg.spawn_height), Quat::Identity(), q_des_);
+}
+
+World::~World() {
+  if (impl_) impl_->destroyScene();
+}
+
+void World::addTerrain(const terrain::Geometry& g) {
+  auto& I = *impl_;
+  std::vector<TerrainObject> added;
+  for (const auto& b : g.boxes) {
+    if (!(b.half_extents.minCoeff() > 0)) throw Error("terrain box with a non-positive half extent");
+    auto shape = std::make_unique<btBoxShape>(bt(b.half_extents));
+    TerrainObject t;
+    t.shape = shape.get();
+    t.T_W = btTransform(btQuaternion(btVector3(0, 0, 1), b.yaw), bt(b.center));
+    added.push_back(t);
+    I.shapes.push_back(std::move(shape));
+  }
+  for (const auto& hf : g.heightfields) {
+    if (hf.nx < 2 || hf.ny < 2 || hf.heights.size() != static_cast<std::size_t>(hf.nx) * hf.ny || !(hf.spacing > 0))
+      throw Error(fmt::format("terrain heightfield: need nx, ny >= 2, nx*ny heights and spacing > 0 (got {} x {}, "
+                              "{} heights, spacing {})", hf.nx, hf.ny, hf.heights.size(), hf.spacing));
+    auto data = std::make_unique<std::vector<double>>(hf.heights);
+    const auto [mn, mx] = std::minmax_element(data->begin(), data->end());
+    double lo = *mn, hi = *mx;
+    if (hi - lo < 1e-6) {  // a flat field still needs a non-empty AABB
+      lo -= 0.5e-6;
+      hi += 0.5e-6;
+    }
+    // Bullet reads sample (x, y) at data[y * width + x], the x-fastest layout of HeightField.
+    // flipQuadEdges = true splits each cell along (ix, iy)-(ix+1, iy+1), IsaacLab's diagonal.
+    auto shape = std::make_unique<btHeightfieldTerrainShape>(hf.nx, hf.ny, data->data(), lo, hi, 2, true);
+    shape->setLocalScaling(btVector3(hf.spacing, hf.spacing, 1.0));
+    // The shape is centred on its AABB: grid middle in x/y and the middle of [lo, hi] in z.
+    TerrainObject t;
+    t.shape = shape.get();
+    t.T_W = btTransform(btQuaternion::getIdentity(),
+                        btVector3(hf.origin.x() + 0.5 * (hf.nx - 1) * hf.spacing,
+                                  hf.origin.y() + 0.5 * (hf.ny - 1) * hf.spacing, 0.5 * (lo + hi)));
+    added.push_back(t);
+    I.shapes.push_back(std::move(shape));
+    I.heightfield_data.push_back(std::move(data));
+  }
+  for (const auto& m : g.meshes) {
+    if (m.triangles.empty()) continue;
+    auto mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true, /*use4componentVertices=*/false);
+    for (const auto& tri : m.triangles) {
+      for (int k : tri)
+        if (k < 0 || k >= static_cast<int>(m.vertices.size()))
+          throw Error(fmt::format("terrain mesh: triangle index {} out of range ({} vertices)", k, m.vertices.size()));
+      mesh->addTriangle(bt(m.vertices[tri[0]]), bt(m.vertices[tri[1]]), bt(m.vertices[tri[2]]), false);
+    }
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
+    TerrainObject t;
+    t.shape = shape.get();
+    t.T_W.setIdentity();
+    added.push_back(t);
+    I.shapes.push_back(std::move(shape));
+    I.meshes.push_back(std::move(mesh));
+  }
+  for (const auto& t : added) {
+    I.terrain.push_back(t);
+    if (I.world) I.addTerrainObject(t, options_);
+  }
+}
+
+void World::clearTerrain() {
+  auto& I = *impl_;
+  for (auto& o : I.terrain_objects) I.world->removeCollisionObject(o.get());
+  I.terrain_objects.clear();
+  I.terrain.clear();
+  // The shapes stay alive until the World dies: harmless, and manifolds never point at freed ones.
+}
+
+void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX& qd, const Vec3& v_WBcom_W,
+                  const Vec3& w_WB_W) {
+  if (q.size() != num_joints_)
+    throw Error(fmt::format("sim::World::reset: {} joint positions for {} joints", q.size(), num_joints_));
+  if (qd.size() != 0 && qd.size() != num_joints_)
+    throw Error(fmt::format("sim::World::reset: {} joint velocities for {} joints", qd.size(), num_joints_));
+  auto& I = *impl_;
+  const auto& model = robot_.model;
+  const auto& o = options_;
+  I.destroyScene();
+
+  I.dispatcher = std::make_unique<btCollisionDispatcher>(I.collision_config.get());
+  I.broadphase = std::make_unique<btDbvtBroadphase>();
+  I.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  I.world = std::make_unique<btMultiBodyDynamicsWorld>(I.dispatcher.get(), I.broadphase.get(), I.solver.get(),
+                                                      I.collision_config.get());
+  auto& w = *I.world;
+  w.setGravity(btVector3(0, 0, -o.gravity));
+  btContactSolverInfo& si = w.getSolverInfo();
+  si.m_numIterations = o.solver_iterations;
+  si.m_erp = o.joint_erp;
+  si.m_erp2 = o.contact_erp;
+  si.m_frictionERP = o.friction_erp;
+  si.m_globalCfm = o.global_cfm;
+  si.m_frictionCFM = 0;
+  si.m_linearSlop = o.linear_slop;
+  si.m_warmstartingFactor = o.warmstarting_factor;
+  si.m_articulatedWarmstartingFactor = o.warmstarting_factor;
+  si.m_splitImpulse = 0;  // not implemented for multibody contacts anyway; pinned for the record
+  si.m_restitution = o.restitution;
+  si.m_timeStep = o.dt;
+  si.m_sor = 1.0;
+  si.m_damping = 1.0;
+  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (o.two_friction_directions ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+  si.m_leastSquaresResidualThreshold = 0;
+  si.m_minimumSolverBatchSize = 128;
+  si.m_restitutionVelocityThreshold = 0.2;
+
+  // The multibody, in COM frames.
+  const int nlinks = static_cast<int>(model.bodies.size()) - 1;
+  const auto& base = I.bodies[0];
+  I.mb = std::make_unique<btMultiBody>(nlinks, base.mass, bt(base.inertia_C), /*fixedBase=*/false, /*canSleep=*/false);
+  auto& mb = *I.mb;
+  for (int l = 0; l < nlinks; ++l) {
+    const auto& body = model.bodies[l + 1];
+    const auto& child = I.bodies[l + 1];
+    const auto& parent = I.bodies[body.parent];
+    // J = the joint frame = this body's frame at q = 0.
+    const Iso3 T_PcJ = parent.T_BC.inverse() * body.T_PJ;
+    const Iso3 T_CcJ = child.T_BC.inverse();
+    Quat rot_Cc_Pc(T_CcJ.linear() * T_PcJ.linear().transpose());
+    rot_Cc_Pc.normalize();
+    const Vec3 axis_Cc = T_CcJ.linear() * body.axis_J.normalized();
+    const Vec3 p_Pc_pivot = T_PcJ.translation();
+    const Vec3 pivot_to_com_Cc = -T_CcJ.translation();
+    switch (body.joint_type) {
+      case robot::JointType::Revolute:
+      case robot::JointType::Continuous:
+        mb.setupRevolute(l, child.mass, bt(child.inertia_C), body.parent - 1, bt(rot_Cc_Pc), bt(axis_Cc),
+                         bt(p_Pc_pivot), bt(pivot_to_com_Cc), /*disableParentCollision=*/true);
+        break;
+      case robot::JointType::Prismatic:
+        mb.setupPrismatic(l, child.mass, bt(child.inertia_C), body.parent - 1, bt(rot_Cc_Pc), bt(axis_Cc),
+                          bt(p_Pc_pivot), bt(pivot_to_com_Cc), /*disableParentCollision=*/true);
+        break;
+      case robot::JointType::Floating:
+        throw Error(fmt::format("{}: body '{}' has a floating joint below the base", model.source.string(), body.name));
+    }
+  }
+  mb.finalizeMultiDof();
+  mb.setHasSelfCollision(o.self_collision);
+  mb.setLinearDamping(o.link_damping);
+  mb.setAngularDamping(o.link_damping);
+  mb.setMaxCoordinateVelocity(o.max_joint_velocity);
+  mb.setMaxAppliedImpulse(o.max_applied_impulse);
+  mb.setUseGyroTerm(o.gyroscopic_term);
+  mb.useRK4Integration(false);
+  mb.setCanSleep(false);
+
+  // Initial state.
+  const Iso3 T_WB = Eigen::Translation3d(p_WB) * q_WB.normalized();
+  mb.setBaseWorldTransform(bt(T_WB * base.T_BC));
+  mb.setBaseVel(bt(v_WBcom_W));
+  mb.setBaseOmega(bt(w_WB_W));
+  for (int i = 0; i < num_joints_; ++i) {
+    mb.setJointPos(I.policy_to_link[i], q[i]);
+    mb.setJointVel(I.policy_to_link[i], qd.size() ? qd[i] : 0.0);
+  }
+  mb.forwardKinematics(I.scratch_q, I.scratch_v);
+  mb.updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
+
+  // Colliders.
+  for (int l = -1; l < nlinks; ++l) {
+    auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, l);
+    col->setCollisionShape(I.bodies[l + 1].shape);
+    col->setWorldTransform(l < 0 ? mb.getBaseWorldTransform() : mb.getLink(l).m_cachedWorldTransform);
+    col->setFriction(o.friction_robot_static);
+    col->setRestitution(o.restitution);
+    col->setRollingFriction(0);
+    col->setSpinningFriction(0);
+    col->setUserIndex(-1);
+    if (o.friction_anchors) col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    w.addCollisionObject(col.get(), kRobotGroup, kRobotMask);
+    if (l < 0) mb.setBaseCollider(col.get());
+    else mb.getLink(l).m_collider = col.get();
+    I.colliders.push_back(std::move(col));
+  }
+  w.addMultiBody(I.mb.get());
+
+  if (o.joint_limits) {
+    for (int l = 0; l < nlinks; ++l) {
+      const auto& body = model.bodies[l + 1];
+      if (body.joint_type == robot::JointType::Continuous) continue;
+      if (!(body.lower < body.upper) || !std::isfinite(body.lower) || !std::isfinite(body.upper)) continue;
+      auto c = std::make_unique<btMultiBodyJointLimitConstraint>(&mb, l, body.lower, body.upper);
+      c->setMaxAppliedImpulse(o.joint_limit_max_impulse);
+      w.addMultiBodyConstraint(c.get());
+      I.limits.push_back(std::move(c));
+    }
+  }
+  for (const auto& t : I.terrain) I.addTerrainObject(t, o);
+
+  I.link_omega.resize(nlinks + 1);
+  I.link_vel.resize(nlinks + 1);
+  I.scratch_q.resize(nlinks + 1);
+  I.scratch_v.resize(nlinks + 1);
+
+  q_des_ = q;
+  tau_.setZero(num_joints_);
+  time_ = 0.0;
+  if (actuator_) actuator_->reset();
+}
+
+void World::setActuator(std::unique_ptr<Actuator> actuator) {
+  if (!actuator) throw Error("sim::World::setActuator: null actuator");
+  if (actuator->numJoints() != num_joints_)
+    throw Error(fmt::format("sim::World::setActuator: actuator for {} joints, robot has {}", actuator->numJoints(),
+                            num_joints_));
+  actuator_ = std::move(actuator);
+  actuator_->reset();
+}
+
+void World::setJointTargets(const VecX& q_des) {
+  if (q_des.size() != num_joints_)
+    throw Error(fmt::format("sim::World::setJointTargets: {} targets for {} joints", q_des.size(), num_joints_));
+  q_des_ = q_des;
+}
+
+void World::step() {
+  auto& I = *impl_;
+  auto& mb = *I.mb;
+  for (int i = 0; i < num_joints_; ++i) {
+    q_[i] = mb.getJointPos(I.policy_to_link[i]);
+    qd_[i] = mb.getJointVel(I.policy_to_link[i]);
+  }
+  actuator_->compute(q_des_, q_, qd_, tau_);
+  // Torques last exactly one stepSimulation (bullet3#2588): re-applied every step.
+  mb.clearForcesAndTorques();
+  for (int i = 0; i < num_joints_; ++i) mb.addJointTorque(I.policy_to_link[i], tau_[i]);
+  // maxSubSteps = 0: exactly one step of dt, no interpolation.
+  I.world->stepSimulation(options_.dt, 0, options_.dt);
+  // Bring link transforms (m_cachedWorldTransform) to the new positions for readState.
+  mb.forwardKinematics(I.scratch_q, I.scratch_v);
+  time_ += options_.dt;
+}
+
+void World::readState(robot::RobotState& out) const {
+  const auto& I = *impl_;
+  const auto& mb = *I.mb;
+  const auto& model = robot_.model;
+  const int nb = static_cast<int>(model.bodies.size());
+  out.time = time_;
+
+  // Body poses: Bullet's link frames are COM frames C; URDF body frames are B = C * T_BC^-1.
+  auto T_WC = [&](int b) -> btTransform {
+    return b == 0 ? mb.getBaseWorldTransform() : mb.getLink(b - 1).m_cachedWorldTransform;
+  };
+  const Iso3 T_WC0 = eig(T_WC(0));
+  const Iso3 T_WB = T_WC0 * I.bodies[0].T_BC.inverse();
+  const Mat3 R_WB = T_WB.linear();
+  out.p_WB = T_WB.translation();
+  out.q_WB = Quat(R_WB).normalized();
+  out.p_WBcom = T_WC0.translation();
+  out.v_WBcom_W = eig(mb.getBaseVel());
+  out.w_WB_W = eig(mb.getBaseOmega());
+  out.v_WBcom_B = R_WB.transpose() * out.v_WBcom_W;
+  out.w_WB_B = R_WB.transpose() * out.w_WB_W;
+  out.gravity_B = R_WB.transpose() * Vec3(0, 0, -1);
+
+  out.q.resize(num_joints_);
+  out.qd.resize(num_joints_);
+  out.tau = tau_;
+  for (int i = 0; i < num_joints_; ++i) {
+    out.q[i] = mb.getJointPos(I.policy_to_link[i]);
+    out.qd[i] = mb.getJointVel(I.policy_to_link[i]);
+  }
+
+  out.body_min_z.assign(nb, std::numeric_limits<double>::infinity());
+  for (int b = 0; b < nb; ++b) {
+    const btTransform T = T_WC(b);
+    for (const auto& p : I.bodies[b].shape_origins_C)
+      out.body_min_z[b] = std::min(out.body_min_z[b], double((T * bt(p)).z()));
+    if (I.bodies[b].shape_origins_C.empty()) out.body_min_z[b] = T.getOrigin().z();
+  }
+
+  // Feet: positions and velocities of the contact-sphere centres.
+  mb.compTreeLinkVelocities(&I.link_omega[0], &I.link_vel[0]);
+  out.feet.resize(I.feet.size());
+  for (std::size_t f = 0; f < I.feet.size(); ++f) {
+    const auto& fi = I.feet[f];
+    const btTransform T = T_WC(fi.body);
+    const btVector3 p_C = bt(fi.p_C);
+    auto& fs = out.feet[f];
+    fs.p_W = eig(T * p_C);
+    fs.p_B = R_WB.transpose() * (fs.p_W - out.p_WB);
+    fs.v_W = eig(T.getBasis() * (I.link_vel[fi.body] + I.link_omega[fi.body].cross(p_C)));
+    fs.normal_force = 0.0;
+  }
+
+  // Contacts with the terrain from the last step's manifolds: normal impulse / dt.
+  out.body_contact_force.assign(nb, 0.0);
+  const int nm = I.dispatcher->getNumManifolds();
+  for (int m = 0; m < nm; ++m) {
+    const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+    const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
+    const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
+    const btMultiBodyLinkCollider* robot_col = nullptr;
+    bool robot_is_a = false;
+    if (c0 && c0->m_multiBody == I.mb.get() && man->getBody1()->getUserIndex() == kTerrainTag) {
+      robot_col = c0;
+      robot_is_a = true;
+    } else if (c1 && c1->m_multiBody == I.mb.get() && man->getBody0()->getUserIndex() == kTerrainTag) {
+      robot_col = c1;
+    } else {
+      continue;
+    }
+    const int b = robot_col->m_link + 1;
+    for (int k = 0; k < man->getNumContacts(); ++k) {
+      const btManifoldPoint& pt = man->getContactPoint(k);
+      if (pt.m_appliedImpulse <= 0) continue;
+      const double force = pt.m_appliedImpulse / options_.dt;
+      out.body_contact_force[b] += force;
+      const Vec3 p = eig(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      for (std::size_t f = 0; f < I.feet.size(); ++f) {
+        if (I.feet[f].body != b) continue;
+        if ((p - out.feet[f].p_W).norm() <= I.feet[f].radius + options_.foot_contact_tolerance) {
+          out.feet[f].normal_force += force;
+          break;
+        }
+      }
+    }
+  }
+  for (auto& fs : out.feet) fs.contact = fs.normal_force > robot_.config.foot_contact_threshold;
+  out.terminating_contact = false;
+  for (int b : I.termination_bodies)
+    if (out.body_contact_force[b] > robot_.config.foot_contact_threshold) out.terminating_contact = true;
+}
+
+int World::numSelfContacts() const {
+  const auto& I = *impl_;
+  int n = 0;
+  for (int m = 0; m < I.dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+    const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
+    const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
+    if (c0 && c1 && c0->m_multiBody == c1->m_multiBody) {
+      for (int k = 0; k < man->getNumContacts(); ++k)
+        if (man->getContactPoint(k).getDistance() < 0) ++n;
+    }
+  }
+  return n;
+}
+
+std::optional<double> World::rayTestDown(double x, double y, double z_from, double z_to) const {
+  const btVector3 from(x, y, z_from), to(x, y, z_to);
+  btCollisionWorld::ClosestRayResultCallback cb(from, to);
+  cb.m_collisionFilterGroup = kRobotGroup;
+  cb.m_collisionFilterMask = kTerrainGroup;
+  impl_->world->rayTest(from, to, cb);
+  if (!cb.hasHit()) return std::nullopt;
+  return double(cb.m_hitPointWorld.z());
+}
+
+}  // namespace gecco::sim

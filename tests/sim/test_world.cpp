@@ -1,0 +1,443 @@
+// sim::World: frames, joint mapping, contacts, terrain, standing and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "gecco/core/error.hpp"
+#include "gecco/robot/config.hpp"
+#include "gecco/sim/stand.hpp"
+#include "gecco/sim/world.hpp"
+
+using namespace gecco;
+using namespace gecco::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kRobotYaml = fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml";
+const fs::path kLstm = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+const fs::path kSharedUrdf = fs::path(GECCO_SHARED_DIR) / "robots/anymal_c_simple_description/urdf/anymal.urdf";
+constexpr double kDeg = M_PI / 180.0;
+
+const robot::Robot& anymal() {
+  static const robot::Robot r = robot::loadRobot(kRobotYaml);
+  return r;
+}
+
+int policyIndex(const robot::Robot& r, const std::string& joint) {
+  for (std::size_t i = 0; i < r.config.joint_order.size(); ++i)
+    if (r.config.joint_order[i] == joint) return static_cast<int>(i);
+  return -1;
+}
+int footIndex(const robot::Robot& r, const std::string& foot) {
+  for (std::size_t i = 0; i < r.config.feet.size(); ++i)
+    if (r.config.feet[i].name == foot) return static_cast<int>(i);
+  return -1;
+}
+
+terrain::Geometry flatGround() {
+  terrain::Geometry g;
+  terrain::Box b;
+  b.center = Vec3(0, 0, -0.5);
+  b.half_extents = Vec3(20, 20, 0.5);
+  g.boxes.push_back(b);
+  return g;
+}
+
+robot::Robot withActuator(robot::Robot r, const std::string& type, double kp, double kd) {
+  r.config.actuator.type = type;
+  r.config.actuator.kp = kp;
+  r.config.actuator.kd = kd;
+  r.config.actuator.network = kLstm;
+  return r;
+}
+
+void expectStandsStill(const StandReport& rep) {
+  EXPECT_LE(rep.height_band, 0.02) << "base height leaves +-2 cm of its steady value " << rep.steady_height;
+  EXPECT_LE(rep.max_tilt, 2.0 * kDeg) << "base tilts " << rep.max_tilt / kDeg << " deg";
+  EXPECT_LE(rep.max_other_force, 1e-6) << "something other than the feet touches the ground";
+  EXPECT_GT(rep.steady_height, 0.40);
+}
+
+}  // namespace
+
+// ---- frames ---------------------------------------------------------------------------------------
+// Spawned at yaw 90 deg and roll 0.3 with a known world velocity: the base-frame quantities by hand.
+// R = Rz(90) Rx(0.3); world x is base -y at yaw 90, and gravity in the base frame is
+// Rx(0.3)^T (0, 0, -1) = (0, -sin 0.3, -cos 0.3).
+TEST(WorldFrames, BaseVelocitiesAndGravityAreInTheUrdfBaseFrameAtYaw90) {
+  WorldOptions opt;
+  opt.gravity = 0.0;
+  World w(anymal(), opt);
+  const Quat q_WB = quatFromRpy(0.3, 0.0, M_PI / 2);
+  const Vec3 v_W(1.0, 0.0, 0.0), w_W(0.0, 0.0, 0.5);
+  w.reset(Vec3(1, 2, 1.5), q_WB, anymal().config.default_joint_pos, VecX(), v_W, w_W);
+  const auto s = w.state();
+  EXPECT_NEAR((s.p_WB - Vec3(1, 2, 1.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.q_WB.angularDistance(q_WB), 0.0, 1e-12);
+  // Base x is world y, base y is world -x; the roll turns base y/z about base x.
+  // v_B = Rx(0.3)^T Rz(90)^T (1, 0, 0) = Rx(0.3)^T (0, -1, 0) = (0, -cos 0.3, sin 0.3).
+  EXPECT_NEAR((s.v_WBcom_B - Vec3(0, -std::cos(0.3), std::sin(0.3))).norm(), 0.0, 1e-12);
+  // w_B = Rx(0.3)^T (0, 0, 0.5) = 0.5 (0, sin 0.3, cos 0.3).
+  EXPECT_NEAR((s.w_WB_B - 0.5 * Vec3(0, std::sin(0.3), std::cos(0.3))).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((s.gravity_B - Vec3(0, -std::sin(0.3), -std::cos(0.3))).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((s.v_WBcom_W - v_W).norm(), 0.0, 1e-12);
+  // The COM is where the model says, relative to the base-link origin.
+  const Vec3 p_BCom = anymal().model.bodies[0].inertial.p_BCom;
+  EXPECT_NEAR((s.p_WBcom - (s.p_WB + q_WB * p_BCom)).norm(), 0.0, 1e-12);
+  // After a while in zero gravity the COM has moved by v t and the base has turned by w t about z.
+  for (int k = 0; k < 100; ++k) w.step();
+  const auto s2 = w.state();
+  EXPECT_NEAR((s2.p_WBcom - (s.p_WBcom + v_W * 0.5)).norm(), 0.0, 1e-3);
+  EXPECT_NEAR(yawOf(s2.q_WB), wrapAngle(M_PI / 2 + 0.25), 0.02);
+}
+
+// The feet sit where the URDF facts put them (conventions sheet 1.3: FOOT origins at q = 0 are
+// (+-0.44775, +-0.30116, -0.62297) in the base frame, x sign front/hind, y sign left/right), and the
+// contact sphere is 0.0225 m from that origin.
+TEST(WorldFrames, FeetAtZeroJointAnglesMatchThePublishedFootOrigins) {
+  WorldOptions opt;
+  opt.gravity = 0.0;
+  World w(anymal(), opt);
+  w.reset(Vec3(0, 0, 1), Quat::Identity(), VecX::Zero(12));
+  const auto s = w.state();
+  const struct { const char* name; double sx, sy; } feet[] = {{"LF_FOOT", 1, 1}, {"LH_FOOT", -1, 1},
+                                                              {"RF_FOOT", 1, -1}, {"RH_FOOT", -1, -1}};
+  for (const auto& f : feet) {
+    const int i = footIndex(anymal(), f.name);
+    ASSERT_GE(i, 0) << f.name;
+    const Vec3 origin(f.sx * 0.44775, f.sy * 0.30116, -0.62297);
+    EXPECT_NEAR((s.feet[i].p_B - origin).norm(), 0.0225, 2e-3) << f.name << " at " << s.feet[i].p_B.transpose();
+    EXPECT_NEAR((s.feet[i].p_W - (s.p_WB + s.q_WB * s.feet[i].p_B)).norm(), 0.0, 1e-12);
+  }
+}
+
+// Bending LF_KFE by theta turns the LF foot about the knee axis through the KFE origin
+// (0.3598, 0.28811, -0.285) (sheet 1.3). LF_KFE's axis is +x of its joint frame, which the fixed
+// yaw of pi/2 turns onto base +y: F(theta) - K = Ry(theta) (F(0) - K).
+TEST(WorldFrames, KneeJointTurnsTheFootAboutThePublishedKneeAxis) {
+  WorldOptions opt;
+  opt.gravity = 0.0;
+  World w(anymal(), opt);
+  const int lf = footIndex(anymal(), "LF_FOOT");
+  const int kfe = policyIndex(anymal(), "LF_KFE");
+  ASSERT_GE(lf, 0);
+  ASSERT_GE(kfe, 0);
+  VecX q = VecX::Zero(12);
+  w.reset(Vec3(0, 0, 1), Quat::Identity(), q);
+  const Vec3 F0 = w.state().feet[lf].p_B;
+  const Vec3 K(0.3598, 0.28811, -0.285);
+  for (double theta : {-0.8, 0.5}) {
+    q[kfe] = theta;
+    w.reset(Vec3(0, 0, 1), Quat::Identity(), q);
+    const Vec3 F = w.state().feet[lf].p_B;
+    const Vec3 expected = K + Eigen::AngleAxisd(theta, Vec3::UnitY()) * (F0 - K);
+    EXPECT_NEAR((F - expected).norm(), 0.0, 1e-4) << "theta " << theta << ": " << F.transpose() << " vs "
+                                                   << expected.transpose();
+  }
+}
+
+// ---- joint order -----------------------------------------------------------------------------------
+// Policy order is IsaacLab's (LF_HAA, LH_HAA, RF_HAA, RH_HAA, LF_HFE, ...), not the URDF's. Driving
+// one policy-order target must move that joint's leg, and no other.
+TEST(WorldJointOrder, APolicyOrderTargetMovesTheJointOfThatName) {
+  const auto& r = anymal();
+  ASSERT_EQ(r.config.joint_order[1], "LH_HAA");
+  ASSERT_EQ(r.config.joint_order[9], "LH_KFE");
+  WorldOptions opt;
+  opt.gravity = 0.0;
+  World w(r, opt);
+  const struct { int policy_index; const char* foot; } cases[] = {{1, "LH_FOOT"}, {9, "LH_FOOT"}, {6, "RF_FOOT"}};
+  for (const auto& c : cases) {
+    const VecX q0 = r.config.default_joint_pos;
+    w.reset(Vec3(0, 0, 1), Quat::Identity(), q0);
+    const auto before = w.state();
+    VecX target = q0;
+    target[c.policy_index] += 0.3;
+    w.setJointTargets(target);
+    for (int k = 0; k < 200; ++k) w.step();
+    const auto after = w.state();
+    // The named joint went to its target...
+    const int b = r.model.bodyOfJoint(r.config.joint_order[c.policy_index]);
+    EXPECT_EQ(r.model.bodies[b].joint_name, r.config.joint_order[c.policy_index]);
+    EXPECT_NEAR(after.q[c.policy_index] - before.q[c.policy_index], 0.3, 0.03);
+    // ...and only its leg's foot moved relative to the base.
+    for (std::size_t f = 0; f < r.config.feet.size(); ++f) {
+      const double moved = (after.feet[f].p_B - before.feet[f].p_B).norm();
+      if (r.config.feet[f].name == c.foot) EXPECT_GT(moved, 0.05) << c.foot;
+      else EXPECT_LT(moved, 0.005) << r.config.feet[f].name << " moved for policy joint " << c.policy_index;
+    }
+  }
+}
+
+// ---- contacts ---------------------------------------------------------------------------------------
+TEST(WorldContacts, StandingFeetCarryTheWeightAndNothingElseTouches) {
+  World w(anymal());
+  w.addTerrain(flatGround());
+  StandOptions so;
+  so.seconds = 3.0;
+  runStand(w, so);
+  const auto s = w.state();
+  double feet = 0.0;
+  for (const auto& f : s.feet) {
+    EXPECT_TRUE(f.contact);
+    EXPECT_GT(f.normal_force, 50.0);
+    EXPECT_NEAR(f.p_W.z(), 0.03, 0.01);  // sphere centre one radius above the ground
+    EXPECT_LT(f.v_W.norm(), 0.01);
+    feet += f.normal_force;
+  }
+  EXPECT_NEAR(feet, anymal().model.totalMass() * 9.81, 0.01 * anymal().model.totalMass() * 9.81);
+  EXPECT_FALSE(s.terminating_contact);
+  EXPECT_EQ(s.body_contact_force[0], 0.0);
+  EXPECT_GT(s.body_min_z[0], 0.3);
+}
+
+TEST(WorldContacts, ABaseOnTheGroundIsATerminatingContact) {
+  World w(anymal());
+  w.addTerrain(flatGround());
+  // Upside down, base 0.25 m above the ground: the base lands on its back.
+  w.reset(Vec3(0, 0, 0.25), quatFromRpy(M_PI, 0, 0), anymal().config.default_joint_pos);
+  bool terminated = false;
+  for (int k = 0; k < 200 && !terminated; ++k) {
+    w.step();
+    terminated = w.state().terminating_contact;
+  }
+  EXPECT_TRUE(terminated);
+  EXPECT_GT(w.state().body_contact_force[0], 1.0);
+}
+
+TEST(WorldContacts, FeetInTheAirHaveNoContact) {
+  World w(anymal());
+  w.addTerrain(flatGround());
+  w.reset(Vec3(0, 0, 1.0), Quat::Identity(), anymal().config.default_joint_pos);
+  w.step();
+  for (const auto& f : w.state().feet) {
+    EXPECT_FALSE(f.contact);
+    EXPECT_EQ(f.normal_force, 0.0);
+  }
+}
+
+// ---- terrain and ray tests ------------------------------------------------------------------------
+TEST(WorldTerrain, RaysHitBoxesTurnedByYaw) {
+  World w(anymal());
+  terrain::Geometry g;
+  terrain::Box b;
+  b.center = Vec3(5, 0, 0.1);
+  b.half_extents = Vec3(1.0, 0.1, 0.1);  // a 2 m x 0.2 m beam, top at 0.2
+  b.yaw = M_PI / 2;                       // now along y
+  g.boxes.push_back(b);
+  w.addTerrain(g);
+  EXPECT_NEAR(w.rayTestDown(5.0, 0.9, 2, -2).value_or(-99), 0.2, 1e-9);  // inside only when turned
+  EXPECT_FALSE(w.rayTestDown(5.9, 0.0, 2, -2).has_value());               // inside only when not turned
+  EXPECT_FALSE(w.rayTestDown(0.0, 0.0, 2, -2).has_value());               // under the robot: not the robot
+}
+
+TEST(WorldTerrain, HeightfieldSamplesLandWhereTheGridSays) {
+  World w(anymal());
+  terrain::Geometry g;
+  terrain::HeightField hf;
+  hf.origin = Vec2(2.0, -1.0);
+  hf.spacing = 0.1;
+  hf.nx = 21;
+  hf.ny = 11;
+  hf.heights.resize(hf.nx * hf.ny);
+  // A plane (exact on any triangulation): z = 0.3 + 0.2 ix h - 0.1 iy h.
+  for (int iy = 0; iy < hf.ny; ++iy)
+    for (int ix = 0; ix < hf.nx; ++ix) hf.heights[iy * hf.nx + ix] = 0.3 + 0.2 * ix * 0.1 - 0.1 * iy * 0.1;
+  g.heightfields.push_back(hf);
+  w.addTerrain(g);
+  for (auto [x, y] : {std::pair{2.0, -1.0}, {3.0, -0.5}, {2.01, -0.02}, {2.37, -0.82}, {3.95, -0.05}}) {
+    const double expected = 0.3 + 0.2 * (x - 2.0) - 0.1 * (y + 1.0);
+    EXPECT_NEAR(w.rayTestDown(x, y, 5, -5).value_or(-99), expected, 1e-6) << x << ", " << y;
+  }
+  EXPECT_FALSE(w.rayTestDown(1.95, -0.5, 5, -5).has_value());
+  EXPECT_FALSE(w.rayTestDown(3.0, 0.05, 5, -5).has_value());
+}
+
+// A single raised corner shows the triangulation: with cells split along (ix, iy)-(ix+1, iy+1), the
+// point (0.6, 0.3) of a cell whose (1, 1) corner is 1 m up lies in triangle (0,0)-(1,0)-(1,1), height
+// 0.3; the other diagonal would give 0.
+TEST(WorldTerrain, HeightfieldCellsAreSplitAlongTheRisingDiagonal) {
+  World w(anymal());
+  terrain::Geometry g;
+  terrain::HeightField hf;
+  hf.origin = Vec2(10.0, 10.0);
+  hf.spacing = 1.0;
+  hf.nx = 2;
+  hf.ny = 2;
+  hf.heights = {0.0, 0.0, 0.0, 1.0};
+  g.heightfields.push_back(hf);
+  w.addTerrain(g);
+  EXPECT_NEAR(w.rayTestDown(10.6, 10.3, 5, -5).value_or(-99), 0.3, 1e-9);
+  EXPECT_NEAR(w.rayTestDown(10.3, 10.6, 5, -5).value_or(-99), 0.3, 1e-9);
+}
+
+TEST(WorldTerrain, TriangleMeshesAreHitAndTerrainSurvivesResetButNotClear) {
+  World w(anymal());
+  terrain::Geometry g;
+  terrain::TriMesh m;
+  m.vertices = {Vec3(-1, -1, 0.3), Vec3(1, -1, 0.3), Vec3(1, 1, 0.5), Vec3(-1, 1, 0.5)};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  g.meshes.push_back(m);
+  w.addTerrain(g);
+  EXPECT_NEAR(w.rayTestDown(0.5, 0.0, 2, -2).value_or(-99), 0.4, 1e-9);
+  w.reset(Vec3(0, 0, 2), Quat::Identity(), anymal().config.default_joint_pos);
+  EXPECT_NEAR(w.rayTestDown(0.5, 0.5, 2, -2).value_or(-99), 0.45, 1e-9);
+  w.clearTerrain();
+  EXPECT_FALSE(w.rayTestDown(0.5, 0.5, 2, -2).has_value());
+  w.reset(Vec3(0, 0, 2), Quat::Identity(), anymal().config.default_joint_pos);
+  EXPECT_FALSE(w.rayTestDown(0.5, 0.5, 2, -2).has_value());
+}
+
+TEST(WorldTerrain, TheRobotStandsOnAHeightfield) {
+  World w(anymal());
+  terrain::Geometry g;
+  terrain::HeightField hf;
+  hf.origin = Vec2(-2, -2);
+  hf.spacing = 0.1;
+  hf.nx = hf.ny = 41;
+  hf.heights.assign(hf.nx * hf.ny, 0.0);
+  g.heightfields.push_back(hf);
+  w.addTerrain(g);
+  StandOptions so;
+  so.seconds = 4.0;
+  so.settle_seconds = 2.0;
+  const auto rep = runStand(w, so);
+  expectStandsStill(rep);
+}
+
+// ---- standing ------------------------------------------------------------------------------------
+// Dropped from spawn height (0.6 m) in the default pose; still window [5, 10] s.
+TEST(WorldStanding, PdActuatorStandsStill) {
+  World w(withActuator(anymal(), "pd", 80.0, 2.0));
+  w.addTerrain(flatGround());
+  const auto rep = runStand(w);
+  expectStandsStill(rep);
+  RecordProperty("steady_height", std::to_string(rep.steady_height));
+}
+
+TEST(WorldStanding, LstmActuatorStandsStill) {
+  World w(withActuator(anymal(), "lstm", 0, 0));
+  w.addTerrain(flatGround());
+  const auto rep = runStand(w);
+  expectStandsStill(rep);
+  RecordProperty("steady_height", std::to_string(rep.steady_height));
+}
+
+// The DC-motor model itself stands: at the PD's gains its torque-speed clip never binds while standing.
+TEST(WorldStanding, DcMotorAtPdGainsStandsStill) {
+  World w(withActuator(anymal(), "dc_motor", 80.0, 2.0));
+  w.addTerrain(flatGround());
+  expectStandsStill(runStand(w));
+}
+
+// At IsaacLab's DC-motor gains (Kp 40, Kd 5) the robot holds itself up on its feet, still, but sags
+// ~7 cm and pitches ~8.7 deg (measured, Bullet 3.24, 10 iterations): Kp 40 is too soft for ANYmal's
+// 52 kg, which is why a policy walking on it kneels. This pins the measured behaviour, not a fudge.
+TEST(WorldStanding, DcMotorAtIsaacLabGainsHoldsButSagsAndPitches) {
+  World w(withActuator(anymal(), "dc_motor", 40.0, 5.0));
+  w.addTerrain(flatGround());
+  const auto rep = runStand(w);
+  EXPECT_LE(rep.height_band, 0.02);
+  EXPECT_LE(rep.max_other_force, 1e-6);
+  EXPECT_GT(rep.max_tilt, 2.0 * kDeg) << "if this stands level now, update the standing claim in the README";
+  EXPECT_LT(rep.steady_height, 0.48);
+  RecordProperty("steady_height", std::to_string(rep.steady_height));
+  RecordProperty("tilt_deg", std::to_string(rep.max_tilt / kDeg));
+}
+
+// The official URDF (fixed links merged by the loader) stands like the project's own description.
+TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
+  robot::Robot official = anymal();
+  robot::UrdfOptions uo;
+  uo.package_paths = {fs::path(GECCO_SHARED_DIR) / "robots"};
+  uo.load_meshes = false;
+  official.model = robot::loadUrdf(kSharedUrdf, uo);
+  robot::validateAgainstModel(official.config, official.model);
+  World a(anymal()), b(official);
+  a.addTerrain(flatGround());
+  b.addTerrain(flatGround());
+  StandOptions so;
+  so.seconds = 4.0;
+  so.settle_seconds = 2.0;
+  const auto ra = runStand(a, so), rb = runStand(b, so);
+  expectStandsStill(rb);
+  EXPECT_NEAR(ra.steady_height, rb.steady_height, 2e-3);
+}
+
+// ---- determinism ---------------------------------------------------------------------------------
+namespace {
+std::vector<double> trial(World& w) {
+  const auto& r = w.robot();
+  w.reset(Vec3(0.1, -0.2, 0.62), quatFromRpy(0.05, -0.03, 0.7), r.config.default_joint_pos, VecX(),
+          Vec3(0.3, 0.1, 0), Vec3(0, 0, 0.2));
+  std::vector<double> out;
+  robot::RobotState s;
+  for (int k = 0; k < 600; ++k) {
+    if (k % 4 == 0) {
+      VecX t = r.config.default_joint_pos;
+      for (int j = 0; j < t.size(); ++j) t[j] += 0.2 * std::sin(0.05 * k + j);
+      w.setJointTargets(t);
+    }
+    w.step();
+  }
+  w.readState(s);
+  out.insert(out.end(), s.p_WB.data(), s.p_WB.data() + 3);
+  out.insert(out.end(), s.q_WB.coeffs().data(), s.q_WB.coeffs().data() + 4);
+  out.insert(out.end(), s.v_WBcom_W.data(), s.v_WBcom_W.data() + 3);
+  out.insert(out.end(), s.q.data(), s.q.data() + s.q.size());
+  out.insert(out.end(), s.qd.data(), s.qd.data() + s.qd.size());
+  for (const auto& f : s.feet) out.push_back(f.normal_force);
+  return out;
+}
+}  // namespace
+
+TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
+  const auto r = withActuator(anymal(), "lstm", 0, 0);
+  terrain::Geometry g = flatGround();
+  terrain::Box step;
+  step.center = Vec3(0.35, 0.0, 0.01);
+  step.half_extents = Vec3(0.1, 0.5, 0.01);
+  g.boxes.push_back(step);  // something for a foot to land on unevenly
+  World fresh(r);
+  fresh.addTerrain(g);
+  const auto ref = trial(fresh);
+  World reused(r);
+  reused.addTerrain(g);
+  trial(reused);
+  const auto second = trial(reused);
+  const auto third = trial(reused);
+  ASSERT_EQ(ref.size(), second.size());
+  EXPECT_EQ(0, std::memcmp(ref.data(), second.data(), ref.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(ref.data(), third.data(), ref.size() * sizeof(double)));
+  // And the trial is not trivially static.
+  EXPECT_GT(std::abs(ref[0] - 0.1), 1e-3);
+}
+
+// ---- bad input ------------------------------------------------------------------------------------
+TEST(WorldInput, WrongSizedVectorsAreErrors) {
+  World w(anymal());
+  EXPECT_THROW(w.reset(Vec3(0, 0, 1), Quat::Identity(), VecX::Zero(11)), Error);
+  EXPECT_THROW(w.setJointTargets(VecX::Zero(3)), Error);
+  EXPECT_THROW(w.setActuator(std::make_unique<PdActuator>(4, 80, 2, 80)), Error);
+  terrain::Geometry g;
+  terrain::HeightField hf;
+  hf.nx = 3;
+  hf.ny = 3;
+  hf.heights = {1, 2, 3};
+  g.heightfields.push_back(hf);
+  EXPECT_THROW(w.addTerrain(g), Error);
+}
+
+TEST(WorldInput, AJointMissingFromTheModelIsAnErrorNamingIt) {
+  robot::Robot r = anymal();
+  r.config.joint_order[3] = "XX_HAA";
+  try {
+    World w(r);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("XX_HAA"), std::string::npos) << e.what();
+  }
+}
