@@ -2,6 +2,8 @@
 // print how still it stands.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "command.hpp"
@@ -17,12 +19,20 @@ namespace {
 struct StandArgs {
   std::string robot = "robots/anymal_c/robot.yaml";
   std::string actuator;  // empty: robot.yaml's
-  std::string network = "../shared/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  std::string network;   // empty: robot.yaml's, else the shared ANYdrive network
   double kp = NAN, kd = NAN;
   double seconds = 10.0;
   double rate = 5.0;
   int iterations = 0;
 };
+
+// The ANYdrive network is data beside the project (../shared), not part of it: look for it beside the
+// project root, or under $GECCO_SHARED_DIR.
+std::filesystem::path sharedLstmNetwork() {
+  const std::filesystem::path rel = "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  if (const char* env = std::getenv("GECCO_SHARED_DIR"); env && *env) return std::filesystem::path(env) / rel;
+  return findProjectFile(std::filesystem::path("../shared") / rel);
+}
 
 void stand(const StandArgs& a) {
   robot::Robot robot = robot::loadRobot(findProjectFile(a.robot));
@@ -40,7 +50,10 @@ void stand(const StandArgs& a) {
     }
     act.type = a.actuator;
   }
-  if (act.type == "lstm" && (act.network.empty() || !a.network.empty())) act.network = findProjectFile(a.network);
+  if (act.type == "lstm") {
+    if (!a.network.empty()) act.network = findProjectFile(a.network);
+    if (act.network.empty()) act.network = sharedLstmNetwork();
+  }
   if (!std::isnan(a.kp)) act.kp = a.kp;
   if (!std::isnan(a.kd)) act.kd = a.kd;
   if (!(a.seconds > 0)) throw Error("sim stand: --seconds must be positive");
@@ -90,7 +103,7 @@ RegisterCommand reg(40, [](CLI::App& root) {
   cmd->add_option("--robot", args->robot, "robot.yaml (default robots/anymal_c/robot.yaml)");
   cmd->add_option("--actuator", args->actuator, "pd | dc_motor | lstm (default: robot.yaml's)")
       ->check(CLI::IsMember({"pd", "dc_motor", "lstm"}));
-  cmd->add_option("--network", args->network, "ONNX actuator network for --actuator lstm");
+  cmd->add_option("--network", args->network, "ONNX actuator network for --actuator lstm (default: robot.yaml's, else ../shared/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx beside the project or under $GECCO_SHARED_DIR)");
   cmd->add_option("--kp", args->kp, "override the PD / DC-motor stiffness, N m/rad");
   cmd->add_option("--kd", args->kd, "override the PD / DC-motor damping, N m s/rad");
   cmd->add_option("--seconds", args->seconds, "simulated seconds (default 10)");
