@@ -12,21 +12,20 @@ std::optional<Vec3> SurfaceFootholds::project(const Vec3& nominal_W, const Vec3&
   // current surface (a pit floor): the projection prefers surfaces near the guessed height.
   Vec3 guess = nominal_W;
   if (auto hz = map_.heightAt(nominal_W.x(), nominal_W.y()); hz && *hz > previous_W.z() - 0.3) guess.z() = *hz;
-  // A close foothold first: on rough ground the nearest horizontal facet within the full radius can
-  // be far from the nominal place while the ground right there is fine.
+  // In order: a horizontal foothold close to the nominal place; the walkable ground right under it
+  // (rough ground has few horizontal facets and many steep ones: there the foot simply stands where
+  // it is sent, away from edges); a horizontal foothold anywhere within the search radius.
   auto p = map_.nearestFoothold(guess, std::min(search_radius, 0.1), edge_margin);
-  if (!p) p = map_.nearestFoothold(guess, search_radius, edge_margin);
   if (!p) {
-    // Rough ground has few horizontal facets and many steep ones; there the foot simply stands on
-    // the ground under its nominal place, as long as that is walkable ground away from edges.
-    auto under = map_.raycastDown(nominal_W.x(), nominal_W.y(), guess.z() + 1.0);
-    if (!under) return std::nullopt;
-    const auto k = under->kind;
-    if (k != terrain::SurfaceKind::Rough && k != terrain::SurfaceKind::Slope && k != terrain::SurfaceKind::Ground)
-      return std::nullopt;
-    if (map_.edgeDistance(nominal_W.x(), nominal_W.y()) < edge_margin) return std::nullopt;
-    p = under->p_W;
+    if (auto under = map_.raycastDown(nominal_W.x(), nominal_W.y(), guess.z() + 1.0)) {
+      const auto k = under->kind;
+      if ((k == terrain::SurfaceKind::Rough || k == terrain::SurfaceKind::Slope || k == terrain::SurfaceKind::Ground) &&
+          map_.edgeDistance(nominal_W.x(), nominal_W.y()) >= edge_margin)
+        p = under->p_W;
+    }
   }
+  if (!p) p = map_.nearestFoothold(guess, search_radius, edge_margin);
+  if (!p) return std::nullopt;
   auto s = map_.supportAt(*p);
   if (!s || s->kind == terrain::SurfaceKind::Pit || s->kind == terrain::SurfaceKind::Wall) return std::nullopt;
   return p;

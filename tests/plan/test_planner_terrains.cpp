@@ -49,7 +49,7 @@ void checkPlan(const ContactPlan& p, const terrain::Terrain& t, const Evaluation
       if (s > 0) {
         const Vec3 d = c - p.stages[s - 1].feet[i].center_W;
         const double step = std::hypot(d.x(), d.y());
-        ASSERT_LE(step, 0.5) << what << " stage " << s << " foot " << i;
+        ASSERT_LE(step, 0.4) << what << " stage " << s << " foot " << i;
         ASSERT_LE(std::abs(d.z()), P.max_step_height + 1e-9) << what;
         ASSERT_GE(courseProgress(t.course, c), courseProgress(t.course, p.stages[s - 1].feet[i].center_W) - 1e-9);
         st.max_step = std::max(st.max_step, step);
