@@ -1,0 +1,58 @@
+#pragma once
+// Episodes: one trial of one policy on one terrain, as an eval::Environment for the runner, and
+// the factory that makes them from a Suite.
+//
+// Per policy step (50 Hz): observation from the state read after the last physics step -> policy
+// (batched by the runner) -> action map -> joint targets held for `decimation` physics steps ->
+// state -> tracker / velocity command -> terminations.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gecco/eval/runner.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/plan/evaluation_planner.hpp"
+#include "gecco/plan/velocity_command.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/robot/config.hpp"
+#include "gecco/sim/world.hpp"
+#include "gecco/terrain/terrain.hpp"
+
+namespace gecco::eval {
+
+/// The world and timing every episode of a suite shares.
+struct EpisodeSettings {
+  sim::WorldOptions world;
+  int decimation = 4;  ///< physics steps per policy step (IsaacLab: 4 x 5 ms)
+  double policyDt() const { return world.dt * decimation; }
+};
+
+/// Everything a suite needs, loaded once and shared read-only by all worker threads.
+class SuiteEnvironmentFactory : public EnvironmentFactory {
+ public:
+  explicit SuiteEnvironmentFactory(const Suite& suite);
+  ~SuiteEnvironmentFactory() override;
+
+  std::unique_ptr<Environment> makeEnvironment(const TrialSpec& trial) override;
+  std::unique_ptr<BatchPolicy> makePolicy(int policy_index) override;
+
+  const Suite& suite() const { return suite_; }
+  const robot::Robot& robot() const { return robot_; }
+  const EpisodeSettings& settings() const { return settings_; }
+  const policy::LoadedPolicy& policy(int i) const { return *policies_[static_cast<std::size_t>(i)]; }
+  const terrain::TerrainSpec& terrainSpec(int i) const { return terrains_[static_cast<std::size_t>(i)]; }
+  /// The robot with policy i's actuator (policy files override robot.yaml's actuator).
+  const robot::Robot& policyRobot(int i) const { return policy_robots_[static_cast<std::size_t>(i)]; }
+  /// The simulator parameters line stored in result files.
+  std::string simParameters() const;
+
+ private:
+  Suite suite_;
+  robot::Robot robot_;
+  EpisodeSettings settings_;
+  std::vector<terrain::TerrainSpec> terrains_;
+  std::vector<std::unique_ptr<policy::LoadedPolicy>> policies_;
+  std::vector<robot::Robot> policy_robots_;  // robot with the policy's actuator, per policy
+};
+
+}  // namespace gecco::eval

@@ -1,0 +1,224 @@
+#include "gecco/eval/episode.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "gecco/core/error.hpp"
+#include "gecco/eval/termination.hpp"
+#include "gecco/plan/tracker.hpp"
+
+namespace gecco::eval {
+namespace {
+
+/// One trial: a World on the trial's terrain, the policy's command source, and the bookkeeping
+/// terminations and metrics need.
+class Episode final : public Environment {
+ public:
+  Episode(const TrialSpec& trial, const SuiteEnvironmentFactory& f)
+      : trial_(trial),
+        suite_(f.suite()),
+        lp_(f.policy(trial.policy_index)),
+        settings_(f.settings()),
+        terrain_(terrain::generate(f.terrainSpec(trial.terrain_index), trial.key)),
+        builder_(lp_.observation),
+        scanner_(terrain_.surface) {
+    const robot::Robot& robot = f.robot();
+    const robot::RobotConfig& rc = robot.config;
+    uses_plan_ = lp_.spec.command == policy::CommandKind::ContactPlan;
+
+    // Start pose: the course start with the trial's jitter (the "start" stream of its key).
+    Rng rng = Rng::forKey(trial.key, "start");
+    const double jx = rng.uniform(-suite_.start_xy_jitter, suite_.start_xy_jitter);
+    const double jy = rng.uniform(-suite_.start_xy_jitter, suite_.start_xy_jitter);
+    const double jyaw = rng.uniform(-suite_.start_yaw_jitter, suite_.start_yaw_jitter);
+    const terrain::Course& course = terrain_.course;
+    const double h = course.heading;
+    const Vec3 ground = course.start + Vec3(std::cos(h) * jx - std::sin(h) * jy, std::sin(h) * jx + std::cos(h) * jy, 0.0);
+    const double yaw = h + jyaw;
+
+    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world);
+    world_->addTerrain(terrain_.geometry);
+    world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
+    world_->readState(state_);
+
+    last_action_ = VecX::Zero(lp_.action_map.size());
+    q_des_ = rc.default_joint_pos;
+    std::vector<std::string> foot_names;
+    for (const auto& foot : rc.feet) foot_names.push_back(foot.name);
+    if (uses_plan_) {
+      plan::StartPose start;
+      start.p_W = ground;
+      start.yaw = yaw;
+      step_length_ = plan::drawStepLength(trial.key, suite_.planner);
+      tracker_ = std::make_unique<plan::ContactTracker>(
+          plan::planForTrial(trial.key, course, terrain_.surface, suite_.planner, start, foot_names),
+          settings_.policyDt(), foot_names);
+      tracker_out_ = &tracker_->observe(state_);
+    } else {
+      command_ = std::make_unique<plan::CourseCommand>(course, suite_.command);
+      vcmd_ = (*command_)(state_.p_WB, state_.q_WB);
+    }
+    term_.success_distance = suite_.success_distance;
+    term_.time_limit = suite_.time_limit;
+    term_.stall_time = suite_.stall_time;
+    term_.uses_contact_plan = uses_plan_;
+    term_.course_half_width = course.half_width;
+    term_.out_of_course_margin = suite_.out_of_course_margin;
+    behind_limit_ = -(course.start_behind + suite_.out_of_course_margin);
+
+    ctx_.state = &state_;
+    ctx_.tracker = tracker_out_;
+    ctx_.velocity_command = uses_plan_ ? nullptr : &vcmd_;
+    ctx_.last_action = &last_action_;
+    ctx_.height_scanner = &scanner_;
+    ctx_.robot = &rc;
+  }
+
+  int observationSize() const override { return builder_.size(); }
+  int actionSize() const override { return lp_.action_map.size(); }
+  const policy::ObservationContext* context() const override { return &ctx_; }
+  bool done() const override { return done_; }
+
+  void observe(Eigen::Ref<VecX> obs) override {
+    builder_.build(ctx_, Eigen::Map<Eigen::RowVectorXd>(obs.data(), obs.size()));
+  }
+
+  void act(const Eigen::Ref<const VecX>& action) override {
+    if (done_) return;
+    TerminationInput in;
+    in.action_finite = action.allFinite();
+    if (in.action_finite) {
+      last_action_ = action;
+      lp_.action_map.clip(last_action_);
+      lp_.action_map.apply(action, q_des_);
+      world_->setJointTargets(q_des_);
+      for (int k = 0; k < settings_.decimation; ++k) world_->step();
+      world_->readState(state_);
+    }
+    const terrain::Course& course = terrain_.course;
+    progress_ = plan::courseProgress(course, state_.p_WB);
+    if (uses_plan_) {
+      tracker_out_ = &tracker_->update(state_);
+      ctx_.tracker = tracker_out_;
+      double e = 0.0;
+      for (const Vec3& err : tracker_out_->error_B) e += err.norm();
+      error_sum_ += tracker_out_->error_B.empty() ? 0.0 : e / static_cast<double>(tracker_out_->error_B.size());
+    } else {
+      vcmd_ = (*command_)(state_.p_WB, state_.q_WB);
+      error_sum_ += std::hypot(state_.v_WBcom_B.x() - vcmd_.vx, state_.v_WBcom_B.y() - vcmd_.vy);
+    }
+    ++steps_;
+
+    in.state = &state_;
+    in.progress = progress_;
+    in.lateral = plan::courseOffset(course, state_.p_WB);
+    in.behind_limit = behind_limit_;
+    if (state_.p_WB.allFinite()) in.terrain_height_under_base = terrain_.surface.heightAt(state_.p_WB.x(), state_.p_WB.y());
+    if (uses_plan_) {
+      in.time_in_stage = tracker_out_->time_in_stage;
+      in.plan_finished = tracker_out_->finished;
+    }
+    if (auto outcome = checkTermination(term_, in)) finish(*outcome);
+  }
+
+  TrialResult result() const override { return result_; }
+
+ private:
+  void finish(Outcome o) {
+    done_ = true;
+    result_.terrain = trial_.key.terrain;
+    result_.policy = suite_.policies[static_cast<std::size_t>(trial_.policy_index)].name;
+    result_.seed_index = trial_.key.seed_index;
+    result_.trial_index = trial_.key.trial_index;
+    result_.key = trial_.key.hash();
+    result_.outcome = o;
+    result_.success = o == Outcome::Success;
+    result_.distance = std::isfinite(progress_) ? progress_ : 0.0;
+    result_.time = state_.time;
+    result_.stages_reached = uses_plan_ && tracker_out_ ? tracker_out_->stage : 0;
+    result_.mean_tracking_error = steps_ > 0 ? error_sum_ / steps_ : 0.0;
+    if (!std::isfinite(result_.mean_tracking_error)) result_.mean_tracking_error = 0.0;
+    result_.step_length = step_length_;
+  }
+
+  TrialSpec trial_;
+  const Suite& suite_;
+  const policy::LoadedPolicy& lp_;
+  const EpisodeSettings& settings_;
+  terrain::Terrain terrain_;
+  policy::ObservationBuilder builder_;
+  policy::SurfaceMapScanner scanner_;
+  std::unique_ptr<sim::World> world_;
+  robot::RobotState state_;
+  VecX last_action_, q_des_;
+  bool uses_plan_ = false;
+  std::unique_ptr<plan::ContactTracker> tracker_;
+  const plan::TrackerOutput* tracker_out_ = nullptr;
+  std::unique_ptr<plan::CourseCommand> command_;
+  plan::VelocityCommand vcmd_;
+  policy::ObservationContext ctx_;
+  TerminationConfig term_;
+  double behind_limit_ = -2.0;
+  double progress_ = 0.0;
+  double step_length_ = 0.0;
+  double error_sum_ = 0.0;
+  long steps_ = 0;
+  bool done_ = false;
+  TrialResult result_;
+};
+
+/// The policy module's Policy as the runner's BatchPolicy.
+class PolicyAdapter final : public BatchPolicy {
+ public:
+  PolicyAdapter(std::unique_ptr<policy::Policy> p, int batch) : p_(std::move(p)) { p_->setNumEnvs(batch); }
+  void act(const MatX& obs, const std::vector<const policy::ObservationContext*>& contexts,
+           MatX& actions) override {
+    p_->actWithContext(obs, contexts, actions);
+  }
+  void reset(const std::vector<int>& rows) override { p_->reset(rows); }
+
+ private:
+  std::unique_ptr<policy::Policy> p_;
+};
+
+}  // namespace
+
+SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite)
+    : suite_(suite), robot_(robot::loadRobot(suite.robot)) {
+  if (suite_.solver_iterations > 0) settings_.world.solver_iterations = suite_.solver_iterations;
+  for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
+  for (const auto& p : suite_.policies) {
+    try {
+      policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_.config)));
+    } catch (const Error& e) {
+      throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
+    }
+    robot::Robot r = robot_;
+    r.config.actuator = policies_.back()->actuator;
+    policy_robots_.push_back(std::move(r));
+  }
+}
+
+SuiteEnvironmentFactory::~SuiteEnvironmentFactory() = default;
+
+std::unique_ptr<Environment> SuiteEnvironmentFactory::makeEnvironment(const TrialSpec& trial) {
+  return std::make_unique<Episode>(trial, *this);
+}
+
+std::unique_ptr<BatchPolicy> SuiteEnvironmentFactory::makePolicy(int policy_index) {
+  return std::make_unique<PolicyAdapter>(policies_[static_cast<std::size_t>(policy_index)]->policy->clone(),
+                                         suite_.batch_size);
+}
+
+std::string SuiteEnvironmentFactory::simParameters() const {
+  std::string s = settings_.world.describe() + fmt::format(" decimation={}", settings_.decimation);
+  for (std::size_t i = 0; i < policies_.size(); ++i) {
+    const auto& a = policies_[i]->actuator;
+    s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,
+                     a.effort_limit);
+  }
+  return s;
+}
+
+}  // namespace gecco::eval
