@@ -250,7 +250,9 @@ void World::addTerrain(const terrain::Geometry& g) {
     auto shape = std::make_unique<btBoxShape>(bt(b.half_extents));
     TerrainObject t;
     t.shape = shape.get();
-    t.T_W = btTransform(btQuaternion(btVector3(0, 0, 1), b.yaw), bt(b.center));
+    // Box::orientation() = Rz(yaw) * Ry(pitch): slopes are tilted boxes (terrain/geometry.hpp).
+    const Quat q_WB = b.orientation();
+    t.T_W = btTransform(btQuaternion(q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()), bt(b.center));
     added.push_back(t);
     I.shapes.push_back(std::move(shape));
   }

@@ -79,10 +79,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds static terrain: boxes (btBoxShape turned by yaw), heightfields (btHeightfieldTerrainShape;
-  /// each grid cell is split along the diagonal from sample (ix, iy) to (ix+1, iy+1)) and triangle
-  /// meshes (btBvhTriangleMeshShape; boxes are preferred: meshes snag on internal edges). Kept
-  /// across reset().
+  /// Adds static terrain: boxes (btBoxShape turned by Box::orientation(): yaw, and pitch for
+  /// slopes), heightfields (btHeightfieldTerrainShape; each grid cell is split along the diagonal
+  /// from sample (ix, iy) to (ix+1, iy+1)) and triangle meshes (btBvhTriangleMeshShape; boxes are
+  /// preferred: meshes snag on internal edges). Kept across reset().
   void addTerrain(const terrain::Geometry& g);
   /// Removes all terrain (takes effect at once and at every later reset()).
   void clearTerrain();
