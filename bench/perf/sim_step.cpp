@@ -2,6 +2,7 @@
 // flat box ground with the PD and the LSTM actuator, and ~200 static boxes under the robot.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "gecco/robot/config.hpp"
@@ -24,7 +25,9 @@ robot::Robot withActuator(const std::string& type) {
     r.config.actuator.kp = 80.0;
     r.config.actuator.kd = 2.0;
   }
-  r.config.actuator.network = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  const char* env = std::getenv("GECCO_SHARED_DIR");  // overrides the build-time ../shared
+  r.config.actuator.network =
+      fs::path(env && *env ? env : GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
   return r;
 }
 

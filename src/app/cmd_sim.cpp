@@ -24,6 +24,8 @@ struct StandArgs {
   double seconds = 10.0;
   double rate = 5.0;
   int iterations = 0;
+  std::string friction = "cone";
+  bool no_anchors = false;
 };
 
 // The ANYdrive network is data beside the project (../shared), not part of it: look for it beside the
@@ -60,6 +62,10 @@ void stand(const StandArgs& a) {
 
   sim::WorldOptions opt;
   if (a.iterations > 0) opt.solver_iterations = a.iterations;
+  opt.friction_model = a.friction == "pyramid"         ? sim::WorldOptions::Friction::Pyramid
+                       : a.friction == "one_direction" ? sim::WorldOptions::Friction::OneDirection
+                                                       : sim::WorldOptions::Friction::Cone;
+  opt.friction_anchors = !a.no_anchors;
   sim::World world(robot, opt);
   terrain::Geometry ground;
   terrain::Box floor;
@@ -88,9 +94,9 @@ void stand(const StandArgs& a) {
   });
   const bool ok = rep.height_band <= 0.02 && rep.max_tilt * deg <= 2.0 && rep.max_other_force <= 1e-6;
   std::printf("summary: actuator %s steady height %.4f m, band +-%.4f m over [%.1f, %.1f] s, max tilt %.3f deg, "
-              "max non-foot contact %.3g N, lowest non-foot body %.3f m, feet carry %.1f N (m g = %.1f N): %s\n",
+              "feet slide %.2f mm, max non-foot contact %.3g N, lowest non-foot body %.3f m, feet carry %.1f N (m g = %.1f N): %s\n",
               act.type.c_str(), rep.steady_height, rep.height_band, so.settle_seconds, so.seconds, rep.max_tilt * deg,
-              rep.max_other_force, rep.min_body_height, rep.final_foot_force, robot.model.totalMass() * opt.gravity,
+              rep.foot_slide * 1e3, rep.max_other_force, rep.min_body_height, rep.final_foot_force, robot.model.totalMass() * opt.gravity,
               ok ? "stands" : "DOES NOT STAND STILL");
   if (!ok) exitCode() = 1;
 }
@@ -109,6 +115,9 @@ RegisterCommand reg(40, [](CLI::App& root) {
   cmd->add_option("--seconds", args->seconds, "simulated seconds (default 10)");
   cmd->add_option("--rate", args->rate, "printed samples per second (default 5)");
   cmd->add_option("--iterations", args->iterations, "solver iterations (default: WorldOptions')");
+  cmd->add_option("--friction", args->friction, "friction model: cone (default) | pyramid | one_direction")
+      ->check(CLI::IsMember({"cone", "pyramid", "one_direction"}));
+  cmd->add_flag("--no-anchors", args->no_anchors, "no friction anchors on the robot's colliders");
   cmd->callback([args] { stand(*args); });
 });
 

@@ -27,6 +27,7 @@ StandReport runStand(World& world, const StandOptions& opt, const std::function<
   std::vector<double> z(steps), tilt(steps);
   robot::RobotState s;
   std::vector<char> is_foot_body;
+  std::vector<Vec3> feet_at_settle;
   for (int k = 0; k < steps; ++k) {
     world.step();
     world.readState(s);
@@ -51,6 +52,10 @@ StandReport runStand(World& world, const StandOptions& opt, const std::function<
     for (std::size_t b = 0; b < s.body_min_z.size(); ++b)
       if (!is_foot_body[b]) rep.min_body_height = std::min(rep.min_body_height, s.body_min_z[b]);
     rep.max_other_force = std::max(rep.max_other_force, smp.other_force);
+    if (k == settle_step) for (const auto& f : s.feet) feet_at_settle.push_back(f.p_W);
+    if (k >= settle_step && !feet_at_settle.empty())
+      for (std::size_t f = 0; f < s.feet.size(); ++f)
+        rep.foot_slide = std::max(rep.foot_slide, (s.feet[f].p_W - feet_at_settle[f]).head<2>().norm());
     z[k] = smp.base_height;
     tilt[k] = smp.tilt;
     if ((k + 1) % sample_every == 0) {

@@ -27,16 +27,25 @@ static_assert(sizeof(btScalar) == sizeof(double), "gecco-bench needs Bullet buil
 
 namespace gecco::sim {
 
+const char* frictionName(WorldOptions::Friction f) {
+  switch (f) {
+    case WorldOptions::Friction::OneDirection: return "one_direction";
+    case WorldOptions::Friction::Pyramid: return "pyramid";
+    case WorldOptions::Friction::Cone: return "cone";
+  }
+  return "?";
+}
+
 std::string WorldOptions::describe() const {
   return fmt::format(
       "bullet {} double; dt={} gravity={} solver=btMultiBodyConstraintSolver iterations={} contact_erp={} "
-      "joint_erp={} friction_erp={} global_cfm={} linear_slop={} warmstarting={} two_friction_dirs={} "
+      "joint_erp={} friction_erp={} global_cfm={} linear_slop={} warmstarting={} friction_model={} "
       "split_impulse=0 friction=robot {} x ground {} (combined {}; robot dynamic {} unused) restitution={} "
       "friction_anchors={} self_collision={} (parent-child excluded) link_damping={} max_joint_velocity={} "
       "max_applied_impulse={} joint_limits={} joint_limit_max_impulse={} gyro={} hull_margin={} "
       "explicit joint torques every step, no joint motors",
       BT_BULLET_VERSION, dt, gravity, solver_iterations, contact_erp, joint_erp, friction_erp, global_cfm,
-      linear_slop, warmstarting_factor, two_friction_directions ? 1 : 0, friction_robot_static,
+      linear_slop, warmstarting_factor, frictionName(friction_model), friction_robot_static,
       friction_ground, friction_robot_static * friction_ground, friction_robot_dynamic, restitution,
       friction_anchors ? 1 : 0, self_collision ? 1 : 0, link_damping, max_joint_velocity, max_applied_impulse,
       joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin);
@@ -343,7 +352,11 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   si.m_timeStep = o.dt;
   si.m_sor = 1.0;
   si.m_damping = 1.0;
-  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (o.two_friction_directions ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
+  if (o.friction_model == WorldOptions::Friction::Pyramid)
+    si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+  else if (o.friction_model == WorldOptions::Friction::Cone)
+    si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   si.m_leastSquaresResidualThreshold = 0;
   si.m_minimumSolverBatchSize = 128;
   si.m_restitutionVelocityThreshold = 0.2;

@@ -59,6 +59,8 @@ void expectStandsStill(const StandReport& rep) {
   EXPECT_LE(rep.max_tilt, 2.0 * kDeg) << "base tilts " << rep.max_tilt / kDeg << " deg";
   EXPECT_LE(rep.max_other_force, 1e-6) << "something other than the feet touches the ground";
   EXPECT_GT(rep.steady_height, 0.40);
+  // Friction anchors: without them Bullet's feet creep outward ~4 mm/s at 10 iterations.
+  EXPECT_LT(rep.foot_slide, 1e-3) << "feet slide";
 }
 
 }  // namespace
@@ -365,6 +367,20 @@ TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
   const auto ra = runStand(a, so), rb = runStand(b, so);
   expectStandsStill(rb);
   EXPECT_NEAR(ra.steady_height, rb.steady_height, 2e-3);
+}
+
+// Bullet's C++ default friction (one row per contact along a fixed tangent) lets the legs splay: the
+// robot sinks to ~0.34 m. The default World must not be using it.
+TEST(WorldStanding, OneDirectionalFrictionLetsTheLegsSplaySoItIsNotTheDefault) {
+  EXPECT_NE(WorldOptions().friction_model, WorldOptions::Friction::OneDirection);
+  WorldOptions opt;
+  opt.friction_model = WorldOptions::Friction::OneDirection;
+  World w(anymal(), opt);
+  w.addTerrain(flatGround());
+  StandOptions so;
+  so.seconds = 3.0;
+  so.settle_seconds = 2.0;
+  EXPECT_LT(runStand(w, so).steady_height, 0.45);
 }
 
 // ---- determinism ---------------------------------------------------------------------------------

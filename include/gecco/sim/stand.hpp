@@ -34,6 +34,7 @@ struct StandReport {
   double max_other_force = 0.0;    ///< max non-foot terrain force over the WHOLE run (landing included), N
   double min_body_height = 0.0;    ///< lowest body_min_z of any non-foot body over the whole run, m
   double final_foot_force = 0.0;   ///< N, at the end (about m g when standing)
+  double foot_slide = 0.0;         ///< max horizontal foot displacement over the still window, m
   int steps = 0;
 };
 

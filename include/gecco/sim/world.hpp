@@ -39,8 +39,12 @@ struct WorldOptions {
   double global_cfm = 0.0;           ///< m_globalCfm
   double linear_slop = 0.0;          ///< m_linearSlop
   double warmstarting_factor = 0.85; ///< m_warmstartingFactor and m_articulatedWarmstartingFactor
-  bool two_friction_directions = true;  ///< SOLVER_USE_2_FRICTION_DIRECTIONS: without it Bullet's
-                                        ///< multibody contacts get friction along one tangent only
+  /// How a contact's friction is solved. OneDirection: Bullet's C++ default, one friction row along a
+  /// fixed tangent per contact point (the other tangent is frictionless). Pyramid: two orthogonal
+  /// rows, each bounded by mu N separately. Cone: two rows bounded jointly, |f_t| <= mu N (Bullet's
+  /// implicit cone friction, which SOLVER_USE_2_FRICTION_DIRECTIONS turns on).
+  enum class Friction { OneDirection, Pyramid, Cone };
+  Friction friction_model = Friction::Cone;
   // Contact materials. Bullet has one friction coefficient per object and multiplies them; it has no
   // separate static and dynamic friction. We give the robot the static coefficient, so the combined
   // value is IsaacLab's static 0.8 x 1.0: a standing or planted foot is in the stick regime, which
@@ -68,6 +72,9 @@ struct WorldOptions {
   /// One line with every parameter, for result files.
   std::string describe() const;
 };
+
+/// "one_direction", "pyramid" or "cone".
+const char* frictionName(WorldOptions::Friction f);
 
 class World {
  public:
