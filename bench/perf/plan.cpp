@@ -1,0 +1,40 @@
+// Contact plans: how fast the evaluation planner builds a trial's plan, and how many tracker updates
+// (one per environment and policy step) a core does.
+#include <benchmark/benchmark.h>
+
+#include "gecco/plan/evaluation_planner.hpp"
+#include "gecco/plan/tracker.hpp"
+#include "gecco/terrain/terrain.hpp"
+
+using namespace gecco;
+
+static void BM_EvaluationPlan(benchmark::State& st, const char* name) {
+  const auto spec = terrain::loadTerrainSpec(name);
+  const TrialKey key{1, name, 0, 0};
+  const auto t = terrain::generate(spec, key);
+  for (auto _ : st) benchmark::DoNotOptimize(plan::planForTrial(key, t.course, t.surface));
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_EvaluationPlan, flat, "flat");
+BENCHMARK_CAPTURE(BM_EvaluationPlan, stepping_stones, "stepping_stones");
+BENCHMARK_CAPTURE(BM_EvaluationPlan, stairs_up, "stairs_up");
+
+static void BM_TrackerUpdate(benchmark::State& st) {
+  const auto t = terrain::generate(terrain::loadTerrainSpec("flat"), TrialKey{1, "flat", 0, 0});
+  const auto p = plan::planForTrial(TrialKey{1, "flat", 0, 0}, t.course, t.surface);
+  plan::ContactTracker tr(p);
+  std::vector<Vec3> feet(4);
+  std::vector<bool> contact(4, true);
+  long i = 0;
+  for (auto _ : st) {
+    // Feet on their targets: the plan progresses, which exercises every branch.
+    const auto& o = tr.output();
+    for (std::size_t f = 0; f < 4; ++f) feet[f] = o.target_W.empty() ? Vec3::Zero() : o.target_W[f];
+    benchmark::DoNotOptimize(tr.update(feet, contact, Vec3(0, 0, 0.55), Quat::Identity()));
+    if (tr.output().finished || ++i % 5000 == 0) tr.reset();
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_TrackerUpdate);
+
+BENCHMARK_MAIN();
