@@ -62,6 +62,8 @@ TEST(TerrainGeometry, StairsHavePaperTreadAndRiser) {
       const auto h = t.surface.heightAt(x0 + (k - 0.5) * 0.25, 0.3);
       ASSERT_TRUE(h);
       EXPECT_NEAR(*h, k * c.riser, 1e-12) << c.name << " step " << k;
+      // Both risers of a tread are edges: its middle is half a tread from them.
+      EXPECT_NEAR(t.surface.edgeDistance(x0 + (k - 0.5) * 0.25, 0.3), 0.125, 1e-9) << c.name << " step " << k;
     }
     // Goal on the stairs, end platform at the top.
     EXPECT_GE(t.course.feature_end, t.course.goal_distance);
@@ -164,7 +166,9 @@ TEST(TerrainGeometry, SlopesRiseAtTheirAngle) {
       EXPECT_NEAR(hit->p_W.z(), sign * d * std::tan(15.0 * M_PI / 180.0), 1e-9) << name << " d " << d;
       EXPECT_NEAR(std::acos(hit->normal_W.z()), 15.0 * M_PI / 180.0, 1e-9);
     }
-    // Platforms meet the ramp without a step.
+    // Platforms meet the ramp without a step, and the joints are no edges (the sides are).
+    EXPECT_NEAR(t.surface.edgeDistance(x0 + 0.01, 0.0), t.course.half_width, 1e-9) << name;
+    EXPECT_NEAR(t.surface.edgeDistance(t.course.feature_end - 0.01, 0.0), t.course.half_width, 1e-9) << name;
     EXPECT_NEAR(*t.surface.heightAt(x0 - 0.01, 0.0), 0.0, 1e-12);
     EXPECT_NEAR(*t.surface.heightAt(t.course.feature_end + 0.01, 0.0), sign * 5.0 * std::tan(15.0 * M_PI / 180.0),
                 1e-9);
@@ -185,6 +189,10 @@ TEST(TerrainGeometry, RoughHasIsaacLabAmplitudes) {
   EXPECT_EQ(seen, expected);
   for (int ix = 0; ix < hf.nx; ++ix) EXPECT_EQ(hf.height(ix, 0), 0.0);
   EXPECT_NEAR(hf.origin.x(), t.course.feature_start, 1e-12);
+  // The field meets both platforms at their height: no edge there, only along the sides (pit).
+  const double hw = 0.5 * (hf.ny - 1) * hf.spacing;
+  EXPECT_NEAR(t.surface.edgeDistance(t.course.feature_start + 0.01, 0.0), hw, 1e-9);
+  EXPECT_NEAR(t.surface.edgeDistance(t.course.feature_end - 0.01, 0.3), hw - 0.3, 1e-9);
 }
 
 TEST(TerrainGeometry, EveryCourseIsLongEnoughWithPitsDeepEnough) {
