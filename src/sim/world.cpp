@@ -596,6 +596,17 @@ int World::numSelfContacts() const {
   return n;
 }
 
+int World::numTerrainContactPoints() const {
+  const auto& I = *impl_;
+  int n = 0;
+  for (int m = 0; m < I.dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+    if (man->getBody0()->getUserIndex() == kTerrainTag || man->getBody1()->getUserIndex() == kTerrainTag)
+      n += man->getNumContacts();
+  }
+  return n;
+}
+
 std::optional<double> World::rayTestDown(double x, double y, double z_from, double z_to) const {
   const btVector3 from(x, y, z_from), to(x, y, z_to);
   btCollisionWorld::ClosestRayResultCallback cb(from, to);

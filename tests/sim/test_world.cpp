@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "gecco/core/error.hpp"
 #include "gecco/robot/config.hpp"
@@ -430,6 +431,27 @@ TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
   EXPECT_EQ(0, std::memcmp(ref.data(), third.data(), ref.size() * sizeof(double)));
   // And the trial is not trivially static.
   EXPECT_GT(std::abs(ref[0] - 0.1), 1e-3);
+}
+
+// One World per thread: worlds share no state, so trials run concurrently equal the sequential one.
+TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
+  const auto r = withActuator(anymal(), "lstm", 0, 0);
+  World seq(r);
+  seq.addTerrain(flatGround());
+  const auto ref = trial(seq);
+  std::vector<std::vector<double>> results(2);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      World w(r);
+      w.addTerrain(flatGround());
+      results[t] = trial(w);
+    });
+  for (auto& th : threads) th.join();
+  for (const auto& res : results) {
+    ASSERT_EQ(res.size(), ref.size());
+    EXPECT_EQ(0, std::memcmp(res.data(), ref.data(), ref.size() * sizeof(double)));
+  }
 }
 
 // ---- bad input ------------------------------------------------------------------------------------

@@ -130,6 +130,9 @@ class World {
   const WorldOptions& options() const { return options_; }
   /// Bullet details for diagnostics: contacts between two robot bodies in the last step.
   int numSelfContacts() const;
+  /// Bullet details for diagnostics: contact points between the robot and the terrain held in the
+  /// contact manifolds (each one is a normal and two friction rows in the solver).
+  int numTerrainContactPoints() const;
 
  private:
   struct Impl;
