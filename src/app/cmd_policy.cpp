@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/policy/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 
@@ -22,6 +23,12 @@ struct PolicyArgs {
   std::string checkpoint;
   std::string reference;
   double tolerance = 1e-5;
+  // walk
+  std::string actuator;
+  double kp = -1, kd = -1;
+  double yaw_deg = 0.0, seconds = 10.0;
+  std::vector<double> command = {1.0, 0.0, 0.0};
+  int decimation = 4;
 };
 
 policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
@@ -194,6 +201,43 @@ void check(const PolicyArgs& a) {
   if (!ok) exitCode() = 1;
 }
 
+
+void walk(const PolicyArgs& a) {
+  robot::Robot robot;
+  policy::LoadedPolicy lp = load(a, &robot);
+  policy::FlatWalkOptions o;
+  o.seconds = a.seconds;
+  o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
+  o.decimation = a.decimation;
+  if (a.command.size() != 3) throw Error("--command takes three numbers: vx vy wz");
+  o.command = Vec3(a.command[0], a.command[1], a.command[2]);
+  if (!a.actuator.empty() || a.kp >= 0 || a.kd >= 0) {
+    robot::ActuatorConfig act = lp.actuator;
+    if (!a.actuator.empty()) act.type = a.actuator;
+    if (a.kp >= 0) act.kp = a.kp;
+    if (a.kd >= 0) act.kd = a.kd;
+    o.actuator = act;
+  }
+  const policy::FlatWalkResult r = policy::runFlatWalk(robot, lp, o);
+  std::printf("policy %s on flat ground, command (%g, %g, %g), spawn yaw %g deg, %g s, policy every %d "
+              "physics steps\n", lp.spec.name.c_str(), o.command.x(), o.command.y(), o.command.z(),
+              a.yaw_deg, a.seconds, a.decimation);
+  std::printf("  actuator: %s\n  world: %s\n", r.actuator.c_str(), r.world.c_str());
+  std::printf("  distance along the heading %.3f m, forward speed over the second half %.3f m/s, lateral "
+              "drift %.3f m, yaw change %+.3f rad\n", r.distance_along_heading, r.forward_speed_last_half,
+              r.lateral_drift, r.yaw_change);
+  std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m%s\n",
+              r.min_origin_z, r.min_shape_z_no_feet, r.invalid_action ? ", STOPPED: invalid action" : "");
+  // Newton's acceptance applies to the (1, 0, 0) command over 10 s.
+  const double goal = 0.9 * o.command.x() * a.seconds;
+  const bool ok = !r.invalid_action && r.min_origin_z > 0.1 && r.min_shape_z_no_feet > 0.1 &&
+                  r.distance_along_heading > goal &&
+                  std::abs(r.forward_speed_last_half - o.command.x()) <= 0.1 * std::abs(o.command.x()) + 1e-9;
+  std::printf("%s: no body below 0.1 m, more than %.2f m along the heading, speed within 10%% of %.2f m/s\n",
+              ok ? "ACCEPTED" : "NOT ACCEPTED", goal, o.command.x());
+  if (!ok) exitCode() = 1;
+}
+
 RegisterCommand reg(60, [](CLI::App& root) {
   auto* cmd = root.add_subcommand("policy", "Inspect and check policy files (policies/*.yaml)");
   cmd->require_subcommand(1);
@@ -211,6 +255,16 @@ RegisterCommand reg(60, [](CLI::App& root) {
   c->add_option("--reference", args->reference, "reference_io.json (default: beside the checkpoint)");
   c->add_option("--tolerance", args->tolerance, "Largest accepted |action difference|")->capture_default_str();
   c->callback([args] { check(*args); });
+  auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance: no body below 0.1 m, > 90% of the commanded distance, speed within 10%)");
+  common(w);
+  w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm)");
+  w->add_option("--kp", args->kp, "Replace the actuator's kp");
+  w->add_option("--kd", args->kd, "Replace the actuator's kd");
+  w->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();
+  w->add_option("--seconds", args->seconds, "Duration, s")->capture_default_str();
+  w->add_option("--command", args->command, "vx vy wz")->expected(3);
+  w->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  w->callback([args] { walk(*args); });
 });
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "gecco/core/rng.hpp"
 #include "gecco/plan/contact_plan.hpp"
+#include "gecco/plan/tracker.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "policy_test_support.hpp"
@@ -110,12 +111,27 @@ TEST(GeccoNetwork, RunsEndToEndAgainstAContactPlanWithInputsAndOutputsCheckedInd
     }
   }
 
+  // Env 0 and 1 follow their plans through the plan module's ContactTracker; env 2 gets a
+  // TrackerOutput filled by hand, switching to stage 1 at step 2.
+  std::vector<plan::ContactTracker> trackers;
+  for (int e = 0; e < B; ++e) trackers.emplace_back(plans[e], 0.02, plans[e].foot_names);
   MatX obs(B, 77), actions;
   std::vector<gp::ObservationContext> ctx(B);
   for (int step = 0; step < 4; ++step) {
-    const int stage = step < 2 ? 0 : 1;
     for (int e = 0; e < B; ++e) {
-      envs[e].tracker = trackByHand(plans[e], stage, envs[e].state);
+      if (e < 2) {
+        const plan::TrackerOutput& t =
+            step == 0 ? trackers[e].observe(envs[e].state) : trackers[e].update(envs[e].state);
+        envs[e].tracker = t;
+        // The tracker's errors and flags agree with the definition, for the stage it reports.
+        const plan::TrackerOutput hand = trackByHand(plans[e], t.stage, envs[e].state);
+        for (int f = 0; f < 4; ++f) {
+          EXPECT_NEAR((t.error_B[f] - hand.error_B[f]).norm(), 0.0, 1e-12);
+          EXPECT_EQ(t.satisfied[f], hand.satisfied[f]);
+        }
+      } else {
+        envs[e].tracker = trackByHand(plans[e], step < 2 ? 0 : 1, envs[e].state);
+      }
       ctx[e].state = &envs[e].state;
       ctx[e].tracker = &envs[e].tracker;
       ctx[e].last_action = &envs[e].last_action;
@@ -176,7 +192,7 @@ TEST(GeccoNetwork, RunsEndToEndAgainstAContactPlanWithInputsAndOutputsCheckedInd
       envs[e].state.feet[0].contact = !envs[e].state.feet[0].contact;
     }
   }
-  // Stage 1 moved two targets 0.15 m: at least one foot of some env must be unsatisfied there,
-  // and the manipulation foot is 0.3 m below its target (never satisfied).
-  for (int e = 0; e < B; ++e) EXPECT_FALSE(envs[e].tracker.satisfied[1]);
+  // In stage 1 the manipulation foot (LH) is 0.3 m below its target: never satisfied.
+  EXPECT_EQ(envs[2].tracker.stage, 1);
+  EXPECT_FALSE(envs[2].tracker.satisfied[1]);
 }

@@ -372,3 +372,13 @@ TEST(PolicyCli, BadPolicyFileExitsWithOneClearMessage) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("nowhere.onnx: checkpoint not found"), std::string::npos) << out;
 }
+
+TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
+  std::string out;
+  EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 10", &out), 0) << out;
+  EXPECT_NE(out.find("ACCEPTED"), std::string::npos) << out;
+  // IsaacLab's DC motor (Kp 40, Kd 5) lets this policy kneel (bullet_pitfalls.md): exit 1.
+  EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --actuator dc_motor --kp 40 --kd 5", &out), 1)
+      << out;
+  EXPECT_NE(out.find("NOT ACCEPTED"), std::string::npos) << out;
+}

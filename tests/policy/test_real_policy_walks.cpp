@@ -1,0 +1,99 @@
+// THE REAL POLICY WALKS: NVIDIA's IsaacLab ANYmal C flat policy (../shared/checkpoints), loaded
+// through policies/isaaclab_anymal_c_flat.yaml with its default actuator, on flat ground in
+// sim::World, command (1, 0, 0) for 10 s at 50 Hz. Acceptance (Newton's replay test): no moving body
+// below 0.1 m, more than 9 m along its heading, forward speed within 0.9 - 1.1 m/s. Also from a spawn
+// yaw of 90 degrees, where a world-frame velocity bug would show.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gecco/policy/flat_walk.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/robot/config.hpp"
+#include "policy_test_support.hpp"
+
+namespace gp = gecco::policy;
+using namespace gecco;
+
+namespace {
+
+struct Acceptance {
+  double distance, speed, lowest, lowest_shape, drift;
+};
+
+/// Recomputes the acceptance numbers from the rollout's samples (not from its own summary).
+Acceptance measure(const gp::FlatWalkResult& r, double yaw0) {
+  const auto& a = r.samples.front();
+  const auto& b = r.samples.back();
+  const Vec2 h(std::cos(yaw0), std::sin(yaw0));
+  // Second half of the run: the start-up transient excluded.
+  const gp::WalkSample* mid = &a;
+  for (const auto& s : r.samples)
+    if (s.t <= b.t / 2 + 1e-9) mid = &s;
+  Acceptance m;
+  m.distance = (b.p_WB - a.p_WB).head<2>().dot(h);
+  m.speed = (b.p_WB - mid->p_WB).head<2>().dot(h) / (b.t - mid->t);
+  const Vec2 d = (b.p_WB - a.p_WB).head<2>();
+  m.drift = std::abs(h.x() * d.y() - h.y() * d.x());
+  m.lowest = 1e9;
+  m.lowest_shape = 1e9;
+  for (const auto& s : r.samples) {
+    m.lowest = std::min(m.lowest, s.min_origin_z);
+    m.lowest_shape = std::min(m.lowest_shape, s.min_shape_z_no_feet);
+  }
+  return m;
+}
+
+void walkAndAccept(double yaw_deg) {
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/isaaclab_anymal_c_flat.yaml"),
+                                       robot.config);
+  gp::FlatWalkOptions o;
+  o.seconds = 10.0;
+  o.command = Vec3(1.0, 0.0, 0.0);
+  o.spawn_yaw = yaw_deg * M_PI / 180.0;
+  o.decimation = 4;
+  ASSERT_DOUBLE_EQ(o.world.dt, 0.005);
+  const gp::FlatWalkResult r = gp::runFlatWalk(robot, lp, o);
+  ASSERT_FALSE(r.invalid_action);
+  // 500 policy steps + the final state, 20 ms apart: the policy ran at 50 Hz with a 4-step hold.
+  ASSERT_EQ(r.samples.size(), 501u);
+  EXPECT_NEAR(r.samples[1].t - r.samples[0].t, 0.02, 1e-9);
+  EXPECT_NEAR(r.samples.back().t, 10.0, 1e-6);
+  const Acceptance m = measure(r, o.spawn_yaw);
+  ::testing::Test::RecordProperty("distance_m", std::to_string(m.distance));
+  ::testing::Test::RecordProperty("speed_mps", std::to_string(m.speed));
+  std::printf("yaw %.0f deg, %s: %.2f m along the heading, %.3f m/s over the last 5 s, drift %.2f m, "
+              "yaw change %.3f rad, lowest body origin %.3f m, lowest non-foot shape %.3f m\n",
+              yaw_deg, r.actuator.c_str(), m.distance, m.speed, m.drift, r.yaw_change, m.lowest,
+              m.lowest_shape);
+  EXPECT_GT(m.lowest, 0.1) << "a body origin came below 0.1 m";
+  EXPECT_GT(m.lowest_shape, 0.1) << "a collision shape of the base, a hip or a thigh came below 0.1 m";
+  EXPECT_GT(m.distance, 9.0);
+  EXPECT_GE(m.speed, 0.9);
+  EXPECT_LE(m.speed, 1.1);
+}
+
+}  // namespace
+
+TEST(RealPolicyWalks, FlatGroundOneMeterPerSecondForTenSeconds) { walkAndAccept(0.0); }
+
+TEST(RealPolicyWalks, FlatGroundFromSpawnYawNinetyDegrees) { walkAndAccept(90.0); }
+
+TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
+  // The same policy told its joints come in URDF (leg-by-leg) order: it must fail the acceptance,
+  // or the acceptance would not be evidence of anything.
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  gp::PolicySpec spec =
+      gp::loadPolicySpec(gp::testing::sourceFile("policies/isaaclab_anymal_c_flat.yaml"));
+  spec.joint_order = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                      "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+  gp::LoadedPolicy lp = gp::loadPolicy(spec, robot.config);
+  const gp::FlatWalkResult r = gp::runFlatWalk(robot, lp, {});
+  const Acceptance m = measure(r, 0.0);
+  EXPECT_TRUE(m.lowest <= 0.1 || m.lowest_shape <= 0.1 || m.distance <= 9.0 || m.speed < 0.9 || m.speed > 1.1)
+      << m.distance << " m at " << m.speed << " m/s";
+  EXPECT_LT(m.distance, 2.0);
+}
