@@ -259,7 +259,9 @@ void World::addTerrain(const terrain::Geometry& g) {
     auto shape = std::make_unique<btBoxShape>(bt(b.half_extents));
     TerrainObject t;
     t.shape = shape.get();
-    t.T_W = btTransform(btQuaternion(btVector3(0, 0, 1), b.yaw), bt(b.center));
+    // Box::orientation() = Rz(yaw) * Ry(pitch): slopes are tilted boxes (terrain/geometry.hpp).
+    const Quat q_WB = b.orientation();
+    t.T_W = btTransform(btQuaternion(q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()), bt(b.center));
     added.push_back(t);
     I.shapes.push_back(std::move(shape));
   }
@@ -592,6 +594,17 @@ int World::numSelfContacts() const {
       for (int k = 0; k < man->getNumContacts(); ++k)
         if (man->getContactPoint(k).getDistance() < 0) ++n;
     }
+  }
+  return n;
+}
+
+int World::numTerrainContactPoints() const {
+  const auto& I = *impl_;
+  int n = 0;
+  for (int m = 0; m < I.dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+    if (man->getBody0()->getUserIndex() == kTerrainTag || man->getBody1()->getUserIndex() == kTerrainTag)
+      n += man->getNumContacts();
   }
   return n;
 }

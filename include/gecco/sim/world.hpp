@@ -86,10 +86,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds static terrain: boxes (btBoxShape turned by yaw), heightfields (btHeightfieldTerrainShape;
-  /// each grid cell is split along the diagonal from sample (ix, iy) to (ix+1, iy+1)) and triangle
-  /// meshes (btBvhTriangleMeshShape; boxes are preferred: meshes snag on internal edges). Kept
-  /// across reset().
+  /// Adds static terrain: boxes (btBoxShape turned by Box::orientation(): yaw, and pitch for
+  /// slopes), heightfields (btHeightfieldTerrainShape; each grid cell is split along the diagonal
+  /// from sample (ix, iy) to (ix+1, iy+1)) and triangle meshes (btBvhTriangleMeshShape; boxes are
+  /// preferred: meshes snag on internal edges). Kept across reset().
   void addTerrain(const terrain::Geometry& g);
   /// Removes all terrain (takes effect at once and at every later reset()).
   void clearTerrain();
@@ -130,6 +130,9 @@ class World {
   const WorldOptions& options() const { return options_; }
   /// Bullet details for diagnostics: contacts between two robot bodies in the last step.
   int numSelfContacts() const;
+  /// Bullet details for diagnostics: contact points between the robot and the terrain held in the
+  /// contact manifolds (each one is a normal and two friction rows in the solver).
+  int numTerrainContactPoints() const;
 
  private:
   struct Impl;
