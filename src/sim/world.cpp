@@ -27,16 +27,25 @@ static_assert(sizeof(btScalar) == sizeof(double), "gecco-bench needs Bullet buil
 
 namespace gecco::sim {
 
+const char* frictionName(WorldOptions::Friction f) {
+  switch (f) {
+    case WorldOptions::Friction::OneDirection: return "one_direction";
+    case WorldOptions::Friction::Pyramid: return "pyramid";
+    case WorldOptions::Friction::Cone: return "cone";
+  }
+  return "?";
+}
+
 std::string WorldOptions::describe() const {
   return fmt::format(
       "bullet {} double; dt={} gravity={} solver=btMultiBodyConstraintSolver iterations={} contact_erp={} "
-      "joint_erp={} friction_erp={} global_cfm={} linear_slop={} warmstarting={} two_friction_dirs={} "
+      "joint_erp={} friction_erp={} global_cfm={} linear_slop={} warmstarting={} friction_model={} "
       "split_impulse=0 friction=robot {} x ground {} (combined {}; robot dynamic {} unused) restitution={} "
       "friction_anchors={} self_collision={} (parent-child excluded) link_damping={} max_joint_velocity={} "
       "max_applied_impulse={} joint_limits={} joint_limit_max_impulse={} gyro={} hull_margin={} "
       "explicit joint torques every step, no joint motors",
       BT_BULLET_VERSION, dt, gravity, solver_iterations, contact_erp, joint_erp, friction_erp, global_cfm,
-      linear_slop, warmstarting_factor, two_friction_directions ? 1 : 0, friction_robot_static,
+      linear_slop, warmstarting_factor, frictionName(friction_model), friction_robot_static,
       friction_ground, friction_robot_static * friction_ground, friction_robot_dynamic, restitution,
       friction_anchors ? 1 : 0, self_collision ? 1 : 0, link_damping, max_joint_velocity, max_applied_impulse,
       joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin);
@@ -250,7 +259,9 @@ void World::addTerrain(const terrain::Geometry& g) {
     auto shape = std::make_unique<btBoxShape>(bt(b.half_extents));
     TerrainObject t;
     t.shape = shape.get();
-    t.T_W = btTransform(btQuaternion(btVector3(0, 0, 1), b.yaw), bt(b.center));
+    // Box::orientation() = Rz(yaw) * Ry(pitch): slopes are tilted boxes (terrain/geometry.hpp).
+    const Quat q_WB = b.orientation();
+    t.T_W = btTransform(btQuaternion(q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()), bt(b.center));
     added.push_back(t);
     I.shapes.push_back(std::move(shape));
   }
@@ -343,7 +354,11 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   si.m_timeStep = o.dt;
   si.m_sor = 1.0;
   si.m_damping = 1.0;
-  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (o.two_friction_directions ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+  si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD;
+  if (o.friction_model == WorldOptions::Friction::Pyramid)
+    si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+  else if (o.friction_model == WorldOptions::Friction::Cone)
+    si.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   si.m_leastSquaresResidualThreshold = 0;
   si.m_minimumSolverBatchSize = 128;
   si.m_restitutionVelocityThreshold = 0.2;
@@ -579,6 +594,17 @@ int World::numSelfContacts() const {
       for (int k = 0; k < man->getNumContacts(); ++k)
         if (man->getContactPoint(k).getDistance() < 0) ++n;
     }
+  }
+  return n;
+}
+
+int World::numTerrainContactPoints() const {
+  const auto& I = *impl_;
+  int n = 0;
+  for (int m = 0; m < I.dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+    if (man->getBody0()->getUserIndex() == kTerrainTag || man->getBody1()->getUserIndex() == kTerrainTag)
+      n += man->getNumContacts();
   }
   return n;
 }

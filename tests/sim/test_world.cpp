@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <thread>
 
 #include "gecco/core/error.hpp"
 #include "gecco/robot/config.hpp"
@@ -59,6 +60,8 @@ void expectStandsStill(const StandReport& rep) {
   EXPECT_LE(rep.max_tilt, 2.0 * kDeg) << "base tilts " << rep.max_tilt / kDeg << " deg";
   EXPECT_LE(rep.max_other_force, 1e-6) << "something other than the feet touches the ground";
   EXPECT_GT(rep.steady_height, 0.40);
+  // Friction anchors: without them Bullet's feet creep outward ~4 mm/s at 10 iterations.
+  EXPECT_LT(rep.foot_slide, 1e-3) << "feet slide";
 }
 
 }  // namespace
@@ -367,6 +370,20 @@ TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
   EXPECT_NEAR(ra.steady_height, rb.steady_height, 2e-3);
 }
 
+// Bullet's C++ default friction (one row per contact along a fixed tangent) lets the legs splay: the
+// robot sinks to ~0.34 m. The default World must not be using it.
+TEST(WorldStanding, OneDirectionalFrictionLetsTheLegsSplaySoItIsNotTheDefault) {
+  EXPECT_NE(WorldOptions().friction_model, WorldOptions::Friction::OneDirection);
+  WorldOptions opt;
+  opt.friction_model = WorldOptions::Friction::OneDirection;
+  World w(anymal(), opt);
+  w.addTerrain(flatGround());
+  StandOptions so;
+  so.seconds = 3.0;
+  so.settle_seconds = 2.0;
+  EXPECT_LT(runStand(w, so).steady_height, 0.45);
+}
+
 // ---- determinism ---------------------------------------------------------------------------------
 namespace {
 std::vector<double> trial(World& w) {
@@ -414,6 +431,27 @@ TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
   EXPECT_EQ(0, std::memcmp(ref.data(), third.data(), ref.size() * sizeof(double)));
   // And the trial is not trivially static.
   EXPECT_GT(std::abs(ref[0] - 0.1), 1e-3);
+}
+
+// One World per thread: worlds share no state, so trials run concurrently equal the sequential one.
+TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
+  const auto r = withActuator(anymal(), "lstm", 0, 0);
+  World seq(r);
+  seq.addTerrain(flatGround());
+  const auto ref = trial(seq);
+  std::vector<std::vector<double>> results(2);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      World w(r);
+      w.addTerrain(flatGround());
+      results[t] = trial(w);
+    });
+  for (auto& th : threads) th.join();
+  for (const auto& res : results) {
+    ASSERT_EQ(res.size(), ref.size());
+    EXPECT_EQ(0, std::memcmp(res.data(), ref.data(), ref.size() * sizeof(double)));
+  }
 }
 
 // ---- bad input ------------------------------------------------------------------------------------
