@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <thread>
 
@@ -29,6 +30,7 @@ struct RunArgs {
   std::string shard;
   bool resume = false;
   bool no_report = false;
+  long exit_after = -1;  // test hook: die like `kill -9` after this many trials were written
   eval::SuiteOverrides overrides;
 };
 
@@ -91,9 +93,11 @@ int runCommand(const RunArgs& a) {
   ro.threads = threads;
   ro.batch_size = suite.batch_size;
   ro.stop = &g_stop;
+  long appended = 0;
   ro.on_result = [&](const eval::TrialResult& r) {
     writer.append(r);
     progress.add(r.success);
+    if (a.exit_after >= 0 && ++appended >= a.exit_after) std::_Exit(137);
   };
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
@@ -140,6 +144,9 @@ RegisterCommand reg(10, [](CLI::App& root) {
   c->add_option("--seeds", args->overrides.num_seeds, "Seeds per terrain");
   c->add_option("--batch", args->overrides.batch_size, "Environments per worker stepped in lockstep");
   c->add_option("--time-limit", args->overrides.time_limit, "Seconds per trial");
+  c->add_option("--debug-exit-after", args->exit_after,
+                 "Testing: end the process abruptly (as kill -9) after N trials were written")
+      ->group("");
   c->callback([args] { exitCode() = runCommand(*args); });
 });
 

@@ -1,0 +1,175 @@
+// The runner on real episodes (Bullet, terrains, the real IsaacLab flat checkpoint from ../shared):
+// determinism across threads, batch sizes and shards, resume after a kill, invalid actions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/eval/episode.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/eval/runner.hpp"
+#include "gecco/eval/suite.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "runner_real";
+
+fs::path write(const std::string& name, const std::string& text) {
+  fs::create_directories(kOut);
+  const fs::path p = kOut / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// Short trials on three terrain kinds (boxes, stairs, heightfield): 2 s of walking each.
+std::string suiteText(const std::string& name, const std::string& policies) {
+  return "name: " + name + "\nseed: 5\nseeds: 2\ntrials: 3\nrobot: " + std::string(GECCO_SOURCE_DIR) +
+         "/robots/anymal_c/robot.yaml\nterrains: [flat, stairs_up, rough]\npolicies:\n" + policies +
+         "time_limit: 2.0\nsuccess_distance: 1.5\nvelocity_command:\n  speed: 1.0\n";
+}
+
+std::string flatPolicy() { return "  isaac: " + std::string(GECCO_SOURCE_DIR) + "/policies/isaaclab_anymal_c_flat.yaml\n"; }
+
+void useShared() { setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 1); }
+
+std::vector<std::string> lines(std::vector<TrialResult> r, const Suite& s) {
+  std::vector<std::string> t, p;
+  for (const auto& x : s.terrains) t.push_back(x.name);
+  for (const auto& x : s.policies) p.push_back(x.name);
+  sortCanonical(r, t, p);
+  std::vector<std::string> out;
+  for (const auto& x : r) out.push_back(trialToJson(x));
+  return out;
+}
+
+std::vector<TrialResult> runWith(const Suite& s, int threads, int batch, const std::vector<TrialSpec>& trials) {
+  Suite copy = s;
+  copy.batch_size = batch;
+  SuiteEnvironmentFactory f(copy);
+  RunnerOptions o;
+  o.threads = threads;
+  o.batch_size = batch;
+  return runTrials(trials, f, o);
+}
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+}  // namespace
+
+TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
+  useShared();
+  const Suite s = loadSuite(write("det.yaml", suiteText("det", flatPolicy())));
+  const auto all = enumerateTrials(s);
+  const auto ref = lines(runWith(s, 1, 1, all), s);
+  ASSERT_EQ(ref.size(), 18u);
+  // The trials really differ (terrains and start jitter), so equality below is not vacuous.
+  std::set<std::string> distinct(ref.begin(), ref.end());
+  EXPECT_EQ(distinct.size(), ref.size());
+  EXPECT_EQ(lines(runWith(s, 2, 16, all), s), ref);
+  EXPECT_EQ(lines(runWith(s, 2, 1, all), s), ref);
+  EXPECT_EQ(lines(runWith(s, 1, 16, all), s), ref);
+  std::vector<TrialResult> sharded;
+  for (int i = 0; i < 3; ++i) {
+    const auto part = runWith(s, 2, 4, shardTrials(all, i, 3));
+    sharded.insert(sharded.end(), part.begin(), part.end());
+  }
+  EXPECT_EQ(lines(sharded, s), ref);
+}
+
+TEST(RunnerReal, TheRealPolicyWalksOnFlatAndFailsOnStairsBlind) {
+  useShared();
+  const Suite s = loadSuite(write("walk.yaml", suiteText("walk", flatPolicy())));
+  const auto res = runWith(s, 2, 8, enumerateTrials(s));
+  for (const auto& r : res) {
+    if (r.terrain == "flat") {
+      EXPECT_TRUE(r.success) << trialToJson(r);
+      EXPECT_GE(r.distance, 1.5);
+    }
+    if (r.terrain == "stairs_up") {
+      // A blind flat-ground policy runs into the first riser: it never reaches 1.5 m.
+      EXPECT_FALSE(r.success) << trialToJson(r);
+    }
+    EXPECT_NE(r.outcome, Outcome::InvalidState) << trialToJson(r);
+  }
+}
+
+TEST(RunnerReal, KilledRunResumedEqualsAnUninterruptedRun) {
+  useShared();
+  const fs::path suite = write("resume.yaml", suiteText("resume", flatPolicy()));
+  const std::string exe = GECCO_BENCH_EXE;
+  const fs::path full = kOut / "run_full", killed = kOut / "run_killed";
+  fs::remove_all(full);
+  fs::remove_all(killed);
+  ASSERT_EQ(sh(exe + " -q run " + suite.string() + " --out " + full.string() + " -j 2 --no-report > /dev/null 2>&1"), 0);
+  // Dies abruptly (std::_Exit, like kill -9) after 7 of 18 trials were written.
+  EXPECT_EQ(sh(exe + " -q run " + suite.string() + " --out " + killed.string() +
+               " -j 2 --no-report --debug-exit-after 7 > /dev/null 2>&1"),
+            137);
+  const auto partial = readResults(killed);
+  EXPECT_EQ(partial.trials.size(), 7u);
+  // Running again without --resume refuses to touch the finished work.
+  EXPECT_NE(sh(exe + " -q run " + suite.string() + " --out " + killed.string() + " > /dev/null 2>&1"), 0);
+  EXPECT_EQ(readResults(killed).trials.size(), 7u);
+  ASSERT_EQ(sh(exe + " -q run " + suite.string() + " --out " + killed.string() +
+               " -j 1 --resume --no-report > /dev/null 2>&1"),
+            0);
+  const auto a = readResults(full), b = readResults(killed);
+  ASSERT_EQ(a.trials.size(), 18u);
+  ASSERT_EQ(b.trials.size(), 18u);
+  for (std::size_t i = 0; i < a.trials.size(); ++i) EXPECT_EQ(trialToJson(a.trials[i]), trialToJson(b.trials[i]));
+}
+
+TEST(RunnerReal, NonFiniteActionsEndOnlyTheirTrialAsInvalidAction) {
+  useShared();
+  const fs::path pol = write("nan_policy.yaml",
+                             "name: nan_rows\nkind: test_constant\nlayout: " + std::string(GECCO_SOURCE_DIR) +
+                                 "/policies/layouts/isaaclab_velocity_flat_48.yaml\ncommand: velocity\n"
+                                 "action: {scale: 0.5, offset: default_pose}\nparams: {value: 0.0, nan_rows: [1]}\n");
+  Suite s = loadSuite(write("nan.yaml", suiteText("nan", "  nanpol: " + pol.string() + "\n")));
+  s.terrains.resize(1);  // flat
+  s.num_seeds = 1;
+  const auto trials = enumerateTrials(s);  // 3 trials, batch 3: row 1 returns NaN
+  const auto res = runWith(s, 1, 3, trials);
+  ASSERT_EQ(res.size(), 3u);
+  EXPECT_EQ(res[1].outcome, Outcome::InvalidAction);
+  EXPECT_EQ(res[0].outcome, Outcome::TimeLimit);  // standing still in the default pose until the limit
+  EXPECT_EQ(res[2].outcome, Outcome::TimeLimit);
+  EXPECT_NEAR(res[0].time, 2.0, 1e-9);
+}
+
+TEST(RunnerReal, BadInputFailsWithOneMessageAndKeepsFinishedWork) {
+  useShared();
+  const std::string exe = GECCO_BENCH_EXE;
+  const fs::path err = kOut / "err.txt";
+  // A suite naming an unknown terrain.
+  const fs::path bad = write("bad_terrain.yaml", "name: b\nterrains: [flat, lava_field]\npolicies:\n" + flatPolicy());
+  EXPECT_EQ(sh(exe + " run " + bad.string() + " --out " + (kOut / "never").string() + " 2> " + err.string()), 2);
+  std::ifstream in(err);
+  std::string msg((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(msg.find("lava_field"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad_terrain.yaml:2"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(kOut / "never"));
+  // An unwritable output folder (a path below a regular file) fails before any trial runs.
+  const fs::path file = write("a_file", "x");
+  EXPECT_EQ(sh(exe + " run " + write("ok.yaml", suiteText("ok", flatPolicy())).string() + " --out " +
+               (file / "sub").string() + " 2> " + err.string()),
+            2);
+  // A foreign file in place of results: --resume refuses it and leaves it as it was.
+  const fs::path foreign = kOut / "foreign";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "trials.jsonl") << "this is not a results file\n";
+  EXPECT_EQ(sh(exe + " run " + (kOut / "ok.yaml").string() + " --out " + foreign.string() + " --resume 2> " + err.string()), 2);
+  std::ifstream f(foreign / "trials.jsonl");
+  std::string content((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_EQ(content, "this is not a results file\n");
+}
