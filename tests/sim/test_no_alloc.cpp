@@ -1,0 +1,84 @@
+// The per-physics-step paths must not allocate: they run 200 times per simulated second per robot.
+// malloc is interposed in this test binary (glibc) to count heap allocations around the calls.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+
+#include "gecco/robot/config.hpp"
+#include "gecco/sim/actuator.hpp"
+#include "gecco/sim/world.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+
+using namespace gecco;
+namespace fs = std::filesystem;
+
+namespace {
+template <typename F>
+long allocationsDuring(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+}  // namespace
+
+TEST(NoAllocation, TheCountingHookSeesAnAllocation) {
+  // Guards the guard: if malloc were not interposed the tests below could not fail.
+  const long n = allocationsDuring([] {
+    VecX v(1000);
+    v.setZero();
+    ASSERT_EQ(v.size(), 1000);
+  });
+  EXPECT_GE(n, 1);
+}
+
+TEST(NoAllocation, ActuatorComputeDoesNotAllocate) {
+  robot::ActuatorConfig cfg;
+  cfg.network = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  for (const char* type : {"pd", "dc_motor", "lstm"}) {
+    cfg.type = type;
+    auto a = sim::makeActuator(cfg, 12);
+    VecX q_des = VecX::Constant(12, 0.3), q = VecX::Zero(12), qd = VecX::Constant(12, 0.5), tau(12);
+    a->compute(q_des, q, qd, tau);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 0; k < 100; ++k) a->compute(q_des, q, qd, tau);
+              }),
+              0)
+        << type;
+  }
+}
+
+TEST(NoAllocation, SteadyStateStepAndReadStateDoNotAllocate) {
+  auto r = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
+  sim::World w(r);
+  terrain::Geometry g;
+  terrain::Box b;
+  b.center = Vec3(0, 0, -0.5);
+  b.half_extents = Vec3(10, 10, 0.5);
+  g.boxes.push_back(b);
+  w.addTerrain(g);
+  w.reset(Vec3(0, 0, r.config.spawn_height), Quat::Identity(), r.config.default_joint_pos);
+  robot::RobotState s;
+  for (int k = 0; k < 600; ++k) w.step();  // landed and standing: Bullet's arrays have grown
+  w.readState(s);
+  EXPECT_EQ(allocationsDuring([&] {
+              for (int k = 0; k < 100; ++k) {
+                w.step();
+                w.readState(s);
+              }
+            }),
+            0);
+}
