@@ -221,3 +221,38 @@ TEST(ObservationTerms, GeccoContactTermsComeFromTheStateAndTheTracker) {
   EXPECT_EQ(obs(0, 37), 1.0);
   EXPECT_EQ(obs(0, 38), 0.0);
 }
+
+#include "gecco/terrain/surface_map.hpp"
+
+TEST(ObservationTerms, HeightScanThroughTheTerrainSurfaceMapSeesABoxStep) {
+  // Ground box (top z = 0) and a 0.15 m high step box starting 0.35 m ahead of the base (x >= 0.35).
+  terrain::Geometry g;
+  terrain::Box ground;
+  ground.center = Vec3(0, 0, -0.5);
+  ground.half_extents = Vec3(10, 10, 0.5);
+  terrain::Box step;
+  step.center = Vec3(0.35 + 1.0, 0, 0.075);
+  step.half_extents = Vec3(1.0, 2.0, 0.075);
+  step.kind = terrain::SurfaceKind::Stair;
+  g.boxes = {ground, step};
+  const terrain::SurfaceMap map(g);
+  gp::SurfaceMapScanner scanner(map);
+  gp::ObservationBuilder b(shipped("isaaclab_velocity_rough_235"), anymalConfig());
+  robot::RobotState s = sampleState();
+  s.p_WB = Vec3(0, 0, 0.55);
+  s.q_WB = Quat::Identity();
+  plan::VelocityCommand cmd;
+  gp::ObservationContext ctx;
+  ctx.state = &s;
+  ctx.velocity_command = &cmd;
+  ctx.height_scanner = &scanner;
+  MatX obs(1, 235);
+  b.build(ctx, obs, 0);
+  for (int iy = 0; iy < 11; ++iy) {
+    for (int ix = 0; ix < 17; ++ix) {
+      const double x = -0.8 + 0.1 * ix;
+      const double hit = x > 0.35 ? 0.15 : 0.0;  // no ray lands on the edge (x = 0.35 is between rays)
+      EXPECT_NEAR(obs(0, 48 + iy * 17 + ix), 0.55 - hit - 0.5, 1e-9) << ix << "," << iy;
+    }
+  }
+}
