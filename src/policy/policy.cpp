@@ -227,6 +227,8 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
 
 namespace {
 
+// robot::parseActuatorConfig reads the same keys, but resolves `network` without ${NAME} expansion
+// and checks it at once, so a ${GECCO_SHARED_DIR} path would fail there.
 robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
                                         const std::optional<ConfigNode>& node) {
   robot::ActuatorConfig a = base;
@@ -246,6 +248,7 @@ robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
   a.input_scale_pos = n.getDouble("input_scale_pos", a.input_scale_pos);
   a.input_scale_vel = n.getDouble("input_scale_vel", a.input_scale_vel);
   a.output_scale = n.getDouble("output_scale", a.output_scale);
+  if (a.type == "lstm" && a.network.empty()) n.fail("type 'lstm' needs a 'network' file");
   return a;
 }
 
