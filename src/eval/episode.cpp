@@ -15,8 +15,9 @@ namespace {
 /// terminations and metrics need.
 class Episode final : public Environment {
  public:
-  Episode(const TrialSpec& trial, const SuiteEnvironmentFactory& f)
-      : trial_(trial),
+  Episode(const TrialSpec& trial, SuiteEnvironmentFactory& f)
+      : factory_(f),
+        trial_(trial),
         suite_(f.suite()),
         lp_(f.policy(trial.policy_index)),
         settings_(f.settings()),
@@ -73,6 +74,11 @@ class Episode final : public Environment {
     ctx_.last_action = &last_action_;
     ctx_.height_scanner = &scanner_;
     ctx_.robot = &rc;
+  }
+
+  ~Episode() override {
+    factory_.addTotals(static_cast<long long>(std::llround(world_->time() / settings_.world.dt)),
+                       world_->physicsSeconds(), world_->actuatorSeconds());
   }
 
   int observationSize() const override { return builder_.size(); }
@@ -142,6 +148,7 @@ class Episode final : public Environment {
     result_.step_length = step_length_;
   }
 
+  SuiteEnvironmentFactory& factory_;
   TrialSpec trial_;
   const Suite& suite_;
   const policy::LoadedPolicy& lp_;
@@ -185,7 +192,10 @@ class PolicyAdapter final : public BatchPolicy {
 }  // namespace
 
 SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite)
-    : suite_(suite), robot_(robot::loadRobot(suite.robot)) {
+    : SuiteEnvironmentFactory(suite, EpisodeSettings{}) {}
+
+SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const EpisodeSettings& settings)
+    : suite_(suite), robot_(robot::loadRobot(suite.robot)), settings_(settings) {
   if (suite_.solver_iterations > 0) settings_.world.solver_iterations = suite_.solver_iterations;
   for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
   for (const auto& p : suite_.policies) {
@@ -201,6 +211,19 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite)
 }
 
 SuiteEnvironmentFactory::~SuiteEnvironmentFactory() = default;
+
+SuiteEnvironmentFactory::Totals SuiteEnvironmentFactory::totals() const {
+  std::lock_guard<std::mutex> lock(totals_mutex_);
+  return totals_;
+}
+
+void SuiteEnvironmentFactory::addTotals(long long steps, double physics_seconds, double actuator_seconds) {
+  std::lock_guard<std::mutex> lock(totals_mutex_);
+  totals_.physics_steps += steps;
+  totals_.physics_seconds += physics_seconds;
+  totals_.actuator_seconds += actuator_seconds;
+  ++totals_.episodes;
+}
 
 std::unique_ptr<Environment> SuiteEnvironmentFactory::makeEnvironment(const TrialSpec& trial) {
   return std::make_unique<Episode>(trial, *this);

@@ -204,8 +204,10 @@ LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
   const int H = w_.hidden;
-  h_.assign(w_.layers.size(), MatX::Zero(H, n));
-  c_.assign(w_.layers.size(), MatX::Zero(H, n));
+  for (const auto& L : w_.layers) layers_f_.push_back({L.W.cast<float>(), L.R.cast<float>(), L.b.cast<float>()});
+  head_w_f_ = w_.head_w.cast<float>();
+  h_.assign(w_.layers.size(), MatF::Zero(H, n));
+  c_.assign(w_.layers.size(), MatF::Zero(H, n));
   gates_.resize(4 * H, n);
   x_.resize(std::max(2, H), n);
   raw_.setZero(n);
@@ -217,39 +219,53 @@ void LstmActuator::reset() {
 }
 
 namespace {
-inline double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+/// One LSTM layer for every joint column: gates = W x + R h + b; ONNX gate blocks (i, o, f, c).
+/// `H` is the hidden size at compile time where it is known (the shipped network's 8), which lets
+/// Eigen unroll and vectorise the tiny products; Eigen::Dynamic serves any other network.
+template <int H, typename X, typename State, typename Gates, typename Layer>
+void lstmLayer(const Layer& L, const X& x, State& h, State& c, Gates& gates, int hidden) {
+  constexpr int G = H == Eigen::Dynamic ? Eigen::Dynamic : 4 * H;
+  // Fixed-size views of the recurrent weights and of each joint's state (no copies).
+  const Eigen::Map<const Eigen::Matrix<float, G, H>> R(L.R.data(), L.R.rows(), L.R.cols());
+  const int n = static_cast<int>(h.cols());
+  for (int j = 0; j < n; ++j) {
+    Eigen::Map<Eigen::Matrix<float, G, 1>> g(gates.col(j).data(), gates.rows());
+    const Eigen::Map<const Eigen::Matrix<float, H, 1>> hj(h.col(j).data(), h.rows());
+    g.noalias() = L.W.lazyProduct(x.col(j));
+    g.noalias() += R.lazyProduct(hj);
+    g += L.b;
+  }
+  // Whole-array gate nonlinearities through Eigen's vectorised exp (a scalar sigmoid/tanh loop
+  // cost a third of a physics step). tanh(x) = 2 sigmoid(2x) - 1 is exact to rounding in absolute
+  // terms, which is what the torque sees.
+  auto a = gates.array();
+  a.topRows(3 * hidden) = 1.0f / (1.0f + (-a.topRows(3 * hidden)).exp());              // input, output, forget
+  a.bottomRows(hidden) = 2.0f / (1.0f + (-2.0f * a.bottomRows(hidden)).exp()) - 1.0f;  // cell candidate
+  c.array() = a.middleRows(2 * hidden, hidden) * c.array() + a.topRows(hidden) * a.bottomRows(hidden);
+  h.array() = a.middleRows(hidden, hidden) * (2.0f / (1.0f + (-2.0f * c.array()).exp()) - 1.0f);
+}
+
 }  // namespace
 
 void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   const int H = w_.hidden;
   for (int j = 0; j < n_; ++j) {
-    x_(0, j) = (q_des[j] - q[j]) * w_.in_scale[0];
-    x_(1, j) = qd[j] * w_.in_scale[1];
+    x_(0, j) = static_cast<float>((q_des[j] - q[j]) * w_.in_scale[0]);
+    x_(1, j) = static_cast<float>(qd[j] * w_.in_scale[1]);
   }
-  for (std::size_t l = 0; l < w_.layers.size(); ++l) {
-    const auto& L = w_.layers[l];
-    auto& h = h_[l];
-    auto& c = c_[l];
+  for (std::size_t l = 0; l < layers_f_.size(); ++l) {
+    const auto& L = layers_f_[l];
     const auto x = x_.topRows(L.W.cols());
-    // Coefficient-based products: the sizes are tiny and this keeps the call allocation-free.
-    gates_.noalias() = L.W.lazyProduct(x);
-    gates_.noalias() += L.R.lazyProduct(h);
-    gates_.colwise() += L.b;
-    for (int j = 0; j < n_; ++j) {
-      for (int k = 0; k < H; ++k) {
-        // ONNX gate blocks: input, output, forget, cell.
-        const double i_g = sigmoid(gates_(k, j));
-        const double o_g = sigmoid(gates_(H + k, j));
-        const double f_g = sigmoid(gates_(2 * H + k, j));
-        const double c_g = std::tanh(gates_(3 * H + k, j));
-        c(k, j) = f_g * c(k, j) + i_g * c_g;
-        h(k, j) = o_g * std::tanh(c(k, j));
-      }
+    if (H == 8) {
+      lstmLayer<8>(L, x, h_[l], c_[l], gates_, H);
+    } else {
+      lstmLayer<Eigen::Dynamic>(L, x, h_[l], c_[l], gates_, H);
     }
-    x_.topRows(H) = h;
+    x_.topRows(H) = h_[l];
   }
   for (int j = 0; j < n_; ++j) {
-    raw_[j] = (w_.head_w.dot(h_.back().col(j)) + w_.head_b) * w_.out_scale;
+    raw_[j] = (static_cast<double>(head_w_f_.dot(h_.back().col(j))) + w_.head_b) * w_.out_scale;
     tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_limit_, vlim_);
   }
 }

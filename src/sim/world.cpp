@@ -4,6 +4,8 @@
 // that looks redundant replaces one of Bullet's hidden defaults.
 #include "gecco/sim/world.hpp"
 
+#include <chrono>
+
 #include <BulletCollision/CollisionDispatch/btCollisionObject.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -165,7 +167,13 @@ World::World(const robot::Robot& robot, const WorldOptions& options)
   if (!(options_.dt > 0)) throw Error("sim::WorldOptions: dt must be positive");
   if (options_.solver_iterations < 1) throw Error("sim::WorldOptions: solver_iterations must be >= 1");
   auto& I = *impl_;
-  I.collision_config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools (4096 manifolds and 4096 algorithms) are zeroed at construction: ~5 MB of
+  // memset per World, which made World construction (once per trial) cost more than the trial's
+  // physics. The robot and terrain need far fewer; past the pool Bullet falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  I.collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
 
   // Bodies: COM principal-axes frames and compound collision shapes.
   I.bodies.resize(model.bodies.size());
@@ -480,12 +488,26 @@ void World::step() {
     q_[i] = mb.getJointPos(I.policy_to_link[i]);
     qd_[i] = mb.getJointVel(I.policy_to_link[i]);
   }
-  actuator_->compute(q_des_, q_, qd_, tau_);
+  if (options_.profile_physics) {
+    const auto t0 = std::chrono::steady_clock::now();
+    actuator_->compute(q_des_, q_, qd_, tau_);
+    actuator_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    actuator_->compute(q_des_, q_, qd_, tau_);
+  }
   // Torques last exactly one stepSimulation (bullet3#2588): re-applied every step.
   mb.clearForcesAndTorques();
   for (int i = 0; i < num_joints_; ++i) mb.addJointTorque(I.policy_to_link[i], tau_[i]);
   // maxSubSteps = 0: exactly one step of dt, no interpolation.
-  I.world->stepSimulation(options_.dt, 0, options_.dt);
+  if (options_.profile_physics) {
+    // steady_clock reads the vDSO (tens of ns); a thread CPU clock is a system call costing ~5 % of
+    // a step, which would be measured as harness overhead. So: wall time, on a quiet machine.
+    const auto t0 = std::chrono::steady_clock::now();
+    I.world->stepSimulation(options_.dt, 0, options_.dt);
+    physics_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {
+    I.world->stepSimulation(options_.dt, 0, options_.dt);
+  }
   // Bring link transforms (m_cachedWorldTransform) to the new positions for readState.
   mb.forwardKinematics(I.scratch_q, I.scratch_v);
   time_ += options_.dt;

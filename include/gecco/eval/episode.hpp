@@ -6,6 +6,7 @@
 // (batched by the runner) -> action map -> joint targets held for `decimation` physics steps ->
 // state -> tracker / velocity command -> terminations.
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct EpisodeSettings {
 class SuiteEnvironmentFactory : public EnvironmentFactory {
  public:
   explicit SuiteEnvironmentFactory(const Suite& suite);
+  /// With explicit episode settings (benchmarks: profiling, other time steps).
+  SuiteEnvironmentFactory(const Suite& suite, const EpisodeSettings& settings);
   ~SuiteEnvironmentFactory() override;
 
   std::unique_ptr<Environment> makeEnvironment(const TrialSpec& trial) override;
@@ -46,6 +49,16 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   /// The simulator parameters line stored in result files.
   std::string simParameters() const;
 
+  /// Totals over every finished or abandoned episode (thread-safe).
+  struct Totals {
+    long long physics_steps = 0;
+    double physics_seconds = 0.0;   ///< inside Bullet's stepSimulation (with world.profile_physics)
+    double actuator_seconds = 0.0;  ///< inside the actuator model (with world.profile_physics)
+    long long episodes = 0;
+  };
+  Totals totals() const;
+  void addTotals(long long steps, double physics_seconds, double actuator_seconds);
+
  private:
   Suite suite_;
   robot::Robot robot_;
@@ -53,6 +66,8 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   std::vector<terrain::TerrainSpec> terrains_;
   std::vector<std::unique_ptr<policy::LoadedPolicy>> policies_;
   std::vector<robot::Robot> policy_robots_;  // robot with the policy's actuator, per policy
+  mutable std::mutex totals_mutex_;
+  Totals totals_;
 };
 
 }  // namespace gecco::eval

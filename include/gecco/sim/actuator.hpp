@@ -104,10 +104,20 @@ class LstmActuator final : public Actuator {
   LstmWeights w_;
   double sat_, effort_limit_, vlim_;
   std::string source_;
+  // Evaluated in float32, as the network was trained and exported (the reference torques are
+  // float32 PyTorch's): Eigen vectorises float exp four-wide, which makes the 12-joint network a
+  // small fraction of a physics step instead of as much as one.
+  using MatF = Eigen::MatrixXf;
+  struct LayerF {
+    MatF W, R;
+    Eigen::VectorXf b;
+  };
+  std::vector<LayerF> layers_f_;
+  Eigen::VectorXf head_w_f_;
   // Per layer: hidden and cell state, hidden x num_joints (one column per joint).
-  std::vector<MatX> h_, c_;
-  MatX gates_;  // 4 hidden x num_joints, scratch
-  MatX x_;      // input of the current layer, scratch
+  std::vector<MatF> h_, c_;
+  MatF gates_;  // 4 hidden x num_joints, scratch
+  MatF x_;      // input of the current layer, scratch
   VecX raw_;
 };
 

@@ -69,6 +69,10 @@ struct WorldOptions {
   /// count as that foot's contact, m.
   double foot_contact_tolerance = 0.01;
 
+  /// Measure the wall time spent inside Bullet's stepSimulation (physicsSeconds()); for the
+  /// harness-overhead benchmark. Off by default: it reads the clock twice per step.
+  bool profile_physics = false;
+
   /// One line with every parameter, for result files.
   std::string describe() const;
 };
@@ -125,6 +129,10 @@ class World {
   std::optional<double> rayTestDown(double x, double y, double z_from, double z_to) const;
 
   double time() const { return time_; }
+  /// Wall seconds spent inside Bullet's stepSimulation since construction (profile_physics only).
+  double physicsSeconds() const { return physics_seconds_; }
+  /// Wall seconds spent in the actuator model (profile_physics only).
+  double actuatorSeconds() const { return actuator_seconds_; }
   int numJoints() const { return num_joints_; }
   const robot::Robot& robot() const { return robot_; }
   const WorldOptions& options() const { return options_; }
@@ -143,6 +151,8 @@ class World {
   std::unique_ptr<Actuator> actuator_;
   VecX q_des_, q_, qd_, tau_;
   double time_ = 0.0;
+  double physics_seconds_ = 0.0;
+  double actuator_seconds_ = 0.0;
 };
 
 }  // namespace gecco::sim

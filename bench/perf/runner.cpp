@@ -1,0 +1,80 @@
+// The runner's physics steps per second against bare Bullet stepping of the same robot, terrain and
+// motion, measured in the same run, and the speed-up from a second worker thread.
+//
+// Every episode's World is built with profile_physics, so the time spent inside Bullet's
+// stepSimulation is known for the very trials the runner ran: harness overhead =
+// 1 - (time in stepSimulation) / (threads x wall time of the run). Items per second is wall-clock
+// physics steps per second (the thread-scaling figure). Run it on a quiet machine. A trial is the real IsaacLab flat policy (ONNX, LSTM
+// actuator) walking at 1 m/s for 4 s (800 physics steps); success is disabled so that every trial runs
+// its full length.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "gecco/eval/episode.hpp"
+#include "gecco/eval/runner.hpp"
+#include "gecco/eval/suite.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+
+Suite benchSuite(const std::string& terrain, int trials) {
+  setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 0);
+  const fs::path dir = fs::temp_directory_path() / "gecco_perf_runner";
+  fs::create_directories(dir);
+  const fs::path p = dir / ("suite_" + terrain + ".yaml");
+  std::ofstream(p) << "name: perf\nseed: 1\nseeds: 1\ntrials: " << trials << "\nrobot: " << GECCO_SOURCE_DIR
+                   << "/robots/anymal_c/robot.yaml\nterrains: [" << terrain << "]\npolicies:\n  isaac: "
+                   << GECCO_SOURCE_DIR << "/policies/isaaclab_anymal_c_flat.yaml\n"
+                   << "time_limit: 4.0\nsuccess_distance: 1000\nbatch_size: 8\nvelocity_command:\n  speed: 1.0\n";
+  return loadSuite(p);
+}
+
+void runnerBench(benchmark::State& state, const std::string& terrain) {
+  const int threads = static_cast<int>(state.range(0));
+  const int trials = 24 * threads;  // three batches of 8 per worker: refills and tails included
+  const Suite suite = benchSuite(terrain, trials);
+  EpisodeSettings settings;
+  settings.world.profile_physics = true;
+  // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
+  SuiteEnvironmentFactory factory(suite, settings);
+  double wall = 0.0;
+  for (auto _ : state) {
+    RunnerOptions o;
+    o.threads = threads;
+    o.batch_size = suite.batch_size;
+    const auto t0 = std::chrono::steady_clock::now();
+    runTrials(enumerateTrials(suite), factory, o);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const auto t = factory.totals();
+  const long long steps = t.physics_steps;
+  const double bullet = t.physics_seconds, actuator = t.actuator_seconds;
+  state.SetItemsProcessed(steps);
+  // Bullet's share of the workers' time; the rest is the harness (actuator, state, observation,
+  // policy, tracker, terminations, episode set-up, scheduling).
+  // Wall time on both sides (cheap clocks); run it on a quiet machine, or the time other processes
+  // take from the workers counts as overhead.
+  state.counters["bullet_steps_per_s"] = static_cast<double>(steps) / bullet * threads;
+  state.counters["harness_overhead_pct"] = 100.0 * (1.0 - bullet / (wall * threads));
+  // The same without the actuator network (which a bare-Bullet loop of this robot would need too).
+  state.counters["overhead_excl_actuator_pct"] = 100.0 * (1.0 - (bullet + actuator) / (wall * threads));
+}
+
+void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }
+void BM_RunnerStairs(benchmark::State& s) { runnerBench(s, "stairs_up"); }
+void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
+
+}  // namespace
+
+BENCHMARK(BM_RunnerFlat)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStairs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStones)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_MAIN();
