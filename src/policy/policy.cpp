@@ -8,6 +8,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/policy/onnx_policy.hpp"
+#include "gecco/policy/reference/reference_policy.hpp"
 
 namespace gecco::policy {
 
@@ -87,7 +88,9 @@ Registry& registry() {
       return std::unique_ptr<Policy>(std::make_unique<ConstantPolicy>(
           spec.layout.size(), static_cast<int>(robot.joint_order.size()), value, nan_rows, inf_rows));
     };
-    // Reference controllers (contact_ref, velocity_ref) register here when their module lands.
+    // Reference controllers: contact_ref, velocity_ref (src/policy/reference/).
+    reference::addReferenceKinds(
+        [reg](const std::string& kind, PolicyFactory f) { reg->kinds[kind] = std::move(f); });
     return reg;
   }();
   return *r;

@@ -1,0 +1,44 @@
+#pragma once
+// Small pieces both reference controllers share: the gravity-aligned frame, swing trajectories,
+// the vertical force split over the stance feet, and the joint-target assembly (IK + feedforward).
+#include <vector>
+
+#include "gecco/core/types.hpp"
+#include "gecco/policy/reference/leg_kinematics.hpp"
+
+namespace gecco::policy::reference {
+
+/// Rotation from the base frame B to its gravity-aligned companion H: same heading as B, z up.
+/// `g_B` is the unit gravity direction in B (projected gravity). Built as the smallest rotation
+/// taking B's "up" (-g_B) to z, which keeps H's heading that of B for any roll and pitch.
+Mat3 horizontalFromBase(const Vec3& g_B);
+
+/// A foot's swing from lift-off to a target in a frame that moves with the base but is re-anchored
+/// on the target each step: position = target + (1 - b(s)) * d0 + height profile, with
+/// d0 = lift-off minus target at lift-off. The apex is `clearance` above the higher of the two
+/// ends, so a step up clears the edge before moving forward and a step down leaves the edge first.
+struct SwingProfile {
+  Vec3 d0 = Vec3::Zero();   ///< lift-off minus target (H frame) at lift-off
+  double apex = 0.1;        ///< apex height above the target, m (>= 0)
+  double duration = 0.4;    ///< s
+};
+/// Offset from the target (H frame) at normalised time s in [0, 1].
+Vec3 swingOffset(const SwingProfile& p, double s);
+/// The apex for lifting off `dz_liftoff` above the target (positive: stepping down).
+double swingApex(double dz_liftoff, double clearance);
+
+/// Vertical forces on the stance feet (H frame positions `p`, their horizontal moments about the
+/// centre of mass `com` balanced) that carry `weight` newtons with the smallest sum of squares;
+/// negative results are clipped to 0 and the rest rescaled. Empty input gives an empty result.
+std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight);
+
+/// Where to put the centre of mass before lifting a foot: the first point on the way from `from`
+/// to the centroid of the support polygon (convex, vertices in order) that lies at least `margin`
+/// inside every edge (or 80 % of the centroid's own distance, for small polygons). A point that is
+/// already inside by the margin stays where it is, so the body moves no more than it must.
+Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double margin);
+
+/// Smooth step: 0 below 0, 1 above 1, 3x^2 - 2x^3 between.
+double smoothstep(double x);
+
+}  // namespace gecco::policy::reference
