@@ -2,6 +2,8 @@
 // print how still it stands.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "command.hpp"
@@ -17,12 +19,22 @@ namespace {
 struct StandArgs {
   std::string robot = "robots/anymal_c/robot.yaml";
   std::string actuator;  // empty: robot.yaml's
-  std::string network = "../shared/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  std::string network;   // empty: robot.yaml's, else the shared ANYdrive network
   double kp = NAN, kd = NAN;
   double seconds = 10.0;
   double rate = 5.0;
   int iterations = 0;
+  std::string friction = "cone";
+  bool no_anchors = false;
 };
+
+// The ANYdrive network is data beside the project (../shared), not part of it: look for it beside the
+// project root, or under $GECCO_SHARED_DIR.
+std::filesystem::path sharedLstmNetwork() {
+  const std::filesystem::path rel = "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  if (const char* env = std::getenv("GECCO_SHARED_DIR"); env && *env) return std::filesystem::path(env) / rel;
+  return findProjectFile(std::filesystem::path("../shared") / rel);
+}
 
 void stand(const StandArgs& a) {
   robot::Robot robot = robot::loadRobot(findProjectFile(a.robot));
@@ -40,13 +52,20 @@ void stand(const StandArgs& a) {
     }
     act.type = a.actuator;
   }
-  if (act.type == "lstm" && (act.network.empty() || !a.network.empty())) act.network = findProjectFile(a.network);
+  if (act.type == "lstm") {
+    if (!a.network.empty()) act.network = findProjectFile(a.network);
+    if (act.network.empty()) act.network = sharedLstmNetwork();
+  }
   if (!std::isnan(a.kp)) act.kp = a.kp;
   if (!std::isnan(a.kd)) act.kd = a.kd;
   if (!(a.seconds > 0)) throw Error("sim stand: --seconds must be positive");
 
   sim::WorldOptions opt;
   if (a.iterations > 0) opt.solver_iterations = a.iterations;
+  opt.friction_model = a.friction == "pyramid"         ? sim::WorldOptions::Friction::Pyramid
+                       : a.friction == "one_direction" ? sim::WorldOptions::Friction::OneDirection
+                                                       : sim::WorldOptions::Friction::Cone;
+  opt.friction_anchors = !a.no_anchors;
   sim::World world(robot, opt);
   terrain::Geometry ground;
   terrain::Box floor;
@@ -75,9 +94,9 @@ void stand(const StandArgs& a) {
   });
   const bool ok = rep.height_band <= 0.02 && rep.max_tilt * deg <= 2.0 && rep.max_other_force <= 1e-6;
   std::printf("summary: actuator %s steady height %.4f m, band +-%.4f m over [%.1f, %.1f] s, max tilt %.3f deg, "
-              "max non-foot contact %.3g N, lowest non-foot body %.3f m, feet carry %.1f N (m g = %.1f N): %s\n",
+              "feet slide %.2f mm, max non-foot contact %.3g N, lowest non-foot body %.3f m, feet carry %.1f N (m g = %.1f N): %s\n",
               act.type.c_str(), rep.steady_height, rep.height_band, so.settle_seconds, so.seconds, rep.max_tilt * deg,
-              rep.max_other_force, rep.min_body_height, rep.final_foot_force, robot.model.totalMass() * opt.gravity,
+              rep.foot_slide * 1e3, rep.max_other_force, rep.min_body_height, rep.final_foot_force, robot.model.totalMass() * opt.gravity,
               ok ? "stands" : "DOES NOT STAND STILL");
   if (!ok) exitCode() = 1;
 }
@@ -90,12 +109,15 @@ RegisterCommand reg(40, [](CLI::App& root) {
   cmd->add_option("--robot", args->robot, "robot.yaml (default robots/anymal_c/robot.yaml)");
   cmd->add_option("--actuator", args->actuator, "pd | dc_motor | lstm (default: robot.yaml's)")
       ->check(CLI::IsMember({"pd", "dc_motor", "lstm"}));
-  cmd->add_option("--network", args->network, "ONNX actuator network for --actuator lstm");
+  cmd->add_option("--network", args->network, "ONNX actuator network for --actuator lstm (default: robot.yaml's, else ../shared/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx beside the project or under $GECCO_SHARED_DIR)");
   cmd->add_option("--kp", args->kp, "override the PD / DC-motor stiffness, N m/rad");
   cmd->add_option("--kd", args->kd, "override the PD / DC-motor damping, N m s/rad");
   cmd->add_option("--seconds", args->seconds, "simulated seconds (default 10)");
   cmd->add_option("--rate", args->rate, "printed samples per second (default 5)");
   cmd->add_option("--iterations", args->iterations, "solver iterations (default: WorldOptions')");
+  cmd->add_option("--friction", args->friction, "friction model: cone (default) | pyramid | one_direction")
+      ->check(CLI::IsMember({"cone", "pyramid", "one_direction"}));
+  cmd->add_flag("--no-anchors", args->no_anchors, "no friction anchors on the robot's colliders");
   cmd->callback([args] { stand(*args); });
 });
 

@@ -39,8 +39,12 @@ struct WorldOptions {
   double global_cfm = 0.0;           ///< m_globalCfm
   double linear_slop = 0.0;          ///< m_linearSlop
   double warmstarting_factor = 0.85; ///< m_warmstartingFactor and m_articulatedWarmstartingFactor
-  bool two_friction_directions = true;  ///< SOLVER_USE_2_FRICTION_DIRECTIONS: without it Bullet's
-                                        ///< multibody contacts get friction along one tangent only
+  /// How a contact's friction is solved. OneDirection: Bullet's C++ default, one friction row along a
+  /// fixed tangent per contact point (the other tangent is frictionless). Pyramid: two orthogonal
+  /// rows, each bounded by mu N separately. Cone: two rows bounded jointly, |f_t| <= mu N (Bullet's
+  /// implicit cone friction, which SOLVER_USE_2_FRICTION_DIRECTIONS turns on).
+  enum class Friction { OneDirection, Pyramid, Cone };
+  Friction friction_model = Friction::Cone;
   // Contact materials. Bullet has one friction coefficient per object and multiplies them; it has no
   // separate static and dynamic friction. We give the robot the static coefficient, so the combined
   // value is IsaacLab's static 0.8 x 1.0: a standing or planted foot is in the stick regime, which
@@ -69,6 +73,9 @@ struct WorldOptions {
   std::string describe() const;
 };
 
+/// "one_direction", "pyramid" or "cone".
+const char* frictionName(WorldOptions::Friction f);
+
 class World {
  public:
   /// Builds the robot in Bullet at its default pose, spawn height above z = 0, and the actuator that
@@ -79,10 +86,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds static terrain: boxes (btBoxShape turned by yaw), heightfields (btHeightfieldTerrainShape;
-  /// each grid cell is split along the diagonal from sample (ix, iy) to (ix+1, iy+1)) and triangle
-  /// meshes (btBvhTriangleMeshShape; boxes are preferred: meshes snag on internal edges). Kept
-  /// across reset().
+  /// Adds static terrain: boxes (btBoxShape turned by Box::orientation(): yaw, and pitch for
+  /// slopes), heightfields (btHeightfieldTerrainShape; each grid cell is split along the diagonal
+  /// from sample (ix, iy) to (ix+1, iy+1)) and triangle meshes (btBvhTriangleMeshShape; boxes are
+  /// preferred: meshes snag on internal edges). Kept across reset().
   void addTerrain(const terrain::Geometry& g);
   /// Removes all terrain (takes effect at once and at every later reset()).
   void clearTerrain();
@@ -123,6 +130,9 @@ class World {
   const WorldOptions& options() const { return options_; }
   /// Bullet details for diagnostics: contacts between two robot bodies in the last step.
   int numSelfContacts() const;
+  /// Bullet details for diagnostics: contact points between the robot and the terrain held in the
+  /// contact manifolds (each one is a normal and two friction rows in the solver).
+  int numTerrainContactPoints() const;
 
  private:
   struct Impl;
