@@ -176,7 +176,8 @@ std::unique_ptr<OnnxPolicy> OnnxPolicy::load(const std::filesystem::path& file, 
   p->output_size_ = m;
 
   // A declared dynamic batch is trusted only if a 2-row batch reproduces two single-row calls
-  // (a Reshape to [1, -1] inside an export would mix rows silently).
+  // bit for bit: a Reshape to [1, -1] inside an export would mix rows silently, and results must
+  // not depend on how the runner batches environments (DESIGN: determinism).
   p->batched_ = false;
   if (p->info_.dynamic_batch) {
     try {
@@ -189,11 +190,11 @@ std::unique_ptr<OnnxPolicy> OnnxPolicy::load(const std::filesystem::path& file, 
       cv::Mat r1 = forward(p->net_->net, two.row(1).clone(), p->info_).clone();
       bool same = b.total() == static_cast<std::size_t>(2 * m);
       for (int j = 0; same && j < m; ++j) {
-        same = std::abs(b.ptr<float>()[j] - out.ptr<float>()[j]) <= 1e-5f &&
-               std::abs(b.ptr<float>()[m + j] - r1.ptr<float>()[j]) <= 1e-5f;
+        same = b.ptr<float>()[j] == out.ptr<float>()[j] && b.ptr<float>()[m + j] == r1.ptr<float>()[j];
       }
       p->batched_ = same;
-      if (!same) log::warn("{}: a batch of 2 differs from two single rows; evaluating row by row", file.string());
+      if (!same) log::warn("{}: a batch of 2 is not bit-identical to two single rows; evaluating row by row",
+                  file.string());
     } catch (const cv::Exception&) {
       log::warn("{}: the network declares a dynamic batch but fails on one; evaluating row by row",
                 file.string());

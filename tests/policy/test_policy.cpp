@@ -382,3 +382,29 @@ TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
       << out;
   EXPECT_NE(out.find("NOT ACCEPTED"), std::string::npos) << out;
 }
+
+TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
+  // Trial results must not depend on how the runner batches environments.
+  gp::testing::useSharedDir();
+  const auto mish = outDir() / "bitwise_mish77.onnx";
+  gp::testing::writeOnnx(gp::testing::randomMlp({77, 512, 256, 128, 12}, true, 99), mish);
+  const std::vector<std::pair<std::filesystem::path, int>> nets = {
+      {std::filesystem::path(GECCO_SHARED_DIR) / "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx", 48},
+      {mish, 77}};
+  for (const auto& [file, n] : nets) {
+    auto p = gp::OnnxPolicy::load(file, n, 12);
+    ASSERT_TRUE(p->batched()) << file;
+    for (int B : {3, 64, 512}) {
+      Rng rng(static_cast<std::uint64_t>(B));
+      MatX obs(B, n), all, one;
+      for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = rng.uniform(-1, 1);
+      p->act(obs, all);
+      int differ = 0;
+      for (int r = 0; r < B; ++r) {
+        p->act(obs.row(r), one);
+        for (int j = 0; j < 12; ++j) differ += one(0, j) != all(r, j);
+      }
+      EXPECT_EQ(differ, 0) << file << " batch " << B;
+    }
+  }
+}
