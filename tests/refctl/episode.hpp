@@ -79,7 +79,8 @@ inline EpisodeResult runEpisode(const EpisodeSetup& setup) {
   const robot::Robot& robot = anymal();
   // REFCTL_POLICY replaces the policy file (parameter studies); tests never set it.
   const std::string file = std::getenv("REFCTL_POLICY") ? std::string(std::getenv("REFCTL_POLICY"))
-                                                        : GECCO_SOURCE_DIR "/" + setup.policy_file;
+                         : setup.policy_file.front() == '/' ? setup.policy_file
+                                                            : GECCO_SOURCE_DIR "/" + setup.policy_file;
   policy::LoadedPolicy lp = policy::loadPolicy(file, robot.config);
   sim::World world(robot);
   world.addTerrain(setup.terrain);

@@ -109,4 +109,52 @@ std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com
   return f;
 }
 
+void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Vec3>& pB, const Vec2& v_ref,
+                    double w_ref, double ground, double pitch, const std::vector<bool>& stance,
+                    std::vector<Vec3>* cmd) {
+  const Mat3 R_des = Eigen::AngleAxisd(w_ref * d.drive_time, Vec3::UnitZ()).toRotationMatrix() *
+                     Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+  Eigen::AngleAxisd err(R_des * R_HB.transpose());
+  if (err.angle() > d.max_rotation) err.angle() = d.max_rotation;
+  const Mat3 R_target = err.toRotationMatrix() * R_HB;
+  Vec3 delta(v_ref.x() * d.drive_time, v_ref.y() * d.drive_time, ground + d.base_height);
+  if (delta.norm() > d.max_translation) delta *= d.max_translation / delta.norm();
+  for (std::size_t i = 0; i < pB.size(); ++i) {
+    if (!stance[i]) continue;
+    const Vec3 at_target = R_target.transpose() * (R_HB * pB[i] - delta);
+    (*cmd)[i] = pB[i] + d.pose_gain * (at_target - pB[i]);
+  }
+}
+
+VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
+                  const std::vector<bool>& stance, double ff_stiffness) {
+  const int n = kin.numLegs();
+  const Mat3 R_HB = horizontalFromBase(g_B);
+  std::vector<Vec3> support_p;
+  std::vector<int> support;
+  for (int i = 0; i < n; ++i)
+    if (stance[i]) {
+      support.push_back(i);
+      support_p.push_back(R_HB * kin.footPosition(i, kin.legJoints(i, q)));
+    }
+  const Vec3 com_H = R_HB * kin.centerOfMass(q);
+  const std::vector<double> f = distributeWeight(support_p, com_H, kin.totalMass() * 9.81);
+  std::vector<double> force(n, 0.0);
+  for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
+  const Vec3 up_B = -g_B.normalized();
+  VecX q_des = q;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 q_meas = kin.legJoints(i, q);
+    Vec3 q_leg = kin.inverse(i, cmd[i]).q;
+    if (ff_stiffness > 0) {
+      Vec3 tau = -kin.legGravityTorque(i, q_meas, g_B);
+      if (force[i] > 0) tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B);
+      q_leg += tau / ff_stiffness;
+    }
+    kin.setLegJoints(i, q_leg, &q_des);
+  }
+  for (int j = 0; j < q_des.size(); ++j) q_des[j] = std::clamp(q_des[j], kin.lowerLimits()[j], kin.upperLimits()[j]);
+  return q_des;
+}
+
 }  // namespace gecco::policy::reference

@@ -139,50 +139,12 @@ VecX VelocityRefController::step(const VelocityRefInput& in) {
     v_ref = v_cmd + p_.velocity_gain * e_v + integral_.head<2>();
     w_ref = wz_cmd + p_.velocity_gain * e_w + integral_.z();
   }
-  const Mat3 R_des = Eigen::AngleAxisd(w_ref * p_.drive_time, Vec3::UnitZ()).toRotationMatrix();
-  Eigen::AngleAxisd err(R_des * R_HB.transpose());
-  if (err.angle() > p_.max_rotation) err.angle() = p_.max_rotation;
-  const Mat3 R_target = err.toRotationMatrix() * R_HB;
-  Vec3 delta(v_ref.x() * p_.drive_time, v_ref.y() * p_.drive_time, ground + p_.base_height);
-  if (delta.norm() > p_.max_translation) delta *= p_.max_translation / delta.norm();
-  for (int i = 0; i < n; ++i) {
-    if (!stance[i]) continue;
-    if (settling) {
-      cmd[i] = nominal_B_[i];
-      continue;
-    }
-    const Vec3 at_target = R_target.transpose() * (p[i] - delta);
-    cmd[i] = pB[i] + p_.pose_gain * (at_target - pB[i]);
-  }
-
-  // --- joint targets with feedforward --------------------------------------------------------
-  std::vector<Vec3> support_p;
-  std::vector<int> support;
-  for (int i = 0; i < n; ++i)
-    if (stance[i]) {
-      support.push_back(i);
-      support_p.push_back(p[i]);
-    }
-  const Vec3 com_H = R_HB * kin_->centerOfMass(in.q);
-  const std::vector<double> f = distributeWeight(support_p, com_H, kin_->totalMass() * 9.81);
-  std::vector<double> force(n, 0.0);
-  for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
-  const Vec3 up_B = -in.g_B.normalized();
-
-  VecX q_des = in.q;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 q_meas = kin_->legJoints(i, in.q);
-    Vec3 q_leg = kin_->inverse(i, cmd[i]).q;
-    if (p_.feedforward_stiffness > 0) {
-      Vec3 tau = -kin_->legGravityTorque(i, q_meas, in.g_B);
-      if (force[i] > 0) tau -= kin_->footJacobian(i, q_meas).transpose() * (force[i] * up_B);
-      q_leg += tau / p_.feedforward_stiffness;
-    }
-    kin_->setLegJoints(i, q_leg, &q_des);
-  }
-  for (int j = 0; j < q_des.size(); ++j)
-    q_des[j] = std::clamp(q_des[j], kin_->lowerLimits()[j], kin_->upperLimits()[j]);
-  return q_des;
+  StanceDrive drive{p_.base_height, p_.drive_time, p_.pose_gain, p_.max_translation, p_.max_rotation};
+  stanceCommands(drive, R_HB, pB, v_ref, w_ref, ground, 0.0, stance, &cmd);
+  if (settling)
+    for (int i = 0; i < n; ++i)
+      if (stance[i]) cmd[i] = nominal_B_[i];
+  return jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
 }
 
 }  // namespace gecco::policy::reference

@@ -41,4 +41,30 @@ Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double mar
 /// Smooth step: 0 below 0, 1 above 1, 3x^2 - 2x^3 between.
 double smoothstep(double x);
 
+/// How stance feet carry the body (both trots): each stance foot is commanded where it would be,
+/// seen from the base, if the base had moved `drive_time` along the reference motion and stood
+/// `base_height` above the ground estimate, level (or at `pitch`); `pose_gain` scales that
+/// correction, and the per-step translation and rotation are capped so that a large error never
+/// asks the PD joints for a jump.
+struct StanceDrive {
+  double base_height = 0.52;     ///< base origin above the ground estimate, m
+  double drive_time = 0.04;      ///< s
+  double pose_gain = 1.5;
+  double max_translation = 0.05; ///< m per step
+  double max_rotation = 0.1;     ///< rad per step
+};
+/// Stance-foot commands (base frame) for the measured feet `pB` (base frame) under the reference
+/// horizontal velocity `v_ref` and yaw rate `w_ref` (gravity-aligned frame H, R_HB from
+/// horizontalFromBase), the ground height `ground` (H frame, relative to the base) and a desired
+/// body pitch (rad, nose down positive). Only entries with stance[i] are written.
+void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Vec3>& pB, const Vec2& v_ref,
+                    double w_ref, double ground, double pitch, const std::vector<bool>& stance,
+                    std::vector<Vec3>* cmd);
+
+/// Joint targets (policy order) for foot commands `cmd` (base frame): analytic IK, plus the
+/// feedforward a PD of stiffness `ff_stiffness` needs (legs' own gravity and each stance foot's
+/// share of the weight, J^T f / kp; 0 disables), clamped to the joint limits.
+VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
+                  const std::vector<bool>& stance, double ff_stiffness);
+
 }  // namespace gecco::policy::reference
