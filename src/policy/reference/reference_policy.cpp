@@ -5,6 +5,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/reference/contact_ref.hpp"
+#include "gecco/policy/reference/contact_trot.hpp"
 #include "gecco/policy/reference/velocity_ref.hpp"
 #include "gecco/robot/model.hpp"
 
@@ -253,6 +254,7 @@ std::unique_ptr<Policy> makeVelocityRefPolicy(const PolicySpec& spec, const robo
 void addReferenceKinds(const std::function<void(const std::string&, PolicyFactory)>& add) {
   add("contact_ref", makeContactRefPolicy);
   add("velocity_ref", makeVelocityRefPolicy);
+  add("contact_trot", makeContactTrotPolicy);
 }
 
 }  // namespace gecco::policy::reference

@@ -1,0 +1,103 @@
+#pragma once
+// contact-trot: a second, deliberately simple contact-plan follower (policy kind "contact_trot",
+// policies/contact_trot.yaml). It is velocity-ref's trot steered by the plan instead of a
+// velocity command, for plans made with the trot gait:
+//  * the body velocity it asks for points from the body to the plan: the mean of the four current
+//    targets (foot_B + error_B, exact every step since the tracker measures the error against the
+//    world-fixed target) minus the mean of the feet at the default pose, times a gain, saturated;
+//    the heading follows the targets' hind-to-fore axis, the height and pitch their mean height and
+//    slope;
+//  * the diagonal pair that holds unsatisfied targets swings onto them (a swing re-anchored on the
+//    target each step, apex above the higher end: step-ups and downs), with a small Raibert
+//    correction that stays well inside the 0.1 m region; a target out of reach is clamped to a
+//    reachable foothold under the hip, and the foot steps again from there;
+//  * between swings all four feet stand (double support) until the tracker's stage has been held
+//    and the next stage's targets appear, so the plan's "all four feet satisfied together for the
+//    stage's duration" is met; the stance feet carry the body with velocity-ref's stance drive.
+// It reads only what GeCCo's actor observes (the 77 values of gecco_actor_77.yaml).
+#include <memory>
+#include <vector>
+
+#include "gecco/core/config.hpp"
+#include "gecco/core/types.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/policy/reference/leg_kinematics.hpp"
+
+namespace gecco::policy::reference {
+
+/// One environment's view at a policy step (raw values of the 77-value observation).
+struct ContactTrotInput {
+  Vec3 v_B = Vec3::Zero();
+  Vec3 w_B = Vec3::Zero();
+  Vec3 g_B = Vec3(0, 0, -1);
+  std::vector<bool> contact;
+  std::vector<Vec3> foot_B;    ///< contact-sphere centres, base frame
+  std::vector<Vec3> error_B;   ///< target centre minus foot, base frame
+  std::vector<bool> satisfied;
+  VecX q, qd;                  ///< robot policy order, absolute
+};
+
+struct ContactTrotParams {
+  double dt = 0.02;
+  double base_height = 0.52;       ///< base above the mean target height (sphere centres), m
+  double swing_time = 0.3;         ///< s
+  double clearance = 0.08;         ///< apex above the higher end of a swing, m
+  double position_gain = 2.0;      ///< 1/s: body speed per m of offset from the targets' centre
+  double max_speed = 0.4;          ///< m/s
+  double yaw_gain = 2.0;           ///< 1/s per rad of heading error to the targets' axis
+  double max_yaw_rate = 0.5;       ///< rad/s
+  double raibert_gain = 0.15;      ///< s: foothold shift per m/s of velocity error
+  double max_correction = 0.07;    ///< cap of that shift (keeps the foot inside its region), m
+  double step_tolerance = 0.06;    ///< an unsatisfied foot farther than this from its target steps, m
+  double max_reach = 0.32;         ///< horizontal cap of a foothold's distance from under the hip, m
+  double min_stand_time = 0.04;    ///< double support between swings, s
+  double land_speed = 0.3;         ///< descent after the swing until contact, m/s
+  double max_land_depth = 0.1;     ///< m
+  double velocity_gain = 1.0;      ///< stance drive: reference = desired + this x error
+  double velocity_integral = 1.0;  ///< 1/s
+  double max_integral = 0.1;       ///< m/s (larger: the integral winds up on the lateral error of the diagonal stances, which the stance feet cannot act on)
+  double drive_time = 0.04;
+  double pose_gain = 1.5;
+  double max_translation = 0.05;
+  double max_rotation = 0.1;
+  double max_pitch = 0.35;         ///< rad
+  double feedforward_stiffness = 80;
+  double settle_time = 0.4;        ///< s
+  double shift_gain = 4.0;         ///< 1/s: double-support body speed per m of capture-point offset from the next support line
+  double max_shift_speed = 0.25;   ///< m/s
+  double capture_tolerance = 0.012;///< lift off when the capture point is this close to the support line, m
+  double shift_timeout = 1.0;      ///< lift off anyway after this long in double support, s
+  double speed_filter = 0.6;       ///< s: time constant of the low-pass on the desired body velocity
+};
+
+ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams def = {});
+
+class ContactTrotController {
+ public:
+  ContactTrotController(const QuadrupedKinematics& kin, ContactTrotParams params);
+  void reset();
+  VecX step(const ContactTrotInput& in);
+  bool swinging(int leg) const { return legs_[leg].swing; }
+
+ private:
+  struct LegState {
+    bool swing = false;
+    bool landing = false;   ///< swing time is over, still searching for the ground
+    double t = 0.0;
+    Vec3 d0 = Vec3::Zero();
+    double apex = 0.08;
+    double depth = 0.0;
+  };
+  const QuadrupedKinematics* kin_;
+  ContactTrotParams p_;
+  std::vector<LegState> legs_;
+  std::vector<Vec3> nominal_B_;
+  int steps_ = 0;
+  double stand_time_ = 0.0;
+  Vec3 integral_ = Vec3::Zero();
+  Vec2 v_filt_ = Vec2::Zero();
+};
+
+std::unique_ptr<Policy> makeContactTrotPolicy(const PolicySpec& spec, const robot::RobotConfig& robot);
+
+}  // namespace gecco::policy::reference

@@ -1,0 +1,385 @@
+#include "gecco/policy/reference/contact_trot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "gecco/core/error.hpp"
+#include "gecco/policy/action_map.hpp"
+#include "gecco/policy/reference/common.hpp"
+#include "gecco/robot/model.hpp"
+
+namespace gecco::policy::reference {
+
+ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams d) {
+  node.allowKeys({"dt", "base_height", "swing_time", "clearance", "position_gain", "max_speed", "yaw_gain",
+                  "max_yaw_rate", "raibert_gain", "max_correction", "step_tolerance", "max_reach",
+                  "min_stand_time", "land_speed", "max_land_depth", "velocity_gain", "velocity_integral",
+                  "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
+                  "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
+                  "capture_tolerance", "shift_timeout"});
+  d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
+  d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
+  d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
+  d.clearance = node.getDouble("clearance", d.clearance, 0.0, 0.4);
+  d.position_gain = node.getDouble("position_gain", d.position_gain, 0.0, 20.0);
+  d.max_speed = node.getDouble("max_speed", d.max_speed, 0.0, 2.0);
+  d.yaw_gain = node.getDouble("yaw_gain", d.yaw_gain, 0.0, 20.0);
+  d.max_yaw_rate = node.getDouble("max_yaw_rate", d.max_yaw_rate, 0.0, 3.0);
+  d.raibert_gain = node.getDouble("raibert_gain", d.raibert_gain, 0.0, 2.0);
+  d.max_correction = node.getDouble("max_correction", d.max_correction, 0.0, 0.5);
+  d.step_tolerance = node.getDouble("step_tolerance", d.step_tolerance, 0.0, 1.0);
+  d.max_reach = node.getDouble("max_reach", d.max_reach, 0.05, 1.0);
+  d.min_stand_time = node.getDouble("min_stand_time", d.min_stand_time, 0.0, 5.0);
+  d.land_speed = node.getDouble("land_speed", d.land_speed, 0.0, 5.0);
+  d.max_land_depth = node.getDouble("max_land_depth", d.max_land_depth, 0.0, 0.5);
+  d.velocity_gain = node.getDouble("velocity_gain", d.velocity_gain, 0.0, 10.0);
+  d.velocity_integral = node.getDouble("velocity_integral", d.velocity_integral, 0.0, 100.0);
+  d.max_integral = node.getDouble("max_integral", d.max_integral, 0.0, 5.0);
+  d.drive_time = node.getDouble("drive_time", d.drive_time, 0.0, 1.0);
+  d.pose_gain = node.getDouble("pose_gain", d.pose_gain, 0.0, 10.0);
+  d.max_translation = node.getDouble("max_translation", d.max_translation, 0.0, 0.5);
+  d.max_rotation = node.getDouble("max_rotation", d.max_rotation, 0.0, 1.0);
+  d.max_pitch = node.getDouble("max_pitch", d.max_pitch, 0.0, 1.2);
+  d.feedforward_stiffness = node.getDouble("feedforward_stiffness", d.feedforward_stiffness, 0.0);
+  d.settle_time = node.getDouble("settle_time", d.settle_time, 0.0, 10.0);
+  d.speed_filter = node.getDouble("speed_filter", d.speed_filter, 0.0, 10.0);
+  d.shift_gain = node.getDouble("shift_gain", d.shift_gain, 0.0, 50.0);
+  d.max_shift_speed = node.getDouble("max_shift_speed", d.max_shift_speed, 0.0, 2.0);
+  d.capture_tolerance = node.getDouble("capture_tolerance", d.capture_tolerance, 0.0, 0.5);
+  d.shift_timeout = node.getDouble("shift_timeout", d.shift_timeout, 0.0, 10.0);
+  return d;
+}
+
+ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, ContactTrotParams params)
+    : kin_(&kin), p_(params), legs_(kin.numLegs()) {
+  for (int i = 0; i < kin.numLegs(); ++i)
+    nominal_B_.push_back(kin.footPosition(i, kin.legJoints(i, kin.defaultJointPos())));
+}
+
+void ContactTrotController::reset() {
+  legs_.assign(kin_->numLegs(), LegState{});
+  steps_ = 0;
+  stand_time_ = 0.0;
+  integral_.setZero();
+  v_filt_.setZero();
+}
+
+VecX ContactTrotController::step(const ContactTrotInput& in) {
+  const int n = kin_->numLegs();
+  const double t_now = steps_ * p_.dt;
+  ++steps_;
+  const bool settling = t_now < p_.settle_time;
+
+  const Mat3 R_HB = horizontalFromBase(in.g_B);
+  std::vector<Vec3> pB(n), p(n), target(n);
+  for (int i = 0; i < n; ++i) {
+    pB[i] = kin_->footPosition(i, kin_->legJoints(i, in.q));
+    p[i] = R_HB * pB[i];
+    target[i] = R_HB * (in.foot_B[i] + in.error_B[i]);
+  }
+
+  // --- what the plan asks of the body: centre, heading, height and slope of the targets ------
+  Vec3 centre = Vec3::Zero(), fore = Vec3::Zero(), hind = Vec3::Zero();
+  Vec2 nominal = Vec2::Zero();
+  int nfore = 0, nhind = 0;
+  for (int i = 0; i < n; ++i) {
+    centre += target[i];
+    nominal += nominal_B_[i].head<2>();
+    if (kin_->isFront(i)) fore += target[i], ++nfore;
+    else hind += target[i], ++nhind;
+  }
+  centre /= n;
+  nominal /= n;
+  Vec2 v_des = p_.position_gain * (centre.head<2>() - nominal);
+  if (v_des.norm() > p_.max_speed) v_des *= p_.max_speed / v_des.norm();
+  double w_des = 0.0, pitch = 0.0;
+  if (nfore > 0 && nhind > 0) {
+    const Vec3 axis = fore / nfore - hind / nhind;
+    w_des = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
+    pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch, p_.max_pitch);
+  }
+  if (settling) v_des.setZero(), w_des = 0.0;
+  // The targets' centre jumps half a step at every stage: filtered, the body walks at the plan's
+  // mean pace instead of lurching at each stage (a lurch on a diagonal support tips it about the diagonal).
+  const double alpha = p_.speed_filter > 0 ? std::min(1.0, p_.dt / p_.speed_filter) : 1.0;
+  v_filt_ += alpha * (v_des - v_filt_);
+  v_des = v_filt_;
+
+  const Vec3 v_H = R_HB * in.v_B;
+  const Vec3 w_H = R_HB * in.w_B;
+  const Vec2 v_plan = v_des;
+
+  // --- gait: a diagonal pair holding unsatisfied targets lifts off once the body's capture point
+  // lies on the line of the pair that stays (two point feet exert no moment about their line, so
+  // whatever offset is left at lift-off grows during the swing) ---------------------------------
+  bool any_swing = false;
+  for (const auto& L : legs_) any_swing = any_swing || L.swing;
+  if (!any_swing) stand_time_ += p_.dt;
+  auto pairOf = [&](int i) { return kin_->isFront(i) == kin_->isLeft(i) ? 0 : 1; };
+  const Vec2 com = (R_HB * kin_->centerOfMass(in.q)).head<2>();
+  const double omega_inv = std::sqrt(std::max(p_.base_height, 0.1) / 9.81);
+  // Line of the support pair `q`: unit direction and signed distance of the capture point.
+  auto supportLine = [&](int q, Vec2* dir, Vec2* normal, double* dist) {
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero();
+    for (int i = 0; i < n; ++i)
+      if (pairOf(i) == q) (kin_->isFront(i) ? a : b) = p[i].head<2>();
+    *dir = (a - b).norm() > 1e-6 ? Vec2((a - b).normalized()) : Vec2(1, 0);
+    *normal = Vec2(-dir->y(), dir->x());
+    const Vec2 cp = com + omega_inv * v_H.head<2>();
+    *dist = normal->dot(cp - b);
+  };
+  if (any_swing) {
+    int swing_pair = 0;
+    for (int i = 0; i < n; ++i)
+      if (legs_[i].swing) swing_pair = pairOf(i);
+    Vec2 dir, nrm;
+    double dist;
+    supportLine(1 - swing_pair, &dir, &nrm, &dist);
+    v_des = dir * dir.dot(v_plan);
+  } else if (!settling && stand_time_ >= p_.min_stand_time - 1e-9) {
+    std::vector<bool> need(n, false);
+    double score[2] = {0.0, 0.0};
+    for (int i = 0; i < n; ++i) {
+      need[i] = !in.satisfied[i] && in.error_B[i].norm() > p_.step_tolerance;
+      if (need[i]) score[pairOf(i)] += in.error_B[i].norm();
+    }
+    if (score[0] > 0.0 || score[1] > 0.0) {
+      const int pair = score[0] >= score[1] ? 0 : 1;
+      Vec2 dir, nrm;
+      double dist;
+      supportLine(1 - pair, &dir, &nrm, &dist);
+      Vec2 shift = -p_.shift_gain * dist * nrm;
+      if (shift.norm() > p_.max_shift_speed) shift *= p_.max_shift_speed / shift.norm();
+      v_des = dir * dir.dot(v_plan) + shift;
+      if (std::abs(dist) <= p_.capture_tolerance || stand_time_ >= p_.shift_timeout) {
+        for (int i = 0; i < n; ++i) {
+          if (!need[i] || pairOf(i) != pair) continue;
+          LegState& L = legs_[i];
+          L.swing = true;
+          L.landing = false;
+          L.t = 0.0;
+          L.depth = 0.0;
+          L.apex = -1.0;  // set below, once the foothold is known
+        }
+        stand_time_ = 0.0;
+        v_des = dir * dir.dot(v_plan);
+      }
+    }
+  }
+
+  const Vec2 e_v = v_des - v_H.head<2>();
+  const double e_w = w_des - w_H.z();
+  if (!settling) {
+    integral_.head<2>() += p_.velocity_integral * p_.dt * e_v;
+    integral_.z() += p_.velocity_integral * p_.dt * e_w;
+    for (int k = 0; k < 3; ++k) integral_[k] = std::clamp(integral_[k], -p_.max_integral, p_.max_integral);
+  }
+
+  // --- swings: onto the target (plus a bounded Raibert correction), within reach --------------
+  std::vector<Vec3> cmd(n);
+  std::vector<bool> stance(n, true);
+  Vec2 corr = p_.raibert_gain * (v_H.head<2>() - v_des);
+  if (corr.norm() > p_.max_correction) corr *= p_.max_correction / corr.norm();
+  const double T = p_.swing_time;
+  for (int i = 0; i < n; ++i) {
+    LegState& L = legs_[i];
+    if (!L.swing) continue;
+    Vec3 goal = target[i];
+    goal.head<2>() += corr;
+    const Vec2 hip = nominal_B_[i].head<2>();
+    Vec2 off = goal.head<2>() - hip;
+    if (off.norm() > p_.max_reach) goal.head<2>() = hip + off * (p_.max_reach / off.norm());
+    if (L.apex < 0.0) {
+      L.d0 = p[i] - goal;
+      L.apex = swingApex(L.d0.z(), p_.clearance);
+    }
+    L.t += p_.dt;
+    const double s = L.t / T;
+    const bool touched = in.contact[i] && s > 0.7;
+    if (L.landing || s >= 1.0) {
+      if (touched || L.depth >= p_.max_land_depth) {
+        L.swing = L.landing = false;
+        continue;
+      }
+      L.landing = true;
+      L.depth = std::min(L.depth + p_.land_speed * p_.dt, p_.max_land_depth);
+      stance[i] = false;
+      cmd[i] = R_HB.transpose() * (goal - Vec3(0, 0, L.depth));
+      continue;
+    }
+    if (touched) {
+      L.swing = false;
+      continue;
+    }
+    stance[i] = false;
+    SwingProfile prof{L.d0, L.apex, T};
+    cmd[i] = R_HB.transpose() * (goal + swingOffset(prof, s));
+  }
+
+  // --- stance: carry the body along the plan, at height above the targets, pitched with them --
+  Vec2 v_ref = Vec2::Zero();
+  double w_ref = 0.0;
+  if (!settling) {
+    v_ref = v_des + p_.velocity_gain * e_v + integral_.head<2>();
+    w_ref = w_des + p_.velocity_gain * e_w + integral_.z();
+  }
+  StanceDrive drive{p_.base_height, p_.drive_time, p_.pose_gain, p_.max_translation, p_.max_rotation};
+  stanceCommands(drive, R_HB, pB, v_ref, w_ref, centre.z(), pitch, stance, &cmd);
+  if (settling)
+    for (int i = 0; i < n; ++i)
+      if (stance[i]) cmd[i] = nominal_B_[i];
+  return jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Policy wrapper: decode the observation row back to raw values, answer through the inverse
+// of the policy file's action map (as for a checkpoint).
+namespace {
+
+struct TrotCommon {
+  std::shared_ptr<const QuadrupedKinematics> kin;
+  std::vector<int> ckpt_to_robot;
+  VecX scale, offset;
+  std::optional<std::pair<double, double>> clip;
+  int nj = 0, nf = 0;
+  ObservationLayout layout;
+  std::map<std::string, int> term;
+
+  VecX read(const MatX& obs, Eigen::Index row, const std::string& name, int size) const {
+    const auto it = term.find(name);
+    if (it == term.end()) return VecX::Zero(size);
+    const TermSpec& t = layout.terms[it->second];
+    const int off = layout.offsetOf(it->second);
+    VecX out(t.size);
+    for (int k = 0; k < t.size; ++k)
+      out[k] = (t.scale[k] != 0.0 ? obs(row, off + k) / t.scale[k] : 0.0) + t.offset[k];
+    return out;
+  }
+  VecX robotJoints(const VecX& ckpt, bool relative) const {
+    VecX q(nj);
+    for (int i = 0; i < nj; ++i) {
+      const int r = ckpt_to_robot[i];
+      q[r] = ckpt[i] + (relative ? kin->defaultJointPos()[r] : 0.0);
+    }
+    return q;
+  }
+};
+
+class ContactTrotPolicy final : public Policy {
+ public:
+  ContactTrotPolicy(std::shared_ptr<const TrotCommon> c, ContactTrotParams p) : c_(std::move(c)), p_(p) {}
+  int inputSize() const override { return c_->layout.size(); }
+  int outputSize() const override { return c_->nj; }
+  int maxBatch() const override { return 1 << 20; }
+  void setNumEnvs(int num_envs) override {
+    num_envs = std::max(num_envs, 0);
+    while (static_cast<int>(envs_.size()) < num_envs) envs_.emplace_back(*c_->kin, p_);
+    if (static_cast<int>(envs_.size()) > num_envs) envs_.erase(envs_.begin() + num_envs, envs_.end());
+  }
+  void reset(const std::vector<int>& ids) override {
+    for (int id : ids) {
+      if (id >= static_cast<int>(envs_.size())) setNumEnvs(id + 1);
+      envs_[id].reset();
+    }
+  }
+  bool isRecurrent() const override { return true; }
+  void act(const MatX& obs, MatX& actions) override {
+    const int nj = c_->nj, nf = c_->nf;
+    actions.resize(obs.rows(), nj);
+    ContactTrotInput in;
+    for (Eigen::Index r = 0; r < obs.rows(); ++r) {
+      if (r >= static_cast<Eigen::Index>(envs_.size())) setNumEnvs(static_cast<int>(r) + 1);
+      in.v_B = c_->read(obs, r, "base_lin_vel", 3);
+      in.w_B = c_->read(obs, r, "base_ang_vel", 3);
+      in.g_B = c_->read(obs, r, "projected_gravity", 3);
+      const VecX contact = c_->read(obs, r, "foot_contact", nf);
+      const VecX sat = c_->read(obs, r, "contact_satisfied", nf);
+      const VecX pos = c_->read(obs, r, "foot_pos_base", 3 * nf);
+      const VecX err = c_->read(obs, r, "contact_command_error_base", 3 * nf);
+      in.contact.assign(nf, false);
+      in.satisfied.assign(nf, false);
+      in.foot_B.assign(nf, Vec3::Zero());
+      in.error_B.assign(nf, Vec3::Zero());
+      for (int i = 0; i < nf; ++i) {
+        in.contact[i] = contact[i] > 0.5;
+        in.satisfied[i] = sat[i] > 0.5;
+        in.foot_B[i] = pos.segment<3>(3 * i);
+        in.error_B[i] = err.segment<3>(3 * i);
+      }
+      in.q = c_->robotJoints(c_->read(obs, r, "joint_pos_rel", nj), true);
+      in.qd = c_->robotJoints(c_->read(obs, r, "joint_vel", nj), false);
+      const VecX q_des = envs_[r].step(in);
+      for (int i = 0; i < nj; ++i) {
+        double a = (q_des[c_->ckpt_to_robot[i]] - c_->offset[i]) / c_->scale[i];
+        if (c_->clip) a = std::clamp(a, c_->clip->first, c_->clip->second);
+        actions(r, i) = a;
+      }
+    }
+  }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ContactTrotPolicy>(c_, p_); }
+  std::string describe() const override {
+    return "contact_trot (model-based trot steered by the contact plan), swing " + std::to_string(p_.swing_time) + " s";
+  }
+
+ private:
+  std::shared_ptr<const TrotCommon> c_;
+  ContactTrotParams p_;
+  std::vector<ContactTrotController> envs_;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> makeContactTrotPolicy(const PolicySpec& spec, const robot::RobotConfig& robot) {
+  const std::string who = "contact_trot (" + spec.file.string() + ")";
+  auto c = std::make_shared<TrotCommon>();
+  robot::UrdfOptions uo;
+  uo.package_paths = robot.package_paths;
+  uo.load_meshes = false;
+  c->kin = std::make_shared<QuadrupedKinematics>(robot::loadUrdf(robot.urdf, uo), robot);
+  c->nj = static_cast<int>(robot.joint_order.size());
+  c->nf = static_cast<int>(robot.feet.size());
+  c->layout = spec.layout;
+  for (std::size_t i = 0; i < spec.layout.terms.size(); ++i) c->term.emplace(spec.layout.terms[i].name, static_cast<int>(i));
+  for (const char* t : {"projected_gravity", "base_lin_vel", "foot_contact", "foot_pos_base",
+                        "contact_command_error_base", "contact_satisfied", "joint_pos_rel"})
+    if (!c->term.count(t))
+      throw Error(who + ": observation layout '" + spec.layout.name + "' (" + spec.layout.file.string() +
+                  ") has no term '" + t + "', which the controller needs");
+  if (spec.joint_order.empty()) {
+    for (int i = 0; i < c->nj; ++i) c->ckpt_to_robot.push_back(i);
+  } else {
+    c->ckpt_to_robot = mapByName(spec.joint_order, robot.joint_order, spec.file.string() + ": joint_order");
+  }
+  if (spec.action.scale.size() != 1 && static_cast<int>(spec.action.scale.size()) != c->nj)
+    throw Error(spec.file.string() + ": action.scale has " + std::to_string(spec.action.scale.size()) +
+                " values for " + std::to_string(c->nj) + " joints");
+  if (!spec.action.offset_is_default_pose && static_cast<int>(spec.action.offset.size()) != c->nj)
+    throw Error(spec.file.string() + ": action.offset has " + std::to_string(spec.action.offset.size()) +
+                " values for " + std::to_string(c->nj) + " joints");
+  c->scale.resize(c->nj);
+  c->offset.resize(c->nj);
+  for (int i = 0; i < c->nj; ++i) {
+    c->scale[i] = spec.action.scale.size() == 1 ? spec.action.scale[0] : spec.action.scale[i];
+    if (c->scale[i] == 0.0) throw Error(spec.file.string() + ": " + who + " needs a non-zero action.scale");
+    c->offset[i] = spec.action.offset_is_default_pose ? robot.default_joint_pos[c->ckpt_to_robot[i]]
+                                                      : spec.action.offset[i];
+  }
+  c->clip = spec.action.clip;
+
+  ContactTrotParams p;
+  // The feedforward divides torques by the actuator's stiffness (the policy file's actuator wins).
+  std::string type = robot.actuator.type;
+  double kp = robot.actuator.kp;
+  if (spec.actuator_node) {
+    if (spec.actuator_node->has("type")) type = spec.actuator_node->getString("type");
+    kp = spec.actuator_node->getDouble("kp", kp, 0.0);
+  }
+  p.feedforward_stiffness = (type == "pd" || type == "dc_motor") ? kp : 0.0;
+  p.base_height = robot.nominal_base_height - robot.feet.front().radius;
+  if (spec.params) p = parseContactTrotParams(*spec.params, p);
+  return std::make_unique<ContactTrotPolicy>(c, p);
+}
+
+}  // namespace gecco::policy::reference
