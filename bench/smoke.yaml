@@ -1,9 +1,9 @@
-# The paper suite's shape, small enough for CI: every terrain, 3 seeds x 4 trials.
+# The paper suite's shape, small enough for CI: every terrain, 3 seeds x 8 trials.
 # CI gates this run against results/smoke/summary.json (gecco-bench compare).
 name: smoke
 seed: 2026
 seeds: 3
-trials: 4
+trials: 8
 robot: ../robots/anymal_c/robot.yaml
 terrains:
   - flat

@@ -5,8 +5,8 @@
 // stepSimulation is known for the very trials the runner ran: harness overhead =
 // 1 - (time in stepSimulation) / (threads x wall time of the run). Items per second is wall-clock
 // physics steps per second (the thread-scaling figure). Run it on a quiet machine. A trial is the real IsaacLab flat policy (ONNX, LSTM
-// actuator) walking at 1 m/s for 4 s (800 physics steps); success is disabled so that every trial runs
-// its full length.
+// actuator, or PD to separate the network's cost) walking at 0.5 m/s for 10 s (2000 physics steps);
+// success is disabled so that every trial runs its full length.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -25,22 +25,39 @@ namespace fs = std::filesystem;
 namespace {
 
 
-Suite benchSuite(const std::string& terrain, int trials) {
+/// The shipped IsaacLab flat policy file, or the same with a PD actuator (Kp 80, Kd 2: it walks too,
+/// see README "The real policy walks"), which separates the actuator network's cost from the harness's.
+std::string policyFile(const fs::path& dir, bool pd) {
+  const std::string shipped = std::string(GECCO_SOURCE_DIR) + "/policies/isaaclab_anymal_c_flat.yaml";
+  if (!pd) return shipped;
+  const fs::path p = dir / "isaaclab_flat_pd.yaml";
+  std::ofstream(p) << "name: isaaclab_flat_pd\nkind: onnx\n"
+                   << "checkpoint: ${GECCO_SHARED_DIR}/checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx\n"
+                   << "layout: " << GECCO_SOURCE_DIR << "/policies/layouts/isaaclab_velocity_flat_48.yaml\n"
+                   << "command: velocity\naction: {scale: 0.5, offset: default_pose}\n"
+                   << "joint_order: [LF_HAA, LH_HAA, RF_HAA, RH_HAA, LF_HFE, LH_HFE, RF_HFE, RH_HFE, LF_KFE, "
+                      "LH_KFE, RF_KFE, RH_KFE]\n"
+                   << "actuator: {type: pd, kp: 80, kd: 2, effort_limit: 80}\n";
+  return p.string();
+}
+
+// A trial is 10 s: what a successful trial at the suites' 0.5 m/s takes for 5 m.
+Suite benchSuite(const std::string& terrain, int trials, bool pd) {
   setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 0);
   const fs::path dir = fs::temp_directory_path() / "gecco_perf_runner";
   fs::create_directories(dir);
-  const fs::path p = dir / ("suite_" + terrain + ".yaml");
+  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + ".yaml");
   std::ofstream(p) << "name: perf\nseed: 1\nseeds: 1\ntrials: " << trials << "\nrobot: " << GECCO_SOURCE_DIR
                    << "/robots/anymal_c/robot.yaml\nterrains: [" << terrain << "]\npolicies:\n  isaac: "
-                   << GECCO_SOURCE_DIR << "/policies/isaaclab_anymal_c_flat.yaml\n"
-                   << "time_limit: 4.0\nsuccess_distance: 1000\nbatch_size: 8\nvelocity_command:\n  speed: 1.0\n";
+                   << policyFile(dir, pd) << "\n"
+                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: 8\nvelocity_command:\n  speed: 0.5\n";
   return loadSuite(p);
 }
 
-void runnerBench(benchmark::State& state, const std::string& terrain) {
+void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = false) {
   const int threads = static_cast<int>(state.range(0));
-  const int trials = 24 * threads;  // three batches of 8 per worker: refills and tails included
-  const Suite suite = benchSuite(terrain, trials);
+  const int trials = 16 * threads;  // two batches of 8 per worker: refills and tails included
+  const Suite suite = benchSuite(terrain, trials, pd);
   EpisodeSettings settings;
   settings.world.profile_physics = true;
   // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
@@ -69,12 +86,14 @@ void runnerBench(benchmark::State& state, const std::string& terrain) {
 }
 
 void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }
+void BM_RunnerFlatPd(benchmark::State& s) { runnerBench(s, "flat", true); }
 void BM_RunnerStairs(benchmark::State& s) { runnerBench(s, "stairs_up"); }
 void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
 
 }  // namespace
 
 BENCHMARK(BM_RunnerFlat)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlatPd)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_RunnerStairs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_RunnerStones)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return root.exit(e);
+    // --help and --version exit 0; every usage error is "bad input" (2), like a bad file.
+    return root.exit(e) == 0 ? 0 : 2;
   } catch (const gecco::Error& e) {
     std::fprintf(stderr, "gecco-bench: error: %s\n", e.what());
     return app::exitCode() != 0 ? app::exitCode() : 2;
