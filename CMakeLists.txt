@@ -29,13 +29,13 @@ find_package(ONNX REQUIRED)
 # Debian ships Bullet built in double precision as a separate set of libraries (bullet-float64.pc).
 pkg_check_modules(BULLET_DOUBLE REQUIRED IMPORTED_TARGET bullet-float64)
 
-# The git revision is stamped into every result file so that merges can refuse foreign parts.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GECCO_GIT_REV
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GECCO_GIT_REV)
-  set(GECCO_GIT_REV "unknown")
-endif()
+# The git revision is stamped into every result file so that merges can refuse foreign parts. It is
+# taken at build time (cmake/revision.cmake), so a rebuild after a commit never carries a stale one.
+set(GECCO_REVISION_CPP ${CMAKE_BINARY_DIR}/generated/gecco_revision.cpp)
+add_custom_target(gecco_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${GECCO_REVISION_CPP} -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${GECCO_REVISION_CPP}
+  COMMENT "git revision")
 
 # One library per module: sources are globbed so that modules can grow without touching this file.
 function(gecco_module name)
@@ -63,8 +63,9 @@ gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE
 gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::sim gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf)
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
 gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(gecco_core PRIVATE GECCO_GIT_REV="${GECCO_GIT_REV}"
-  GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_sources(gecco_core PRIVATE ${GECCO_REVISION_CPP})
+add_dependencies(gecco_core gecco_revision)
+target_compile_definitions(gecco_core PRIVATE GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB_RECURSE app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(gecco-bench ${app_srcs})

@@ -6,17 +6,16 @@
 
 #include "gecco/core/error.hpp"
 
-#ifndef GECCO_GIT_REV
-#define GECCO_GIT_REV "unknown"
-#endif
 #ifndef GECCO_SOURCE_DIR
 #define GECCO_SOURCE_DIR "."
 #endif
 
 namespace gecco {
 
+extern const char* const kGitRevision;  // build/generated/gecco_revision.cpp
+
 const std::string& gitRevision() {
-  static const std::string rev = GECCO_GIT_REV;
+  static const std::string rev = kGitRevision;
   return rev;
 }
 
