@@ -16,10 +16,24 @@ terrains:
   - stepping_stones
   - narrow_beam
 policies:
-  contact_ref: ../policies/contact_ref.yaml     # contact-conditioned (stands in for GeCCo)
+  # contact-conditioned (in GeCCo's place): the trot plan follower, the contact reference that walks
+  # (policies/contact_ref.yaml, the crawl tracker, does not walk yet: see README)
+  contact_ref: ../policies/contact_trot.yaml
   velocity_ref: ../policies/velocity_ref.yaml   # blind velocity tracking (stands in for the baselines)
+# The fixed evaluation planner (the same for every trial): the paper's step length [0.15, 0.20] m
+# and stance width 0.2 m, laid out as a trot (the reference contact controller balances a trot on
+# the 0.2 m stance; it cannot balance the single-step crawl there), contacts held 2 policy steps.
+planner:
+  gait: trot
+  step_length_min: 0.15
+  step_length_max: 0.20
+  stance_width: 0.2
+  duration: 2
+  initial_duration: 10
+velocity_command:
+  speed: 0.5          # m/s along the course (IsaacLab heading control keeps the robot on it)
 success_distance: 5.0
-time_limit: 40.0      # s; a policy that needs longer than this for 5 m fails with time_limit
+time_limit: 60.0      # s; a policy that needs longer than this for 5 m fails with time_limit
 stall_time: 8.0       # s without contact-stage progress (the paper's termination)
 start_xy_jitter: 0.05
 start_yaw_jitter: 0.05

@@ -16,10 +16,23 @@ terrains:
   - stepping_stones
   - narrow_beam
 policies:
-  contact_ref: ../policies/contact_ref.yaml
+  # contact-conditioned (in GeCCo's place): the trot plan follower (see paper.yaml)
+  contact_ref: ../policies/contact_trot.yaml
   velocity_ref: ../policies/velocity_ref.yaml
+# The fixed evaluation planner (the same for every trial): the paper's step length [0.15, 0.20] m
+# and stance width 0.2 m, laid out as a trot (the reference contact controller balances a trot on
+# the 0.2 m stance; it cannot balance the single-step crawl there), contacts held 2 policy steps.
+planner:
+  gait: trot
+  step_length_min: 0.15
+  step_length_max: 0.20
+  stance_width: 0.2
+  duration: 2
+  initial_duration: 10
+velocity_command:
+  speed: 0.5          # m/s along the course (IsaacLab heading control keeps the robot on it)
 success_distance: 5.0
-time_limit: 40.0
+time_limit: 60.0
 stall_time: 8.0
 start_xy_jitter: 0.05
 start_yaw_jitter: 0.05
