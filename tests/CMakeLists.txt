@@ -21,3 +21,10 @@ foreach(m ${module_dirs})
     endif()
   endif()
 endforeach()
+
+# The CI regression gate: the smoke suite against the committed reference summary.
+add_test(NAME SmokeSuite.NoRegressionAgainstReference
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/smoke_gate ${CMAKE_BINARY_DIR}
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(SmokeSuite.NoRegressionAgainstReference PROPERTIES TIMEOUT 1800
+  ENVIRONMENT "GECCO_SHARED_DIR=${GECCO_SHARED_DIR}")
