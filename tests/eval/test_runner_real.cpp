@@ -12,6 +12,9 @@
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/report/compare.hpp"
+#include "gecco/report/summary.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -172,4 +175,99 @@ TEST(RunnerReal, BadInputFailsWithOneMessageAndKeepsFinishedWork) {
   std::ifstream f(foreign / "trials.jsonl");
   std::string content((std::istreambuf_iterator<char>(f)), {});
   EXPECT_EQ(content, "this is not a results file\n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The gate on real runs: a deliberately weakened policy (the real checkpoint with noise added to
+// its actions) is flagged; an identical re-run passes.
+namespace {
+
+class NoisyPolicy final : public policy::Policy {
+ public:
+  NoisyPolicy(std::unique_ptr<policy::Policy> inner, double stddev) : inner_(std::move(inner)), stddev_(stddev) {}
+  int inputSize() const override { return inner_->inputSize(); }
+  int outputSize() const override { return inner_->outputSize(); }
+  int maxBatch() const override { return inner_->maxBatch(); }
+  void act(const MatX& obs, MatX& actions) override {
+    inner_->act(obs, actions);
+    for (Eigen::Index r = 0; r < actions.rows(); ++r)
+      for (Eigen::Index c = 0; c < actions.cols(); ++c) actions(r, c) += rng_.normal(0.0, stddev_);
+  }
+  std::unique_ptr<policy::Policy> clone() const override {
+    return std::make_unique<NoisyPolicy>(inner_->clone(), stddev_);
+  }
+  std::string describe() const override { return "noisy " + inner_->describe(); }
+
+ private:
+  std::unique_ptr<policy::Policy> inner_;
+  double stddev_;
+  Rng rng_{12345};
+};
+
+void registerNoisyKind() {
+  if (policy::hasPolicyKind("test_noisy_onnx")) return;
+  policy::registerPolicyKind("test_noisy_onnx", [](const policy::PolicySpec& spec, const robot::RobotConfig& robot) {
+    policy::PolicySpec inner = spec;
+    inner.kind = "onnx";
+    const double stddev = spec.params ? spec.params->getDouble("stddev", 1.0, 0.0) : 1.0;
+    inner.params.reset();
+    return std::make_unique<NoisyPolicy>(policy::loadPolicy(inner, robot).policy->clone(), stddev);
+  });
+}
+
+report::Summary summarizeRun(const Suite& s, const std::vector<TrialResult>& results) {
+  RunHeader h;
+  h.suite_name = s.name;
+  h.suite_digest = s.digest();
+  for (const auto& t : s.terrains) h.terrains.push_back(t.name);
+  for (const auto& p : s.policies) h.policies.push_back(p.name);
+  h.seeds = static_cast<std::uint32_t>(s.num_seeds);
+  h.trials = static_cast<std::uint32_t>(s.trials_per_seed);
+  return report::summarize(h, results);
+}
+
+}  // namespace
+
+TEST(RunnerReal, GateFlagsANoisyCheckpointAndPassesAnIdenticalRerun) {
+  useShared();
+  registerNoisyKind();
+  const std::string isaac = std::string(GECCO_SOURCE_DIR) + "/policies/isaaclab_anymal_c_flat.yaml";
+  // The shipped policy file with the noise kind: same checkpoint, layout, actions and actuator.
+  std::ifstream in(isaac);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("kind: onnx"), 10, "kind: test_noisy_onnx\nparams: {stddev: 1.5}");
+  const fs::path noisy = write("noisy_isaac.yaml", text);
+  // The layout path in the shipped file is relative to policies/: make it absolute here.
+  {
+    std::string t = text;
+    const auto at = t.find("layout: layouts/");
+    t.replace(at, 16, "layout: " + std::string(GECCO_SOURCE_DIR) + "/policies/layouts/");
+    std::ofstream(noisy) << t;
+  }
+  auto suiteFor = [&](const std::string& name, const std::string& file) {
+    Suite s = loadSuite(write(name + ".yaml",
+                              "name: gate\nseed: 9\nseeds: 3\ntrials: 8\nrobot: " + std::string(GECCO_SOURCE_DIR) +
+                                  "/robots/anymal_c/robot.yaml\nterrains: [flat]\npolicies:\n  isaac: " + file +
+                                  "\ntime_limit: 4.0\nsuccess_distance: 1.5\nvelocity_command:\n  speed: 1.0\n"));
+    return s;
+  };
+  const Suite ref_suite = suiteFor("gate_ref", isaac), weak_suite = suiteFor("gate_weak", noisy.string());
+  const auto all = enumerateTrials(ref_suite);
+  const auto reference = summarizeRun(ref_suite, runWith(ref_suite, 2, 4, all));
+  const auto rerun = summarizeRun(ref_suite, runWith(ref_suite, 1, 1, all));
+  const auto weak = summarizeRun(weak_suite, runWith(weak_suite, 2, 4, enumerateTrials(weak_suite)));
+
+  const report::GateResult same = report::compareSummaries(reference, rerun, {});
+  EXPECT_FALSE(same.regression());
+  ASSERT_EQ(same.cells.size(), 1u);
+  EXPECT_EQ(same.cells[0].b + same.cells[0].c, 0);  // identical trial by trial
+
+  const report::GateResult worse = report::compareSummaries(reference, weak, {});
+  ASSERT_EQ(worse.cells.size(), 1u);
+  EXPECT_TRUE(worse.regression()) << "reference " << worse.cells[0].ref_rate << " candidate "
+                                  << worse.cells[0].cand_rate << " p " << worse.cells[0].p;
+  EXPECT_GT(worse.cells[0].ref_rate, 0.9);  // the real checkpoint walks 1.5 m in 4 s
+  EXPECT_LT(worse.cells[0].cand_rate, 0.75) << "the noise no longer weakens the policy much";
+  std::printf("gate: reference %.3f, noisy %.3f, lost %lld, p %.2g\n", worse.cells[0].ref_rate,
+              worse.cells[0].cand_rate, static_cast<long long>(worse.cells[0].b), worse.cells[0].p);
 }
