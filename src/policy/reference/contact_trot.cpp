@@ -10,6 +10,8 @@
 #include "gecco/policy/reference/common.hpp"
 #include "gecco/robot/model.hpp"
 
+#include "policy_base.hpp"
+
 namespace gecco::policy::reference {
 
 ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams d) {
@@ -234,152 +236,52 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The Policy wrapper: decode the observation row back to raw values, answer through the inverse
-// of the policy file's action map (as for a checkpoint).
+// The Policy wrapper (shared with the other reference controllers: policy_base.hpp).
 namespace {
 
-struct TrotCommon {
-  std::shared_ptr<const QuadrupedKinematics> kin;
-  std::vector<int> ckpt_to_robot;
-  VecX scale, offset;
-  std::optional<std::pair<double, double>> clip;
-  int nj = 0, nf = 0;
-  ObservationLayout layout;
-  std::map<std::string, int> term;
-
-  VecX read(const MatX& obs, Eigen::Index row, const std::string& name, int size) const {
-    const auto it = term.find(name);
-    if (it == term.end()) return VecX::Zero(size);
-    const TermSpec& t = layout.terms[it->second];
-    const int off = layout.offsetOf(it->second);
-    VecX out(t.size);
-    for (int k = 0; k < t.size; ++k)
-      out[k] = (t.scale[k] != 0.0 ? obs(row, off + k) / t.scale[k] : 0.0) + t.offset[k];
-    return out;
-  }
-  VecX robotJoints(const VecX& ckpt, bool relative) const {
-    VecX q(nj);
-    for (int i = 0; i < nj; ++i) {
-      const int r = ckpt_to_robot[i];
-      q[r] = ckpt[i] + (relative ? kin->defaultJointPos()[r] : 0.0);
-    }
-    return q;
-  }
-};
-
-class ContactTrotPolicy final : public Policy {
+class ContactTrotPolicy final : public ReferencePolicyBase<ContactTrotController, ContactTrotParams> {
  public:
-  ContactTrotPolicy(std::shared_ptr<const TrotCommon> c, ContactTrotParams p) : c_(std::move(c)), p_(p) {}
-  int inputSize() const override { return c_->layout.size(); }
-  int outputSize() const override { return c_->nj; }
-  int maxBatch() const override { return 1 << 20; }
-  void setNumEnvs(int num_envs) override {
-    num_envs = std::max(num_envs, 0);
-    while (static_cast<int>(envs_.size()) < num_envs) envs_.emplace_back(*c_->kin, p_);
-    if (static_cast<int>(envs_.size()) > num_envs) envs_.erase(envs_.begin() + num_envs, envs_.end());
-  }
-  void reset(const std::vector<int>& ids) override {
-    for (int id : ids) {
-      if (id >= static_cast<int>(envs_.size())) setNumEnvs(id + 1);
-      envs_[id].reset();
-    }
-  }
-  bool isRecurrent() const override { return true; }
+  using ReferencePolicyBase::ReferencePolicyBase;
   void act(const MatX& obs, MatX& actions) override {
-    const int nj = c_->nj, nf = c_->nf;
+    const int nj = common_->num_joints, nf = common_->num_feet;
     actions.resize(obs.rows(), nj);
     ContactTrotInput in;
     for (Eigen::Index r = 0; r < obs.rows(); ++r) {
-      if (r >= static_cast<Eigen::Index>(envs_.size())) setNumEnvs(static_cast<int>(r) + 1);
-      in.v_B = c_->read(obs, r, "base_lin_vel", 3);
-      in.w_B = c_->read(obs, r, "base_ang_vel", 3);
-      in.g_B = c_->read(obs, r, "projected_gravity", 3);
-      const VecX contact = c_->read(obs, r, "foot_contact", nf);
-      const VecX sat = c_->read(obs, r, "contact_satisfied", nf);
-      const VecX pos = c_->read(obs, r, "foot_pos_base", 3 * nf);
-      const VecX err = c_->read(obs, r, "contact_command_error_base", 3 * nf);
-      in.contact.assign(nf, false);
-      in.satisfied.assign(nf, false);
-      in.foot_B.assign(nf, Vec3::Zero());
-      in.error_B.assign(nf, Vec3::Zero());
-      for (int i = 0; i < nf; ++i) {
-        in.contact[i] = contact[i] > 0.5;
-        in.satisfied[i] = sat[i] > 0.5;
-        in.foot_B[i] = pos.segment<3>(3 * i);
-        in.error_B[i] = err.segment<3>(3 * i);
-      }
-      in.q = c_->robotJoints(c_->read(obs, r, "joint_pos_rel", nj), true);
-      in.qd = c_->robotJoints(c_->read(obs, r, "joint_vel", nj), false);
-      const VecX q_des = envs_[r].step(in);
-      for (int i = 0; i < nj; ++i) {
-        double a = (q_des[c_->ckpt_to_robot[i]] - c_->offset[i]) / c_->scale[i];
-        if (c_->clip) a = std::clamp(a, c_->clip->first, c_->clip->second);
-        actions(r, i) = a;
-      }
+      in.v_B = decoder_.read(obs, r, "base_lin_vel", 3);
+      in.w_B = decoder_.read(obs, r, "base_ang_vel", 3);
+      in.g_B = decoder_.read(obs, r, "projected_gravity", 3);
+      in.contact = flags(decoder_.read(obs, r, "foot_contact", nf));
+      in.satisfied = flags(decoder_.read(obs, r, "contact_satisfied", nf));
+      in.foot_B = vec3s(decoder_.read(obs, r, "foot_pos_base", 3 * nf));
+      in.error_B = vec3s(decoder_.read(obs, r, "contact_command_error_base", 3 * nf));
+      in.q = common_->robotJoints(decoder_.read(obs, r, "joint_pos_rel", nj), true);
+      in.qd = common_->robotJoints(decoder_.read(obs, r, "joint_vel", nj), false);
+      common_->toActions(env(r).step(in), r, actions);
     }
   }
-  std::unique_ptr<Policy> clone() const override { return std::make_unique<ContactTrotPolicy>(c_, p_); }
-  std::string describe() const override {
-    return "contact_trot (model-based trot steered by the contact plan), swing " + std::to_string(p_.swing_time) + " s";
+  std::unique_ptr<Policy> clone() const override {
+    return std::make_unique<ContactTrotPolicy>(common_, decoder_, params_, input_size_);
   }
-
- private:
-  std::shared_ptr<const TrotCommon> c_;
-  ContactTrotParams p_;
-  std::vector<ContactTrotController> envs_;
+  std::string describe() const override {
+    return "contact_trot (model-based trot steered by the contact plan), swing " + std::to_string(params_.swing_time) + " s";
+  }
 };
 
 }  // namespace
 
 std::unique_ptr<Policy> makeContactTrotPolicy(const PolicySpec& spec, const robot::RobotConfig& robot) {
   const std::string who = "contact_trot (" + spec.file.string() + ")";
-  auto c = std::make_shared<TrotCommon>();
-  robot::UrdfOptions uo;
-  uo.package_paths = robot.package_paths;
-  uo.load_meshes = false;
-  c->kin = std::make_shared<QuadrupedKinematics>(robot::loadUrdf(robot.urdf, uo), robot);
-  c->nj = static_cast<int>(robot.joint_order.size());
-  c->nf = static_cast<int>(robot.feet.size());
-  c->layout = spec.layout;
-  for (std::size_t i = 0; i < spec.layout.terms.size(); ++i) c->term.emplace(spec.layout.terms[i].name, static_cast<int>(i));
+  auto common = std::make_shared<const Common>(spec, robot, who);
+  ObservationDecoder dec(spec.layout);
   for (const char* t : {"projected_gravity", "base_lin_vel", "foot_contact", "foot_pos_base",
                         "contact_command_error_base", "contact_satisfied", "joint_pos_rel"})
-    if (!c->term.count(t))
-      throw Error(who + ": observation layout '" + spec.layout.name + "' (" + spec.layout.file.string() +
-                  ") has no term '" + t + "', which the controller needs");
-  if (spec.joint_order.empty()) {
-    for (int i = 0; i < c->nj; ++i) c->ckpt_to_robot.push_back(i);
-  } else {
-    c->ckpt_to_robot = mapByName(spec.joint_order, robot.joint_order, spec.file.string() + ": joint_order");
-  }
-  if (spec.action.scale.size() != 1 && static_cast<int>(spec.action.scale.size()) != c->nj)
-    throw Error(spec.file.string() + ": action.scale has " + std::to_string(spec.action.scale.size()) +
-                " values for " + std::to_string(c->nj) + " joints");
-  if (!spec.action.offset_is_default_pose && static_cast<int>(spec.action.offset.size()) != c->nj)
-    throw Error(spec.file.string() + ": action.offset has " + std::to_string(spec.action.offset.size()) +
-                " values for " + std::to_string(c->nj) + " joints");
-  c->scale.resize(c->nj);
-  c->offset.resize(c->nj);
-  for (int i = 0; i < c->nj; ++i) {
-    c->scale[i] = spec.action.scale.size() == 1 ? spec.action.scale[0] : spec.action.scale[i];
-    if (c->scale[i] == 0.0) throw Error(spec.file.string() + ": " + who + " needs a non-zero action.scale");
-    c->offset[i] = spec.action.offset_is_default_pose ? robot.default_joint_pos[c->ckpt_to_robot[i]]
-                                                      : spec.action.offset[i];
-  }
-  c->clip = spec.action.clip;
-
+    dec.require(t, who);
   ContactTrotParams p;
-  // The feedforward divides torques by the actuator's stiffness (the policy file's actuator wins).
-  std::string type = robot.actuator.type;
-  double kp = robot.actuator.kp;
-  if (spec.actuator_node) {
-    if (spec.actuator_node->has("type")) type = spec.actuator_node->getString("type");
-    kp = spec.actuator_node->getDouble("kp", kp, 0.0);
-  }
-  p.feedforward_stiffness = (type == "pd" || type == "dc_motor") ? kp : 0.0;
+  // The feedforward divides torques by the actuator's stiffness (0 for a non-PD actuator).
+  p.feedforward_stiffness = common->actuator_kp;
   p.base_height = robot.nominal_base_height - robot.feet.front().radius;
   if (spec.params) p = parseContactTrotParams(*spec.params, p);
-  return std::make_unique<ContactTrotPolicy>(c, p);
+  return std::make_unique<ContactTrotPolicy>(common, dec, p, spec.layout.size());
 }
 
 }  // namespace gecco::policy::reference
