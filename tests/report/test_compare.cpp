@@ -1,5 +1,6 @@
 // The regression gate: the decision rule on hand-built tables, and the CLI's exit codes.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -236,7 +237,8 @@ struct CliRun {
 };
 
 CliRun cli(const std::string& args) {
-  const fs::path log = fs::path(GECCO_TEST_OUTPUT_DIR) / "report" / "cli_out.txt";
+  // One capture file per process: ctest runs the tests of this file in parallel processes.
+  const fs::path log = fs::path(GECCO_TEST_OUTPUT_DIR) / "report" / ("cli_out_" + std::to_string(::getpid()) + ".txt");
   const std::string cmd = std::string("\"") + GECCO_BENCH_EXE + "\" " + args + " > \"" + log.string() + "\" 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);

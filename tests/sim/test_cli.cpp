@@ -1,5 +1,6 @@
 // gecco-bench sim stand, end to end through the binary.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
@@ -21,7 +22,8 @@ struct Run {
 Run bench(const std::string& args) {
   const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "sim_cli";
   fs::create_directories(dir);
-  const fs::path out = dir / "out.txt";
+  // One capture file per process: ctest runs the tests of this file in parallel processes.
+  const fs::path out = dir / ("out_" + std::to_string(::getpid()) + ".txt");
   const std::string cmd = "GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' '" + GECCO_BENCH_EXE + "' " + args +
                           " > '" + out.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
