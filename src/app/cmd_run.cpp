@@ -76,7 +76,7 @@ int runCommand(const RunArgs& a) {
   const auto all = eval::enumerateTrials(suite);
   std::vector<eval::TrialSpec> todo;
   std::size_t mine = 0;
-  for (const auto& t : eval::shardTrials(all, static_cast<int>(shard.index), static_cast<int>(shard.count))) {
+  for (const auto& t : eval::shardTrials(all, shard)) {
     ++mine;
     const eval::TrialId id{t.key.terrain, suite.policies[static_cast<std::size_t>(t.policy_index)].name,
                            t.key.seed_index, t.key.trial_index};

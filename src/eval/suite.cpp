@@ -216,24 +216,10 @@ std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
   return out;
 }
 
-std::pair<int, int> parseShard(const std::string& text) {
-  const auto slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument(text);
-    std::size_t a = 0, b = 0;
-    const int i = std::stoi(text.substr(0, slash), &a);
-    const int n = std::stoi(text.substr(slash + 1), &b);
-    if (a != slash || b != text.size() - slash - 1 || n < 1 || i < 0 || i >= n) throw std::invalid_argument(text);
-    return {i, n};
-  } catch (const std::exception&) {
-    throw Error("--shard '" + text + "': expected i/N with 0 <= i < N, e.g. 0/3");
-  }
-}
-
-std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, int i, int n) {
+std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, const Shard& shard) {
   std::vector<TrialSpec> out;
   for (const auto& t : all)
-    if (static_cast<int>(t.ordinal % n) == i) out.push_back(t);
+    if (shard.owns(t.ordinal)) out.push_back(t);
   return out;
 }
 

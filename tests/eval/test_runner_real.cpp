@@ -83,7 +83,7 @@ TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
   EXPECT_EQ(lines(runWith(s, 1, 16, all), s), ref);
   std::vector<TrialResult> sharded;
   for (int i = 0; i < 3; ++i) {
-    const auto part = runWith(s, 2, 4, shardTrials(all, i, 3));
+    const auto part = runWith(s, 2, 4, shardTrials(all, Shard{static_cast<std::uint32_t>(i), 3}));
     sharded.insert(sharded.end(), part.begin(), part.end());
   }
   EXPECT_EQ(lines(sharded, s), ref);

@@ -168,17 +168,17 @@ TEST(Suite, ShardsPartitionTheTrials) {
   std::size_t total = 0;
   std::set<std::size_t> ords;
   for (int i = 0; i < 3; ++i) {
-    for (const auto& t : shardTrials(all, i, 3)) {
+    for (const auto& t : shardTrials(all, Shard{static_cast<std::uint32_t>(i), 3})) {
       ords.insert(t.ordinal);
       ++total;
     }
   }
   EXPECT_EQ(total, all.size());
   EXPECT_EQ(ords.size(), all.size());
-  EXPECT_EQ(parseShard("2/3"), std::make_pair(2, 3));
-  EXPECT_THROW(parseShard("3/3"), gecco::Error);
-  EXPECT_THROW(parseShard("a/3"), gecco::Error);
-  EXPECT_THROW(parseShard("1"), gecco::Error);
+  EXPECT_EQ(Shard::parse("2/3"), (Shard{2, 3}));
+  EXPECT_THROW(Shard::parse("3/3"), gecco::Error);
+  EXPECT_THROW(Shard::parse("a/3"), gecco::Error);
+  EXPECT_THROW(Shard::parse("1"), gecco::Error);
 }
 
 TEST(Suite, KeysIgnoreThePolicy) {

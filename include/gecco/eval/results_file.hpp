@@ -32,7 +32,7 @@ inline constexpr int kResultsFormatVersion = 1;
 /// The file name inside a run directory.
 inline constexpr const char* kTrialsFileName = "trials.jsonl";
 
-/// Part `index` of `count`, 0-based as `--shard` (eval::parseShard): "0/3", "1/3", "2/3"; "0/1" is a
+/// Part `index` of `count`, 0-based as `--shard`: "0/3", "1/3", "2/3"; "0/1" is a
 /// whole run.
 struct Shard {
   std::uint32_t index = 0;
@@ -41,7 +41,7 @@ struct Shard {
   /// Parses "i/N" with 0 <= i < N; throws gecco::Error naming `what` (e.g. "--shard") otherwise.
   static Shard parse(const std::string& s, const std::string& what = "shard");
   std::string str() const;
-  /// Round-robin split (as eval::shardTrials): the trial at position `ordinal` of the canonical
+  /// Round-robin split (eval::shardTrials uses it): the trial at position `ordinal` of the canonical
   /// enumeration belongs to this shard.
   bool owns(std::size_t ordinal) const { return ordinal % count == index; }
   bool operator==(const Shard& o) const { return index == o.index && count == o.count; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gecco/core/rng.hpp"
+#include "gecco/eval/results_file.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/velocity_command.hpp"
 
@@ -79,9 +80,8 @@ struct TrialSpec {
 /// Every trial of the suite in canonical order: terrain, policy, seed, trial.
 std::vector<TrialSpec> enumerateTrials(const Suite& suite);
 
-/// "i/N" -> (i, N) with 0 <= i < N; throws gecco::Error on bad text.
-std::pair<int, int> parseShard(const std::string& text);
-/// The trials of shard i of N (by canonical ordinal modulo N, so shards interleave terrains evenly).
-std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, int i, int n);
+/// The trials a shard owns (eval::Shard::owns on the canonical ordinal, so shards interleave
+/// terrains evenly).
+std::vector<TrialSpec> shardTrials(const std::vector<TrialSpec>& all, const Shard& shard);
 
 }  // namespace gecco::eval
