@@ -1,0 +1,83 @@
+// Actuator model calls per second (items per second = compute() calls/s; one call = the 12 joints of
+// one ANYmal C physics step): ideal PD, DC motor and the ANYdrive LSTM network of the shipped
+// IsaacLab policy. The LSTM is evaluated every 5 ms physics step, so its cost per call is compared
+// with a Bullet step (perf_sim_step) to see what share of the runner it takes.
+//
+// The inputs walk through a fixed table of gait-like joint errors and velocities (not constants), so
+// the network's state moves as it does in a trial.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "gecco/sim/actuator.hpp"
+
+using namespace gecco;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kJoints = 12;
+constexpr int kTable = 256;
+
+robot::ActuatorConfig config(const std::string& type) {
+  robot::ActuatorConfig c;
+  c.type = type;
+  c.kp = 80.0;
+  c.kd = 2.0;
+  c.effort_limit = 80.0;
+  c.saturation_effort = 120.0;
+  c.velocity_limit = 7.5;
+  c.input_scale_pos = 2.0;
+  c.input_scale_vel = 0.25;
+  c.output_scale = 20.0;
+  const char* env = std::getenv("GECCO_SHARED_DIR");  // overrides the build-time ../shared
+  c.network = fs::path(env && *env ? env : GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
+  return c;
+}
+
+struct Inputs {
+  std::vector<VecX> q_des, q, qd;
+  Inputs() {
+    for (int k = 0; k < kTable; ++k) {
+      VecX d(kJoints), p(kJoints), v(kJoints);
+      for (int j = 0; j < kJoints; ++j) {
+        // A 2 Hz gait sampled at 200 Hz with a phase per joint: errors up to 0.3 rad, up to 6 rad/s.
+        const double ph = 2.0 * M_PI * (2.0 * k / 200.0) + 0.5 * j;
+        p[j] = 0.4 * std::sin(ph);
+        d[j] = p[j] + 0.3 * std::sin(ph + 1.0);
+        v[j] = 6.0 * std::cos(ph);
+      }
+      q_des.push_back(d);
+      q.push_back(p);
+      qd.push_back(v);
+    }
+  }
+};
+
+void actuatorCalls(benchmark::State& state, const std::string& type) {
+  static const Inputs in;
+  auto a = sim::makeActuator(config(type), kJoints);
+  VecX tau(kJoints);
+  int k = 0;
+  for (auto _ : state) {
+    a->compute(in.q_des[k], in.q[k], in.qd[k], tau);
+    benchmark::DoNotOptimize(tau.data());
+    benchmark::ClobberMemory();
+    k = (k + 1) % kTable;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ActuatorPd(benchmark::State& s) { actuatorCalls(s, "pd"); }
+void BM_ActuatorDcMotor(benchmark::State& s) { actuatorCalls(s, "dc_motor"); }
+void BM_ActuatorLstm(benchmark::State& s) { actuatorCalls(s, "lstm"); }
+
+}  // namespace
+
+BENCHMARK(BM_ActuatorPd);
+BENCHMARK(BM_ActuatorDcMotor);
+BENCHMARK(BM_ActuatorLstm);
+BENCHMARK_MAIN();
