@@ -4,7 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#ifdef __SSE__
+#include <xmmintrin.h>
+#endif
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <map>
 
@@ -198,74 +203,208 @@ LstmWeights loadLstmOnnx(const std::filesystem::path& path) {
   return w;
 }
 
+namespace {
+
+constexpr float kLog2e = 1.44269504088896340736f;
+
+// Four floats, one SSE2 register (every x86-64 CPU has SSE2; GCC's generic vectors map to NEON or
+// to scalar code elsewhere). Written out explicitly rather than left to the auto-vectoriser, which
+// gives up on the clamps below. Every lane does exactly the float arithmetic a scalar loop would.
+typedef float F4 __attribute__((vector_size(16)));
+typedef std::uint32_t U4 __attribute__((vector_size(16)));
+constexpr int kPack = 4;
+// Joints per kernel call: four vectors, so the accumulators of one gate row stay in registers.
+constexpr int kBlock = 16;
+
+inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+inline F4 splat(float x) { return F4{x, x, x, x}; }
+// a < b ? a : b and a > b ? a : b, lane by lane; SSE's minps/maxps are exactly that, but GCC turns
+// the vector ternary into four compare-and-blend instructions.
+inline F4 vmin(F4 a, F4 b) {
+#ifdef __SSE__
+  return _mm_min_ps(a, b);
+#else
+  return a < b ? a : b;
+#endif
+}
+inline F4 vmax(F4 a, F4 b) {
+#ifdef __SSE__
+  return _mm_max_ps(a, b);
+#else
+  return a > b ? a : b;
+#endif
+}
+
+/// 2^z for |z| <= 63, z clamped there (beyond, a gate is 0 or 1 to 1e-19; the clamp keeps 2^n and
+/// the product of two 1 + 2^z finite). 2^z = 2^n 2^f with n = round(z), |f| <= 1/2: n goes straight
+/// into the exponent bits and 2^f is a degree-6 Chebyshev fit (relative error 2e-9, below float's
+/// 6e-8). std::exp has no vector form without -ffast-math.
+inline F4 exp2Clamped(F4 z) {
+  z = vmax(vmin(z, splat(63.0f)), splat(-63.0f));
+  const F4 round = splat(12582912.0f);  // 1.5 * 2^23: z + round rounds z to an integer
+  const F4 t = z + round;
+  const F4 f = z - (t - round);
+  F4 p = splat(1.54614449e-4f);
+  p = p * f + 1.34004280e-3f;
+  p = p * f + 9.61805694e-3f;
+  p = p * f + 5.55032715e-2f;
+  p = p * f + 2.40226507e-1f;
+  p = p * f + 6.93147182e-1f;
+  p = p * f + 1.0f;
+  U4 tb, pb;
+  std::memcpy(&tb, &t, sizeof tb);
+  std::memcpy(&pb, &p, sizeof pb);
+  // The low 9 bits of t's pattern are n (two's complement): shifted up they add n to p's exponent.
+  pb += tb << 23;
+  std::memcpy(&p, &pb, sizeof p);
+  return p;
+}
+
+/// gates = [W R] [x; h] + b for NP x 4 joints (one row of `gates` per gate, `stride` floats apart);
+/// `wr` and `b` hold every weight four times (one vector), so no broadcast is needed in the loop.
+template <int NP>
+void gateProducts(const float* wr, const float* b, int rows, int cols, const float* xh, int stride,
+                  float* gates) {
+  for (int g = 0; g < rows; ++g) {
+    F4 acc[NP];
+    for (int p = 0; p < NP; ++p) acc[p] = load4(b + kPack * g);
+    const float* w = wr + static_cast<std::ptrdiff_t>(kPack) * g * cols;
+#pragma GCC unroll 16
+    for (int k = 0; k < cols; ++k) {
+      const F4 wk = load4(w + kPack * k);
+      const float* x = xh + static_cast<std::ptrdiff_t>(k) * stride;
+      for (int p = 0; p < NP; ++p) acc[p] += wk * load4(x + kPack * p);
+    }
+    float* out = gates + static_cast<std::ptrdiff_t>(g) * stride;
+    for (int p = 0; p < NP; ++p) store4(out + kPack * p, acc[p]);
+  }
+}
+
+/// c = f c + i g, h = o tanh(c) for NP x 4 joints; gate rows in ONNX's order (i, o, f, c). The
+/// gates arrive pre-multiplied (the weights carry the factor) so that with p = 2^z,
+/// sigmoid(a) = 1 / (1 + p) for z = -a log2 e and tanh(a) = (1 - p) / (1 + p) for z = -2 a log2 e;
+/// products of them share one division. Over every finite float, against sigmoid and tanh in double
+/// precision, the error is at most 9.5e-8 and 1.3e-7 (float's own 1 / (1 + std::exp(-a)) and
+/// std::tanh: 8.9e-8 and 1.0e-7); tests/sim bounds the torque against a double-precision network.
+/// First 2^z of every gate row, then the cell: many independent long dependency chains
+/// (polynomial, division) in short loop bodies, which the CPU overlaps.
+template <int NP>
+void cellUpdate(float* gates, int hidden, int stride, float* c, float* h) {
+  for (int r = 0; r < 4 * hidden; ++r) {
+    float* g = gates + static_cast<std::ptrdiff_t>(r) * stride;
+    for (int p = 0; p < NP; ++p) store4(g + kPack * p, exp2Clamped(load4(g + kPack * p)));
+  }
+  const F4 tanh_scale = splat(-2.0f * kLog2e);
+  for (int k = 0; k < hidden; ++k) {
+    const float* gi = gates + static_cast<std::ptrdiff_t>(k) * stride;
+    const float* go = gi + static_cast<std::ptrdiff_t>(hidden) * stride;
+    const float* gf = go + static_cast<std::ptrdiff_t>(hidden) * stride;
+    const float* gc = gf + static_cast<std::ptrdiff_t>(hidden) * stride;
+    float* ck = c + static_cast<std::ptrdiff_t>(k) * stride;
+    float* hk = h + static_cast<std::ptrdiff_t>(k) * stride;
+    for (int p = 0; p < NP; ++p) {
+      const int o = kPack * p;
+      const F4 pg = load4(gc + o);
+      // f c + i g = c / (1 + p_f) + (1 - p_g) / ((1 + p_i) (1 + p_g))
+      const F4 cn = load4(ck + o) / (1.0f + load4(gf + o)) + (1.0f - pg) / ((1.0f + load4(gi + o)) * (1.0f + pg));
+      store4(ck + o, cn);
+      const F4 pc = exp2Clamped(tanh_scale * cn);
+      store4(hk + o, (1.0f - pc) / ((1.0f + load4(go + o)) * (1.0f + pc)));  // o tanh(c)
+    }
+  }
+}
+
+}  // namespace
+
 LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
                            std::string source)
     : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)) {
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
   const int H = w_.hidden;
-  for (const auto& L : w_.layers) layers_f_.push_back({L.W.cast<float>(), L.R.cast<float>(), L.b.cast<float>()});
-  head_w_f_ = w_.head_w.cast<float>();
-  h_.assign(w_.layers.size(), MatF::Zero(H, n));
-  c_.assign(w_.layers.size(), MatF::Zero(H, n));
-  gates_.resize(4 * H, n);
-  x_.resize(std::max(2, H), n);
+  const double sigmoid_scale = -static_cast<double>(kLog2e), tanh_scale = 2.0 * sigmoid_scale;
+  int row0 = 0;
+  for (const auto& L : w_.layers) {
+    LayerF f;
+    f.row0 = row0;
+    const int in = static_cast<int>(L.W.cols());
+    f.cols = in + H;
+    f.wr.resize(static_cast<std::size_t>(kPack) * 4 * H * f.cols);
+    f.b.resize(static_cast<std::size_t>(kPack) * 4 * H);
+    for (int r = 0; r < 4 * H; ++r) {
+      // Rows i, o, f feed a sigmoid, rows c a tanh (see cellUpdate); scaled in double, rounded once.
+      const double s = r < 3 * H ? sigmoid_scale : tanh_scale;
+      float* row = f.wr.data() + static_cast<std::size_t>(kPack) * r * f.cols;
+      for (int k = 0; k < f.cols; ++k) {
+        const float v = static_cast<float>(s * (k < in ? L.W(r, k) : L.R(r, k - in)));
+        std::fill_n(row + kPack * k, kPack, v);
+      }
+      std::fill_n(f.b.data() + kPack * r, kPack, static_cast<float>(s * L.b[r]));
+    }
+    // The next layer's input is this layer's h: the rows right after this layer's input.
+    row0 += static_cast<int>(L.W.cols());
+    layers_f_.push_back(std::move(f));
+  }
+  head_w_f_.resize(H);
+  for (int k = 0; k < H; ++k) head_w_f_[k] = static_cast<float>(w_.head_w[k]);
+  lanes_ = (n + kPack - 1) / kPack * kPack;
+  const std::size_t P = static_cast<std::size_t>(lanes_), L = w_.layers.size();
+  xh_.assign((2 + L * H) * P, 0.0f);
+  c_.assign(L * H * P, 0.0f);
+  gates_.assign(4 * H * P, 0.0f);
+  out_.assign(P, 0.0f);
+  poisoned_.assign(n, 0);
   raw_.setZero(n);
 }
 
 void LstmActuator::reset() {
-  for (auto& m : h_) m.setZero();
-  for (auto& m : c_) m.setZero();
+  std::fill(xh_.begin(), xh_.end(), 0.0f);
+  std::fill(c_.begin(), c_.end(), 0.0f);
+  std::fill(poisoned_.begin(), poisoned_.end(), 0);
 }
 
-namespace {
-
-/// One LSTM layer for every joint column: gates = W x + R h + b; ONNX gate blocks (i, o, f, c).
-/// `H` is the hidden size at compile time where it is known (the shipped network's 8), which lets
-/// Eigen unroll and vectorise the tiny products; Eigen::Dynamic serves any other network.
-template <int H, typename X, typename State, typename Gates, typename Layer>
-void lstmLayer(const Layer& L, const X& x, State& h, State& c, Gates& gates, int hidden) {
-  constexpr int G = H == Eigen::Dynamic ? Eigen::Dynamic : 4 * H;
-  // Fixed-size views of the recurrent weights and of each joint's state (no copies).
-  const Eigen::Map<const Eigen::Matrix<float, G, H>> R(L.R.data(), L.R.rows(), L.R.cols());
-  const int n = static_cast<int>(h.cols());
-  for (int j = 0; j < n; ++j) {
-    Eigen::Map<Eigen::Matrix<float, G, 1>> g(gates.col(j).data(), gates.rows());
-    const Eigen::Map<const Eigen::Matrix<float, H, 1>> hj(h.col(j).data(), h.rows());
-    g.noalias() = L.W.lazyProduct(x.col(j));
-    g.noalias() += R.lazyProduct(hj);
-    g += L.b;
-  }
-  // Whole-array gate nonlinearities through Eigen's vectorised exp (a scalar sigmoid/tanh loop
-  // cost a third of a physics step). tanh(x) = 2 sigmoid(2x) - 1 is exact to rounding in absolute
-  // terms, which is what the torque sees.
-  auto a = gates.array();
-  a.topRows(3 * hidden) = 1.0f / (1.0f + (-a.topRows(3 * hidden)).exp());              // input, output, forget
-  a.bottomRows(hidden) = 2.0f / (1.0f + (-2.0f * a.bottomRows(hidden)).exp()) - 1.0f;  // cell candidate
-  c.array() = a.middleRows(2 * hidden, hidden) * c.array() + a.topRows(hidden) * a.bottomRows(hidden);
-  h.array() = a.middleRows(hidden, hidden) * (2.0f / (1.0f + (-2.0f * c.array()).exp()) - 1.0f);
-}
-
-}  // namespace
-
-void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
-  const int H = w_.hidden;
-  for (int j = 0; j < n_; ++j) {
-    x_(0, j) = static_cast<float>((q_des[j] - q[j]) * w_.in_scale[0]);
-    x_(1, j) = static_cast<float>(qd[j] * w_.in_scale[1]);
-  }
+template <int NP>
+void LstmActuator::runBlock(int off) {
+  const int H = w_.hidden, P = lanes_;
   for (std::size_t l = 0; l < layers_f_.size(); ++l) {
     const auto& L = layers_f_[l];
-    const auto x = x_.topRows(L.W.cols());
-    if (H == 8) {
-      lstmLayer<8>(L, x, h_[l], c_[l], gates_, H);
-    } else {
-      lstmLayer<Eigen::Dynamic>(L, x, h_[l], c_[l], gates_, H);
+    gateProducts<NP>(L.wr.data(), L.b.data(), 4 * H, L.cols, xh_.data() + static_cast<std::size_t>(L.row0) * P + off,
+                     P, gates_.data() + off);
+    cellUpdate<NP>(gates_.data() + off, H, P, c_.data() + l * H * P + off,
+                   xh_.data() + static_cast<std::size_t>(L.row0 + L.cols - H) * P + off);
+  }
+  const float* h = xh_.data() + (xh_.size() - static_cast<std::size_t>(H) * P) + off;
+  F4 acc[NP] = {};
+  for (int k = 0; k < H; ++k)
+    for (int p = 0; p < NP; ++p) acc[p] += head_w_f_[k] * load4(h + static_cast<std::size_t>(k) * P + kPack * p);
+  for (int p = 0; p < NP; ++p) store4(out_.data() + off + kPack * p, acc[p]);
+}
+
+void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
+  for (int j = 0; j < n_; ++j) {
+    const double e = q_des[j] - q[j];
+    // A non-finite input would leave arbitrary (finite) state in the bit-level exp; the joint's
+    // torque is NaN until reset() instead, as a NaN state would make it.
+    if (!std::isfinite(e) || !std::isfinite(qd[j])) poisoned_[j] = 1;
+    xh_[j] = static_cast<float>(e * w_.in_scale[0]);
+    xh_[lanes_ + j] = static_cast<float>(qd[j] * w_.in_scale[1]);
+  }
+  for (int off = 0; off < lanes_; off += kBlock) {
+    switch (std::min(kBlock, lanes_ - off) / kPack) {
+      case 1: runBlock<1>(off); break;
+      case 2: runBlock<2>(off); break;
+      case 3: runBlock<3>(off); break;
+      default: runBlock<4>(off); break;
     }
-    x_.topRows(H) = h_[l];
   }
   for (int j = 0; j < n_; ++j) {
-    raw_[j] = (static_cast<double>(head_w_f_.dot(h_.back().col(j))) + w_.head_b) * w_.out_scale;
+    raw_[j] = poisoned_[j] ? std::numeric_limits<double>::quiet_NaN()
+                           : (static_cast<double>(out_[j]) + w_.head_b) * w_.out_scale;
     tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_limit_, vlim_);
   }
 }

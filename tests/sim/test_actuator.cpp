@@ -3,8 +3,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "gecco/core/error.hpp"
 #include "gecco/sim/actuator.hpp"
@@ -112,6 +114,126 @@ TEST(LstmActuator, MatchesTheReferenceSequencesTo1e4) {
     }
     act->reset();
   }
+}
+
+namespace {
+
+/// The ONNX LSTM semantics written out in double precision with std::exp and std::tanh, one joint
+/// at a time: the float32 network must agree with it to float rounding.
+struct DoubleLstm {
+  LstmWeights w;
+  std::vector<std::vector<double>> h, c;
+  explicit DoubleLstm(LstmWeights weights) : w(std::move(weights)) {
+    h.assign(w.layers.size(), std::vector<double>(w.hidden, 0.0));
+    c = h;
+  }
+  double operator()(double pos_error, double vel) {
+    const int H = w.hidden;
+    std::vector<double> x = {pos_error * w.in_scale[0], vel * w.in_scale[1]};
+    auto sigmoid = [](double a) { return 1.0 / (1.0 + std::exp(-a)); };
+    for (std::size_t l = 0; l < w.layers.size(); ++l) {
+      const auto& L = w.layers[l];
+      std::vector<double> g(4 * H);
+      for (int r = 0; r < 4 * H; ++r) {
+        g[r] = L.b[r];
+        for (std::size_t k = 0; k < x.size(); ++k) g[r] += L.W(r, static_cast<int>(k)) * x[k];
+        for (int k = 0; k < H; ++k) g[r] += L.R(r, k) * h[l][k];
+      }
+      for (int k = 0; k < H; ++k) {  // ONNX gate blocks: i, o, f, c
+        c[l][k] = sigmoid(g[2 * H + k]) * c[l][k] + sigmoid(g[k]) * std::tanh(g[3 * H + k]);
+        h[l][k] = sigmoid(g[H + k]) * std::tanh(c[l][k]);
+      }
+      x = h[l];
+    }
+    double out = w.head_b;
+    for (int k = 0; k < H; ++k) out += w.head_w[k] * h.back()[k];
+    return out * w.out_scale;
+  }
+};
+
+std::unique_ptr<Actuator> lstm(int joints) {
+  robot::ActuatorConfig cfg;
+  cfg.type = "lstm";
+  cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
+  return makeActuator(cfg, joints);
+}
+
+/// Joint errors and velocities of a 2 Hz gait at 200 Hz with a phase per joint, growing to 1.5 rad
+/// and 24 rad/s over the sequence, so the gates sweep from small arguments into saturation.
+void gaitInputs(int step, int joints, VecX& q_des, VecX& qd) {
+  q_des.resize(joints);
+  qd.resize(joints);
+  const double grow = 0.1 + 0.9 * step / 400.0;
+  for (int j = 0; j < joints; ++j) {
+    const double ph = 2.0 * M_PI * 2.0 * step / 200.0 + 0.7 * j;
+    q_des[j] = grow * 1.5 * std::sin(ph + 0.3 * j);
+    qd[j] = grow * 24.0 * std::cos(ph);
+  }
+}
+
+}  // namespace
+
+// The float32 kernel (its own exp2 and shared divisions) against the double-precision LSTM over
+// 400 steps of 12 joints. What float32 itself costs here: with correctly rounded exp2 the same
+// kernel is 5.4e-6 N m rms, 9.3e-5 worst (at 1.3 rad, 14 rad/s, where the torque swings 30 N m per
+// step); an exp2 biased by 3 ulp (2e-7) would be 2.2e-5 rms, 1.7e-4 worst.
+TEST(LstmActuator, AgreesWithADoublePrecisionEvaluationToFloatRounding) {
+  const int n = 12;
+  auto act = lstm(n);
+  auto* net = dynamic_cast<LstmActuator*>(act.get());
+  ASSERT_NE(net, nullptr);
+  std::vector<DoubleLstm> ref(n, DoubleLstm(loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx")));
+  VecX q_des, q = VecX::Zero(n), qd, tau(n);
+  double worst = 0.0, sum_sq = 0.0, largest = 0.0;
+  int count = 0;
+  for (int step = 0; step < 400; ++step) {
+    gaitInputs(step, n, q_des, qd);
+    act->compute(q_des, q, qd, tau);
+    for (int j = 0; j < n; ++j) {
+      const double expected = ref[j](q_des[j], qd[j]);
+      const double err = std::abs(net->rawTorque()[j] - expected);
+      largest = std::max(largest, std::abs(expected));
+      worst = std::max(worst, err);
+      sum_sq += err * err;
+      ++count;
+    }
+  }
+  EXPECT_GT(largest, 80.0);  // the sequence drives the network past the effort limit
+  EXPECT_LT(std::sqrt(sum_sq / count), 1e-5);
+  EXPECT_LT(worst, 1.5e-4);
+}
+
+// Joints are padded to groups of 4 and run in blocks of 16: a joint's torque must not depend on how
+// many joints share the actuator, bit for bit.
+TEST(LstmActuator, AJointsTorqueDoesNotDependOnTheJointCount) {
+  const int big = 21;  // two blocks, the second one partial and padded
+  auto all = lstm(big);
+  std::vector<std::unique_ptr<Actuator>> single;
+  for (int j = 0; j < big; ++j) single.push_back(lstm(1));
+  VecX q_des, qd, tau(big), one_tau(1);
+  for (int step = 0; step < 50; ++step) {
+    gaitInputs(step, big, q_des, qd);
+    all->compute(q_des, VecX::Zero(big), qd, tau);
+    for (int j = 0; j < big; ++j) {
+      single[j]->compute(q_des.segment(j, 1), VecX::Zero(1), qd.segment(j, 1), one_tau);
+      ASSERT_EQ(tau[j], one_tau[0]) << "joint " << j << " step " << step;
+    }
+  }
+}
+
+TEST(LstmActuator, ANonFiniteInputGivesThatJointNaNUntilReset) {
+  auto act = lstm(3);
+  VecX q_des = VecX::Constant(3, 0.2), q = VecX::Zero(3), qd = VecX::Constant(3, 1.0), tau(3);
+  qd[1] = std::numeric_limits<double>::quiet_NaN();
+  act->compute(q_des, q, qd, tau);
+  qd[1] = 1.0;
+  act->compute(q_des, q, qd, tau);  // a NaN state stays NaN, as it would in the network
+  EXPECT_TRUE(std::isnan(tau[1]));
+  EXPECT_TRUE(std::isfinite(tau[0]) && std::isfinite(tau[2]));
+  act->reset();
+  act->compute(q_des, q, qd, tau);
+  EXPECT_TRUE(std::isfinite(tau[1]));
+  EXPECT_EQ(tau[1], tau[0]);  // same inputs, same state after the reset
 }
 
 TEST(LstmActuator, ClipsTheNetworkOutputWithTheDcCurve) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "gecco/core/types.hpp"
 #include "gecco/robot/config.hpp"
@@ -105,19 +106,27 @@ class LstmActuator final : public Actuator {
   double sat_, effort_limit_, vlim_;
   std::string source_;
   // Evaluated in float32, as the network was trained and exported (the reference torques are
-  // float32 PyTorch's): Eigen vectorises float exp four-wide, which makes the 12-joint network a
-  // small fraction of a physics step instead of as much as one.
-  using MatF = Eigen::MatrixXf;
+  // float32 PyTorch's). Structure of arrays: every buffer is row-major with one row per network
+  // quantity and one float per joint along the row, padded to lanes_ (a multiple of 4 joints), so
+  // every gate product is one weight times a contiguous row of joints and vectorises across joints.
   struct LayerF {
-    MatF W, R;
-    Eigen::VectorXf b;
+    int row0 = 0;            // first row of xh_ this layer reads: its input, then its own h
+    int cols = 0;            // input + hidden
+    // [W R] fused, (4 hidden) x cols row-major, and the bias, pre-scaled for the gate functions;
+    // every value four times in a row (one SSE vector), so the kernel never broadcasts.
+    std::vector<float> wr;
+    std::vector<float> b;
   };
   std::vector<LayerF> layers_f_;
-  Eigen::VectorXf head_w_f_;
-  // Per layer: hidden and cell state, hidden x num_joints (one column per joint).
-  std::vector<MatF> h_, c_;
-  MatF gates_;  // 4 hidden x num_joints, scratch
-  MatF x_;      // input of the current layer, scratch
+  std::vector<float> head_w_f_;
+  int lanes_ = 0;
+  std::vector<float> xh_;     // rows: network input (2), then every layer's h (hidden each)
+  std::vector<float> c_;      // every layer's cell state, hidden rows each
+  std::vector<float> gates_;  // 4 hidden rows, scratch
+  std::vector<float> out_;    // 1 row: the Linear head's dot product, scratch
+  std::vector<char> poisoned_;  // per joint: had a non-finite input since reset(), torque NaN
+  template <int NP>
+  void runBlock(int lane_offset);  // the network for joints [lane_offset, lane_offset + 4 NP)
   VecX raw_;
 };
 
