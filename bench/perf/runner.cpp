@@ -4,10 +4,13 @@
 // Every episode's World is built with profile_physics, so the time spent inside Bullet's
 // stepSimulation is known for the very trials the runner ran: harness overhead =
 // 1 - (time in stepSimulation) / (threads x wall time of the run). Items per second is wall-clock
-// physics steps per second (the thread-scaling figure). Run it on a quiet machine. A trial is the real IsaacLab flat policy (ONNX, LSTM
-// actuator, or PD to separate the network's cost) walking at 0.5 m/s for 10 s (2000 physics steps);
-// success is disabled so that every trial runs its full length.
+// physics steps per second (the thread-scaling figure: /2 over /1). Run it on a quiet machine;
+// cpu_per_thread_pct and loadavg_1min say whether it was. A trial is the real IsaacLab flat policy
+// (ONNX, LSTM actuator, or PD to separate the network's cost) walking at 0.5 m/s for 10 s (2000
+// physics steps); success is disabled so that every trial runs its full length.
 #include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -24,6 +27,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// CPU seconds (user + system) of the whole process so far.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 /// The shipped IsaacLab flat policy file, or the same with a PD actuator (Kp 80, Kd 2: it walks too,
 /// see README "The real policy walks"), which separates the actuator network's cost from the harness's.
@@ -62,14 +72,18 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   settings.world.profile_physics = true;
   // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
   SuiteEnvironmentFactory factory(suite, settings);
-  double wall = 0.0;
+  double wall = 0.0, cpu = 0.0;
+  double load = -1.0;
+  getloadavg(&load, 1);
   for (auto _ : state) {
     RunnerOptions o;
     o.threads = threads;
     o.batch_size = suite.batch_size;
+    const double c0 = processCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     runTrials(enumerateTrials(suite), factory, o);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += processCpuSeconds() - c0;
   }
   const auto t = factory.totals();
   const long long steps = t.physics_steps;
@@ -83,6 +97,12 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   state.counters["harness_overhead_pct"] = 100.0 * (1.0 - bullet / (wall * threads));
   // The same without the actuator network (which a bare-Bullet loop of this robot would need too).
   state.counters["overhead_excl_actuator_pct"] = 100.0 * (1.0 - (bullet + actuator) / (wall * threads));
+  // Is the measurement trustworthy? The workers' CPU time over their wall time: well below 100 %
+  // means other processes took cores from them (or threads idled), which inflates the overhead and
+  // spoils the thread scaling. The 1-minute load average at the start says the same from outside
+  // (about the number of threads on a quiet machine, since the previous benchmark just ran).
+  state.counters["cpu_per_thread_pct"] = 100.0 * cpu / (wall * threads);
+  state.counters["loadavg_1min"] = load;
 }
 
 void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }

@@ -38,7 +38,8 @@ class Episode final : public Environment {
     const Vec3 ground = course.start + Vec3(std::cos(h) * jx - std::sin(h) * jy, std::sin(h) * jx + std::cos(h) * jy, 0.0);
     const double yaw = h + jyaw;
 
-    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world);
+    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world,
+                                          f.actuatorPrototype(trial.policy_index).clone());
     world_->addTerrain(terrain_.geometry);
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
@@ -206,6 +207,11 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     }
     robot::Robot r = robot_;
     r.config.actuator = policies_.back()->actuator;
+    try {
+      actuators_.push_back(sim::makeActuator(r.config.actuator, static_cast<int>(r.config.joint_order.size())));
+    } catch (const Error& e) {
+      throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
+    }
     policy_robots_.push_back(std::move(r));
   }
 }

@@ -409,6 +409,12 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
   }
 }
 
+std::unique_ptr<Actuator> LstmActuator::clone() const {
+  auto a = std::make_unique<LstmActuator>(*this);
+  a->reset();
+  return a;
+}
+
 std::string LstmActuator::describe() const {
   return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
                      "saturation_effort={} effort_limit={} velocity_limit={}",

@@ -98,6 +98,36 @@ struct TerrainObject {
   btTransform T_W;
 };
 
+// Bullet's collision configuration holds the manifold and collision-algorithm pools, which it
+// allocates and touches page by page when built: with a World per trial that was 1.3 % of a 10 s
+// trial's run time. Once a World's scene is destroyed the pools are empty again, which is exactly
+// the state reset() reuses them in (a trial after reset() equals a fresh World's, bit for bit), so
+// a World hands its configuration to the next World built on the same thread. Per thread, because
+// the pools are not thread-safe; a few spares at most, since a runner thread holds one World per
+// batch slot.
+constexpr std::size_t kMaxSpareCollisionConfigs = 4;
+thread_local std::vector<std::unique_ptr<btDefaultCollisionConfiguration>> t_spare_collision_configs;
+
+std::unique_ptr<btDefaultCollisionConfiguration> takeCollisionConfig() {
+  auto& spare = t_spare_collision_configs;
+  if (!spare.empty()) {
+    auto c = std::move(spare.back());
+    spare.pop_back();
+    return c;
+  }
+  // Bullet's default pools (4096 manifolds and 4096 algorithms) are zeroed at construction: ~5 MB of
+  // memset per World. The robot and terrain need far fewer; past the pool Bullet falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  return std::make_unique<btDefaultCollisionConfiguration>(pools);
+}
+
+void giveBackCollisionConfig(std::unique_ptr<btDefaultCollisionConfiguration> c) {
+  if (c && t_spare_collision_configs.size() < kMaxSpareCollisionConfigs)
+    t_spare_collision_configs.push_back(std::move(c));
+}
+
 }  // namespace
 
 struct World::Impl {
@@ -126,6 +156,10 @@ struct World::Impl {
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_v;
   mutable btAlignedObjectArray<btVector3> link_omega, link_vel;
+  // The links' m_cachedWorldTransform lag the state after step(). Only readState uses them (Bullet
+  // recomputes them at the start of every stepSimulation, in solveExternalForces, before any use),
+  // so they are brought up to date there: once per policy step instead of once per physics step.
+  bool link_transforms_stale = false;
 
   void destroyScene() {
     if (world) {
@@ -159,7 +193,7 @@ struct World::Impl {
   }
 };
 
-World::World(const robot::Robot& robot, const WorldOptions& options)
+World::World(const robot::Robot& robot, const WorldOptions& options, std::unique_ptr<Actuator> actuator)
     : robot_(robot), options_(options), impl_(std::make_unique<Impl>()) {
   const auto& model = robot_.model;
   const auto& cfg = robot_.config;
@@ -167,13 +201,7 @@ World::World(const robot::Robot& robot, const WorldOptions& options)
   if (!(options_.dt > 0)) throw Error("sim::WorldOptions: dt must be positive");
   if (options_.solver_iterations < 1) throw Error("sim::WorldOptions: solver_iterations must be >= 1");
   auto& I = *impl_;
-  // Bullet's default pools (4096 manifolds and 4096 algorithms) are zeroed at construction: ~5 MB of
-  // memset per World, which made World construction (once per trial) cost more than the trial's
-  // physics. The robot and terrain need far fewer; past the pool Bullet falls back to the heap.
-  btDefaultCollisionConstructionInfo pools;
-  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
-  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
-  I.collision_config = std::make_unique<btDefaultCollisionConfiguration>(pools);
+  I.collision_config = takeCollisionConfig();
 
   // Bodies: COM principal-axes frames and compound collision shapes.
   I.bodies.resize(model.bodies.size());
@@ -251,12 +279,19 @@ World::World(const robot::Robot& robot, const WorldOptions& options)
   q_.setZero(num_joints_);
   qd_.setZero(num_joints_);
   tau_.setZero(num_joints_);
-  actuator_ = makeActuator(cfg.actuator, num_joints_);
+  if (actuator) {
+    setActuator(std::move(actuator));
+  } else {
+    actuator_ = makeActuator(cfg.actuator, num_joints_);
+  }
   reset(Vec3(0, 0, cfg.spawn_height), Quat::Identity(), q_des_);
 }
 
 World::~World() {
-  if (impl_) impl_->destroyScene();
+  if (impl_) {
+    impl_->destroyScene();
+    giveBackCollisionConfig(std::move(impl_->collision_config));
+  }
 }
 
 void World::addTerrain(const terrain::Geometry& g) {
@@ -423,6 +458,7 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   }
   mb.forwardKinematics(I.scratch_q, I.scratch_v);
   mb.updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
+  I.link_transforms_stale = false;
 
   // Colliders.
   for (int l = -1; l < nlinks; ++l) {
@@ -508,12 +544,15 @@ void World::step() {
   } else {
     I.world->stepSimulation(options_.dt, 0, options_.dt);
   }
-  // Bring link transforms (m_cachedWorldTransform) to the new positions for readState.
-  mb.forwardKinematics(I.scratch_q, I.scratch_v);
+  I.link_transforms_stale = true;
   time_ += options_.dt;
 }
 
 void World::readState(robot::RobotState& out) const {
+  if (impl_->link_transforms_stale) {
+    impl_->mb->forwardKinematics(impl_->scratch_q, impl_->scratch_v);
+    impl_->link_transforms_stale = false;
+  }
   const auto& I = *impl_;
   const auto& mb = *I.mb;
   const auto& model = robot_.model;

@@ -46,6 +46,9 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   const terrain::TerrainSpec& terrainSpec(int i) const { return terrains_[static_cast<std::size_t>(i)]; }
   /// The robot with policy i's actuator (policy files override robot.yaml's actuator).
   const robot::Robot& policyRobot(int i) const { return policy_robots_[static_cast<std::size_t>(i)]; }
+  /// Policy i's actuator, built once (an LSTM network is read from its file here); every episode's
+  /// World gets a clone.
+  const sim::Actuator& actuatorPrototype(int i) const { return *actuators_[static_cast<std::size_t>(i)]; }
   /// The simulator parameters line stored in result files.
   std::string simParameters() const;
 
@@ -66,6 +69,7 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   std::vector<terrain::TerrainSpec> terrains_;
   std::vector<std::unique_ptr<policy::LoadedPolicy>> policies_;
   std::vector<robot::Robot> policy_robots_;  // robot with the policy's actuator, per policy
+  std::vector<std::unique_ptr<sim::Actuator>> actuators_;  // per policy
   mutable std::mutex totals_mutex_;
   Totals totals_;
 };

@@ -26,6 +26,9 @@ class Actuator {
   /// One line naming the model and every parameter, for result files.
   virtual std::string describe() const = 0;
   virtual int numJoints() const = 0;
+  /// The same model with the same parameters in its reset state: what a new World needs, without
+  /// reading the network file again (one prototype per suite, a clone per trial).
+  virtual std::unique_ptr<Actuator> clone() const = 0;
 };
 
 /// IsaacLab's DC-motor torque-speed clip (actuator_pd.py, DCMotor._clip_effort): the torque is
@@ -42,6 +45,7 @@ class PdActuator final : public Actuator {
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
   int numJoints() const override { return n_; }
+  std::unique_ptr<Actuator> clone() const override { return std::make_unique<PdActuator>(*this); }
 
  private:
   int n_;
@@ -56,6 +60,7 @@ class DcMotorActuator final : public Actuator {
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
   int numJoints() const override { return n_; }
+  std::unique_ptr<Actuator> clone() const override { return std::make_unique<DcMotorActuator>(*this); }
 
  private:
   int n_;
@@ -97,6 +102,7 @@ class LstmActuator final : public Actuator {
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
   int numJoints() const override { return n_; }
+  std::unique_ptr<Actuator> clone() const override;
   /// The network torque before the DC clip, for tests.
   const VecX& rawTorque() const { return raw_; }
 

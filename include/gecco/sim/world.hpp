@@ -83,9 +83,11 @@ const char* frictionName(WorldOptions::Friction f);
 class World {
  public:
   /// Builds the robot in Bullet at its default pose, spawn height above z = 0, and the actuator that
-  /// robot.yaml names. Throws gecco::Error if the model cannot be simulated (e.g. a joint of the
-  /// policy order missing from the model).
-  explicit World(const robot::Robot& robot, const WorldOptions& options = {});
+  /// robot.yaml names, or `actuator` if given (sized for the robot's joint_order; e.g. a clone of a
+  /// prototype, so that a World per trial does not re-read a network file). Throws gecco::Error if
+  /// the model cannot be simulated (e.g. a joint of the policy order missing from the model).
+  explicit World(const robot::Robot& robot, const WorldOptions& options = {},
+                 std::unique_ptr<Actuator> actuator = nullptr);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
