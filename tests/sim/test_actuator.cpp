@@ -236,6 +236,35 @@ TEST(LstmActuator, ANonFiniteInputGivesThatJointNaNUntilReset) {
   EXPECT_EQ(tau[1], tau[0]);  // same inputs, same state after the reset
 }
 
+// clone() is what every trial's World gets: the parameters, and the state of a fresh actuator
+// whatever the prototype went through.
+TEST(Actuator, ACloneComputesLikeAFreshActuatorNotLikeItsSteppedPrototype) {
+  robot::ActuatorConfig cfg;
+  cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
+  cfg.kp = 80.0;
+  cfg.kd = 2.0;
+  VecX q_des, qd, q = VecX::Zero(12), tau(12), tau_clone(12), tau_fresh(12);
+  for (const char* type : {"pd", "dc_motor", "lstm"}) {
+    cfg.type = type;
+    auto prototype = makeActuator(cfg, 12);
+    for (int step = 0; step < 30; ++step) {
+      gaitInputs(step, 12, q_des, qd);
+      prototype->compute(q_des, q, qd, tau);
+    }
+    auto clone = prototype->clone();
+    auto fresh = makeActuator(cfg, 12);
+    EXPECT_EQ(clone->describe(), fresh->describe()) << type;
+    gaitInputs(30, 12, q_des, qd);
+    prototype->compute(q_des, q, qd, tau);
+    clone->compute(q_des, q, qd, tau_clone);
+    fresh->compute(q_des, q, qd, tau_fresh);
+    EXPECT_EQ(tau_clone, tau_fresh) << type;
+    if (cfg.type == "lstm") {
+      EXPECT_NE(tau, tau_fresh);  // the network's state does matter
+    }
+  }
+}
+
 TEST(LstmActuator, ClipsTheNetworkOutputWithTheDcCurve) {
   robot::ActuatorConfig cfg;
   cfg.type = "lstm";

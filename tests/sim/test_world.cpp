@@ -454,6 +454,48 @@ TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
   }
 }
 
+// A World hands its Bullet collision configuration (manifold and algorithm pools, used) to the next
+// World built on its thread. On a new thread the first World has fresh pools, the second the first's.
+TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit) {
+  const auto r = withActuator(anymal(), "lstm", 0, 0);
+  terrain::Geometry g = flatGround();
+  terrain::Box step;
+  step.center = Vec3(0.35, 0.0, 0.01);
+  step.half_extents = Vec3(0.1, 0.5, 0.01);
+  g.boxes.push_back(step);
+  std::vector<double> first, second;
+  std::thread([&] {
+    {
+      World a(r);
+      a.addTerrain(g);
+      first = trial(a);
+    }
+    World b(r);
+    b.addTerrain(g);
+    second = trial(b);
+  }).join();
+  ASSERT_EQ(first.size(), second.size());
+  EXPECT_EQ(0, std::memcmp(first.data(), second.data(), first.size() * sizeof(double)));
+}
+
+// A World given an actuator (a clone of a suite's prototype) uses it and runs the trial of a World
+// that built the same actuator from robot.yaml itself.
+TEST(WorldDeterminism, AGivenActuatorIsUsedAndEqualsTheOneRobotYamlNames) {
+  const auto r = withActuator(anymal(), "lstm", 0, 0);
+  const auto prototype = makeActuator(r.config.actuator, static_cast<int>(r.config.joint_order.size()));
+  World own(r);
+  own.addTerrain(flatGround());
+  World given(r, {}, prototype->clone());
+  given.addTerrain(flatGround());
+  EXPECT_EQ(given.actuator().describe(), own.actuator().describe());
+  const auto a = trial(own), b = trial(given);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(double)));
+  World pd(r, {}, std::make_unique<PdActuator>(12, 80, 2, 80));
+  EXPECT_EQ(pd.actuator().describe(), PdActuator(12, 80, 2, 80).describe());
+  EXPECT_THROW(World(r, {}, std::make_unique<PdActuator>(4, 80, 2, 80)), Error);  // wrong joint count
+}
+
 // ---- bad input ------------------------------------------------------------------------------------
 TEST(WorldInput, WrongSizedVectorsAreErrors) {
   World w(anymal());
