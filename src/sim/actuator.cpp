@@ -5,15 +5,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#ifdef __SSE__
-#include <xmmintrin.h>
-#endif
 #include <cstring>
 #include <limits>
 #include <fstream>
 #include <map>
 
 #include <fmt/format.h>
+
+#ifdef __SSE__
+#include <immintrin.h>
+#endif
+// GCC on x86: an AVX2 kernel beside the SSE2 one, chosen by the CPU at run time (#pragma GCC
+// target, not a build flag: the binary runs on any x86-64 CPU).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__SSE__)
+#define GECCO_LSTM_HAVE_AVX2 1
+#else
+#define GECCO_LSTM_HAVE_AVX2 0
+#endif
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
@@ -206,124 +214,49 @@ LstmWeights loadLstmOnnx(const std::filesystem::path& path) {
 namespace {
 
 constexpr float kLog2e = 1.44269504088896340736f;
+// Weights and biases are stored this many times in a row: one vector of the widest kernel.
+constexpr int kWeightCopies = 8;
 
-// Four floats, one SSE2 register (every x86-64 CPU has SSE2; GCC's generic vectors map to NEON or
-// to scalar code elsewhere). Written out explicitly rather than left to the auto-vectoriser, which
-// gives up on the clamps below. Every lane does exactly the float arithmetic a scalar loop would.
-typedef float F4 __attribute__((vector_size(16)));
-typedef std::uint32_t U4 __attribute__((vector_size(16)));
-constexpr int kPack = 4;
-// Joints per kernel call: four vectors, so the accumulators of one gate row stay in registers.
-constexpr int kBlock = 16;
+template <typename Layer>
+struct KernelArgs {
+  const Layer* layers;
+  int num_layers, hidden, lanes;
+  const float* head_w;
+  float *xh, *c, *gates, *out;
+};
 
-inline F4 load4(const float* p) {
-  F4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store4(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
-inline F4 splat(float x) { return F4{x, x, x, x}; }
-// a < b ? a : b and a > b ? a : b, lane by lane; SSE's minps/maxps are exactly that, but GCC turns
-// the vector ternary into four compare-and-blend instructions.
-inline F4 vmin(F4 a, F4 b) {
-#ifdef __SSE__
-  return _mm_min_ps(a, b);
-#else
-  return a < b ? a : b;
+#define GECCO_LSTM_NS sse2
+#define GECCO_LSTM_WIDTH 4
+#include "lstm_kernel.inc"
+#undef GECCO_LSTM_NS
+#undef GECCO_LSTM_WIDTH
+
+#if GECCO_LSTM_HAVE_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define GECCO_LSTM_NS avx2
+#define GECCO_LSTM_WIDTH 8
+#include "lstm_kernel.inc"
+#undef GECCO_LSTM_NS
+#undef GECCO_LSTM_WIDTH
+#pragma GCC pop_options
 #endif
-}
-inline F4 vmax(F4 a, F4 b) {
-#ifdef __SSE__
-  return _mm_max_ps(a, b);
+
+bool cpuHasAvx2() {
+#if GECCO_LSTM_HAVE_AVX2
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
 #else
-  return a > b ? a : b;
+  return false;
 #endif
-}
-
-/// 2^z for |z| <= 63, z clamped there (beyond, a gate is 0 or 1 to 1e-19; the clamp keeps 2^n and
-/// the product of two 1 + 2^z finite). 2^z = 2^n 2^f with n = round(z), |f| <= 1/2: n goes straight
-/// into the exponent bits and 2^f is a degree-6 Chebyshev fit (relative error 2e-9, below float's
-/// 6e-8). std::exp has no vector form without -ffast-math.
-inline F4 exp2Clamped(F4 z) {
-  z = vmax(vmin(z, splat(63.0f)), splat(-63.0f));
-  const F4 round = splat(12582912.0f);  // 1.5 * 2^23: z + round rounds z to an integer
-  const F4 t = z + round;
-  const F4 f = z - (t - round);
-  F4 p = splat(1.54614449e-4f);
-  p = p * f + 1.34004280e-3f;
-  p = p * f + 9.61805694e-3f;
-  p = p * f + 5.55032715e-2f;
-  p = p * f + 2.40226507e-1f;
-  p = p * f + 6.93147182e-1f;
-  p = p * f + 1.0f;
-  U4 tb, pb;
-  std::memcpy(&tb, &t, sizeof tb);
-  std::memcpy(&pb, &p, sizeof pb);
-  // The low 9 bits of t's pattern are n (two's complement): shifted up they add n to p's exponent.
-  pb += tb << 23;
-  std::memcpy(&p, &pb, sizeof p);
-  return p;
-}
-
-/// gates = [W R] [x; h] + b for NP x 4 joints (one row of `gates` per gate, `stride` floats apart);
-/// `wr` and `b` hold every weight four times (one vector), so no broadcast is needed in the loop.
-template <int NP>
-void gateProducts(const float* wr, const float* b, int rows, int cols, const float* xh, int stride,
-                  float* gates) {
-  for (int g = 0; g < rows; ++g) {
-    F4 acc[NP];
-    for (int p = 0; p < NP; ++p) acc[p] = load4(b + kPack * g);
-    const float* w = wr + static_cast<std::ptrdiff_t>(kPack) * g * cols;
-#pragma GCC unroll 16
-    for (int k = 0; k < cols; ++k) {
-      const F4 wk = load4(w + kPack * k);
-      const float* x = xh + static_cast<std::ptrdiff_t>(k) * stride;
-      for (int p = 0; p < NP; ++p) acc[p] += wk * load4(x + kPack * p);
-    }
-    float* out = gates + static_cast<std::ptrdiff_t>(g) * stride;
-    for (int p = 0; p < NP; ++p) store4(out + kPack * p, acc[p]);
-  }
-}
-
-/// c = f c + i g, h = o tanh(c) for NP x 4 joints; gate rows in ONNX's order (i, o, f, c). The
-/// gates arrive pre-multiplied (the weights carry the factor) so that with p = 2^z,
-/// sigmoid(a) = 1 / (1 + p) for z = -a log2 e and tanh(a) = (1 - p) / (1 + p) for z = -2 a log2 e;
-/// products of them share one division. Over every finite float, against sigmoid and tanh in double
-/// precision, the error is at most 9.5e-8 and 1.3e-7 (float's own 1 / (1 + std::exp(-a)) and
-/// std::tanh: 8.9e-8 and 1.0e-7); tests/sim bounds the torque against a double-precision network.
-/// First 2^z of every gate row, then the cell: many independent long dependency chains
-/// (polynomial, division) in short loop bodies, which the CPU overlaps.
-template <int NP>
-void cellUpdate(float* gates, int hidden, int stride, float* c, float* h) {
-  for (int r = 0; r < 4 * hidden; ++r) {
-    float* g = gates + static_cast<std::ptrdiff_t>(r) * stride;
-    for (int p = 0; p < NP; ++p) store4(g + kPack * p, exp2Clamped(load4(g + kPack * p)));
-  }
-  const F4 tanh_scale = splat(-2.0f * kLog2e);
-  for (int k = 0; k < hidden; ++k) {
-    const float* gi = gates + static_cast<std::ptrdiff_t>(k) * stride;
-    const float* go = gi + static_cast<std::ptrdiff_t>(hidden) * stride;
-    const float* gf = go + static_cast<std::ptrdiff_t>(hidden) * stride;
-    const float* gc = gf + static_cast<std::ptrdiff_t>(hidden) * stride;
-    float* ck = c + static_cast<std::ptrdiff_t>(k) * stride;
-    float* hk = h + static_cast<std::ptrdiff_t>(k) * stride;
-    for (int p = 0; p < NP; ++p) {
-      const int o = kPack * p;
-      const F4 pg = load4(gc + o);
-      // f c + i g = c / (1 + p_f) + (1 - p_g) / ((1 + p_i) (1 + p_g))
-      const F4 cn = load4(ck + o) / (1.0f + load4(gf + o)) + (1.0f - pg) / ((1.0f + load4(gi + o)) * (1.0f + pg));
-      store4(ck + o, cn);
-      const F4 pc = exp2Clamped(tanh_scale * cn);
-      store4(hk + o, (1.0f - pc) / ((1.0f + load4(go + o)) * (1.0f + pc)));  // o tanh(c)
-    }
-  }
 }
 
 }  // namespace
 
 LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
-                           std::string source)
-    : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)) {
+                           std::string source, Kernel kernel)
+    : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)),
+      avx2_(kernel == Kernel::Fastest && cpuHasAvx2()) {
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
   const int H = w_.hidden;
@@ -334,17 +267,17 @@ LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort
     f.row0 = row0;
     const int in = static_cast<int>(L.W.cols());
     f.cols = in + H;
-    f.wr.resize(static_cast<std::size_t>(kPack) * 4 * H * f.cols);
-    f.b.resize(static_cast<std::size_t>(kPack) * 4 * H);
+    f.wr.resize(static_cast<std::size_t>(kWeightCopies) * 4 * H * f.cols);
+    f.b.resize(static_cast<std::size_t>(kWeightCopies) * 4 * H);
     for (int r = 0; r < 4 * H; ++r) {
       // Rows i, o, f feed a sigmoid, rows c a tanh (see cellUpdate); scaled in double, rounded once.
       const double s = r < 3 * H ? sigmoid_scale : tanh_scale;
-      float* row = f.wr.data() + static_cast<std::size_t>(kPack) * r * f.cols;
+      float* row = f.wr.data() + static_cast<std::size_t>(kWeightCopies) * r * f.cols;
       for (int k = 0; k < f.cols; ++k) {
         const float v = static_cast<float>(s * (k < in ? L.W(r, k) : L.R(r, k - in)));
-        std::fill_n(row + kPack * k, kPack, v);
+        std::fill_n(row + kWeightCopies * k, kWeightCopies, v);
       }
-      std::fill_n(f.b.data() + kPack * r, kPack, static_cast<float>(s * L.b[r]));
+      std::fill_n(f.b.data() + kWeightCopies * r, kWeightCopies, static_cast<float>(s * L.b[r]));
     }
     // The next layer's input is this layer's h: the rows right after this layer's input.
     row0 += static_cast<int>(L.W.cols());
@@ -352,7 +285,8 @@ LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort
   }
   head_w_f_.resize(H);
   for (int k = 0; k < H; ++k) head_w_f_[k] = static_cast<float>(w_.head_w[k]);
-  lanes_ = (n + kPack - 1) / kPack * kPack;
+  const int width = avx2_ ? 8 : 4;  // the kernel's vector: joints are padded to whole vectors
+  lanes_ = (n + width - 1) / width * width;
   const std::size_t P = static_cast<std::size_t>(lanes_), L = w_.layers.size();
   xh_.assign((2 + L * H) * P, 0.0f);
   c_.assign(L * H * P, 0.0f);
@@ -368,23 +302,6 @@ void LstmActuator::reset() {
   std::fill(poisoned_.begin(), poisoned_.end(), 0);
 }
 
-template <int NP>
-void LstmActuator::runBlock(int off) {
-  const int H = w_.hidden, P = lanes_;
-  for (std::size_t l = 0; l < layers_f_.size(); ++l) {
-    const auto& L = layers_f_[l];
-    gateProducts<NP>(L.wr.data(), L.b.data(), 4 * H, L.cols, xh_.data() + static_cast<std::size_t>(L.row0) * P + off,
-                     P, gates_.data() + off);
-    cellUpdate<NP>(gates_.data() + off, H, P, c_.data() + l * H * P + off,
-                   xh_.data() + static_cast<std::size_t>(L.row0 + L.cols - H) * P + off);
-  }
-  const float* h = xh_.data() + (xh_.size() - static_cast<std::size_t>(H) * P) + off;
-  F4 acc[NP] = {};
-  for (int k = 0; k < H; ++k)
-    for (int p = 0; p < NP; ++p) acc[p] += head_w_f_[k] * load4(h + static_cast<std::size_t>(k) * P + kPack * p);
-  for (int p = 0; p < NP; ++p) store4(out_.data() + off + kPack * p, acc[p]);
-}
-
 void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   for (int j = 0; j < n_; ++j) {
     const double e = q_des[j] - q[j];
@@ -394,14 +311,17 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
     xh_[j] = static_cast<float>(e * w_.in_scale[0]);
     xh_[lanes_ + j] = static_cast<float>(qd[j] * w_.in_scale[1]);
   }
-  for (int off = 0; off < lanes_; off += kBlock) {
-    switch (std::min(kBlock, lanes_ - off) / kPack) {
-      case 1: runBlock<1>(off); break;
-      case 2: runBlock<2>(off); break;
-      case 3: runBlock<3>(off); break;
-      default: runBlock<4>(off); break;
-    }
+  const KernelArgs<LayerF> args{layers_f_.data(), static_cast<int>(layers_f_.size()), w_.hidden, lanes_,
+                                head_w_f_.data(), xh_.data(), c_.data(), gates_.data(), out_.data()};
+#if GECCO_LSTM_HAVE_AVX2
+  if (avx2_) {
+    avx2::run(args);
+  } else {
+    sse2::run(args);
   }
+#else
+  sse2::run(args);
+#endif
   for (int j = 0; j < n_; ++j) {
     raw_[j] = poisoned_[j] ? std::numeric_limits<double>::quiet_NaN()
                            : (static_cast<double>(out_[j]) + w_.head_b) * w_.out_scale;

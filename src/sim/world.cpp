@@ -103,9 +103,10 @@ struct TerrainObject {
 // trial's run time. Once a World's scene is destroyed the pools are empty again, which is exactly
 // the state reset() reuses them in (a trial after reset() equals a fresh World's, bit for bit), so
 // a World hands its configuration to the next World built on the same thread. Per thread, because
-// the pools are not thread-safe; a few spares at most, since a runner thread holds one World per
-// batch slot.
-constexpr std::size_t kMaxSpareCollisionConfigs = 4;
+// the pools are not thread-safe. Spares are only what Worlds alive at once on the thread already
+// held (a runner thread: one per batch slot, ~0.45 MB each); the cap is a backstop for Worlds that
+// are built on one thread and destroyed on another.
+constexpr std::size_t kMaxSpareCollisionConfigs = 64;
 thread_local std::vector<std::unique_ptr<btDefaultCollisionConfiguration>> t_spare_collision_configs;
 
 std::unique_ptr<btDefaultCollisionConfiguration> takeCollisionConfig() {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -217,6 +218,25 @@ TEST(LstmActuator, AJointsTorqueDoesNotDependOnTheJointCount) {
     for (int j = 0; j < big; ++j) {
       single[j]->compute(q_des.segment(j, 1), VecX::Zero(1), qd.segment(j, 1), one_tau);
       ASSERT_EQ(tau[j], one_tau[0]) << "joint " << j << " step " << step;
+    }
+  }
+}
+
+// The AVX2 kernel (where the CPU has it) and the SSE2 one every x86-64 CPU runs give the same bits.
+TEST(LstmActuator, TheKernelsOfEveryVectorWidthAgreeBitForBit) {
+  const auto w = loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx");
+  for (int n : {12, 21}) {
+    LstmActuator fastest(n, w, 120.0, 80.0, 7.5, "", LstmActuator::Kernel::Fastest);
+    LstmActuator sse2(n, w, 120.0, 80.0, 7.5, "", LstmActuator::Kernel::Sse2);
+    EXPECT_STREQ(sse2.kernelName(), "sse2");
+    if (std::string(fastest.kernelName()) == "sse2") std::printf("this CPU has no AVX2: one kernel only\n");
+    VecX q_des, qd, q = VecX::Zero(n), a(n), b(n);
+    for (int step = 0; step < 400; ++step) {
+      gaitInputs(step, n, q_des, qd);
+      fastest.compute(q_des, q, qd, a);
+      sse2.compute(q_des, q, qd, b);
+      for (int j = 0; j < n; ++j)
+        ASSERT_EQ(fastest.rawTorque()[j], sse2.rawTorque()[j]) << fastest.kernelName() << " joint " << j << " step " << step;
     }
   }
 }

@@ -96,8 +96,11 @@ LstmWeights loadLstmOnnx(const std::filesystem::path& onnx_file);
 /// torque-speed clip. The state is zeroed by reset().
 class LstmActuator final : public Actuator {
  public:
+  /// The float32 kernel: 4-wide SSE2 vectors, or 8-wide AVX2 ones where the CPU has them (Fastest).
+  /// Both give the same bits (no FMA, the same operations in the same order per joint).
+  enum class Kernel { Fastest, Sse2 };
   LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, double effort_limit,
-               double velocity_limit, std::string source = {});
+               double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
   void reset() override;
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
@@ -105,21 +108,24 @@ class LstmActuator final : public Actuator {
   std::unique_ptr<Actuator> clone() const override;
   /// The network torque before the DC clip, for tests.
   const VecX& rawTorque() const { return raw_; }
+  /// "avx2" or "sse2": the kernel in use.
+  const char* kernelName() const { return avx2_ ? "avx2" : "sse2"; }
 
  private:
   int n_;
   LstmWeights w_;
   double sat_, effort_limit_, vlim_;
   std::string source_;
+  bool avx2_ = false;
   // Evaluated in float32, as the network was trained and exported (the reference torques are
   // float32 PyTorch's). Structure of arrays: every buffer is row-major with one row per network
-  // quantity and one float per joint along the row, padded to lanes_ (a multiple of 4 joints), so
-  // every gate product is one weight times a contiguous row of joints and vectorises across joints.
+  // quantity and one float per joint along the row, padded to lanes_ (whole vectors of the kernel),
+  // so every gate product is one weight times a contiguous row of joints (src/sim/lstm_kernel.inc).
   struct LayerF {
     int row0 = 0;            // first row of xh_ this layer reads: its input, then its own h
     int cols = 0;            // input + hidden
     // [W R] fused, (4 hidden) x cols row-major, and the bias, pre-scaled for the gate functions;
-    // every value four times in a row (one SSE vector), so the kernel never broadcasts.
+    // every value eight times in a row (one vector of the widest kernel), so it never broadcasts.
     std::vector<float> wr;
     std::vector<float> b;
   };
@@ -131,8 +137,6 @@ class LstmActuator final : public Actuator {
   std::vector<float> gates_;  // 4 hidden rows, scratch
   std::vector<float> out_;    // 1 row: the Linear head's dot product, scratch
   std::vector<char> poisoned_;  // per joint: had a non-finite input since reset(), torque NaN
-  template <int NP>
-  void runBlock(int lane_offset);  // the network for joints [lane_offset, lane_offset + 4 NP)
   VecX raw_;
 };
 
