@@ -16,8 +16,7 @@ terrains:
   - stepping_stones
   - narrow_beam
 policies:
-  # contact-conditioned (in GeCCo's place): the trot plan follower (see paper.yaml)
-  contact_ref: ../policies/contact_trot.yaml
+  contact_ref: ../policies/contact_ref.yaml     # contact-conditioned, in GeCCo's place
   velocity_ref: ../policies/velocity_ref.yaml
 # The fixed evaluation planner (the same for every trial): the paper's step length [0.15, 0.20] m
 # and stance width 0.2 m, laid out as a trot (the reference contact controller balances a trot on

@@ -1,9 +1,13 @@
-# contact-ref: the project's model-based contact-plan tracker (src/policy/reference/contact_ref.cpp),
-# shipped so that the suite runs out of the box in the place of a GeCCo checkpoint. It is a
-# reference controller, not a reproduction of the paper's network: it reads only the 77 values of
-# GeCCo's actor observation and answers through the same action map a GeCCo checkpoint would use.
+# contact-ref: the project's model-based contact-plan follower (kind contact_trot,
+# src/policy/reference/contact_trot.cpp), shipped in the place of a GeCCo checkpoint so that the
+# suites run out of the box. A reference controller, not a reproduction of GeCCo's network: it
+# reads only the 77 values of GeCCo's actor observation and answers through the same action map a
+# GeCCo checkpoint would use. Feet whose targets are unsatisfied step onto them a diagonal pair at
+# a time (a pronk's four feet or a crawl's one foot included), lift-off waits for the body's
+# capture point to reach the line of the feet that stay, and the body is carried towards the
+# targets' centre. Best on trot plans (the suites' planner: {gait: trot, duration: 2}).
 name: contact_ref
-kind: contact_ref
+kind: contact_trot
 layout: layouts/gecco_actor_77.yaml
 command: contact_plan
 # q_des = default pose + 0.5 * action, IsaacLab's JointPositionAction (what a GeCCo checkpoint uses).
@@ -12,14 +16,14 @@ action:
   offset: default_pose
 joint_order: [LF_HAA, LH_HAA, RF_HAA, RH_HAA, LF_HFE, LH_HFE, RF_HFE, RH_HFE,
               LF_KFE, LH_KFE, RF_KFE, RH_KFE]
-# A stiffer PD than robot.yaml's 80/2 tracks the swing trajectories more closely; the feedforward
-# divides its torques by this kp.
 actuator:
   type: pd
   kp: 150.0
   kd: 4.0
   effort_limit: 80.0
 params:
-  swing_time: 0.45
-  pair_swing_time: 0.35
-  clearance: 0.09
+  swing_time: 0.22
+  clearance: 0.08
+  max_correction: 0.02
+  aim_gain: 0.3
+  max_aim: 0.06

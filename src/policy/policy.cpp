@@ -88,7 +88,7 @@ Registry& registry() {
       return std::unique_ptr<Policy>(std::make_unique<ConstantPolicy>(
           spec.layout.size(), static_cast<int>(robot.joint_order.size()), value, nan_rows, inf_rows));
     };
-    // Reference controllers: contact_ref, velocity_ref (src/policy/reference/).
+    // Reference controllers: contact_trot, velocity_ref, contact_crawl (src/policy/reference/).
     reference::addReferenceKinds(
         [reg](const std::string& kind, PolicyFactory f) { reg->kinds[kind] = std::move(f); });
     return reg;

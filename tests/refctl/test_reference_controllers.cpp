@@ -41,12 +41,15 @@ plan::ContactPlan holdSpawnFootholds(int duration) {
 }  // namespace
 
 TEST(ReferencePolicies, PolicyFilesLoadAsRegisteredKindsWithTheCheckpointSizes) {
-  const auto contact = policy::loadPolicy(GECCO_SOURCE_DIR "/policies/contact_ref.yaml", anymal().config);
-  EXPECT_EQ(contact.spec.kind, "contact_ref");
-  EXPECT_EQ(contact.policy->inputSize(), 77);
-  EXPECT_EQ(contact.policy->outputSize(), 12);
-  EXPECT_TRUE(contact.policy->isRecurrent());  // per-environment phase state
-  EXPECT_EQ(contact.spec.command, policy::CommandKind::ContactPlan);
+  for (const auto& [file, kind] : {std::pair<std::string, std::string>{"contact_ref.yaml", "contact_trot"},
+                                   {"contact_crawl.yaml", "contact_crawl"}}) {
+    const auto contact = policy::loadPolicy(GECCO_SOURCE_DIR "/policies/" + file, anymal().config);
+    EXPECT_EQ(contact.spec.kind, kind);
+    EXPECT_EQ(contact.policy->inputSize(), 77);
+    EXPECT_EQ(contact.policy->outputSize(), 12);
+    EXPECT_TRUE(contact.policy->isRecurrent());  // per-environment phase state
+    EXPECT_EQ(contact.spec.command, policy::CommandKind::ContactPlan);
+  }
   const auto velocity = policy::loadPolicy(GECCO_SOURCE_DIR "/policies/velocity_ref.yaml", anymal().config);
   EXPECT_EQ(velocity.spec.kind, "velocity_ref");
   EXPECT_EQ(velocity.policy->inputSize(), 48);
@@ -58,7 +61,7 @@ TEST(ReferencePolicies, AnUnknownParameterIsAnErrorNamingTheKey) {
   const std::string dir = GECCO_TEST_OUTPUT_DIR "/refctl";
   std::filesystem::create_directories(dir);
   const std::string file = dir + "/bad_contact_ref.yaml";
-  std::ofstream(file) << "kind: contact_ref\nlayout: " GECCO_SOURCE_DIR "/policies/layouts/gecco_actor_77.yaml\n"
+  std::ofstream(file) << "kind: contact_crawl\nlayout: " GECCO_SOURCE_DIR "/policies/layouts/gecco_actor_77.yaml\n"
                       << "command: contact_plan\naction: {scale: 0.5, offset: default_pose}\n"
                       << "params:\n  swing_tme: 0.4\n";
   try {
@@ -75,7 +78,7 @@ TEST(ReferencePolicies, AContactLayoutWithoutTheErrorTermIsRefused) {
   std::filesystem::create_directories(dir);
   // contact-ref on the velocity layout: it lacks the contact terms the controller reads.
   const std::string file = dir + "/contact_ref_on_velocity_layout.yaml";
-  std::ofstream(file) << "kind: contact_ref\nlayout: " GECCO_SOURCE_DIR
+  std::ofstream(file) << "kind: contact_crawl\nlayout: " GECCO_SOURCE_DIR
                          "/policies/layouts/isaaclab_velocity_flat_48.yaml\n"
                       << "command: contact_plan\naction: {scale: 0.5, offset: default_pose}\n";
   EXPECT_THROW(policy::loadPolicy(file, anymal().config), Error);
@@ -104,25 +107,25 @@ TEST(VelocityRef, TheSameTrialTwiceIsBitIdentical) {
   EXPECT_EQ(a.final_base, b.final_base);
 }
 
-TEST(ContactRef, HoldsThePlansFootholdsAndCompletesTheStage) {
+TEST(ContactCrawl, HoldsThePlansFootholdsAndCompletesTheStage) {
   EpisodeSetup s;
-  s.policy_file = "policies/contact_ref.yaml";
+  s.policy_file = "policies/contact_crawl.yaml";
   s.plan = holdSpawnFootholds(300);
   s.max_time = 10.0;
   const EpisodeResult r = runEpisode(s);
-  print("contact_ref stand", r);
+  print("contact_crawl stand", r);
   EXPECT_FALSE(r.fell) << r.fall_reason;
   EXPECT_TRUE(r.finished);
   EXPECT_NEAR(r.final_base.z(), anymal().config.nominal_base_height, 0.03);
 }
 
-TEST(ContactRef, TheSameTrialTwiceIsBitIdentical) {
+TEST(ContactCrawl, TheSameTrialTwiceIsBitIdentical) {
   plan::GaitLayout g;
   g.gait = plan::Gait::SingleStep;
   g.stance_width = 0.6;
   g.distance = 1.0;
   EpisodeSetup s;
-  s.policy_file = "policies/contact_ref.yaml";
+  s.policy_file = "policies/contact_crawl.yaml";
   s.plan = plan::layoutGait(g);
   s.max_time = 4.0;
   const EpisodeResult a = runEpisode(s), b = runEpisode(s);

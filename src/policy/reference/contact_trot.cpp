@@ -20,7 +20,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "min_stand_time", "land_speed", "max_land_depth", "velocity_gain", "velocity_integral",
                   "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
-                  "capture_tolerance", "shift_timeout"});
+                  "capture_tolerance", "shift_timeout", "aim_gain", "max_aim"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -51,6 +51,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.max_shift_speed = node.getDouble("max_shift_speed", d.max_shift_speed, 0.0, 2.0);
   d.capture_tolerance = node.getDouble("capture_tolerance", d.capture_tolerance, 0.0, 0.5);
   d.shift_timeout = node.getDouble("shift_timeout", d.shift_timeout, 0.0, 10.0);
+  d.aim_gain = node.getDouble("aim_gain", d.aim_gain, 0.0, 1.0);
+  d.max_aim = node.getDouble("max_aim", d.max_aim, 0.0, 0.3);
   return d;
 }
 
@@ -193,31 +195,41 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     const Vec2 hip = nominal_B_[i].head<2>();
     Vec2 off = goal.head<2>() - hip;
     if (off.norm() > p_.max_reach) goal.head<2>() = hip + off * (p_.max_reach / off.norm());
+    Vec3 aimed = goal;
+    aimed.x() += L.aim;
     if (L.apex < 0.0) {
-      L.d0 = p[i] - goal;
+      L.d0 = p[i] - aimed;
       L.apex = swingApex(L.d0.z(), p_.clearance);
     }
     L.t += p_.dt;
     const double s = L.t / T;
     const bool touched = in.contact[i] && s > 0.7;
+    // Where the foot came down, fore-aft, against where it was sent: the PD joints' lag and the
+    // landing impact overshoot by a few centimetres the same way at every step (front feet ~5 cm,
+    // enough to put a foot over a stone's edge), so each leg learns to aim short. The sideways miss
+    // is left alone: it is mostly the balance correction, and learning it away narrows the support.
+    auto land = [&] {
+      L.swing = L.landing = false;
+      L.aim = std::clamp(L.aim + p_.aim_gain * (goal.x() - p[i].x()), -p_.max_aim, p_.max_aim);
+    };
     if (L.landing || s >= 1.0) {
       if (touched || L.depth >= p_.max_land_depth) {
-        L.swing = L.landing = false;
+        land();
         continue;
       }
       L.landing = true;
       L.depth = std::min(L.depth + p_.land_speed * p_.dt, p_.max_land_depth);
       stance[i] = false;
-      cmd[i] = R_HB.transpose() * (goal - Vec3(0, 0, L.depth));
+      cmd[i] = R_HB.transpose() * (aimed - Vec3(0, 0, L.depth));
       continue;
     }
     if (touched) {
-      L.swing = false;
+      land();
       continue;
     }
     stance[i] = false;
     SwingProfile prof{L.d0, L.apex, T};
-    cmd[i] = R_HB.transpose() * (goal + swingOffset(prof, s));
+    cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s));
   }
 
   // --- stance: carry the body along the plan, at height above the targets, pitched with them --

@@ -36,7 +36,7 @@ class ContactRefPolicy final : public ReferencePolicyBase<ContactRefController, 
     return std::make_unique<ContactRefPolicy>(common_, decoder_, params_, input_size_);
   }
   std::string describe() const override {
-    return "contact_ref (model-based contact-plan tracker: swing trajectories, analytic leg IK, "
+    return "contact_crawl (model-based single-step contact-plan tracker: swing trajectories, analytic leg IK, "
            "static-balance body shifts), feedforward stiffness " +
            std::to_string(params_.feedforward_stiffness);
   }
@@ -75,7 +75,7 @@ double paramDt(const PolicySpec& spec) {
 }  // namespace
 
 std::unique_ptr<Policy> makeContactRefPolicy(const PolicySpec& spec, const robot::RobotConfig& robot) {
-  const std::string who = "contact_ref (" + spec.file.string() + ")";
+  const std::string who = "contact_crawl (" + spec.file.string() + ")";
   auto common = std::make_shared<const Common>(spec, robot, who);
   ObservationDecoder dec(spec.layout);
   for (const char* t : {"projected_gravity", "foot_contact", "foot_pos_base",
@@ -104,7 +104,7 @@ std::unique_ptr<Policy> makeVelocityRefPolicy(const PolicySpec& spec, const robo
 }
 
 void addReferenceKinds(const std::function<void(const std::string&, PolicyFactory)>& add) {
-  add("contact_ref", makeContactRefPolicy);
+  add("contact_crawl", makeContactRefPolicy);
   add("velocity_ref", makeVelocityRefPolicy);
   add("contact_trot", makeContactTrotPolicy);
 }

@@ -40,14 +40,14 @@ struct ContactTrotInput {
 struct ContactTrotParams {
   double dt = 0.02;
   double base_height = 0.52;       ///< base above the mean target height (sphere centres), m
-  double swing_time = 0.3;         ///< s
+  double swing_time = 0.22;        ///< s (0.3 s: the body tips further about the diagonal during a swing; 50 % on the beam instead of ~90 %)
   double clearance = 0.08;         ///< apex above the higher end of a swing, m
   double position_gain = 2.0;      ///< 1/s: body speed per m of offset from the targets' centre
   double max_speed = 0.4;          ///< m/s
   double yaw_gain = 2.0;           ///< 1/s per rad of heading error to the targets' axis
   double max_yaw_rate = 0.5;       ///< rad/s
   double raibert_gain = 0.15;      ///< s: foothold shift per m/s of velocity error
-  double max_correction = 0.07;    ///< cap of that shift (keeps the foot inside its region), m
+  double max_correction = 0.02;    ///< cap of that shift, m (a larger one puts feet over stone edges: the planner keeps 0.05 m)
   double step_tolerance = 0.06;    ///< an unsatisfied foot farther than this from its target steps, m
   double max_reach = 0.32;         ///< horizontal cap of a foothold's distance from under the hip, m
   double min_stand_time = 0.04;    ///< double support between swings, s
@@ -67,6 +67,8 @@ struct ContactTrotParams {
   double max_shift_speed = 0.25;   ///< m/s
   double capture_tolerance = 0.012;///< lift off when the capture point is this close to the support line, m
   double shift_timeout = 1.0;      ///< lift off anyway after this long in double support, s
+  double aim_gain = 0.3;           ///< share of each fore-aft landing miss added to the leg's aim offset
+  double max_aim = 0.06;           ///< m
   double speed_filter = 0.6;       ///< s: time constant of the low-pass on the desired body velocity
 };
 
@@ -87,6 +89,7 @@ class ContactTrotController {
     Vec3 d0 = Vec3::Zero();
     double apex = 0.08;
     double depth = 0.0;
+    double aim = 0.0;  ///< learnt fore-aft offset of the swing goal (the leg's systematic landing miss), m
   };
   const QuadrupedKinematics* kin_;
   ContactTrotParams p_;

@@ -1,6 +1,7 @@
 #pragma once
-// The reference controllers behind the Policy interface, as policy kinds "contact_ref" and
-// "velocity_ref" (policies/contact_ref.yaml, policies/velocity_ref.yaml).
+// The reference controllers behind the Policy interface, as policy kinds "contact_trot" (the
+// shipped contact reference, policies/contact_ref.yaml), "velocity_ref" (policies/velocity_ref.yaml)
+// and "contact_crawl" (the experimental single-step tracker, policies/contact_crawl.yaml).
 //
 // They read nothing but the observation row a checkpoint would get: the layout's terms are decoded
 // back to raw values (raw = value / scale + offset, the inverse of the layout's processing; a clip
@@ -17,7 +18,7 @@
 
 namespace gecco::policy::reference {
 
-/// Adds "contact_ref" and "velocity_ref" through `add` (the policy registry calls this once).
+/// Adds "contact_trot", "velocity_ref" and "contact_crawl" through `add` (the policy registry calls this once).
 void addReferenceKinds(const std::function<void(const std::string&, PolicyFactory)>& add);
 
 /// Factories (also usable directly, e.g. by tests). Throw gecco::Error / ConfigError for a layout

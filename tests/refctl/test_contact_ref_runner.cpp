@@ -1,5 +1,5 @@
-// contact-trot (policies/contact_trot.yaml) through the real trial runner: the fixed evaluation
-// planner's trot plan on the flat course, short trials.
+// contact-ref (policies/contact_ref.yaml, kind contact_trot) through the real trial runner: the
+// fixed evaluation planner's trot plan on the flat course, short trials.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -23,7 +23,7 @@ Suite flatTrotSuite(int trials, double time_limit) {
   const fs::path file = dir / "contact_trot_flat.yaml";
   std::ofstream(file) << "name: contact_trot_flat\nseed: 2026\nseeds: 1\ntrials: " << trials
                       << "\nrobot: " GECCO_SOURCE_DIR "/robots/anymal_c/robot.yaml\nterrains: [flat]\n"
-                         "policies:\n  contact_trot: " GECCO_SOURCE_DIR "/policies/contact_trot.yaml\n"
+                         "policies:\n  contact_ref: " GECCO_SOURCE_DIR "/policies/contact_ref.yaml\n"
                          "planner: {gait: trot, duration: 2, initial_duration: 10}\n"
                          "success_distance: 5.0\ntime_limit: "
                       << time_limit << "\nstall_time: 8.0\nstart_xy_jitter: 0.05\nstart_yaw_jitter: 0.05\n";
@@ -40,7 +40,7 @@ std::vector<TrialResult> run(const Suite& s, const std::vector<TrialSpec>& trial
 
 }  // namespace
 
-TEST(ContactTrot, WalksTheEvaluationTrotPlanOnFlatWithoutFalling) {
+TEST(ContactRef, WalksTheEvaluationTrotPlanOnFlatWithoutFalling) {
   const Suite s = flatTrotSuite(2, 12.0);
   const auto res = run(s, enumerateTrials(s));
   ASSERT_EQ(res.size(), 2u);
@@ -54,7 +54,7 @@ TEST(ContactTrot, WalksTheEvaluationTrotPlanOnFlatWithoutFalling) {
   }
 }
 
-TEST(ContactTrot, TheSameTrialTwiceGivesTheSameResult) {
+TEST(ContactRef, TheSameTrialTwiceGivesTheSameResult) {
   const Suite s = flatTrotSuite(1, 4.0);
   const auto trials = enumerateTrials(s);
   const auto a = run(s, trials), b = run(s, trials);
