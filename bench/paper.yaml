@@ -19,8 +19,8 @@ policies:
   contact_ref: ../policies/contact_ref.yaml     # contact-conditioned, in GeCCo's place
   velocity_ref: ../policies/velocity_ref.yaml   # blind velocity tracking (stands in for the baselines)
 # The fixed evaluation planner (the same for every trial): the paper's step length [0.15, 0.20] m
-# and stance width 0.2 m, laid out as a trot (the reference contact controller balances a trot on
-# the 0.2 m stance; it cannot balance the single-step crawl there), contacts held 2 policy steps.
+# and stance width 0.2 m, laid out as a trot, contacts held 2 policy steps. (contact_ref follows
+# single-step plans too, but a crawl needs four stages per cycle: most trials hit the time limit.)
 planner:
   gait: trot
   step_length_min: 0.15
