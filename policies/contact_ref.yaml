@@ -21,9 +21,15 @@ actuator:
   kp: 150.0
   kd: 4.0
   effort_limit: 80.0
+# The controller's defaults (include/gecco/policy/reference/contact_trot.hpp), spelled out: the
+# measured choices (README, "Reference controllers").
 params:
-  swing_time: 0.22
+  swing_time: 0.2
   clearance: 0.08
   max_correction: 0.02
   aim_gain: 0.3
   max_aim: 0.06
+  velocity_gain: 2.0
+  shift_gain: 12.0
+  max_shift_speed: 0.5
+  capture_tolerance: 0.006

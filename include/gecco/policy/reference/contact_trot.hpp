@@ -40,7 +40,7 @@ struct ContactTrotInput {
 struct ContactTrotParams {
   double dt = 0.02;
   double base_height = 0.52;       ///< base above the mean target height (sphere centres), m
-  double swing_time = 0.22;        ///< s (0.3 s: the body tips further about the diagonal during a swing; 50 % on the beam instead of ~90 %)
+  double swing_time = 0.2;         ///< s (0.3 s: the body tips further about the diagonal during a swing: ~30 % instead of ~100 % on the beam)
   double clearance = 0.08;         ///< apex above the higher end of a swing, m
   double position_gain = 2.0;      ///< 1/s: body speed per m of offset from the targets' centre
   double max_speed = 0.4;          ///< m/s
@@ -53,7 +53,7 @@ struct ContactTrotParams {
   double min_stand_time = 0.04;    ///< double support between swings, s
   double land_speed = 0.3;         ///< descent after the swing until contact, m/s
   double max_land_depth = 0.1;     ///< m
-  double velocity_gain = 1.0;      ///< stance drive: reference = desired + this x error
+  double velocity_gain = 2.0;      ///< stance drive: reference = desired + this x error (1: ~15 % instead of ~80 % on rough)
   double velocity_integral = 1.0;  ///< 1/s
   double max_integral = 0.1;       ///< m/s (larger: the integral winds up on the lateral error of the diagonal stances, which the stance feet cannot act on)
   double drive_time = 0.04;
@@ -63,9 +63,9 @@ struct ContactTrotParams {
   double max_pitch = 0.35;         ///< rad
   double feedforward_stiffness = 80;
   double settle_time = 0.4;        ///< s
-  double shift_gain = 4.0;         ///< 1/s: double-support body speed per m of capture-point offset from the next support line
-  double max_shift_speed = 0.25;   ///< m/s
-  double capture_tolerance = 0.012;///< lift off when the capture point is this close to the support line, m
+  double shift_gain = 12.0;        ///< 1/s: double-support body speed per m of capture-point offset from the next support line
+  double max_shift_speed = 0.5;    ///< m/s (a slow shift leaves the body standing on the diagonal longer, drifting sideways)
+  double capture_tolerance = 0.006;///< lift off when the capture point is this close to the support line, m
   double shift_timeout = 1.0;      ///< lift off anyway after this long in double support, s
   double aim_gain = 0.3;           ///< share of each fore-aft landing miss added to the leg's aim offset
   double max_aim = 0.06;           ///< m
