@@ -1,7 +1,8 @@
 // Actuator model calls per second (items per second = compute() calls/s; one call = the 12 joints of
 // one ANYmal C physics step): ideal PD, DC motor and the ANYdrive LSTM network of the shipped
 // IsaacLab policy. The LSTM is evaluated every 5 ms physics step, so its cost per call is compared
-// with a Bullet step (perf_sim_step) to see what share of the runner it takes.
+// with a Bullet step (perf_sim_step) to see what share of the runner it takes. BM_ActuatorLstm runs
+// the kernel this CPU gets (label: avx2 or sse2), BM_ActuatorLstmSse2 the one every x86-64 CPU can.
 //
 // The inputs walk through a fixed table of gait-like joint errors and velocities (not constants), so
 // the network's state moves as it does in a trial.
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "gecco/sim/actuator.hpp"
@@ -57,9 +59,8 @@ struct Inputs {
   }
 };
 
-void actuatorCalls(benchmark::State& state, const std::string& type) {
+void actuatorCalls(benchmark::State& state, std::unique_ptr<sim::Actuator> a) {
   static const Inputs in;
-  auto a = sim::makeActuator(config(type), kJoints);
   VecX tau(kJoints);
   int k = 0;
   for (auto _ : state) {
@@ -71,13 +72,27 @@ void actuatorCalls(benchmark::State& state, const std::string& type) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_ActuatorPd(benchmark::State& s) { actuatorCalls(s, "pd"); }
-void BM_ActuatorDcMotor(benchmark::State& s) { actuatorCalls(s, "dc_motor"); }
-void BM_ActuatorLstm(benchmark::State& s) { actuatorCalls(s, "lstm"); }
+void BM_ActuatorPd(benchmark::State& s) { actuatorCalls(s, sim::makeActuator(config("pd"), kJoints)); }
+void BM_ActuatorDcMotor(benchmark::State& s) { actuatorCalls(s, sim::makeActuator(config("dc_motor"), kJoints)); }
+// The kernel the CPU gets (AVX2 where it has it), then the SSE2 one every x86-64 CPU can run.
+void BM_ActuatorLstm(benchmark::State& s) {
+  auto a = sim::makeActuator(config("lstm"), kJoints);
+  s.SetLabel(dynamic_cast<sim::LstmActuator&>(*a).kernelName());
+  actuatorCalls(s, std::move(a));
+}
+void BM_ActuatorLstmSse2(benchmark::State& s) {
+  const auto c = config("lstm");
+  auto a = std::make_unique<sim::LstmActuator>(kJoints, sim::loadLstmOnnx(c.network), c.saturation_effort,
+                                               c.effort_limit, c.velocity_limit, c.network.string(),
+                                               sim::LstmActuator::Kernel::Sse2);
+  s.SetLabel(a->kernelName());
+  actuatorCalls(s, std::move(a));
+}
 
 }  // namespace
 
 BENCHMARK(BM_ActuatorPd);
 BENCHMARK(BM_ActuatorDcMotor);
 BENCHMARK(BM_ActuatorLstm);
+BENCHMARK(BM_ActuatorLstmSse2);
 BENCHMARK_MAIN();
