@@ -26,40 +26,32 @@ EpisodeResult runSkeleton(plan::Gait gait, double distance, double max_time, dou
   s.plan = plan::layoutGait(g);
   s.max_time = max_time;
   const EpisodeResult r = runEpisode(s);
-  std::printf("%s step %.2f: stages %d/%d finished %d fell %d (%s) t %.2f base (%.3f %.3f %.3f) longest stage %.2f s\n",
-              plan::gaitName(gait), step_length, r.stages_completed, r.num_stages, r.finished, r.fell, r.fall_reason.c_str(), r.time,
-              r.final_base.x(), r.final_base.y(), r.final_base.z(), r.max_stage_time);
+  std::printf("%s step %.2f: stages %d/%d finished %d fell %d (%s) t %.2f base (%.3f %.3f %.3f) "
+              "longest stage %.2f s\n",
+              plan::gaitName(gait), step_length, r.stages_completed, r.num_stages, r.finished, r.fell,
+              r.fall_reason.c_str(), r.time, r.final_base.x(), r.final_base.y(), r.final_base.z(), r.max_stage_time);
   return r;
+}
+
+// At both ends of the evaluation planner's step-length range: every stage reached, no fall, and the
+// body really travelled with the plan.
+void expectFollowed(plan::Gait gait, double distance, double max_time) {
+  for (double step : {0.15, 0.20}) {
+    const EpisodeResult r = runSkeleton(gait, distance, max_time, step);
+    EXPECT_FALSE(r.fell) << plan::gaitName(gait) << " step " << step << ": " << r.fall_reason;
+    EXPECT_TRUE(r.finished) << plan::gaitName(gait) << " step " << step;
+    EXPECT_GT(r.final_base.x(), 0.9 * distance) << plan::gaitName(gait) << " step " << step;
+  }
 }
 
 }  // namespace
 
-// The paper's step lengths: the ends of the evaluation planner's range.
-TEST(ContactRefPlans, FollowsATrotSkeletonToItsLastStage) {
-  for (double step : {0.15, 0.20}) {
-    const EpisodeResult r = runSkeleton(plan::Gait::Trot, 2.0, 30.0, step);
-    EXPECT_FALSE(r.fell) << r.fall_reason;
-    EXPECT_TRUE(r.finished) << "step " << step;
-    EXPECT_GT(r.final_base.x(), 1.8);
-  }
-}
+TEST(ContactRefPlans, FollowsATrotSkeletonToItsLastStage) { expectFollowed(plan::Gait::Trot, 2.0, 30.0); }
 
 // All four feet change target at once; it steps them a diagonal pair at a time (no flight phase),
 // which the tracker accepts: a stage asks where the feet are in contact, not how they got there.
-TEST(ContactRefPlans, FollowsAPronkSkeletonToItsLastStage) {
-  for (double step : {0.15, 0.20}) {
-    const EpisodeResult r = runSkeleton(plan::Gait::Pronk, 2.0, 30.0, step);
-    EXPECT_FALSE(r.fell) << r.fall_reason;
-    EXPECT_TRUE(r.finished) << "step " << step;
-    EXPECT_GT(r.final_base.x(), 1.8);
-  }
-}
+TEST(ContactRefPlans, FollowsAPronkSkeletonToItsLastStage) { expectFollowed(plan::Gait::Pronk, 2.0, 30.0); }
 
 TEST(ContactRefPlans, FollowsASingleStepSkeletonToItsLastStage) {
-  for (double step : {0.15, 0.20}) {
-    const EpisodeResult r = runSkeleton(plan::Gait::SingleStep, 1.0, 40.0, step);
-    EXPECT_FALSE(r.fell) << r.fall_reason;
-    EXPECT_TRUE(r.finished) << "step " << step;
-    EXPECT_GT(r.final_base.x(), 0.8);
-  }
+  expectFollowed(plan::Gait::SingleStep, 1.0, 40.0);
 }
