@@ -12,9 +12,7 @@ ContactRefParams parseContactRefParams(const ConfigNode& node, ContactRefParams 
   node.allowKeys({"dt", "base_height", "swing_time", "pair_swing_time", "clearance", "land_speed",
                   "max_land_depth", "press_tolerance", "shift_tolerance", "shift_timeout", "com_margin",
                   "body_speed", "body_turn_rate", "max_lead", "slip_tolerance", "max_pitch",
-                  "feedforward_stiffness", "settle_time", "pairs", "touchdown_phase", "trot",
-                  "position_gain", "max_speed", "yaw_gain", "velocity_gain", "drive_time", "pose_gain",
-                  "max_translation", "max_rotation", "capture_tolerance", "lateral_bias", "velocity_integral", "max_integral"});
+                  "feedforward_stiffness", "settle_time", "pairs", "touchdown_phase"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 3.0);
@@ -35,19 +33,6 @@ ContactRefParams parseContactRefParams(const ConfigNode& node, ContactRefParams 
   d.settle_time = node.getDouble("settle_time", d.settle_time, 0.0, 10.0);
   d.pairs = node.getBool("pairs", d.pairs);
   d.touchdown_phase = node.getDouble("touchdown_phase", d.touchdown_phase, 0.0, 1.0);
-  d.trot = node.getBool("trot", d.trot);
-  d.position_gain = node.getDouble("position_gain", d.position_gain, 0.0, 20.0);
-  d.max_speed = node.getDouble("max_speed", d.max_speed, 0.0, 3.0);
-  d.yaw_gain = node.getDouble("yaw_gain", d.yaw_gain, 0.0, 20.0);
-  d.velocity_gain = node.getDouble("velocity_gain", d.velocity_gain, 0.0, 10.0);
-  d.drive_time = node.getDouble("drive_time", d.drive_time, 0.0, 1.0);
-  d.pose_gain = node.getDouble("pose_gain", d.pose_gain, 0.0, 10.0);
-  d.max_translation = node.getDouble("max_translation", d.max_translation, 0.0, 0.5);
-  d.max_rotation = node.getDouble("max_rotation", d.max_rotation, 0.0, 1.0);
-  d.velocity_integral = node.getDouble("velocity_integral", d.velocity_integral, 0.0, 100.0);
-  d.max_integral = node.getDouble("max_integral", d.max_integral, 0.0, 5.0);
-  d.lateral_bias = node.getDouble("lateral_bias", d.lateral_bias, 0.0, 0.2);
-  d.capture_tolerance = node.getDouble("capture_tolerance", d.capture_tolerance, 0.0, 0.5);
   return d;
 }
 
@@ -63,8 +48,6 @@ void ContactRefController::reset() {
   last_com_target_.setZero();
   balance_target_.setZero();
   balance_leg_ = -1;
-  pair_a_ = pair_b_ = -1;
-  integral_.setZero();
   yaw_B_ = yaw_D_ = pitch_D_ = 0.0;
   t_B_ = t_D_ = Vec3::Zero();
 }
@@ -87,174 +70,7 @@ VecX ContactRefController::step(const ContactRefInput& in) {
   if (static_cast<int>(in.foot_B.size()) != n || static_cast<int>(in.error_B.size()) != n ||
       static_cast<int>(in.contact.size()) != n || static_cast<int>(in.satisfied.size()) != n)
     throw Error("contact-ref: observation has the wrong number of feet");
-  return p_.trot ? stepTrot(in) : stepCrawl(in);
-}
-
-VecX ContactRefController::stepTrot(const ContactRefInput& in) {
-  const int n = kin_->numLegs();
-  const double t_now = steps_ * p_.dt;
-  ++steps_;
-  const bool settling = t_now < p_.settle_time;
-  const Mat3 R_HB = horizontalFromBase(in.g_B);
-  const Mat3 R_BH = R_HB.transpose();
-  std::vector<Vec3> p(n), tgt(n);
-  for (int i = 0; i < n; ++i) {
-    p[i] = R_HB * in.foot_B[i];
-    tgt[i] = R_HB * (in.foot_B[i] + in.error_B[i]);
-    tgt[i].y() += kin_->isLeft(i) ? p_.lateral_bias : -p_.lateral_bias;
-  }
-
-  // --- swings and landings advance; contacts end them -----------------------------------------
-  int airborne = 0;
-  for (int i = 0; i < n; ++i) {
-    LegState& L = legs_[i];
-    if (L.phase == Phase::Swing) {
-      L.t += p_.dt;
-      if (in.contact[i] && L.t >= p_.touchdown_phase * L.duration) {
-        L.phase = Phase::Stance;
-      } else if (L.t >= L.duration) {
-        L.phase = Phase::Land;
-        L.land_depth = 0.0;
-      }
-    } else if (L.phase == Phase::Land) {
-      if (in.contact[i])
-        L.phase = Phase::Stance;
-      else
-        L.land_depth = std::min(L.land_depth + p_.land_speed * p_.dt, p_.max_land_depth);
-    }
-    if (L.phase != Phase::Stance) ++airborne;
-  }
-
-  // --- lift-off: the diagonal pair whose feet must move most, when the other pair stands ------
-  // A pair always lifts together (a foot whose target is where it stands swings in place): the
-  // support is then the other diagonal, whose line passes near the body centre whatever the
-  // stance width. Pronk, pace and bound stages are served as two trot half-steps.
-  std::vector<double> need(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    if (legs_[i].phase != Phase::Stance || in.satisfied[i]) continue;
-    if (settling) continue;
-    const double dxy = horizontalDistance(tgt[i], p[i]);
-    const double dz = std::abs(tgt[i].z() - p[i].z());
-    if (dxy > p_.press_tolerance || (in.contact[i] && dz > 0.05)) need[i] = dxy + dz;
-  }
-  const Vec3 com_H = R_HB * kin_->centerOfMass(in.q);
-  const Vec3 v_H = R_HB * in.v_B, w_H = R_HB * in.w_B;
-  if (pair_a_ >= 0 && (need[pair_a_] + need[pair_b_] == 0.0 || airborne > 0)) pair_a_ = pair_b_ = -1;
-  if (!settling && airborne == 0 && pair_a_ < 0) {
-    double best = 0.0;
-    for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) {
-        const bool diagonal = kin_->isFront(i) != kin_->isFront(j) && kin_->isLeft(i) != kin_->isLeft(j);
-        if (!diagonal || need[i] + need[j] <= best) continue;
-        best = need[i] + need[j];
-        pair_a_ = i;
-        pair_b_ = j;
-      }
-    pending_time_ = 0.0;
-  }
-  // The support diagonal: the other two feet. Lift off once the capture point (COM plus velocity
-  // over the pendulum frequency) lies on its line: a diagonal stance cannot push the body across
-  // its own line, so what is not cancelled before the lift-off grows until the touchdown.
-  Vec2 support_mid = Vec2::Zero();
-  bool have_support = false;
-  if (pair_a_ >= 0) {
-    std::vector<int> sup;
-    for (int k = 0; k < n; ++k)
-      if (k != pair_a_ && k != pair_b_) sup.push_back(k);
-    support_mid = 0.5 * (p[sup[0]] + p[sup[1]]).head<2>();
-    have_support = true;
-    Vec2 u = (p[sup[0]] - p[sup[1]]).head<2>();
-    u = u.norm() > 1e-6 ? Vec2(u.normalized()) : Vec2::UnitX();
-    const double omega = std::sqrt(9.81 / std::max(p_.base_height, 0.1));
-    Vec2 cp = com_H.head<2>() + v_H.head<2>() / omega - support_mid;
-    cp -= cp.dot(u) * u;
-    pending_time_ += p_.dt;
-    bool down = in.contact[sup[0]] && in.contact[sup[1]];
-    if (down && (cp.norm() < p_.capture_tolerance || pending_time_ >= p_.shift_timeout)) {
-      for (int i : {pair_a_, pair_b_}) {
-        LegState& L = legs_[i];
-        L.phase = Phase::Swing;
-        L.t = 0.0;
-        L.duration = p_.pair_swing_time;
-        L.d0 = p[i] - tgt[i];
-        L.apex = swingApex(L.d0.z(), p_.clearance);
-      }
-      airborne = 2;
-      pair_a_ = pair_b_ = -1;
-    }
-  }
-  if (airborne > 0) {
-    std::vector<int> sup;
-    for (int k = 0; k < n; ++k)
-      if (legs_[k].phase == Phase::Stance) sup.push_back(k);
-    if (sup.size() == 2) {
-      support_mid = 0.5 * (p[sup[0]] + p[sup[1]]).head<2>();
-      have_support = true;
-    }
-  }
-
-  // --- body motion: COM towards the centre of the footprint, heading along it ----------------
-  // Reference footholds: where a stance foot stands, where a moving foot is going.
-  std::vector<Vec3> ref(n);
-  std::vector<bool> stance(n);
-  double ground = 0.0;
-  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
-  Vec2 centre = Vec2::Zero();
-  int nf = 0, nh = 0;
-  for (int i = 0; i < n; ++i) {
-    stance[i] = legs_[i].phase == Phase::Stance;
-    ref[i] = (stance[i] && need[i] == 0.0) ? p[i] : tgt[i];
-    ground += ref[i].z();
-    centre += ref[i].head<2>();
-    if (kin_->isFront(i)) {
-      fore += ref[i];
-      ++nf;
-    } else {
-      hind += ref[i];
-      ++nh;
-    }
-  }
-  ground /= n;
-  centre /= n;
-  double yaw_err = 0.0, pitch = 0.0;
-  if (nf > 0 && nh > 0) {
-    const Vec3 axis = fore / nf - hind / nh;
-    yaw_err = std::atan2(axis.y(), axis.x());
-    const double run = axis.head<2>().norm();
-    if (run > 1e-3) pitch = std::clamp(-std::atan2(axis.z(), run), -p_.max_pitch, p_.max_pitch);
-  }
-  // The COM goes to the support diagonal's midpoint while a pair waits or swings, else to the
-  // centre of the footprint.
-  const Vec2 body_goal = have_support ? support_mid : centre;
-  Vec2 v_des = p_.position_gain * (body_goal - com_H.head<2>());
-  if (v_des.norm() > p_.max_speed) v_des *= p_.max_speed / v_des.norm();
-  const double w_des = p_.yaw_gain * yaw_err;
-  if (!settling) {
-    integral_.head<2>() += p_.velocity_integral * p_.dt * (v_des - v_H.head<2>());
-    integral_.z() += p_.velocity_integral * p_.dt * (w_des - w_H.z());
-    for (int k = 0; k < 3; ++k) integral_[k] = std::clamp(integral_[k], -p_.max_integral, p_.max_integral);
-  }
-  const Vec2 v_ref = v_des + p_.velocity_gain * (v_des - v_H.head<2>()) + integral_.head<2>();
-  const double w_ref = w_des + p_.velocity_gain * (w_des - w_H.z()) + integral_.z();
-
-  // --- foot commands (base frame) ------------------------------------------------------------
-  std::vector<Vec3> cmd(n);
-  for (int i = 0; i < n; ++i) {
-    const LegState& L = legs_[i];
-    if (L.phase == Phase::Swing) {
-      SwingProfile prof{L.d0, L.apex, L.duration};
-      cmd[i] = R_BH * (tgt[i] + swingOffset(prof, (L.t + p_.dt) / L.duration));
-    } else if (L.phase == Phase::Land) {
-      cmd[i] = R_BH * (tgt[i] - Vec3(0, 0, L.land_depth + p_.land_speed * p_.dt));
-    }
-  }
-  if (settling) {
-    for (int i = 0; i < n; ++i) cmd[i] = kin_->footPosition(i, kin_->legJoints(i, kin_->defaultJointPos()));
-  } else {
-    StanceDrive drive{p_.base_height, p_.drive_time, p_.pose_gain, p_.max_translation, p_.max_rotation};
-    stanceCommands(drive, R_HB, in.foot_B, v_ref, w_ref, ground, pitch, stance, &cmd);
-  }
-  return jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
+  return stepCrawl(in);
 }
 
 VecX ContactRefController::stepCrawl(const ContactRefInput& in) {

@@ -1,5 +1,7 @@
 #pragma once
-// contact-ref: a model-based contact-plan tracker standing in for the GeCCo network. It reads only
+// contact-crawl (policy kind "contact_crawl", policies/contact_crawl.yaml; experimental: on the
+// planner's 0.2 m stance it tips sideways, see README): a one-foot-at-a-time contact-plan tracker.
+// The shipped contact reference is contact_trot.hpp. It reads only
 // what GeCCo's actor observes (ContactRefInput: the quantities of the 77-value observation) and
 // returns joint position targets, which the policy wrapper turns into actions through the same
 // action map as a checkpoint (q_des = offset + scale * a).
@@ -66,23 +68,6 @@ struct ContactRefParams {
   double settle_time = 0.6;         ///< hold all feet after a reset, s
   bool pairs = true;                ///< lift diagonal pairs together when both must move
   double touchdown_phase = 0.7;     ///< a contact after this fraction of the swing ends it
-  // --- trot path (experimental, off by default): diagonal pairs swing to their targets, the other
-  // pair drives the body with velocity-ref's stance drive (common.hpp). It does not walk yet: on
-  // the evaluation trot plan the body drifts sideways during the diagonal stances until it tips
-  // (see tests/refctl/test_contact_ref_plans.cpp, disabled until it does).
-  bool trot = false;                ///< true: the trot path; false: the static crawl path
-  double position_gain = 2.0;       ///< 1/s: body speed per m from the COM to the footprint centre
-  double max_speed = 0.4;           ///< m/s cap of that speed
-  double yaw_gain = 2.0;            ///< 1/s: yaw rate per rad of heading error to the footprint axis
-  double velocity_gain = 1.0;       ///< stance drive: reference = desired + this x (desired - measured)
-  double drive_time = 0.04;         ///< s (StanceDrive)
-  double pose_gain = 1.5;           ///< StanceDrive
-  double max_translation = 0.05;    ///< m per step (StanceDrive)
-  double max_rotation = 0.1;        ///< rad per step (StanceDrive)
-  double velocity_integral = 2.0;   ///< 1/s: trot: integral gain on the body-velocity error (removes the PD's lag)
-  double max_integral = 0.6;        ///< m/s cap of the integral term
-  double lateral_bias = 0.0;        ///< trot: aim this far outside each target (inside its region), m
-  double capture_tolerance = 0.02;  ///< trot: the capture point this close to the support diagonal before a lift-off, m
 };
 
 /// Reads the `params` map of contact_ref.yaml (unknown keys are errors). Missing keys keep `def`.
@@ -102,7 +87,6 @@ class ContactRefController {
   const ContactRefParams& params() const { return p_; }
 
  private:
-  VecX stepTrot(const ContactRefInput& in);
   VecX stepCrawl(const ContactRefInput& in);
   struct LegState {
     Phase phase = Phase::Stance;
@@ -129,8 +113,6 @@ class ContactRefController {
   Vec2 last_com_target_ = Vec2::Zero();
   Vec2 balance_target_ = Vec2::Zero();  ///< COM target for the current single step
   int balance_leg_ = -1;                ///< the leg it was chosen for
-  Vec3 integral_ = Vec3::Zero();        ///< trot: (vx, vy, wz) error integral
-  int pair_a_ = -1, pair_b_ = -1;       ///< trot: the diagonal pair waiting to lift off
 };
 
 }  // namespace gecco::policy::reference
