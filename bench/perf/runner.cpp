@@ -35,6 +35,14 @@ double processCpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+/// Minor page faults of the whole process so far: memory the allocator gave back to the kernel and
+/// took again (per trial, Worlds are built and torn down).
+long processMinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
 /// The shipped IsaacLab flat policy file, or the same with a PD actuator (Kp 80, Kd 2: it walks too,
 /// see README "The real policy walks"), which separates the actuator network's cost from the harness's.
 std::string policyFile(const fs::path& dir, bool pd) {
@@ -73,6 +81,8 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
   SuiteEnvironmentFactory factory(suite, settings);
   double wall = 0.0, cpu = 0.0;
+  long faults = 0;
+  long long runs = 0;
   double load = -1.0;
   getloadavg(&load, 1);
   for (auto _ : state) {
@@ -80,10 +90,13 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
     o.threads = threads;
     o.batch_size = suite.batch_size;
     const double c0 = processCpuSeconds();
+    const long f0 = processMinorFaults();
     const auto t0 = std::chrono::steady_clock::now();
     runTrials(enumerateTrials(suite), factory, o);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cpu += processCpuSeconds() - c0;
+    faults += processMinorFaults() - f0;
+    ++runs;
   }
   const auto t = factory.totals();
   const long long steps = t.physics_steps;
@@ -103,6 +116,7 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   // (about the number of threads on a quiet machine, since the previous benchmark just ran).
   state.counters["cpu_per_thread_pct"] = 100.0 * cpu / (wall * threads);
   state.counters["loadavg_1min"] = load;
+  state.counters["page_faults_per_trial"] = static_cast<double>(faults) / static_cast<double>(runs * trials);
 }
 
 void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }

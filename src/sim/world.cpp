@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -102,19 +103,32 @@ struct TerrainObject {
 // allocates and touches page by page when built: with a World per trial that was 1.3 % of a 10 s
 // trial's run time. Once a World's scene is destroyed the pools are empty again, which is exactly
 // the state reset() reuses them in (a trial after reset() equals a fresh World's, bit for bit), so
-// a World hands its configuration to the next World built on the same thread. Per thread, because
-// the pools are not thread-safe. Spares are only what Worlds alive at once on the thread already
-// held (a runner thread: one per batch slot, ~0.45 MB each); the cap is a backstop for Worlds that
-// are built on one thread and destroyed on another.
+// a World hands its configuration on to the next World built. The pools are not thread-safe, but a
+// configuration belongs to one World at a time; the spares are process-wide rather than per thread
+// because the runner starts fresh worker threads for every run, whose thread-local spares died with
+// them (a 2-thread run of 32 trials spent 1.6 % of its time building Worlds, against 0.7 % with one).
+// Spares are only what Worlds alive at once already held (one per batch slot per worker, ~0.45 MB
+// each); the cap is a backstop.
 constexpr std::size_t kMaxSpareCollisionConfigs = 64;
-thread_local std::vector<std::unique_ptr<btDefaultCollisionConfiguration>> t_spare_collision_configs;
+struct SpareCollisionConfigs {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<btDefaultCollisionConfiguration>> configs;
+};
+// Never destroyed: a World destroyed during static destruction may still hand its configuration back.
+SpareCollisionConfigs& spares() {
+  static auto* s = new SpareCollisionConfigs;
+  return *s;
+}
 
 std::unique_ptr<btDefaultCollisionConfiguration> takeCollisionConfig() {
-  auto& spare = t_spare_collision_configs;
-  if (!spare.empty()) {
-    auto c = std::move(spare.back());
-    spare.pop_back();
-    return c;
+  {
+    std::lock_guard<std::mutex> lock(spares().mutex);
+    auto& spare = spares().configs;
+    if (!spare.empty()) {
+      auto c = std::move(spare.back());
+      spare.pop_back();
+      return c;
+    }
   }
   // Bullet's default pools (4096 manifolds and 4096 algorithms) are zeroed at construction: ~5 MB of
   // memset per World. The robot and terrain need far fewer; past the pool Bullet falls back to the heap.
@@ -125,8 +139,9 @@ std::unique_ptr<btDefaultCollisionConfiguration> takeCollisionConfig() {
 }
 
 void giveBackCollisionConfig(std::unique_ptr<btDefaultCollisionConfiguration> c) {
-  if (c && t_spare_collision_configs.size() < kMaxSpareCollisionConfigs)
-    t_spare_collision_configs.push_back(std::move(c));
+  if (!c) return;
+  std::lock_guard<std::mutex> lock(spares().mutex);
+  if (spares().configs.size() < kMaxSpareCollisionConfigs) spares().configs.push_back(std::move(c));
 }
 
 }  // namespace
