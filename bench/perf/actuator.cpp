@@ -74,19 +74,48 @@ void actuatorCalls(benchmark::State& state, std::unique_ptr<sim::Actuator> a) {
 
 void BM_ActuatorPd(benchmark::State& s) { actuatorCalls(s, sim::makeActuator(config("pd"), kJoints)); }
 void BM_ActuatorDcMotor(benchmark::State& s) { actuatorCalls(s, sim::makeActuator(config("dc_motor"), kJoints)); }
-// The kernel the CPU gets (AVX2 where it has it), then the SSE2 one every x86-64 CPU can run.
+// The kernel the CPU gets (AVX-512 or AVX2 where it has them), then at most AVX2, then the SSE2 one
+// every x86-64 CPU can run.
+std::unique_ptr<sim::LstmActuator> lstmWith(sim::LstmActuator::Kernel kernel) {
+  const auto c = config("lstm");
+  return std::make_unique<sim::LstmActuator>(kJoints, sim::loadLstmOnnx(c.network), c.saturation_effort,
+                                             c.effort_limit, c.velocity_limit, c.network.string(), kernel);
+}
 void BM_ActuatorLstm(benchmark::State& s) {
   auto a = sim::makeActuator(config("lstm"), kJoints);
   s.SetLabel(dynamic_cast<sim::LstmActuator&>(*a).kernelName());
   actuatorCalls(s, std::move(a));
 }
-void BM_ActuatorLstmSse2(benchmark::State& s) {
-  const auto c = config("lstm");
-  auto a = std::make_unique<sim::LstmActuator>(kJoints, sim::loadLstmOnnx(c.network), c.saturation_effort,
-                                               c.effort_limit, c.velocity_limit, c.network.string(),
-                                               sim::LstmActuator::Kernel::Sse2);
+void BM_ActuatorLstmAvx2(benchmark::State& s) {
+  auto a = lstmWith(sim::LstmActuator::Kernel::Avx2);
   s.SetLabel(a->kernelName());
   actuatorCalls(s, std::move(a));
+}
+void BM_ActuatorLstmSse2(benchmark::State& s) {
+  auto a = lstmWith(sim::LstmActuator::Kernel::Sse2);
+  s.SetLabel(a->kernelName());
+  actuatorCalls(s, std::move(a));
+}
+
+// What a runner thread does: a batch of 16 Worlds, each with its own clone, stepped in turn. Items
+// are actuator calls, as above.
+void BM_ActuatorLstm16Clones(benchmark::State& state) {
+  static const Inputs in;
+  const auto proto = sim::makeActuator(config("lstm"), kJoints);
+  std::vector<std::unique_ptr<sim::Actuator>> clones;
+  for (int i = 0; i < 16; ++i) clones.push_back(proto->clone());
+  VecX tau(kJoints);
+  int k = 0;
+  for (auto _ : state) {
+    for (auto& a : clones) {
+      a->compute(in.q_des[k], in.q[k], in.qd[k], tau);
+      benchmark::DoNotOptimize(tau.data());
+      benchmark::ClobberMemory();
+    }
+    k = (k + 1) % kTable;
+  }
+  state.SetLabel(dynamic_cast<sim::LstmActuator&>(*proto).kernelName());
+  state.SetItemsProcessed(state.iterations() * 16);
 }
 
 }  // namespace
@@ -94,5 +123,7 @@ void BM_ActuatorLstmSse2(benchmark::State& s) {
 BENCHMARK(BM_ActuatorPd);
 BENCHMARK(BM_ActuatorDcMotor);
 BENCHMARK(BM_ActuatorLstm);
+BENCHMARK(BM_ActuatorLstmAvx2);
 BENCHMARK(BM_ActuatorLstmSse2);
+BENCHMARK(BM_ActuatorLstm16Clones);
 BENCHMARK_MAIN();

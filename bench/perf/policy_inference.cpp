@@ -69,7 +69,7 @@ void BM_Flat48Elu(benchmark::State& state) {
 }
 void BM_Gecco77Mish(benchmark::State& state) { run(state, gecco77File(), 77); }
 
-BENCHMARK(BM_Flat48Elu)->Arg(1)->Arg(64)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Flat48Elu)->Arg(1)->Arg(8)->Arg(16)->Arg(64)->Arg(512)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Gecco77Mish)->Arg(1)->Arg(64)->Arg(512)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

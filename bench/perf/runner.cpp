@@ -60,22 +60,25 @@ std::string policyFile(const fs::path& dir, bool pd) {
 }
 
 // A trial is 10 s: what a successful trial at the suites' 0.5 m/s takes for 5 m.
-Suite benchSuite(const std::string& terrain, int trials, bool pd) {
+Suite benchSuite(const std::string& terrain, int trials, int batch, bool pd) {
   setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 0);
   const fs::path dir = fs::temp_directory_path() / "gecco_perf_runner";
   fs::create_directories(dir);
-  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + ".yaml");
+  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + "_" + std::to_string(batch) + ".yaml");
   std::ofstream(p) << "name: perf\nseed: 1\nseeds: 1\ntrials: " << trials << "\nrobot: " << GECCO_SOURCE_DIR
                    << "/robots/anymal_c/robot.yaml\nterrains: [" << terrain << "]\npolicies:\n  isaac: "
                    << policyFile(dir, pd) << "\n"
-                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: 8\nvelocity_command:\n  speed: 0.5\n";
+                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: " << batch
+                   << "\nvelocity_command:\n  speed: 0.5\n";
   return loadSuite(p);
 }
 
 void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = false) {
   const int threads = static_cast<int>(state.range(0));
-  const int trials = 16 * threads;  // two batches of 8 per worker: refills and tails included
-  const Suite suite = benchSuite(terrain, trials, pd);
+  // The paper suite's batch is 16 (bench/paper.yaml), the smoke suite's 8.
+  const int batch = static_cast<int>(state.range(1));
+  const int trials = 2 * batch * threads;  // two batches per worker: refills and tails included
+  const Suite suite = benchSuite(terrain, trials, batch, pd);
   EpisodeSettings settings;
   settings.world.profile_physics = true;
   // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
@@ -116,6 +119,7 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   // (about the number of threads on a quiet machine, since the previous benchmark just ran).
   state.counters["cpu_per_thread_pct"] = 100.0 * cpu / (wall * threads);
   state.counters["loadavg_1min"] = load;
+  state.counters["batch"] = batch;
   state.counters["page_faults_per_trial"] = static_cast<double>(faults) / static_cast<double>(runs * trials);
 }
 
@@ -126,8 +130,8 @@ void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
 
 }  // namespace
 
-BENCHMARK(BM_RunnerFlat)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerFlatPd)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStairs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStones)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlat)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlatPd)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStairs)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStones)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -15,8 +15,8 @@
 #ifdef __SSE__
 #include <immintrin.h>
 #endif
-// GCC on x86: an AVX2 kernel beside the SSE2 one, chosen by the CPU at run time (#pragma GCC
-// target, not a build flag: the binary runs on any x86-64 CPU).
+// GCC on x86: AVX2 and AVX-512F kernels beside the SSE2 one, chosen by the CPU at run time (#pragma
+// GCC target, not a build flag: the binary runs on any x86-64 CPU).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__SSE__)
 #define GECCO_LSTM_HAVE_AVX2 1
 #else
@@ -214,8 +214,6 @@ LstmWeights loadLstmOnnx(const std::filesystem::path& path) {
 namespace {
 
 constexpr float kLog2e = 1.44269504088896340736f;
-// Weights and biases are stored this many times in a row: one vector of the widest kernel.
-constexpr int kWeightCopies = 8;
 
 template <typename Layer>
 struct KernelArgs {
@@ -240,15 +238,32 @@ struct KernelArgs {
 #undef GECCO_LSTM_NS
 #undef GECCO_LSTM_WIDTH
 #pragma GCC pop_options
+
+// 12 joints fill three quarters of one 16-float vector, against two 8-float ones with AVX2: half the
+// instructions for the same lanes. AVX-512F has fused multiply-adds of its own, which GCC would
+// contract a * b + c into (one rounding instead of two): contraction off keeps the bits of the others.
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+#pragma GCC optimize("fp-contract=off")
+#define GECCO_LSTM_NS avx512
+#define GECCO_LSTM_WIDTH 16
+#include "lstm_kernel.inc"
+#undef GECCO_LSTM_NS
+#undef GECCO_LSTM_WIDTH
+#pragma GCC pop_options
 #endif
 
-bool cpuHasAvx2() {
+/// Floats per vector of the widest kernel the CPU runs that `kernel` allows.
+int kernelWidth(LstmActuator::Kernel kernel) {
 #if GECCO_LSTM_HAVE_AVX2
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (kernel == LstmActuator::Kernel::Fastest && avx512) return 16;
+  if (kernel != LstmActuator::Kernel::Sse2 && avx2) return 8;
 #else
-  return false;
+  (void)kernel;
 #endif
+  return 4;
 }
 
 }  // namespace
@@ -256,37 +271,35 @@ bool cpuHasAvx2() {
 LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
                            std::string source, Kernel kernel)
     : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)),
-      avx2_(kernel == Kernel::Fastest && cpuHasAvx2()) {
+      width_(kernelWidth(kernel)) {
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
   const int H = w_.hidden;
   const double sigmoid_scale = -static_cast<double>(kLog2e), tanh_scale = 2.0 * sigmoid_scale;
+  auto net = std::make_shared<NetworkF>();
   int row0 = 0;
   for (const auto& L : w_.layers) {
     LayerF f;
     f.row0 = row0;
     const int in = static_cast<int>(L.W.cols());
     f.cols = in + H;
-    f.wr.resize(static_cast<std::size_t>(kWeightCopies) * 4 * H * f.cols);
-    f.b.resize(static_cast<std::size_t>(kWeightCopies) * 4 * H);
+    f.wr.resize(static_cast<std::size_t>(4 * H) * f.cols);
+    f.b.resize(static_cast<std::size_t>(4 * H));
     for (int r = 0; r < 4 * H; ++r) {
       // Rows i, o, f feed a sigmoid, rows c a tanh (see cellUpdate); scaled in double, rounded once.
       const double s = r < 3 * H ? sigmoid_scale : tanh_scale;
-      float* row = f.wr.data() + static_cast<std::size_t>(kWeightCopies) * r * f.cols;
-      for (int k = 0; k < f.cols; ++k) {
-        const float v = static_cast<float>(s * (k < in ? L.W(r, k) : L.R(r, k - in)));
-        std::fill_n(row + kWeightCopies * k, kWeightCopies, v);
-      }
-      std::fill_n(f.b.data() + kWeightCopies * r, kWeightCopies, static_cast<float>(s * L.b[r]));
+      float* row = f.wr.data() + static_cast<std::size_t>(r) * f.cols;
+      for (int k = 0; k < f.cols; ++k) row[k] = static_cast<float>(s * (k < in ? L.W(r, k) : L.R(r, k - in)));
+      f.b[r] = static_cast<float>(s * L.b[r]);
     }
     // The next layer's input is this layer's h: the rows right after this layer's input.
     row0 += static_cast<int>(L.W.cols());
-    layers_f_.push_back(std::move(f));
+    net->layers.push_back(std::move(f));
   }
-  head_w_f_.resize(H);
-  for (int k = 0; k < H; ++k) head_w_f_[k] = static_cast<float>(w_.head_w[k]);
-  const int width = avx2_ ? 8 : 4;  // the kernel's vector: joints are padded to whole vectors
-  lanes_ = (n + width - 1) / width * width;
+  net->head_w.resize(H);
+  for (int k = 0; k < H; ++k) net->head_w[k] = static_cast<float>(w_.head_w[k]);
+  net_f_ = std::move(net);
+  lanes_ = (n + width_ - 1) / width_ * width_;  // joints are padded to whole vectors of the kernel
   const std::size_t P = static_cast<std::size_t>(lanes_), L = w_.layers.size();
   xh_.assign((2 + L * H) * P, 0.0f);
   c_.assign(L * H * P, 0.0f);
@@ -311,10 +324,13 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
     xh_[j] = static_cast<float>(e * w_.in_scale[0]);
     xh_[lanes_ + j] = static_cast<float>(qd[j] * w_.in_scale[1]);
   }
-  const KernelArgs<LayerF> args{layers_f_.data(), static_cast<int>(layers_f_.size()), w_.hidden, lanes_,
-                                head_w_f_.data(), xh_.data(), c_.data(), gates_.data(), out_.data()};
+  const NetworkF& net = *net_f_;
+  const KernelArgs<LayerF> args{net.layers.data(), static_cast<int>(net.layers.size()), w_.hidden, lanes_,
+                                net.head_w.data(), xh_.data(), c_.data(), gates_.data(), out_.data()};
 #if GECCO_LSTM_HAVE_AVX2
-  if (avx2_) {
+  if (width_ == 16) {
+    avx512::run(args);
+  } else if (width_ == 8) {
     avx2::run(args);
   } else {
     sse2::run(args);

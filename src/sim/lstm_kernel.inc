@@ -1,9 +1,10 @@
 // The LSTM actuator's float32 kernel, included by actuator.cpp once per vector width: GECCO_LSTM_NS
 // names the namespace, GECCO_LSTM_WIDTH is the floats per vector (4: SSE2, which every x86-64 CPU
-// has, or GCC's generic vectors elsewhere; 8: AVX2, compiled under #pragma GCC target and chosen at
-// run time). No FMA in either (target avx2 does not enable it; the default build has none): every
-// lane does exactly the float operations, in the same order, a scalar loop would, so both widths
-// give the same bits (tests/sim checks it on every machine it runs on).
+// has, or GCC's generic vectors elsewhere; 8: AVX2 and 16: AVX-512F, compiled under #pragma GCC
+// target and chosen at run time). No FMA in any (targets avx2 and avx512f do not enable it; the
+// default build has none): every lane does exactly the float operations, in the same order, a
+// scalar loop would, so every width gives the same bits (tests/sim checks it on every machine it
+// runs on).
 //
 // Written with explicit vectors rather than left to the auto-vectoriser, which gives up on the
 // clamps. Layout (structure of arrays): every buffer is row-major, one row per network quantity,
@@ -20,11 +21,26 @@ inline FV load(const float* p) {
   return v;
 }
 inline void store(float* p, FV v) { std::memcpy(p, &v, sizeof v); }
-inline FV splat(float x) { return FV{} + x; }
+// Every lane x, exactly (FV{} + x would turn -0 into +0 and cost an add).
+inline FV splat(float x) {
+#if GECCO_LSTM_WIDTH == 16
+  return _mm512_set1_ps(x);
+#elif GECCO_LSTM_WIDTH == 8
+  return _mm256_set1_ps(x);
+#elif defined(__SSE__)
+  return _mm_set1_ps(x);
+#else
+  FV v;
+  for (int i = 0; i < kPack; ++i) v[i] = x;
+  return v;
+#endif
+}
 // a < b ? a : b and a > b ? a : b, lane by lane: what minps/maxps compute, but GCC turns the vector
 // ternary into four compare-and-blend instructions.
 inline FV vmin(FV a, FV b) {
-#if GECCO_LSTM_WIDTH == 8
+#if GECCO_LSTM_WIDTH == 16
+  return _mm512_maskz_min_ps(0xffff, a, b);  // _mm512_min_ps trips GCC 12's uninitialised warning
+#elif GECCO_LSTM_WIDTH == 8
   return _mm256_min_ps(a, b);
 #elif defined(__SSE__)
   return _mm_min_ps(a, b);
@@ -33,7 +49,9 @@ inline FV vmin(FV a, FV b) {
 #endif
 }
 inline FV vmax(FV a, FV b) {
-#if GECCO_LSTM_WIDTH == 8
+#if GECCO_LSTM_WIDTH == 16
+  return _mm512_maskz_max_ps(0xffff, a, b);
+#elif GECCO_LSTM_WIDTH == 8
   return _mm256_max_ps(a, b);
 #elif defined(__SSE__)
   return _mm_max_ps(a, b);
@@ -68,16 +86,17 @@ inline FV exp2Clamped(FV z) {
 }
 
 /// gates = [W R] [x; h] + b for NP vectors of joints (one row of `gates` per gate, `stride` floats
-/// apart); `wr` and `b` hold every value kWeightCopies times, so no broadcast is needed in the loop.
+/// apart). A weight is broadcast from memory (one load on AVX2 and AVX-512); the weights stay small
+/// enough to be shared by every World's actuator and stay in cache.
 template <int NP>
 void gateProducts(const float* wr, const float* b, int rows, int cols, const float* xh, int stride, float* gates) {
   for (int g = 0; g < rows; ++g) {
     FV acc[NP];
-    for (int p = 0; p < NP; ++p) acc[p] = load(b + kWeightCopies * g);
-    const float* w = wr + static_cast<std::ptrdiff_t>(kWeightCopies) * g * cols;
+    for (int p = 0; p < NP; ++p) acc[p] = splat(b[g]);
+    const float* w = wr + static_cast<std::ptrdiff_t>(g) * cols;
 #pragma GCC unroll 16
     for (int k = 0; k < cols; ++k) {
-      const FV wk = load(w + kWeightCopies * k);
+      const FV wk = splat(w[k]);
       const float* x = xh + static_cast<std::ptrdiff_t>(k) * stride;
       for (int p = 0; p < NP; ++p) acc[p] += wk * load(x + kPack * p);
     }
@@ -134,7 +153,7 @@ void runBlock(const KernelArgs<Layer>& a, int off) {
   const float* h = a.xh + static_cast<std::size_t>(a.layers[a.num_layers - 1].row0 + a.layers[a.num_layers - 1].cols - H) * P + off;
   FV acc[NP] = {};
   for (int k = 0; k < H; ++k)
-    for (int p = 0; p < NP; ++p) acc[p] += a.head_w[k] * load(h + static_cast<std::size_t>(k) * P + kPack * p);
+    for (int p = 0; p < NP; ++p) acc[p] += splat(a.head_w[k]) * load(h + static_cast<std::size_t>(k) * P + kPack * p);
   for (int p = 0; p < NP; ++p) store(a.out + off + kPack * p, acc[p]);
 }
 

@@ -222,23 +222,48 @@ TEST(LstmActuator, AJointsTorqueDoesNotDependOnTheJointCount) {
   }
 }
 
-// The AVX2 kernel (where the CPU has it) and the SSE2 one every x86-64 CPU runs give the same bits.
+// The AVX-512 and AVX2 kernels (where the CPU has them) and the SSE2 one every x86-64 CPU runs give
+// the same bits.
 TEST(LstmActuator, TheKernelsOfEveryVectorWidthAgreeBitForBit) {
   const auto w = loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx");
-  for (int n : {12, 21}) {
-    LstmActuator fastest(n, w, 120.0, 80.0, 7.5, "", LstmActuator::Kernel::Fastest);
-    LstmActuator sse2(n, w, 120.0, 80.0, 7.5, "", LstmActuator::Kernel::Sse2);
-    EXPECT_STREQ(sse2.kernelName(), "sse2");
-    if (std::string(fastest.kernelName()) == "sse2") std::printf("this CPU has no AVX2: one kernel only\n");
-    VecX q_des, qd, q = VecX::Zero(n), a(n), b(n);
-    for (int step = 0; step < 400; ++step) {
-      gaitInputs(step, n, q_des, qd);
-      fastest.compute(q_des, q, qd, a);
-      sse2.compute(q_des, q, qd, b);
-      for (int j = 0; j < n; ++j)
-        ASSERT_EQ(fastest.rawTorque()[j], sse2.rawTorque()[j]) << fastest.kernelName() << " joint " << j << " step " << step;
+  for (const auto kernel : {LstmActuator::Kernel::Fastest, LstmActuator::Kernel::Avx2}) {
+    for (int n : {12, 21, 40}) {
+      LstmActuator wide(n, w, 120.0, 80.0, 7.5, "", kernel);
+      LstmActuator sse2(n, w, 120.0, 80.0, 7.5, "", LstmActuator::Kernel::Sse2);
+      EXPECT_STREQ(sse2.kernelName(), "sse2");
+      if (n == 12) std::printf("kernel on this CPU: %s\n", wide.kernelName());
+      VecX q_des, qd, q = VecX::Zero(n), a(n), b(n);
+      for (int step = 0; step < 400; ++step) {
+        gaitInputs(step, n, q_des, qd);
+        wide.compute(q_des, q, qd, a);
+        sse2.compute(q_des, q, qd, b);
+        for (int j = 0; j < n; ++j)
+          ASSERT_EQ(wide.rawTorque()[j], sse2.rawTorque()[j]) << wide.kernelName() << " joint " << j << " step " << step;
+      }
     }
   }
+}
+
+// Clones share the network's weights but not its state: two clones fed different inputs each give
+// what a fresh actuator given the same inputs gives.
+TEST(LstmActuator, ClonesKeepTheirOwnStateWhileSharingWeights) {
+  auto proto = lstm(12);
+  auto a = proto->clone(), b = proto->clone();
+  auto fresh_a = lstm(12), fresh_b = lstm(12);
+  VecX q_des, qd, q = VecX::Zero(12), ta(12), tb(12), fa(12), fb(12);
+  for (int step = 0; step < 100; ++step) {
+    gaitInputs(step, 12, q_des, qd);
+    a->compute(q_des, q, qd, ta);
+    fresh_a->compute(q_des, q, qd, fa);
+    gaitInputs(step + 37, 12, q_des, qd);
+    b->compute(q_des, q, qd, tb);
+    fresh_b->compute(q_des, q, qd, fb);
+    for (int j = 0; j < 12; ++j) {
+      ASSERT_EQ(ta[j], fa[j]) << "step " << step;
+      ASSERT_EQ(tb[j], fb[j]) << "step " << step;
+    }
+  }
+  EXPECT_NE(ta, tb);
 }
 
 TEST(LstmActuator, ANonFiniteInputGivesThatJointNaNUntilReset) {

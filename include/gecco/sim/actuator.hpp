@@ -96,9 +96,10 @@ LstmWeights loadLstmOnnx(const std::filesystem::path& onnx_file);
 /// torque-speed clip. The state is zeroed by reset().
 class LstmActuator final : public Actuator {
  public:
-  /// The float32 kernel: 4-wide SSE2 vectors, or 8-wide AVX2 ones where the CPU has them (Fastest).
-  /// Both give the same bits (no FMA, the same operations in the same order per joint).
-  enum class Kernel { Fastest, Sse2 };
+  /// The float32 kernel: 4-wide SSE2 vectors, 8-wide AVX2 or 16-wide AVX-512F ones where the CPU
+  /// has them. Fastest takes the widest the CPU has, Avx2 at most AVX2. All give the same bits (no
+  /// FMA, the same operations in the same order per joint).
+  enum class Kernel { Fastest, Avx2, Sse2 };
   LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, double effort_limit,
                double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
   void reset() override;
@@ -108,15 +109,15 @@ class LstmActuator final : public Actuator {
   std::unique_ptr<Actuator> clone() const override;
   /// The network torque before the DC clip, for tests.
   const VecX& rawTorque() const { return raw_; }
-  /// "avx2" or "sse2": the kernel in use.
-  const char* kernelName() const { return avx2_ ? "avx2" : "sse2"; }
+  /// "avx512", "avx2" or "sse2": the kernel in use.
+  const char* kernelName() const { return width_ == 16 ? "avx512" : width_ == 8 ? "avx2" : "sse2"; }
 
  private:
   int n_;
   LstmWeights w_;
   double sat_, effort_limit_, vlim_;
   std::string source_;
-  bool avx2_ = false;
+  int width_ = 4;  // floats per vector of the kernel in use
   // Evaluated in float32, as the network was trained and exported (the reference torques are
   // float32 PyTorch's). Structure of arrays: every buffer is row-major with one row per network
   // quantity and one float per joint along the row, padded to lanes_ (whole vectors of the kernel),
@@ -124,13 +125,17 @@ class LstmActuator final : public Actuator {
   struct LayerF {
     int row0 = 0;            // first row of xh_ this layer reads: its input, then its own h
     int cols = 0;            // input + hidden
-    // [W R] fused, (4 hidden) x cols row-major, and the bias, pre-scaled for the gate functions;
-    // every value eight times in a row (one vector of the widest kernel), so it never broadcasts.
+    // [W R] fused, (4 hidden) x cols row-major, and the bias, pre-scaled for the gate functions.
     std::vector<float> wr;
     std::vector<float> b;
   };
-  std::vector<LayerF> layers_f_;
-  std::vector<float> head_w_f_;
+  struct NetworkF {
+    std::vector<LayerF> layers;
+    std::vector<float> head_w;
+  };
+  // Shared by the clones (one per World): a runner thread steps a batch of Worlds in turn, and one
+  // copy of the weights stays in cache where one per World would not.
+  std::shared_ptr<const NetworkF> net_f_;
   int lanes_ = 0;
   std::vector<float> xh_;     // rows: network input (2), then every layer's h (hidden each)
   std::vector<float> c_;      // every layer's cell state, hidden rows each
