@@ -2,7 +2,8 @@
 // one ANYmal C physics step): ideal PD, DC motor and the ANYdrive LSTM network of the shipped
 // IsaacLab policy. The LSTM is evaluated every 5 ms physics step, so its cost per call is compared
 // with a Bullet step (perf_sim_step) to see what share of the runner it takes. BM_ActuatorLstm runs
-// the kernel this CPU gets (label: avx2 or sse2), BM_ActuatorLstmSse2 the one every x86-64 CPU can.
+// the kernel this CPU gets (label: avx512, avx2 or sse2), BM_ActuatorLstmAvx2 at most AVX2,
+// BM_ActuatorLstmSse2 the one every x86-64 CPU can.
 //
 // The inputs walk through a fixed table of gait-like joint errors and velocities (not constants), so
 // the network's state moves as it does in a trial.
