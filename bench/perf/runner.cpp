@@ -35,6 +35,14 @@ double processCpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+/// Minor page faults of the whole process so far: memory the allocator gave back to the kernel and
+/// took again (per trial, Worlds are built and torn down).
+long processMinorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
 /// The shipped IsaacLab flat policy file, or the same with a PD actuator (Kp 80, Kd 2: it walks too,
 /// see README "The real policy walks"), which separates the actuator network's cost from the harness's.
 std::string policyFile(const fs::path& dir, bool pd) {
@@ -52,27 +60,32 @@ std::string policyFile(const fs::path& dir, bool pd) {
 }
 
 // A trial is 10 s: what a successful trial at the suites' 0.5 m/s takes for 5 m.
-Suite benchSuite(const std::string& terrain, int trials, bool pd) {
+Suite benchSuite(const std::string& terrain, int trials, int batch, bool pd) {
   setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 0);
   const fs::path dir = fs::temp_directory_path() / "gecco_perf_runner";
   fs::create_directories(dir);
-  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + ".yaml");
+  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + "_" + std::to_string(batch) + ".yaml");
   std::ofstream(p) << "name: perf\nseed: 1\nseeds: 1\ntrials: " << trials << "\nrobot: " << GECCO_SOURCE_DIR
                    << "/robots/anymal_c/robot.yaml\nterrains: [" << terrain << "]\npolicies:\n  isaac: "
                    << policyFile(dir, pd) << "\n"
-                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: 8\nvelocity_command:\n  speed: 0.5\n";
+                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: " << batch
+                   << "\nvelocity_command:\n  speed: 0.5\n";
   return loadSuite(p);
 }
 
 void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = false) {
   const int threads = static_cast<int>(state.range(0));
-  const int trials = 16 * threads;  // two batches of 8 per worker: refills and tails included
-  const Suite suite = benchSuite(terrain, trials, pd);
+  // The paper suite's batch is 16 (bench/paper.yaml), the smoke suite's 8.
+  const int batch = static_cast<int>(state.range(1));
+  const int trials = 2 * batch * threads;  // two batches per worker: refills and tails included
+  const Suite suite = benchSuite(terrain, trials, batch, pd);
   EpisodeSettings settings;
   settings.world.profile_physics = true;
   // Loading the robot, terrains and policies happens once per run, not per trial: outside the timing.
   SuiteEnvironmentFactory factory(suite, settings);
   double wall = 0.0, cpu = 0.0;
+  long faults = 0;
+  long long runs = 0;
   double load = -1.0;
   getloadavg(&load, 1);
   for (auto _ : state) {
@@ -80,10 +93,13 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
     o.threads = threads;
     o.batch_size = suite.batch_size;
     const double c0 = processCpuSeconds();
+    const long f0 = processMinorFaults();
     const auto t0 = std::chrono::steady_clock::now();
     runTrials(enumerateTrials(suite), factory, o);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cpu += processCpuSeconds() - c0;
+    faults += processMinorFaults() - f0;
+    ++runs;
   }
   const auto t = factory.totals();
   const long long steps = t.physics_steps;
@@ -103,6 +119,8 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   // (about the number of threads on a quiet machine, since the previous benchmark just ran).
   state.counters["cpu_per_thread_pct"] = 100.0 * cpu / (wall * threads);
   state.counters["loadavg_1min"] = load;
+  state.counters["batch"] = batch;
+  state.counters["page_faults_per_trial"] = static_cast<double>(faults) / static_cast<double>(runs * trials);
 }
 
 void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }
@@ -112,8 +130,8 @@ void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
 
 }  // namespace
 
-BENCHMARK(BM_RunnerFlat)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerFlatPd)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStairs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStones)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlat)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlatPd)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStairs)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerStones)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_MAIN();
