@@ -3,9 +3,10 @@
 //
 // Every episode's World is built with profile_physics, so the time spent inside Bullet's
 // stepSimulation is known for the very trials the runner ran: harness overhead =
-// 1 - (time in stepSimulation) / (threads x wall time of the run). Items per second is wall-clock
-// physics steps per second (the thread-scaling figure: /2 over /1). Run it on a quiet machine;
-// cpu_per_thread_pct and loadavg_1min say whether it was. A trial is the real IsaacLab flat policy
+// 1 - (time in stepSimulation) / (threads x wall time of the run); busy_overhead_pct is the same
+// over the workers' CPU time instead (without waiting and descheduled time). Items per second is
+// wall-clock physics steps per second (the thread-scaling figure: /2 over /1). Run it on a quiet
+// machine; cpu_per_thread_pct and loadavg_1min say whether it was. A trial is the real IsaacLab flat policy
 // (ONNX, LSTM actuator, or PD to separate the network's cost) walking at 0.5 m/s for 10 s (2000
 // physics steps); success is disabled so that every trial runs its full length.
 #include <benchmark/benchmark.h>
@@ -77,7 +78,11 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   const int threads = static_cast<int>(state.range(0));
   // The paper suite's batch is 16 (bench/paper.yaml), the smoke suite's 8.
   const int batch = static_cast<int>(state.range(1));
-  const int trials = 2 * batch * threads;  // two batches per worker: refills and tails included
+  // Twelve batches per worker: refills and the tail of the last batch included, as in a real run,
+  // but not as a large share of it. The tail is where one worker waits for the other to finish its
+  // last batch; in a 27,000-trial run it is nothing, in a run of two batches per worker it was up to
+  // 10 % of the workers' time (this machine's two vCPUs do not always run at the same speed).
+  const int trials = 12 * batch * threads;
   const Suite suite = benchSuite(terrain, trials, batch, pd);
   EpisodeSettings settings;
   settings.world.profile_physics = true;
@@ -113,6 +118,9 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   state.counters["harness_overhead_pct"] = 100.0 * (1.0 - bullet / (wall * threads));
   // The same without the actuator network (which a bare-Bullet loop of this robot would need too).
   state.counters["overhead_excl_actuator_pct"] = 100.0 * (1.0 - (bullet + actuator) / (wall * threads));
+  // The same over the time the workers were on a CPU (process CPU time): without the time a worker
+  // waited for the other at the end, or was descheduled. What is left is the harness's own cost.
+  state.counters["busy_overhead_pct"] = 100.0 * (1.0 - bullet / cpu);
   // Is the measurement trustworthy? The workers' CPU time over their wall time: well below 100 %
   // means other processes took cores from them (or threads idled), which inflates the overhead and
   // spoils the thread scaling. The 1-minute load average at the start says the same from outside
@@ -130,8 +138,8 @@ void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
 
 }  // namespace
 
-BENCHMARK(BM_RunnerFlat)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerFlatPd)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStairs)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_RunnerStones)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunnerFlat)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_RunnerFlatPd)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_RunnerStairs)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_RunnerStones)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
