@@ -38,12 +38,22 @@ struct Slot {
   std::size_t position = 0;
 };
 
-bool refill(Shared& sh, PolicyQueue& q, Slot& slot) {
-  const std::size_t i = q.next.fetch_add(1);
-  if (i >= q.positions.size()) {
-    slot.env.reset();
-    return false;
-  }
+/// Takes the queue's next trial into `slot` unless the queue is empty or, near its end, this worker
+/// already holds its share of what is left: a worker that holds `live` trials takes another only
+/// while live < ceil((untaken + live) / workers). Otherwise the first worker to finish a batch takes
+/// the whole last batch and the others wait for it, one batch's duration (about 8 % of a 2-thread
+/// run of 24 batches of equal trials); with shares, the last trials run as smaller batches on every
+/// worker. Results do not depend on it (every trial is its own, whatever batch it runs in).
+bool refill(Shared& sh, PolicyQueue& q, Slot& slot, int live) {
+  slot.env.reset();
+  const std::size_t n = q.positions.size();
+  const int workers = std::max(1, sh.options->threads);
+  std::size_t i = q.next.load();
+  do {
+    if (i >= n) return false;
+    const std::size_t share = (n - i + static_cast<std::size_t>(live) + workers - 1) / workers;
+    if (static_cast<std::size_t>(live) >= share) return false;
+  } while (!q.next.compare_exchange_weak(i, i + 1));
   slot.position = q.positions[i];
   slot.env = sh.factory->makeEnvironment((*sh.trials)[slot.position]);
   return true;
@@ -53,7 +63,7 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
   std::vector<Slot> slots(static_cast<std::size_t>(batch));
   std::vector<int> fresh;
   for (int s = 0; s < batch; ++s) {
-    if (!refill(sh, q, slots[s])) break;
+    if (!refill(sh, q, slots[s], s)) break;
     fresh.push_back(s);
   }
   if (fresh.empty()) return;
@@ -102,8 +112,19 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
           sh.results[slot.position] = res;
           if (sh.options->on_result) sh.options->on_result(res);
         }
-        if (refill(sh, q, slot)) fresh.push_back(s);
+        slot.env.reset();
       }
+    }
+    // Ended slots take new trials, in row order; near the queue's end so do slots left empty before
+    // (the share allowed then may have grown since another worker left the queue's end to us).
+    int held = 0;
+    for (int s = 0; s < rows; ++s)
+      if (slots[s].env) ++held;
+    for (int s = 0; s < rows && held < rows; ++s) {
+      if (slots[s].env) continue;
+      if (!refill(sh, q, slots[s], held)) break;
+      fresh.push_back(s);
+      ++held;
     }
   }
 }
