@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -60,17 +61,26 @@ struct Inputs {
   }
 };
 
-void actuatorCalls(benchmark::State& state, std::unique_ptr<sim::Actuator> a) {
+/// Items are compute() calls; each iteration calls every actuator of `as` once, in turn (one: a
+/// single World; several: a runner thread's batch of Worlds, each with its own clone).
+void actuatorCalls(benchmark::State& state, std::vector<std::unique_ptr<sim::Actuator>> as) {
   static const Inputs in;
   VecX tau(kJoints);
   int k = 0;
   for (auto _ : state) {
-    a->compute(in.q_des[k], in.q[k], in.qd[k], tau);
-    benchmark::DoNotOptimize(tau.data());
-    benchmark::ClobberMemory();
+    for (auto& a : as) {
+      a->compute(in.q_des[k], in.q[k], in.qd[k], tau);
+      benchmark::DoNotOptimize(tau.data());
+      benchmark::ClobberMemory();
+    }
     k = (k + 1) % kTable;
   }
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(as.size()));
+}
+void actuatorCalls(benchmark::State& state, std::unique_ptr<sim::Actuator> a) {
+  std::vector<std::unique_ptr<sim::Actuator>> one;
+  one.push_back(std::move(a));
+  actuatorCalls(state, std::move(one));
 }
 
 void BM_ActuatorPd(benchmark::State& s) { actuatorCalls(s, sim::makeActuator(config("pd"), kJoints)); }
@@ -98,25 +108,13 @@ void BM_ActuatorLstmSse2(benchmark::State& s) {
   actuatorCalls(s, std::move(a));
 }
 
-// What a runner thread does: a batch of 16 Worlds, each with its own clone, stepped in turn. Items
-// are actuator calls, as above.
+// What a runner thread does: a batch of 16 Worlds, each with its own clone, stepped in turn.
 void BM_ActuatorLstm16Clones(benchmark::State& state) {
-  static const Inputs in;
   const auto proto = sim::makeActuator(config("lstm"), kJoints);
+  state.SetLabel(dynamic_cast<sim::LstmActuator&>(*proto).kernelName());
   std::vector<std::unique_ptr<sim::Actuator>> clones;
   for (int i = 0; i < 16; ++i) clones.push_back(proto->clone());
-  VecX tau(kJoints);
-  int k = 0;
-  for (auto _ : state) {
-    for (auto& a : clones) {
-      a->compute(in.q_des[k], in.q[k], in.qd[k], tau);
-      benchmark::DoNotOptimize(tau.data());
-      benchmark::ClobberMemory();
-    }
-    k = (k + 1) % kTable;
-  }
-  state.SetLabel(dynamic_cast<sim::LstmActuator&>(*proto).kernelName());
-  state.SetItemsProcessed(state.iterations() * 16);
+  actuatorCalls(state, std::move(clones));
 }
 
 }  // namespace

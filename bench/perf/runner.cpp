@@ -28,20 +28,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// CPU seconds (user + system) of the whole process so far.
-double processCpuSeconds() {
+/// The whole process so far: CPU seconds (user + system), and minor page faults (memory the
+/// allocator gave back to the kernel and took again: Worlds are built and torn down per trial).
+struct Usage {
+  double cpu_seconds;
+  long minor_faults;
+};
+Usage processUsage() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-/// Minor page faults of the whole process so far: memory the allocator gave back to the kernel and
-/// took again (per trial, Worlds are built and torn down).
-long processMinorFaults() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_minflt;
+  return {static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec),
+          u.ru_minflt};
 }
 
 /// The shipped IsaacLab flat policy file, or the same with a PD actuator (Kp 80, Kd 2: it walks too,
@@ -90,21 +88,19 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   SuiteEnvironmentFactory factory(suite, settings);
   double wall = 0.0, cpu = 0.0;
   long faults = 0;
-  long long runs = 0;
   double load = -1.0;
   getloadavg(&load, 1);
   for (auto _ : state) {
     RunnerOptions o;
     o.threads = threads;
     o.batch_size = suite.batch_size;
-    const double c0 = processCpuSeconds();
-    const long f0 = processMinorFaults();
+    const Usage u0 = processUsage();
     const auto t0 = std::chrono::steady_clock::now();
     runTrials(enumerateTrials(suite), factory, o);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    cpu += processCpuSeconds() - c0;
-    faults += processMinorFaults() - f0;
-    ++runs;
+    const Usage u1 = processUsage();
+    cpu += u1.cpu_seconds - u0.cpu_seconds;
+    faults += u1.minor_faults - u0.minor_faults;
   }
   const auto t = factory.totals();
   const long long steps = t.physics_steps;
@@ -128,7 +124,7 @@ void runnerBench(benchmark::State& state, const std::string& terrain, bool pd = 
   state.counters["cpu_per_thread_pct"] = 100.0 * cpu / (wall * threads);
   state.counters["loadavg_1min"] = load;
   state.counters["batch"] = batch;
-  state.counters["page_faults_per_trial"] = static_cast<double>(faults) / static_cast<double>(runs * trials);
+  state.counters["page_faults_per_trial"] = static_cast<double>(faults) / static_cast<double>(state.iterations() * trials);
 }
 
 void BM_RunnerFlat(benchmark::State& s) { runnerBench(s, "flat"); }

@@ -38,14 +38,13 @@ struct Slot {
   std::size_t position = 0;
 };
 
-/// Takes the queue's next trial into `slot` unless the queue is empty or, near its end, this worker
+/// Takes the queue's next trial into the empty `slot` unless the queue is empty or, near its end, this worker
 /// already holds its share of what is left: a worker that holds `live` trials takes another only
 /// while live < ceil((untaken + live) / workers). Otherwise the first worker to finish a batch takes
 /// the whole last batch and the others wait for it, one batch's duration (about 8 % of a 2-thread
 /// run of 24 batches of equal trials); with shares, the last trials run as smaller batches on every
 /// worker. Results do not depend on it (every trial is its own, whatever batch it runs in).
 bool refill(Shared& sh, PolicyQueue& q, Slot& slot, int live) {
-  slot.env.reset();
   const std::size_t n = q.positions.size();
   const int workers = std::max(1, sh.options->threads);
   std::size_t i = q.next.load();

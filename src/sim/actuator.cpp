@@ -18,9 +18,9 @@
 // GCC on x86: AVX2 and AVX-512F kernels beside the SSE2 one, chosen by the CPU at run time (#pragma
 // GCC target, not a build flag: the binary runs on any x86-64 CPU).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__SSE__)
-#define GECCO_LSTM_HAVE_AVX2 1
+#define GECCO_LSTM_HAVE_X86_KERNELS 1
 #else
-#define GECCO_LSTM_HAVE_AVX2 0
+#define GECCO_LSTM_HAVE_X86_KERNELS 0
 #endif
 
 #include "gecco/core/error.hpp"
@@ -229,7 +229,7 @@ struct KernelArgs {
 #undef GECCO_LSTM_NS
 #undef GECCO_LSTM_WIDTH
 
-#if GECCO_LSTM_HAVE_AVX2
+#if GECCO_LSTM_HAVE_X86_KERNELS
 #pragma GCC push_options
 #pragma GCC target("avx2")
 #define GECCO_LSTM_NS avx2
@@ -255,7 +255,7 @@ struct KernelArgs {
 
 /// Floats per vector of the widest kernel the CPU runs that `kernel` allows.
 int kernelWidth(LstmActuator::Kernel kernel) {
-#if GECCO_LSTM_HAVE_AVX2
+#if GECCO_LSTM_HAVE_X86_KERNELS
   static const bool avx2 = __builtin_cpu_supports("avx2");
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (kernel == LstmActuator::Kernel::Fastest && avx512) return 16;
@@ -327,7 +327,7 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
   const NetworkF& net = *net_f_;
   const KernelArgs<LayerF> args{net.layers.data(), static_cast<int>(net.layers.size()), w_.hidden, lanes_,
                                 net.head_w.data(), xh_.data(), c_.data(), gates_.data(), out_.data()};
-#if GECCO_LSTM_HAVE_AVX2
+#if GECCO_LSTM_HAVE_X86_KERNELS
   if (width_ == 16) {
     avx512::run(args);
   } else if (width_ == 8) {

@@ -1,10 +1,10 @@
 // The LSTM actuator's float32 kernel, included by actuator.cpp once per vector width: GECCO_LSTM_NS
 // names the namespace, GECCO_LSTM_WIDTH is the floats per vector (4: SSE2, which every x86-64 CPU
 // has, or GCC's generic vectors elsewhere; 8: AVX2 and 16: AVX-512F, compiled under #pragma GCC
-// target and chosen at run time). No FMA in any (targets avx2 and avx512f do not enable it; the
-// default build has none): every lane does exactly the float operations, in the same order, a
-// scalar loop would, so every width gives the same bits (tests/sim checks it on every machine it
-// runs on).
+// target and chosen at run time). No FMA in any (target avx2 does not enable it, the AVX-512F one is
+// compiled with contraction off, the default build has none): every lane does exactly the float
+// operations, in the same order, a scalar loop would, so every width gives the same bits (tests/sim
+// checks it on every machine it runs on).
 //
 // Written with explicit vectors rather than left to the auto-vectoriser, which gives up on the
 // clamps. Layout (structure of arrays): every buffer is row-major, one row per network quantity,
