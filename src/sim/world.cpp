@@ -176,6 +176,9 @@ struct World::Impl {
   // recomputes them at the start of every stepSimulation, in solveExternalForces, before any use),
   // so they are brought up to date there: once per policy step instead of once per physics step.
   bool link_transforms_stale = false;
+  // A termination body touched the terrain in some physics step since the last readState: a
+  // contact that lasts less than a policy step's decimation is still a termination.
+  bool terminating_contact_latched = false;
 
   void destroyScene() {
     if (world) {
@@ -475,6 +478,7 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   mb.forwardKinematics(I.scratch_q, I.scratch_v);
   mb.updateCollisionObjectWorldTransforms(I.scratch_q, I.scratch_v);
   I.link_transforms_stale = false;
+  I.terminating_contact_latched = false;
 
   // Colliders.
   for (int l = -1; l < nlinks; ++l) {
@@ -561,6 +565,7 @@ void World::step() {
     I.world->stepSimulation(options_.dt, 0, options_.dt);
   }
   I.link_transforms_stale = true;
+  if (!I.terminating_contact_latched && terminationContactNow()) I.terminating_contact_latched = true;
   time_ += options_.dt;
 }
 
@@ -655,9 +660,34 @@ void World::readState(robot::RobotState& out) const {
     }
   }
   for (auto& fs : out.feet) fs.contact = fs.normal_force > robot_.config.foot_contact_threshold;
-  out.terminating_contact = false;
+  out.terminating_contact = I.terminating_contact_latched;
+  impl_->terminating_contact_latched = false;
   for (int b : I.termination_bodies)
     if (out.body_contact_force[b] > robot_.config.foot_contact_threshold) out.terminating_contact = true;
+}
+
+bool World::terminationContactNow() const {
+  const auto& I = *impl_;
+  const double threshold = robot_.config.foot_contact_threshold;
+  const int nm = I.dispatcher->getNumManifolds();
+  for (int t : I.termination_bodies) {
+    double force = 0.0;
+    for (int m = 0; m < nm; ++m) {
+      const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
+      const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
+      const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
+      const btMultiBodyLinkCollider* robot_col = nullptr;
+      if (c0 && c0->m_multiBody == I.mb.get() && man->getBody1()->getUserIndex() == kTerrainTag) robot_col = c0;
+      else if (c1 && c1->m_multiBody == I.mb.get() && man->getBody0()->getUserIndex() == kTerrainTag) robot_col = c1;
+      if (!robot_col || robot_col->m_link + 1 != t) continue;
+      for (int k = 0; k < man->getNumContacts(); ++k) {
+        const btManifoldPoint& pt = man->getContactPoint(k);
+        if (pt.m_appliedImpulse > 0) force += pt.m_appliedImpulse / options_.dt;
+      }
+    }
+    if (force > threshold) return true;
+  }
+  return false;
 }
 
 int World::numSelfContacts() const {

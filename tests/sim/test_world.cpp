@@ -211,6 +211,42 @@ TEST(WorldContacts, ABaseOnTheGroundIsATerminatingContact) {
   EXPECT_GT(w.state().body_contact_force[0], 1.0);
 }
 
+// IsaacLab's base-contact termination looks at every physics step of a policy step (the sensor's
+// history), not only the last one: a base that strikes the ground and bounces off between two
+// readings still ends the trial.
+TEST(WorldContacts, ABaseContactBetweenTwoReadingsIsStillReported) {
+  WorldOptions o;
+  o.restitution = 1.0;
+  auto drop = [&](World& w) {
+    w.addTerrain(flatGround());
+    // Upside down, the base's back 1 cm above the ground and falling at 2 m/s: it strikes the
+    // ground in the first step and bounces.
+    w.reset(Vec3(0, 0, 0.10), quatFromRpy(M_PI, 0, 0), anymal().config.default_joint_pos, VecX(),
+            Vec3(0, 0, -2.0));
+  };
+  // Read after every step: when is the base on the ground?
+  World probe(anymal(), o);
+  drop(probe);
+  std::vector<bool> touching;
+  for (int k = 0; k < 8; ++k) {
+    probe.step();
+    touching.push_back(probe.state().body_contact_force[0] > 1.0);
+  }
+  ASSERT_TRUE(touching[0]);
+  int first_free = 1;
+  while (first_free < 8 && touching[first_free]) ++first_free;
+  ASSERT_LT(first_free, 8) << "the base did not bounce off";
+  // Read only after it has left the ground again: the contact is still a termination, and only once.
+  World w(anymal(), o);
+  drop(w);
+  for (int k = 0; k <= first_free; ++k) w.step();
+  const robot::RobotState s = w.state();
+  EXPECT_EQ(s.body_contact_force[0], 0.0);
+  EXPECT_TRUE(s.terminating_contact);
+  w.step();
+  EXPECT_FALSE(w.state().terminating_contact);
+}
+
 TEST(WorldContacts, FeetInTheAirHaveNoContact) {
   World w(anymal());
   w.addTerrain(flatGround());

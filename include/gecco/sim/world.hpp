@@ -118,7 +118,9 @@ class World {
   /// torques -> btMultiBodyDynamicsWorld::stepSimulation(dt).
   void step();
 
-  /// Reads every field of RobotState. Contact forces are those of the last physics step.
+  /// Reads every field of RobotState. Contact forces are those of the last physics step;
+  /// terminating_contact also counts a termination body that touched the terrain in any physics
+  /// step since the previous readState (a bounce shorter than a policy step still ends a trial).
   void readState(robot::RobotState& out) const;
   robot::RobotState state() const {
     robot::RobotState s;
@@ -145,6 +147,8 @@ class World {
   int numTerrainContactPoints() const;
 
  private:
+  /// Whether a termination body presses on the terrain in the manifolds of the last step.
+  bool terminationContactNow() const;
   struct Impl;
   robot::Robot robot_;
   WorldOptions options_;
