@@ -33,3 +33,7 @@ params:
   shift_gain: 12.0
   max_shift_speed: 0.5
   capture_tolerance: 0.006
+  target_filter: 0.5
+  slip_guard: 0.4
+  reach_down: 0.005
+  reach_delay: 1

@@ -126,6 +126,31 @@ void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Ve
   }
 }
 
+void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<bool>& held,
+                     double mu, double stiffness, VecX* q_des) {
+  // 5 cm of damping: below a singular value of J (a nearly straight leg) the force along the leg
+  // is not resolved from the torques; the cone test then sees the sideways part only.
+  constexpr double kDamping = 0.05;
+  const Mat3 R_HB = horizontalFromBase(g_B);
+  for (int i = 0; i < kin.numLegs(); ++i) {
+    if (!held[i]) continue;
+    const Vec3 q_meas = kin.legJoints(i, q);
+    const Mat3 J = kin.footJacobian(i, q_meas);
+    const Vec3 gravity = kin.legGravityTorque(i, q_meas, g_B);
+    // Torques from the PD minus what the leg's own weight takes: what the ground pushes against.
+    const Vec3 tau = stiffness * (kin.legJoints(i, *q_des) - q_meas) + gravity;
+    const Mat3 JJt = J * J.transpose() + kDamping * kDamping * Mat3::Identity();
+    const Vec3 f = R_HB * (-JJt.ldlt().solve(J * tau));  // ground on foot, H frame
+    Vec3 g = f;
+    g.z() = std::max(g.z(), 0.0);
+    const double side = g.head<2>().norm(), cap = mu * g.z();
+    if (side > cap) g.head<2>() *= cap / side;
+    if ((g - f).squaredNorm() < 1e-12) continue;
+    const Vec3 tau_new = tau - J.transpose() * (R_HB.transpose() * (g - f));
+    kin.setLegJoints(i, q_meas + (tau_new - gravity) / stiffness, q_des);
+  }
+}
+
 VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
                   const std::vector<bool>& stance, double ff_stiffness) {
   const int n = kin.numLegs();

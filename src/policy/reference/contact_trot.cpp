@@ -20,7 +20,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "min_stand_time", "land_speed", "max_land_depth", "velocity_gain", "velocity_integral",
                   "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
-                  "capture_tolerance", "shift_timeout", "aim_gain", "max_aim"});
+                  "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
+                  "reach_down", "reach_delay"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -53,6 +54,10 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.shift_timeout = node.getDouble("shift_timeout", d.shift_timeout, 0.0, 10.0);
   d.aim_gain = node.getDouble("aim_gain", d.aim_gain, 0.0, 1.0);
   d.max_aim = node.getDouble("max_aim", d.max_aim, 0.0, 0.3);
+  d.target_filter = node.getDouble("target_filter", d.target_filter, 0.0, 5.0);
+  d.slip_guard = node.getDouble("slip_guard", d.slip_guard, 0.0, 2.0);
+  d.reach_down = node.getDouble("reach_down", d.reach_down, 0.0, 0.1);
+  d.reach_delay = static_cast<int>(node.getInt("reach_delay", d.reach_delay, 1, 100));
   return d;
 }
 
@@ -68,6 +73,8 @@ void ContactTrotController::reset() {
   stand_time_ = 0.0;
   integral_.setZero();
   v_filt_.setZero();
+  z_base_ = ground_filt_ = pitch_filt_ = 0.0;
+  filt_init_ = false;
 }
 
 VecX ContactTrotController::step(const ContactTrotInput& in) {
@@ -105,6 +112,20 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch, p_.max_pitch);
   }
   if (settling) v_des.setZero(), w_des = 0.0;
+  // The targets' mean height and slope jump when a target moves onto a riser or a slope: filtered
+  // in a frame that does not move with the base (its dead-reckoned height), the body rises and
+  // pitches smoothly instead of being kicked by the stance drive's full correction.
+  double ground = centre.z();
+  if (p_.target_filter > 0) {
+    z_base_ += (R_HB * in.v_B).z() * p_.dt;
+    const double ground_w = z_base_ + centre.z();
+    if (!filt_init_) ground_filt_ = ground_w, pitch_filt_ = pitch, filt_init_ = true;
+    const double a = std::min(1.0, p_.dt / p_.target_filter);
+    ground_filt_ += a * (ground_w - ground_filt_);
+    pitch_filt_ += a * (pitch - pitch_filt_);
+    ground = ground_filt_ - z_base_;
+    pitch = pitch_filt_;
+  }
   // The targets' centre jumps half a step at every stage: filtered, the body walks at the plan's
   // mean pace instead of lurching at each stage (a lurch on a diagonal support tips it about the diagonal).
   const double alpha = p_.speed_filter > 0 ? std::min(1.0, p_.dt / p_.speed_filter) : 1.0;
@@ -240,11 +261,25 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     w_ref = w_des + p_.velocity_gain * e_w + integral_.z();
   }
   StanceDrive drive{p_.base_height, p_.drive_time, p_.pose_gain, p_.max_translation, p_.max_rotation};
-  stanceCommands(drive, R_HB, pB, v_ref, w_ref, centre.z(), pitch, stance, &cmd);
+  stanceCommands(drive, R_HB, pB, v_ref, w_ref, ground, pitch, stance, &cmd);
   if (settling)
     for (int i = 0; i < n; ++i)
       if (stance[i]) cmd[i] = nominal_B_[i];
-  return jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
+  // A stance foot that has lost the ground (the body rolled away from it, or it slid off an edge)
+  // feels for it straight down from where it is; the stance drive would fold it up while levelling
+  // the body, and the body then tips towards it. One step without contact is a flicker of a lightly
+  // loaded foot, so it waits reach_delay steps.
+  for (int i = 0; i < n; ++i) legs_[i].air = (stance[i] && !in.contact[i]) ? legs_[i].air + 1 : 0;
+  if (p_.reach_down > 0 && !settling)
+    for (int i = 0; i < n; ++i)
+      if (stance[i] && legs_[i].air >= p_.reach_delay) cmd[i] = R_HB.transpose() * (p[i] - Vec3(0, 0, p_.reach_down));
+  VecX q_des = jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
+  if (p_.slip_guard > 0 && !settling && p_.feedforward_stiffness > 0) {
+    std::vector<bool> held(n);
+    for (int i = 0; i < n; ++i) held[i] = stance[i] && in.contact[i];
+    limitToFriction(*kin_, in.q, in.g_B, held, p_.slip_guard, p_.feedforward_stiffness, &q_des);
+  }
+  return q_des;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -61,6 +61,15 @@ void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Ve
                     double w_ref, double ground, double pitch, const std::vector<bool>& stance,
                     std::vector<Vec3>* cmd);
 
+/// Changes the targets `q_des` of the legs marked `held` so that the force each of those feet asks
+/// of the ground stays inside a friction cone of coefficient `mu` and does not pull. The force is
+/// what a PD of stiffness `stiffness` exerts at the start of the step, tau = stiffness (q_des - q),
+/// with the leg's own weight carried (tau = -J^T f - gravity torque); near a straight leg the
+/// force is taken by damped least squares. Without it a lightly loaded foot that the stance drive
+/// pushes sideways slides, and on a stone or a tread it slides off the edge.
+void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<bool>& held,
+                     double mu, double stiffness, VecX* q_des);
+
 /// Joint targets (policy order) for foot commands `cmd` (base frame): analytic IK, plus the
 /// feedforward a PD of stiffness `ff_stiffness` needs (legs' own gravity and each stance foot's
 /// share of the weight, J^T f / kp; 0 disables), clamped to the joint limits.

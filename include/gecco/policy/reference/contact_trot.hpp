@@ -13,7 +13,12 @@
 //    reachable foothold under the hip, and the foot steps again from there;
 //  * between swings all four feet stand (double support) until the tracker's stage has been held
 //    and the next stage's targets appear, so the plan's "all four feet satisfied together for the
-//    stage's duration" is met; the stance feet carry the body with velocity-ref's stance drive.
+//    stage's duration" is met; the stance feet carry the body with velocity-ref's stance drive;
+//  * the stance legs: the height and pitch targets are low-passed (a riser or the first target on
+//    a slope moves them by a step at once), each foot's push is held inside a friction cone (a
+//    lightly loaded foot pushed sideways by the others slid off stones and treads), and a stance
+//    foot that has lost the ground reaches down for it instead of folding up while the drive
+//    levels the body (which then tipped towards it: most slope_down falls).
 // It reads only what GeCCo's actor observes (the 77 values of gecco_actor_77.yaml).
 #include <memory>
 #include <vector>
@@ -70,6 +75,10 @@ struct ContactTrotParams {
   double aim_gain = 0.3;           ///< share of each fore-aft landing miss added to the leg's aim offset
   double max_aim = 0.06;           ///< m
   double speed_filter = 0.6;       ///< s: time constant of the low-pass on the desired body velocity
+  double target_filter = 0.5;      ///< s: low-pass on the body's height and pitch targets (0: off; without it a riser or a slope's first target kicks the body)
+  double slip_guard = 0.4;         ///< friction coefficient the stance feet's implied forces are held to (0: off)
+  double reach_down = 0.005;       ///< m per step a stance foot without contact is sent down (0: off)
+  int reach_delay = 1;             ///< policy steps without contact before it is (2: slope_down 67 % instead of 84 % at 3 x 40)
 };
 
 ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams def = {});
@@ -89,6 +98,7 @@ class ContactTrotController {
     Vec3 d0 = Vec3::Zero();
     double apex = 0.08;
     double depth = 0.0;
+    int air = 0;       ///< consecutive policy steps in stance without contact
     double aim = 0.0;  ///< learnt fore-aft offset of the swing goal (the leg's systematic landing miss), m
   };
   const QuadrupedKinematics* kin_;
@@ -99,6 +109,10 @@ class ContactTrotController {
   double stand_time_ = 0.0;
   Vec3 integral_ = Vec3::Zero();
   Vec2 v_filt_ = Vec2::Zero();
+  double z_base_ = 0.0;       ///< base height by dead reckoning of the vertical velocity (only differences are used)
+  double ground_filt_ = 0.0;  ///< filtered mean target height, same reference as z_base_
+  double pitch_filt_ = 0.0;
+  bool filt_init_ = false;
 };
 
 std::unique_ptr<Policy> makeContactTrotPolicy(const PolicySpec& spec, const robot::RobotConfig& robot);

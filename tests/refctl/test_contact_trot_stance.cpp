@@ -1,0 +1,153 @@
+// contact-ref's stance legs (kind contact_trot): the friction limit on each stance foot's force,
+// the low-pass on the body's height target and the reach for lost ground. The controller is fed
+// hand-made observations of a robot standing in the default pose; what it asks of the legs is read
+// back from its joint targets by forward kinematics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "episode.hpp"
+#include "gecco/core/types.hpp"
+#include "gecco/policy/reference/common.hpp"
+#include "gecco/policy/reference/contact_trot.hpp"
+#include "gecco/policy/reference/leg_kinematics.hpp"
+
+using namespace gecco;
+using namespace gecco::policy::reference;
+using namespace refctl_test;
+
+namespace {
+
+const QuadrupedKinematics& kin() {
+  static const QuadrupedKinematics k(anymal());
+  return k;
+}
+
+// Foot point by forward kinematics; its Jacobian by central differences (not footJacobian).
+Mat3 numericJacobian(int leg, const Vec3& q) {
+  Mat3 J;
+  for (int j = 0; j < 3; ++j) {
+    Vec3 a = q, b = q;
+    a[j] += 1e-6;
+    b[j] -= 1e-6;
+    J.col(j) = (kin().footPosition(leg, a) - kin().footPosition(leg, b)) / 2e-6;
+  }
+  return J;
+}
+
+// The ground's force on the foot that a PD of stiffness kp pushing from q to q_des implies, with
+// the leg's weight carried: kp (q_des - q) + gravity torque = -J^T f, solved exactly.
+Vec3 impliedForce(int leg, const VecX& q, const VecX& q_des, double kp) {
+  const Vec3 qm = kin().legJoints(leg, q);
+  const Vec3 tau = kp * (kin().legJoints(leg, q_des) - qm) + kin().legGravityTorque(leg, qm, Vec3(0, 0, -1));
+  return -numericJacobian(leg, qm).transpose().inverse() * tau;
+}
+
+// The target for which a PD of stiffness kp at q makes the ground push the foot with f (the
+// inverse of impliedForce, through the same numeric Jacobian).
+VecX targetForForce(const VecX& q, int leg, const Vec3& f, double kp, VecX q_des) {
+  const Vec3 qm = kin().legJoints(leg, q);
+  const Vec3 tau = -numericJacobian(leg, qm).transpose() * f - kin().legGravityTorque(leg, qm, Vec3(0, 0, -1));
+  kin().setLegJoints(leg, qm + tau / kp, &q_des);
+  return q_des;
+}
+
+ContactTrotInput standing() {
+  ContactTrotInput in;
+  const int n = kin().numLegs();
+  in.q = kin().defaultJointPos();
+  in.qd = VecX::Zero(in.q.size());
+  in.contact.assign(n, true);
+  in.satisfied.assign(n, true);
+  in.error_B.assign(n, Vec3::Zero());
+  for (int i = 0; i < n; ++i) in.foot_B.push_back(kin().footPosition(i, kin().legJoints(i, in.q)));
+  return in;
+}
+
+Vec3 commandedFoot(const VecX& q_des, int leg) { return kin().footPosition(leg, kin().legJoints(leg, q_des)); }
+
+}  // namespace
+
+TEST(ContactTrotStance, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) {
+  const double kp = 150.0, mu = 0.4;
+  const VecX q = kin().defaultJointPos();
+  VecX q_des = q;
+  // Leg 0 pushes down and hard backwards (far outside the cone), leg 1 pushes down with a little
+  // sideways force (inside it), leg 2 pulls the ground, leg 3 is outside the cone but not held.
+  q_des = targetForForce(q, 0, Vec3(-120, 0, 100), kp, q_des);
+  q_des = targetForForce(q, 1, Vec3(10, 5, 150), kp, q_des);
+  q_des = targetForForce(q, 2, Vec3(0, 0, -60), kp, q_des);
+  q_des = targetForForce(q, 3, Vec3(-120, 0, 100), kp, q_des);
+  const Vec3 f0 = impliedForce(0, q, q_des, kp);
+  ASSERT_NEAR((f0 - Vec3(-120, 0, 100)).norm(), 0.0, 1e-6);  // the two helpers are inverses
+
+  VecX limited = q_des;
+  limitToFriction(kin(), q, Vec3(0, 0, -1), {true, true, true, false}, mu, kp, &limited);
+
+  // Leg 0 ends on the cone (the damped solve inside makes it a few percent off the exact one),
+  // with its vertical push kept.
+  const Vec3 g0 = impliedForce(0, q, limited, kp);
+  EXPECT_NEAR(g0.head<2>().norm() / g0.z(), mu, 0.05 * mu);
+  EXPECT_NEAR(g0.z(), f0.z(), 0.1 * std::abs(f0.z()));
+  // Leg 1 inside the cone and leg 3 (not held) are left exactly as they were.
+  EXPECT_EQ(kin().legJoints(1, limited), kin().legJoints(1, q_des));
+  EXPECT_EQ(kin().legJoints(3, limited), kin().legJoints(3, q_des));
+  // Leg 2 no longer pulls: what is left of the 60 N is the damped solve's error along the leg
+  // (its smallest singular value, ~0.12 m/rad, against the 0.05 m damping).
+  EXPECT_LT(impliedForce(2, q, limited, kp).norm(), 0.15 * 60.0);
+}
+
+TEST(ContactTrotStance, ARiserRaisesTheBodyTargetGraduallyAndThenFully) {
+  // All four targets 4 cm up at once (a step smaller than the stance drive's per-step cap,
+  // max_translation): without the filter the whole correction goes into the first step.
+  auto run = [](double filter) {
+    ContactTrotParams p;
+    p.target_filter = filter;
+    p.slip_guard = 0.0;
+    p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
+    ContactTrotController c(kin(), p);
+    ContactTrotInput in = standing();
+    const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
+    VecX before;
+    for (int k = 0; k < settle + 5; ++k) before = c.step(in);
+    for (auto& e : in.error_B) e = Vec3(0, 0, 0.04);
+    std::vector<double> drop;  // how far the stance feet are sent down relative to the body, per step
+    for (int k = 0; k < 150; ++k) drop.push_back(commandedFoot(before, 0).z() - commandedFoot(c.step(in), 0).z());
+    return drop;
+  };
+  const auto filtered = run(0.5), raw = run(0.0);
+  EXPECT_NEAR(raw[0], 1.5 * 0.04, 1e-6);  // kicked: pose_gain x the whole rise
+  EXPECT_LT(filtered[0], 0.3 * raw[0]);  // eased
+  EXPECT_GT(filtered[0], 0.0);
+  // The filtered target reaches the same height: after 3 s (six time constants) the command is
+  // the unfiltered one.
+  EXPECT_NEAR(filtered.back(), raw.back(), 1e-3);
+}
+
+TEST(ContactTrotStance, AStanceFootThatLostTheGroundReachesDownAfterTheDelay) {
+  ContactTrotParams p;
+  p.slip_guard = 0.0;  // only the reach differs between the two controllers below
+  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
+  p.reach_delay = 2;
+  p.reach_down = 0.01;
+  ContactTrotController lost(kin(), p), held(kin(), p);
+  ContactTrotInput in = standing();
+  const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
+  for (int k = 0; k < settle; ++k) lost.step(in), held.step(in);
+  ContactTrotInput off = in;
+  off.contact[0] = false;
+  for (int k = 1; k <= p.reach_delay + 1; ++k) {
+    const VecX a = lost.step(off), b = held.step(in);
+    const Vec3 d = commandedFoot(a, 0) - in.foot_B[0];
+    if (k < p.reach_delay) {
+      // a one-step flicker changes nothing
+      EXPECT_LT((commandedFoot(a, 0) - commandedFoot(b, 0)).norm(), 1e-9) << "step " << k;
+    } else {
+      // Straight down (the body is level here) by reach_down from where the foot is.
+      EXPECT_NEAR(d.z(), -p.reach_down, 1e-6) << "step " << k;
+      EXPECT_LT(d.head<2>().norm(), 1e-6) << "step " << k;
+    }
+    for (int i = 1; i < kin().numLegs(); ++i)
+      EXPECT_LT((commandedFoot(a, i) - commandedFoot(b, i)).norm(), 1e-9) << "leg " << i;
+  }
+}
