@@ -79,6 +79,18 @@ constexpr int kRobotGroup = btBroadphaseProxy::DefaultFilter;
 constexpr int kRobotMask = btBroadphaseProxy::AllFilter;
 constexpr int kTerrainTag = 1;  // btCollisionObject user index marking terrain
 
+// The robot's collider of a manifold between robot `mb` and the terrain (and whether it is the
+// manifold's body A), or null for any other pair.
+const btMultiBodyLinkCollider* robotAgainstTerrain(const btPersistentManifold* man, const btMultiBody* mb,
+                                                   bool* robot_is_a) {
+  const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
+  const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
+  *robot_is_a = c0 && c0->m_multiBody == mb && man->getBody1()->getUserIndex() == kTerrainTag;
+  if (*robot_is_a) return c0;
+  if (c1 && c1->m_multiBody == mb && man->getBody0()->getUserIndex() == kTerrainTag) return c1;
+  return nullptr;
+}
+
 // A moving body as Bullet needs it: its COM principal-axes frame C relative to the URDF body frame B.
 struct BodyInfo {
   Iso3 T_BC = Iso3::Identity();
@@ -631,18 +643,9 @@ void World::readState(robot::RobotState& out) const {
   const int nm = I.dispatcher->getNumManifolds();
   for (int m = 0; m < nm; ++m) {
     const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
-    const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
-    const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
-    const btMultiBodyLinkCollider* robot_col = nullptr;
     bool robot_is_a = false;
-    if (c0 && c0->m_multiBody == I.mb.get() && man->getBody1()->getUserIndex() == kTerrainTag) {
-      robot_col = c0;
-      robot_is_a = true;
-    } else if (c1 && c1->m_multiBody == I.mb.get() && man->getBody0()->getUserIndex() == kTerrainTag) {
-      robot_col = c1;
-    } else {
-      continue;
-    }
+    const btMultiBodyLinkCollider* robot_col = robotAgainstTerrain(man, I.mb.get(), &robot_is_a);
+    if (!robot_col) continue;
     const int b = robot_col->m_link + 1;
     for (int k = 0; k < man->getNumContacts(); ++k) {
       const btManifoldPoint& pt = man->getContactPoint(k);
@@ -674,11 +677,8 @@ bool World::terminationContactNow() const {
     double force = 0.0;
     for (int m = 0; m < nm; ++m) {
       const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
-      const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
-      const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
-      const btMultiBodyLinkCollider* robot_col = nullptr;
-      if (c0 && c0->m_multiBody == I.mb.get() && man->getBody1()->getUserIndex() == kTerrainTag) robot_col = c0;
-      else if (c1 && c1->m_multiBody == I.mb.get() && man->getBody0()->getUserIndex() == kTerrainTag) robot_col = c1;
+      bool robot_is_a = false;
+      const btMultiBodyLinkCollider* robot_col = robotAgainstTerrain(man, I.mb.get(), &robot_is_a);
       if (!robot_col || robot_col->m_link + 1 != t) continue;
       for (int k = 0; k < man->getNumContacts(); ++k) {
         const btManifoldPoint& pt = man->getContactPoint(k);
