@@ -79,14 +79,15 @@ constexpr int kRobotGroup = btBroadphaseProxy::DefaultFilter;
 constexpr int kRobotMask = btBroadphaseProxy::AllFilter;
 constexpr int kTerrainTag = 1;  // btCollisionObject user index marking terrain
 
-// The robot's collider of a manifold between robot `mb` and the terrain (and whether it is the
-// manifold's body A), or null for any other pair.
+// The robot's collider of a manifold between robot `mb` and the terrain (and, if asked, whether it
+// is the manifold's body A), or null for any other pair.
 const btMultiBodyLinkCollider* robotAgainstTerrain(const btPersistentManifold* man, const btMultiBody* mb,
-                                                   bool* robot_is_a) {
+                                                   bool* robot_is_a = nullptr) {
   const auto* c0 = btMultiBodyLinkCollider::upcast(man->getBody0());
   const auto* c1 = btMultiBodyLinkCollider::upcast(man->getBody1());
-  *robot_is_a = c0 && c0->m_multiBody == mb && man->getBody1()->getUserIndex() == kTerrainTag;
-  if (*robot_is_a) return c0;
+  const bool a = c0 && c0->m_multiBody == mb && man->getBody1()->getUserIndex() == kTerrainTag;
+  if (robot_is_a) *robot_is_a = a;
+  if (a) return c0;
   if (c1 && c1->m_multiBody == mb && man->getBody0()->getUserIndex() == kTerrainTag) return c1;
   return nullptr;
 }
@@ -677,8 +678,7 @@ bool World::terminationContactNow() const {
     double force = 0.0;
     for (int m = 0; m < nm; ++m) {
       const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
-      bool robot_is_a = false;
-      const btMultiBodyLinkCollider* robot_col = robotAgainstTerrain(man, I.mb.get(), &robot_is_a);
+      const btMultiBodyLinkCollider* robot_col = robotAgainstTerrain(man, I.mb.get());
       if (!robot_col || robot_col->m_link + 1 != t) continue;
       for (int k = 0; k < man->getNumContacts(); ++k) {
         const btManifoldPoint& pt = man->getContactPoint(k);

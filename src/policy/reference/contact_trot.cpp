@@ -115,9 +115,10 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   // The targets' mean height and slope jump when a target moves onto a riser or a slope: filtered
   // in a frame that does not move with the base (its dead-reckoned height), the body rises and
   // pitches smoothly instead of being kicked by the stance drive's full correction.
+  const Vec3 v_H = R_HB * in.v_B;
   double ground = centre.z();
   if (p_.target_filter > 0) {
-    z_base_ += (R_HB * in.v_B).z() * p_.dt;
+    z_base_ += v_H.z() * p_.dt;
     const double ground_w = z_base_ + centre.z();
     if (!filt_init_) ground_filt_ = ground_w, pitch_filt_ = pitch, filt_init_ = true;
     const double a = std::min(1.0, p_.dt / p_.target_filter);
@@ -132,7 +133,6 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   v_filt_ += alpha * (v_des - v_filt_);
   v_des = v_filt_;
 
-  const Vec3 v_H = R_HB * in.v_B;
   const Vec3 w_H = R_HB * in.w_B;
   const Vec2 v_plan = v_des;
 
@@ -269,10 +269,11 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   // feels for it straight down from where it is; the stance drive would fold it up while levelling
   // the body, and the body then tips towards it. One step without contact is a flicker of a lightly
   // loaded foot, so it waits reach_delay steps.
-  for (int i = 0; i < n; ++i) legs_[i].air = (stance[i] && !in.contact[i]) ? legs_[i].air + 1 : 0;
-  if (p_.reach_down > 0 && !settling)
-    for (int i = 0; i < n; ++i)
-      if (stance[i] && legs_[i].air >= p_.reach_delay) cmd[i] = R_HB.transpose() * (p[i] - Vec3(0, 0, p_.reach_down));
+  for (int i = 0; i < n; ++i) {
+    legs_[i].air = (stance[i] && !in.contact[i]) ? legs_[i].air + 1 : 0;
+    if (p_.reach_down > 0 && !settling && legs_[i].air >= p_.reach_delay)
+      cmd[i] = R_HB.transpose() * (p[i] - Vec3(0, 0, p_.reach_down));
+  }
   VecX q_des = jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
   if (p_.slip_guard > 0 && !settling && p_.feedforward_stiffness > 0) {
     std::vector<bool> held(n);
