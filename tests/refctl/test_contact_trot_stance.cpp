@@ -1,7 +1,7 @@
-// contact-ref's stance legs (kind contact_trot): the friction limit on each stance foot's force,
-// the low-pass on the body's height target and the reach for lost ground. The controller is fed
-// hand-made observations of a robot standing in the default pose; what it asks of the legs is read
-// back from its joint targets by forward kinematics.
+// contact-ref's legs (kind contact_trot): the friction limit on each stance foot's force, the
+// low-pass on the body's height target, the reach for lost ground, and the swing's reach cap. The
+// controller is fed hand-made observations of a robot standing in the default pose; what it asks
+// of the legs is read back from its joint targets by forward kinematics.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -150,4 +150,42 @@ TEST(ContactTrotStance, AStanceFootThatLostTheGroundReachesDownAfterTheDelay) {
     for (int i = 1; i < kin().numLegs(); ++i)
       EXPECT_LT((commandedFoot(a, i) - commandedFoot(b, i)).norm(), 1e-9) << "leg " << i;
   }
+}
+
+TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitchedBody) {
+  // The body pitched 0.5 rad nose down (as on slope_down) and LF's target 0.15 m behind where the
+  // default pose puts that foot in the gravity-aligned frame: well within max_reach of it, but
+  // 0.45 m from the body-frame place, which a cap measured there pulls 0.13 m forward.
+  ContactTrotParams p;
+  p.slip_guard = 0.0;
+  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
+  ContactTrotController c(kin(), p);
+  ContactTrotInput in = standing();
+  const double pitch = 0.5;
+  const Mat3 R_WB = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+  in.g_B = R_WB.transpose() * Vec3(0, 0, -1);
+  const Mat3 R_HB = horizontalFromBase(in.g_B);
+  ASSERT_LT((R_HB - R_WB).norm(), 1e-9);  // no yaw: the gravity-aligned frame is the world's
+  const int leg = 0;
+  ASSERT_TRUE(kin().isFront(leg) && kin().isLeft(leg));
+  const Vec3 nominal_H = R_HB * in.foot_B[leg];
+  const Vec3 target_H = nominal_H - Vec3(0.15, 0, 0);
+  ASSERT_GT((target_H.head<2>() - in.foot_B[leg].head<2>()).norm(), p.max_reach + 0.1);
+  in.error_B[leg] = R_HB.transpose() * target_H - in.foot_B[leg];
+  in.satisfied[leg] = false;
+
+  int k = 0;
+  for (; k < 400 && !c.swinging(leg); ++k) c.step(in);
+  ASSERT_TRUE(c.swinging(leg)) << "LF never lifted off";
+  // The swing started in the step that set it (s = 0.1); the foot is kept off the ground so the
+  // swing runs its full time; at its end the command is the swing goal (or, if the clock's sum
+  // reached s = 1 exactly, the goal less the landing's first step down).
+  in.contact[leg] = false;
+  const int steps = static_cast<int>(std::lround(p.swing_time / p.dt));
+  VecX q_des;
+  for (int s = 1; s < steps; ++s) q_des = c.step(in);
+  const Vec3 goal_H = R_HB * commandedFoot(q_des, leg);
+  // Only the Raibert correction (capped at max_correction) separates goal and target.
+  EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), p.max_correction + 1e-6);
+  EXPECT_NEAR(goal_H.z(), target_H.z(), p.land_speed * p.dt + 1e-3);
 }

@@ -213,7 +213,10 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     if (!L.swing) continue;
     Vec3 goal = target[i];
     goal.head<2>() += corr;
-    const Vec2 hip = nominal_B_[i].head<2>();
+    // The reach is measured from where the default pose puts the foot under the body as it is
+    // pitched: on a slope the body-frame place lies tens of centimetres off (0.2 m at 20 degrees)
+    // and the cap pulled downhill feet's goals back uphill (most of slope_down's falls).
+    const Vec2 hip = (R_HB * nominal_B_[i]).head<2>();
     Vec2 off = goal.head<2>() - hip;
     if (off.norm() > p_.max_reach) goal.head<2>() = hip + off * (p_.max_reach / off.norm());
     Vec3 aimed = goal;

@@ -54,7 +54,7 @@ struct ContactTrotParams {
   double raibert_gain = 0.15;      ///< s: foothold shift per m/s of velocity error
   double max_correction = 0.02;    ///< cap of that shift, m (a larger one puts feet over stone edges: the planner keeps 0.05 m)
   double step_tolerance = 0.06;    ///< an unsatisfied foot farther than this from its target steps, m
-  double max_reach = 0.32;         ///< horizontal cap of a foothold's distance from under the hip, m
+  double max_reach = 0.32;         ///< horizontal cap of a foothold's distance from the default pose's foot place, in the gravity-aligned frame, m
   double min_stand_time = 0.04;    ///< double support between swings, s
   double land_speed = 0.3;         ///< descent after the swing until contact, m/s
   double max_land_depth = 0.1;     ///< m
