@@ -54,9 +54,11 @@ terrain::Geometry boxes() {
   return g;
 }
 
-void standingSteps(benchmark::State& state, const std::string& actuator, const terrain::Geometry& g, int iterations) {
+void standingSteps(benchmark::State& state, const std::string& actuator, const terrain::Geometry& g, int iterations,
+                   bool rigid = false) {
   sim::WorldOptions opt;
   opt.solver_iterations = iterations;
+  if (rigid) opt.contact_stiffness = opt.contact_damping = 0.0;
   sim::World w(withActuator(actuator), opt);
   w.addTerrain(g);
   const auto& cfg = w.robot().config;
@@ -64,11 +66,14 @@ void standingSteps(benchmark::State& state, const std::string& actuator, const t
   for (int k = 0; k < 400; ++k) w.step();  // land and settle first: measure standing, not falling
   for (auto _ : state) w.step();
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(w.actuator().describe().substr(0, actuator.size()) + ", " + std::to_string(iterations) + " iterations");
+  state.SetLabel(w.actuator().describe().substr(0, actuator.size()) + ", " + std::to_string(iterations) + " iterations" +
+                 (rigid ? ", rigid contact" : ""));
 }
 
 void BM_StandFlatPd(benchmark::State& s) { standingSteps(s, "pd", flat(), 10); }
 void BM_StandFlatLstm(benchmark::State& s) { standingSteps(s, "lstm", flat(), 10); }
+void BM_StandFlatPdRigidContact(benchmark::State& s) { standingSteps(s, "pd", flat(), 10, true); }
+void BM_StandOn196BoxesPdRigidContact(benchmark::State& s) { standingSteps(s, "pd", boxes(), 10, true); }
 void BM_StandFlatPd50Iterations(benchmark::State& s) { standingSteps(s, "pd", flat(), 50); }
 void BM_StandOn196BoxesPd(benchmark::State& s) { standingSteps(s, "pd", boxes(), 10); }
 void BM_StandOn196BoxesLstm(benchmark::State& s) { standingSteps(s, "lstm", boxes(), 10); }
@@ -86,6 +91,8 @@ void BM_ResetFlat(benchmark::State& state) {
 
 BENCHMARK(BM_StandFlatPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandFlatLstm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StandFlatPdRigidContact)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StandOn196BoxesPdRigidContact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandFlatPd50Iterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandOn196BoxesPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandOn196BoxesLstm)->Unit(benchmark::kMicrosecond);

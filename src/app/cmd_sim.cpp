@@ -26,6 +26,7 @@ struct StandArgs {
   int iterations = 0;
   std::string friction = "cone";
   bool no_anchors = false;
+  bool rigid_contact = false;
 };
 
 // The ANYdrive network is data beside the project (../shared), not part of it: look for it beside the
@@ -66,6 +67,7 @@ void stand(const StandArgs& a) {
                        : a.friction == "one_direction" ? sim::WorldOptions::Friction::OneDirection
                                                        : sim::WorldOptions::Friction::Cone;
   opt.friction_anchors = !a.no_anchors;
+  if (a.rigid_contact) opt.contact_stiffness = opt.contact_damping = 0.0;
   sim::World world(robot, opt);
   terrain::Geometry ground;
   terrain::Box floor;
@@ -118,6 +120,7 @@ RegisterCommand reg(40, [](CLI::App& root) {
   cmd->add_option("--friction", args->friction, "friction model: cone (default) | pyramid | one_direction")
       ->check(CLI::IsMember({"cone", "pyramid", "one_direction"}));
   cmd->add_flag("--no-anchors", args->no_anchors, "no friction anchors on the robot's colliders");
+  cmd->add_flag("--rigid-contact", args->rigid_contact, "Bullet's rigid (ERP) contact instead of the default compliant one");
   cmd->callback([args] { stand(*args); });
 });
 

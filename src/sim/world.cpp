@@ -46,12 +46,13 @@ std::string WorldOptions::describe() const {
       "split_impulse=0 friction=robot {} x ground {} (combined {}; robot dynamic {} unused) restitution={} "
       "friction_anchors={} self_collision={} (parent-child excluded) link_damping={} max_joint_velocity={} "
       "max_applied_impulse={} joint_limits={} joint_limit_max_impulse={} gyro={} hull_margin={} "
-      "explicit joint torques every step, no joint motors",
+      "contact_stiffness={} contact_damping={} explicit joint torques every step, no joint motors",
       BT_BULLET_VERSION, dt, gravity, solver_iterations, contact_erp, joint_erp, friction_erp, global_cfm,
       linear_slop, warmstarting_factor, frictionName(friction_model), friction_robot_static,
       friction_ground, friction_robot_static * friction_ground, friction_robot_dynamic, restitution,
       friction_anchors ? 1 : 0, self_collision ? 1 : 0, link_damping, max_joint_velocity, max_applied_impulse,
-      joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin);
+      joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin,
+      contact_stiffness, contact_damping);
 }
 
 namespace {
@@ -504,6 +505,7 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
     col->setSpinningFriction(0);
     col->setUserIndex(-1);
     if (o.friction_anchors) col->setCollisionFlags(col->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    if (o.contact_stiffness > 0) col->setContactStiffnessAndDamping(o.contact_stiffness, o.contact_damping);
     w.addCollisionObject(col.get(), kRobotGroup, kRobotMask);
     if (l < 0) mb.setBaseCollider(col.get());
     else mb.getLink(l).m_collider = col.get();

@@ -557,3 +557,51 @@ TEST(WorldInput, AJointMissingFromTheModelIsAnErrorNamingIt) {
     EXPECT_NE(std::string(e.what()).find("XX_HAA"), std::string::npos) << e.what();
   }
 }
+
+
+// The body rocks fore and aft over four planted feet (every HFE swung +-0.05 rad at 1 Hz while the
+// knees hold: the base moves +-4 cm, the shanks turn over the feet, every foot carries 90-160 N,
+// far inside its friction cone). Returns the largest horizontal slip of any foot sphere from where
+// it stood and its largest sink below one radius.
+struct RockResult {
+  double slip = 0.0, sink = 0.0;
+};
+RockResult rockOverPlantedFeet(const WorldOptions& opt) {
+  World w(withActuator(anymal(), "pd", 150.0, 4.0), opt);
+  w.addTerrain(flatGround());
+  StandOptions so;
+  so.seconds = 2.0;
+  so.settle_seconds = 1.0;
+  runStand(w, so);
+  const VecX q0 = anymal().config.default_joint_pos;
+  robot::RobotState s;
+  w.readState(s);
+  std::vector<Vec3> start;
+  for (const auto& f : s.feet) start.push_back(f.p_W);
+  RockResult r;
+  const double dt = w.options().dt;
+  for (int k = 1; k <= static_cast<int>(3.0 / dt); ++k) {
+    VecX q = q0;
+    for (const char* j : {"LF_HFE", "RF_HFE", "LH_HFE", "RH_HFE"})
+      q[policyIndex(anymal(), j)] += 0.05 * std::sin(2 * M_PI * k * dt);
+    w.setJointTargets(q);
+    w.step();
+    w.readState(s);
+    for (std::size_t f = 0; f < s.feet.size(); ++f) {
+      r.slip = std::max(r.slip, (s.feet[f].p_W - start[f]).head<2>().norm());
+      r.sink = std::max(r.sink, 0.03 - s.feet[f].p_W.z());
+    }
+  }
+  return r;
+}
+
+// Bullet's rigid contact (ERP correction, friction anchors) lets a loaded foot whose shank turns over
+// it drop 8-9 mm into the ground and jump back 1-1.5 cm every ~0.1 s (2.7 cm of slip in this test);
+// the default compliant contact keeps it within a few millimetres.
+TEST(WorldContacts, PlantedFeetStayPutWhileTheBodyRocksOverThem) {
+  const RockResult r = rockOverPlantedFeet(WorldOptions{});
+  EXPECT_LT(r.slip, 0.01);
+  EXPECT_LT(r.sink, 0.003);
+  RecordProperty("slip_mm", std::to_string(1000 * r.slip));
+  RecordProperty("sink_mm", std::to_string(1000 * r.sink));
+}

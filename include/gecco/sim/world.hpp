@@ -54,6 +54,12 @@ struct WorldOptions {
   double friction_ground = 1.0;
   double restitution = 0.0;          ///< robot and ground (combined by product)
   bool friction_anchors = true;      ///< CF_HAS_FRICTION_ANCHOR on every robot link collider
+  /// Contact compliance of every robot link collider (setContactStiffnessAndDamping), N/m and N s/m.
+  /// 0: Bullet's rigid contact with ERP position correction, under which a loaded foot sphere whose
+  /// shank turns over it drops ~1 cm into the ground and jumps back 1-1.5 cm every ~0.1 s (test
+  /// PlantedFeetStayPutWhileTheBodyRocksOverThem). 3e5 N/m sinks a 250 N foot by under 1 mm.
+  double contact_stiffness = 3e5;
+  double contact_damping = 3e3;
   // Robot (btMultiBody).
   bool self_collision = true;        ///< parent-child pairs are always excluded (as Bullet/PhysX do)
   double link_damping = 0.0;         ///< linear and angular damping of every link (Bullet's default 0.04)
