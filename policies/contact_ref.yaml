@@ -37,3 +37,7 @@ params:
   slip_guard: 0.4
   reach_down: 0.005
   reach_delay: 1
+  long_step: 0.22
+  long_step_speed: 0.9
+  max_swing_time: 0.5
+  landing_damping: 0.05

@@ -189,3 +189,72 @@ TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitc
   EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), p.max_correction + 1e-6);
   EXPECT_NEAR(goal_H.z(), target_H.z(), p.land_speed * p.dt + 1e-3);
 }
+
+namespace {
+// A standing controller whose LF target lies `step` m ahead of the foot (LF alone needs to step);
+// it is stepped until LF lifts off. Returns the controller and the input, LF's contact cleared so
+// that its swing runs its full time.
+ContactTrotInput lfStepsAhead(ContactTrotController& c, double step) {
+  ContactTrotInput in = standing();
+  in.error_B[0] = Vec3(step, 0, 0);
+  in.satisfied[0] = false;
+  for (int k = 0; k < 400 && !c.swinging(0); ++k) c.step(in);
+  in.contact[0] = false;
+  return in;
+}
+}  // namespace
+
+TEST(ContactTrotSwing, ALongStepGetsALongerSwingAndAShortOneTheNormalTime) {
+  ContactTrotParams p;
+  p.slip_guard = 0.0;
+  p.landing_damping = 0.0;
+  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
+  // Steps in the air after lift-off until the swing's time is up (the landing phase begins).
+  auto swingSteps = [&](double step) {
+    ContactTrotController c(kin(), p);
+    ContactTrotInput in = lfStepsAhead(c, step);
+    EXPECT_TRUE(c.swinging(0));
+    VecX prev = c.step(in);
+    // In the landing phase the command descends at land_speed (its sideways part still moves with
+    // the Raibert correction): count steps until it does.
+    for (int k = 2; k < 200; ++k) {
+      const VecX q = c.step(in);
+      const Vec3 d = commandedFoot(q, 0) - commandedFoot(prev, 0);
+      prev = q;
+      if (std::abs(d.z() + p.land_speed * p.dt) < 1e-6) return k;
+    }
+    return -1;
+  };
+  // Backwards steps, so that both targets are within the leg's reach and max_reach.
+  const int n_short = swingSteps(-0.15), n_long = swingSteps(-0.31);
+  ASSERT_GT(n_short, 0);
+  ASSERT_GT(n_long, 0);
+  // 0.15 m: swing_time, 0.2 s (the count ends a step into the landing: 10 calls after lift-off);
+  // 0.31 m: (0.31 - 0.22) / 0.9 = 0.1 s more, five more steps.
+  EXPECT_EQ(n_short, static_cast<int>(std::lround(p.swing_time / p.dt)));
+  EXPECT_NEAR(n_long - n_short, (0.31 - p.long_step) / p.long_step_speed / p.dt, 1.0);
+}
+
+TEST(ContactTrotSwing, TheSwingsEndLeansBackAgainstTheFootsVelocityOverTheGround) {
+  // Two controllers, one with the landing damping, fed the same swing while the base moves forward
+  // at 0.5 m/s (the swinging foot with it, its joints still): late in the swing the damped one's
+  // command lies landing_damping x 0.5 m/s further back; early in the swing they agree.
+  ContactTrotParams damped, plain;
+  damped.slip_guard = plain.slip_guard = 0.0;
+  damped.feedforward_stiffness = plain.feedforward_stiffness = 0.0;
+  plain.landing_damping = 0.0;
+  ContactTrotController a(kin(), damped), b(kin(), plain);
+  ContactTrotInput ia = lfStepsAhead(a, 0.15), ib = lfStepsAhead(b, 0.15);
+  ASSERT_TRUE(a.swinging(0) && b.swinging(0));
+  ia.v_B = ib.v_B = Vec3(0.5, 0, 0);
+  const int steps = static_cast<int>(std::lround(damped.swing_time / damped.dt));
+  for (int s = 2; s <= steps; ++s) {  // the lift-off step was s = 1 (0.1 of the swing)
+    const Vec3 d = commandedFoot(a.step(ia), 0) - commandedFoot(b.step(ib), 0);
+    if (s <= 8) {
+      EXPECT_LT(d.norm(), 1e-9) << "step " << s;
+    } else {
+      EXPECT_NEAR(d.x(), -damped.landing_damping * 0.5, 1e-6) << "step " << s;
+      EXPECT_NEAR(d.y(), 0.0, 1e-9) << "step " << s;
+    }
+  }
+}

@@ -21,7 +21,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
                   "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
-                  "reach_down", "reach_delay"});
+                  "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
+                  "landing_damping"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -58,6 +59,10 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.slip_guard = node.getDouble("slip_guard", d.slip_guard, 0.0, 2.0);
   d.reach_down = node.getDouble("reach_down", d.reach_down, 0.0, 0.1);
   d.reach_delay = static_cast<int>(node.getInt("reach_delay", d.reach_delay, 1, 100));
+  d.long_step = node.getDouble("long_step", d.long_step, 0.0, 2.0);
+  d.long_step_speed = node.getDouble("long_step_speed", d.long_step_speed, 0.05, 10.0);
+  d.max_swing_time = node.getDouble("max_swing_time", d.max_swing_time, 0.0, 2.0);
+  d.landing_damping = node.getDouble("landing_damping", d.landing_damping, 0.0, 0.5);
   return d;
 }
 
@@ -207,7 +212,6 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   std::vector<bool> stance(n, true);
   Vec2 corr = p_.raibert_gain * (v_H.head<2>() - v_des);
   if (corr.norm() > p_.max_correction) corr *= p_.max_correction / corr.norm();
-  const double T = p_.swing_time;
   for (int i = 0; i < n; ++i) {
     LegState& L = legs_[i];
     if (!L.swing) continue;
@@ -224,9 +228,22 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     if (L.apex < 0.0) {
       L.d0 = p[i] - aimed;
       L.apex = swingApex(L.d0.z(), p_.clearance);
+      // A long step (a gap crossing on the stones) at the normal swing time arrives fast and the PD
+      // joints carry the foot several centimetres past its goal: it gets extra time.
+      const double extra = std::max(0.0, L.d0.head<2>().norm() - p_.long_step) / p_.long_step_speed;
+      L.duration = std::min(p_.swing_time + extra, std::max(p_.swing_time, p_.max_swing_time));
     }
     L.t += p_.dt;
-    const double s = L.t / T;
+    const double s = L.t / L.duration;
+    // Over the swing's last part and the landing the command leans back against the foot's own
+    // velocity over the ground (task-space damping on top of the joints' PD): on the stones feet
+    // otherwise came down 5-7 cm past their goal, at a stone's front edge.
+    Vec3 lean = Vec3::Zero();
+    if (p_.landing_damping > 0 && (L.landing || s > kSwingTravelEnd)) {
+      const Vec3 q_leg = kin_->legJoints(i, in.q), qd_leg = kin_->legJoints(i, in.qd);
+      const Vec3 v_foot = v_H + w_H.cross(p[i]) + R_HB * (kin_->footJacobian(i, q_leg) * qd_leg);
+      lean.head<2>() = -p_.landing_damping * v_foot.head<2>();
+    }
     const bool touched = in.contact[i] && s > 0.7;
     // Where the foot came down, fore-aft, against where it was sent: the PD joints' lag and the
     // landing impact overshoot by a few centimetres the same way at every step (front feet ~5 cm,
@@ -244,7 +261,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       L.landing = true;
       L.depth = std::min(L.depth + p_.land_speed * p_.dt, p_.max_land_depth);
       stance[i] = false;
-      cmd[i] = R_HB.transpose() * (aimed - Vec3(0, 0, L.depth));
+      cmd[i] = R_HB.transpose() * (aimed - Vec3(0, 0, L.depth) + lean);
       continue;
     }
     if (touched) {
@@ -252,8 +269,8 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       continue;
     }
     stance[i] = false;
-    SwingProfile prof{L.d0, L.apex, T};
-    cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s));
+    SwingProfile prof{L.d0, L.apex, L.duration};
+    cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s) + lean);
   }
 
   // --- stance: carry the body along the plan, at height above the targets, pitched with them --

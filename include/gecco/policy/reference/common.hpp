@@ -22,6 +22,9 @@ struct SwingProfile {
   double apex = 0.1;        ///< apex height above the target, m (>= 0)
   double duration = 0.4;    ///< s
 };
+/// Share of a swing by which swingOffset has finished the horizontal travel (it travels between
+/// 0.15 and 0.85 of the swing); the rest is the descent onto the target.
+constexpr double kSwingTravelEnd = 0.85;
 /// Offset from the target (H frame) at normalised time s in [0, 1].
 Vec3 swingOffset(const SwingProfile& p, double s);
 /// The apex for lifting off `dz_liftoff` above the target (positive: stepping down).

@@ -79,6 +79,10 @@ struct ContactTrotParams {
   double slip_guard = 0.4;         ///< friction coefficient the stance feet's implied forces are held to (0: off)
   double reach_down = 0.005;       ///< m per step a stance foot without contact is sent down (0: off)
   int reach_delay = 1;             ///< policy steps without contact before it is (2: slope_down 67 % instead of 84 % at 3 x 40)
+  double long_step = 0.22;         ///< m: a swing longer than this (horizontally) gets extra time ...
+  double long_step_speed = 0.9;    ///< ... (length - long_step) / this, m/s
+  double max_swing_time = 0.5;     ///< s, the cap of a stretched swing
+  double landing_damping = 0.05;   ///< s: the swing's last part and the landing lean back by this x the foot's velocity (0: off)
 };
 
 ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams def = {});
@@ -100,6 +104,7 @@ class ContactTrotController {
     double depth = 0.0;
     int air = 0;       ///< consecutive policy steps in stance without contact
     double aim = 0.0;  ///< learnt fore-aft offset of the swing goal (the leg's systematic landing miss), m
+    double duration = 0.2;  ///< this swing's time, s (swing_time, stretched for a long step)
   };
   const QuadrupedKinematics* kin_;
   ContactTrotParams p_;
