@@ -152,6 +152,15 @@ TEST(ContactTrotStance, AStanceFootThatLostTheGroundReachesDownAfterTheDelay) {
   }
 }
 
+namespace {
+// Steps `c` on `in` until LF lifts off (at most 400 steps), then clears LF's contact so that its
+// swing runs its full time.
+void liftOffLf(ContactTrotController& c, ContactTrotInput& in) {
+  for (int k = 0; k < 400 && !c.swinging(0); ++k) c.step(in);
+  in.contact[0] = false;
+}
+}  // namespace
+
 TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitchedBody) {
   // The body pitched 0.5 rad nose down (as on slope_down) and LF's target 0.15 m behind where the
   // default pose puts that foot in the gravity-aligned frame: well within max_reach of it, but
@@ -174,13 +183,11 @@ TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitc
   in.error_B[leg] = R_HB.transpose() * target_H - in.foot_B[leg];
   in.satisfied[leg] = false;
 
-  int k = 0;
-  for (; k < 400 && !c.swinging(leg); ++k) c.step(in);
+  liftOffLf(c, in);
   ASSERT_TRUE(c.swinging(leg)) << "LF never lifted off";
   // The swing started in the step that set it (s = 0.1); the foot is kept off the ground so the
   // swing runs its full time; at its end the command is the swing goal (or, if the clock's sum
   // reached s = 1 exactly, the goal less the landing's first step down).
-  in.contact[leg] = false;
   const int steps = static_cast<int>(std::lround(p.swing_time / p.dt));
   VecX q_des;
   for (int s = 1; s < steps; ++s) q_des = c.step(in);
@@ -198,8 +205,7 @@ ContactTrotInput lfStepsAhead(ContactTrotController& c, double step) {
   ContactTrotInput in = standing();
   in.error_B[0] = Vec3(step, 0, 0);
   in.satisfied[0] = false;
-  for (int k = 0; k < 400 && !c.swinging(0); ++k) c.step(in);
-  in.contact[0] = false;
+  liftOffLf(c, in);
   return in;
 }
 }  // namespace

@@ -25,7 +25,7 @@ Vec3 swingOffset(const SwingProfile& p, double s) {
   s = std::clamp(s, 0.0, 1.0);
   // Rise over the first 35 %, travel between 15 % and 85 %, descend over the last 35 %: the foot
   // is near its apex before it moves far, and it comes down nearly vertically onto the target.
-  const double b = smoothstep((s - 0.15) / 0.7);
+  const double b = smoothstep((s - 0.15) / (kSwingTravelEnd - 0.15));
   const double z0 = p.d0.z();
   double z;
   if (s < 0.5)

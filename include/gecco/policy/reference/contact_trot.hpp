@@ -18,7 +18,10 @@
 //    a slope moves them by a step at once), each foot's push is held inside a friction cone (a
 //    lightly loaded foot pushed sideways by the others slid off stones and treads), and a stance
 //    foot that has lost the ground reaches down for it instead of folding up while the drive
-//    levels the body (which then tipped towards it: most slope_down falls).
+//    levels the body (which then tipped towards it: most slope_down falls);
+//  * landing: a step longer than long_step gets more swing time, and the swing's end and the
+//    landing lean back against the foot's velocity over the ground (fast feet overshot their goal
+//    by 5-7 cm, onto a stone's edge).
 // It reads only what GeCCo's actor observes (the 77 values of gecco_actor_77.yaml).
 #include <memory>
 #include <vector>
