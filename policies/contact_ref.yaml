@@ -41,3 +41,4 @@ params:
   long_step_speed: 0.9
   max_swing_time: 0.5
   landing_damping: 0.05
+  lift_reach: 0.2

@@ -264,3 +264,63 @@ TEST(ContactTrotSwing, TheSwingsEndLeansBackAgainstTheFootsVelocityOverTheGround
     }
   }
 }
+
+namespace {
+// Policy steps until LF lifts off, its target `ahead_H` m ahead of where it stands (gravity-aligned
+// frame), the body pitched `pitch` rad nose down; -1 if it does not within 400 steps. The capture
+// point counts as on the support line wherever it is, so only the reach gate holds the pair back.
+int stepsToLiftOff(ContactTrotParams p, const Vec3& ahead_H, double pitch) {
+  p.slip_guard = 0.0;
+  p.capture_tolerance = 0.5;
+  p.shift_timeout = 5.0;
+  ContactTrotController c(kin(), p);
+  ContactTrotInput in = standing();
+  in.g_B = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix().transpose() * Vec3(0, 0, -1);
+  const Mat3 R_HB = horizontalFromBase(in.g_B);
+  in.error_B[0] = R_HB.transpose() * ahead_H;
+  in.satisfied[0] = false;
+  for (int k = 1; k <= 400; ++k) {
+    c.step(in);
+    if (c.swinging(0)) return k;
+  }
+  return -1;
+}
+}  // namespace
+
+TEST(ContactTrotGait, APairWaitsInDoubleSupportWhileAGoalLiesBeyondLiftReachOfItsFootsPlace) {
+  const ContactTrotParams p;
+  ASSERT_GT(p.lift_reach, 0.0);
+  ContactTrotParams off = p;
+  off.lift_reach = 0.0;
+  // Right after the start's settling time: the goal within reach, or any goal without the gate.
+  const int first = static_cast<int>(std::lround(p.settle_time / p.dt)) + 1;
+  EXPECT_EQ(stepsToLiftOff(p, Vec3(p.lift_reach - 0.03, 0, 0), 0.0), first);
+  EXPECT_EQ(stepsToLiftOff(off, Vec3(p.lift_reach + 0.03, 0, 0), 0.0), first);
+  // Beyond it the body is still in these observations, so the goal never comes within reach: the
+  // pair goes when the double support times out (5 s here). Behind the foot as well as ahead.
+  // (The double support's clock is a sum of dt: it may pass 5 s a step late.)
+  const int timeout = static_cast<int>(std::lround(5.0 / p.dt));
+  for (double x : {p.lift_reach + 0.03, -p.lift_reach - 0.03}) {
+    const int k = stepsToLiftOff(p, Vec3(x, 0, 0), 0.0);
+    EXPECT_TRUE(k == timeout || k == timeout + 1) << x << ": " << k;
+  }
+  // Sideways offsets do not count (the planner's stance is 0.2 m narrower than the default pose's).
+  EXPECT_EQ(stepsToLiftOff(p, Vec3(0.1, -0.2, 0), 0.0), first);
+}
+
+TEST(ContactTrotGait, LiftReachIsMeasuredFromTheFootsPlaceWithTheLegsPlumbUnderThePitchedBody) {
+  // Pitched 0.26 rad nose down (slope_down's 15 degrees), the default pose leans the front legs
+  // back: the foot stands ~0.13 m behind the place its hip's plumb line gives. A goal at that place
+  // plus 0.1 m is within lift_reach of it (not of the foot's default-pose place); one at the plumb
+  // place plus lift_reach + 0.03 m waits.
+  const ContactTrotParams p;
+  const double pitch = 0.26;
+  const Mat3 R_HB = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 foot_B = kin().footPosition(0, kin().legJoints(0, kin().defaultJointPos()));
+  const double lean = (R_HB * Vec3(foot_B.x(), foot_B.y(), 0.0)).x() - (R_HB * foot_B).x();
+  ASSERT_GT(lean, 0.1);
+  ASSERT_GT(lean + 0.1, p.lift_reach);
+  const int first = static_cast<int>(std::lround(p.settle_time / p.dt)) + 1;
+  EXPECT_EQ(stepsToLiftOff(p, Vec3(lean + 0.1, 0, 0), pitch), first);
+  EXPECT_GE(stepsToLiftOff(p, Vec3(lean + p.lift_reach + 0.03, 0, 0), pitch), static_cast<int>(std::lround(5.0 / p.dt)));
+}

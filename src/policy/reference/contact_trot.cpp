@@ -22,7 +22,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
                   "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
                   "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
-                  "landing_damping"});
+                  "landing_damping", "lift_reach"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -63,6 +63,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.long_step_speed = node.getDouble("long_step_speed", d.long_step_speed, 0.05, 10.0);
   d.max_swing_time = node.getDouble("max_swing_time", d.max_swing_time, 0.0, 2.0);
   d.landing_damping = node.getDouble("landing_damping", d.landing_damping, 0.0, 0.5);
+  d.lift_reach = node.getDouble("lift_reach", d.lift_reach, 0.0, 1.0);
   return d;
 }
 
@@ -183,7 +184,20 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       Vec2 shift = -p_.shift_gain * dist * nrm;
       if (shift.norm() > p_.max_shift_speed) shift *= p_.max_shift_speed / shift.norm();
       v_des = dir * dir.dot(v_plan) + shift;
-      if (std::abs(dist) <= p_.capture_tolerance || stand_time_ >= p_.shift_timeout) {
+      // A goal far ahead of (or behind) its foot's place is a body that lags the plan: the 0.2 m gap
+      // between the stones asks for steps of up to 0.35 m, and a front foot that lands at full reach
+      // carries no load and chatters on the stone until it drops off its back edge. The pair waits
+      // while the body comes on (or until shift_timeout). The place is the default one with the
+      // legs hanging plumb under the pitched body: under the default pose itself, on a 15 degree
+      // slope, a front goal sits 0.15 m ahead and every step waited.
+      bool in_reach = true;
+      if (p_.lift_reach > 0)
+        for (int i = 0; i < n; ++i) {
+          if (!need[i] || pairOf(i) != pair) continue;
+          const Vec3 place = R_HB * Vec3(nominal_B_[i].x(), nominal_B_[i].y(), 0.0);
+          in_reach = in_reach && std::abs(target[i].x() - place.x()) <= p_.lift_reach;
+        }
+      if ((std::abs(dist) <= p_.capture_tolerance && in_reach) || stand_time_ >= p_.shift_timeout) {
         for (int i = 0; i < n; ++i) {
           if (!need[i] || pairOf(i) != pair) continue;
           LegState& L = legs_[i];

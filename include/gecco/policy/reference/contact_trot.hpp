@@ -14,6 +14,9 @@
 //  * between swings all four feet stand (double support) until the tracker's stage has been held
 //    and the next stage's targets appear, so the plan's "all four feet satisfied together for the
 //    stage's duration" is met; the stance feet carry the body with velocity-ref's stance drive;
+//    a pair whose goal lies more than lift_reach fore-aft from its foot's place (legs plumb under
+//    the body) waits there for the body to come on (a body that lags the plan by a stone's gap
+//    otherwise stepped at full reach and the feet left behind slid off their stones);
 //  * the stance legs: the height and pitch targets are low-passed (a riser or the first target on
 //    a slope moves them by a step at once), each foot's push is held inside a friction cone (a
 //    lightly loaded foot pushed sideways by the others slid off stones and treads), and a stance
@@ -86,6 +89,7 @@ struct ContactTrotParams {
   double long_step_speed = 0.9;    ///< ... (length - long_step) / this, m/s
   double max_swing_time = 0.5;     ///< s, the cap of a stretched swing
   double landing_damping = 0.05;   ///< s: the swing's last part and the landing lean back by this x the foot's velocity (0: off)
+  double lift_reach = 0.2;         ///< m: a pair waits in double support while a goal lies farther than this fore-aft from its foot's place, legs plumb (0: off)
 };
 
 ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams def = {});
