@@ -184,12 +184,12 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       Vec2 shift = -p_.shift_gain * dist * nrm;
       if (shift.norm() > p_.max_shift_speed) shift *= p_.max_shift_speed / shift.norm();
       v_des = dir * dir.dot(v_plan) + shift;
-      // A goal far ahead of (or behind) its foot's place is a body that lags the plan: the 0.2 m gap
-      // between the stones asks for steps of up to 0.35 m, and a front foot that lands at full reach
-      // carries no load and chatters on the stone until it drops off its back edge. The pair waits
-      // while the body comes on (or until shift_timeout). The place is the default one with the
-      // legs hanging plumb under the pitched body: under the default pose itself, on a 15 degree
-      // slope, a front goal sits 0.15 m ahead and every step waited.
+      // A goal far ahead of (or behind) its foot's place is a body that lags the plan (a gap
+      // crossing on the stones from a body still behind): stepping then lands the foot at full
+      // reach, without load, and the feet that stay lose the ground and leave their stones. The
+      // pair waits while the body comes on (or until shift_timeout). The place is the default one
+      // with the legs hanging plumb under the pitched body: the default pose itself leans 0.13 m
+      // back under a 15 degree pitch, and on slope_down every step waited.
       bool in_reach = true;
       if (p_.lift_reach > 0)
         for (int i = 0; i < n; ++i) {

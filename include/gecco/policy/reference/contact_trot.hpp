@@ -15,8 +15,8 @@
 //    and the next stage's targets appear, so the plan's "all four feet satisfied together for the
 //    stage's duration" is met; the stance feet carry the body with velocity-ref's stance drive;
 //    a pair whose goal lies more than lift_reach fore-aft from its foot's place (legs plumb under
-//    the body) waits there for the body to come on (a body that lags the plan by a stone's gap
-//    otherwise stepped at full reach and the feet left behind slid off their stones);
+//    the body) waits there for the body to come on (a body lagging the plan by a stone's gap
+//    otherwise stepped at full reach, and the feet that stayed lost the ground and left their stones);
 //  * the stance legs: the height and pitch targets are low-passed (a riser or the first target on
 //    a slope moves them by a step at once), each foot's push is held inside a friction cone (a
 //    lightly loaded foot pushed sideways by the others slid off stones and treads), and a stance
