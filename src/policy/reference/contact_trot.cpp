@@ -189,7 +189,8 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       // reach, without load, and the feet that stay lose the ground and leave their stones. The
       // pair waits while the body comes on (or until shift_timeout). The place is the default one
       // with the legs hanging plumb under the pitched body: the default pose itself leans 0.13 m
-      // back under a 15 degree pitch, and on slope_down every step waited.
+      // back under a 15 degree pitch, and measured from it slope_down's steps waited (48 s a trial
+      // instead of 27 s). Sideways offsets do not count: the plan's stance is 0.2 m narrower.
       bool in_reach = true;
       if (p_.lift_reach > 0)
         for (int i = 0; i < n; ++i) {
