@@ -154,10 +154,15 @@ TEST(ContactTrotStance, AStanceFootThatLostTheGroundReachesDownAfterTheDelay) {
 
 namespace {
 // Steps `c` on `in` until LF lifts off (at most 400 steps), then clears LF's contact so that its
-// swing runs its full time.
-void liftOffLf(ContactTrotController& c, ContactTrotInput& in) {
-  for (int k = 0; k < 400 && !c.swinging(0); ++k) c.step(in);
+// swing runs its full time. Returns the policy step (1-based) that lifted it, -1 if none did.
+int liftOffLf(ContactTrotController& c, ContactTrotInput& in) {
+  int lifted = -1;
+  for (int k = 1; k <= 400 && lifted < 0; ++k) {
+    c.step(in);
+    if (c.swinging(0)) lifted = k;
+  }
   in.contact[0] = false;
+  return lifted;
 }
 }  // namespace
 
@@ -279,12 +284,11 @@ int stepsToLiftOff(ContactTrotParams p, const Vec3& ahead_H, double pitch) {
   const Mat3 R_HB = horizontalFromBase(in.g_B);
   in.error_B[0] = R_HB.transpose() * ahead_H;
   in.satisfied[0] = false;
-  for (int k = 1; k <= 400; ++k) {
-    c.step(in);
-    if (c.swinging(0)) return k;
-  }
-  return -1;
+  return liftOffLf(c, in);
 }
+
+// The first step a pair may lift off at: the one after the start's settling time.
+int firstLiftOffStep(const ContactTrotParams& p) { return static_cast<int>(std::lround(p.settle_time / p.dt)) + 1; }
 }  // namespace
 
 TEST(ContactTrotGait, APairWaitsInDoubleSupportWhileAGoalLiesBeyondLiftReachOfItsFootsPlace) {
@@ -293,7 +297,7 @@ TEST(ContactTrotGait, APairWaitsInDoubleSupportWhileAGoalLiesBeyondLiftReachOfIt
   ContactTrotParams off = p;
   off.lift_reach = 0.0;
   // Right after the start's settling time: the goal within reach, or any goal without the gate.
-  const int first = static_cast<int>(std::lround(p.settle_time / p.dt)) + 1;
+  const int first = firstLiftOffStep(p);
   EXPECT_EQ(stepsToLiftOff(p, Vec3(p.lift_reach - 0.03, 0, 0), 0.0), first);
   EXPECT_EQ(stepsToLiftOff(off, Vec3(p.lift_reach + 0.03, 0, 0), 0.0), first);
   // Beyond it the body is still in these observations, so the goal never comes within reach: the
@@ -320,7 +324,6 @@ TEST(ContactTrotGait, LiftReachIsMeasuredFromTheFootsPlaceWithTheLegsPlumbUnderT
   const double lean = (R_HB * Vec3(foot_B.x(), foot_B.y(), 0.0)).x() - (R_HB * foot_B).x();
   ASSERT_GT(lean, 0.1);
   ASSERT_GT(lean + 0.1, p.lift_reach);
-  const int first = static_cast<int>(std::lround(p.settle_time / p.dt)) + 1;
-  EXPECT_EQ(stepsToLiftOff(p, Vec3(lean + 0.1, 0, 0), pitch), first);
+  EXPECT_EQ(stepsToLiftOff(p, Vec3(lean + 0.1, 0, 0), pitch), firstLiftOffStep(p));
   EXPECT_GE(stepsToLiftOff(p, Vec3(lean + p.lift_reach + 0.03, 0, 0), pitch), static_cast<int>(std::lround(5.0 / p.dt)));
 }

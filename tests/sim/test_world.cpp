@@ -589,7 +589,7 @@ RockResult rockOverPlantedFeet(const WorldOptions& opt) {
     w.readState(s);
     for (std::size_t f = 0; f < s.feet.size(); ++f) {
       r.slip = std::max(r.slip, (s.feet[f].p_W - start[f]).head<2>().norm());
-      r.sink = std::max(r.sink, 0.03 - s.feet[f].p_W.z());
+      r.sink = std::max(r.sink, anymal().config.feet[f].radius - s.feet[f].p_W.z());
     }
   }
   return r;
