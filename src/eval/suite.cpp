@@ -70,7 +70,7 @@ Suite loadSuite(const fs::path& file) {
 
   if (auto p = cfg.find("planner")) {
     p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
-                  "initial_duration", "edge_margin", "base_height", "radius"});
+                  "initial_duration", "edge_margin", "base_height", "radius", "stance_length"});
     auto& pl = s.planner;
     if (p->has("gait")) {
       try {
@@ -82,6 +82,7 @@ Suite loadSuite(const fs::path& file) {
     pl.step_length_min = p->getDouble("step_length_min", pl.step_length_min, 0.01, 1.0);
     pl.step_length_max = p->getDouble("step_length_max", pl.step_length_max, pl.step_length_min, 1.0);
     pl.stance_width = p->getDouble("stance_width", pl.stance_width, 0.0, 1.0);
+    pl.stance_length = p->getDouble("stance_length", pl.stance_length, 0.1, 2.0);
     pl.duration = static_cast<int>(p->getInt("duration", pl.duration, 1, 1000));
     pl.initial_duration = static_cast<int>(p->getInt("initial_duration", pl.initial_duration, 1, 10000));
     pl.edge_margin = p->getDouble("edge_margin", pl.edge_margin, 0.0, 0.5);

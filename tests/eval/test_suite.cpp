@@ -90,6 +90,18 @@ TEST(Suite, DigestChangesWithWhatChangesResultsOnly) {
   EXPECT_NE(a.digest(), c.digest());
 }
 
+TEST(Suite, PlannerStanceLengthIsReadRangeCheckedAndChangesTheDigest) {
+  const std::string pol = policyFile();
+  const std::string head = "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\nplanner:\n";
+  const Suite def = loadSuite(writeSuite("sl0.yaml", head + "  gait: trot\n"));
+  const Suite other = loadSuite(writeSuite("sl1.yaml", head + "  gait: trot\n  stance_length: 0.7\n"));
+  EXPECT_DOUBLE_EQ(def.planner.stance_length, plan::EvaluationPlannerParams{}.stance_length);
+  EXPECT_DOUBLE_EQ(other.planner.stance_length, 0.7);
+  EXPECT_NE(def.digest(), other.digest());
+  EXPECT_NE(expectConfigError(writeSuite("sl2.yaml", head + "  stance_length: 0.0\n")).find("planner.stance_length"),
+            std::string::npos);
+}
+
 TEST(Suite, CommandLineOverrides) {
   const std::string pol = policyFile();
   Suite s = loadSuite(writeSuite("o.yaml", "name: t\nterrains: [flat, stairs_up]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
