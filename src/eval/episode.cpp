@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/termination.hpp"
@@ -15,8 +17,9 @@ namespace {
 /// terminations and metrics need.
 class Episode final : public Environment {
  public:
-  Episode(const TrialSpec& trial, SuiteEnvironmentFactory& f)
+  Episode(const TrialSpec& trial, SuiteEnvironmentFactory& f, std::vector<TraceStep>* trace = nullptr)
       : factory_(f),
+        trace_(trace),
         trial_(trial),
         suite_(f.suite()),
         lp_(f.policy(trial.policy_index)),
@@ -75,6 +78,7 @@ class Episode final : public Environment {
     ctx_.last_action = &last_action_;
     ctx_.height_scanner = &scanner_;
     ctx_.robot = &rc;
+    record();
   }
 
   ~Episode() override {
@@ -127,6 +131,7 @@ class Episode final : public Environment {
       in.plan_finished = tracker_out_->finished;
     }
     if (auto outcome = checkTermination(term_, in)) finish(*outcome);
+    record();
   }
 
   TrialResult result() const override { return result_; }
@@ -149,7 +154,41 @@ class Episode final : public Environment {
     result_.step_length = step_length_;
   }
 
+  void record() {
+    if (!trace_) return;
+    TraceStep t;
+    t.time = state_.time;
+    t.stage = uses_plan_ ? tracker_out_->stage : -1;
+    t.progress = plan::courseProgress(terrain_.course, state_.p_WB);
+    t.lateral = plan::courseOffset(terrain_.course, state_.p_WB);
+    t.p_WB = state_.p_WB;
+    const Mat3 R = state_.q_WB.toRotationMatrix();
+    t.rpy = Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+    t.v_B = state_.v_WBcom_B;
+    t.w_B = state_.w_WB_B;
+    t.terrain_height = std::numeric_limits<double>::quiet_NaN();  // over a pit, or a state gone invalid
+    if (state_.p_WB.allFinite())
+      if (auto h = terrain_.surface.heightAt(state_.p_WB.x(), state_.p_WB.y())) t.terrain_height = *h;
+    if (!uses_plan_) t.command = Vec3(vcmd_.vx, vcmd_.vy, vcmd_.wz);
+    for (std::size_t i = 0; i < state_.feet.size(); ++i) {
+      FootTrace f;
+      f.p_W = state_.feet[i].p_W;
+      f.contact = state_.feet[i].contact;
+      f.normal_force = state_.feet[i].normal_force;
+      if (uses_plan_ && i < tracker_out_->target_W.size()) {
+        f.target_W = tracker_out_->target_W[i];
+        f.satisfied = tracker_out_->satisfied[i];
+      }
+      t.feet.push_back(f);
+    }
+    t.q = state_.q;
+    t.q_des = q_des_;
+    t.body_contact = state_.terminating_contact;
+    trace_->push_back(std::move(t));
+  }
+
   SuiteEnvironmentFactory& factory_;
+  std::vector<TraceStep>* trace_ = nullptr;
   TrialSpec trial_;
   const Suite& suite_;
   const policy::LoadedPolicy& lp_;
@@ -233,6 +272,33 @@ void SuiteEnvironmentFactory::addTotals(long long steps, double physics_seconds,
 
 std::unique_ptr<Environment> SuiteEnvironmentFactory::makeEnvironment(const TrialSpec& trial) {
   return std::make_unique<Episode>(trial, *this);
+}
+
+TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial) {
+  const Suite& suite = factory.suite();
+  const auto& rc = factory.policyRobot(trial.policy_index).config;
+  TrialTrace tr;
+  tr.suite = suite.name;
+  tr.key = trial.key;
+  tr.policy = suite.policies[static_cast<std::size_t>(trial.policy_index)].name;
+  tr.policy_dt = factory.settings().policyDt();
+  for (const auto& f : rc.feet) tr.foot_names.push_back(f.name);
+  tr.joint_names = rc.joint_order;
+  // The runner's loop for a batch of one: results do not depend on the batch (runner.hpp).
+  Episode env(trial, factory, &tr.steps);
+  std::unique_ptr<BatchPolicy> policy = factory.makePolicy(trial.policy_index);
+  policy->reset({0});
+  VecX row(env.observationSize());
+  MatX obs(1, env.observationSize()), actions;
+  const std::vector<const policy::ObservationContext*> contexts{env.context()};
+  while (!env.done()) {
+    env.observe(row);
+    obs.row(0) = row.transpose();
+    policy->act(obs, contexts, actions);
+    env.act(actions.row(0).transpose());
+  }
+  tr.result = env.result();
+  return tr;
 }
 
 std::unique_ptr<BatchPolicy> SuiteEnvironmentFactory::makePolicy(int policy_index) {

@@ -12,6 +12,7 @@
 
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
+#include "gecco/eval/trace.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/velocity_command.hpp"
 #include "gecco/policy/policy.hpp"
@@ -73,5 +74,8 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   mutable std::mutex totals_mutex_;
   Totals totals_;
 };
+
+/// Runs one trial alone, recording every policy step (the same trial, to the bit, as in a run).
+TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial);
 
 }  // namespace gecco::eval

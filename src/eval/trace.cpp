@@ -1,0 +1,70 @@
+#include "gecco/eval/trace.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <ostream>
+
+#include "gecco/core/error.hpp"
+
+namespace gecco::eval {
+
+TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::string& policy, int seed_index,
+                    int trial_index) {
+  auto names = [](const auto& list) {
+    std::string s;
+    for (const auto& x : list) s += (s.empty() ? "" : ", ") + x.name;
+    return s;
+  };
+  int ti = -1, pi = -1;
+  for (std::size_t i = 0; i < suite.terrains.size(); ++i)
+    if (suite.terrains[i].name == terrain) ti = static_cast<int>(i);
+  for (std::size_t i = 0; i < suite.policies.size(); ++i)
+    if (suite.policies[i].name == policy) pi = static_cast<int>(i);
+  if (ti < 0)
+    throw Error(fmt::format("suite {}: no terrain '{}' (it has: {})", suite.file.string(), terrain, names(suite.terrains)));
+  if (pi < 0)
+    throw Error(fmt::format("suite {}: no policy '{}' (it has: {})", suite.file.string(), policy, names(suite.policies)));
+  if (seed_index < 0 || seed_index >= suite.num_seeds)
+    throw Error(fmt::format("suite {}: seed {} is outside 0..{}", suite.file.string(), seed_index, suite.num_seeds - 1));
+  if (trial_index < 0 || trial_index >= suite.trials_per_seed)
+    throw Error(fmt::format("suite {}: trial {} is outside 0..{}", suite.file.string(), trial_index,
+                            suite.trials_per_seed - 1));
+  for (const TrialSpec& t : enumerateTrials(suite))
+    if (t.terrain_index == ti && t.policy_index == pi && t.key.seed_index == static_cast<std::uint32_t>(seed_index) &&
+        t.key.trial_index == static_cast<std::uint32_t>(trial_index))
+      return t;
+  throw Error("internal: trial not enumerated");  // every in-range index is
+}
+
+void writeTraceCsv(const TrialTrace& tr, std::ostream& out) {
+  std::string h = "time,stage,progress,lateral,base_x,base_y,base_z,roll,pitch,yaw,v_x,v_y,v_z,w_x,w_y,w_z,"
+                  "terrain_z,cmd_vx,cmd_vy,cmd_wz,body_contact";
+  for (const auto& f : tr.foot_names)
+    for (const char* c : {"_x", "_y", "_z", "_contact", "_force", "_target_x", "_target_y", "_target_z", "_satisfied"})
+      h += "," + f + c;
+  for (const auto& j : tr.joint_names) h += "," + j + "_q";
+  for (const auto& j : tr.joint_names) h += "," + j + "_q_des";
+  out << h << '\n';
+  // Positions to 0.1 mm and angles to 1e-4 rad: enough to see a foot slip or a body roll.
+  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); };
+  for (const TraceStep& s : tr.steps) {
+    std::string r = fmt::format("{:.3f},{}", s.time, s.stage);
+    for (double v : {s.progress, s.lateral, s.p_WB.x(), s.p_WB.y(), s.p_WB.z(), s.rpy.x(), s.rpy.y(), s.rpy.z(),
+                     s.v_B.x(), s.v_B.y(), s.v_B.z(), s.w_B.x(), s.w_B.y(), s.w_B.z(), s.terrain_height,
+                     s.command.x(), s.command.y(), s.command.z()})
+      r += "," + num(v);
+    r += s.body_contact ? ",1" : ",0";
+    for (const FootTrace& f : s.feet) {
+      r += fmt::format(",{},{},{},{},{:.1f}", num(f.p_W.x()), num(f.p_W.y()), num(f.p_W.z()), f.contact ? 1 : 0,
+                       f.normal_force);
+      r += fmt::format(",{},{},{},{}", num(f.target_W.x()), num(f.target_W.y()), num(f.target_W.z()),
+                       f.satisfied ? 1 : 0);
+    }
+    for (Eigen::Index j = 0; j < s.q.size(); ++j) r += "," + num(s.q[j]);
+    for (Eigen::Index j = 0; j < s.q_des.size(); ++j) r += "," + num(s.q_des[j]);
+    out << r << '\n';
+  }
+}
+
+}  // namespace gecco::eval

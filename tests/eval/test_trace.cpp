@@ -1,0 +1,169 @@
+// Trial traces: a traced trial is the runner's trial (an independent run of the same spec through
+// the batched runner gives the same record), and the trace's rows agree with that record.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/eval/episode.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/eval/runner.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/eval/trace.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "trace";
+
+fs::path write(const std::string& name, const std::string& text) {
+  fs::create_directories(kOut);
+  const fs::path p = kOut / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// The shipped reference controllers (no ../shared needed), on a terrain where some trials end
+// early: stepping stones at 4 s, the velocity policy falls into the gaps.
+Suite traceSuite() {
+  const std::string src = GECCO_SOURCE_DIR;
+  return loadSuite(write("trace.yaml", "name: trace\nseed: 11\nseeds: 2\ntrials: 2\nrobot: " + src +
+                                           "/robots/anymal_c/robot.yaml\nterrains: [flat, stepping_stones_easy]\n"
+                                           "policies:\n  contact: " + src + "/policies/contact_ref.yaml\n  velocity: " +
+                                           src + "/policies/velocity_ref.yaml\n"
+                                           "planner:\n  gait: trot\n  duration: 2\n  initial_duration: 10\n"
+                                           "time_limit: 4.0\nsuccess_distance: 1.0\n"));
+}
+
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+TEST(TraceTrial, ATracedTrialGivesTheRecordTheBatchedRunnerGivesAndItsRowsEndThere) {
+  const Suite s = traceSuite();
+  const auto all = enumerateTrials(s);
+  SuiteEnvironmentFactory runner_factory(s);
+  RunnerOptions o;
+  o.threads = 2;
+  o.batch_size = 3;
+  const auto results = runTrials(all, runner_factory, o);
+  ASSERT_EQ(results.size(), 16u);
+  SuiteEnvironmentFactory f(s);
+  int ended_early = 0, successes = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const TrialTrace tr = traceTrial(f, all[i]);
+    EXPECT_EQ(trialToJson(tr.result), trialToJson(results[i])) << all[i].key.str();
+    ASSERT_FALSE(tr.steps.empty());
+    // One row after the reset and one per policy step; the last is the state the trial ended in.
+    EXPECT_EQ(tr.steps.size(), static_cast<std::size_t>(std::llround(results[i].time / tr.policy_dt)) + 1);
+    EXPECT_DOUBLE_EQ(tr.steps.front().time, 0.0);
+    EXPECT_DOUBLE_EQ(tr.steps.back().time, results[i].time);
+    EXPECT_NEAR(tr.steps.back().progress, results[i].distance, 1e-12);
+    EXPECT_EQ(tr.steps.back().body_contact, results[i].outcome == Outcome::BodyContact);
+    if (results[i].time < s.time_limit - 1e-9) ++ended_early;
+    if (results[i].success) ++successes;
+    const bool plan = tr.policy == "contact";
+    if (plan) {
+      EXPECT_EQ(tr.steps.back().stage, results[i].stages_reached);
+    }
+    for (const TraceStep& st : tr.steps) {
+      ASSERT_EQ(st.feet.size(), 4u);
+      EXPECT_EQ(st.stage >= 0, plan);
+      EXPECT_EQ(std::isfinite(st.command.x()), !plan);
+      for (const FootTrace& ft : st.feet) EXPECT_EQ(ft.target_W.allFinite(), plan);
+    }
+  }
+  // Successes and failures both, so the checks above see rows that end in each way.
+  EXPECT_GT(ended_early, 0);
+  EXPECT_GT(successes, 0);
+  EXPECT_LT(successes, 16);
+}
+
+TEST(TraceCsv, TheHeaderNamesEveryColumnAndEveryRowFillsThem) {
+  const Suite s = traceSuite();
+  SuiteEnvironmentFactory f(s);
+  const TrialTrace tr = traceTrial(f, findTrial(s, "stepping_stones_easy", "contact", 1, 0));
+  std::stringstream csv;
+  writeTraceCsv(tr, csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const auto header = splitCsv(line);
+  // 21 base columns, 9 per foot, q and q_des per joint.
+  EXPECT_EQ(header.size(), 21u + 9u * 4u + 2u * 12u);
+  EXPECT_EQ(header[0], "time");
+  EXPECT_NE(std::find(header.begin(), header.end(), "RH_FOOT_target_z"), header.end());
+  EXPECT_NE(std::find(header.begin(), header.end(), "LF_KFE_q_des"), header.end());
+  std::size_t rows = 0;
+  const auto col = std::find(header.begin(), header.end(), "LF_FOOT_target_x") - header.begin();
+  while (std::getline(csv, line)) {
+    const auto cells = splitCsv(line);
+    ASSERT_EQ(cells.size(), header.size()) << "row " << rows;
+    EXPECT_FALSE(cells[static_cast<std::size_t>(col)].empty()) << "row " << rows;
+    ++rows;
+  }
+  EXPECT_EQ(rows, tr.steps.size());
+}
+
+TEST(FindTrial, UnknownNamesAndIndicesOutsideTheSuiteAreNamedInTheMessage) {
+  const Suite s = traceSuite();
+  auto message = [&](const std::string& t, const std::string& p, int seed, int trial) {
+    try {
+      findTrial(s, t, p, seed, trial);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("lava", "contact", 0, 0).find("no terrain 'lava' (it has: flat, stepping_stones_easy)"),
+            std::string::npos);
+  EXPECT_NE(message("flat", "gecco", 0, 0).find("no policy 'gecco' (it has: contact, velocity)"), std::string::npos);
+  EXPECT_NE(message("flat", "contact", 2, 0).find("seed 2 is outside 0..1"), std::string::npos);
+  EXPECT_NE(message("flat", "contact", 0, 5).find("trial 5 is outside 0..1"), std::string::npos);
+  const TrialSpec t = findTrial(s, "stepping_stones_easy", "velocity", 1, 1);
+  EXPECT_EQ(t.key.terrain, "stepping_stones_easy");
+  EXPECT_EQ(t.policy_index, 1);
+  EXPECT_EQ(t.key.seed_index, 1u);
+  EXPECT_EQ(t.key.trial_index, 1u);
+}
+
+TEST(TraceCommand, WritesTheCsvAndTheRecordAndRefusesBadInputWithoutAFile) {
+  const std::string exe = GECCO_BENCH_EXE;
+  const fs::path suite = kOut / "trace.yaml";
+  traceSuite();  // writes it
+  const fs::path csv = kOut / "cmd.csv", log = kOut / "cmd.txt";
+  fs::remove(csv);
+  ASSERT_EQ(sh(exe + " trace " + suite.string() + " --terrain flat --policy velocity --seed 1 --trial 1 --out " +
+               csv.string() + " > " + log.string()),
+            0);
+  std::ifstream in(log);
+  std::string record;
+  std::getline(in, record);
+  EXPECT_NE(record.find("\"terrain\":\"flat\",\"policy\":\"velocity\",\"seed\":1,\"trial\":1"), std::string::npos) << record;
+  EXPECT_TRUE(fs::exists(csv));
+  const fs::path never = kOut / "never.csv";
+  EXPECT_EQ(sh(exe + " trace " + suite.string() + " --terrain flat --policy velocity --trial 9 --out " +
+               never.string() + " 2> " + log.string()),
+            2);
+  std::ifstream err(log);
+  std::string msg((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(msg.find("trial 9 is outside 0..1"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(never));
+}
