@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -162,8 +161,7 @@ class Episode final : public Environment {
     t.progress = plan::courseProgress(terrain_.course, state_.p_WB);
     t.lateral = plan::courseOffset(terrain_.course, state_.p_WB);
     t.p_WB = state_.p_WB;
-    const Mat3 R = state_.q_WB.toRotationMatrix();
-    t.rpy = Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+    t.rpy = rpyOf(state_.q_WB);
     t.v_B = state_.v_WBcom_B;
     t.w_B = state_.w_WB_B;
     t.terrain_height = std::numeric_limits<double>::quiet_NaN();  // over a pit, or a state gone invalid

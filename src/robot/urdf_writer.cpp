@@ -19,16 +19,6 @@ std::string num(double v) {
   return buf;
 }
 
-/// URDF roll-pitch-yaw of R = Rz(yaw) Ry(pitch) Rx(roll).
-Vec3 rpyOf(const Mat3& R) {
-  const double sp = std::max(-1.0, std::min(1.0, -R(2, 0)));
-  const double pitch = std::asin(sp);
-  if (std::abs(sp) > 1.0 - 1e-12) {  // gimbal lock: put everything into yaw
-    return Vec3(0.0, pitch, std::atan2(-R(0, 1), R(1, 1)));
-  }
-  return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
-}
-
 std::string origin(const Iso3& T) {
   const Vec3 p = T.translation();
   const Vec3 r = rpyOf(T.linear());

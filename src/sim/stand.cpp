@@ -38,9 +38,9 @@ StandReport runStand(World& world, const StandOptions& opt, const std::function<
     StandSample smp;
     smp.time = s.time;
     smp.base_height = s.p_WB.z();
-    const Mat3 R = s.q_WB.toRotationMatrix();
-    smp.roll = std::atan2(R(2, 1), R(2, 2));
-    smp.pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+    const Vec3 rpy = rpyOf(s.q_WB);
+    smp.roll = rpy.x();
+    smp.pitch = rpy.y();
     smp.tilt = std::acos(std::clamp(-s.gravity_B.z(), -1.0, 1.0));
     double total = 0.0;
     for (double f : s.body_contact_force) total += f;

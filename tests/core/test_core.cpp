@@ -150,6 +150,10 @@ TEST(Types, ProjectedGravityAndYaw) {
   const Vec3 g = projectedGravity(quatFromRpy(0, 0.3, 0));
   EXPECT_NEAR(g.x(), std::sin(0.3), 1e-12);
   EXPECT_NEAR(yawOf(quatFromYaw(2.0)), 2.0, 1e-12);
+  EXPECT_TRUE(rpyOf(quatFromRpy(0.3, -0.7, 2.5)).isApprox(Vec3(0.3, -0.7, 2.5), 1e-12));
+  // At pitch 90 degrees roll and yaw are one rotation: it comes back as yaw, the same rotation.
+  const Vec3 lock = rpyOf(quatFromRpy(0.2, M_PI / 2, 0.5));
+  EXPECT_TRUE(quatFromRpy(lock.x(), lock.y(), lock.z()).isApprox(quatFromRpy(0.2, M_PI / 2, 0.5), 1e-9));
   const Quat q = quatWxyz(0.5, 0.5, 0.5, 0.5);
   EXPECT_TRUE(toWxyz(q).isApprox(Vec4(0.5, 0.5, 0.5, 0.5)));
 }
