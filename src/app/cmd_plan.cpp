@@ -1,10 +1,18 @@
 // gecco-bench plan show | check: the fixed evaluation planner (or a user's plan file) on a terrain.
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/eval/episode.hpp"
+#include "gecco/eval/plan_reach.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/plan_io.hpp"
 #include "gecco/terrain/preview.hpp"
@@ -89,6 +97,86 @@ void show(const ShowArgs& a) {
   std::printf("-> %s\n", a.png.c_str());
 }
 
+struct ReachArgs {
+  std::string suite, csv;
+  std::vector<std::string> terrains;
+  int seeds = -1, trials = -1, threads = 2;
+  double stance_length = -1.0;
+};
+
+// Every trial's evaluation plan of a suite, checked stage by stage for a base pose that reaches all
+// four target regions with the robot clear of the terrain (eval::PlanReachChecker).
+int reach(const ReachArgs& a) {
+  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
+  eval::SuiteOverrides o;
+  o.terrains = a.terrains;
+  o.num_seeds = a.seeds;
+  o.trials_per_seed = a.trials;
+  eval::applyOverrides(suite, o);
+  if (a.stance_length > 0) suite.planner.stance_length = a.stance_length;
+  const robot::Robot robot = robot::loadRobot(suite.robot);
+  std::printf("plan reach: suite %s, planner stance %.4f x %.3f m, step %.2f-%.2f m, %d x %d trials per terrain\n",
+              suite.name.c_str(), suite.planner.stance_length, suite.planner.stance_width,
+              suite.planner.step_length_min, suite.planner.step_length_max, suite.num_seeds, suite.trials_per_seed);
+  const auto all = eval::checkSuitePlans(suite, robot, a.threads);
+  // Opened once everything is computed, so that bad input leaves no empty file behind.
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    csv.open(a.csv);
+    if (!csv) throw Error("cannot write " + a.csv);
+  }
+  if (csv.is_open()) csv << "terrain,seed,trial,stage,progress,reachable,pitch,height,fore_aft,legs_out_of_reach\n";
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  for (std::size_t ti = 0; ti < suite.terrains.size(); ++ti) {
+    int trials = 0, trials_bad = 0;
+    long stages = 0, bad = 0;
+    std::vector<double> first, first_progress;
+    std::map<std::string, int> legs;
+    for (const auto& r : all) {
+      if (r.terrain_index != static_cast<int>(ti)) continue;
+      ++trials;
+      stages += static_cast<long>(r.reach.stages.size());
+      bad += r.reach.unreachable();
+      if (const int f = r.reach.firstUnreachable(); f >= 0) {
+        ++trials_bad;
+        first.push_back(f);
+        first_progress.push_back(r.progress[static_cast<std::size_t>(f)]);
+      }
+      for (std::size_t k = 0; k < r.reach.stages.size(); ++k) {
+        const auto& sr = r.reach.stages[k];
+        std::string out;
+        for (int leg : sr.legs_out_of_reach) {
+          const std::string& name = robot.config.feet[static_cast<std::size_t>(leg)].name;
+          ++legs[name];
+          out += (out.empty() ? "" : " ") + name;
+        }
+        if (csv.is_open())
+          csv << suite.terrains[ti].name << ',' << r.seed << ',' << r.trial << ',' << k << ',' << r.progress[k] << ','
+              << sr.reachable << ',' << sr.pitch << ',' << sr.height << ',' << sr.fore_aft << ',' << out << '\n';
+      }
+    }
+    std::printf("  %-22s %4d trials, %6ld stages: %5ld unreachable (%5.1f %%), in %d trials (%5.1f %%)",
+                suite.terrains[ti].name.c_str(), trials, stages, bad, stages ? 100.0 * bad / stages : 0.0, trials_bad,
+                trials ? 100.0 * trials_bad / trials : 0.0);
+    if (trials_bad > 0) {
+      std::printf("; the first at stage %.0f, %.2f m along the course (medians)", median(first), median(first_progress));
+      std::string l;
+      for (const auto& [name, c] : legs) l += " " + name + " " + std::to_string(c);
+      if (!l.empty()) std::printf("; out of reach on their own:%s", l.c_str());
+    }
+    std::printf("\n");
+  }
+  if (csv.is_open()) {
+    csv.close();
+    if (!csv) throw Error("writing " + a.csv + " failed");
+  }
+  return 0;
+}
+
 RegisterCommand reg(40, [](CLI::App& root) {
   auto* pl = root.add_subcommand("plan", "Contact plans: the fixed evaluation planner, plan files");
   pl->require_subcommand(1);
@@ -108,6 +196,20 @@ RegisterCommand reg(40, [](CLI::App& root) {
   s->add_option("--ppm", a->ppm, "Pixels per metre")->capture_default_str()->check(CLI::PositiveNumber);
   s->add_flag("!--no-labels", a->labels, "Do not print stage numbers");
   s->callback([a] { show(*a); });
+
+  auto r = std::make_shared<ReachArgs>();
+  auto* rc = pl->add_subcommand(
+      "reach", "Can the robot stand on a suite's plans? Per stage: is there a base pose reaching all four target "
+               "regions with the base clear of the terrain (a necessary condition for any policy)");
+  rc->add_option("suite", r->suite, "Suite file (bench/paper.yaml, bench/smoke.yaml)")->required();
+  rc->add_option("--terrain", r->terrains, "Terrain names or files (default: the suite's)");
+  rc->add_option("--seeds", r->seeds, "Seeds (default: the suite's)")->check(CLI::PositiveNumber);
+  rc->add_option("--trials", r->trials, "Trials per seed (default: the suite's)")->check(CLI::PositiveNumber);
+  rc->add_option("--stance-length", r->stance_length, "Planner fore-aft stance, m (default: the suite's)")
+      ->check(CLI::Range(0.1, 2.0));
+  rc->add_option("-j,--threads", r->threads, "Worker threads")->capture_default_str()->check(CLI::PositiveNumber);
+  rc->add_option("--csv", r->csv, "Write one row per stage (reachable, the pose found, legs out of reach)");
+  rc->callback([r] { exitCode() = reach(*r); });
 
   auto file = std::make_shared<std::string>();
   auto* c = pl->add_subcommand("check", "Validate a plan file (.json/.yaml) and summarise it");

@@ -10,6 +10,19 @@
 #include "gecco/plan/tracker.hpp"
 
 namespace gecco::eval {
+
+plan::StartPose trialStart(const Suite& suite, const terrain::Course& course, const TrialKey& key) {
+  Rng rng = Rng::forKey(key, "start");
+  const double jx = rng.uniform(-suite.start_xy_jitter, suite.start_xy_jitter);
+  const double jy = rng.uniform(-suite.start_xy_jitter, suite.start_xy_jitter);
+  const double jyaw = rng.uniform(-suite.start_yaw_jitter, suite.start_yaw_jitter);
+  const double h = course.heading;
+  plan::StartPose s;
+  s.p_W = course.start + Vec3(std::cos(h) * jx - std::sin(h) * jy, std::sin(h) * jx + std::cos(h) * jy, 0.0);
+  s.yaw = h + jyaw;
+  return s;
+}
+
 namespace {
 
 /// One trial: a World on the trial's terrain, the policy's command source, and the bookkeeping
@@ -30,15 +43,10 @@ class Episode final : public Environment {
     const robot::RobotConfig& rc = robot.config;
     uses_plan_ = lp_.spec.command == policy::CommandKind::ContactPlan;
 
-    // Start pose: the course start with the trial's jitter (the "start" stream of its key).
-    Rng rng = Rng::forKey(trial.key, "start");
-    const double jx = rng.uniform(-suite_.start_xy_jitter, suite_.start_xy_jitter);
-    const double jy = rng.uniform(-suite_.start_xy_jitter, suite_.start_xy_jitter);
-    const double jyaw = rng.uniform(-suite_.start_yaw_jitter, suite_.start_yaw_jitter);
     const terrain::Course& course = terrain_.course;
-    const double h = course.heading;
-    const Vec3 ground = course.start + Vec3(std::cos(h) * jx - std::sin(h) * jy, std::sin(h) * jx + std::cos(h) * jy, 0.0);
-    const double yaw = h + jyaw;
+    const plan::StartPose start = trialStart(suite_, course, trial.key);
+    const Vec3 ground = start.p_W;
+    const double yaw = start.yaw;
 
     world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world,
                                           f.actuatorPrototype(trial.policy_index).clone());
@@ -51,9 +59,6 @@ class Episode final : public Environment {
     std::vector<std::string> foot_names;
     for (const auto& foot : rc.feet) foot_names.push_back(foot.name);
     if (uses_plan_) {
-      plan::StartPose start;
-      start.p_W = ground;
-      start.yaw = yaw;
       step_length_ = plan::drawStepLength(trial.key, suite_.planner);
       tracker_ = std::make_unique<plan::ContactTracker>(
           plan::planForTrial(trial.key, course, terrain_.surface, suite_.planner, start, foot_names),

@@ -75,6 +75,10 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   Totals totals_;
 };
 
+/// Where a trial starts: the course start with the trial's jitter, drawn from the "start" stream of
+/// its key (the ground point under the base origin, and the heading).
+plan::StartPose trialStart(const Suite& suite, const terrain::Course& course, const TrialKey& key);
+
 /// Runs one trial alone, recording every policy step (the same trial, to the bit, as in a run).
 TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial);
 

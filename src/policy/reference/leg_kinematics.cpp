@@ -147,6 +147,12 @@ void QuadrupedKinematics::chain(const Leg& leg, const Vec3& q, std::array<Iso3, 
   }
 }
 
+std::array<Iso3, 3> QuadrupedKinematics::linkPoses(int leg, const Vec3& q_leg) const {
+  std::array<Iso3, 3> T;
+  chain(legs_[leg], q_leg, &T);
+  return T;
+}
+
 Vec3 QuadrupedKinematics::footPosition(int leg, const Vec3& q_leg) const {
   std::array<Iso3, 3> T;
   chain(legs_[leg], q_leg, &T);

@@ -53,6 +53,10 @@ class QuadrupedKinematics {
 
   /// Foot point in the base frame (forward kinematics through the model's joint chain).
   Vec3 footPosition(int leg, const Vec3& q_leg) const;
+  /// Poses in the base frame of the leg's three moving bodies (HAA, HFE, KFE bodies, each in its
+  /// joint's frame), and their model body indices.
+  std::array<Iso3, 3> linkPoses(int leg, const Vec3& q_leg) const;
+  const std::array<int, 3>& linkBodies(int leg) const { return legs_[leg].body; }
   /// d footPosition / d q_leg (3x3), base frame.
   Mat3 footJacobian(int leg, const Vec3& q_leg) const;
   /// Analytic inverse: foot point in the base frame -> joints, on the knee branch of the default

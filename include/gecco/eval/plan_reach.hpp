@@ -1,0 +1,100 @@
+#pragma once
+// Can the robot stand on a plan at all? For every stage, whether some base pose puts each foot
+// inside its target region (on the region's surface) within the leg's reach while the termination
+// bodies stay clear of the terrain. A stage that fails this cannot be satisfied by any policy, so a
+// terrain whose plans have such stages measures the planner, not the policy.
+//
+// The search is over the base's height, pitch and fore-aft position (roll 0, the stage's heading,
+// the targets' lateral centre); each foot may use any of 17 points of its region at the height of
+// the region's centre (the centre, and rings at half and the full `region_use` x radius). The base
+// and the legs' links (thigh, shank, shin tube: every collision shape but the foot's contact
+// region) must stay above the terrain. It is a necessary condition for a stage (all four feet down
+// at once, as a stage asks), not a sufficient one: it does not check balance, joint torques or the
+// motion from one stage to the next.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "gecco/core/types.hpp"
+#include "gecco/plan/contact_plan.hpp"
+#include "gecco/robot/config.hpp"
+#include "gecco/terrain/surface_map.hpp"
+
+namespace gecco::policy::reference {
+class QuadrupedKinematics;
+}
+
+namespace gecco::eval {
+
+struct ReachSearch {
+  double max_pitch = 0.9;       ///< rad, searched in [-max, max]
+  double pitch_step = 0.05;     ///< rad
+  double fore_aft_range = 0.3;  ///< m around the targets' centre, along the heading
+  double fore_aft_step = 0.025; ///< m
+  double height_min = 0.15;     ///< m of the base origin above the targets' mean centre height
+  double height_max = 0.80;
+  double height_step = 0.025;
+  double region_use = 0.9;      ///< share of a target's radius a foot may stand off its centre
+  double body_clearance = 0.02; ///< m the base and the legs keep above the terrain (samples are 5 cm apart)
+};
+
+struct StageReach {
+  bool reachable = false;
+  double pitch = 0.0;    ///< of the pose found (reachable stages), rad
+  double height = 0.0;   ///< base origin above the targets' mean centre height, m
+  double fore_aft = 0.0; ///< base origin ahead of the targets' centre, m
+  Vec3 p_WB = Vec3::Zero();              ///< the pose found: base-link origin, world
+  Quat q_WB = Quat::Identity();          ///< ... base orientation (the stage's heading, the pitch)
+  VecX q;                                ///< ... joint positions, policy order
+  std::vector<Vec3> feet_W;              ///< ... foot-sphere centres, plan foot order
+  /// Unreachable stages: legs that no searched pose reaches (with the body clear), in plan foot
+  /// order; empty when every leg alone can be reached but not all at once.
+  std::vector<int> legs_out_of_reach;
+};
+
+struct PlanReach {
+  std::vector<StageReach> stages;
+  int unreachable() const;
+  int firstUnreachable() const;  ///< stage index, -1 when every stage is reachable
+};
+
+class PlanReachChecker {
+ public:
+  /// The plan's feet must be the robot's feet (robot.yaml order); the termination bodies must be
+  /// the base (the only body whose shape does not move with the joints).
+  explicit PlanReachChecker(const robot::Robot& robot, ReachSearch search = {});
+  ~PlanReachChecker();
+  PlanReachChecker(const PlanReachChecker&) = delete;
+  PlanReachChecker& operator=(const PlanReachChecker&) = delete;
+
+  StageReach checkStage(const plan::Stage& stage, const terrain::SurfaceMap& map) const;
+  PlanReach check(const plan::ContactPlan& plan, const terrain::SurfaceMap& map) const;
+
+  /// Points sampled on the termination bodies' collision shapes, base frame.
+  const std::vector<Vec3>& bodySamples() const { return body_points_B_; }
+
+ private:
+  std::unique_ptr<policy::reference::QuadrupedKinematics> kin_;
+  ReachSearch search_;
+  double foot_radius_ = 0.0;
+  std::vector<Vec3> body_points_B_;
+  std::vector<std::array<std::vector<Vec3>, 3>> link_points_;  ///< per leg, per link, in the link's frame
+};
+
+struct Suite;
+
+/// One trial's evaluation plan, checked.
+struct TrialReach {
+  int terrain_index = 0;        ///< into Suite::terrains
+  int seed = 0, trial = 0;
+  PlanReach reach;
+  std::vector<double> progress; ///< per stage: its base target's progress along the course, m
+};
+
+/// Every trial's evaluation plan of the suite (each terrain x seed x trial, the plans contact
+/// policies get in a run: same terrain, start pose and step length), checked on `threads` threads.
+/// Trials come back in the suite's order.
+std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& robot, int threads,
+                                        const ReachSearch& search = {});
+
+}  // namespace gecco::eval
