@@ -1,8 +1,11 @@
-// Contact plans: how fast the evaluation planner builds a trial's plan, and how many tracker updates
-// (one per environment and policy step) a core does.
+// Contact plans: how fast the evaluation planner builds a trial's plan, how many tracker updates
+// (one per environment and policy step) a core does, and how many stages the reach check
+// (`gecco-bench plan reach`) gets through.
 #include <benchmark/benchmark.h>
 
+#include "gecco/eval/plan_reach.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/plan/tracker.hpp"
 #include "gecco/terrain/terrain.hpp"
 
@@ -36,5 +39,24 @@ static void BM_TrackerUpdate(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_TrackerUpdate);
+
+// Per stage of a trial's plan, cycling through the plan (items: stages checked).
+static void BM_PlanReachStage(benchmark::State& st, const char* name) {
+  const robot::Robot robot = robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
+  const eval::PlanReachChecker checker(robot);
+  const TrialKey key{1, name, 0, 0};
+  const auto t = terrain::generate(terrain::loadTerrainSpec(name), key);
+  plan::EvaluationPlannerParams params;
+  params.gait = plan::Gait::Trot;
+  const auto p = plan::planForTrial(key, t.course, t.surface, params);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(checker.checkStage(p.stages[k], t.surface));
+    k = (k + 1) % p.stages.size();
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_PlanReachStage, flat, "flat")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanReachStage, stairs_up, "stairs_up")->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
