@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/episode.hpp"
@@ -264,17 +264,20 @@ std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& 
         r.trial = t;
         out.push_back(std::move(r));
       }
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(std::max(1, threads)));
-  tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
-    TrialReach& r = out[k];
-    const auto ti = static_cast<std::size_t>(r.terrain_index);
-    const TrialKey key{suite.seed, suite.terrains[ti].name, static_cast<std::uint32_t>(r.seed),
-                       static_cast<std::uint32_t>(r.trial)};
-    const terrain::Terrain tr = terrain::generate(specs[ti], key);
-    const plan::ContactPlan p =
-        plan::planForTrial(key, tr.course, tr.surface, suite.planner, trialStart(suite, tr.course, key), foot_names);
-    r.reach = checker.check(p, tr.surface);
-    for (const auto& st : p.stages) r.progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
+  // An arena of its own: the thread count holds for this call only, not for the whole process.
+  tbb::task_arena arena(std::max(1, threads));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
+      TrialReach& r = out[k];
+      const auto ti = static_cast<std::size_t>(r.terrain_index);
+      const TrialKey key{suite.seed, suite.terrains[ti].name, static_cast<std::uint32_t>(r.seed),
+                         static_cast<std::uint32_t>(r.trial)};
+      const terrain::Terrain tr = terrain::generate(specs[ti], key);
+      const plan::ContactPlan p =
+          plan::planForTrial(key, tr.course, tr.surface, suite.planner, trialStart(suite, tr.course, key), foot_names);
+      r.reach = checker.check(p, tr.surface);
+      for (const auto& st : p.stages) r.progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
+    });
   });
   return out;
 }

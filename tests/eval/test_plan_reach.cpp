@@ -51,7 +51,7 @@ TrialPlan trialPlan(const std::string& terrain_name, int t) {
 // A stage with every foot at ANYmal's default stance on flat ground at z = 0 (sphere centres 3 cm up).
 plan::Stage standingStage() {
   plan::Stage st;
-  for (const Vec3 c : {Vec3(0.45, 0.1, 0.03), Vec3(-0.45, 0.1, 0.03), Vec3(0.45, -0.1, 0.03), Vec3(-0.45, -0.1, 0.03)}) {
+  for (const Vec3& c : {Vec3(0.45, 0.1, 0.03), Vec3(-0.45, 0.1, 0.03), Vec3(0.45, -0.1, 0.03), Vec3(-0.45, -0.1, 0.03)}) {
     plan::FootTarget t;
     t.center_W = c;
     t.radius = 0.1;
@@ -146,6 +146,26 @@ TEST(PlanReach, EveryStageOfTheFlatAndStairsEvaluationPlansCanBeStoodOn) {
   };
   EXPECT_LT(pitchOnFlight(1), -0.3);
   EXPECT_GT(pitchOnFlight(2), 0.3);
+}
+
+TEST(PlanReach, TheResultDoesNotDependOnTheThreadCount) {
+  Suite suite = loadSuite(kSrc + "/bench/smoke.yaml");
+  SuiteOverrides o;
+  o.terrains = {"stairs_down", "stepping_stones"};
+  o.num_seeds = 1;
+  o.trials_per_seed = 2;
+  applyOverrides(suite, o);
+  const auto one = checkSuitePlans(suite, anymal(), 1), two = checkSuitePlans(suite, anymal(), 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    EXPECT_EQ(one[k].terrain_index, two[k].terrain_index);
+    EXPECT_EQ(one[k].trial, two[k].trial);
+    ASSERT_EQ(one[k].reach.stages.size(), two[k].reach.stages.size());
+    for (std::size_t i = 0; i < one[k].reach.stages.size(); ++i) {
+      EXPECT_EQ(one[k].reach.stages[i].p_WB, two[k].reach.stages[i].p_WB);
+      EXPECT_EQ(one[k].reach.stages[i].q, two[k].reach.stages[i].q);
+    }
+  }
 }
 
 // The independent check: the pose found for a stage on the stairs, put into Bullet, touches the
