@@ -133,14 +133,14 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
     }
   }
   centre /= n;
-  double yaw = 0.0;
-  if (stage.base) {
-    yaw = stage.base->yaw;
-  } else {
-    Vec3 axis = Vec3::Zero();
-    for (int i = 0; i < n; ++i) axis += (kin_->isFront(i) ? 1.0 : -1.0) * stage.feet[i].center_W;
-    yaw = std::atan2(axis.y(), axis.x());
-  }
+  // The targets' hind-to-fore axis: the heading when the stage has no base target, and the slope
+  // the pitch search starts from.
+  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
+  int nf = 0, nh = 0;
+  for (int i = 0; i < n; ++i) (kin_->isFront(i) ? (++nf, fore) : (++nh, hind)) += stage.feet[i].center_W;
+  const Vec3 axis = nf > 0 && nh > 0 ? Vec3(fore / nf - hind / nh) : Vec3::Zero();
+  const double yaw = stage.base ? stage.base->yaw : std::atan2(axis.y(), axis.x());
+  const double slope = std::atan2(-axis.z(), axis.head<2>().norm());
   const Vec3 fwd(std::cos(yaw), std::sin(yaw), 0.0);
 
   // Joint solutions of the leg's candidate places at a base pose.
@@ -176,22 +176,14 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
   const int np = static_cast<int>(std::floor(S.max_pitch / S.pitch_step + 1e-9));
   const int nx = static_cast<int>(std::floor(S.fore_aft_range / S.fore_aft_step + 1e-9));
   const int nz = static_cast<int>(std::floor((S.height_max - S.height_min) / S.height_step + 1e-9));
-  // The targets' own slope, hind to fore, first, then pitches farther and farther from it: the pose
-  // found is the one nearest the plan's slope (and on stairs the search ends sooner).
-  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
-  int nf = 0, nh = 0;
-  for (int i = 0; i < n; ++i) (kin_->isFront(i) ? (++nf, fore) : (++nh, hind)) += stage.feet[i].center_W;
-  double slope = 0.0;
-  if (nf > 0 && nh > 0) {
-    const Vec3 axis = fore / nf - hind / nh;
-    slope = std::atan2(-axis.z(), axis.head<2>().norm());
-  }
+  // The targets' own slope first, then pitches farther and farther from it: the pose found is the
+  // one nearest the plan's slope (and on stairs the search ends sooner).
   const int p0 = static_cast<int>(std::lround(std::clamp(slope, -S.max_pitch, S.max_pitch) / S.pitch_step));
   for (int ip = 0; ip <= 4 * np; ++ip) {
     const int k = p0 + (ip % 2 ? 1 : -1) * ((ip + 1) / 2);
     if (std::abs(k) > np) continue;
     const double pitch = k * S.pitch_step;
-    const Mat3 R = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY())).toRotationMatrix();
+    const Mat3 R = quatFromRpy(0.0, pitch, yaw).toRotationMatrix();
     for (int ix = 0; ix <= 2 * nx; ++ix) {
       const double dx = (ix % 2 ? 1.0 : -1.0) * ((ix + 1) / 2) * S.fore_aft_step;
       for (int iz = 0; iz <= nz; ++iz) {

@@ -14,6 +14,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/world.hpp"
 #include "gecco/terrain/terrain.hpp"
+#include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -212,40 +213,29 @@ TEST(PlanReach, APlanWhoseFeetAreNotTheRobotsIsRefused) {
   }
 }
 
-namespace {
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-}  // namespace
-
 TEST(PlanReachCommand, SummarisesEachTerrainWritesOneRowPerStageAndRefusesBadInputWithoutAFile) {
   const fs::path out = fs::path(GECCO_TEST_OUTPUT_DIR) / "plan_reach";
   fs::create_directories(out);
   const std::string exe = GECCO_BENCH_EXE;
   const fs::path csv = out / "reach.csv", log = out / "reach.txt";
   fs::remove(csv);
-  ASSERT_EQ(sh(exe + " plan reach " + kSrc + "/bench/smoke.yaml --terrain flat --terrain stairs_down --seeds 1 --trials 1 --csv " +
+  ASSERT_EQ(test::shell(exe + " plan reach " + kSrc + "/bench/smoke.yaml --terrain flat --terrain stairs_down --seeds 1 --trials 1 --csv " +
                csv.string() + " > " + log.string()),
             0);
-  const std::string text = slurp(log);
+  const std::string text = test::readFile(log);
   EXPECT_NE(text.find("planner stance 0.9054 x 0.200 m"), std::string::npos) << text;
   EXPECT_NE(text.find("stairs_down"), std::string::npos) << text;
   EXPECT_NE(text.find("0 unreachable"), std::string::npos) << text;
   // One row per stage of the two plans, after the header.
   std::size_t stages = trialPlan("flat", 0).plan.stages.size() + trialPlan("stairs_down", 0).plan.stages.size();
-  const std::string rows = slurp(csv);
+  const std::string rows = test::readFile(csv);
   EXPECT_EQ(static_cast<std::size_t>(std::count(rows.begin(), rows.end(), '\n')), stages + 1);
   EXPECT_EQ(rows.rfind("terrain,seed,trial,stage,progress,reachable,pitch,height,fore_aft,legs_out_of_reach\n", 0), 0u);
 
   const fs::path never = out / "never.csv";
-  EXPECT_NE(sh(exe + " plan reach " + kSrc + "/bench/smoke.yaml --terrain no_such_terrain --csv " + never.string() +
+  EXPECT_NE(test::shell(exe + " plan reach " + kSrc + "/bench/smoke.yaml --terrain no_such_terrain --csv " + never.string() +
                " 2> " + log.string()),
             0);
-  EXPECT_NE(slurp(log).find("no_such_terrain"), std::string::npos) << slurp(log);
+  EXPECT_NE(test::readFile(log).find("no_such_terrain"), std::string::npos) << test::readFile(log);
   EXPECT_FALSE(fs::exists(never));
 }

@@ -15,6 +15,7 @@
 #include "gecco/policy/policy.hpp"
 #include "gecco/report/compare.hpp"
 #include "gecco/report/summary.hpp"
+#include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -24,12 +25,7 @@ namespace {
 
 const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "runner_real";
 
-fs::path write(const std::string& name, const std::string& text) {
-  fs::create_directories(kOut);
-  const fs::path p = kOut / name;
-  std::ofstream(p) << text;
-  return p;
-}
+fs::path write(const std::string& name, const std::string& text) { return test::writeFile(kOut, name, text); }
 
 // Short trials on three terrain kinds (boxes, stairs, heightfield): 2 s of walking each.
 std::string suiteText(const std::string& name, const std::string& policies) {
@@ -60,11 +56,6 @@ std::vector<TrialResult> runWith(const Suite& s, int threads, int batch, const s
   o.threads = threads;
   o.batch_size = batch;
   return runTrials(trials, f, o);
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
 }
 
 }  // namespace
@@ -113,17 +104,17 @@ TEST(RunnerReal, KilledRunResumedEqualsAnUninterruptedRun) {
   const fs::path full = kOut / "run_full", killed = kOut / "run_killed";
   fs::remove_all(full);
   fs::remove_all(killed);
-  ASSERT_EQ(sh(exe + " -q run " + suite.string() + " --out " + full.string() + " -j 2 --no-report > /dev/null 2>&1"), 0);
+  ASSERT_EQ(test::shell(exe + " -q run " + suite.string() + " --out " + full.string() + " -j 2 --no-report > /dev/null 2>&1"), 0);
   // Dies abruptly (std::_Exit, like kill -9) after 7 of 18 trials were written.
-  EXPECT_EQ(sh(exe + " -q run " + suite.string() + " --out " + killed.string() +
+  EXPECT_EQ(test::shell(exe + " -q run " + suite.string() + " --out " + killed.string() +
                " -j 2 --no-report --debug-exit-after 7 > /dev/null 2>&1"),
             137);
   const auto partial = readResults(killed);
   EXPECT_EQ(partial.trials.size(), 7u);
   // Running again without --resume refuses to touch the finished work.
-  EXPECT_NE(sh(exe + " -q run " + suite.string() + " --out " + killed.string() + " > /dev/null 2>&1"), 0);
+  EXPECT_NE(test::shell(exe + " -q run " + suite.string() + " --out " + killed.string() + " > /dev/null 2>&1"), 0);
   EXPECT_EQ(readResults(killed).trials.size(), 7u);
-  ASSERT_EQ(sh(exe + " -q run " + suite.string() + " --out " + killed.string() +
+  ASSERT_EQ(test::shell(exe + " -q run " + suite.string() + " --out " + killed.string() +
                " -j 1 --resume --no-report > /dev/null 2>&1"),
             0);
   const auto a = readResults(full), b = readResults(killed);
@@ -156,24 +147,22 @@ TEST(RunnerReal, BadInputFailsWithOneMessageAndKeepsFinishedWork) {
   const fs::path err = kOut / "err.txt";
   // A suite naming an unknown terrain.
   const fs::path bad = write("bad_terrain.yaml", "name: b\nterrains: [flat, lava_field]\npolicies:\n" + flatPolicy());
-  EXPECT_EQ(sh(exe + " run " + bad.string() + " --out " + (kOut / "never").string() + " 2> " + err.string()), 2);
-  std::ifstream in(err);
-  std::string msg((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(test::shell(exe + " run " + bad.string() + " --out " + (kOut / "never").string() + " 2> " + err.string()), 2);
+  std::string msg = test::readFile(err);
   EXPECT_NE(msg.find("lava_field"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad_terrain.yaml:2"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(kOut / "never"));
   // An unwritable output folder (a path below a regular file) fails before any trial runs.
   const fs::path file = write("a_file", "x");
-  EXPECT_EQ(sh(exe + " run " + write("ok.yaml", suiteText("ok", flatPolicy())).string() + " --out " +
+  EXPECT_EQ(test::shell(exe + " run " + write("ok.yaml", suiteText("ok", flatPolicy())).string() + " --out " +
                (file / "sub").string() + " 2> " + err.string()),
             2);
   // A foreign file in place of results: --resume refuses it and leaves it as it was.
   const fs::path foreign = kOut / "foreign";
   fs::create_directories(foreign);
   std::ofstream(foreign / "trials.jsonl") << "this is not a results file\n";
-  EXPECT_EQ(sh(exe + " run " + (kOut / "ok.yaml").string() + " --out " + foreign.string() + " --resume 2> " + err.string()), 2);
-  std::ifstream f(foreign / "trials.jsonl");
-  std::string content((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_EQ(test::shell(exe + " run " + (kOut / "ok.yaml").string() + " --out " + foreign.string() + " --resume 2> " + err.string()), 2);
+  std::string content = test::readFile(foreign / "trials.jsonl");
   EXPECT_EQ(content, "this is not a results file\n");
 }
 
@@ -233,8 +222,7 @@ TEST(RunnerReal, GateFlagsANoisyCheckpointAndPassesAnIdenticalRerun) {
   registerNoisyKind();
   const std::string isaac = std::string(GECCO_SOURCE_DIR) + "/policies/isaaclab_anymal_c_flat.yaml";
   // The shipped policy file with the noise kind: same checkpoint, layout, actions and actuator.
-  std::ifstream in(isaac);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string text = test::readFile(isaac);
   text.replace(text.find("kind: onnx"), 10, "kind: test_noisy_onnx\nparams: {stddev: 1.5}");
   const fs::path noisy = write("noisy_isaac.yaml", text);
   // The layout path in the shipped file is relative to policies/: make it absolute here.

@@ -13,6 +13,7 @@
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
+#include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -22,12 +23,7 @@ namespace {
 
 const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "trace";
 
-fs::path write(const std::string& name, const std::string& text) {
-  fs::create_directories(kOut);
-  const fs::path p = kOut / name;
-  std::ofstream(p) << text;
-  return p;
-}
+fs::path write(const std::string& name, const std::string& text) { return test::writeFile(kOut, name, text); }
 
 // The shipped reference controllers (no ../shared needed), on a terrain where some trials end
 // early: stepping stones at 4 s, the velocity policy falls into the gaps.
@@ -39,11 +35,6 @@ Suite traceSuite() {
                                            src + "/policies/velocity_ref.yaml\n"
                                            "planner:\n  gait: trot\n  duration: 2\n  initial_duration: 10\n"
                                            "time_limit: 4.0\nsuccess_distance: 1.0\n"));
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
 }
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -150,7 +141,7 @@ TEST(TraceCommand, WritesTheCsvAndTheRecordAndRefusesBadInputWithoutAFile) {
   traceSuite();  // writes it
   const fs::path csv = kOut / "cmd.csv", log = kOut / "cmd.txt";
   fs::remove(csv);
-  ASSERT_EQ(sh(exe + " trace " + suite.string() + " --terrain flat --policy velocity --seed 1 --trial 1 --out " +
+  ASSERT_EQ(test::shell(exe + " trace " + suite.string() + " --terrain flat --policy velocity --seed 1 --trial 1 --out " +
                csv.string() + " > " + log.string()),
             0);
   std::ifstream in(log);
@@ -159,11 +150,10 @@ TEST(TraceCommand, WritesTheCsvAndTheRecordAndRefusesBadInputWithoutAFile) {
   EXPECT_NE(record.find("\"terrain\":\"flat\",\"policy\":\"velocity\",\"seed\":1,\"trial\":1"), std::string::npos) << record;
   EXPECT_TRUE(fs::exists(csv));
   const fs::path never = kOut / "never.csv";
-  EXPECT_EQ(sh(exe + " trace " + suite.string() + " --terrain flat --policy velocity --trial 9 --out " +
+  EXPECT_EQ(test::shell(exe + " trace " + suite.string() + " --terrain flat --policy velocity --trial 9 --out " +
                never.string() + " 2> " + log.string()),
             2);
-  std::ifstream err(log);
-  std::string msg((std::istreambuf_iterator<char>(err)), {});
+  std::string msg = test::readFile(log);
   EXPECT_NE(msg.find("trial 9 is outside 0..1"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(never));
 }

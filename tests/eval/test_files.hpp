@@ -1,0 +1,33 @@
+#pragma once
+// Files and shell commands for the eval tests that drive gecco-bench or write suites.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace gecco::test {
+
+/// Writes `text` to dir/name (creating dir) and returns the path.
+inline std::filesystem::path writeFile(const std::filesystem::path& dir, const std::string& name,
+                                       const std::string& text) {
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+inline std::string readFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+/// Runs a shell command; its exit code, or 128 + the signal that ended it.
+inline int shell(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+}  // namespace gecco::test
