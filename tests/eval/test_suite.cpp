@@ -5,6 +5,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/suite.hpp"
+#include "gecco/terrain/terrain.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -122,4 +123,29 @@ TEST(Suite, CommandLineOverrides) {
   SuiteOverrides bad_t;
   bad_t.terrains = {"lava"};
   EXPECT_THROW(applyOverrides(s, bad_t), Error);
+}
+
+// The riser sweep is the paper suite on other staircases: same planner, terminations, robot and
+// policies (a difference there would make its 0.20 m rows disagree with the paper run's), and its
+// flights climb and descend 0.05, 0.10, 0.15 and 0.20 m per tread.
+TEST(Suite, StairsSweepIsThePaperSuiteOnARiserLadder) {
+  const fs::path src(GECCO_SOURCE_DIR);
+  const Suite paper = loadSuite(src / "bench/paper.yaml");
+  const Suite sweep = loadSuite(src / "bench/stairs_sweep.yaml");
+  Suite expect = paper;
+  expect.name = sweep.name;
+  expect.trials_per_seed = sweep.trials_per_seed;
+  expect.terrains = sweep.terrains;
+  EXPECT_EQ(sweep.canonicalText(), expect.canonicalText());
+
+  const double ladder[] = {0.05, 0.10, 0.15, 0.20, -0.05, -0.10, -0.15, -0.20};
+  ASSERT_EQ(sweep.terrains.size(), std::size(ladder));
+  for (std::size_t k = 0; k < sweep.terrains.size(); ++k) {
+    const auto& name = sweep.terrains[k].spec;
+    const auto t = terrain::generate(terrain::loadTerrainSpec(name), TrialKey{sweep.seed, name, 0, 0});
+    double first = 1e9, top = 0.0;
+    for (const auto& b : t.geometry.boxes)
+      if (b.kind == terrain::SurfaceKind::Stair && b.center.x() < first) first = b.center.x(), top = b.top();
+    EXPECT_NEAR(top, ladder[k], 1e-12) << name;
+  }
 }

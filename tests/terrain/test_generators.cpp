@@ -30,10 +30,11 @@ std::vector<Box> ofKind(const Terrain& t, SurfaceKind k) {
   return out;
 }
 
-const std::vector<std::string> kSuite = {"flat",          "slope_up",       "slope_down",           "stairs_up",
-                                         "stairs_down",   "stairs_up_15",   "stairs_down_15",       "stepping_stones_easy",
-                                         "stepping_stones", "narrow_beam",  "rough",                "pyramid_stairs",
-                                         "random_boxes"};
+const std::vector<std::string> kSuite = {
+    "flat",           "slope_up",       "slope_down",     "stairs_up",      "stairs_down",
+    "stairs_up_05",   "stairs_up_10",   "stairs_up_15",   "stairs_down_05", "stairs_down_10",
+    "stairs_down_15", "stepping_stones_easy", "stepping_stones", "narrow_beam", "rough",
+    "pyramid_stairs", "random_boxes"};
 
 }  // namespace
 
@@ -46,7 +47,9 @@ TEST(TerrainGeometry, StairsHavePaperTreadAndRiser) {
   struct Case {
     const char* name;
     double riser;
-  } cases[] = {{"stairs_up", 0.20}, {"stairs_down", -0.20}, {"stairs_up_15", 0.15}, {"stairs_down_15", -0.15}};
+  } cases[] = {{"stairs_up", 0.20},     {"stairs_down", -0.20},    {"stairs_up_15", 0.15},
+               {"stairs_down_15", -0.15}, {"stairs_up_10", 0.10},   {"stairs_down_10", -0.10},
+               {"stairs_up_05", 0.05},    {"stairs_down_05", -0.05}};
   for (const auto& c : cases) {
     const Terrain t = make(c.name);
     const auto steps = ofKind(t, SurfaceKind::Stair);
