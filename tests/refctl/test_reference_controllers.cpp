@@ -42,7 +42,8 @@ plan::ContactPlan holdSpawnFootholds(int duration) {
 
 TEST(ReferencePolicies, PolicyFilesLoadAsRegisteredKindsWithTheCheckpointSizes) {
   for (const auto& [file, kind] : {std::pair<std::string, std::string>{"contact_ref.yaml", "contact_trot"},
-                                   {"contact_crawl.yaml", "contact_crawl"}}) {
+                                   {"contact_crawl.yaml", "contact_crawl"},
+                                   {"contact_ref_stairs.yaml", "contact_trot"}}) {
     const auto contact = policy::loadPolicy(GECCO_SOURCE_DIR "/policies/" + file, anymal().config);
     EXPECT_EQ(contact.spec.kind, kind);
     EXPECT_EQ(contact.policy->inputSize(), 77);

@@ -25,13 +25,18 @@ Vec3 swingOffset(const SwingProfile& p, double s) {
   s = std::clamp(s, 0.0, 1.0);
   // Rise over the first 35 %, travel between 15 % and 85 %, descend over the last 35 %: the foot
   // is near its apex before it moves far, and it comes down nearly vertically onto the target.
-  const double b = smoothstep((s - 0.15) / (kSwingTravelEnd - 0.15));
+  const double te = p.travel_end;
+  const double b = smoothstep((s - 0.15) / (te - 0.15));
   const double z0 = p.d0.z();
   double z;
   if (s < 0.5)
     z = z0 + (p.apex - z0) * smoothstep(s / 0.35);
-  else
+  else if (te >= kSwingTravelEnd)
     z = p.apex * (1.0 - smoothstep((s - 0.65) / 0.35));
+  else if (s < te)
+    z = p.apex;
+  else
+    z = p.apex * (1.0 - smoothstep((s - te) / (1.0 - te)));
   Vec3 off = (1.0 - b) * p.d0;
   off.z() = z;
   return off;
@@ -76,6 +81,48 @@ Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double mar
   }
   lambda = std::clamp(lambda, 0.0, 1.0);
   return from + lambda * (centroid - from);
+}
+
+ReachPose reachPlacement(const ReachQuery& q) {
+  const std::size_t n = q.feet_H.size();
+  ReachPose best;
+  best.cost = 1e18;
+  constexpr double kStep = 0.025;
+  std::vector<Vec3> h(n);
+  const int nshift = static_cast<int>(std::floor(q.max_shift / kStep + 1e-9));
+  const int npitch = static_cast<int>(std::floor(q.max_pitch / kStep + 1e-9));
+  for (int a = -nshift; a <= nshift; ++a) {
+    const double shift = a * kStep;
+    for (int b = -npitch; b <= npitch; ++b) {
+      const double pitch = b * kStep;
+      const Mat3 Ry = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+      double dz = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        h[i] = Ry * q.hips_B[i] + Vec3(shift, 0, 0);
+        dz += q.feet_H[i].z() - h[i].z() + q.nominal[i];
+      }
+      dz /= std::max<std::size_t>(n, 1);
+      double cost = 0.0;
+      // A few Gauss-Newton steps on the height: the residuals are nearly linear in it.
+      for (int it = 0; it < 12; ++it) {
+        double g = 0.0, H = 0.0;
+        cost = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const Vec3 d = h[i] + Vec3(0, 0, dz) - q.feet_H[i];
+          const double len = std::max(d.norm(), 1e-6);
+          const double r = len - q.nominal[i], dr = d.z() / len;
+          cost += r * r;
+          g += r * dr;
+          H += dr * dr;
+        }
+        if (H < 1e-9) break;
+        dz -= g / H;
+      }
+      cost += q.pitch_weight * (pitch - q.pitch_ref) * (pitch - q.pitch_ref) + q.shift_weight * shift * shift;
+      if (cost < best.cost) best = ReachPose{pitch, dz, shift, cost};
+    }
+  }
+  return best;
 }
 
 std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight) {

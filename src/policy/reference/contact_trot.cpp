@@ -22,7 +22,9 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
                   "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
                   "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
-                  "landing_damping", "lift_reach"});
+                  "landing_damping", "lift_reach", "reach_placement", "reach_spread", "reach_leg_max",
+                  "reach_max_pitch", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
+                  "step_down_travel_end"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -64,13 +66,26 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.max_swing_time = node.getDouble("max_swing_time", d.max_swing_time, 0.0, 2.0);
   d.landing_damping = node.getDouble("landing_damping", d.landing_damping, 0.0, 0.5);
   d.lift_reach = node.getDouble("lift_reach", d.lift_reach, 0.0, 1.0);
+  d.reach_placement = node.getBool("reach_placement", d.reach_placement);
+  d.reach_spread = node.getDouble("reach_spread", d.reach_spread, 0.0, 2.0);
+  d.reach_leg_max = node.getDouble("reach_leg_max", d.reach_leg_max, 0.1, 2.0);
+  d.reach_max_pitch = node.getDouble("reach_max_pitch", d.reach_max_pitch, 0.0, 1.2);
+  d.reach_shift = node.getDouble("reach_shift", d.reach_shift, 0.0, 0.5);
+  d.reach_shift_gain = node.getDouble("reach_shift_gain", d.reach_shift_gain, 0.0, 20.0);
+  d.reach_pitch_weight = node.getDouble("reach_pitch_weight", d.reach_pitch_weight, 0.0, 100.0);
+  d.reach_shift_weight = node.getDouble("reach_shift_weight", d.reach_shift_weight, 0.0, 100.0);
+  d.step_down_travel_end = node.getDouble("step_down_travel_end", d.step_down_travel_end, 0.2, kSwingTravelEnd);
   return d;
 }
 
 ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, ContactTrotParams params)
     : kin_(&kin), p_(params), legs_(kin.numLegs()) {
-  for (int i = 0; i < kin.numLegs(); ++i)
-    nominal_B_.push_back(kin.footPosition(i, kin.legJoints(i, kin.defaultJointPos())));
+  for (int i = 0; i < kin.numLegs(); ++i) {
+    const Vec3 q_leg = kin.legJoints(i, kin.defaultJointPos());
+    nominal_B_.push_back(kin.footPosition(i, q_leg));
+    hip_B_.push_back(kin.linkPoses(i, q_leg)[1].translation());
+    leg_nominal_.push_back((nominal_B_[i] - hip_B_[i]).norm());
+  }
 }
 
 void ContactTrotController::reset() {
@@ -81,6 +96,7 @@ void ContactTrotController::reset() {
   v_filt_.setZero();
   z_base_ = ground_filt_ = pitch_filt_ = 0.0;
   filt_init_ = false;
+  reach_active_ = false;
 }
 
 VecX ContactTrotController::step(const ContactTrotInput& in) {
@@ -116,6 +132,40 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     const Vec3 axis = fore / nfore - hind / nhind;
     w_des = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
     pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch, p_.max_pitch);
+  }
+  reach_active_ = false;
+  if (p_.reach_placement && nfore > 0 && nhind > 0) {
+    // Does the usual placement leave a leg out of reach of its target on steeply spread targets?
+    const Mat3 Ry = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
+    double longest = 0.0, zlo = 1e9, zhi = -1e9;
+    for (int i = 0; i < n; ++i) {
+      const Vec3 hip = Ry * hip_B_[i] + Vec3(0, 0, centre.z() + p_.base_height);
+      longest = std::max(longest, (hip - target[i]).norm());
+      zlo = std::min(zlo, target[i].z());
+      zhi = std::max(zhi, target[i].z());
+    }
+    if (longest > p_.reach_leg_max && zhi - zlo > p_.reach_spread) {
+      ReachQuery rq;
+      rq.hips_B = hip_B_;
+      rq.nominal = leg_nominal_;
+      rq.feet_H = target;
+      rq.max_pitch = p_.reach_max_pitch;
+      rq.max_shift = p_.reach_shift;
+      rq.pitch_ref = pitch;
+      rq.pitch_weight = p_.reach_pitch_weight;
+      rq.shift_weight = p_.reach_shift_weight;
+      const ReachPose rp = reachPlacement(rq);
+      pitch = rp.pitch;
+      centre.z() = rp.height - p_.base_height;
+      v_des.x() += p_.reach_shift_gain * rp.shift;
+      reach_active_ = true;
+      // The heading from where the feet stand (and the swinging ones' targets): on a flight the
+      // targets' axis turns with every stage's new pair, the feet's only with a landing.
+      Vec3 sfore = Vec3::Zero(), shind = Vec3::Zero();
+      for (int i = 0; i < n; ++i) (kin_->isFront(i) ? sfore : shind) += legs_[i].swing ? target[i] : p[i];
+      const Vec3 saxis = sfore / nfore - shind / nhind;
+      w_des = std::clamp(p_.yaw_gain * std::atan2(saxis.y(), saxis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
+    }
   }
   if (settling) v_des.setZero(), w_des = 0.0;
   // The targets' mean height and slope jump when a target moves onto a riser or a slope: filtered
@@ -239,7 +289,9 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     Vec2 off = goal.head<2>() - hip;
     if (off.norm() > p_.max_reach) goal.head<2>() = hip + off * (p_.max_reach / off.norm());
     Vec3 aimed = goal;
-    aimed.x() += L.aim;
+    // The aim is learnt on level steps, where the foot overshoots; on a flight it puts a
+    // step-down onto the nosing of the tread it leaves.
+    if (!reach_active_) aimed.x() += L.aim;
     if (L.apex < 0.0) {
       L.d0 = p[i] - aimed;
       L.apex = swingApex(L.d0.z(), p_.clearance);
@@ -285,6 +337,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     }
     stance[i] = false;
     SwingProfile prof{L.d0, L.apex, L.duration};
+    if (p_.reach_placement && L.d0.z() > 0.05) prof.travel_end = p_.step_down_travel_end;
     cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s) + lean);
   }
 

@@ -17,14 +17,18 @@ Mat3 horizontalFromBase(const Vec3& g_B);
 /// on the target each step: position = target + (1 - b(s)) * d0 + height profile, with
 /// d0 = lift-off minus target at lift-off. The apex is `clearance` above the higher of the two
 /// ends, so a step up clears the edge before moving forward and a step down leaves the edge first.
+/// Share of a swing by which swingOffset has finished the horizontal travel (it travels between
+/// 0.15 and 0.85 of the swing); the rest is the descent onto the target.
+constexpr double kSwingTravelEnd = 0.85;
 struct SwingProfile {
   Vec3 d0 = Vec3::Zero();   ///< lift-off minus target (H frame) at lift-off
   double apex = 0.1;        ///< apex height above the target, m (>= 0)
   double duration = 0.4;    ///< s
+  /// Share of the swing by which the horizontal travel ends. Below kSwingTravelEnd the foot also
+  /// stays at its apex until then and only descends after it (a step down: the foot is past the
+  /// edge before it comes down, instead of lagging onto the nosing during the descent).
+  double travel_end = kSwingTravelEnd;
 };
-/// Share of a swing by which swingOffset has finished the horizontal travel (it travels between
-/// 0.15 and 0.85 of the swing); the rest is the descent onto the target.
-constexpr double kSwingTravelEnd = 0.85;
 /// Offset from the target (H frame) at normalised time s in [0, 1].
 Vec3 swingOffset(const SwingProfile& p, double s);
 /// The apex for lifting off `dz_liftoff` above the target (positive: stepping down).
@@ -40,6 +44,29 @@ std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com
 /// inside every edge (or 80 % of the centroid's own distance, for small polygons). A point that is
 /// already inside by the margin stays where it is, so the body moves no more than it must.
 Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double margin);
+
+/// Where to put the base so that every leg reaches its foothold: the legs' hips (HFE origins, base
+/// frame) and footholds (gravity-aligned frame H, relative to the base), searched over pitch and a
+/// fore-aft shift (grid) with the height solved per pose (Gauss-Newton) for the smallest sum of
+/// squared differences between each hip-foothold distance and the leg's nominal length, plus
+/// `pitch_weight` (pitch - pitch_ref)^2 and `shift_weight` shift^2. Feet order as the hips.
+struct ReachQuery {
+  std::vector<Vec3> hips_B;
+  std::vector<double> nominal;   ///< m, each leg's hip-foot distance in the default pose
+  std::vector<Vec3> feet_H;
+  double max_pitch = 0.5;        ///< rad, searched in [-max_pitch, max_pitch], 0.025 steps
+  double max_shift = 0.15;       ///< m, searched in [-max_shift, max_shift], 0.025 steps
+  double pitch_ref = 0.0;        ///< rad
+  double pitch_weight = 0.5;     ///< m^2 / rad^2
+  double shift_weight = 0.02;    ///< m^2 / m^2
+};
+struct ReachPose {
+  double pitch = 0.0;   ///< rad, nose down positive (as StanceDrive's pitch)
+  double height = 0.0;  ///< m, base origin above its current place (H frame)
+  double shift = 0.0;   ///< m, forward along the heading
+  double cost = 0.0;
+};
+ReachPose reachPlacement(const ReachQuery& q);
 
 /// Smooth step: 0 below 0, 1 above 1, 3x^2 - 2x^3 between.
 double smoothstep(double x);

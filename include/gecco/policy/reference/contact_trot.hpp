@@ -90,6 +90,22 @@ struct ContactTrotParams {
   double max_swing_time = 0.5;     ///< s, the cap of a stretched swing
   double landing_damping = 0.05;   ///< s: the swing's last part and the landing lean back by this x the foot's velocity (0: off)
   double lift_reach = 0.2;         ///< m: a pair waits in double support while a goal lies farther than this fore-aft from its foot's place, legs plumb (0: off)
+  // Reach placement (off by default; policies/contact_ref_stairs.yaml turns it on). Where the
+  // targets' heights spread more than reach_spread and the usual placement (base_height above
+  // their mean, pitched with their axis up to max_pitch) leaves a hip farther than reach_leg_max
+  // from its target, the body is placed by reachPlacement instead (pitch up to reach_max_pitch, a
+  // fore-aft shift up to reach_shift driven at reach_shift_gain), the learnt landing aim is not
+  // applied, and every step-down swing finishes its travel by step_down_travel_end. The heading
+  // then follows the feet that stand and the targets of those that swing.
+  bool reach_placement = false;
+  double reach_spread = 0.15;       ///< m, highest minus lowest target
+  double reach_leg_max = 0.58;      ///< m, hip (HFE origin) to target
+  double reach_max_pitch = 0.5;     ///< rad
+  double reach_shift = 0.15;        ///< m
+  double reach_shift_gain = 2.0;    ///< 1/s: body speed per m of shift
+  double reach_pitch_weight = 0.5;  ///< of (pitch - the targets' slope)^2 against the legs' squared length errors
+  double reach_shift_weight = 0.02; ///< of shift^2
+  double step_down_travel_end = 0.65;  ///< share of a step-down swing (more than 5 cm down) by which it has travelled
 };
 
 ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotParams def = {});
@@ -117,6 +133,9 @@ class ContactTrotController {
   ContactTrotParams p_;
   std::vector<LegState> legs_;
   std::vector<Vec3> nominal_B_;
+  std::vector<Vec3> hip_B_;       ///< HFE origins at the default pose (reach placement)
+  std::vector<double> leg_nominal_;  ///< hip to default foot point, m
+  bool reach_active_ = false;
   int steps_ = 0;
   double stand_time_ = 0.0;
   Vec3 integral_ = Vec3::Zero();

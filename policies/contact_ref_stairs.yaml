@@ -1,0 +1,49 @@
+# contact-ref with the reach placement (experimental, not the suites' default): contact_ref's
+# controller (policies/contact_ref.yaml, same parameters) where the targets' heights spread more
+# than 0.15 m and the usual body placement leaves a leg out of reach, places the body for the
+# legs' reach instead (pitch and height, and a fore-aft shift), leaves out the learnt landing aim
+# and lets step-down swings finish their travel before they descend. It climbs the 0.10 m flights
+# of bench/stairs_sweep.yaml that contact_ref does not, and like it fails on 0.15 and 0.20 m risers;
+# on the 15 degree slope_down it loses a few trials contact_ref keeps (README, "Reference controllers").
+name: contact_ref_stairs
+kind: contact_trot
+layout: layouts/gecco_actor_77.yaml
+command: contact_plan
+action:
+  scale: 0.5
+  offset: default_pose
+joint_order: [LF_HAA, LH_HAA, RF_HAA, RH_HAA, LF_HFE, LH_HFE, RF_HFE, RH_HFE,
+              LF_KFE, LH_KFE, RF_KFE, RH_KFE]
+actuator:
+  type: pd
+  kp: 150.0
+  kd: 4.0
+  effort_limit: 80.0
+params:
+  swing_time: 0.2
+  clearance: 0.08
+  max_correction: 0.02
+  aim_gain: 0.3
+  max_aim: 0.06
+  velocity_gain: 2.0
+  shift_gain: 12.0
+  max_shift_speed: 0.5
+  capture_tolerance: 0.006
+  target_filter: 0.5
+  slip_guard: 0.4
+  reach_down: 0.005
+  reach_delay: 1
+  long_step: 0.22
+  long_step_speed: 0.9
+  max_swing_time: 0.5
+  landing_damping: 0.05
+  lift_reach: 0.2
+  reach_placement: true
+  reach_spread: 0.15
+  reach_leg_max: 0.58
+  reach_max_pitch: 0.5
+  reach_shift: 0.15
+  reach_shift_gain: 2.0
+  reach_pitch_weight: 0.5
+  reach_shift_weight: 0.02
+  step_down_travel_end: 0.65
