@@ -4,7 +4,8 @@
 # legs' reach instead (pitch and height, and a fore-aft shift), leaves out the learnt landing aim
 # and lets step-down swings finish their travel before they descend. It climbs the 0.10 m flights
 # of bench/stairs_sweep.yaml that contact_ref does not, and like it fails on 0.15 and 0.20 m risers;
-# on the 15 degree slope_down it loses a few trials contact_ref keeps (README, "Reference controllers").
+# it is not the default because it costs the paper suite a few points elsewhere (3 x 100: slope_down
+# 97.3 % against 100 %, stepping stones 71.7 % against 75.3 %; README, "Reference controllers").
 name: contact_ref_stairs
 kind: contact_trot
 layout: layouts/gecco_actor_77.yaml

@@ -1,0 +1,67 @@
+// The reference controllers' per-step cost (one thread): contact-trot's step for a standing robot
+// with and without the reach placement active (items: controller steps; the runner makes one per
+// environment and policy step), and the placement's pose search alone.
+#include <benchmark/benchmark.h>
+
+#include "gecco/policy/reference/common.hpp"
+#include "gecco/policy/reference/contact_trot.hpp"
+#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/config.hpp"
+
+namespace ref = gecco::policy::reference;
+using gecco::Vec3;
+using gecco::VecX;
+
+namespace {
+
+const ref::QuadrupedKinematics& kin() {
+  static const gecco::robot::Robot robot = gecco::robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
+  static const ref::QuadrupedKinematics k(robot);
+  return k;
+}
+
+// A standing robot whose front targets lie `drop` m below its feet (0.35: out of reach, the
+// placement searches every step).
+ref::ContactTrotInput standing(double drop) {
+  ref::ContactTrotInput in;
+  const int n = kin().numLegs();
+  in.q = kin().defaultJointPos();
+  in.qd = VecX::Zero(in.q.size());
+  in.contact.assign(n, true);
+  in.satisfied.assign(n, true);
+  for (int i = 0; i < n; ++i) {
+    in.foot_B.push_back(kin().footPosition(i, kin().legJoints(i, in.q)));
+    in.error_B.push_back(Vec3(0.1, 0, kin().isFront(i) ? -drop : 0.0));
+  }
+  return in;
+}
+
+void BM_ContactTrotStep(benchmark::State& st, bool placement, double drop) {
+  ref::ContactTrotParams p;
+  p.reach_placement = placement;
+  ref::ContactTrotController c(kin(), p);
+  const ref::ContactTrotInput in = standing(drop);
+  for (auto _ : st) benchmark::DoNotOptimize(c.step(in));
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_ReachPlacementSearch(benchmark::State& st) {
+  ref::ReachQuery q;
+  for (int i = 0; i < kin().numLegs(); ++i) {
+    const Vec3 leg = kin().legJoints(i, kin().defaultJointPos());
+    q.hips_B.push_back(kin().linkPoses(i, leg)[1].translation());
+    q.feet_H.push_back(kin().footPosition(i, leg) - Vec3(0, 0, kin().isFront(i) ? 0.35 : 0.0));
+    q.nominal.push_back((kin().footPosition(i, leg) - q.hips_B.back()).norm());
+  }
+  for (auto _ : st) benchmark::DoNotOptimize(ref::reachPlacement(q));
+  st.SetItemsProcessed(st.iterations());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_ContactTrotStep, level, false, 0.0);
+BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_idle, true, 0.0);
+BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_searching, true, 0.35);
+BENCHMARK(BM_ReachPlacementSearch);
+
+BENCHMARK_MAIN();
