@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "episode.hpp"
+#include "standing_input.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/policy/reference/common.hpp"
 #include "gecco/policy/reference/contact_trot.hpp"
@@ -52,17 +53,7 @@ VecX targetForForce(const VecX& q, int leg, const Vec3& f, double kp, VecX q_des
   return q_des;
 }
 
-ContactTrotInput standing() {
-  ContactTrotInput in;
-  const int n = kin().numLegs();
-  in.q = kin().defaultJointPos();
-  in.qd = VecX::Zero(in.q.size());
-  in.contact.assign(n, true);
-  in.satisfied.assign(n, true);
-  in.error_B.assign(n, Vec3::Zero());
-  for (int i = 0; i < n; ++i) in.foot_B.push_back(kin().footPosition(i, kin().legJoints(i, in.q)));
-  return in;
-}
+ContactTrotInput standing() { return standingInput(kin()); }
 
 Vec3 commandedFoot(const VecX& q_des, int leg) { return kin().footPosition(leg, kin().legJoints(leg, q_des)); }
 

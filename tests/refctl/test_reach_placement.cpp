@@ -11,6 +11,7 @@
 
 #include "../eval/test_files.hpp"
 #include "episode.hpp"
+#include "standing_input.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/policy/reference/common.hpp"
 #include "gecco/policy/reference/contact_trot.hpp"
@@ -101,17 +102,7 @@ TEST(SwingProfile, AStepDownTravelsBeforeItDescends) {
 }
 
 namespace {
-ContactTrotInput standing() {
-  ContactTrotInput in;
-  const int n = kin().numLegs();
-  in.q = kin().defaultJointPos();
-  in.qd = VecX::Zero(in.q.size());
-  in.contact.assign(n, true);
-  in.satisfied.assign(n, true);
-  in.error_B.assign(n, Vec3::Zero());
-  for (int i = 0; i < n; ++i) in.foot_B.push_back(kin().footPosition(i, kin().legJoints(i, in.q)));
-  return in;
-}
+ContactTrotInput standing() { return standingInput(kin()); }
 
 // Joint targets of 60 steps of a standing robot whose targets are offset by `front` (front feet)
 // and `hind`, with and without the placement.
