@@ -116,7 +116,9 @@ ReachPose reachPlacement(const ReachQuery& q) {
           H += dr * dr;
         }
         if (H < 1e-9) break;
-        dz -= g / H;
+        const double step = g / H;
+        dz -= step;
+        if (std::abs(step) < 1e-7) break;
       }
       cost += q.pitch_weight * (pitch - q.pitch_ref) * (pitch - q.pitch_ref) + q.shift_weight * shift * shift;
       if (cost < best.cost) best = ReachPose{pitch, dz, shift, cost};
