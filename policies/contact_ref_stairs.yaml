@@ -5,7 +5,7 @@
 # and lets step-down swings finish their travel before they descend. It climbs the 0.10 m flights
 # of bench/stairs_sweep.yaml that contact_ref does not, and like it fails on 0.15 and 0.20 m risers;
 # it is not the default because it costs the paper suite a few points elsewhere (3 x 100: slope_down
-# 97.3 % against 100 %, stepping stones 71.7 % against 75.3 %; README, "Reference controllers").
+# 98.0 % against 100 %, stepping stones 71.7 % against 75.3 %; README, "The riser sweep").
 name: contact_ref_stairs
 kind: contact_trot
 layout: layouts/gecco_actor_77.yaml
