@@ -19,10 +19,7 @@ using namespace refctl_test;
 
 namespace {
 
-const QuadrupedKinematics& kin() {
-  static const QuadrupedKinematics k(anymal());
-  return k;
-}
+const QuadrupedKinematics& kin() { return anymalKinematics(); }
 
 // Foot point by forward kinematics; its Jacobian by central differences (not footJacobian).
 Mat3 numericJacobian(int leg, const Vec3& q) {

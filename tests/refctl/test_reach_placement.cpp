@@ -23,10 +23,7 @@ using namespace refctl_test;
 
 namespace {
 
-const QuadrupedKinematics& kin() {
-  static const QuadrupedKinematics k(anymal());
-  return k;
-}
+const QuadrupedKinematics& kin() { return anymalKinematics(); }
 
 // The default pose's hips (HFE origins), leg lengths and foot points, base frame.
 ReachQuery defaultQuery() {

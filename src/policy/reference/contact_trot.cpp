@@ -83,9 +83,13 @@ ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, Con
   for (int i = 0; i < kin.numLegs(); ++i) {
     const Vec3 q_leg = kin.legJoints(i, kin.defaultJointPos());
     nominal_B_.push_back(kin.footPosition(i, q_leg));
-    hip_B_.push_back(kin.linkPoses(i, q_leg)[1].translation());
-    leg_nominal_.push_back((nominal_B_[i] - hip_B_[i]).norm());
+    reach_.hips_B.push_back(kin.linkPoses(i, q_leg)[1].translation());
+    reach_.nominal.push_back((nominal_B_[i] - reach_.hips_B[i]).norm());
   }
+  reach_.max_pitch = p_.reach_max_pitch;
+  reach_.max_shift = p_.reach_shift;
+  reach_.pitch_weight = p_.reach_pitch_weight;
+  reach_.shift_weight = p_.reach_shift_weight;
 }
 
 void ContactTrotController::reset() {
@@ -96,7 +100,6 @@ void ContactTrotController::reset() {
   v_filt_.setZero();
   z_base_ = ground_filt_ = pitch_filt_ = 0.0;
   filt_init_ = false;
-  reach_active_ = false;
 }
 
 VecX ContactTrotController::step(const ContactTrotInput& in) {
@@ -133,32 +136,25 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     w_des = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
     pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch, p_.max_pitch);
   }
-  reach_active_ = false;
+  bool reach_active = false;
   if (p_.reach_placement && nfore > 0 && nhind > 0) {
     // Does the usual placement leave a leg out of reach of its target on steeply spread targets?
     const Mat3 Ry = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
     double longest = 0.0, zlo = 1e9, zhi = -1e9;
     for (int i = 0; i < n; ++i) {
-      const Vec3 hip = Ry * hip_B_[i] + Vec3(0, 0, centre.z() + p_.base_height);
+      const Vec3 hip = Ry * reach_.hips_B[i] + Vec3(0, 0, centre.z() + p_.base_height);
       longest = std::max(longest, (hip - target[i]).norm());
       zlo = std::min(zlo, target[i].z());
       zhi = std::max(zhi, target[i].z());
     }
     if (longest > p_.reach_leg_max && zhi - zlo > p_.reach_spread) {
-      ReachQuery rq;
-      rq.hips_B = hip_B_;
-      rq.nominal = leg_nominal_;
-      rq.feet_H = target;
-      rq.max_pitch = p_.reach_max_pitch;
-      rq.max_shift = p_.reach_shift;
-      rq.pitch_ref = pitch;
-      rq.pitch_weight = p_.reach_pitch_weight;
-      rq.shift_weight = p_.reach_shift_weight;
-      const ReachPose rp = reachPlacement(rq);
+      reach_.feet_H = target;
+      reach_.pitch_ref = pitch;
+      const ReachPose rp = reachPlacement(reach_);
       pitch = rp.pitch;
       centre.z() = rp.height - p_.base_height;
       v_des.x() += p_.reach_shift_gain * rp.shift;
-      reach_active_ = true;
+      reach_active = true;
       // The heading from where the feet stand (and the swinging ones' targets): on a flight the
       // targets' axis turns with every stage's new pair, the feet's only with a landing.
       Vec3 sfore = Vec3::Zero(), shind = Vec3::Zero();
@@ -291,7 +287,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     Vec3 aimed = goal;
     // The aim is learnt on level steps, where the foot overshoots; on a flight it puts a
     // step-down onto the nosing of the tread it leaves.
-    if (!reach_active_) aimed.x() += L.aim;
+    if (!reach_active) aimed.x() += L.aim;
     if (L.apex < 0.0) {
       L.d0 = p[i] - aimed;
       L.apex = swingApex(L.d0.z(), p_.clearance);

@@ -32,6 +32,7 @@
 #include "gecco/core/config.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/policy/policy.hpp"
+#include "gecco/policy/reference/common.hpp"
 #include "gecco/policy/reference/leg_kinematics.hpp"
 
 namespace gecco::policy::reference {
@@ -133,9 +134,7 @@ class ContactTrotController {
   ContactTrotParams p_;
   std::vector<LegState> legs_;
   std::vector<Vec3> nominal_B_;
-  std::vector<Vec3> hip_B_;       ///< HFE origins at the default pose (reach placement)
-  std::vector<double> leg_nominal_;  ///< hip to default foot point, m
-  bool reach_active_ = false;
+  ReachQuery reach_;  ///< the reach placement's query: hips, leg lengths, ranges and weights set once; feet and pitch_ref per step
   int steps_ = 0;
   double stand_time_ = 0.0;
   Vec3 integral_ = Vec3::Zero();
