@@ -46,13 +46,9 @@ void BM_ContactTrotStep(benchmark::State& st, bool placement, double drop) {
 }
 
 void BM_ReachPlacementSearch(benchmark::State& st) {
-  ref::ReachQuery q;
-  for (int i = 0; i < kin().numLegs(); ++i) {
-    const Vec3 leg = kin().legJoints(i, kin().defaultJointPos());
-    q.hips_B.push_back(kin().linkPoses(i, leg)[1].translation());
-    q.feet_H.push_back(kin().footPosition(i, leg) - Vec3(0, 0, kin().isFront(i) ? 0.35 : 0.0));
-    q.nominal.push_back((kin().footPosition(i, leg) - q.hips_B.back()).norm());
-  }
+  ref::ReachQuery q = ref::defaultReachQuery(kin());
+  for (int i = 0; i < kin().numLegs(); ++i)
+    if (kin().isFront(i)) q.feet_H[i].z() -= 0.35;
   for (auto _ : st) benchmark::DoNotOptimize(ref::reachPlacement(q));
   st.SetItemsProcessed(st.iterations());
 }

@@ -26,16 +26,7 @@ namespace {
 const QuadrupedKinematics& kin() { return anymalKinematics(); }
 
 // The default pose's hips (HFE origins), leg lengths and foot points, base frame.
-ReachQuery defaultQuery() {
-  ReachQuery q;
-  for (int i = 0; i < kin().numLegs(); ++i) {
-    const Vec3 leg = kin().legJoints(i, kin().defaultJointPos());
-    q.hips_B.push_back(kin().linkPoses(i, leg)[1].translation());
-    q.feet_H.push_back(kin().footPosition(i, leg));
-    q.nominal.push_back((q.feet_H.back() - q.hips_B.back()).norm());
-  }
-  return q;
-}
+ReachQuery defaultQuery() { return defaultReachQuery(kin()); }
 
 double hipToFoot(const ReachQuery& q, const ReachPose& p, int i) {
   const Mat3 Ry = Eigen::AngleAxisd(p.pitch, Vec3::UnitY()).toRotationMatrix();

@@ -127,6 +127,17 @@ ReachPose reachPlacement(const ReachQuery& q) {
   return best;
 }
 
+ReachQuery defaultReachQuery(const QuadrupedKinematics& kin) {
+  ReachQuery q;
+  for (int i = 0; i < kin.numLegs(); ++i) {
+    const Vec3 leg = kin.legJoints(i, kin.defaultJointPos());
+    q.hips_B.push_back(kin.linkPoses(i, leg)[1].translation());
+    q.feet_H.push_back(kin.footPosition(i, leg));
+    q.nominal.push_back((q.feet_H.back() - q.hips_B.back()).norm());
+  }
+  return q;
+}
+
 std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight) {
   const int n = static_cast<int>(p.size());
   std::vector<double> f(n, 0.0);

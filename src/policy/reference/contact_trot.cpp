@@ -79,13 +79,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
 }
 
 ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, ContactTrotParams params)
-    : kin_(&kin), p_(params), legs_(kin.numLegs()) {
-  for (int i = 0; i < kin.numLegs(); ++i) {
-    const Vec3 q_leg = kin.legJoints(i, kin.defaultJointPos());
-    nominal_B_.push_back(kin.footPosition(i, q_leg));
-    reach_.hips_B.push_back(kin.linkPoses(i, q_leg)[1].translation());
-    reach_.nominal.push_back((nominal_B_[i] - reach_.hips_B[i]).norm());
-  }
+    : kin_(&kin), p_(params), legs_(kin.numLegs()), reach_(defaultReachQuery(kin)) {
+  nominal_B_ = reach_.feet_H;
   reach_.max_pitch = p_.reach_max_pitch;
   reach_.max_shift = p_.reach_shift;
   reach_.pitch_weight = p_.reach_pitch_weight;

@@ -67,6 +67,9 @@ struct ReachPose {
   double cost = 0.0;
 };
 ReachPose reachPlacement(const ReachQuery& q);
+/// A query with `kin`'s hips and default leg lengths, its footholds the default pose's feet
+/// (base frame); the callers set the footholds, ranges and weights they search with.
+ReachQuery defaultReachQuery(const QuadrupedKinematics& kin);
 
 /// Smooth step: 0 below 0, 1 above 1, 3x^2 - 2x^3 between.
 double smoothstep(double x);
