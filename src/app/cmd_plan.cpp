@@ -177,6 +177,97 @@ int reach(const ReachArgs& a) {
   return 0;
 }
 
+struct SupportArgs {
+  std::string suite, csv;
+  std::vector<std::string> terrains;
+  int seeds = -1, trials = -1, threads = 2;
+  double effort = -1.0, friction = 0.8, max_pitch = 0.9, max_leg = 0.0;
+};
+
+// Every trot stage of a suite's plans: can the diagonal that stands while the other steps hold
+// the robot still within the actuators' torque (eval::PlanReachChecker::checkSupport)?
+int support(const SupportArgs& a) {
+  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
+  eval::SuiteOverrides o;
+  o.terrains = a.terrains;
+  o.num_seeds = a.seeds;
+  o.trials_per_seed = a.trials;
+  eval::applyOverrides(suite, o);
+  const robot::Robot robot = robot::loadRobot(suite.robot);
+  eval::SupportLimits lim;
+  lim.effort_limit = a.effort > 0 ? a.effort : robot.config.actuator.effort_limit;
+  lim.friction = a.friction;
+  lim.max_pitch = a.max_pitch;
+  lim.max_leg = a.max_leg;
+  std::printf("plan support: suite %s, %s gait, effort limit %.1f N m, friction %.2f, pitch within %.2f rad, "
+              "standing legs %s, %d x %d trials per terrain\n",
+              suite.name.c_str(), plan::gaitName(suite.planner.gait), lim.effort_limit, lim.friction, lim.max_pitch,
+              lim.max_leg > 0 ? ("at most " + std::to_string(lim.max_leg).substr(0, 5) + " m hip to foot").c_str()
+                              : "within their reach",
+              suite.num_seeds, suite.trials_per_seed);
+  const auto all = eval::checkSuiteSupport(suite, robot, a.threads, lim);
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    csv.open(a.csv);
+    if (!csv) throw Error("cannot write " + a.csv);
+    csv << "terrain,seed,trial,stage,progress,applicable,balanced,feasible,torque_ratio,worst_joint,hind_share,"
+           "pitch,height,fore_aft,lateral,stepping_reach,torque_ratio_reaching\n";
+  }
+  auto quantile = [](std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+  };
+  for (std::size_t ti = 0; ti < suite.terrains.size(); ++ti) {
+    int trials = 0, trials_ok = 0;
+    long applicable = 0, unbalanced = 0, infeasible = 0;
+    std::vector<double> ratios, first_bad;
+    std::map<std::string, int> worst;
+    for (const auto& r : all) {
+      if (r.terrain_index != static_cast<int>(ti)) continue;
+      ++trials;
+      int first = -1;
+      for (std::size_t k = 0; k < r.stages.size(); ++k) {
+        const auto& s = r.stages[k];
+        if (csv.is_open()) {
+          csv << suite.terrains[ti].name << ',' << r.seed << ',' << r.trial << ',' << k << ',' << r.progress[k] << ','
+              << s.applicable << ',' << s.balanced << ',' << s.feasible << ',' << s.torque_ratio << ','
+              << (s.worst_joint >= 0 ? robot.config.joint_order[static_cast<std::size_t>(s.worst_joint)] : "") << ','
+              << s.hind_share << ',' << s.pitch << ',' << s.height << ',' << s.fore_aft << ',' << s.lateral << ','
+              << s.stepping_reach << ',' << s.torque_ratio_reaching << '\n';
+        }
+        if (!s.applicable) continue;
+        ++applicable;
+        if (!s.balanced) ++unbalanced;
+        else ratios.push_back(s.torque_ratio);
+        if (!s.feasible) {
+          ++infeasible;
+          if (first < 0) first = static_cast<int>(k);
+        }
+        if (s.balanced && s.worst_joint >= 0) ++worst[robot.config.joint_order[static_cast<std::size_t>(s.worst_joint)]];
+      }
+      if (first < 0) ++trials_ok;
+      else first_bad.push_back(r.progress[static_cast<std::size_t>(first)]);
+    }
+    std::printf("  %-22s %4d trials, %6ld trot stages: %5ld not holdable (%5.1f %%; %ld with no balanced pose), "
+                "every stage holdable in %d trials (%5.1f %%); best torque / limit median %.2f, 90 %% %.2f, max %.2f",
+                suite.terrains[ti].name.c_str(), trials, applicable, infeasible,
+                applicable ? 100.0 * infeasible / applicable : 0.0, unbalanced, trials_ok,
+                trials ? 100.0 * trials_ok / trials : 0.0, quantile(ratios, 0.5), quantile(ratios, 0.9),
+                quantile(ratios, 1.0));
+    if (!first_bad.empty()) std::printf("; the first not holdable %.2f m along the course (median)", quantile(first_bad, 0.5));
+    std::string w;
+    for (const auto& [name, c] : worst) w += " " + name + " " + std::to_string(c);
+    if (!w.empty()) std::printf("; joint at the limit:%s", w.c_str());
+    std::printf("\n");
+  }
+  if (csv.is_open()) {
+    csv.close();
+    if (!csv) throw Error("writing " + a.csv + " failed");
+  }
+  return 0;
+}
+
 RegisterCommand reg(40, [](CLI::App& root) {
   auto* pl = root.add_subcommand("plan", "Contact plans: the fixed evaluation planner, plan files");
   pl->require_subcommand(1);
@@ -210,6 +301,25 @@ RegisterCommand reg(40, [](CLI::App& root) {
   rc->add_option("-j,--threads", r->threads, "Worker threads")->capture_default_str()->check(CLI::PositiveNumber);
   rc->add_option("--csv", r->csv, "Write one row per stage (reachable, the pose found, legs out of reach)");
   rc->callback([r] { exitCode() = reach(*r); });
+
+  auto sp = std::make_shared<SupportArgs>();
+  auto* su = pl->add_subcommand(
+      "support", "Can a trot's standing diagonal hold the robot? Per trot stage: the base pose whose two standing "
+                 "feet hold the robot still with the smallest largest joint torque (quasi-static)");
+  su->add_option("suite", sp->suite, "Suite file (bench/paper.yaml, bench/stairs_sweep.yaml)")->required();
+  su->add_option("--terrain", sp->terrains, "Terrain names or files (default: the suite's)");
+  su->add_option("--seeds", sp->seeds, "Seeds (default: the suite's)")->check(CLI::PositiveNumber);
+  su->add_option("--trials", sp->trials, "Trials per seed (default: the suite's)")->check(CLI::PositiveNumber);
+  su->add_option("--effort", sp->effort, "Joint torque limit, N m (default: robot.yaml's actuator effort_limit)")
+      ->check(CLI::PositiveNumber);
+  su->add_option("--friction", sp->friction, "Foot friction coefficient")->capture_default_str()->check(CLI::Range(0.01, 5.0));
+  su->add_option("--max-pitch", sp->max_pitch, "Base pitch searched within +-this, rad")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.2));
+  su->add_option("--max-leg", sp->max_leg, "Standing legs' hip (HFE) to foot distance at most this, m (default: their reach)")
+      ->check(CLI::Range(0.1, 1.0));
+  su->add_option("-j,--threads", sp->threads, "Worker threads")->capture_default_str()->check(CLI::PositiveNumber);
+  su->add_option("--csv", sp->csv, "Write one row per stage (the best pose, its torque ratio and weight share)");
+  su->callback([sp] { exitCode() = support(*sp); });
 
   auto file = std::make_shared<std::string>();
   auto* c = pl->add_subcommand("check", "Validate a plan file (.json/.yaml) and summarise it");

@@ -12,6 +12,8 @@
 #include "gecco/terrain/terrain.hpp"
 #include "gecco/policy/reference/leg_kinematics.hpp"
 
+#include "suite_plans.hpp"
+
 namespace gecco::eval {
 namespace {
 
@@ -100,6 +102,22 @@ PlanReachChecker::PlanReachChecker(const robot::Robot& robot, ReachSearch search
 
 PlanReachChecker::~PlanReachChecker() = default;
 
+bool PlanReachChecker::clear(const std::vector<Vec3>& pts_B, const Iso3& T_WB, const terrain::SurfaceMap& map) const {
+  for (const Vec3& q : pts_B) {
+    const Vec3 w = T_WB * q;
+    const auto h = map.heightAt(w.x(), w.y());
+    if (h && w.z() < *h + search_.body_clearance) return false;
+  }
+  return true;
+}
+
+bool PlanReachChecker::legClear(int leg, const Vec3& q_leg, const Iso3& T_WB, const terrain::SurfaceMap& map) const {
+  const auto T = kin_->linkPoses(leg, q_leg);
+  for (int k = 0; k < 3; ++k)
+    if (!clear(link_points_[leg][k], T_WB * T[k], map)) return false;
+  return true;
+}
+
 StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain::SurfaceMap& map) const {
   const int n = kin_->numLegs();
   if (static_cast<int>(stage.feet.size()) != n)
@@ -154,20 +172,8 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
     }
     return !qs->empty();
   };
-  auto clearOf = [&](const std::vector<Vec3>& pts_B, const Iso3& T_WB) {
-    for (const Vec3& q : pts_B) {
-      const Vec3 w = T_WB * q;
-      const auto h = map.heightAt(w.x(), w.y());
-      if (h && w.z() < *h + S.body_clearance) return false;
-    }
-    return true;
-  };
-  auto legClear = [&](int i, const Vec3& q, const Iso3& T_WB) {
-    const auto T = kin_->linkPoses(i, q);
-    for (int k = 0; k < 3; ++k)
-      if (!clearOf(link_points_[i][k], T_WB * T[k])) return false;
-    return true;
-  };
+  auto clearOf = [&](const std::vector<Vec3>& pts_B, const Iso3& T_WB) { return clear(pts_B, T_WB, map); };
+  auto legClear = [&](int i, const Vec3& q, const Iso3& T_WB) { return this->legClear(i, q, T_WB, map); };
 
   StageReach out;
   std::vector<bool> leg_ok(n, false);
@@ -239,38 +245,54 @@ PlanReach PlanReachChecker::check(const plan::ContactPlan& plan, const terrain::
   return out;
 }
 
-std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& robot, int threads,
-                                        const ReachSearch& search) {
-  const PlanReachChecker checker(robot, search);
+std::vector<SuiteTrial> suiteTrials(const Suite& suite) {
+  std::vector<SuiteTrial> out;
+  for (std::size_t ti = 0; ti < suite.terrains.size(); ++ti)
+    for (int s = 0; s < suite.num_seeds; ++s)
+      for (int t = 0; t < suite.trials_per_seed; ++t) out.push_back({static_cast<int>(ti), s, t});
+  return out;
+}
+
+void forEachTrialPlan(const Suite& suite, const robot::Robot& robot, int threads,
+                      const std::function<void(std::size_t, const SuiteTrial&, const terrain::Terrain&,
+                                               const plan::ContactPlan&, std::vector<double>)>& fn) {
   std::vector<std::string> foot_names;
   for (const auto& f : robot.config.feet) foot_names.push_back(f.name);
   std::vector<terrain::TerrainSpec> specs;
   for (const auto& t : suite.terrains) specs.push_back(terrain::loadTerrainSpec(t.spec));
-  std::vector<TrialReach> out;
-  for (std::size_t ti = 0; ti < suite.terrains.size(); ++ti)
-    for (int s = 0; s < suite.num_seeds; ++s)
-      for (int t = 0; t < suite.trials_per_seed; ++t) {
-        TrialReach r;
-        r.terrain_index = static_cast<int>(ti);
-        r.seed = s;
-        r.trial = t;
-        out.push_back(std::move(r));
-      }
+  const std::vector<SuiteTrial> trials = suiteTrials(suite);
   // An arena of its own: the thread count holds for this call only, not for the whole process.
   tbb::task_arena arena(std::max(1, threads));
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, out.size(), [&](std::size_t k) {
-      TrialReach& r = out[k];
+    tbb::parallel_for(std::size_t{0}, trials.size(), [&](std::size_t k) {
+      const SuiteTrial& r = trials[k];
       const auto ti = static_cast<std::size_t>(r.terrain_index);
       const TrialKey key{suite.seed, suite.terrains[ti].name, static_cast<std::uint32_t>(r.seed),
                          static_cast<std::uint32_t>(r.trial)};
       const terrain::Terrain tr = terrain::generate(specs[ti], key);
       const plan::ContactPlan p =
           plan::planForTrial(key, tr.course, tr.surface, suite.planner, trialStart(suite, tr.course, key), foot_names);
-      r.reach = checker.check(p, tr.surface);
-      for (const auto& st : p.stages) r.progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
+      std::vector<double> progress;
+      for (const auto& st : p.stages) progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
+      fn(k, r, tr, p, std::move(progress));
     });
   });
+}
+
+std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& robot, int threads,
+                                        const ReachSearch& search) {
+  const PlanReachChecker checker(robot, search);
+  std::vector<TrialReach> out(suiteTrials(suite).size());
+  forEachTrialPlan(suite, robot, threads,
+                   [&](std::size_t k, const SuiteTrial& t, const terrain::Terrain& tr, const plan::ContactPlan& p,
+                       std::vector<double> progress) {
+                     TrialReach& r = out[k];
+                     r.terrain_index = t.terrain_index;
+                     r.seed = t.seed;
+                     r.trial = t.trial;
+                     r.reach = checker.check(p, tr.surface);
+                     r.progress = std::move(progress);
+                   });
   return out;
 }
 

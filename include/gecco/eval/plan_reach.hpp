@@ -58,6 +58,50 @@ struct PlanReach {
   int firstUnreachable() const;  ///< stage index, -1 when every stage is reachable
 };
 
+/// The limits a standing diagonal is held to, and the pose grid searched for it.
+struct SupportLimits {
+  double effort_limit = 80.0;     ///< N m, every joint (ANYdrive's, robot.yaml's actuator)
+  double friction = 0.8;          ///< Coulomb coefficient foot-ground (the simulator's robot 0.8 x ground 1.0)
+  double pitch_range = 0.5;       ///< rad searched either side of the targets' slope ...
+  double max_pitch = 0.9;         ///< ... within +-this, rad
+  double max_leg = 0.0;           ///< m: standing legs' hip (HFE origin) to foot distance at most this (0: the legs' reach)
+  double pitch_step = 0.05;
+  double fore_aft_range = 0.3;    ///< m around the targets' centre, along the heading
+  double fore_aft_step = 0.025;
+  double height_min = 0.25;       ///< m of the base origin above the targets' mean centre height
+  double height_max = 0.70;
+  double height_step = 0.025;
+};
+
+/// A trot stage's statics: can the diagonal that stands while the other steps hold the robot?
+struct StageSupport {
+  bool applicable = false;  ///< exactly one diagonal pair moves from the previous stage's targets
+  bool balanced = false;    ///< some pose whose standing legs reach their feet, with the body and
+                            ///< those legs clear of the terrain, has the centre of mass over the
+                            ///< standing diagonal, between its feet
+  bool feasible = false;    ///< ... and its joint torques within effort_limit, its forces in the cones
+  double torque_ratio = 0.0;  ///< the best such pose's largest |joint torque| / effort_limit (inf: none)
+  bool stepping_reach = false;  ///< that pose also reaches the stepping pair's new targets
+  double torque_ratio_reaching = 0.0;  ///< the best among poses that do (inf: none)
+  int worst_joint = -1;       ///< policy index of the joint that sets it
+  double hind_share = 0.0;    ///< share of the weight on the standing hind foot
+  double pitch = 0.0, height = 0.0, fore_aft = 0.0, lateral = 0.0;  ///< that pose (as StageReach; lateral: left of the targets' centre)
+  std::array<int, 2> stance{-1, -1};  ///< the standing feet (plan order), front first
+};
+
+/// The forces two point feet exert to hold a body with its centre of mass over their line, and the
+/// joint torques they cost. Gravity alone fixes the vertical shares; what is free is a squeeze
+/// along the line between the feet, chosen to keep the largest |torque| smallest inside the cones.
+struct DiagonalStatics {
+  bool balanced = false;          ///< the centre of mass lies over the segment between the feet
+  bool feasible = false;          ///< torque_ratio <= 1 with both forces in their cones
+  double torque_ratio = 0.0;
+  int worst_joint = -1;           ///< policy index
+  double share_a = 0.0;           ///< weight share of the first foot
+  std::array<Vec3, 2> force_W{Vec3::Zero(), Vec3::Zero()};  ///< ground on foot
+  std::array<Vec3, 2> torque{Vec3::Zero(), Vec3::Zero()};   ///< joint torques the legs must apply
+};
+
 class PlanReachChecker {
  public:
   /// The plan's feet must be the robot's feet (robot.yaml order); the termination bodies must be
@@ -70,11 +114,27 @@ class PlanReachChecker {
   StageReach checkStage(const plan::Stage& stage, const terrain::SurfaceMap& map) const;
   PlanReach check(const plan::ContactPlan& plan, const terrain::SurfaceMap& map) const;
 
+  /// Statics of a trot stage (`before` is the previous stage): the best base pose that reaches all
+  /// four targets' centres with the body and the standing legs clear, the centre of mass over the
+  /// standing diagonal, for the smallest largest joint torque. Quasi-static: the swing's dynamics
+  /// and the motion between stages are not modelled.
+  StageSupport checkSupport(const plan::Stage& before, const plan::Stage& stage, const terrain::SurfaceMap& map,
+                            const SupportLimits& limits) const;
+  /// Every stage of a plan after the first (the first has no previous stage: not applicable).
+  std::vector<StageSupport> checkSupport(const plan::ContactPlan& plan, const terrain::SurfaceMap& map,
+                                         const SupportLimits& limits) const;
+  /// The statics of the robot at pose (T_WB, q) standing on the feet `a`, `b` (plan order, foot
+  /// points in the world).
+  DiagonalStatics diagonalStatics(const Iso3& T_WB, const VecX& q, int a, int b, const SupportLimits& limits) const;
+
   /// Points sampled on the termination bodies' collision shapes, base frame.
   const std::vector<Vec3>& bodySamples() const { return body_points_B_; }
 
  private:
   std::unique_ptr<policy::reference::QuadrupedKinematics> kin_;
+  bool clear(const std::vector<Vec3>& pts_B, const Iso3& T_WB, const terrain::SurfaceMap& map) const;
+  bool legClear(int leg, const Vec3& q_leg, const Iso3& T_WB, const terrain::SurfaceMap& map) const;
+
   ReachSearch search_;
   double foot_radius_ = 0.0;
   std::vector<Vec3> body_points_B_;
@@ -96,5 +156,18 @@ struct TrialReach {
 /// Trials come back in the suite's order.
 std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& robot, int threads,
                                         const ReachSearch& search = {});
+
+/// One trial's evaluation plan, its trot stages' statics.
+struct TrialSupport {
+  int terrain_index = 0;
+  int seed = 0, trial = 0;
+  std::vector<StageSupport> stages;
+  std::vector<double> progress;  ///< per stage, as TrialReach
+};
+
+/// checkSupport for every trial's evaluation plan of the suite, on `threads` threads, in the
+/// suite's order.
+std::vector<TrialSupport> checkSuiteSupport(const Suite& suite, const robot::Robot& robot, int threads,
+                                            const SupportLimits& limits);
 
 }  // namespace gecco::eval
