@@ -59,4 +59,24 @@ static void BM_PlanReachStage(benchmark::State& st, const char* name) {
 BENCHMARK_CAPTURE(BM_PlanReachStage, flat, "flat")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlanReachStage, stairs_up, "stairs_up")->Unit(benchmark::kMillisecond);
 
+// Per trot stage of a trial's plan (items: stages checked; the first stage has no predecessor).
+static void BM_PlanSupportStage(benchmark::State& st, const char* name) {
+  const robot::Robot robot = robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
+  const eval::PlanReachChecker checker(robot);
+  const TrialKey key{1, name, 0, 0};
+  const auto t = terrain::generate(terrain::loadTerrainSpec(name), key);
+  plan::EvaluationPlannerParams params;
+  params.gait = plan::Gait::Trot;
+  const auto p = plan::planForTrial(key, t.course, t.surface, params);
+  const eval::SupportLimits limits;
+  std::size_t k = 1;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(checker.checkSupport(p.stages[k - 1], p.stages[k], t.surface, limits));
+    k = k + 1 < p.stages.size() ? k + 1 : 1;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_CAPTURE(BM_PlanSupportStage, flat, "flat")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlanSupportStage, stairs_up, "stairs_up")->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

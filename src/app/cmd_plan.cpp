@@ -258,7 +258,7 @@ int support(const SupportArgs& a) {
     if (!first_bad.empty()) std::printf("; the first not holdable %.2f m along the course (median)", quantile(first_bad, 0.5));
     std::string w;
     for (const auto& [name, c] : worst) w += " " + name + " " + std::to_string(c);
-    if (!w.empty()) std::printf("; joint at the limit:%s", w.c_str());
+    if (!w.empty()) std::printf("; joint that sets the ratio:%s", w.c_str());
     std::printf("\n");
   }
   if (csv.is_open()) {
