@@ -40,19 +40,31 @@ static void BM_TrackerUpdate(benchmark::State& st) {
 }
 BENCHMARK(BM_TrackerUpdate);
 
+// A trial's trot plan on a terrain, and the checker.
+struct CheckedPlan {
+  robot::Robot robot;
+  eval::PlanReachChecker checker;
+  terrain::Terrain terrain;
+  plan::ContactPlan plan;
+  static plan::EvaluationPlannerParams trot() {
+    plan::EvaluationPlannerParams params;
+    params.gait = plan::Gait::Trot;
+    return params;
+  }
+  explicit CheckedPlan(const char* name)
+      : robot(robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml")),
+        checker(robot),
+        terrain(terrain::generate(terrain::loadTerrainSpec(name), TrialKey{1, name, 0, 0})),
+        plan(plan::planForTrial(TrialKey{1, name, 0, 0}, terrain.course, terrain.surface, trot())) {}
+};
+
 // Per stage of a trial's plan, cycling through the plan (items: stages checked).
 static void BM_PlanReachStage(benchmark::State& st, const char* name) {
-  const robot::Robot robot = robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
-  const eval::PlanReachChecker checker(robot);
-  const TrialKey key{1, name, 0, 0};
-  const auto t = terrain::generate(terrain::loadTerrainSpec(name), key);
-  plan::EvaluationPlannerParams params;
-  params.gait = plan::Gait::Trot;
-  const auto p = plan::planForTrial(key, t.course, t.surface, params);
+  const CheckedPlan c(name);
   std::size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(checker.checkStage(p.stages[k], t.surface));
-    k = (k + 1) % p.stages.size();
+    benchmark::DoNotOptimize(c.checker.checkStage(c.plan.stages[k], c.terrain.surface));
+    k = (k + 1) % c.plan.stages.size();
   }
   st.SetItemsProcessed(st.iterations());
 }
@@ -61,18 +73,12 @@ BENCHMARK_CAPTURE(BM_PlanReachStage, stairs_up, "stairs_up")->Unit(benchmark::kM
 
 // Per trot stage of a trial's plan (items: stages checked; the first stage has no predecessor).
 static void BM_PlanSupportStage(benchmark::State& st, const char* name) {
-  const robot::Robot robot = robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
-  const eval::PlanReachChecker checker(robot);
-  const TrialKey key{1, name, 0, 0};
-  const auto t = terrain::generate(terrain::loadTerrainSpec(name), key);
-  plan::EvaluationPlannerParams params;
-  params.gait = plan::Gait::Trot;
-  const auto p = plan::planForTrial(key, t.course, t.surface, params);
+  const CheckedPlan c(name);
   const eval::SupportLimits limits;
   std::size_t k = 1;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(checker.checkSupport(p.stages[k - 1], p.stages[k], t.surface, limits));
-    k = k + 1 < p.stages.size() ? k + 1 : 1;
+    benchmark::DoNotOptimize(c.checker.checkSupport(c.plan.stages[k - 1], c.plan.stages[k], c.terrain.surface, limits));
+    k = k + 1 < c.plan.stages.size() ? k + 1 : 1;
   }
   st.SetItemsProcessed(st.iterations());
 }

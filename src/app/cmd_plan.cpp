@@ -97,6 +97,35 @@ void show(const ShowArgs& a) {
   std::printf("-> %s\n", a.png.c_str());
 }
 
+// The suite with the command line's terrain, seed and trial overrides.
+eval::Suite suiteWithOverrides(const std::string& file, const std::vector<std::string>& terrains, int seeds,
+                               int trials) {
+  eval::Suite suite = eval::loadSuite(findProjectFile(file));
+  eval::SuiteOverrides o;
+  o.terrains = terrains;
+  o.num_seeds = seeds;
+  o.trials_per_seed = trials;
+  eval::applyOverrides(suite, o);
+  return suite;
+}
+
+// Opened once everything is computed, so that bad input leaves no empty file behind; closed and
+// checked at the end. An empty path: no file.
+std::ofstream openCsv(const std::string& path, const char* header) {
+  std::ofstream csv;
+  if (path.empty()) return csv;
+  csv.open(path);
+  if (!csv) throw Error("cannot write " + path);
+  csv << header;
+  return csv;
+}
+
+void closeCsv(std::ofstream& csv, const std::string& path) {
+  if (!csv.is_open()) return;
+  csv.close();
+  if (!csv) throw Error("writing " + path + " failed");
+}
+
 struct ReachArgs {
   std::string suite, csv;
   std::vector<std::string> terrains;
@@ -107,25 +136,14 @@ struct ReachArgs {
 // Every trial's evaluation plan of a suite, checked stage by stage for a base pose that reaches all
 // four target regions with the robot clear of the terrain (eval::PlanReachChecker).
 int reach(const ReachArgs& a) {
-  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
-  eval::SuiteOverrides o;
-  o.terrains = a.terrains;
-  o.num_seeds = a.seeds;
-  o.trials_per_seed = a.trials;
-  eval::applyOverrides(suite, o);
+  eval::Suite suite = suiteWithOverrides(a.suite, a.terrains, a.seeds, a.trials);
   if (a.stance_length > 0) suite.planner.stance_length = a.stance_length;
   const robot::Robot robot = robot::loadRobot(suite.robot);
   std::printf("plan reach: suite %s, planner stance %.4f x %.3f m, step %.2f-%.2f m, %d x %d trials per terrain\n",
               suite.name.c_str(), suite.planner.stance_length, suite.planner.stance_width,
               suite.planner.step_length_min, suite.planner.step_length_max, suite.num_seeds, suite.trials_per_seed);
   const auto all = eval::checkSuitePlans(suite, robot, a.threads);
-  // Opened once everything is computed, so that bad input leaves no empty file behind.
-  std::ofstream csv;
-  if (!a.csv.empty()) {
-    csv.open(a.csv);
-    if (!csv) throw Error("cannot write " + a.csv);
-  }
-  if (csv.is_open()) csv << "terrain,seed,trial,stage,progress,reachable,pitch,height,fore_aft,legs_out_of_reach\n";
+  std::ofstream csv = openCsv(a.csv, "terrain,seed,trial,stage,progress,reachable,pitch,height,fore_aft,legs_out_of_reach\n");
   auto median = [](std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
@@ -170,10 +188,7 @@ int reach(const ReachArgs& a) {
     }
     std::printf("\n");
   }
-  if (csv.is_open()) {
-    csv.close();
-    if (!csv) throw Error("writing " + a.csv + " failed");
-  }
+  closeCsv(csv, a.csv);
   return 0;
 }
 
@@ -187,12 +202,7 @@ struct SupportArgs {
 // Every trot stage of a suite's plans: can the diagonal that stands while the other steps hold
 // the robot still within the actuators' torque (eval::PlanReachChecker::checkSupport)?
 int support(const SupportArgs& a) {
-  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
-  eval::SuiteOverrides o;
-  o.terrains = a.terrains;
-  o.num_seeds = a.seeds;
-  o.trials_per_seed = a.trials;
-  eval::applyOverrides(suite, o);
+  const eval::Suite suite = suiteWithOverrides(a.suite, a.terrains, a.seeds, a.trials);
   const robot::Robot robot = robot::loadRobot(suite.robot);
   eval::SupportLimits lim;
   lim.effort_limit = a.effort > 0 ? a.effort : robot.config.actuator.effort_limit;
@@ -206,13 +216,9 @@ int support(const SupportArgs& a) {
                               : "within their reach",
               suite.num_seeds, suite.trials_per_seed);
   const auto all = eval::checkSuiteSupport(suite, robot, a.threads, lim);
-  std::ofstream csv;
-  if (!a.csv.empty()) {
-    csv.open(a.csv);
-    if (!csv) throw Error("cannot write " + a.csv);
-    csv << "terrain,seed,trial,stage,progress,applicable,balanced,feasible,torque_ratio,worst_joint,hind_share,"
-           "pitch,height,fore_aft,lateral,stepping_reach,torque_ratio_reaching\n";
-  }
+  std::ofstream csv = openCsv(a.csv,
+                             "terrain,seed,trial,stage,progress,applicable,balanced,feasible,torque_ratio,worst_joint,"
+                             "hind_share,pitch,height,fore_aft,lateral,stepping_reach,torque_ratio_reaching\n");
   auto quantile = [](std::vector<double> v, double q) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
@@ -261,10 +267,7 @@ int support(const SupportArgs& a) {
     if (!w.empty()) std::printf("; joint that sets the ratio:%s", w.c_str());
     std::printf("\n");
   }
-  if (csv.is_open()) {
-    csv.close();
-    if (!csv) throw Error("writing " + a.csv + " failed");
-  }
+  closeCsv(csv, a.csv);
   return 0;
 }
 

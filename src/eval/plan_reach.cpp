@@ -245,36 +245,41 @@ PlanReach PlanReachChecker::check(const plan::ContactPlan& plan, const terrain::
   return out;
 }
 
-std::vector<SuiteTrial> suiteTrials(const Suite& suite) {
-  std::vector<SuiteTrial> out;
+std::vector<SuiteTrialPlan> suiteTrials(const Suite& suite) {
+  std::vector<SuiteTrialPlan> out;
   for (std::size_t ti = 0; ti < suite.terrains.size(); ++ti)
     for (int s = 0; s < suite.num_seeds; ++s)
-      for (int t = 0; t < suite.trials_per_seed; ++t) out.push_back({static_cast<int>(ti), s, t});
+      for (int t = 0; t < suite.trials_per_seed; ++t) {
+        SuiteTrialPlan r;
+        r.terrain_index = static_cast<int>(ti);
+        r.seed = s;
+        r.trial = t;
+        out.push_back(std::move(r));
+      }
   return out;
 }
 
 void forEachTrialPlan(const Suite& suite, const robot::Robot& robot, int threads,
-                      const std::function<void(std::size_t, const SuiteTrial&, const terrain::Terrain&,
-                                               const plan::ContactPlan&, std::vector<double>)>& fn) {
+                      const std::function<void(std::size_t, SuiteTrialPlan, const terrain::Terrain&,
+                                               const plan::ContactPlan&)>& fn) {
   std::vector<std::string> foot_names;
   for (const auto& f : robot.config.feet) foot_names.push_back(f.name);
   std::vector<terrain::TerrainSpec> specs;
   for (const auto& t : suite.terrains) specs.push_back(terrain::loadTerrainSpec(t.spec));
-  const std::vector<SuiteTrial> trials = suiteTrials(suite);
+  const std::vector<SuiteTrialPlan> trials = suiteTrials(suite);
   // An arena of its own: the thread count holds for this call only, not for the whole process.
   tbb::task_arena arena(std::max(1, threads));
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, trials.size(), [&](std::size_t k) {
-      const SuiteTrial& r = trials[k];
+      SuiteTrialPlan r = trials[k];
       const auto ti = static_cast<std::size_t>(r.terrain_index);
       const TrialKey key{suite.seed, suite.terrains[ti].name, static_cast<std::uint32_t>(r.seed),
                          static_cast<std::uint32_t>(r.trial)};
       const terrain::Terrain tr = terrain::generate(specs[ti], key);
       const plan::ContactPlan p =
           plan::planForTrial(key, tr.course, tr.surface, suite.planner, trialStart(suite, tr.course, key), foot_names);
-      std::vector<double> progress;
-      for (const auto& st : p.stages) progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
-      fn(k, r, tr, p, std::move(progress));
+      for (const auto& st : p.stages) r.progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
+      fn(k, std::move(r), tr, p);
     });
   });
 }
@@ -284,14 +289,9 @@ std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& 
   const PlanReachChecker checker(robot, search);
   std::vector<TrialReach> out(suiteTrials(suite).size());
   forEachTrialPlan(suite, robot, threads,
-                   [&](std::size_t k, const SuiteTrial& t, const terrain::Terrain& tr, const plan::ContactPlan& p,
-                       std::vector<double> progress) {
-                     TrialReach& r = out[k];
-                     r.terrain_index = t.terrain_index;
-                     r.seed = t.seed;
-                     r.trial = t.trial;
-                     r.reach = checker.check(p, tr.surface);
-                     r.progress = std::move(progress);
+                   [&](std::size_t k, SuiteTrialPlan t, const terrain::Terrain& tr, const plan::ContactPlan& p) {
+                     static_cast<SuiteTrialPlan&>(out[k]) = std::move(t);
+                     out[k].reach = checker.check(p, tr.surface);
                    });
   return out;
 }

@@ -222,14 +222,9 @@ std::vector<TrialSupport> checkSuiteSupport(const Suite& suite, const robot::Rob
   const PlanReachChecker checker(robot);
   std::vector<TrialSupport> out(suiteTrials(suite).size());
   forEachTrialPlan(suite, robot, threads,
-                   [&](std::size_t k, const SuiteTrial& t, const terrain::Terrain& tr, const plan::ContactPlan& p,
-                       std::vector<double> progress) {
-                     TrialSupport& r = out[k];
-                     r.terrain_index = t.terrain_index;
-                     r.seed = t.seed;
-                     r.trial = t.trial;
-                     r.stages = checker.checkSupport(p, tr.surface, limits);
-                     r.progress = std::move(progress);
+                   [&](std::size_t k, SuiteTrialPlan t, const terrain::Terrain& tr, const plan::ContactPlan& p) {
+                     static_cast<SuiteTrialPlan&>(out[k]) = std::move(t);
+                     out[k].stages = checker.checkSupport(p, tr.surface, limits);
                    });
   return out;
 }

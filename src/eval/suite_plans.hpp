@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "gecco/eval/plan_reach.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/plan/contact_plan.hpp"
 #include "gecco/robot/config.hpp"
@@ -12,17 +13,12 @@
 
 namespace gecco::eval {
 
-struct SuiteTrial {
-  int terrain_index = 0;
-  int seed = 0, trial = 0;
-};
+/// The suite's trials in its order (terrain, seed, trial), progress not yet filled in.
+std::vector<SuiteTrialPlan> suiteTrials(const Suite& suite);
 
-/// The suite's trials in its order (terrain, seed, trial).
-std::vector<SuiteTrial> suiteTrials(const Suite& suite);
-
-/// fn(k, trial k of suiteTrials, its terrain, its plan, each stage's base-target progress along the course), in parallel.
+/// fn(k, trial k of suiteTrials with its stages' progress, its terrain, its plan), in parallel.
 void forEachTrialPlan(const Suite& suite, const robot::Robot& robot, int threads,
-                      const std::function<void(std::size_t, const SuiteTrial&, const terrain::Terrain&,
-                                               const plan::ContactPlan&, std::vector<double>)>& fn);
+                      const std::function<void(std::size_t, SuiteTrialPlan, const terrain::Terrain&,
+                                               const plan::ContactPlan&)>& fn);
 
 }  // namespace gecco::eval

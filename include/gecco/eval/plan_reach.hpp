@@ -143,12 +143,16 @@ class PlanReachChecker {
 
 struct Suite;
 
-/// One trial's evaluation plan, checked.
-struct TrialReach {
+/// Which trial of a suite a checked plan belongs to.
+struct SuiteTrialPlan {
   int terrain_index = 0;        ///< into Suite::terrains
   int seed = 0, trial = 0;
-  PlanReach reach;
   std::vector<double> progress; ///< per stage: its base target's progress along the course, m
+};
+
+/// One trial's evaluation plan, checked.
+struct TrialReach : SuiteTrialPlan {
+  PlanReach reach;
 };
 
 /// Every trial's evaluation plan of the suite (each terrain x seed x trial, the plans contact
@@ -158,11 +162,8 @@ std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& 
                                         const ReachSearch& search = {});
 
 /// One trial's evaluation plan, its trot stages' statics.
-struct TrialSupport {
-  int terrain_index = 0;
-  int seed = 0, trial = 0;
+struct TrialSupport : SuiteTrialPlan {
   std::vector<StageSupport> stages;
-  std::vector<double> progress;  ///< per stage, as TrialReach
 };
 
 /// checkSupport for every trial's evaluation plan of the suite, on `threads` threads, in the
