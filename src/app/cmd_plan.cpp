@@ -237,7 +237,7 @@ int support(const SupportArgs& a) {
         const auto& s = r.stages[k];
         if (csv.is_open()) {
           csv << suite.terrains[ti].name << ',' << r.seed << ',' << r.trial << ',' << k << ',' << r.progress[k] << ','
-              << s.applicable << ',' << s.balanced << ',' << s.feasible << ',' << s.torque_ratio << ','
+              << s.applicable << ',' << s.balanced << ',' << s.feasible() << ',' << s.torque_ratio << ','
               << (s.worst_joint >= 0 ? robot.config.joint_order[static_cast<std::size_t>(s.worst_joint)] : "") << ','
               << s.hind_share << ',' << s.pitch << ',' << s.height << ',' << s.fore_aft << ',' << s.lateral << ','
               << s.stepping_reach << ',' << s.torque_ratio_reaching << '\n';
@@ -246,7 +246,7 @@ int support(const SupportArgs& a) {
         ++applicable;
         if (!s.balanced) ++unbalanced;
         else ratios.push_back(s.torque_ratio);
-        if (!s.feasible) {
+        if (!s.feasible()) {
           ++infeasible;
           if (first < 0) first = static_cast<int>(k);
         }

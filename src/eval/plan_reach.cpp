@@ -172,9 +172,6 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
     }
     return !qs->empty();
   };
-  auto clearOf = [&](const std::vector<Vec3>& pts_B, const Iso3& T_WB) { return clear(pts_B, T_WB, map); };
-  auto legClear = [&](int i, const Vec3& q, const Iso3& T_WB) { return this->legClear(i, q, T_WB, map); };
-
   StageReach out;
   std::vector<bool> leg_ok(n, false);
   std::vector<std::vector<std::pair<Vec3, Vec3>>> qs(n);
@@ -204,12 +201,12 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
         bool missing = false;
         for (int i = 0; i < n; ++i) missing = missing || (!leg_ok[i] && !qs[i].empty());
         if (!all && !missing) continue;
-        if (!clearOf(body_points_B_, T_WB)) continue;
+        if (!clear(body_points_B_, T_WB, map)) continue;
         bool every = true;
         for (int i = 0; i < n; ++i) {
           bool ok = false;
           for (std::size_t c = 0; c < qs[i].size() && !ok; ++c)
-            if (legClear(i, qs[i][c].first, T_WB)) ok = true, chosen[i] = static_cast<int>(c);
+            if (legClear(i, qs[i][c].first, T_WB, map)) ok = true, chosen[i] = static_cast<int>(c);
           if (ok) leg_ok[i] = true;
           every = every && ok;
         }

@@ -91,7 +91,6 @@ DiagonalStatics PlanReachChecker::diagonalStatics(const Iso3& T_WB, const VecX& 
   }
   out.torque_ratio = best;
   out.worst_joint = worst;
-  out.feasible = best <= 1.0;
   forces(best_s, &out.force_W[0], &out.force_W[1]);
   for (int k = 0; k < 2; ++k) out.torque[k] = torques(k, out.force_W[k]);
   return out;
@@ -107,12 +106,10 @@ StageSupport PlanReachChecker::checkSupport(const plan::Stage& before, const pla
       L.height_max < L.height_min)
     throw Error("plan support: limits and search steps must be positive and height_max >= height_min");
   StageSupport out;
-  std::vector<int> stay, move;
-  for (int i = 0; i < n; ++i) {
-    const bool moved = (stage.feet[i].center_W - before.feet[i].center_W).norm() > kMoved ||
-                       stage.feet[i].mode != before.feet[i].mode;
-    (moved ? move : stay).push_back(i);
-  }
+  std::vector<int> stay;
+  for (int i = 0; i < n; ++i)
+    if ((stage.feet[i].center_W - before.feet[i].center_W).norm() <= kMoved && stage.feet[i].mode == before.feet[i].mode)
+      stay.push_back(i);
   if (n != 4 || stay.size() != 2 || !diagonal(*kin_, stay[0], stay[1]) ||
       stage.feet[stay[0]].mode != plan::ContactMode::Ground || stage.feet[stay[1]].mode != plan::ContactMode::Ground)
     return out;
@@ -143,8 +140,9 @@ StageSupport PlanReachChecker::checkSupport(const plan::Stage& before, const pla
   // nearest place on their branch (their mass counts in the centre of mass either way).
   auto solveLegs = [&](const Iso3& T_WB, bool* stepping_reach) {
     *stepping_reach = true;
+    const Iso3 T_BW = T_WB.inverse();
     for (int i = 0; i < n; ++i) {
-      const Vec3 p_B = T_WB.inverse() * stage.feet[i].center_W;
+      const Vec3 p_B = T_BW * stage.feet[i].center_W;
       const policy::reference::LegIk ik = kin_->inverse(i, p_B);
       const bool reach = ik.reachable && (kin_->footPosition(i, ik.q) - p_B).norm() <= 1e-3;
       const bool stands = i == stay[0] || i == stay[1];
@@ -205,7 +203,6 @@ StageSupport PlanReachChecker::checkSupport(const plan::Stage& before, const pla
       }
     }
   }
-  out.feasible = out.balanced && out.torque_ratio <= 1.0;
   return out;
 }
 

@@ -75,7 +75,7 @@ TEST(PlanSupport, ATrotStepOnFlatGroundIsHeldByTheOtherDiagonalWellInsideTheTorq
   EXPECT_EQ(s.stance[0], RF);  // front first
   EXPECT_EQ(s.stance[1], LH);
   ASSERT_TRUE(s.balanced);
-  EXPECT_TRUE(s.feasible);
+  EXPECT_TRUE(s.feasible());
   // Standing on a level diagonal costs ANYmal a small part of its 80 N m: the legs stand nearly
   // plumb under the body, and the weight is shared about evenly.
   EXPECT_LT(s.torque_ratio, 0.5);
@@ -108,7 +108,7 @@ TEST(PlanSupport, ATorqueLimitBelowWhatTheLegsNeedMakesTheStageNotHoldable) {
   const StageSupport strong = checker.checkSupport(before, after, flatGround(), {});
   const StageSupport s = checker.checkSupport(before, after, flatGround(), weak);
   EXPECT_TRUE(s.balanced);
-  EXPECT_FALSE(s.feasible);
+  EXPECT_FALSE(s.feasible());
   EXPECT_GT(s.torque_ratio, 1.0);
   // The torques do not depend on the limit: the same best pose, the ratio 80 / 5 times larger.
   EXPECT_NEAR(s.torque_ratio, strong.torque_ratio * 16.0, 1e-9);
@@ -209,8 +209,8 @@ TEST(PlanSupport, TheStairsTrotStagesAreHoldableOnlyWithThePitchOfTheFlight) {
   for (std::size_t k = 0; k < a[0].stages.size(); ++k) {
     if (!a[0].stages[k].applicable || a[0].progress[k] < 1.5) continue;  // on the flight
     ++applicable;
-    held += a[0].stages[k].feasible;
-    held_capped += b[0].stages[k].feasible;
+    held += a[0].stages[k].feasible();
+    held_capped += b[0].stages[k].feasible();
     worst = std::max(worst, a[0].stages[k].torque_ratio);
   }
   ASSERT_GT(applicable, 20);

@@ -79,7 +79,6 @@ struct StageSupport {
   bool balanced = false;    ///< some pose whose standing legs reach their feet, with the body and
                             ///< those legs clear of the terrain, has the centre of mass over the
                             ///< standing diagonal, between its feet
-  bool feasible = false;    ///< ... and its joint torques within effort_limit, its forces in the cones
   double torque_ratio = 0.0;  ///< the best such pose's largest |joint torque| / effort_limit (inf: none)
   bool stepping_reach = false;  ///< that pose also reaches the stepping pair's new targets
   double torque_ratio_reaching = 0.0;  ///< the best among poses that do (inf: none)
@@ -87,6 +86,8 @@ struct StageSupport {
   double hind_share = 0.0;    ///< share of the weight on the standing hind foot
   double pitch = 0.0, height = 0.0, fore_aft = 0.0, lateral = 0.0;  ///< that pose (as StageReach; lateral: left of the targets' centre)
   std::array<int, 2> stance{-1, -1};  ///< the standing feet (plan order), front first
+  /// A balanced pose whose joint torques are within effort_limit, its forces in the cones.
+  bool feasible() const { return balanced && torque_ratio <= 1.0; }
 };
 
 /// The forces two point feet exert to hold a body with its centre of mass over their line, and the
@@ -94,8 +95,7 @@ struct StageSupport {
 /// along the line between the feet, chosen to keep the largest |torque| smallest inside the cones.
 struct DiagonalStatics {
   bool balanced = false;          ///< the centre of mass lies over the segment between the feet
-  bool feasible = false;          ///< torque_ratio <= 1 with both forces in their cones
-  double torque_ratio = 0.0;
+  double torque_ratio = 0.0;      ///< with both forces in their cones (set when worst_joint >= 0)
   int worst_joint = -1;           ///< policy index
   double share_a = 0.0;           ///< weight share of the first foot
   std::array<Vec3, 2> force_W{Vec3::Zero(), Vec3::Zero()};  ///< ground on foot
