@@ -42,3 +42,5 @@ params:
   max_swing_time: 0.5
   landing_damping: 0.05
   lift_reach: 0.2
+  push_gain: 5.0
+  max_push: 0.05

@@ -39,6 +39,8 @@ params:
   max_swing_time: 0.5
   landing_damping: 0.05
   lift_reach: 0.2
+  push_gain: 3.0
+  max_push: 0.2
   reach_placement: true
   reach_spread: 0.15
   reach_leg_max: 0.58

@@ -85,6 +85,57 @@ TEST(ContactTrotStance, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) 
   EXPECT_LT(impliedForce(2, q, limited, kp).norm(), 0.15 * 60.0);
 }
 
+TEST(ContactTrotStance, APushIsSharedOverTheStanceFeetWithItsMomentTakenByTheirLoads) {
+  // Each foot where it stands, all four in stance, level: the joint targets' implied forces
+  // (through a numeric Jacobian) must carry the weight, add up to the push, and leave no moment
+  // about the COM around the horizontal axes, the push's own moment at the feet included.
+  const double kp = 150.0;
+  const VecX q = kin().defaultJointPos();
+  std::vector<Vec3> cmd;
+  for (int i = 0; i < kin().numLegs(); ++i) cmd.push_back(kin().footPosition(i, kin().legJoints(i, q)));
+  const Vec2 push(30.0, -20.0);
+  const VecX q_des = jointTargets(kin(), q, Vec3(0, 0, -1), cmd, {true, true, true, true}, kp, push);
+  const Vec3 com = kin().centerOfMass(q);
+  Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+  for (int i = 0; i < kin().numLegs(); ++i) {
+    const Vec3 f = impliedForce(i, q, q_des, kp);
+    EXPECT_GT(f.z(), 0.0) << "leg " << i;
+    force += f;
+    moment += (cmd[i] - com).cross(f);
+  }
+  EXPECT_NEAR(force.x(), push.x(), 1e-3);
+  EXPECT_NEAR(force.y(), push.y(), 1e-3);
+  EXPECT_NEAR(force.z(), kin().totalMass() * 9.81, 1e-3);
+  EXPECT_NEAR(moment.x(), 0.0, 1e-3);
+  EXPECT_NEAR(moment.y(), 0.0, 1e-3);
+}
+
+TEST(ContactTrotStance, ABodyDriftingSidewaysInFourFootStanceIsPushedBackByTheCappedForce) {
+  // Two controllers alike but for the push, fed the same standing robot drifting sideways at
+  // 0.3 m/s: their joint targets differ by exactly the push, against the drift, at its cap
+  // (m x push_gain x 0.3 m/s is three times max_push x the weight).
+  ContactTrotParams p;
+  p.feedforward_stiffness = 150.0;
+  p.slip_guard = 0.0;  // the cone limit would act on both
+  ContactTrotParams off = p;
+  off.push_gain = 0.0;
+  ASSERT_GT(p.push_gain * 0.3, 2.0 * p.max_push * 9.81);
+  ContactTrotController pushed(kin(), p), plain(kin(), off);
+  ContactTrotInput in = standing();
+  const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
+  for (int k = 0; k < settle; ++k) pushed.step(in), plain.step(in);
+  in.v_B = Vec3(0.0, 0.3, 0.0);
+  const VecX a = pushed.step(in), b = plain.step(in);
+  Vec3 diff = Vec3::Zero();
+  for (int i = 0; i < kin().numLegs(); ++i) {
+    EXPECT_FALSE(pushed.swinging(i));
+    diff += impliedForce(i, in.q, a, p.feedforward_stiffness) - impliedForce(i, in.q, b, p.feedforward_stiffness);
+  }
+  EXPECT_NEAR(diff.y(), -p.max_push * kin().totalMass() * 9.81, 1e-3);
+  EXPECT_NEAR(diff.x(), 0.0, 1e-3);
+  EXPECT_NEAR(diff.z(), 0.0, 1e-3);
+}
+
 TEST(ContactTrotStance, ARiserRaisesTheBodyTargetGraduallyAndThenFully) {
   // All four targets 4 cm up at once (a step smaller than the stance drive's per-step cap,
   // max_translation): without the filter the whole correction goes into the first step.

@@ -177,3 +177,24 @@ TEST(ReferenceHelpers, WeightSplitBalancesForceAndMomentsAboutTheCom) {
   EXPECT_NEAR(mx, 0.0, 1e-6);
   EXPECT_NEAR(my, 0.0, 1e-6);
 }
+
+TEST(ReferenceHelpers, WeightSplitTakesAnAskedMomentAboutTheCom) {
+  using gecco::policy::reference::distributeWeight;
+  // Four feet (not symmetric about the COM) asked to carry 450 N and a moment, as when a
+  // horizontal push at the feet turns the body: sum (x - cx) f and sum (y - cy) f as asked.
+  const std::vector<Vec3> feet = {Vec3(0.45, 0.12, -0.5), Vec3(-0.40, 0.1, -0.5), Vec3(0.42, -0.1, -0.5),
+                                  Vec3(-0.45, -0.14, -0.5)};
+  const Vec3 com(0.05, -0.02, 0);
+  const Vec2 lever(-12.0, 7.0);
+  const auto f = distributeWeight(feet, com, 450.0, lever);
+  double sum = 0, mx = 0, my = 0;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(f[i], 0.0);
+    sum += f[i];
+    my += f[i] * (feet[i].x() - com.x());
+    mx += f[i] * (feet[i].y() - com.y());
+  }
+  EXPECT_NEAR(sum, 450.0, 1e-6);
+  EXPECT_NEAR(my, lever.x(), 1e-6);
+  EXPECT_NEAR(mx, lever.y(), 1e-6);
+}

@@ -138,7 +138,7 @@ ReachQuery defaultReachQuery(const QuadrupedKinematics& kin) {
   return q;
 }
 
-std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight) {
+std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight, const Vec2& lever) {
   const int n = static_cast<int>(p.size());
   std::vector<double> f(n, 0.0);
   if (n == 0) return f;
@@ -146,14 +146,15 @@ std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com
     f[0] = weight;
     return f;
   }
-  // Least-norm f with A f = b: total force, and zero moment about the COM around x and y.
+  // Least-norm f with A f = b: total force, and the asked moment (zero by default) about the COM
+  // around x and y.
   Eigen::MatrixXd A(3, n);
   for (int i = 0; i < n; ++i) {
     A(0, i) = 1.0;
     A(1, i) = p[i].x() - com.x();
     A(2, i) = p[i].y() - com.y();
   }
-  const Eigen::Vector3d b(weight, 0.0, 0.0);
+  const Eigen::Vector3d b(weight, lever.x(), lever.y());
   const Eigen::MatrixXd AAt = A * A.transpose() + 1e-9 * Eigen::Matrix3d::Identity();
   const Eigen::VectorXd sol = A.transpose() * AAt.ldlt().solve(b);
   double sum = 0.0;
@@ -212,7 +213,7 @@ void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& 
 }
 
 VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
-                  const std::vector<bool>& stance, double ff_stiffness) {
+                  const std::vector<bool>& stance, double ff_stiffness, const Vec2& push_H) {
   const int n = kin.numLegs();
   const Mat3 R_HB = horizontalFromBase(g_B);
   std::vector<Vec3> support_p;
@@ -223,7 +224,13 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
       support_p.push_back(R_HB * kin.footPosition(i, kin.legJoints(i, q)));
     }
   const Vec3 com_H = R_HB * kin.centerOfMass(q);
-  const std::vector<double> f = distributeWeight(support_p, com_H, kin.totalMass() * 9.81);
+  // The push acts at the feet, below the COM, so it also turns the body; the vertical shares take
+  // the opposite moment: sum dx f = -h Fx and sum dy f = -h Fy, h the COM's height above the feet.
+  double h = 0.0;
+  for (const Vec3& sp : support_p) h += com_H.z() - sp.z();
+  if (!support_p.empty()) h /= static_cast<double>(support_p.size());
+  const double weight = kin.totalMass() * 9.81;
+  const std::vector<double> f = distributeWeight(support_p, com_H, weight, -h * push_H);
   std::vector<double> force(n, 0.0);
   for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
   const Vec3 up_B = -g_B.normalized();
@@ -233,7 +240,11 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
     Vec3 q_leg = kin.inverse(i, cmd[i]).q;
     if (ff_stiffness > 0) {
       Vec3 tau = -kin.legGravityTorque(i, q_meas, g_B);
-      if (force[i] > 0) tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B);
+      if (force[i] > 0) {
+        // Each stance foot pushes its share of the horizontal force, in proportion to its load.
+        const Vec3 push_B = R_HB.transpose() * Vec3(push_H.x(), push_H.y(), 0.0) * (force[i] / weight);
+        tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B + push_B);
+      }
       q_leg += tau / ff_stiffness;
     }
     kin.setLegJoints(i, q_leg, &q_des);

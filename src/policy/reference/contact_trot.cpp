@@ -24,7 +24,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
                   "landing_damping", "lift_reach", "reach_placement", "reach_spread", "reach_leg_max",
                   "reach_max_pitch", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
-                  "step_down_travel_end"});
+                  "step_down_travel_end", "push_gain", "max_push"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -75,6 +75,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.reach_pitch_weight = node.getDouble("reach_pitch_weight", d.reach_pitch_weight, 0.0, 100.0);
   d.reach_shift_weight = node.getDouble("reach_shift_weight", d.reach_shift_weight, 0.0, 100.0);
   d.step_down_travel_end = node.getDouble("step_down_travel_end", d.step_down_travel_end, 0.2, kSwingTravelEnd);
+  d.push_gain = node.getDouble("push_gain", d.push_gain, 0.0, 50.0);
+  d.max_push = node.getDouble("max_push", d.max_push, 0.0, 1.0);
   return d;
 }
 
@@ -353,7 +355,17 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     if (p_.reach_down > 0 && !settling && legs_[i].air >= p_.reach_delay)
       cmd[i] = R_HB.transpose() * (p[i] - Vec3(0, 0, p_.reach_down));
   }
-  VecX q_des = jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness);
+  // The stance drive moves the feet against the body through the PD joints, which sideways is a
+  // soft spring (~600 N/m a foot): a body that drifted in four-foot stance was not brought back
+  // (rough ground's falls). A small horizontal force on the stance feet for the velocity error
+  // pushes it; capped low, since a larger one slid feet off the stepping stones.
+  Vec2 push = Vec2::Zero();
+  if (p_.push_gain > 0 && !settling && p_.feedforward_stiffness > 0) {
+    push = kin_->totalMass() * p_.push_gain * e_v;
+    const double cap = p_.max_push * kin_->totalMass() * 9.81;
+    if (push.norm() > cap) push *= cap / push.norm();
+  }
+  VecX q_des = jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness, push);
   if (p_.slip_guard > 0 && !settling && p_.feedforward_stiffness > 0) {
     std::vector<bool> held(n);
     for (int i = 0; i < n; ++i) held[i] = stance[i] && in.contact[i];

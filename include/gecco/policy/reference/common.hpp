@@ -34,10 +34,12 @@ Vec3 swingOffset(const SwingProfile& p, double s);
 /// The apex for lifting off `dz_liftoff` above the target (positive: stepping down).
 double swingApex(double dz_liftoff, double clearance);
 
-/// Vertical forces on the stance feet (H frame positions `p`, their horizontal moments about the
-/// centre of mass `com` balanced) that carry `weight` newtons with the smallest sum of squares;
-/// negative results are clipped to 0 and the rest rescaled. Empty input gives an empty result.
-std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight);
+/// Vertical forces on the stance feet (H frame positions `p`) that carry `weight` newtons with the
+/// smallest sum of squares, their moment about the centre of mass `com` balanced: sum (p.x - com.x)
+/// f = lever.x and sum (p.y - com.y) f = lever.y (zero unless another force's moment is to be
+/// taken); negative results are clipped to 0 and the rest rescaled. Empty input: empty result.
+std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight,
+                                     const Vec2& lever = Vec2::Zero());
 
 /// Where to put the centre of mass before lifting a foot: the first point on the way from `from`
 /// to the centroid of the support polygon (convex, vertices in order) that lies at least `margin`
@@ -105,8 +107,10 @@ void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& 
 
 /// Joint targets (policy order) for foot commands `cmd` (base frame): analytic IK, plus the
 /// feedforward a PD of stiffness `ff_stiffness` needs (legs' own gravity and each stance foot's
-/// share of the weight, J^T f / kp; 0 disables), clamped to the joint limits.
+/// share of the weight, J^T f / kp; 0 disables), clamped to the joint limits. `push_H` (N,
+/// gravity-aligned frame) is a horizontal force the stance feet add, each in proportion to its
+/// share of the weight, with the shares shifted to take its moment about the COM.
 VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
-                  const std::vector<bool>& stance, double ff_stiffness);
+                  const std::vector<bool>& stance, double ff_stiffness, const Vec2& push_H = Vec2::Zero());
 
 }  // namespace gecco::policy::reference

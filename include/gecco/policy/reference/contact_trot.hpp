@@ -21,7 +21,9 @@
 //    a slope moves them by a step at once), each foot's push is held inside a friction cone (a
 //    lightly loaded foot pushed sideways by the others slid off stones and treads), and a stance
 //    foot that has lost the ground reaches down for it instead of folding up while the drive
-//    levels the body (which then tipped towards it: most slope_down falls);
+//    levels the body (which then tipped towards it: most slope_down falls), and a small horizontal
+//    force for the body's velocity error is shared over the stance feet (the drive's foot moves are
+//    a soft spring through the PD joints; a body drifting sideways in four-foot stance stayed off);
 //  * landing: a step longer than long_step gets more swing time, and the swing's end and the
 //    landing lean back against the foot's velocity over the ground (fast feet overshot their goal
 //    by 5-7 cm, onto a stone's edge).
@@ -91,6 +93,8 @@ struct ContactTrotParams {
   double max_swing_time = 0.5;     ///< s, the cap of a stretched swing
   double landing_damping = 0.05;   ///< s: the swing's last part and the landing lean back by this x the foot's velocity (0: off)
   double lift_reach = 0.2;         ///< m: a pair waits in double support while a goal lies farther than this fore-aft from its foot's place, legs plumb (0: off)
+  double push_gain = 5.0;          ///< 1/s: horizontal stance force per kg and m/s of velocity error (0: off; rough 90 -> 98 % at 3 x 40)
+  double max_push = 0.05;          ///< its cap, share of the weight (0.2: stepping stones 87 -> 70 %)
   // Reach placement (off by default; policies/contact_ref_stairs.yaml turns it on). Where the
   // targets' heights spread more than reach_spread and the usual placement (base_height above
   // their mean, pitched with their axis up to max_pitch) leaves a hip farther than reach_leg_max
