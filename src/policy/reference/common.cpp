@@ -179,7 +179,7 @@ void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Ve
   if (err.angle() > d.max_rotation) err.angle() = d.max_rotation;
   const Mat3 R_target = err.toRotationMatrix() * R_HB;
   Vec3 delta(v_ref.x() * d.drive_time, v_ref.y() * d.drive_time, ground + d.base_height);
-  if (delta.norm() > d.max_translation) delta *= d.max_translation / delta.norm();
+  delta = clampNorm(delta, d.max_translation);
   for (std::size_t i = 0; i < pB.size(); ++i) {
     if (!stance[i]) continue;
     const Vec3 at_target = R_target.transpose() * (R_HB * pB[i] - delta);
@@ -234,6 +234,7 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
   std::vector<double> force(n, 0.0);
   for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
   const Vec3 up_B = -g_B.normalized();
+  const Vec3 push_B = R_HB.transpose() * Vec3(push_H.x(), push_H.y(), 0.0);
   VecX q_des = q;
   for (int i = 0; i < n; ++i) {
     const Vec3 q_meas = kin.legJoints(i, q);
@@ -242,8 +243,7 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
       Vec3 tau = -kin.legGravityTorque(i, q_meas, g_B);
       if (force[i] > 0) {
         // Each stance foot pushes its share of the horizontal force, in proportion to its load.
-        const Vec3 push_B = R_HB.transpose() * Vec3(push_H.x(), push_H.y(), 0.0) * (force[i] / weight);
-        tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B + push_B);
+        tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B + push_B * (force[i] / weight));
       }
       q_leg += tau / ff_stiffness;
     }

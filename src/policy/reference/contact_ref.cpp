@@ -56,11 +56,6 @@ namespace {
 
 double horizontalDistance(const Vec3& a, const Vec3& b) { return (a - b).head<2>().norm(); }
 
-Vec3 clampNorm(const Vec3& v, double max) {
-  const double n = v.norm();
-  return n > max && n > 0 ? Vec3(v * (max / n)) : v;
-}
-
 Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
 
 }  // namespace

@@ -126,7 +126,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   centre /= n;
   nominal /= n;
   Vec2 v_des = p_.position_gain * (centre.head<2>() - nominal);
-  if (v_des.norm() > p_.max_speed) v_des *= p_.max_speed / v_des.norm();
+  v_des = clampNorm(v_des, p_.max_speed);
   double w_des = 0.0, pitch = 0.0;
   if (nfore > 0 && nhind > 0) {
     const Vec3 axis = fore / nfore - hind / nhind;
@@ -224,8 +224,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
       Vec2 dir, nrm;
       double dist;
       supportLine(1 - pair, &dir, &nrm, &dist);
-      Vec2 shift = -p_.shift_gain * dist * nrm;
-      if (shift.norm() > p_.max_shift_speed) shift *= p_.max_shift_speed / shift.norm();
+      const Vec2 shift = clampNorm(-p_.shift_gain * dist * nrm, p_.max_shift_speed);
       v_des = dir * dir.dot(v_plan) + shift;
       // A goal far ahead of (or behind) its foot's place is a body that lags the plan (a gap
       // crossing on the stones from a body still behind): stepping then lands the foot at full
@@ -268,8 +267,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   // --- swings: onto the target (plus a bounded Raibert correction), within reach --------------
   std::vector<Vec3> cmd(n);
   std::vector<bool> stance(n, true);
-  Vec2 corr = p_.raibert_gain * (v_H.head<2>() - v_des);
-  if (corr.norm() > p_.max_correction) corr *= p_.max_correction / corr.norm();
+  const Vec2 corr = clampNorm(p_.raibert_gain * (v_H.head<2>() - v_des), p_.max_correction);
   for (int i = 0; i < n; ++i) {
     LegState& L = legs_[i];
     if (!L.swing) continue;
@@ -360,11 +358,8 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   // (rough ground's falls). A small horizontal force on the stance feet for the velocity error
   // pushes it; capped low, since a larger one slid feet off the stepping stones.
   Vec2 push = Vec2::Zero();
-  if (p_.push_gain > 0 && !settling && p_.feedforward_stiffness > 0) {
-    push = kin_->totalMass() * p_.push_gain * e_v;
-    const double cap = p_.max_push * kin_->totalMass() * 9.81;
-    if (push.norm() > cap) push *= cap / push.norm();
-  }
+  if (p_.push_gain > 0 && !settling && p_.feedforward_stiffness > 0)
+    push = clampNorm(kin_->totalMass() * p_.push_gain * e_v, p_.max_push * kin_->totalMass() * 9.81);
   VecX q_des = jointTargets(*kin_, in.q, in.g_B, cmd, stance, p_.feedforward_stiffness, push);
   if (p_.slip_guard > 0 && !settling && p_.feedforward_stiffness > 0) {
     std::vector<bool> held(n);

@@ -120,7 +120,7 @@ VecX VelocityRefController::step(const VelocityRefInput& in) {
     const double remaining = std::max(T - L.t, 0.0);
     Vec2 shift = v_cmd * (T / 2.0) + p_.raibert_gain * (v_meas - v_cmd);
     shift += (T / 2.0) * wz_cmd * Vec2(-hip.y(), hip.x());
-    if (shift.norm() > p_.max_step) shift *= p_.max_step / shift.norm();
+    shift = clampNorm(shift, p_.max_step);
     const Vec2 xy = hip + shift + v_meas * remaining;
     const Vec3 target(xy.x(), xy.y(), ground);
     if (L.apex < 0.0) {

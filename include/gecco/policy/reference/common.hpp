@@ -73,6 +73,15 @@ ReachPose reachPlacement(const ReachQuery& q);
 /// (base frame); the callers set the footholds, ranges and weights they search with.
 ReachQuery defaultReachQuery(const QuadrupedKinematics& kin);
 
+/// `v` scaled down to length `max` when it is longer (a zero vector and a shorter one as they are).
+template <class Derived>
+typename Derived::PlainObject clampNorm(const Eigen::MatrixBase<Derived>& v, double max) {
+  using Plain = typename Derived::PlainObject;
+  const Plain p = v;
+  const double n = p.norm();
+  return n > max && n > 0 ? Plain(p * (max / n)) : p;
+}
+
 /// Smooth step: 0 below 0, 1 above 1, 3x^2 - 2x^3 between.
 double smoothstep(double x);
 
