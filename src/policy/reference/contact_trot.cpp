@@ -24,7 +24,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
                   "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
                   "landing_damping", "lift_reach", "reach_placement", "reach_spread", "reach_leg_max",
                   "reach_max_pitch", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
-                  "step_down_travel_end", "push_gain", "max_push"});
+                  "step_down_travel_end", "push_gain", "max_push", "swing_outward", "outward_rise"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -64,6 +64,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.long_step = node.getDouble("long_step", d.long_step, 0.0, 2.0);
   d.long_step_speed = node.getDouble("long_step_speed", d.long_step_speed, 0.05, 10.0);
   d.max_swing_time = node.getDouble("max_swing_time", d.max_swing_time, 0.0, 2.0);
+  d.swing_outward = node.getDouble("swing_outward", d.swing_outward, 0.0, 0.3);
+  d.outward_rise = node.getDouble("outward_rise", d.outward_rise, 0.0, 1.0);
   d.landing_damping = node.getDouble("landing_damping", d.landing_damping, 0.0, 0.5);
   d.lift_reach = node.getDouble("lift_reach", d.lift_reach, 0.0, 1.0);
   d.reach_placement = node.getBool("reach_placement", d.reach_placement);
@@ -329,6 +331,13 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     stance[i] = false;
     SwingProfile prof{L.d0, L.apex, L.duration};
     if (p_.reach_placement && L.d0.z() > 0.05) prof.travel_end = p_.step_down_travel_end;
+    // A foot lifted high under a pitched body comes close to its hip in the body's z, and the
+    // plan's narrow stance keeps it near under the abduction axis: the leg's plane, 0.16 m outside
+    // that axis, then needs more abduction than the joint has (0.72 rad), and on the 0.15-0.20 m
+    // flights every leg's target sat at that limit 100-200 steps a trial (none on flat ground),
+    // the swing stalling against the riser. Bulging the path outwards keeps the joint inside it.
+    if (p_.swing_outward > 0 && std::abs(L.d0.z()) > p_.outward_rise)
+      prof.bulge_y = (kin_->isLeft(i) ? 1.0 : -1.0) * p_.swing_outward;
     cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s) + lean);
   }
 

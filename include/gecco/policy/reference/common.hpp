@@ -28,6 +28,9 @@ struct SwingProfile {
   /// stays at its apex until then and only descends after it (a step down: the foot is past the
   /// edge before it comes down, instead of lagging onto the nosing during the descent).
   double travel_end = kSwingTravelEnd;
+  /// Sideways offset (H frame y, m) the path bulges out by, sin(pi s) over the swing: zero at
+  /// lift-off and at the target.
+  double bulge_y = 0.0;
 };
 /// Offset from the target (H frame) at normalised time s in [0, 1].
 Vec3 swingOffset(const SwingProfile& p, double s);
