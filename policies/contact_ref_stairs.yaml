@@ -3,11 +3,11 @@
 # heights spread more than 0.15 m and the usual body placement leaves a leg out of reach, places
 # the body for the legs' reach instead (pitch up to 0.7 rad, height, a fore-aft shift), leaves out
 # the learnt landing aim and lets step-down swings finish their travel before they descend; swings
-# between footholds of different heights bulge 0.1 m outwards (the abduction joints otherwise sat
-# at their limit on the higher flights), and a pair lifts off after 0.5 s of double support at the
-# latest. It climbs the 0.10 and 0.15 m flights of bench/stairs_sweep.yaml that contact_ref does
-# not; it fails on the paper's 0.20 m flights and on the way down from 0.15 m. It is not the
-# default because it costs the paper suite elsewhere (README, "The riser sweep").
+# onto a higher foothold bulge 0.1 m outwards (the abduction joints otherwise sat at their limit on
+# the higher flights), and a pair lifts off after 0.5 s of double support at the latest. It climbs
+# the 0.10 and 0.15 m flights of bench/stairs_sweep.yaml, which contact_ref does not; it fails on
+# the paper's 0.20 m flights and on the way down from 0.15 m. It is not the default because it
+# costs the paper suite elsewhere (README, "The riser sweep").
 name: contact_ref_stairs
 kind: contact_trot
 layout: layouts/gecco_actor_77.yaml

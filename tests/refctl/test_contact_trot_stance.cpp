@@ -309,28 +309,27 @@ TEST(ContactTrotSwing, TheSwingsEndLeansBackAgainstTheFootsVelocityOverTheGround
   }
 }
 
-TEST(ContactTrotSwing, ASwingOntoAHigherFootholdBulgesOutwardsAndALevelOneDoesNot) {
+TEST(ContactTrotSwing, ASwingOntoAHigherFootholdBulgesOutwardsAndLevelAndDownwardOnesDoNot) {
   // Two controllers alike but for swing_outward, fed the same LF swing: onto a foothold 0.15 m
-  // ahead and 0.15 m up, the one with it commands the foot 0.1 sin(pi s) further left (LF is a left
-  // leg; the body is level, so base and gravity-aligned frames agree) and nothing else differs; on
-  // a level step the two commands are the same.
+  // ahead and 0.15 m up, the one with it commands the foot 0.1 sin(pi s / travel_end) further left
+  // (LF is a left leg; the body is level, so base and gravity-aligned frames agree) and nothing
+  // else differs; on a level step and a step 0.15 m down the two commands are the same.
   auto difference = [](const Vec3& target, int step) {
     ContactTrotParams with, without;
     with.slip_guard = without.slip_guard = 0.0;
     with.feedforward_stiffness = without.feedforward_stiffness = 0.0;  // joint targets = IK of the commands
     with.swing_outward = 0.1;
     ContactTrotController a(kin(), with), b(kin(), without);
-    ContactTrotInput in = standing();
-    in.error_B[0] = target;
-    in.satisfied[0] = false;
-    liftOffLf(a, in);
-    ContactTrotInput in_b = standing();
-    in_b.error_B[0] = target;
-    in_b.satisfied[0] = false;
+    ContactTrotInput in_a = standing(), in_b = standing();
+    for (ContactTrotInput* in : {&in_a, &in_b}) {
+      in->error_B[0] = target;
+      in->satisfied[0] = false;
+    }
+    liftOffLf(a, in_a);
     liftOffLf(b, in_b);
     EXPECT_TRUE(a.swinging(0) && b.swinging(0));
     Vec3 d = Vec3::Zero();
-    for (int s = 2; s <= step; ++s) d = commandedFoot(a.step(in), 0) - commandedFoot(b.step(in_b), 0);
+    for (int s = 2; s <= step; ++s) d = commandedFoot(a.step(in_a), 0) - commandedFoot(b.step(in_b), 0);
     return d;
   };
   ASSERT_TRUE(kin().isLeft(0));
@@ -338,11 +337,13 @@ TEST(ContactTrotSwing, ASwingOntoAHigherFootholdBulgesOutwardsAndALevelOneDoesNo
   ASSERT_GT(0.15, p.outward_rise);
   // The lift-off step is 0.1 of the 0.2 s swing; step k is at s = k / 10.
   for (int k : {3, 5, 8}) {
+    const double s = k / 10.0;
     const Vec3 up = difference(Vec3(0.15, 0, 0.15), k);
-    EXPECT_NEAR(up.y(), 0.1 * std::sin(M_PI * k / 10.0), 1e-6) << "step " << k;
+    EXPECT_NEAR(up.y(), 0.1 * std::sin(M_PI * s / kSwingTravelEnd), 1e-6) << "step " << k;
     EXPECT_NEAR(up.x(), 0.0, 1e-6) << "step " << k;
     EXPECT_NEAR(up.z(), 0.0, 1e-6) << "step " << k;
     EXPECT_LT(difference(Vec3(0.15, 0, 0), k).norm(), 1e-9) << "step " << k;
+    EXPECT_LT(difference(Vec3(0.15, 0, -0.15), k).norm(), 1e-9) << "step " << k;
   }
 }
 

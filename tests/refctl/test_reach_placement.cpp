@@ -89,17 +89,18 @@ TEST(SwingProfile, AStepDownTravelsBeforeItDescends) {
   EXPECT_LT(c.x(), -0.01);
 }
 
-TEST(SwingProfile, ABulgeMovesTheMidSwingSidewaysAndLeavesBothEndsAndTheRestOfThePathAlone) {
+TEST(SwingProfile, ABulgeMovesThePathSidewaysUntilTheTravelEndsAndLeavesTheRestAlone) {
   SwingProfile plain{Vec3(-0.15, 0.02, -0.15), 0.23, 0.2};
   SwingProfile bulged = plain;
   bulged.bulge_y = 0.1;
-  for (double s : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0}) {
+  const double te = plain.travel_end;
+  for (double s : {0.0, 0.1, 0.25, 0.5, 0.75, 0.85, 0.9, 1.0}) {
     const Vec3 d = swingOffset(bulged, s) - swingOffset(plain, s);
     EXPECT_NEAR(d.x(), 0.0, 1e-12) << s;
     EXPECT_NEAR(d.z(), 0.0, 1e-12) << s;
-    EXPECT_NEAR(d.y(), 0.1 * std::sin(M_PI * s), 1e-12) << s;
+    EXPECT_NEAR(d.y(), s < te ? 0.1 * std::sin(M_PI * s / te) : 0.0, 1e-12) << s;
   }
-  EXPECT_NEAR(swingOffset(bulged, 0.5).y() - swingOffset(plain, 0.5).y(), 0.1, 1e-12);
+  EXPECT_NEAR(swingOffset(bulged, te / 2).y() - swingOffset(plain, te / 2).y(), 0.1, 1e-12);
   EXPECT_NEAR(swingOffset(bulged, 1.0).norm(), 0.0, 1e-12);
   EXPECT_LT((swingOffset(bulged, 0.0) - plain.d0).norm(), 1e-12);
 }

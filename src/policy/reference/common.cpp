@@ -39,7 +39,7 @@ Vec3 swingOffset(const SwingProfile& p, double s) {
     z = p.apex * (1.0 - smoothstep((s - te) / (1.0 - te)));
   Vec3 off = (1.0 - b) * p.d0;
   off.z() = z;
-  off.y() += p.bulge_y * std::sin(M_PI * s);
+  off.y() += p.bulge_y * std::sin(M_PI * std::min(1.0, s / te));
   return off;
 }
 

@@ -331,12 +331,14 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     stance[i] = false;
     SwingProfile prof{L.d0, L.apex, L.duration};
     if (p_.reach_placement && L.d0.z() > 0.05) prof.travel_end = p_.step_down_travel_end;
-    // A foot lifted high under a pitched body comes close to its hip in the body's z, and the
-    // plan's narrow stance keeps it near under the abduction axis: the leg's plane, 0.16 m outside
-    // that axis, then needs more abduction than the joint has (0.72 rad), and on the 0.15-0.20 m
-    // flights every leg's target sat at that limit 100-200 steps a trial (none on flat ground),
-    // the swing stalling against the riser. Bulging the path outwards keeps the joint inside it.
-    if (p_.swing_outward > 0 && std::abs(L.d0.z()) > p_.outward_rise)
+    // A foot lifted onto a higher foothold under a pitched body comes close to its hip in the
+    // body's z, and the plan's narrow stance keeps it near under the abduction axis: the leg's
+    // plane, 0.16 m outside that axis, then needs more abduction than the joint has (0.72 rad). On
+    // the 0.15-0.20 m climbs every leg's target sat at that limit 100-200 steps a trial (none on
+    // flat ground), the swing stalling against the riser. Bulging the path outwards keeps the joint
+    // inside it. Not on the way down: a step-down touches the lower tread early, still bulged, and
+    // lands outside its target (0.10 m down: 23 of 30 trials without the bulge, 4 with it).
+    if (p_.swing_outward > 0 && -L.d0.z() > p_.outward_rise)
       prof.bulge_y = (kin_->isLeft(i) ? 1.0 : -1.0) * p_.swing_outward;
     cmd[i] = R_HB.transpose() * (aimed + swingOffset(prof, s) + lean);
   }

@@ -28,8 +28,8 @@ struct SwingProfile {
   /// stays at its apex until then and only descends after it (a step down: the foot is past the
   /// edge before it comes down, instead of lagging onto the nosing during the descent).
   double travel_end = kSwingTravelEnd;
-  /// Sideways offset (H frame y, m) the path bulges out by, sin(pi s) over the swing: zero at
-  /// lift-off and at the target.
+  /// Sideways offset (H frame y, m) the path bulges out by, sin(pi s / travel_end) until the
+  /// horizontal travel ends: zero at lift-off, gone before the foot comes down onto the target.
   double bulge_y = 0.0;
 };
 /// Offset from the target (H frame) at normalised time s in [0, 1].

@@ -91,7 +91,7 @@ struct ContactTrotParams {
   double long_step = 0.22;         ///< m: a swing longer than this (horizontally) gets extra time ...
   double long_step_speed = 0.9;    ///< ... (length - long_step) / this, m/s
   double max_swing_time = 0.5;     ///< s, the cap of a stretched swing
-  double swing_outward = 0.0;      ///< m: a swing between footholds more than outward_rise apart in height bulges this far outwards at mid-swing (0: off)
+  double swing_outward = 0.0;      ///< m: a swing onto a foothold more than outward_rise above its lift-off bulges this far outwards (0: off)
   double outward_rise = 0.05;      ///< m
   double landing_damping = 0.05;   ///< s: the swing's last part and the landing lean back by this x the foot's velocity (0: off)
   double lift_reach = 0.2;         ///< m: a pair waits in double support while a goal lies farther than this fore-aft from its foot's place, legs plumb (0: off)
