@@ -45,8 +45,11 @@ void BM_ContactTrotStep(benchmark::State& st, bool placement, double drop) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_ReachPlacementSearch(benchmark::State& st) {
+// max_pitch: the search's pitch range (0.5 rad: the controller's default, 41 pitches; 0.7 rad:
+// policies/contact_ref_stairs.yaml, 57).
+void BM_ReachPlacementSearch(benchmark::State& st, double max_pitch) {
   ref::ReachQuery q = ref::defaultReachQuery(kin());
+  q.max_pitch = max_pitch;
   for (int i = 0; i < kin().numLegs(); ++i)
     if (kin().isFront(i)) q.feet_H[i].z() -= 0.35;
   for (auto _ : st) benchmark::DoNotOptimize(ref::reachPlacement(q));
@@ -58,6 +61,7 @@ void BM_ReachPlacementSearch(benchmark::State& st) {
 BENCHMARK_CAPTURE(BM_ContactTrotStep, level, false, 0.0);
 BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_idle, true, 0.0);
 BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_searching, true, 0.35);
-BENCHMARK(BM_ReachPlacementSearch);
+BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_5, 0.5);
+BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_7, 0.7);
 
 BENCHMARK_MAIN();
