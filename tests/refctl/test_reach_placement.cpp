@@ -12,6 +12,7 @@
 #include "../eval/test_files.hpp"
 #include "episode.hpp"
 #include "standing_input.hpp"
+#include "gecco/core/config.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/policy/reference/common.hpp"
 #include "gecco/policy/reference/contact_trot.hpp"
@@ -71,6 +72,48 @@ TEST(ReachPlacement, FrontFootholdsFarBelowPitchTheNoseDownAndBringEveryLegWithi
   const ReachPose p = reachPlacement(q);
   EXPECT_GT(p.pitch, 0.2);
   for (int i = 0; i < kin().numLegs(); ++i) EXPECT_LE(hipToFoot(q, p, i), kLegMax) << kin().footName(i);
+}
+
+TEST(ReachPlacement, TheNoseUpAndNoseDownEndsOfThePitchRangeAreCappedEachByItsOwnBound) {
+  // Front footholds 0.3 m above (below) the default ones want the nose well up (down). With the
+  // nose-up end at 0.2 rad and the nose-down end at 0.7, the climb stops at -0.2 and the descent
+  // goes past 0.2; the other way round, the reverse. Without max_pitch_up the range is symmetric.
+  auto pitchFor = [](double front_dz, double up, double down) {
+    ReachQuery q = defaultQuery();
+    for (int i = 0; i < kin().numLegs(); ++i)
+      if (kin().isFront(i)) q.feet_H[i].z() += front_dz;
+    q.pitch_weight = 0.0;
+    q.max_pitch = down;
+    q.max_pitch_up = up;
+    return reachPlacement(q).pitch;
+  };
+  EXPECT_NEAR(pitchFor(0.3, 0.2, 0.7), -0.2, 1e-9);
+  EXPECT_GT(pitchFor(-0.3, 0.2, 0.7), 0.25);
+  EXPECT_NEAR(pitchFor(-0.3, 0.7, 0.2), 0.2, 1e-9);
+  EXPECT_LT(pitchFor(0.3, 0.7, 0.2), -0.25);
+  EXPECT_NEAR(pitchFor(0.3, -1.0, 0.2), -0.2, 1e-9);
+  EXPECT_NEAR(pitchFor(-0.3, -1.0, 0.2), 0.2, 1e-9);
+}
+
+TEST(ContactTrotParamsFile, ANoseUpCapLeftOutOfAPolicyFileIsTheSymmetricOne) {
+  // The stairs variant sets the nose-up caps alone; a file without them keeps the symmetric caps
+  // (the sentinel -1), and a cap outside [0, 1.2] rad is refused with the key's name.
+  const ContactTrotParams without =
+      parseContactTrotParams(ConfigNode::loadString("max_pitch: 0.4\nreach_max_pitch: 0.6\n", "p.yaml"));
+  EXPECT_DOUBLE_EQ(without.max_pitch, 0.4);
+  EXPECT_LT(without.max_pitch_up, 0.0);
+  EXPECT_LT(without.reach_max_pitch_up, 0.0);
+  const ContactTrotParams with =
+      parseContactTrotParams(ConfigNode::loadString("max_pitch_up: 0.7\nreach_max_pitch_up: 0.8\n", "p.yaml"));
+  EXPECT_DOUBLE_EQ(with.max_pitch_up, 0.7);
+  EXPECT_DOUBLE_EQ(with.reach_max_pitch_up, 0.8);
+  EXPECT_DOUBLE_EQ(with.max_pitch, ContactTrotParams{}.max_pitch);
+  try {
+    parseContactTrotParams(ConfigNode::loadString("max_pitch_up: 1.5\n", "p.yaml"));
+    FAIL() << "a 1.5 rad cap was taken";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("max_pitch_up"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SwingProfile, AStepDownTravelsBeforeItDescends) {

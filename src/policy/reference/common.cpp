@@ -92,9 +92,10 @@ ReachPose reachPlacement(const ReachQuery& q) {
   std::vector<Vec3> h(n);
   const int nshift = static_cast<int>(std::floor(q.max_shift / kStep + 1e-9));
   const int npitch = static_cast<int>(std::floor(q.max_pitch / kStep + 1e-9));
+  const int npitch_up = static_cast<int>(std::floor((q.max_pitch_up < 0 ? q.max_pitch : q.max_pitch_up) / kStep + 1e-9));
   for (int a = -nshift; a <= nshift; ++a) {
     const double shift = a * kStep;
-    for (int b = -npitch; b <= npitch; ++b) {
+    for (int b = -npitch_up; b <= npitch; ++b) {
       const double pitch = b * kStep;
       const Mat3 Ry = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
       double dz = 0.0;

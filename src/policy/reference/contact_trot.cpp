@@ -18,12 +18,12 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   node.allowKeys({"dt", "base_height", "swing_time", "clearance", "position_gain", "max_speed", "yaw_gain",
                   "max_yaw_rate", "raibert_gain", "max_correction", "step_tolerance", "max_reach",
                   "min_stand_time", "land_speed", "max_land_depth", "velocity_gain", "velocity_integral",
-                  "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
+                  "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch", "max_pitch_up",
                   "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
                   "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
                   "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
                   "landing_damping", "lift_reach", "reach_placement", "reach_spread", "reach_leg_max",
-                  "reach_max_pitch", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
+                  "reach_max_pitch", "reach_max_pitch_up", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
                   "step_down_travel_end", "push_gain", "max_push", "swing_outward", "outward_rise"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
@@ -48,6 +48,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.max_translation = node.getDouble("max_translation", d.max_translation, 0.0, 0.5);
   d.max_rotation = node.getDouble("max_rotation", d.max_rotation, 0.0, 1.0);
   d.max_pitch = node.getDouble("max_pitch", d.max_pitch, 0.0, 1.2);
+  if (node.has("max_pitch_up")) d.max_pitch_up = node.getDouble("max_pitch_up", 0.0, 0.0, 1.2);
   d.feedforward_stiffness = node.getDouble("feedforward_stiffness", d.feedforward_stiffness, 0.0);
   d.settle_time = node.getDouble("settle_time", d.settle_time, 0.0, 10.0);
   d.speed_filter = node.getDouble("speed_filter", d.speed_filter, 0.0, 10.0);
@@ -72,6 +73,7 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.reach_spread = node.getDouble("reach_spread", d.reach_spread, 0.0, 2.0);
   d.reach_leg_max = node.getDouble("reach_leg_max", d.reach_leg_max, 0.1, 2.0);
   d.reach_max_pitch = node.getDouble("reach_max_pitch", d.reach_max_pitch, 0.0, 1.2);
+  if (node.has("reach_max_pitch_up")) d.reach_max_pitch_up = node.getDouble("reach_max_pitch_up", 0.0, 0.0, 1.2);
   d.reach_shift = node.getDouble("reach_shift", d.reach_shift, 0.0, 0.5);
   d.reach_shift_gain = node.getDouble("reach_shift_gain", d.reach_shift_gain, 0.0, 20.0);
   d.reach_pitch_weight = node.getDouble("reach_pitch_weight", d.reach_pitch_weight, 0.0, 100.0);
@@ -86,6 +88,7 @@ ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, Con
     : kin_(&kin), p_(params), legs_(kin.numLegs()), reach_(defaultReachQuery(kin)) {
   nominal_B_ = reach_.feet_H;
   reach_.max_pitch = p_.reach_max_pitch;
+  reach_.max_pitch_up = p_.reach_max_pitch_up;
   reach_.max_shift = p_.reach_shift;
   reach_.pitch_weight = p_.reach_pitch_weight;
   reach_.shift_weight = p_.reach_shift_weight;
@@ -133,7 +136,9 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
   if (nfore > 0 && nhind > 0) {
     const Vec3 axis = fore / nfore - hind / nhind;
     w_des = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
-    pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch, p_.max_pitch);
+    // Nose down is positive; a climb may want more nose-up pitch than a descent nose-down.
+    const double up = p_.max_pitch_up < 0 ? p_.max_pitch : p_.max_pitch_up;
+    pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -up, p_.max_pitch);
   }
   bool reach_active = false;
   if (p_.reach_placement && nfore > 0 && nhind > 0) {

@@ -59,7 +59,8 @@ struct ReachQuery {
   std::vector<Vec3> hips_B;
   std::vector<double> nominal;   ///< m, each leg's hip-foot distance in the default pose
   std::vector<Vec3> feet_H;
-  double max_pitch = 0.5;        ///< rad, searched in [-max_pitch, max_pitch], 0.025 steps
+  double max_pitch = 0.5;        ///< rad, searched in [-max_pitch_up, max_pitch], 0.025 steps
+  double max_pitch_up = -1.0;    ///< rad, the nose-up end of that range (negative: max_pitch)
   double max_shift = 0.15;       ///< m, searched in [-max_shift, max_shift], 0.025 steps
   double pitch_ref = 0.0;        ///< rad
   double pitch_weight = 0.5;     ///< m^2 / rad^2

@@ -75,6 +75,7 @@ struct ContactTrotParams {
   double max_translation = 0.05;
   double max_rotation = 0.1;
   double max_pitch = 0.35;         ///< rad
+  double max_pitch_up = -1.0;      ///< rad, the nose-up cap (negative, or absent from a policy file: max_pitch)
   double feedforward_stiffness = 80;
   double settle_time = 0.4;        ///< s
   double shift_gain = 12.0;        ///< 1/s: double-support body speed per m of capture-point offset from the next support line
@@ -108,6 +109,7 @@ struct ContactTrotParams {
   double reach_spread = 0.15;       ///< m, highest minus lowest target
   double reach_leg_max = 0.58;      ///< m, hip (HFE origin) to target
   double reach_max_pitch = 0.5;     ///< rad
+  double reach_max_pitch_up = -1.0; ///< rad, the nose-up end of its range (negative, or absent: reach_max_pitch)
   double reach_shift = 0.15;        ///< m
   double reach_shift_gain = 2.0;    ///< 1/s: body speed per m of shift
   double reach_pitch_weight = 0.5;  ///< of (pitch - the targets' slope)^2 against the legs' squared length errors
