@@ -45,11 +45,12 @@ void BM_ContactTrotStep(benchmark::State& st, bool placement, double drop) {
   st.SetItemsProcessed(st.iterations());
 }
 
-// max_pitch: the search's pitch range (0.5 rad: the controller's default, 41 pitches; 0.7 rad:
-// policies/contact_ref_stairs.yaml, 57).
-void BM_ReachPlacementSearch(benchmark::State& st, double max_pitch) {
+// The search's pitch range, nose up and nose down: 0.5 / 0.5 rad, the controller's default (41
+// pitches); 0.7 / 0.5 rad, policies/contact_ref_stairs.yaml (49).
+void BM_ReachPlacementSearch(benchmark::State& st, double up, double down) {
   ref::ReachQuery q = ref::defaultReachQuery(kin());
-  q.max_pitch = max_pitch;
+  q.max_pitch = down;
+  q.max_pitch_up = up;
   for (int i = 0; i < kin().numLegs(); ++i)
     if (kin().isFront(i)) q.feet_H[i].z() -= 0.35;
   for (auto _ : st) benchmark::DoNotOptimize(ref::reachPlacement(q));
@@ -61,7 +62,7 @@ void BM_ReachPlacementSearch(benchmark::State& st, double max_pitch) {
 BENCHMARK_CAPTURE(BM_ContactTrotStep, level, false, 0.0);
 BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_idle, true, 0.0);
 BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_searching, true, 0.35);
-BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_5, 0.5);
-BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_7, 0.7);
+BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_5, 0.5, 0.5);
+BENCHMARK_CAPTURE(BM_ReachPlacementSearch, up_0_7_down_0_5, 0.7, 0.5);
 
 BENCHMARK_MAIN();
