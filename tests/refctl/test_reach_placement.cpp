@@ -1,7 +1,8 @@
 // The reach placement of contact-ref's stairs variant (policies/contact_ref_stairs.yaml): the
-// search for a base pose whose legs reach their footholds, the step-down swing that travels before
-// it descends, the gate that leaves level plans to the usual placement, and a real trial on a
-// 0.10 m flight that contact_ref does not climb.
+// search for a base pose whose legs reach their footholds (and its nose-up and nose-down bounds),
+// the step-down swing that travels before it descends, the swing's outward bulge, the policy
+// file's nose-up caps, the gate that leaves level plans to the usual placement, and a real trial on
+// a 0.10 m flight that contact_ref does not climb.
 #include <gtest/gtest.h>
 
 #include <cmath>

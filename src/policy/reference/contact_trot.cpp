@@ -18,13 +18,14 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   node.allowKeys({"dt", "base_height", "swing_time", "clearance", "position_gain", "max_speed", "yaw_gain",
                   "max_yaw_rate", "raibert_gain", "max_correction", "step_tolerance", "max_reach",
                   "min_stand_time", "land_speed", "max_land_depth", "velocity_gain", "velocity_integral",
-                  "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch", "max_pitch_up",
-                  "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain", "max_shift_speed",
-                  "capture_tolerance", "shift_timeout", "aim_gain", "max_aim", "target_filter", "slip_guard",
-                  "reach_down", "reach_delay", "long_step", "long_step_speed", "max_swing_time",
-                  "landing_damping", "lift_reach", "reach_placement", "reach_spread", "reach_leg_max",
-                  "reach_max_pitch", "reach_max_pitch_up", "reach_shift", "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight",
-                  "step_down_travel_end", "push_gain", "max_push", "swing_outward", "outward_rise"});
+                  "max_integral", "drive_time", "pose_gain", "max_translation", "max_rotation", "max_pitch",
+                  "max_pitch_up", "feedforward_stiffness", "settle_time", "speed_filter", "shift_gain",
+                  "max_shift_speed", "capture_tolerance", "shift_timeout", "aim_gain", "max_aim",
+                  "target_filter", "slip_guard", "reach_down", "reach_delay", "long_step",
+                  "long_step_speed", "max_swing_time", "landing_damping", "lift_reach", "reach_placement",
+                  "reach_spread", "reach_leg_max", "reach_max_pitch", "reach_max_pitch_up", "reach_shift",
+                  "reach_shift_gain", "reach_pitch_weight", "reach_shift_weight", "step_down_travel_end",
+                  "push_gain", "max_push", "swing_outward", "outward_rise"});
   d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
   d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
   d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 2.0);
@@ -73,7 +74,8 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
   d.reach_spread = node.getDouble("reach_spread", d.reach_spread, 0.0, 2.0);
   d.reach_leg_max = node.getDouble("reach_leg_max", d.reach_leg_max, 0.1, 2.0);
   d.reach_max_pitch = node.getDouble("reach_max_pitch", d.reach_max_pitch, 0.0, 1.2);
-  if (node.has("reach_max_pitch_up")) d.reach_max_pitch_up = node.getDouble("reach_max_pitch_up", 0.0, 0.0, 1.2);
+  if (node.has("reach_max_pitch_up"))
+    d.reach_max_pitch_up = node.getDouble("reach_max_pitch_up", 0.0, 0.0, 1.2);
   d.reach_shift = node.getDouble("reach_shift", d.reach_shift, 0.0, 0.5);
   d.reach_shift_gain = node.getDouble("reach_shift_gain", d.reach_shift_gain, 0.0, 20.0);
   d.reach_pitch_weight = node.getDouble("reach_pitch_weight", d.reach_pitch_weight, 0.0, 100.0);
@@ -87,6 +89,9 @@ ContactTrotParams parseContactTrotParams(const ConfigNode& node, ContactTrotPara
 ContactTrotController::ContactTrotController(const QuadrupedKinematics& kin, ContactTrotParams params)
     : kin_(&kin), p_(params), legs_(kin.numLegs()), reach_(defaultReachQuery(kin)) {
   nominal_B_ = reach_.feet_H;
+  // A nose-up cap left unset is the symmetric one.
+  if (p_.max_pitch_up < 0) p_.max_pitch_up = p_.max_pitch;
+  if (p_.reach_max_pitch_up < 0) p_.reach_max_pitch_up = p_.reach_max_pitch;
   reach_.max_pitch = p_.reach_max_pitch;
   reach_.max_pitch_up = p_.reach_max_pitch_up;
   reach_.max_shift = p_.reach_shift;
@@ -137,8 +142,7 @@ VecX ContactTrotController::step(const ContactTrotInput& in) {
     const Vec3 axis = fore / nfore - hind / nhind;
     w_des = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
     // Nose down is positive; a climb may want more nose-up pitch than a descent nose-down.
-    const double up = p_.max_pitch_up < 0 ? p_.max_pitch : p_.max_pitch_up;
-    pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -up, p_.max_pitch);
+    pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch_up, p_.max_pitch);
   }
   bool reach_active = false;
   if (p_.reach_placement && nfore > 0 && nhind > 0) {
