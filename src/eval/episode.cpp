@@ -178,6 +178,7 @@ class Episode final : public Environment {
       f.p_W = state_.feet[i].p_W;
       f.contact = state_.feet[i].contact;
       f.normal_force = state_.feet[i].normal_force;
+      f.leg_force = state_.feet[i].leg_force;
       if (uses_plan_ && i < tracker_out_->target_W.size()) {
         f.target_W = tracker_out_->target_W[i];
         f.satisfied = tracker_out_->satisfied[i];

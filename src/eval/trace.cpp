@@ -41,7 +41,8 @@ void writeTraceCsv(const TrialTrace& tr, std::ostream& out) {
   std::string h = "time,stage,progress,lateral,base_x,base_y,base_z,roll,pitch,yaw,v_x,v_y,v_z,w_x,w_y,w_z,"
                   "terrain_z,cmd_vx,cmd_vy,cmd_wz,body_contact";
   for (const auto& f : tr.foot_names)
-    for (const char* c : {"_x", "_y", "_z", "_contact", "_force", "_target_x", "_target_y", "_target_z", "_satisfied"})
+    for (const char* c : {"_x", "_y", "_z", "_contact", "_force", "_leg_force", "_target_x", "_target_y", "_target_z",
+                          "_satisfied"})
       h += "," + f + c;
   for (const auto& j : tr.joint_names) h += "," + j + "_q";
   for (const auto& j : tr.joint_names) h += "," + j + "_q_des";
@@ -56,8 +57,8 @@ void writeTraceCsv(const TrialTrace& tr, std::ostream& out) {
       r += "," + num(v);
     r += s.body_contact ? ",1" : ",0";
     for (const FootTrace& f : s.feet) {
-      r += fmt::format(",{},{},{},{},{:.1f}", num(f.p_W.x()), num(f.p_W.y()), num(f.p_W.z()), f.contact ? 1 : 0,
-                       f.normal_force);
+      r += fmt::format(",{},{},{},{},{:.1f},{:.1f}", num(f.p_W.x()), num(f.p_W.y()), num(f.p_W.z()),
+                       f.contact ? 1 : 0, f.normal_force, f.leg_force);
       r += fmt::format(",{},{},{},{}", num(f.target_W.x()), num(f.target_W.y()), num(f.target_W.z()),
                        f.satisfied ? 1 : 0);
     }

@@ -106,6 +106,7 @@ struct FootInfo {
   int body = -1;
   Vec3 p_C = Vec3::Zero();  // contact-sphere centre in the body's COM frame
   double radius = 0.03;
+  std::vector<int> leg;     // the foot's body and its ancestors, the base left out
 };
 
 struct TerrainObject {
@@ -304,6 +305,7 @@ World::World(const robot::Robot& robot, const WorldOptions& options, std::unique
     fi.body = fr.body;
     fi.p_C = I.bodies[fr.body].T_BC.inverse() * (fr.T_BF * f.offset_F);
     fi.radius = f.radius;
+    for (int b = fr.body; b > 0; b = model.bodies[b].parent) fi.leg.push_back(b);
     I.feet.push_back(fi);
   }
   for (const auto& name : cfg.termination_bodies) I.termination_bodies.push_back(model.frame(name).body);
@@ -666,6 +668,18 @@ void World::readState(robot::RobotState& out) const {
     }
   }
   for (auto& fs : out.feet) fs.contact = fs.normal_force > robot_.config.foot_contact_threshold;
+  // What the terrain pushes on a leg other than through its contact sphere: a shank leaning on a
+  // stair's nosing, a knee on the ground. Contact-sphere forces of every foot on the leg's bodies
+  // are taken out, so a body carrying two feet does not count the other foot's load.
+  for (std::size_t f = 0; f < I.feet.size(); ++f) {
+    double total = 0.0;
+    for (int b : I.feet[f].leg) {
+      total += out.body_contact_force[b];
+      for (std::size_t g = 0; g < I.feet.size(); ++g)
+        if (I.feet[g].body == b) total -= out.feet[g].normal_force;
+    }
+    out.feet[f].leg_force = std::max(0.0, total);
+  }
   out.terminating_contact = I.terminating_contact_latched;
   impl_->terminating_contact_latched = false;
   for (int b : I.termination_bodies)

@@ -97,10 +97,11 @@ TEST(TraceCsv, TheHeaderNamesEveryColumnAndEveryRowFillsThem) {
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));
   const auto header = splitCsv(line);
-  // 21 base columns, 9 per foot, q and q_des per joint.
-  EXPECT_EQ(header.size(), 21u + 9u * 4u + 2u * 12u);
+  // 21 base columns, 10 per foot, q and q_des per joint.
+  EXPECT_EQ(header.size(), 21u + 10u * 4u + 2u * 12u);
   EXPECT_EQ(header[0], "time");
   EXPECT_NE(std::find(header.begin(), header.end(), "RH_FOOT_target_z"), header.end());
+  EXPECT_NE(std::find(header.begin(), header.end(), "LF_FOOT_leg_force"), header.end());
   EXPECT_NE(std::find(header.begin(), header.end(), "LF_KFE_q_des"), header.end());
   std::size_t rows = 0;
   const auto col = std::find(header.begin(), header.end(), "LF_FOOT_target_x") - header.begin();

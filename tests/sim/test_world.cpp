@@ -189,12 +189,39 @@ TEST(WorldContacts, StandingFeetCarryTheWeightAndNothingElseTouches) {
     EXPECT_GT(f.normal_force, 50.0);
     EXPECT_NEAR(f.p_W.z(), 0.03, 0.01);  // sphere centre one radius above the ground
     EXPECT_LT(f.v_W.norm(), 0.01);
+    EXPECT_EQ(f.leg_force, 0.0);
     feet += f.normal_force;
   }
   EXPECT_NEAR(feet, anymal().model.totalMass() * 9.81, 0.01 * anymal().model.totalMass() * 9.81);
   EXPECT_FALSE(s.terminating_contact);
   EXPECT_EQ(s.body_contact_force[0], 0.0);
   EXPECT_GT(s.body_min_z[0], 0.3);
+}
+
+// Kneeling: thighs plumb, shanks folded up against them, so the knees are the lowest points and the
+// feet hang in the air. The weight then goes through the legs' own links, which the feet's forces
+// must not count and the legs' must: together they carry the robot.
+TEST(WorldContacts, AKneelingRobotsWeightIsOnItsLegsAndNotOnItsFeet) {
+  World w(anymal());
+  w.addTerrain(flatGround());
+  VecX q = VecX::Zero(12);
+  for (const char* j : {"LF_KFE", "RF_KFE"}) q[policyIndex(anymal(), j)] = -2.6;
+  for (const char* j : {"LH_KFE", "RH_KFE"}) q[policyIndex(anymal(), j)] = 2.6;
+  w.reset(Vec3(0, 0, 0.42), Quat::Identity(), q);
+  w.setJointTargets(q);
+  for (int k = 0; k < 1500; ++k) w.step();  // 3 s: dropped onto the knees and settled
+  const auto s = w.state();
+  double legs = 0.0;
+  for (const auto& f : s.feet) {
+    EXPECT_FALSE(f.contact);
+    EXPECT_EQ(f.normal_force, 0.0);
+    EXPECT_GT(f.p_W.z(), 0.1);
+    EXPECT_GT(f.leg_force, 50.0);
+    legs += f.leg_force;
+  }
+  const double weight = anymal().model.totalMass() * 9.81;
+  EXPECT_NEAR(legs, weight, 0.02 * weight);
+  EXPECT_EQ(s.body_contact_force[0], 0.0);
 }
 
 TEST(WorldContacts, ABaseOnTheGroundIsATerminatingContact) {

@@ -17,6 +17,7 @@ struct FootTrace {
   Vec3 p_W = Vec3::Zero();       ///< contact-sphere centre, world, m
   bool contact = false;
   double normal_force = 0.0;     ///< N
+  double leg_force = 0.0;        ///< terrain on the rest of the leg (shank, knee, thigh), N
   /// Centre of the foot's current contact target, world (NaN for velocity-command policies).
   Vec3 target_W = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   bool satisfied = false;
