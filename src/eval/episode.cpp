@@ -42,6 +42,7 @@ class Episode final : public Environment {
     const robot::Robot& robot = f.robot();
     const robot::RobotConfig& rc = robot.config;
     uses_plan_ = lp_.spec.command == policy::CommandKind::ContactPlan;
+    contact_threshold_ = rc.foot_contact_threshold;
 
     const terrain::Course& course = terrain_.course;
     const plan::StartPose start = trialStart(suite_, course, trial.key);
@@ -124,6 +125,11 @@ class Episode final : public Environment {
       error_sum_ += std::hypot(state_.v_WBcom_B.x() - vcmd_.vx, state_.v_WBcom_B.y() - vcmd_.vy);
     }
     ++steps_;
+    for (const auto& f : state_.feet)
+      if (f.leg_force > contact_threshold_) {
+        ++leg_steps_;
+        break;
+      }
 
     in.state = &state_;
     in.progress = progress_;
@@ -156,6 +162,7 @@ class Episode final : public Environment {
     result_.mean_tracking_error = steps_ > 0 ? error_sum_ / steps_ : 0.0;
     if (!std::isfinite(result_.mean_tracking_error)) result_.mean_tracking_error = 0.0;
     result_.step_length = step_length_;
+    result_.leg_contact = steps_ > 0 ? double(leg_steps_) / double(steps_) : 0.0;
   }
 
   void record() {
@@ -215,6 +222,8 @@ class Episode final : public Environment {
   double step_length_ = 0.0;
   double error_sum_ = 0.0;
   long steps_ = 0;
+  long leg_steps_ = 0;
+  double contact_threshold_ = 1.0;
   bool done_ = false;
   TrialResult result_;
 };

@@ -158,6 +158,8 @@ TrialResult trialFromJson(const json& j, const fs::path& file, std::size_t line)
   t.stages_reached = r.i32("stages");
   t.mean_tracking_error = r.num("tracking_error");
   t.step_length = r.num("step_length");
+  // Absent from records written before it existed: unknown, not zero.
+  t.leg_contact = j.contains("leg_contact") ? r.num("leg_contact") : std::numeric_limits<double>::quiet_NaN();
   return t;
 }
 
@@ -242,6 +244,7 @@ std::string trialToJson(const TrialResult& r) {
   j["stages"] = r.stages_reached;
   j["tracking_error"] = number(r.mean_tracking_error);
   j["step_length"] = number(r.step_length);
+  j["leg_contact"] = number(r.leg_contact);
   return j.dump();
 }
 

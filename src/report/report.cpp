@@ -134,34 +134,39 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
 
   md += "\n## Per terrain and policy\n\n"
         "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
-        "mean time (s) | failures |\n|---|---|---:|---:|---|---|---:|---:|---|\n";
+        "mean time (s) | legs on the terrain (% of steps) | failures |\n|---|---|---:|---:|---|---|---:|---:|---:|---|\n";
   for (const auto& c : s.cells) {
     std::string seeds, fails;
     for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
     for (const auto& [name, n] : c.failures) fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", name, n);
-    md += fmt::format("| {} | {} | {} | {} % ({}/{}) | [{}, {}] | {} | {:.2f} | {:.2f} | {} |\n", mdEscape(c.terrain),
-                      mdEscape(c.policy), c.n, pct(c.pooled_rate), c.successes, c.n, pct(c.wilson95.lo),
-                      pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time, fails.empty() ? "-" : fails);
+    md += fmt::format("| {} | {} | {} | {} % ({}/{}) | [{}, {}] | {} | {:.2f} | {:.2f} | {} | {} |\n",
+                      mdEscape(c.terrain), mdEscape(c.policy), c.n, pct(c.pooled_rate), c.successes, c.n,
+                      pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time, pct(c.mean_leg_contact),
+                      fails.empty() ? "-" : fails);
   }
   md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
-        "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds.\n";
+        "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
+        "Legs on the terrain: the mean share of a trial's policy steps after which some leg touched the "
+        "terrain other than with its foot's contact sphere (a shank on a stair's nosing, a knee on the ground); "
+        "not a termination, but a policy that gets there on its knees shows here.\n";
   return md;
 }
 
 std::string summaryCsv(const Summary& s) {
   const auto fails = failureNames(s);
   std::string csv = "terrain,policy,n,successes,seeds,mean_rate,std_rate,pooled_rate,wilson_lo,wilson_hi,"
-                    "mean_distance,mean_time,seed_rates";
+                    "mean_distance,mean_time,mean_leg_contact,seed_rates";
   for (const auto& f : fails) csv += ",fail_" + f;
   csv += "\n";
   for (const auto& c : s.cells) {
     std::string seeds;
     for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : ";") + csvNumber(sr.rate, 6);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", csvField(c.terrain), csvField(c.policy), c.n,
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}", csvField(c.terrain), csvField(c.policy), c.n,
                        c.successes, c.seeds.size(), csvNumber(c.mean_rate, 6), csvNumber(c.std_rate, 6),
                        csvNumber(c.pooled_rate, 6), csvNumber(c.wilson95.lo, 6), csvNumber(c.wilson95.hi, 6),
-                       csvNumber(c.mean_distance, 4), csvNumber(c.mean_time, 4), seeds);
+                       csvNumber(c.mean_distance, 4), csvNumber(c.mean_time, 4), csvNumber(c.mean_leg_contact, 4),
+                       seeds);
     for (const auto& f : fails) {
       auto it = c.failures.find(f);
       csv += fmt::format(",{}", it == c.failures.end() ? 0 : it->second);

@@ -102,7 +102,8 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
     CellSummary c;
     c.terrain = trials[i].terrain;
     c.policy = trials[i].policy;
-    double dist = 0.0, time = 0.0;
+    double dist = 0.0, time = 0.0, legs = 0.0;
+    std::int64_t with_legs = 0;
     for (std::size_t k = i; k < j; ++k) {
       const auto& t = trials[k];
       if (c.seeds.empty() || c.seeds.back().seed != t.seed_index) c.seeds.push_back({t.seed_index, 0, 0, 0.0});
@@ -116,6 +117,7 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
       }
       dist += t.distance;
       time += t.time;
+      if (std::isfinite(t.leg_contact)) legs += t.leg_contact, ++with_legs;
       c.trials[t.key] = t.success;
     }
     std::vector<double> rates;
@@ -129,6 +131,7 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
     c.wilson95 = wilsonInterval(c.successes, c.n);
     c.mean_distance = dist / double(c.n);
     c.mean_time = time / double(c.n);
+    c.mean_leg_contact = with_legs > 0 ? legs / double(with_legs) : kNaN;
     s.cells.push_back(std::move(c));
     i = j;
   }
@@ -181,6 +184,7 @@ std::string summaryToJson(const Summary& s) {
     cj["wilson95"] = {number(c.wilson95.lo), number(c.wilson95.hi)};
     cj["mean_distance"] = number(c.mean_distance);
     cj["mean_time"] = number(c.mean_time);
+    cj["mean_leg_contact"] = number(c.mean_leg_contact);
     oj seeds = oj::array();
     for (const auto& sr : c.seeds)
       seeds.push_back({{"seed", sr.seed}, {"n", sr.n}, {"successes", sr.successes}, {"rate", number(sr.rate)}});
@@ -274,6 +278,8 @@ Summary readSummaryJson(const fs::path& path) {
     c.wilson95 = Interval{w[std::size_t(0)].num(), w[std::size_t(1)].num()};
     c.mean_distance = cj["mean_distance"].num();
     c.mean_time = cj["mean_time"].num();
+    // Summaries written before the field existed do not have it.
+    c.mean_leg_contact = cj.j.contains("mean_leg_contact") ? cj["mean_leg_contact"].num() : kNaN;
     const JsonAt seeds = cj["seeds"];
     for (std::size_t k = 0; k < seeds.size(); ++k) {
       const JsonAt sj = seeds[k];

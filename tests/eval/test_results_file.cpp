@@ -54,6 +54,7 @@ TrialResult trial(const std::string& terrain, const std::string& policy, std::ui
   r.stages_reached = int(t * 2);
   r.mean_tracking_error = 0.01 * (s + 1);
   r.step_length = 0.15 + 0.01 * t;
+  r.leg_contact = 0.1 + 0.3 * s;
   return r;
 }
 
@@ -102,6 +103,7 @@ void expectSame(const TrialResult& a, const TrialResult& b) {
   if (std::isnan(a.mean_tracking_error)) EXPECT_TRUE(std::isnan(b.mean_tracking_error));
   else EXPECT_EQ(a.mean_tracking_error, b.mean_tracking_error);
   EXPECT_EQ(a.step_length, b.step_length);
+  EXPECT_EQ(a.leg_contact, b.leg_contact);
 }
 
 // Writes header() and `n` trials through a writer into a fresh dir.
@@ -232,6 +234,34 @@ TEST(ResultsFile, RecordWithABadFieldNamesLineAndKey) {
   writeText(d / kTrialsFileName, text);
   const std::string msg = errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(":3: key 'outcome'"), std::string::npos) << msg;
+}
+
+// Records written before the legs' contact share existed lack the key: read as unknown (NaN), not
+// as 0 and not as an error; a present but malformed value is still an error naming the key.
+TEST(ResultsFile, ARecordWithoutTheLegsContactShareReadsAsUnknown) {
+  const fs::path d = writeRun("noleg", 3);
+  auto l = lines(d / kTrialsFileName);
+  auto cut = [](std::string line) {
+    const auto pos = line.find(",\"leg_contact\":");
+    EXPECT_NE(pos, std::string::npos) << line;
+    return line.substr(0, pos) + "}";
+  };
+  l[1] = cut(l[1]);
+  std::string text;
+  for (const auto& s : l) text += s + "\n";
+  writeText(d / kTrialsFileName, text);
+  const ResultsFile rf = readResults(d);
+  ASSERT_EQ(rf.trials.size(), 3u);
+  EXPECT_TRUE(std::isnan(rf.trials[0].leg_contact));
+  EXPECT_EQ(rf.trials[1].leg_contact, allTrials(header())[1].leg_contact);
+
+  const auto pos = l[2].find("\"leg_contact\":");
+  l[2] = l[2].substr(0, pos) + "\"leg_contact\":\"most\"}";
+  text.clear();
+  for (const auto& s : l) text += s + "\n";
+  writeText(d / kTrialsFileName, text);
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find(":3: key 'leg_contact'"), std::string::npos) << msg;
 }
 
 TEST(ResultsFile, ForeignFileIsRefusedAtLineOne) {

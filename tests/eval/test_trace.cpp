@@ -46,6 +46,20 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
+// The share of policy steps (rows after the first) with some leg touching other than with its
+// contact sphere, counted from the trace: the record's leg_contact must say the same.
+double legShare(const TrialTrace& tr) {
+  if (tr.steps.size() < 2) return 0.0;
+  std::size_t touching = 0;
+  for (std::size_t k = 1; k < tr.steps.size(); ++k)
+    for (const FootTrace& f : tr.steps[k].feet)
+      if (f.leg_force > 1.0) {
+        ++touching;
+        break;
+      }
+  return double(touching) / double(tr.steps.size() - 1);
+}
+
 }  // namespace
 
 TEST(TraceTrial, ATracedTrialGivesTheRecordTheBatchedRunnerGivesAndItsRowsEndThere) {
@@ -71,6 +85,7 @@ TEST(TraceTrial, ATracedTrialGivesTheRecordTheBatchedRunnerGivesAndItsRowsEndThe
     EXPECT_EQ(tr.steps.back().body_contact, results[i].outcome == Outcome::BodyContact);
     if (results[i].time < s.time_limit - 1e-9) ++ended_early;
     if (results[i].success) ++successes;
+    EXPECT_DOUBLE_EQ(legShare(tr), results[i].leg_contact) << all[i].key.str();
     const bool plan = tr.policy == "contact";
     if (plan) {
       EXPECT_EQ(tr.steps.back().stage, results[i].stages_reached);
@@ -86,6 +101,29 @@ TEST(TraceTrial, ATracedTrialGivesTheRecordTheBatchedRunnerGivesAndItsRowsEndThe
   EXPECT_GT(ended_early, 0);
   EXPECT_GT(successes, 0);
   EXPECT_LT(successes, 16);
+}
+
+// On the paper's 0.20 m climb contact_ref's legs come to rest on the nosings (README, fourteenth
+// round); on flat ground they never touch. The record counts the steps the trace shows.
+TEST(TraceTrial, TheLegsTouchTheStairsButNotFlatGroundAndTheRecordCountsTheSteps) {
+  const std::string src = GECCO_SOURCE_DIR;
+  const Suite s = loadSuite(write("legs.yaml", "name: legs\nseed: 2026\nseeds: 1\ntrials: 3\nrobot: " + src +
+                                                   "/robots/anymal_c/robot.yaml\nterrains: [flat, stairs_up]\n"
+                                                   "policies:\n  contact: " + src + "/policies/contact_ref.yaml\n"
+                                                   "planner:\n  gait: trot\n  duration: 2\n  initial_duration: 10\n"
+                                                   "time_limit: 8.0\nsuccess_distance: 5.0\n"));
+  SuiteEnvironmentFactory f(s);
+  double flat = 0.0, stairs = 0.0;
+  for (int t = 0; t < 3; ++t) {
+    const TrialTrace a = traceTrial(f, findTrial(s, "flat", "contact", 0, t));
+    const TrialTrace b = traceTrial(f, findTrial(s, "stairs_up", "contact", 0, t));
+    EXPECT_DOUBLE_EQ(a.result.leg_contact, legShare(a));
+    EXPECT_DOUBLE_EQ(b.result.leg_contact, legShare(b));
+    flat += a.result.leg_contact;
+    stairs += b.result.leg_contact;
+  }
+  EXPECT_EQ(flat, 0.0);
+  EXPECT_GT(stairs, 0.0);
 }
 
 TEST(TraceCsv, TheHeaderNamesEveryColumnAndEveryRowFillsThem) {

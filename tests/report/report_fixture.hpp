@@ -52,6 +52,7 @@ inline std::vector<eval::TrialResult> fixtureTrials() {
                               : (t == 9 ? eval::Outcome::TimeLimit : eval::Outcome::BodyContact);
         r.distance = r.success ? 5.0 : 1.0;
         r.time = r.success ? 10.0 : 4.0;
+        r.leg_contact = r.success ? 0.0 : 0.25;
         v.push_back(r);
       }
   return v;

@@ -76,7 +76,7 @@ TEST(ReportFiles, CsvHasTheDocumentedColumnsAndValues) {
   const std::vector<std::string> expected_head = {
       "terrain",   "policy",        "n",         "successes",  "seeds",           "mean_rate",
       "std_rate",  "pooled_rate",   "wilson_lo", "wilson_hi",  "mean_distance",   "mean_time",
-      "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit", "fail_invalid_state",
+      "mean_leg_contact", "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit", "fail_invalid_state",
       "fail_invalid_action", "fail_plan_exhausted"};
   EXPECT_EQ(rows[0], expected_head);
   auto col = [&](const std::string& name) {
@@ -93,6 +93,7 @@ TEST(ReportFiles, CsvHasTheDocumentedColumnsAndValues) {
   EXPECT_NEAR(std::stod(r[col("std_rate")]), 0.1, 1e-6);
   EXPECT_NEAR(std::stod(r[col("wilson_hi")]), 0.904949, 1e-6);
   EXPECT_NEAR(std::stod(r[col("mean_distance")]), 4.2, 1e-4);
+  EXPECT_NEAR(std::stod(r[col("mean_leg_contact")]), 0.05, 1e-4);  // 6 failures at 0.25 of 30 trials
   EXPECT_EQ(r[col("seed_rates")], "0.800000;0.700000;0.900000");
   EXPECT_EQ(r[col("fail_body_contact")], "3");
   EXPECT_EQ(r[col("fail_time_limit")], "3");
@@ -132,7 +133,7 @@ TEST(ReportFiles, MarkdownHasTheRateTableAndFailureReasons) {
   const std::string md = slurp(d / "report.md");
   EXPECT_NE(md.find("| stairs_up | 80.0 ± 10.0 | 10.0 ± 17.3 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| stairs_up | gecco | 30 | 80.0 % (24/30) | [62.7, 90.5] | 80.0 / 70.0 / 90.0 | 4.20 | 8.80 | "
-                    "body_contact 3, time_limit 3 |"),
+                    "5.0 | body_contact 3, time_limit 3 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("![success rates](success_rates.png)"), std::string::npos);

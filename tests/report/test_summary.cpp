@@ -105,9 +105,33 @@ TEST(SummaryJson, RoundTripsAndHoldsHandComputedNumbers) {
     EXPECT_EQ(r.cells[i].mean_rate, s.cells[i].mean_rate);
     EXPECT_EQ(r.cells[i].trials, s.cells[i].trials);  // every trial key and success bit
     EXPECT_EQ(r.cells[i].failures, s.cells[i].failures);
+    EXPECT_EQ(r.cells[i].mean_leg_contact, s.cells[i].mean_leg_contact);
   }
   EXPECT_EQ(r.terrains, s.terrains);
   EXPECT_EQ(r.seeds, 3u);
+  EXPECT_NEAR(c0["mean_leg_contact"].get<double>(), 0.05, 1e-12);
+}
+
+// Records and summaries written before the legs' contact share existed do not carry it: the cell's
+// mean is over the trials that do, and a cell with none says "not known", not 0.
+TEST(Summary, TheLegsContactShareIsAveragedOverTheTrialsThatHaveItAndUnknownWithoutAny) {
+  auto trials = test::fixtureTrials();
+  for (auto& t : trials) {
+    if (t.terrain != "stairs_up") continue;
+    if (t.policy == "baseline") t.leg_contact = std::nan("");
+    else if (t.seed_index == 0) t.leg_contact = std::nan("");  // gecco keeps seeds 1 and 2
+  }
+  const Summary s = summarize(test::fixtureHeader(), trials);
+  // gecco, seeds 1 and 2: 3 + 1 failures at 0.25 among 20 trials.
+  EXPECT_NEAR(s.find("stairs_up", "gecco")->mean_leg_contact, 4 * 0.25 / 20, 1e-12);
+  EXPECT_TRUE(std::isnan(s.find("stairs_up", "baseline")->mean_leg_contact));
+
+  // A summary.json without the key (an older binary's) reads as unknown.
+  const auto file = test::outputDir("summary_old") / "summary.json";
+  nlohmann::json j = nlohmann::json::parse(summaryToJson(s));
+  for (auto& c : j["cells"]) c.erase("mean_leg_contact");
+  std::ofstream(file) << j.dump(2);
+  for (const auto& c : readSummaryJson(file).cells) EXPECT_TRUE(std::isnan(c.mean_leg_contact)) << c.terrain;
 }
 
 TEST(SummaryJson, BadFilesNameTheFileAndKey) {

@@ -33,6 +33,10 @@ struct TrialResult {
   int stages_reached = 0;       ///< contact plans: stages completed; velocity policies: 0
   double mean_tracking_error = 0.0;  ///< contact: mean foot-target error at stage ends, m; velocity: mean |v - v_cmd|, m/s
   double step_length = 0.0;     ///< the planner's step length for this trial (contact plans), m
+  /// Share of the trial's policy steps after which some leg touched the terrain other than with its
+  /// contact sphere (a shank on a nosing, a knee on the ground) by more than the robot's foot-contact
+  /// threshold; NaN in records written before the field existed.
+  double leg_contact = 0.0;
 };
 
 }  // namespace gecco::eval

@@ -23,7 +23,8 @@ std::string displayName(const std::string& name);
 std::string reportMarkdown(const Summary& s, const std::string& chart_file = "success_rates.png");
 /// One row per cell; rates as fractions; an undefined value (std of one seed) is an empty field.
 /// Columns: terrain, policy, n, successes, seeds, mean_rate, std_rate, pooled_rate, wilson_lo,
-/// wilson_hi, mean_distance, mean_time, seed_rates (';'-separated), then fail_<outcome> per outcome.
+/// wilson_hi, mean_distance, mean_time, mean_leg_contact, seed_rates (';'-separated), then
+/// fail_<outcome> per outcome.
 std::string summaryCsv(const Summary& s);
 /// A booktabs table (needs \usepackage{booktabs}): terrains as rows, policies as columns, success
 /// rate in percent as mean +- std over seeds, the best mean of each row in bold.

@@ -41,6 +41,8 @@ struct CellSummary {
   Interval wilson95;            ///< of the pooled rate
   double mean_distance = 0.0;   ///< m, over all trials of the cell
   double mean_time = 0.0;       ///< s, over all trials of the cell
+  /// Mean over the cell's trials of TrialResult::leg_contact (the trials that have it; NaN if none).
+  double mean_leg_contact = 0.0;
   std::map<std::string, std::int64_t> failures;  ///< outcome name -> count, failed trials only
   std::map<std::uint64_t, bool> trials;          ///< TrialKey hash -> success
 };
