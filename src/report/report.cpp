@@ -134,15 +134,16 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
 
   md += "\n## Per terrain and policy\n\n"
         "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
-        "mean time (s) | legs on the terrain (% of steps) | failures |\n|---|---|---:|---:|---|---|---:|---:|---:|---|\n";
+        "mean time (s) | legs on the terrain (% of steps) | failures |\n"
+        "|---|---|---:|---:|---|---|---:|---:|---:|---|\n";
   for (const auto& c : s.cells) {
     std::string seeds, fails;
     for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
     for (const auto& [name, n] : c.failures) fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", name, n);
     md += fmt::format("| {} | {} | {} | {} % ({}/{}) | [{}, {}] | {} | {:.2f} | {:.2f} | {} | {} |\n",
                       mdEscape(c.terrain), mdEscape(c.policy), c.n, pct(c.pooled_rate), c.successes, c.n,
-                      pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time, pct(c.mean_leg_contact),
-                      fails.empty() ? "-" : fails);
+                      pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
+                      pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
   }
   md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "

@@ -117,7 +117,10 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
       }
       dist += t.distance;
       time += t.time;
-      if (std::isfinite(t.leg_contact)) legs += t.leg_contact, ++with_legs;
+      if (std::isfinite(t.leg_contact)) {
+        legs += t.leg_contact;
+        ++with_legs;
+      }
       c.trials[t.key] = t.success;
     }
     std::vector<double> rates;

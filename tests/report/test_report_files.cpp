@@ -76,8 +76,8 @@ TEST(ReportFiles, CsvHasTheDocumentedColumnsAndValues) {
   const std::vector<std::string> expected_head = {
       "terrain",   "policy",        "n",         "successes",  "seeds",           "mean_rate",
       "std_rate",  "pooled_rate",   "wilson_lo", "wilson_hi",  "mean_distance",   "mean_time",
-      "mean_leg_contact", "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit", "fail_invalid_state",
-      "fail_invalid_action", "fail_plan_exhausted"};
+      "mean_leg_contact", "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit",
+      "fail_invalid_state", "fail_invalid_action", "fail_plan_exhausted"};
   EXPECT_EQ(rows[0], expected_head);
   auto col = [&](const std::string& name) {
     return std::size_t(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
