@@ -86,8 +86,9 @@ void info(const std::string& file, const std::vector<std::string>& package_paths
   }
   std::printf("termination bodies:");
   for (const auto& t : c.termination_bodies) std::printf(" %s", t.c_str());
-  std::printf("\nspawn height %.3f m, nominal base height %.3f m, foot contact threshold %.2f N\n",
-              c.spawn_height, c.nominal_base_height, c.foot_contact_threshold);
+  std::printf("\nspawn height %.3f m, nominal base height %.3f m, foot contact threshold %.2f N (%s)\n",
+              c.spawn_height, c.nominal_base_height, c.foot_contact_threshold,
+              c.foot_contact == robot::FootContact::Link ? "every shape of the foot's link" : "within the sphere");
   const auto& a = c.actuator;
   std::printf("actuator %s: kp %.2f kd %.2f effort %.1f saturation %.1f velocity %.2f%s%s\n", a.type.c_str(), a.kp,
               a.kd, a.effort_limit, a.saturation_effort, a.velocity_limit, a.network.empty() ? "" : " network ",

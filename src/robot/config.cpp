@@ -41,7 +41,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   if (!root.isMap()) root.fail("robot.yaml must be a map");
   root.allowKeys({"name", "urdf", "package_paths", "base", "joint_order", "default_joint_pos", "feet",
                   "termination_bodies", "spawn_height", "nominal_base_height", "foot_contact_threshold",
-                  "actuator"});
+                  "foot_contact", "actuator"});
   RobotConfig c;
   c.file = file;
   auto remember = [&](const ConfigNode& n) { c.key_lines[n.keyPath()] = n.line(); };
@@ -127,6 +127,8 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   c.spawn_height = root.getDouble("spawn_height", c.spawn_height, 0.0, 100.0);
   c.nominal_base_height = root.getDouble("nominal_base_height", c.nominal_base_height, 0.0, 100.0);
   c.foot_contact_threshold = root.getDouble("foot_contact_threshold", c.foot_contact_threshold, 0.0);
+  c.foot_contact = root.getEnum("foot_contact", {"sphere", "link"}, "sphere") == "link" ? FootContact::Link
+                                                                                     : FootContact::Sphere;
   if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator);
   return c;
 }
@@ -167,6 +169,12 @@ void validateAgainstModel(const RobotConfig& c, const RobotModel& m) {
   for (std::size_t i = 0; i < c.feet.size(); ++i) {
     if (m.frames.find(c.feet[i].frame) == m.frames.end())
       failAt(c, "feet[" + std::to_string(i) + "].frame", "link '" + c.feet[i].frame + "' is not in " + urdf);
+    if (c.foot_contact == FootContact::Link) {
+      const auto& shapes = m.bodies[m.frames.at(c.feet[i].frame).body].collisions;
+      if (std::none_of(shapes.begin(), shapes.end(), [&](const Shape& s) { return s.source_link == c.feet[i].frame; }))
+        failAt(c, "feet[" + std::to_string(i) + "].frame",
+               "link '" + c.feet[i].frame + "' has no collision shape in " + urdf + ", so foot_contact: link cannot see it touch");
+    }
   }
   for (std::size_t i = 0; i < c.termination_bodies.size(); ++i) {
     const std::string& t = c.termination_bodies[i];

@@ -107,6 +107,7 @@ struct FootInfo {
   Vec3 p_C = Vec3::Zero();  // contact-sphere centre in the body's COM frame
   double radius = 0.03;
   std::vector<int> leg;     // the foot's body and its ancestors, the base left out
+  std::vector<bool> on_link;  // per child shape of the body's compound: from the foot's frame link
 };
 
 struct TerrainObject {
@@ -306,6 +307,8 @@ World::World(const robot::Robot& robot, const WorldOptions& options, std::unique
     fi.p_C = I.bodies[fr.body].T_BC.inverse() * (fr.T_BF * f.offset_F);
     fi.radius = f.radius;
     for (int b = fr.body; b > 0; b = model.bodies[b].parent) fi.leg.push_back(b);
+    // The compound's children are the body's collisions in order (the loop above).
+    for (const auto& shape : model.bodies[fr.body].collisions) fi.on_link.push_back(shape.source_link == f.frame);
     I.feet.push_back(fi);
   }
   for (const auto& name : cfg.termination_bodies) I.termination_bodies.push_back(model.frame(name).body);
@@ -645,6 +648,7 @@ void World::readState(robot::RobotState& out) const {
 
   // Contacts with the terrain from the last step's manifolds: normal impulse / dt.
   out.body_contact_force.assign(nb, 0.0);
+  const bool by_link = robot_.config.foot_contact == robot::FootContact::Link;
   const int nm = I.dispatcher->getNumManifolds();
   for (int m = 0; m < nm; ++m) {
     const btPersistentManifold* man = I.dispatcher->getManifoldByIndexInternal(m);
@@ -658,9 +662,15 @@ void World::readState(robot::RobotState& out) const {
       const double force = pt.m_appliedImpulse / options_.dt;
       out.body_contact_force[b] += force;
       const Vec3 p = eig(robot_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+      // Bullet's compound algorithm stores the child shape's index on the compound's side.
+      const int child = robot_is_a ? pt.m_index0 : pt.m_index1;
       for (std::size_t f = 0; f < I.feet.size(); ++f) {
-        if (I.feet[f].body != b) continue;
-        if ((p - out.feet[f].p_W).norm() <= I.feet[f].radius + options_.foot_contact_tolerance) {
+        const FootInfo& fi = I.feet[f];
+        if (fi.body != b) continue;
+        const bool counts =
+            by_link ? (child >= 0 && child < static_cast<int>(fi.on_link.size()) && fi.on_link[child])
+                    : (p - out.feet[f].p_W).norm() <= fi.radius + options_.foot_contact_tolerance;
+        if (counts) {
           out.feet[f].normal_force += force;
           break;
         }

@@ -485,6 +485,56 @@ TEST(BadInput, FootFrameAndDefaultOutsideLimitsAreNamed) {
   }
 }
 
+TEST(RobotYaml, FootContactIsTheSphereUnlessTheFileAsksForTheFootsLink) {
+  EXPECT_EQ(loadRobotConfig(kProjectRobot).foot_contact, FootContact::Sphere);
+  const fs::path p = patchedRobotYaml("link_contact.yaml", "foot_contact_threshold: 1.0",
+                                      "foot_contact_threshold: 1.0\nfoot_contact: link");
+  EXPECT_EQ(loadRobot(p).config.foot_contact, FootContact::Link);
+  const fs::path q = patchedRobotYaml("bad_contact.yaml", "foot_contact_threshold: 1.0",
+                                      "foot_contact_threshold: 1.0\nfoot_contact: toes");
+  try {
+    loadRobotConfig(q);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "foot_contact");
+    EXPECT_EQ(e.line(), lineOf(q, "toes"));
+    EXPECT_TRUE(contains(e.what(), "sphere")) << e.what();
+  }
+}
+
+TEST(BadInput, LinkContactOnAFootLinkWithoutCollisionShapesIsNamed) {
+  // The project's URDF with RH_FOOT's collisions taken out: its sphere is still a robot.yaml
+  // sphere, but a link contact has nothing to touch with.
+  std::string urdf = readTextFile(kProjectUrdf);
+  const auto head = urdf.find("<link name=\"RH_FOOT\">");
+  ASSERT_NE(head, std::string::npos);
+  const auto end = urdf.find("</link>", head);
+  std::string foot = urdf.substr(head, end - head);
+  foot = std::regex_replace(foot, std::regex("<collision>[\\s\\S]*?</collision>"), "");
+  urdf.replace(head, end - head, foot);
+  const fs::path dir = outDir("yaml");
+  writeFile(dir / "no_foot_collision.urdf", urdf);
+  const auto yaml = [&](const std::string& name, const std::string& mode) {
+    const fs::path y = patchedRobotYaml(name, "foot_contact_threshold: 1.0",
+                                        "foot_contact_threshold: 1.0\nfoot_contact: " + mode);
+    std::string text = readTextFile(y);
+    text = std::regex_replace(text, std::regex("urdf: .*"), "urdf: " + (dir / "no_foot_collision.urdf").string());
+    writeFile(y, text);
+    return y;
+  };
+  EXPECT_NO_THROW(loadRobot(yaml("no_foot_collision_sphere.yaml", "sphere")));
+  const fs::path p = yaml("no_foot_collision_link.yaml", "link");
+  try {
+    loadRobot(p);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), p.string());
+    EXPECT_EQ(e.key(), "feet[3].frame");
+    EXPECT_EQ(e.line(), lineOf(p, "frame: RH_FOOT"));
+    EXPECT_TRUE(contains(e.what(), "no collision shape")) << e.what();
+  }
+}
+
 TEST(Cli, RobotInfoOnBadFileExitsNonZeroNamingIt) {
   const fs::path dir = outDir("cli");
   const fs::path bad = dir / "broken.urdf";

@@ -224,6 +224,63 @@ TEST(WorldContacts, AKneelingRobotsWeightIsOnItsLegsAndNotOnItsFeet) {
   EXPECT_EQ(s.body_contact_force[0], 0.0);
 }
 
+// IsaacLab's contact sensor reports ANYmal's FOOT body, which carries the shank tube above the
+// sphere: with foot_contact: link a tube leaning on a bar is the foot touching, not its leg. The
+// physics is the same either way; only what is read as the foot's force moves.
+TEST(WorldContacts, WithLinkContactTheShankTubeOnABarIsTheFootsForceAndNotTheLegs) {
+  const robot::Robot& r = anymal();
+  StandOptions so;
+  so.seconds = 2.0;
+  so.settle_seconds = 1.0;
+  // Where LF's tube stands once the robot has settled on flat ground.
+  World free(r);
+  free.addTerrain(flatGround());
+  runStand(free, so);
+  const auto st = free.state();
+  const int shank = r.model.frame("LF_FOOT").body;
+  const robot::Shape* cyl = nullptr;
+  for (const auto& c : r.model.bodies[shank].collisions)
+    if (c.source_link == "LF_FOOT" && c.type == robot::ShapeType::Cylinder) cyl = &c;
+  ASSERT_NE(cyl, nullptr);
+  const auto poses = robot::bodyPosesInBase(r.model, robot::policyToBodyOrder(r, st.q));
+  Iso3 T_WB = Iso3::Identity();
+  T_WB.linear() = st.q_WB.toRotationMatrix();
+  T_WB.translation() = st.p_WB;
+  const Iso3 T_WS = T_WB * poses[shank] * cyl->T_BS;  // the tube's centre, its axis along z
+  const Vec3 axis = T_WS.linear() * Vec3::UnitZ() * (T_WS.linear()(2, 2) < 0 ? -1.0 : 1.0);
+  const Vec3 tube = T_WS.translation() + axis * (0.12 - 0.5 * cyl->size[1]);  // 0.12 m up from its lower end
+  // A 1 cm thick bar across the front of the tube at that height, 3 mm into it (a level cut of the
+  // tilted tube is r / cos(tilt) wide along x); the leg's PD joints keep leaning on it.
+  terrain::Geometry g = flatGround();
+  terrain::Box bar;
+  bar.half_extents = Vec3(0.05, 0.03, 0.005);
+  bar.center = Vec3(tube.x() + 0.0175 / axis.z() - 0.003 + bar.half_extents.x(), tube.y(), tube.z());
+  g.boxes.push_back(bar);
+
+  robot::Robot linked = r;
+  linked.config.foot_contact = robot::FootContact::Link;
+  World sphere(r), link(linked);
+  // Both start in the settled pose (dropped from the spawn height, the tube would strike the bar).
+  for (World* w : {&sphere, &link}) {
+    w->addTerrain(g);
+    w->reset(st.p_WB, st.q_WB, st.q);
+    w->setJointTargets(r.config.default_joint_pos);
+    for (int k = 0; k < 200; ++k) w->step();
+  }
+  const auto s = sphere.state(), l = link.state();
+  ASSERT_EQ(r.config.feet[0].name, "LF_FOOT");
+  EXPECT_TRUE(s.feet[0].contact);
+  EXPECT_GT(s.feet[0].leg_force, 5.0);  // the sphere counts only the ground under it
+  EXPECT_NEAR(l.feet[0].leg_force, 0.0, 1e-9);
+  EXPECT_NEAR(l.feet[0].normal_force, s.feet[0].normal_force + s.feet[0].leg_force, 1e-6 * s.feet[0].normal_force);
+  for (std::size_t f = 1; f < s.feet.size(); ++f) {
+    EXPECT_EQ(l.feet[f].normal_force, s.feet[f].normal_force) << r.config.feet[f].name;
+    EXPECT_EQ(l.feet[f].leg_force, 0.0) << r.config.feet[f].name;
+    EXPECT_GT(l.feet[f].normal_force, 50.0) << r.config.feet[f].name;
+  }
+  EXPECT_EQ(s.body_contact_force[0], 0.0);
+}
+
 TEST(WorldContacts, ABaseOnTheGroundIsATerminatingContact) {
   World w(anymal());
   w.addTerrain(flatGround());

@@ -22,6 +22,14 @@ struct FootConfig {
   double radius = 0.03;             ///< m
 };
 
+/// What counts as a foot touching the terrain (its contact flag and normal force, which the
+/// observation's foot_contact and the contact plan's "satisfied" read).
+enum class FootContact {
+  Sphere,  ///< contact points within the contact sphere (radius + the World's 1 cm tolerance)
+  Link,    ///< contact points on any collision shape of the foot's frame link, as IsaacLab's
+           ///< contact sensor on the FOOT body (ANYmal C: the sphere and the shank tube above it)
+};
+
 struct ActuatorConfig {
   std::string type = "pd";          ///< "pd", "dc_motor" or "lstm"
   double kp = 80.0;                 ///< pd, dc_motor: N m / rad
@@ -48,6 +56,7 @@ struct RobotConfig {
   double spawn_height = 0.6;              ///< base height above the ground at reset, m
   double nominal_base_height = 0.5;       ///< standing base height, m (planners, controllers)
   double foot_contact_threshold = 1.0;    ///< N: a foot touches when its normal force exceeds this
+  FootContact foot_contact = FootContact::Sphere;
   ActuatorConfig actuator;
   /// Line in robot.yaml of every name-valued key ("base", "joint_order[3]", "feet[1].frame", ...), so
   /// that validateAgainstModel can name the line of a name the URDF lacks.

@@ -17,9 +17,9 @@ struct FootState {
   Vec3 p_B = Vec3::Zero();    ///< contact-sphere centre relative to base origin, base frame
   Vec3 v_W = Vec3::Zero();    ///< velocity of the contact-sphere centre, world frame
   bool contact = false;       ///< touching the terrain (normal force above the contact threshold)
-  double normal_force = 0.0;  ///< summed normal force from the terrain, N
+  double normal_force = 0.0;  ///< summed normal force from the terrain on the foot (RobotConfig::foot_contact), N
   /// Summed normal force of the terrain on the rest of the foot's leg (its bodies up to the base,
-  /// the contact sphere left out): a shank on a nosing, a knee on the ground, N.
+  /// what normal_force counts left out): a shank on a nosing, a knee on the ground, N.
   double leg_force = 0.0;
 };
 
