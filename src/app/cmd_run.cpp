@@ -140,6 +140,7 @@ RegisterCommand reg(10, [](CLI::App& root) {
   c->add_flag("--no-report", args->no_report, "Skip the report files at the end");
   c->add_option("--policy", args->overrides.policies, "name=path.yaml to replace the suite's policies, or a name to keep only it (repeatable)");
   c->add_option("--terrain", args->overrides.terrains, "Terrain name or file replacing the suite's terrains (repeatable)");
+  c->add_option("--robot", args->overrides.robot, "robot.yaml replacing the suite's (its digest becomes the suite's)");
   c->add_option("--trials", args->overrides.trials_per_seed, "Trials per seed");
   c->add_option("--seeds", args->overrides.num_seeds, "Seeds per terrain");
   c->add_option("--batch", args->overrides.batch_size, "Environments per worker stepped in lockstep");

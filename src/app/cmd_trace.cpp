@@ -16,7 +16,7 @@ namespace gecco::app {
 namespace {
 
 struct TraceArgs {
-  std::string suite, terrain, policy, out;
+  std::string suite, terrain, policy, out, robot;
   int seed = 0, trial = 0;
   double time_limit = -1.0;
 };
@@ -27,6 +27,7 @@ int traceCommand(const TraceArgs& a) {
   o.terrains = {a.terrain};
   o.policies = {a.policy};
   o.time_limit = a.time_limit;
+  o.robot = a.robot;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
       eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial);
@@ -57,6 +58,7 @@ RegisterCommand reg(15, [](CLI::App& root) {
   c->add_option("--trial", args->trial, "Trial index (0-based), the record's \"trial\"")->check(CLI::NonNegativeNumber);
   c->add_option("--out", args->out, "CSV file (default: trace_<terrain>_<policy>_s<seed>_t<trial>.csv)");
   c->add_option("--time-limit", args->time_limit, "Seconds (default: the suite's)");
+  c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
   c->callback([args] { exitCode() = traceCommand(*args); });
 });
 

@@ -163,6 +163,11 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
       suite.terrains.push_back(st);
     }
   }
+  if (!o.robot.empty()) {
+    const fs::path f = findProjectFile(o.robot);
+    if (!fs::is_regular_file(f)) throw Error("--robot " + o.robot + ": robot file not found");
+    suite.robot = f;
+  }
   if (o.trials_per_seed > 0) suite.trials_per_seed = o.trials_per_seed;
   if (o.num_seeds > 0) suite.num_seeds = o.num_seeds;
   if (o.batch_size > 0) suite.batch_size = o.batch_size;

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <regex>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/suite.hpp"
@@ -123,6 +125,42 @@ TEST(Suite, CommandLineOverrides) {
   SuiteOverrides bad_t;
   bad_t.terrains = {"lava"};
   EXPECT_THROW(applyOverrides(s, bad_t), Error);
+}
+
+// Another robot file (the same robot with foot_contact: link, say) is another suite: its trials
+// keep their keys, but the digest changes, so a run is never resumed or merged across the two.
+TEST(Suite, ARobotOverrideReplacesTheRobotFileAndChangesTheDigest) {
+  const std::string pol = policyFile();
+  Suite s = loadSuite(writeSuite("rob.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"));
+  const std::string before = s.digest();
+  const auto keys_before = enumerateTrials(s);
+  const fs::path copy = fs::path(GECCO_TEST_OUTPUT_DIR) / "suites" / "robot_copy.yaml";
+  std::string text;
+  {
+    std::ifstream in(s.robot);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text = std::regex_replace(text, std::regex("urdf: anymal_c.urdf"), "urdf: " + (s.robot.parent_path() / "anymal_c.urdf").string());
+  {
+    std::ofstream out(copy);
+    out << text << "foot_contact: link\n";
+  }
+  SuiteOverrides o;
+  o.robot = copy.string();
+  applyOverrides(s, o);
+  EXPECT_EQ(s.robot, copy);
+  EXPECT_NE(s.digest(), before);
+  const auto keys_after = enumerateTrials(s);
+  ASSERT_EQ(keys_after.size(), keys_before.size());
+  for (std::size_t i = 0; i < keys_after.size(); ++i) EXPECT_EQ(keys_after[i].key.hash(), keys_before[i].key.hash());
+  SuiteOverrides missing;
+  missing.robot = "robots/no_such_robot.yaml";
+  try {
+    applyOverrides(s, missing);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--robot robots/no_such_robot.yaml"), std::string::npos) << e.what();
+  }
 }
 
 // The riser sweep is the paper suite on other staircases: same planner, terminations, robot and

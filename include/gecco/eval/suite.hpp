@@ -62,6 +62,7 @@ Suite loadSuite(const std::filesystem::path& file);
 struct SuiteOverrides {
   std::vector<std::string> policies;  ///< "name=path.yaml" (replaces the policy list), or "name" to keep only it
   std::vector<std::string> terrains;  ///< terrain names or files (replaces the list)
+  std::string robot;                  ///< robot.yaml replacing the suite's (e.g. another foot_contact)
   int trials_per_seed = -1;
   int num_seeds = -1;
   int batch_size = -1;
