@@ -182,8 +182,10 @@ void PreviewCanvas::drawText(const Vec2& p_W, const std::string& text, Rgb color
 
 const RgbImage& PreviewCanvas::image() const { return impl_->img; }
 
-void PreviewCanvas::writePng(const std::filesystem::path& path) const {
-  RgbImage copy = impl_->img;
+namespace {
+
+void writeRgbPng(const RgbImage& img, const std::filesystem::path& path) {
+  RgbImage copy = img;
   cv::Mat rgb(copy.height, copy.width, CV_8UC3, copy.pixels.data()), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   bool ok = false;
@@ -194,6 +196,112 @@ void PreviewCanvas::writePng(const std::filesystem::path& path) const {
   }
   if (!ok) throw Error(path.string() + ": cannot write PNG");
 }
+
+}  // namespace
+
+void PreviewCanvas::writePng(const std::filesystem::path& path) const { writeRgbPng(impl_->img, path); }
+
+// ---- side view --------------------------------------------------------------------------------
+
+struct ProfileCanvas::Impl {
+  RgbImage img;
+  double ppm = 200.0;
+  double x_min = 0.0, z_max = 0.0;
+  int notes = 0;
+  cv::Mat mat() { return cv::Mat(img.height, img.width, CV_8UC3, img.pixels.data()); }
+  cv::Point px(const Vec2& p) const {
+    return cv::Point(static_cast<int>(std::lround((p.x() - x_min) * ppm)),
+                     kTitleH + static_cast<int>(std::lround((z_max - p.y()) * ppm)));
+  }
+};
+
+ProfileCanvas::ProfileCanvas(const Terrain& t, const ProfileOptions& o) : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.ppm = o.pixels_per_metre > 0 ? o.pixels_per_metre : 200.0;
+  const double x_max = std::max(o.x_max, o.x_min + 0.1);
+  I.x_min = o.x_min;
+  const int w = std::max(1, static_cast<int>(std::ceil((x_max - o.x_min) * I.ppm)));
+  // The surface under every column; the vertical range spans the walkable tops in the window.
+  std::vector<double> top(static_cast<std::size_t>(w), NAN);
+  std::vector<std::uint8_t> pit(top.size(), 0);
+  double lo = INFINITY, hi = -INFINITY;
+  for (int col = 0; col < w; ++col) {
+    const auto h = t.surface.raycastDown(o.x_min + (col + 0.5) / I.ppm, o.y, INFINITY);
+    if (!h) continue;
+    top[col] = h->p_W.z();
+    pit[col] = h->kind == SurfaceKind::Pit;
+    if (pit[col]) continue;
+    lo = std::min(lo, top[col]);
+    hi = std::max(hi, top[col]);
+  }
+  if (!std::isfinite(lo)) lo = hi = 0.0;
+  I.z_max = hi + o.z_above;
+  const double z_min = lo - o.z_below;
+  const int h = std::max(1, static_cast<int>(std::ceil((I.z_max - z_min) * I.ppm)));
+  I.img.width = w;
+  I.img.height = kTitleH + h + kFooterH;
+  I.img.pixels.assign(3 * static_cast<std::size_t>(I.img.width) * I.img.height, 255);
+  cv::Mat M = I.mat();
+  for (int col = 0; col < w; ++col) {
+    if (std::isnan(top[col])) continue;
+    const int r0 = std::clamp(I.px(Vec2(0, top[col])).y, kTitleH, kTitleH + h);
+    for (int r = r0; r < kTitleH + h; ++r)
+      M.at<cv::Vec3b>(r, col) = pit[col] ? (((r + col) / 6) % 2 ? cv::Vec3b(45, 45, 45) : cv::Vec3b(70, 30, 30))
+                                         : cv::Vec3b(190, 190, 190);
+    if (r0 < kTitleH + h) M.at<cv::Vec3b>(r0, col) = cv::Vec3b(0, 0, 0);  // the surface line
+  }
+  const Course& c = t.course;
+  const Rgb red{230, 30, 30};
+  if (c.goal_distance >= o.x_min && c.goal_distance <= x_max) {
+    cv::line(M, I.px(Vec2(c.goal_distance, z_min)), I.px(Vec2(c.goal_distance, I.z_max)), sc(red), 2);
+    cv::putText(M, fmt("%.0f m goal", c.goal_distance), I.px(Vec2(c.goal_distance, I.z_max)) + cv::Point(4, 14),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, sc(red), 1, cv::LINE_AA);
+  }
+  // Ticks every 0.5 m along x below the drawing, every 0.2 m of height at its left border.
+  for (int k = static_cast<int>(std::ceil(2.0 * o.x_min)); k <= static_cast<int>(std::floor(2.0 * x_max)); ++k) {
+    const cv::Point p = I.px(Vec2(0.5 * k, z_min));
+    cv::line(M, p, p + cv::Point(0, 5), cv::Scalar(0, 0, 0), 1);
+    cv::putText(M, fmt("%.1f", 0.5 * k), p + cv::Point(-8, 17), cv::FONT_HERSHEY_SIMPLEX, 0.38, cv::Scalar(0, 0, 0),
+                1, cv::LINE_AA);
+  }
+  for (int k = static_cast<int>(std::ceil(5.0 * z_min)); k <= static_cast<int>(std::floor(5.0 * I.z_max)); ++k) {
+    const cv::Point p = I.px(Vec2(o.x_min, 0.2 * k));
+    cv::line(M, p, p + cv::Point(5, 0), cv::Scalar(0, 0, 0), 1);
+    cv::putText(M, fmt("%+.1f", 0.2 * k), p + cv::Point(7, 4), cv::FONT_HERSHEY_SIMPLEX, 0.33, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  }
+  const std::string title = o.title.empty() ? t.name + fmt(" (side view at y = %+.2f m)", o.y) : o.title;
+  cv::putText(M, title, cv::Point(6, 19), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
+
+ProfileCanvas::~ProfileCanvas() = default;
+ProfileCanvas::ProfileCanvas(ProfileCanvas&&) noexcept = default;
+ProfileCanvas& ProfileCanvas::operator=(ProfileCanvas&&) noexcept = default;
+
+Vec2 ProfileCanvas::toPixel(const Vec2& xz) const {
+  return Vec2((xz.x() - impl_->x_min) * impl_->ppm, kTitleH + (impl_->z_max - xz.y()) * impl_->ppm);
+}
+
+void ProfileCanvas::drawCircle(const Vec2& xz, double radius_m, Rgb color, bool filled) {
+  cv::Mat M = impl_->mat();
+  const int r = std::max(1, static_cast<int>(std::lround(radius_m * impl_->ppm)));
+  cv::circle(M, impl_->px(xz), r, sc(color), filled ? cv::FILLED : 1, cv::LINE_AA);
+}
+
+void ProfileCanvas::drawLine(const Vec2& a_xz, const Vec2& b_xz, Rgb color, int thickness_px) {
+  cv::Mat M = impl_->mat();
+  cv::line(M, impl_->px(a_xz), impl_->px(b_xz), sc(color), std::max(1, thickness_px), cv::LINE_AA);
+}
+
+void ProfileCanvas::addNote(const std::string& text, Rgb color) {
+  cv::Mat M = impl_->mat();
+  cv::putText(M, text, cv::Point(50, kTitleH + 16 + 16 * impl_->notes++), cv::FONT_HERSHEY_SIMPLEX, 0.42, sc(color), 1,
+              cv::LINE_AA);
+}
+
+const RgbImage& ProfileCanvas::image() const { return impl_->img; }
+
+void ProfileCanvas::writePng(const std::filesystem::path& path) const { writeRgbPng(impl_->img, path); }
 
 void writePreviewPng(const Terrain& terrain, const std::filesystem::path& path, const PreviewOptions& options) {
   PreviewCanvas(terrain, options).writePng(path);

@@ -196,3 +196,25 @@ TEST(TraceCommand, WritesTheCsvAndTheRecordAndRefusesBadInputWithoutAFile) {
   EXPECT_NE(msg.find("trial 9 is outside 0..1"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(never));
 }
+
+TEST(TraceCommand, PngDrawsTheTrialFromTheSideAndABadPathFailsKeepingTheCsv) {
+  const std::string exe = GECCO_BENCH_EXE;
+  const fs::path suite = kOut / "trace.yaml";
+  traceSuite();
+  const fs::path csv = kOut / "png.csv", png = kOut / "side.png", log = kOut / "png.txt";
+  fs::remove(png);
+  ASSERT_EQ(test::shell(exe + " trace " + suite.string() + " --terrain stepping_stones_easy --policy contact --out " +
+                        csv.string() + " --png " + png.string() + " > " + log.string()),
+            0);
+  const std::string bytes = test::readFile(png);
+  ASSERT_GT(bytes.size(), 2000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  EXPECT_NE(test::readFile(log).find("side view: " + png.string()), std::string::npos);
+  const fs::path csv2 = kOut / "png2.csv";
+  fs::remove(csv2);
+  EXPECT_NE(test::shell(exe + " trace " + suite.string() + " --terrain flat --policy contact --out " + csv2.string() +
+                        " --png " + (kOut / "no_such_dir" / "x.png").string() + " 2> " + log.string()),
+            0);
+  EXPECT_NE(test::readFile(log).find("x.png"), std::string::npos) << test::readFile(log);
+  EXPECT_TRUE(fs::exists(csv2));
+}

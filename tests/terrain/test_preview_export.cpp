@@ -82,6 +82,42 @@ TEST(TerrainPreview, StairsColourRisesWithHeight) {
   EXPECT_LT(green(2.9), green(4.9));
 }
 
+TEST(TerrainProfile, TheStairsCutIsSolidUpToEachTreadAndOpenAboveIt) {
+  const Terrain t = make("stairs_up");
+  ProfileOptions o;
+  o.x_min = -0.5;
+  o.x_max = 3.0;
+  ProfileCanvas c(t, o);
+  auto grey = [&](double x, double z) {
+    const Vec2 p = c.toPixel(Vec2(x, z));
+    const Rgb v = c.image().at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+    return v.r == 190 && v.g == 190 && v.b == 190;
+  };
+  auto white = [&](double x, double z) {
+    const Vec2 p = c.toPixel(Vec2(x, z));
+    const Rgb v = c.image().at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+    return v.r == 255 && v.g == 255 && v.b == 255;
+  };
+  // The flight starts where the start platform ends (2.0 m long, 1.2 m of it behind x = 0), one
+  // 0.20 m riser per 0.25 m tread (the paper's stairs).
+  const double x0 = 2.0 - 1.2;
+  ASSERT_DOUBLE_EQ(t.course.feature_start, x0);
+  EXPECT_TRUE(grey(0.0, -0.02));
+  EXPECT_TRUE(white(0.0, 0.02));
+  for (int k = 0; k < 8; ++k) {
+    const double x = x0 + 0.25 * k + 0.125, z = 0.20 * (k + 1);
+    EXPECT_TRUE(grey(x, z - 0.02)) << "tread " << k;
+    EXPECT_TRUE(white(x, z + 0.02)) << "tread " << k;
+  }
+  // Drawing lands on its point of the cut.
+  c.drawCircle(Vec2(1.0, 1.0), 0.03, Rgb{255, 0, 255});
+  const Vec2 d = c.toPixel(Vec2(1.0, 1.0));
+  const Rgb dot = c.image().at(static_cast<int>(std::lround(d.x())), static_cast<int>(std::lround(d.y())));
+  EXPECT_EQ(dot.r, 255);
+  EXPECT_EQ(dot.g, 0);
+  c.writePng(outDir("terrain_previews") / "stairs_up_side.png");
+}
+
 TEST(TerrainExport, ObjRoundTripKeepsVerticesTrianglesAndBounds) {
   for (const char* name : {"stepping_stones", "rough", "slope_up"}) {
     const Terrain t = make(name, 4);

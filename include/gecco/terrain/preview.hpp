@@ -56,6 +56,38 @@ class PreviewCanvas {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A side view of a terrain: its vertical cut along the course (x to the right, z up, one scale),
+/// solid below the surface, pits hatched, for drawing a trial's base and feet over it.
+struct ProfileOptions {
+  double pixels_per_metre = 200.0;
+  double x_min = -0.5, x_max = 5.5;  ///< window along the course, m
+  double y = 0.0;                    ///< lateral offset of the cut, m
+  double z_above = 0.9;              ///< room above the highest surface in the window, m
+  double z_below = 0.3;              ///< room below the lowest walkable surface (deeper pits are cut), m
+  std::string title;                 ///< default: the terrain's name
+};
+
+class ProfileCanvas {
+ public:
+  explicit ProfileCanvas(const Terrain& terrain, const ProfileOptions& options = {});
+  ~ProfileCanvas();
+  ProfileCanvas(ProfileCanvas&&) noexcept;
+  ProfileCanvas& operator=(ProfileCanvas&&) noexcept;
+
+  /// Pixel (column, row) of a point (x, z) of the cut.
+  Vec2 toPixel(const Vec2& xz) const;
+  void drawCircle(const Vec2& xz, double radius_m, Rgb color, bool filled = true);
+  void drawLine(const Vec2& a_xz, const Vec2& b_xz, Rgb color, int thickness_px = 1);
+  /// Text at the top-left corner of the drawing, below the title, one line per call.
+  void addNote(const std::string& text, Rgb color);
+  const RgbImage& image() const;
+  void writePng(const std::filesystem::path& path) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The preview of a terrain, written as PNG.
 void writePreviewPng(const Terrain& terrain, const std::filesystem::path& path, const PreviewOptions& options = {});
 
