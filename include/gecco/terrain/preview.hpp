@@ -64,7 +64,7 @@ struct ProfileOptions {
   double y = 0.0;                    ///< lateral offset of the cut, m
   double z_above = 0.9;              ///< room above the highest surface in the window, m
   double z_below = 0.3;              ///< room below the lowest walkable surface (deeper pits are cut), m
-  std::string title;                 ///< default: the terrain's name
+  std::string title;                 ///< default: the terrain's name and the cut's y
 };
 
 class ProfileCanvas {
