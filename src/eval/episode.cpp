@@ -320,7 +320,12 @@ std::unique_ptr<BatchPolicy> SuiteEnvironmentFactory::makePolicy(int policy_inde
 }
 
 std::string SuiteEnvironmentFactory::simParameters() const {
-  std::string s = settings_.world.describe() + fmt::format(" decimation={}", settings_.decimation);
+  // The robot file is in the suite digest already; its contact definition changes what a policy
+  // observes and when a target counts as reached, so the results say it in words too.
+  std::string s = settings_.world.describe() +
+                  fmt::format(" decimation={} robot={} ({}) foot_contact={}", settings_.decimation, robot_.config.name,
+                              robot_.config.file.filename().string(),
+                              robot_.config.foot_contact == robot::FootContact::Link ? "link" : "sphere");
   for (std::size_t i = 0; i < policies_.size(); ++i) {
     const auto& a = policies_[i]->actuator;
     s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,

@@ -126,6 +126,23 @@ TEST(TraceTrial, TheLegsTouchTheStairsButNotFlatGroundAndTheRecordCountsTheSteps
   EXPECT_GT(stairs, 0.0);
 }
 
+// The results header's simulator line names the robot file and its contact definition, which the
+// suite digest covers only as a hash.
+TEST(SimParameters, NameTheRobotFileAndItsFootContactDefinition) {
+  Suite s = traceSuite();
+  EXPECT_NE(SuiteEnvironmentFactory(s).simParameters().find("robot=anymal_c (robot.yaml) foot_contact=sphere"),
+            std::string::npos);
+  std::string text = test::readFile(s.robot);
+  const auto at = text.find("urdf: anymal_c.urdf");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("urdf: anymal_c.urdf").size(), "urdf: " + (s.robot.parent_path() / "anymal_c.urdf").string());
+  SuiteOverrides o;
+  o.robot = write("robot_link.yaml", text + "foot_contact: link\n").string();
+  applyOverrides(s, o);
+  EXPECT_NE(SuiteEnvironmentFactory(s).simParameters().find("robot=anymal_c (robot_link.yaml) foot_contact=link"),
+            std::string::npos);
+}
+
 TEST(TraceCsv, TheHeaderNamesEveryColumnAndEveryRowFillsThem) {
   const Suite s = traceSuite();
   SuiteEnvironmentFactory f(s);
