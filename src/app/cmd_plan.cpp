@@ -7,6 +7,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "foot_color.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
@@ -30,17 +31,6 @@ struct ShowArgs {
   double ppm = 150.0;
   bool labels = true;
 };
-
-// Feet by leg: fore feet warm, hind feet cool; left darker, right lighter.
-terrain::Rgb footColor(const std::string& name) {
-  try {
-    const plan::FootRole r = plan::footRole(name);
-    if (r.fore) return r.left ? terrain::Rgb{200, 0, 0} : terrain::Rgb{255, 140, 0};
-    return r.left ? terrain::Rgb{0, 60, 220} : terrain::Rgb{0, 190, 220};
-  } catch (const Error&) {
-    return terrain::Rgb{255, 0, 255};
-  }
-}
 
 void show(const ShowArgs& a) {
   const terrain::TerrainSpec spec = terrain::loadTerrainSpec(a.terrain);

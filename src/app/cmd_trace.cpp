@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "command.hpp"
+#include "foot_color.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
@@ -45,11 +46,10 @@ void drawTrace(const eval::TrialTrace& tr, const terrain::Terrain& terrain, doub
   o.title = fmt::format("{} {} {}: {} after {:.2f} s, {:.2f} m", tr.suite, tr.key.str(), tr.policy,
                         eval::outcomeName(tr.result.outcome), tr.result.time, tr.result.distance);
   terrain::ProfileCanvas c(terrain, o);
-  const terrain::Rgb colours[] = {{220, 40, 40}, {30, 150, 60}, {240, 140, 0}, {40, 120, 230}};
   const terrain::Rgb base{20, 20, 90}, black{0, 0, 0};
   const std::size_t nf = tr.foot_names.size();
   for (std::size_t i = 0; i < nf; ++i) {
-    const terrain::Rgb col = colours[i % 4];
+    const terrain::Rgb col = footColor(tr.foot_names[i]);
     c.addNote(tr.foot_names[i] + ": path, touchdowns (dots), targets (rings)", col);
     Vec3 last_target = Vec3::Constant(NAN);
     for (std::size_t k = 1; k < tr.steps.size(); ++k) {
