@@ -149,7 +149,7 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
         "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
         "Legs on the terrain: the mean share of a trial's policy steps after which some leg touched the "
-        "terrain other than with its foot's contact sphere (a shank on a stair's nosing, a knee on the ground); "
+        "terrain other than with its foot (a shank on a stair's nosing, a knee on the ground); "
         "not a termination, but a policy that gets there on its knees shows here.\n";
   return md;
 }

@@ -678,9 +678,9 @@ void World::readState(robot::RobotState& out) const {
     }
   }
   for (auto& fs : out.feet) fs.contact = fs.normal_force > robot_.config.foot_contact_threshold;
-  // What the terrain pushes on a leg other than through its contact sphere: a shank leaning on a
-  // stair's nosing, a knee on the ground. Contact-sphere forces of every foot on the leg's bodies
-  // are taken out, so a body carrying two feet does not count the other foot's load.
+  // What the terrain pushes on a leg other than through what counts as its foot: a shank leaning on
+  // a stair's nosing, a knee on the ground. The foot forces of every foot on the leg's bodies are
+  // taken out, so a body carrying two feet does not count the other foot's load.
   for (std::size_t f = 0; f < I.feet.size(); ++f) {
     double total = 0.0;
     for (int b : I.feet[f].leg) {

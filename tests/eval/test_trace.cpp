@@ -47,7 +47,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }
 
 // The share of policy steps (rows after the first) with some leg touching other than with its
-// contact sphere, counted from the trace: the record's leg_contact must say the same.
+// foot, counted from the trace: the record's leg_contact must say the same.
 double legShare(const TrialTrace& tr) {
   if (tr.steps.size() < 2) return 0.0;
   std::size_t touching = 0;

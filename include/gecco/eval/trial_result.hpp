@@ -34,8 +34,8 @@ struct TrialResult {
   double mean_tracking_error = 0.0;  ///< contact: mean foot-target error at stage ends, m; velocity: mean |v - v_cmd|, m/s
   double step_length = 0.0;     ///< the planner's step length for this trial (contact plans), m
   /// Share of the trial's policy steps after which some leg touched the terrain other than with its
-  /// contact sphere (a shank on a nosing, a knee on the ground) by more than the robot's foot-contact
-  /// threshold; NaN in records written before the field existed.
+  /// foot (RobotConfig::foot_contact; a shank on a nosing, a knee on the ground) by more than the
+  /// robot's foot-contact threshold; NaN in records written before the field existed.
   double leg_contact = 0.0;
 };
 
