@@ -257,6 +257,18 @@ std::string ConfigNode::getEnum(const std::string& key, std::initializer_list<co
   (node ? *node : *this).fail("'" + v + "' is not one of: " + list);
 }
 
+std::string ConfigNode::getEnum(const std::string& key, const std::vector<std::string>& choices,
+                                std::optional<std::string> def) const {
+  const std::string v = getString(key, def);
+  std::string list;
+  for (const std::string& c : choices) {
+    if (v == c) return v;
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  auto node = find(key);
+  (node ? *node : *this).fail("'" + v + "' is not one of: " + list);
+}
+
 std::vector<double> ConfigNode::getDoubleVector(const std::string& key, long expected_size) const {
   return at(key).asDoubleVector(expected_size);
 }

@@ -5,6 +5,8 @@
 #include <map>
 #include <mutex>
 
+#include <fmt/format.h>
+
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/policy/onnx_policy.hpp"
@@ -163,7 +165,7 @@ std::filesystem::path resolvedPath(const ConfigNode& n) {
 PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& options) {
   const ConfigNode root = ConfigNode::loadFile(file);
   root.allowKeys({"name", "description", "kind", "checkpoint", "layout", "action", "joint_order",
-                  "command", "actuator", "params", "threads"});
+                  "command", "actuator", "joint_dynamics", "delay", "params", "threads"});
   PolicySpec spec;
   spec.file = file;
   spec.name = root.getString("name", file.stem().string());
@@ -220,8 +222,19 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
   if (auto act = root.find("actuator")) {
     act->allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit",
                     "network", "input_scale_pos", "input_scale_vel", "output_scale"});
-    if (act->has("type")) act->getEnum("type", {"pd", "dc_motor", "lstm"});
+    if (act->has("type")) act->getEnum("type", robot::actuatorTypes());
     spec.actuator_node = *act;
+  }
+  if (auto jd = root.find("joint_dynamics")) {
+    jd->allowKeys({"armature", "friction", "damping"});
+    spec.joint_dynamics_node = *jd;
+  }
+  if (auto d = root.find("delay")) {
+    if (!d->isMap()) d->fail("expected a map with actuation and/or observation (physics steps)");
+    d->allowKeys({"actuation", "observation"});
+    spec.delays.actuation = static_cast<int>(d->getInt("actuation", 0, 0, 1 << 20));
+    spec.delays.observation = static_cast<int>(d->getInt("observation", 0, 0, 1 << 20));
+    spec.delay_node = *d;
   }
   if (auto p = root.find("params")) spec.params = *p;
   spec.threads = static_cast<int>(root.getInt("threads", 1, 1, 256));
@@ -237,7 +250,7 @@ robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
   robot::ActuatorConfig a = base;
   if (!node) return a;
   const ConfigNode& n = *node;
-  if (n.has("type")) a.type = n.getEnum("type", {"pd", "dc_motor", "lstm"});
+  if (n.has("type")) a.type = n.getEnum("type", robot::actuatorTypes());
   a.kp = n.getDouble("kp", a.kp, 0.0);
   a.kd = n.getDouble("kd", a.kd, 0.0);
   a.effort_limit = n.getDouble("effort_limit", a.effort_limit, 0.0);
@@ -296,6 +309,9 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
   lp.action_map = ActionMap(scale, offset, lp.checkpoint_to_robot, clip.first, clip.second);
   lp.observation = ObservationBuilder(spec.layout, robot, lp.checkpoint_to_robot);
   lp.actuator = effectiveActuator(robot.actuator, spec.actuator_node);
+  lp.joint_dynamics = spec.joint_dynamics_node
+                          ? robot::parseJointDynamics(*spec.joint_dynamics_node, robot.joint_order, robot.joint_dynamics)
+                          : robot.joint_dynamics;
 
   PolicyFactory factory;
   {
@@ -316,6 +332,19 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
                 " actions but the robot has " + std::to_string(nj) + " joints");
   lp.spec = std::move(spec);
   return lp;
+}
+
+void checkDelays(const PolicySpec& spec, int decimation) {
+  if (!spec.delay_node) return;
+  const int max = Delays::kMaxPolicySteps * decimation;
+  auto check = [&](const char* key, int v) {
+    if (v > max)
+      spec.delay_node->at(key).fail(fmt::format("{} physics steps is longer than {} policy steps ({} physics steps "
+                                                "of {} per policy step)",
+                                                v, Delays::kMaxPolicySteps, max, decimation));
+  };
+  check("actuation", spec.delays.actuation);
+  check("observation", spec.delays.observation);
 }
 
 LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,

@@ -1,7 +1,10 @@
 #include "gecco/robot/config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
+
+#include <fmt/format.h>
 
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
@@ -10,11 +13,16 @@ namespace fs = std::filesystem;
 
 namespace gecco::robot {
 
+const std::vector<std::string>& actuatorTypes() {
+  static const std::vector<std::string> types{"pd", "dc_motor", "lstm", "implicit_pd"};
+  return types;
+}
+
 ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults) {
   node.allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit", "network",
                   "input_scale_pos", "input_scale_vel", "output_scale"});
   ActuatorConfig a = defaults;
-  a.type = node.getEnum("type", {"pd", "dc_motor", "lstm"}, defaults.type);
+  a.type = node.getEnum("type", actuatorTypes(), defaults.type);
   a.kp = node.getDouble("kp", defaults.kp, 0.0);
   a.kd = node.getDouble("kd", defaults.kd, 0.0);
   a.effort_limit = node.getDouble("effort_limit", defaults.effort_limit, 0.0);
@@ -36,12 +44,117 @@ ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig&
   return a;
 }
 
+bool JointDynamics::any() const {
+  auto nonzero = [](const VecX& v) { return v.size() > 0 && (v.array() != 0.0).any(); };
+  return nonzero(armature) || nonzero(friction) || nonzero(damping);
+}
+
+std::string JointDynamics::describe(const std::vector<std::string>& joint_order) const {
+  std::string out;
+  auto add = [&](const char* what, const VecX& v, const char* unit) {
+    if (v.size() == 0 || (v.array() == 0.0).all()) return;
+    if (!out.empty()) out += " ";
+    std::string values;
+    if ((v.array() == v[0]).all()) {
+      values = fmt::format("{}", v[0]);
+    } else {
+      for (Eigen::Index i = 0; i < v.size(); ++i)
+        values += fmt::format("{}{}:{}", i ? "," : "", i < static_cast<Eigen::Index>(joint_order.size()) ? joint_order[i] : "?", v[i]);
+    }
+    out += fmt::format("{}={} {}", what, values, unit);
+  };
+  add("armature", armature, "kg m^2");
+  add("friction", friction, "N m");
+  add("damping", damping, "N m s/rad");
+  return out.empty() ? "none" : out;
+}
+
+namespace {
+
+// '*' matches any run of characters (IsaacLab names joints by patterns such as ".*_KFE").
+bool globMatch(const std::string& pattern, const std::string& name) {
+  std::size_t p = 0, n = 0, star = std::string::npos, mark = 0;
+  while (n < name.size()) {
+    if (p < pattern.size() && pattern[p] == name[n]) {
+      ++p;
+      ++n;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = n;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      n = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const VecX& defaults, const char* unit) {
+  const auto nj = static_cast<Eigen::Index>(order.size());
+  VecX v = defaults.size() == nj ? defaults : VecX::Zero(nj);
+  auto value = [&](const ConfigNode& x) {
+    const double d = x.asDouble();
+    if (!(d >= 0.0) || !std::isfinite(d)) x.fail(fmt::format("must be a finite number >= 0 ({})", unit));
+    return d;
+  };
+  if (n.isScalar()) {
+    v.setConstant(value(n));
+  } else if (n.isSequence()) {
+    if (static_cast<Eigen::Index>(n.size()) != nj)
+      n.fail(fmt::format("expected {} values (one per joint of joint_order), got {}", nj, n.size()));
+    for (std::size_t i = 0; i < n.size(); ++i) v[static_cast<Eigen::Index>(i)] = value(n[i]);
+  } else if (n.isMap()) {
+    // Exact names first, so that a pattern never overrides a joint named on its own.
+    std::vector<bool> exact(order.size(), false);
+    for (const std::string& key : n.keys()) {
+      const auto it = std::find(order.begin(), order.end(), key);
+      if (it == order.end()) continue;
+      const auto i = static_cast<std::size_t>(it - order.begin());
+      v[static_cast<Eigen::Index>(i)] = value(n.at(key));
+      exact[i] = true;
+    }
+    for (const std::string& key : n.keys()) {
+      if (std::find(order.begin(), order.end(), key) != order.end()) continue;
+      bool matched = false;
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        if (!globMatch(key, order[i])) continue;
+        matched = true;
+        if (!exact[i]) v[static_cast<Eigen::Index>(i)] = value(n.at(key));
+      }
+      if (!matched) n.at(key).fail("'" + key + "' names no joint of joint_order");
+    }
+  } else {
+    n.fail("expected a number, a list in joint_order, or a map joint: value");
+  }
+  return v;
+}
+
+}  // namespace
+
+JointDynamics parseJointDynamics(const ConfigNode& node, const std::vector<std::string>& joint_order,
+                                 const JointDynamics& defaults) {
+  if (!node.isMap()) node.fail("expected a map with armature, friction and/or damping");
+  node.allowKeys({"armature", "friction", "damping"});
+  const auto nj = static_cast<Eigen::Index>(joint_order.size());
+  JointDynamics d;
+  d.armature = defaults.armature.size() == nj ? defaults.armature : VecX::Zero(nj);
+  d.friction = defaults.friction.size() == nj ? defaults.friction : VecX::Zero(nj);
+  d.damping = defaults.damping.size() == nj ? defaults.damping : VecX::Zero(nj);
+  if (auto a = node.find("armature")) d.armature = perJoint(*a, joint_order, d.armature, "kg m^2");
+  if (auto f = node.find("friction")) d.friction = perJoint(*f, joint_order, d.friction, "N m");
+  if (auto b = node.find("damping")) d.damping = perJoint(*b, joint_order, d.damping, "N m s/rad");
+  return d;
+}
+
 RobotConfig loadRobotConfig(const fs::path& file) {
   const ConfigNode root = ConfigNode::loadFile(file);
   if (!root.isMap()) root.fail("robot.yaml must be a map");
   root.allowKeys({"name", "urdf", "package_paths", "base", "joint_order", "default_joint_pos", "feet",
                   "termination_bodies", "spawn_height", "nominal_base_height", "foot_contact_threshold",
-                  "foot_contact", "actuator"});
+                  "foot_contact", "actuator", "joint_dynamics"});
   RobotConfig c;
   c.file = file;
   auto remember = [&](const ConfigNode& n) { c.key_lines[n.keyPath()] = n.line(); };
@@ -130,6 +243,13 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   c.foot_contact = root.getEnum("foot_contact", {"sphere", "link"}, "sphere") == "link" ? FootContact::Link
                                                                                      : FootContact::Sphere;
   if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator);
+  {
+    const auto nj = static_cast<Eigen::Index>(c.joint_order.size());
+    c.joint_dynamics.armature = VecX::Zero(nj);
+    c.joint_dynamics.friction = VecX::Zero(nj);
+    c.joint_dynamics.damping = VecX::Zero(nj);
+  }
+  if (auto jd = root.find("joint_dynamics")) c.joint_dynamics = parseJointDynamics(*jd, c.joint_order, c.joint_dynamics);
   return c;
 }
 

@@ -359,6 +359,24 @@ std::string LstmActuator::describe() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit)
+    : n_(num_joints), drive_{kp, kd, effort_limit} {
+  if (num_joints <= 0) throw Error("implicit_pd actuator: needs at least one joint");
+  if (!(kp >= 0) || !(kd >= 0) || !(effort_limit >= 0))
+    throw Error(fmt::format("implicit_pd actuator: kp {}, kd {}, effort_limit {} must be >= 0", kp, kd, effort_limit));
+}
+
+void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& tau) {
+  // Nothing to compute before the step; World solves the drive (implicitDrive()).
+  tau.setZero();
+}
+
+std::string ImplicitPdActuator::describe() const {
+  return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", drive_.kp, drive_.kd,
+                     drive_.effort_limit);
+}
+
+// ---------------------------------------------------------------------------------------------
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num_joints) {
   if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
   if (cfg.type == "dc_motor")
@@ -382,7 +400,8 @@ std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num
     return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, cfg.effort_limit,
                                           cfg.velocity_limit, file.string());
   }
-  throw Error(fmt::format("unknown actuator type '{}' (expected pd, dc_motor or lstm)", cfg.type));
+  if (cfg.type == "implicit_pd") return std::make_unique<ImplicitPdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  throw Error(fmt::format("unknown actuator type '{}' (expected pd, dc_motor, lstm or implicit_pd)", cfg.type));
 }
 
 }  // namespace gecco::sim

@@ -52,7 +52,7 @@ std::string WorldOptions::describe() const {
       friction_ground, friction_robot_static * friction_ground, friction_robot_dynamic, restitution,
       friction_anchors ? 1 : 0, self_collision ? 1 : 0, link_damping, max_joint_velocity, max_applied_impulse,
       joint_limits ? 1 : 0, joint_limit_max_impulse, gyroscopic_term ? 1 : 0, convex_hull_margin,
-      contact_stiffness, contact_damping);
+      contact_stiffness, contact_damping) + (fixed_base ? " fixed_base=1" : "");
 }
 
 namespace {
@@ -160,6 +160,106 @@ void giveBackCollisionConfig(std::unique_ptr<btDefaultCollisionConfiguration> c)
   if (spares().configs.size() < kMaxSpareCollisionConfigs) spares().configs.push_back(std::move(c));
 }
 
+// Joint-space rows that Bullet's btMultiBody has no field for, solved by its constraint solver with
+// the contacts in every step (so that they act against contact impulses too, as in MuJoCo and PhysX):
+//  - passive (armature a, viscous damping b): impulse a (qd0 - qd') - dt b qd', where qd0 is the joint
+//    velocity at the start of the step and qd' the one at its end. The solver's velocities already
+//    carry this step's applied and bias forces through M (btMultiBody's mass matrix), so the row
+//    makes the step's velocity change obey (M + a) dqd = dt (tau - h) + J^T lambda: armature added to
+//    the joint's diagonal of the mass matrix, and damping integrated implicitly.
+//  - drive (implicit PD): impulse dt (kp (q_des - q0 - dt qd') - kd qd'), bounded by +-dt effort_limit.
+//  - friction (Coulomb): qd' = 0 with the impulse bounded by +-dt friction.
+// Each soft row "impulse = K (v_hat - qd')" is a constraint qd' + impulse / K = v_hat: compliance
+// 1/K, written into Bullet's row as its CFM (solver: d_lambda = rhs - cfm lambda - J dv jacDiagABInv).
+class JointRows final : public btMultiBodyConstraint {
+ public:
+  enum class Kind { Passive, Drive, Friction };
+  struct Row {
+    Kind kind;
+    int link;          // Bullet link of the joint
+    int joint;         // policy joint index
+    double a = 0.0, b = 0.0;   // passive: armature, damping
+    double kp = 0.0, kd = 0.0, limit = 0.0;  // drive gains and effort limit; friction: limit
+  };
+
+  JointRows(btMultiBody* mb, std::vector<Row> rows)
+      : btMultiBodyConstraint(mb, mb, 0, 0, static_cast<int>(rows.size()), false, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+        rows_(std::move(rows)) {}
+
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();
+    for (int r = 0; r < getNumRows(); ++r) jacobianA(r)[6 + m_bodyA->getLink(rows_[r].link).m_dofOffset] = 1;
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+  int getIslandIdA() const override { return islandId(); }
+  int getIslandIdB() const override { return islandId(); }
+  void debugDraw(btIDebugDraw*) override {}
+
+  /// The start-of-step state and the targets (policy order) for the next stepSimulation.
+  void setStep(const VecX* q0, const VecX* qd0, const VecX* q_des) {
+    q0_ = q0;
+    qd0_ = qd0;
+    q_des_ = q_des;
+  }
+  const std::vector<Row>& rows() const { return rows_; }
+
+  void createConstraintRows(btMultiBodyConstraintArray& out, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    const double dt = info.m_timeStep;
+    const btVector3 zero(0, 0, 0);
+    for (int r = 0; r < getNumRows(); ++r) {
+      const Row& row = rows_[r];
+      btMultiBodySolverConstraint& c = out.expandNonInitializing();
+      // Fills the Jacobian, the joint-space response and jacDiagABInv = 1 / (J M^-1 J^T); the
+      // right-hand side and the bounds are then this row's own.
+      fillMultiBodyConstraint(c, data, jacobianA(r), jacobianB(r), zero, zero, zero, zero, 0.0, info, 0.0, 0.0);
+      c.m_orgConstraint = this;
+      c.m_orgDofIndex = r;
+      const double qd = m_bodyA->getJointVel(row.link);  // this step's unconstrained velocity
+      const double inv_m = 1.0 / c.m_jacDiagABInv;         // J M^-1 J^T
+      double K = 0.0, target = 0.0, lo = -SIMD_INFINITY, hi = SIMD_INFINITY;
+      switch (row.kind) {
+        case Kind::Passive:
+          K = row.a + dt * row.b;
+          target = row.a * (*qd0_)[row.joint] / K;
+          break;
+        case Kind::Drive:
+          K = dt * row.kd + dt * dt * row.kp;
+          target = dt * row.kp * ((*q_des_)[row.joint] - (*q0_)[row.joint]) / K;
+          lo = -dt * row.limit;
+          hi = dt * row.limit;
+          break;
+        case Kind::Friction:
+          lo = -dt * row.limit;
+          hi = dt * row.limit;
+          break;
+      }
+      const double compliance = K > 0 ? 1.0 / K : 0.0;
+      c.m_jacDiagABInv = 1.0 / (inv_m + compliance);
+      c.m_rhs = (target - qd) * c.m_jacDiagABInv;
+      c.m_rhsPenetration = 0;
+      c.m_cfm = compliance * c.m_jacDiagABInv;
+      c.m_lowerLimit = lo;
+      c.m_upperLimit = hi;
+      c.m_appliedImpulse = 0;
+      c.m_appliedPushImpulse = 0;
+    }
+  }
+
+ private:
+  int islandId() const {
+    if (const auto* col = m_bodyA->getBaseCollider()) return col->getIslandTag();
+    for (int i = 0; i < m_bodyA->getNumLinks(); ++i)
+      if (m_bodyA->getLink(i).m_collider) return m_bodyA->getLink(i).m_collider->getIslandTag();
+    return -1;
+  }
+  std::vector<Row> rows_;
+  const VecX* q0_ = nullptr;
+  const VecX* qd0_ = nullptr;
+  const VecX* q_des_ = nullptr;
+};
+
 }  // namespace
 
 struct World::Impl {
@@ -182,6 +282,7 @@ struct World::Impl {
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;  // base first
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::unique_ptr<JointRows> joint_rows;  // null when the robot has no joint dynamics and no implicit drive
   std::vector<std::unique_ptr<btCollisionObject>> terrain_objects;
 
   // Scratch, sized once.
@@ -199,11 +300,13 @@ struct World::Impl {
   void destroyScene() {
     if (world) {
       for (auto& c : limits) world->removeMultiBodyConstraint(c.get());
+      if (joint_rows) world->removeMultiBodyConstraint(joint_rows.get());
       if (mb) world->removeMultiBody(mb.get());
       for (auto& c : colliders) world->removeCollisionObject(c.get());
       for (auto& o : terrain_objects) world->removeCollisionObject(o.get());
     }
     limits.clear();
+    joint_rows.reset();
     colliders.clear();
     terrain_objects.clear();
     mb.reset();
@@ -447,7 +550,7 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   // The multibody, in COM frames.
   const int nlinks = static_cast<int>(model.bodies.size()) - 1;
   const auto& base = I.bodies[0];
-  I.mb = std::make_unique<btMultiBody>(nlinks, base.mass, bt(base.inertia_C), /*fixedBase=*/false, /*canSleep=*/false);
+  I.mb = std::make_unique<btMultiBody>(nlinks, base.mass, bt(base.inertia_C), o.fixed_base, /*canSleep=*/false);
   auto& mb = *I.mb;
   for (int l = 0; l < nlinks; ++l) {
     const auto& body = model.bodies[l + 1];
@@ -529,6 +632,7 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
       I.limits.push_back(std::move(c));
     }
   }
+  installJointRows();
   for (const auto& t : I.terrain) I.addTerrainObject(t, o);
 
   I.link_omega.resize(nlinks + 1);
@@ -537,9 +641,59 @@ void World::reset(const Vec3& p_WB, const Quat& q_WB, const VecX& q, const VecX&
   I.scratch_v.resize(nlinks + 1);
 
   q_des_ = q;
+  target_line_.assign(static_cast<std::size_t>(delay_steps_) + 1, q);
+  target_head_ = 0;
   tau_.setZero(num_joints_);
   time_ = 0.0;
   if (actuator_) actuator_->reset();
+}
+
+void World::installJointRows() {
+  auto& I = *impl_;
+  if (!I.world) return;  // the first reset() installs them
+  if (I.joint_rows) {
+    I.world->removeMultiBodyConstraint(I.joint_rows.get());
+    I.joint_rows.reset();
+  }
+  const robot::JointDynamics& jd = robot_.config.joint_dynamics;
+  auto value = [&](const VecX& v, int i) { return v.size() == num_joints_ ? v[i] : 0.0; };
+  const ImplicitDrive* drive = actuator_ ? actuator_->implicitDrive() : nullptr;
+  std::vector<JointRows::Row> rows;
+  for (int i = 0; i < num_joints_; ++i) {
+    const double a = value(jd.armature, i), b = value(jd.damping, i);
+    if (a > 0 || b > 0) {
+      JointRows::Row r{JointRows::Kind::Passive, I.policy_to_link[i], i};
+      r.a = a;
+      r.b = b;
+      rows.push_back(r);
+    }
+  }
+  if (drive && (drive->kp > 0 || drive->kd > 0)) {
+    for (int i = 0; i < num_joints_; ++i) {
+      JointRows::Row r{JointRows::Kind::Drive, I.policy_to_link[i], i};
+      r.kp = drive->kp;
+      r.kd = drive->kd;
+      r.limit = drive->effort_limit;
+      rows.push_back(r);
+    }
+  }
+  for (int i = 0; i < num_joints_; ++i) {
+    const double f = value(jd.friction, i);
+    if (f > 0) {
+      JointRows::Row r{JointRows::Kind::Friction, I.policy_to_link[i], i};
+      r.limit = f;
+      rows.push_back(r);
+    }
+  }
+  if (rows.empty()) return;
+  I.joint_rows = std::make_unique<JointRows>(I.mb.get(), std::move(rows));
+  I.joint_rows->finalizeMultiDof();
+  I.world->addMultiBodyConstraint(I.joint_rows.get());
+}
+
+void World::setActuationDelay(int physics_steps) {
+  if (physics_steps < 0) throw Error(fmt::format("sim::World::setActuationDelay: {} physics steps", physics_steps));
+  delay_steps_ = physics_steps;
 }
 
 void World::setActuator(std::unique_ptr<Actuator> actuator) {
@@ -549,6 +703,7 @@ void World::setActuator(std::unique_ptr<Actuator> actuator) {
                             num_joints_));
   actuator_ = std::move(actuator);
   actuator_->reset();
+  installJointRows();  // an implicit drive is solved as joint rows
 }
 
 void World::setJointTargets(const VecX& q_des) {
@@ -564,13 +719,24 @@ void World::step() {
     q_[i] = mb.getJointPos(I.policy_to_link[i]);
     qd_[i] = mb.getJointVel(I.policy_to_link[i]);
   }
-  if (options_.profile_physics) {
+  // The targets this step acts on: those set delay_steps_ physics steps ago.
+  const VecX* target = &q_des_;
+  if (delay_steps_ > 0) {
+    target_line_[target_head_] = q_des_;
+    target_head_ = (target_head_ + 1) % target_line_.size();
+    target = &target_line_[target_head_];  // the oldest entry
+  }
+  const bool implicit_drive = actuator_->implicitDrive() != nullptr;
+  if (implicit_drive) {
+    tau_.setZero();  // the drive's torque is known after the step (below)
+  } else if (options_.profile_physics) {
     const auto t0 = std::chrono::steady_clock::now();
-    actuator_->compute(q_des_, q_, qd_, tau_);
+    actuator_->compute(*target, q_, qd_, tau_);
     actuator_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else {
-    actuator_->compute(q_des_, q_, qd_, tau_);
+    actuator_->compute(*target, q_, qd_, tau_);
   }
+  if (I.joint_rows) I.joint_rows->setStep(&q_, &qd_, target);
   // Torques last exactly one stepSimulation (bullet3#2588): re-applied every step.
   mb.clearForcesAndTorques();
   for (int i = 0; i < num_joints_; ++i) mb.addJointTorque(I.policy_to_link[i], tau_[i]);
@@ -585,11 +751,17 @@ void World::step() {
     I.world->stepSimulation(options_.dt, 0, options_.dt);
   }
   I.link_transforms_stale = true;
+  if (implicit_drive && I.joint_rows) {
+    // The torque the drive applied this step: its row's impulse over dt.
+    const auto& rows = I.joint_rows->rows();
+    for (int r = 0; r < static_cast<int>(rows.size()); ++r)
+      if (rows[r].kind == JointRows::Kind::Drive) tau_[rows[r].joint] = I.joint_rows->getAppliedImpulse(r) / options_.dt;
+  }
   if (!I.terminating_contact_latched && terminationContactNow()) I.terminating_contact_latched = true;
   time_ += options_.dt;
 }
 
-void World::readState(robot::RobotState& out) const {
+void World::readState(robot::RobotState& out, bool consume_contact_latch) {
   if (impl_->link_transforms_stale) {
     impl_->mb->forwardKinematics(impl_->scratch_q, impl_->scratch_v);
     impl_->link_transforms_stale = false;
@@ -691,7 +863,7 @@ void World::readState(robot::RobotState& out) const {
     out.feet[f].leg_force = std::max(0.0, total);
   }
   out.terminating_contact = I.terminating_contact_latched;
-  impl_->terminating_contact_latched = false;
+  if (consume_contact_latch) impl_->terminating_contact_latched = false;
   for (int b : I.termination_bodies)
     if (out.body_contact_force[b] > robot_.config.foot_contact_threshold) out.terminating_contact = true;
 }

@@ -72,6 +72,8 @@ class ConfigNode {
   /// One of `choices`; anything else is an error listing them.
   std::string getEnum(const std::string& key, std::initializer_list<const char*> choices,
                       std::optional<std::string> def = std::nullopt) const;
+  std::string getEnum(const std::string& key, const std::vector<std::string>& choices,
+                      std::optional<std::string> def = std::nullopt) const;
   std::vector<double> getDoubleVector(const std::string& key, long expected_size = -1) const;
   std::vector<std::string> getStringVector(const std::string& key) const;
 

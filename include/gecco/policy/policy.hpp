@@ -71,6 +71,15 @@ struct ActionSpec {
   std::optional<std::pair<double, double>> clip;
 };
 
+/// Latencies a checkpoint was trained with, in physics steps (IsaacLab's DelayedPDActuator, and the
+/// sensor latency many sim-to-real setups train with). 0: none.
+struct Delays {
+  int actuation = 0;    ///< joint targets reach the actuator this many physics steps after the policy sets them
+  int observation = 0;  ///< the observation shows the robot as it was this many physics steps earlier
+  /// The most either may be, in policy steps: a longer latency is a configuration mistake.
+  static constexpr int kMaxPolicySteps = 10;
+};
+
 /// A policy file, parsed and validated (paths resolved, layout loaded).
 struct PolicySpec {
   std::filesystem::path file;
@@ -83,6 +92,10 @@ struct PolicySpec {
   CommandKind command = CommandKind::Velocity;
   /// Overrides robot.yaml's actuator (only the keys given; the rest come from robot.yaml).
   std::optional<ConfigNode> actuator_node;
+  /// Overrides robot.yaml's joint_dynamics (only the keys given).
+  std::optional<ConfigNode> joint_dynamics_node;
+  Delays delays;
+  std::optional<ConfigNode> delay_node;   ///< where `delay:` was written, for errors
   /// Kind-specific settings, validated by the kind's factory.
   std::optional<ConfigNode> params;
   int threads = 1;                        ///< inference threads per network (the runner parallelises)
@@ -95,6 +108,7 @@ struct LoadedPolicy {
   ObservationBuilder observation;         ///< copy one per worker thread
   ActionMap action_map;
   robot::ActuatorConfig actuator;         ///< robot.yaml's, overridden by the policy file
+  robot::JointDynamics joint_dynamics;    ///< robot.yaml's, overridden by the policy file
   std::vector<int> checkpoint_to_robot;   ///< checkpoint joint i -> robot policy-order index
 };
 
@@ -126,6 +140,10 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
 LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
                         const LoadOptions& options = {});
 LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot);
+
+/// Refuses delays longer than Delays::kMaxPolicySteps policy steps of `decimation` physics steps,
+/// naming the policy file's line and key.
+void checkDelays(const PolicySpec& spec, int decimation);
 
 /// `${NAME}` expansion used for paths in policy files (see loadPolicySpec).
 std::string expandPathVariables(const std::string& text, const ConfigNode& where);

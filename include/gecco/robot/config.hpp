@@ -31,9 +31,12 @@ enum class FootContact {
 };
 
 struct ActuatorConfig {
-  std::string type = "pd";          ///< "pd", "dc_motor" or "lstm"
-  double kp = 80.0;                 ///< pd, dc_motor: N m / rad
-  double kd = 2.0;                  ///< pd, dc_motor: N m s / rad
+  /// "pd", "dc_motor", "lstm" (torques computed once per physics step and applied explicitly) or
+  /// "implicit_pd" (the PD law solved inside the physics step, as PhysX drives and MuJoCo position
+  /// actuators under an implicit integrator are: stable at gains the explicit law cannot take).
+  std::string type = "pd";
+  double kp = 80.0;                 ///< pd, dc_motor, implicit_pd: N m / rad
+  double kd = 2.0;                  ///< pd, dc_motor, implicit_pd: N m s / rad
   double effort_limit = 80.0;       ///< N m
   double saturation_effort = 120.0; ///< dc_motor and lstm's output clip
   double velocity_limit = 7.5;      ///< rad/s (dc_motor and lstm's output clip)
@@ -42,6 +45,26 @@ struct ActuatorConfig {
   double input_scale_vel = 0.25;    ///< lstm: multiplies qd
   double output_scale = 20.0;       ///< lstm: multiplies the network output
 };
+
+/// The actuator types parseActuatorConfig accepts.
+const std::vector<std::string>& actuatorTypes();
+
+/// Joint dynamics the URDF does not carry, one value per joint in joint_order (all zero: none, the
+/// simulation is then exactly what it was before these existed).
+struct JointDynamics {
+  VecX armature;  ///< kg m^2: reflected rotor inertia, added to the joint's diagonal of the mass matrix
+  VecX friction;  ///< N m: Coulomb friction (static and sliding alike), as MuJoCo's frictionloss
+  VecX damping;   ///< N m s / rad: viscous damping, integrated implicitly
+  bool any() const;
+  /// One line: "none", or each non-zero quantity with its value (or per-joint values when they differ).
+  std::string describe(const std::vector<std::string>& joint_order) const;
+};
+
+/// Reads a `joint_dynamics:` map on top of `defaults` (sized for joint_order, or empty = zeros).
+/// Each key is a number for every joint, a list in joint_order, or a map joint name (or a pattern
+/// with '*', e.g. "*_KFE") -> number; joints a map does not name keep their default.
+JointDynamics parseJointDynamics(const ConfigNode& node, const std::vector<std::string>& joint_order,
+                                 const JointDynamics& defaults = {});
 
 struct RobotConfig {
   std::filesystem::path file;             ///< the robot.yaml it was read from
@@ -58,6 +81,7 @@ struct RobotConfig {
   double foot_contact_threshold = 1.0;    ///< N: a foot touches when its normal force exceeds this
   FootContact foot_contact = FootContact::Sphere;
   ActuatorConfig actuator;
+  JointDynamics joint_dynamics;           ///< sized for joint_order (zeros unless robot.yaml says)
   /// Line in robot.yaml of every name-valued key ("base", "joint_order[3]", "feet[1].frame", ...), so
   /// that validateAgainstModel can name the line of a name the URDF lacks.
   std::map<std::string, int> key_lines;

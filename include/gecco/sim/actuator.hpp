@@ -15,6 +15,15 @@
 
 namespace gecco::sim {
 
+/// A PD drive that the physics step solves itself rather than a torque computed beforehand: per
+/// joint, tau = kp (q_des - q_next) - kd qd_next with q_next = q + dt qd_next (implicit in both terms,
+/// as PhysX articulation drives; "stable PD"), clipped to +-effort_limit.
+struct ImplicitDrive {
+  double kp = 0.0;            ///< N m / rad
+  double kd = 0.0;            ///< N m s / rad
+  double effort_limit = 0.0;  ///< N m
+};
+
 class Actuator {
  public:
   virtual ~Actuator() = default;
@@ -29,6 +38,25 @@ class Actuator {
   /// The same model with the same parameters in its reset state: what a new World needs, without
   /// reading the network file again (one prototype per suite, a clone per trial).
   virtual std::unique_ptr<Actuator> clone() const = 0;
+  /// Non-null for a drive that the World solves inside the physics step (compute() is then not
+  /// called: there is no torque to compute before the step).
+  virtual const ImplicitDrive* implicitDrive() const { return nullptr; }
+};
+
+/// The implicit PD drive (robot.yaml `type: implicit_pd`): the drive of IsaacLab's ImplicitActuator,
+/// mjlab's and MuJoCo Warp's position actuators. sim::World solves it with the contacts.
+class ImplicitPdActuator final : public Actuator {
+ public:
+  ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit);
+  void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
+  std::string describe() const override;
+  int numJoints() const override { return n_; }
+  std::unique_ptr<Actuator> clone() const override { return std::make_unique<ImplicitPdActuator>(*this); }
+  const ImplicitDrive* implicitDrive() const override { return &drive_; }
+
+ private:
+  int n_;
+  ImplicitDrive drive_;
 };
 
 /// IsaacLab's DC-motor torque-speed clip (actuator_pd.py, DCMotor._clip_effort): the torque is
@@ -145,7 +173,7 @@ class LstmActuator final : public Actuator {
   VecX raw_;
 };
 
-/// The model robot.yaml asks for ("pd", "dc_motor" or "lstm"). A relative `network` path is
+/// The model robot.yaml asks for ("pd", "dc_motor", "lstm" or "implicit_pd"). A relative `network` path is
 /// resolved through gecco::findProjectFile. Throws gecco::Error for an unknown type or a bad file.
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& config, int num_joints);
 

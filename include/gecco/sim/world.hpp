@@ -75,6 +75,9 @@ struct WorldOptions {
   /// count as that foot's contact, m.
   double foot_contact_tolerance = 0.01;
 
+  /// The base welded to the world where reset() puts it (rigs and single-joint tests); false: floating.
+  bool fixed_base = false;
+
   /// Measure the wall time spent inside Bullet's stepSimulation (physicsSeconds()); for the
   /// harness-overhead benchmark. Off by default: it reads the clock twice per step.
   bool profile_physics = false;
@@ -118,17 +121,26 @@ class World {
   Actuator& actuator() { return *actuator_; }
   /// Joint position targets (policy order), held until changed (zero-order hold).
   void setJointTargets(const VecX& q_des);
+  /// Actuation latency: the targets a physics step uses are those set `physics_steps` steps earlier
+  /// (IsaacLab's DelayedPDActuator). Takes effect at the next reset(), which fills the line with the
+  /// reset pose's targets. 0 (default): the targets act in the step after they are set.
+  void setActuationDelay(int physics_steps);
+  int actuationDelay() const { return delay_steps_; }
   const VecX& jointTargets() const { return q_des_; }
 
   /// One physics step: actuator torques from the current state -> applied explicitly as joint
-  /// torques -> btMultiBodyDynamicsWorld::stepSimulation(dt).
+  /// torques -> btMultiBodyDynamicsWorld::stepSimulation(dt). An implicit drive (ImplicitPdActuator)
+  /// and the robot's joint dynamics (armature, friction, damping; RobotConfig::joint_dynamics) are
+  /// solved inside stepSimulation as joint-space constraint rows, together with the contacts.
   void step();
 
   /// Reads every field of RobotState. Contact forces are those of the last physics step;
   /// terminating_contact also counts a termination body that touched the terrain in any physics
-  /// step since the previous readState (a bounce shorter than a policy step still ends a trial).
-  void readState(robot::RobotState& out) const;
-  robot::RobotState state() const {
+  /// step since the previous readState (a bounce shorter than a policy step still ends a trial):
+  /// reading the state with `consume_contact_latch` clears that memory, so a reader that is not the
+  /// termination check (a delayed observation's snapshot) passes false.
+  void readState(robot::RobotState& out, bool consume_contact_latch = true);
+  robot::RobotState state() {
     robot::RobotState s;
     readState(s);
     return s;
@@ -153,6 +165,8 @@ class World {
   int numTerrainContactPoints() const;
 
  private:
+  /// (Re)builds the joint-space rows of the joint dynamics and an implicit drive in the scene.
+  void installJointRows();
   /// Whether a termination body presses on the terrain in the manifolds of the last step.
   bool terminationContactNow() const;
   struct Impl;
@@ -162,6 +176,10 @@ class World {
   std::unique_ptr<Impl> impl_;
   std::unique_ptr<Actuator> actuator_;
   VecX q_des_, q_, qd_, tau_;
+  // Actuation delay line: delay_steps_ + 1 target vectors, a ring written once per physics step.
+  int delay_steps_ = 0;
+  std::vector<VecX> target_line_;
+  std::size_t target_head_ = 0;
   double time_ = 0.0;
   double physics_seconds_ = 0.0;
   double actuator_seconds_ = 0.0;
