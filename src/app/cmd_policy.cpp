@@ -2,6 +2,7 @@
 // observation through it (compared with the checkpoint's reference_io.json when one is beside it).
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -88,8 +89,12 @@ void info(const PolicyArgs& a) {
   const auto& am = lp.action_map;
   std::printf("action map: q_des[robot joint] = offset + scale * %s\n",
               am.hasClip() ? ("clip(a, " + range(am.clipLo(), am.clipHi()) + ")").c_str() : "a");
+  const bool order_from_metadata =
+      std::find(lp.from_metadata.begin(), lp.from_metadata.end(), "joint_order from joint_names") != lp.from_metadata.end();
   std::printf("  joint order: checkpoint %s\n",
-              s.joint_order.empty() ? "= robot policy order" : "given by the policy file, mapped by name");
+              s.joint_order.empty()  ? "= robot policy order"
+              : order_from_metadata ? "given by the checkpoint's metadata (joint_names), mapped by name"
+                                    : "given by the policy file, mapped by name");
   const auto& names = robot.config.joint_order;
   for (int i = 0; i < am.size(); ++i) {
     const int r = am.checkpointToRobot()[i];
@@ -107,6 +112,13 @@ void info(const PolicyArgs& a) {
   else
     std::printf(" kp %g kd %g, effort limit %g N m%s\n", act.kp, act.kd, act.effort_limit,
                 act.type == "dc_motor" ? " (DC torque-speed clip)" : "");
+  if (lp.metadata.empty()) {
+    std::printf("checkpoint metadata: none\n");
+  } else {
+    std::printf("checkpoint metadata (%zu entries):\n", lp.metadata.props.size());
+    for (const auto& kv : lp.metadata.props) std::printf("  %s = %s\n", kv.first.c_str(), kv.second.c_str());
+    for (const auto& f : lp.from_metadata) std::printf("  -> %s\n", f.c_str());
+  }
 }
 
 void check(const PolicyArgs& a) {

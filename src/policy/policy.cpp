@@ -188,13 +188,16 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
 
   if (auto a = root.find("action")) {
     a->allowKeys({"scale", "offset", "clip"});
+    spec.action_node = *a;
     if (auto s = a->find("scale")) {
       spec.action.scale = s->isScalar() ? std::vector<double>{s->asDouble()} : s->asDoubleVector();
       if (spec.action.scale.empty()) s->fail("expected a number or a list");
+      spec.action.scale_given = true;
     } else {
       spec.action.scale = {1.0};
     }
     if (auto o = a->find("offset")) {
+      spec.action.offset_given = true;
       if (o->isScalar() && o->asString() == "default_pose") {
         spec.action.offset_is_default_pose = true;
       } else if (o->isScalar()) {
@@ -215,6 +218,7 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
   if (auto j = root.find("joint_order")) {
     spec.joint_order = j->asStringVector();
     if (spec.joint_order.empty()) j->fail("expected a list of joint names");
+    spec.joint_order_node = *j;
   }
   spec.command = root.getEnum("command", {"velocity", "contact_plan"}) == "contact_plan"
                      ? CommandKind::ContactPlan
@@ -268,12 +272,170 @@ robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
   return a;
 }
 
+// --- the checkpoint's metadata against the policy file ------------------------------------------
+
+std::string listText(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s + "]";
+}
+
+std::string listText(const std::vector<double>& v) {
+  if (v.size() == 1) return fmt::format("{}", v[0]);
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", v[i]);
+  return s + "]";
+}
+
+/// One message naming both sides. `node` is where the policy file says it (absent when the spec was
+/// built in code: the file and key are named instead).
+[[noreturn]] void disagree(const std::optional<ConfigNode>& node, const PolicySpec& spec, const std::string& key,
+                           const std::string& file_value, const CheckpointMetadata& m, const std::string& meta_key,
+                           const std::string& meta_value, const std::string& detail = "") {
+  const std::string problem = fmt::format(
+      "the policy file says {}, but the checkpoint's ONNX metadata ({}, key '{}') says {}{}; make them agree or "
+      "leave '{}' out of the policy file",
+      file_value, m.file.string(), meta_key, meta_value, detail, key);
+  if (node) node->fail(problem);
+  throw Error(fmt::format("{}: {}: {}", spec.file.string(), key, problem));
+}
+
+/// A metadata list of one value per joint (or one for all, where `broadcast`), sized for `n` joints.
+std::vector<MetadataNumber> perJoint(const CheckpointMetadata& m, const char* key,
+                                     const std::vector<MetadataNumber>& v, std::size_t n, bool broadcast) {
+  if (v.empty()) return v;
+  if (broadcast && v.size() == 1) return std::vector<MetadataNumber>(n, v[0]);
+  if (v.size() != n)
+    throw Error(fmt::format("{}: ONNX metadata '{}': {} values for the {} joints of the checkpoint{} (value '{}')",
+                            m.file.string(), key, v.size(), n, broadcast ? " (expected 1 or one per joint)" : "",
+                            *m.raw(key)));
+  return v;
+}
+
+/// joint_order, before the joint map is built.
+void mergeJointOrder(PolicySpec& spec, const CheckpointMetadata& m, std::vector<std::string>& from) {
+  if (m.joint_names.empty()) return;
+  if (spec.joint_order.empty()) {
+    spec.joint_order = m.joint_names;
+    from.push_back("joint_order from joint_names");
+    return;
+  }
+  if (spec.joint_order == m.joint_names) {
+    from.push_back("joint_order agrees with joint_names");
+    return;
+  }
+  std::string detail;
+  for (std::size_t i = 0; i < std::max(spec.joint_order.size(), m.joint_names.size()); ++i) {
+    const std::string a = i < spec.joint_order.size() ? spec.joint_order[i] : "(none)";
+    const std::string b = i < m.joint_names.size() ? m.joint_names[i] : "(none)";
+    if (a != b) {
+      detail = fmt::format(" (first difference: checkpoint joint {} is {} in the policy file, {} in the metadata)", i, a, b);
+      break;
+    }
+  }
+  disagree(spec.joint_order_node, spec, "joint_order", listText(spec.joint_order), m, "joint_names",
+           *m.raw("joint_names"), detail);
+}
+
+/// action.scale and the default pose, once the checkpoint's joints are known.
+void mergeActionAndPose(PolicySpec& spec, const CheckpointMetadata& m, const robot::RobotConfig& robot,
+                        const std::vector<int>& ckpt_to_robot, std::vector<std::string>& from) {
+  const std::size_t n = ckpt_to_robot.size();
+  const auto scale = perJoint(m, "action_scale", m.action_scale, n, true);
+  if (!scale.empty()) {
+    if (!spec.action.scale_given) {
+      spec.action.scale.clear();
+      if (m.action_scale.size() == 1) spec.action.scale.push_back(m.action_scale[0].value);
+      else
+        for (const auto& x : scale) spec.action.scale.push_back(x.value);
+      from.push_back("action.scale from action_scale");
+    } else if (spec.action.scale.size() == 1 || spec.action.scale.size() == n) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double f = spec.action.scale.size() == 1 ? spec.action.scale[0] : spec.action.scale[i];
+        if (!scale[i].agrees(f)) {
+          const std::string detail = n > 1 && (spec.action.scale.size() > 1 || m.action_scale.size() > 1)
+                                         ? fmt::format(" (joint {}: {} against {})", spec.joint_order.empty()
+                                                                                          ? robot.joint_order[ckpt_to_robot[i]]
+                                                                                          : spec.joint_order[i],
+                                                       f, scale[i].text)
+                                         : "";
+          disagree(spec.action_node ? spec.action_node->find("scale") : std::nullopt, spec, "action.scale",
+                   listText(spec.action.scale), m, "action_scale", *m.raw("action_scale"), detail);
+        }
+      }
+      from.push_back("action.scale agrees with action_scale");
+    }
+  }
+  const auto pose = perJoint(m, "default_joint_pos", m.default_joint_pos, n, false);
+  if (!pose.empty() && robot.default_joint_pos.size() == static_cast<Eigen::Index>(robot.joint_order.size())) {
+    std::vector<double> robot_pose;
+    for (std::size_t i = 0; i < n; ++i) robot_pose.push_back(robot.default_joint_pos[ckpt_to_robot[i]]);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (pose[i].agrees(robot_pose[i])) continue;
+      // Not the policy file's to settle: joint_pos_rel, the default_pose offset and the spawn pose
+      // all use robot.yaml's default pose.
+      throw Error(fmt::format(
+          "{}: default_joint_pos: the robot's default pose is {} (checkpoint joint order), but the checkpoint's "
+          "ONNX metadata ({}, key 'default_joint_pos') says {} (first difference: {} {} against {}); joint_pos_rel, "
+          "the action offset and the spawn pose use the robot's, so the checkpoint would see another pose than it "
+          "was trained with: make them agree (a robot file with the checkpoint's default pose, --robot)",
+          robot.file.string(), listText(robot_pose), m.file.string(), *m.raw("default_joint_pos"),
+          robot.joint_order[ckpt_to_robot[i]], robot_pose[i], pose[i].text));
+    }
+    from.push_back(spec.action.offset_is_default_pose
+                       ? "default_joint_pos agrees with the robot's default pose (the action offset)"
+                       : "default_joint_pos agrees with the robot's default pose");
+  }
+}
+
+/// The drive gains, on top of the effective actuator.
+void mergeActuator(robot::ActuatorConfig& a, const PolicySpec& spec, const CheckpointMetadata& m, std::size_t n,
+                   std::vector<std::string>& from) {
+  if (m.joint_stiffness.empty() && m.joint_damping.empty()) return;
+  const std::optional<ConfigNode>& node = spec.actuator_node;
+  const bool file_type = node && node->has("type");
+  if (file_type && a.type == "lstm") {
+    from.push_back("joint_stiffness, joint_damping not used: the policy file's actuator is an lstm network");
+    return;
+  }
+  auto gain = [&](const char* meta_key, const std::vector<MetadataNumber>& values, const char* key, double& target) {
+    const auto v = perJoint(m, meta_key, values, n, true);
+    if (v.empty()) return;
+    if (node && node->has(key)) {
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!v[i].agrees(target))
+          disagree(node->find(key), spec, std::string("actuator.") + key, fmt::format("{}", target), m, meta_key,
+                   *m.raw(meta_key), v.size() > 1 ? fmt::format(" (checkpoint joint {}: {})", i, v[i].text) : "");
+      from.push_back(fmt::format("actuator {} agrees with {}", key, meta_key));
+      return;
+    }
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (v[i].value != v[0].value)
+        throw Error(fmt::format("{}: ONNX metadata '{}': per-joint gains differ ({} for checkpoint joint 0, {} for "
+                                "joint {}), but the actuator models take one {} for every joint (value '{}')",
+                                m.file.string(), meta_key, v[0].text, v[i].text, i, key, *m.raw(meta_key)));
+    target = v[0].value;
+    from.push_back(fmt::format("actuator {} {} from {}", key, v[0].text, meta_key));
+  };
+  gain("joint_stiffness", m.joint_stiffness, "kp", a.kp);
+  gain("joint_damping", m.joint_damping, "kd", a.kd);
+  if (!file_type && !m.joint_stiffness.empty()) {
+    // mjlab's drives are MuJoCo position actuators, which its implicit integrator solves in the step.
+    a.type = "implicit_pd";
+    from.push_back("actuator type implicit_pd (the metadata's drive gains are a simulator-solved PD)");
+  }
+}
+
 }  // namespace
 
 LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
   LoadedPolicy lp;
   const int nj = static_cast<int>(robot.joint_order.size());
   const std::string where = spec.file.string();
+  // A missing checkpoint is reported by the kind's factory, with the other checks in their order.
+  if (spec.kind == "onnx" && std::filesystem::is_regular_file(spec.checkpoint))
+    lp.metadata = readCheckpointMetadata(spec.checkpoint);
+  mergeJointOrder(spec, lp.metadata, lp.from_metadata);
   if (!spec.joint_order.empty()) {
     lp.checkpoint_to_robot = mapByName(spec.joint_order, robot.joint_order,
                                        where + ": joint_order (robot '" + robot.name + "')");
@@ -285,6 +447,8 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
     throw Error("robot '" + robot.name + "': default pose has " +
                 std::to_string(robot.default_joint_pos.size()) + " values for " +
                 std::to_string(nj) + " joints");
+
+  mergeActionAndPose(spec, lp.metadata, robot, lp.checkpoint_to_robot, lp.from_metadata);
 
   // Action map, in checkpoint order.
   VecX scale(nj), offset(nj);
@@ -309,6 +473,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
   lp.action_map = ActionMap(scale, offset, lp.checkpoint_to_robot, clip.first, clip.second);
   lp.observation = ObservationBuilder(spec.layout, robot, lp.checkpoint_to_robot);
   lp.actuator = effectiveActuator(robot.actuator, spec.actuator_node);
+  mergeActuator(lp.actuator, spec, lp.metadata, lp.checkpoint_to_robot.size(), lp.from_metadata);
   lp.joint_dynamics = spec.joint_dynamics_node
                           ? robot::parseJointDynamics(*spec.joint_dynamics_node, robot.joint_order, robot.joint_dynamics)
                           : robot.joint_dynamics;

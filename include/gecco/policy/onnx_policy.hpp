@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gecco/policy/policy.hpp"
@@ -25,6 +26,8 @@ struct OnnxGraphInfo {
   long long opset = 0;
   std::string producer;
   std::vector<std::string> extra_inputs;  ///< further graph inputs (recurrent state: h_in, c_in)
+  /// The model's metadata_props (key, value) in file order; parseCheckpointMetadata interprets them.
+  std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 /// Parses the ONNX file's graph. Throws gecco::Error (naming the file) when it is missing or is not

@@ -19,6 +19,7 @@
 #include "gecco/core/config.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/policy/action_map.hpp"
+#include "gecco/policy/checkpoint_metadata.hpp"
 #include "gecco/policy/observation.hpp"
 #include "gecco/robot/config.hpp"
 
@@ -66,7 +67,9 @@ class Policy {
 /// The action part of a policy file (before it meets a robot).
 struct ActionSpec {
   std::vector<double> scale;        ///< size 1 (broadcast) or one per checkpoint joint
+  bool scale_given = false;         ///< the file wrote action.scale (else 1, or the checkpoint's metadata)
   bool offset_is_default_pose = true;
+  bool offset_given = false;        ///< the file wrote action.offset
   std::vector<double> offset;       ///< when not the default pose: checkpoint order
   std::optional<std::pair<double, double>> clip;
 };
@@ -89,6 +92,8 @@ struct PolicySpec {
   ObservationLayout layout;
   ActionSpec action;
   std::vector<std::string> joint_order;   ///< checkpoint joint order; empty = the robot's
+  std::optional<ConfigNode> action_node;       ///< where `action:` was written, for errors
+  std::optional<ConfigNode> joint_order_node;  ///< where `joint_order:` was written, for errors
   CommandKind command = CommandKind::Velocity;
   /// Overrides robot.yaml's actuator (only the keys given; the rest come from robot.yaml).
   std::optional<ConfigNode> actuator_node;
@@ -110,6 +115,10 @@ struct LoadedPolicy {
   robot::ActuatorConfig actuator;         ///< robot.yaml's, overridden by the policy file
   robot::JointDynamics joint_dynamics;    ///< robot.yaml's, overridden by the policy file
   std::vector<int> checkpoint_to_robot;   ///< checkpoint joint i -> robot policy-order index
+  /// The checkpoint's own ONNX metadata (empty for other kinds or a checkpoint without any).
+  CheckpointMetadata metadata;
+  /// What the metadata supplied or confirmed, one phrase each ("joint_order from joint_names", ...).
+  std::vector<std::string> from_metadata;
 };
 
 /// Creates a policy of a registered kind. Called after the spec is validated; `spec.params` holds
@@ -137,6 +146,14 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
 /// Loads a policy for a robot: the spec, the network (sizes checked against the layout and the
 /// action map: a mismatch is an error naming both numbers), the joint map (by name), the builder,
 /// the action map and the effective actuator.
+///
+/// An ONNX checkpoint's metadata (checkpoint_metadata.hpp) fills in what the policy file leaves
+/// out: joint_order from joint_names, action.scale from action_scale, and, when the file's actuator
+/// names neither type nor gains, an implicit_pd drive with kp, kd from joint_stiffness,
+/// joint_damping (effort limit from robot.yaml). default_joint_pos must agree with robot.yaml's
+/// default pose, which joint_pos_rel and the default_pose action offset use. Where the file (or
+/// robot.yaml, for the pose) says something the metadata contradicts, loading fails with one
+/// message naming both files, both keys and both values.
 LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
                         const LoadOptions& options = {});
 LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot);
