@@ -60,7 +60,7 @@ gecco_module(robot   PUBLIC_DEPS gecco::core PRIVATE_DEPS urdfdom::urdfdom_model
 gecco_module(terrain PUBLIC_DEPS gecco::core PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE_DEPS PkgConfig::BULLET_DOUBLE onnx_proto protobuf::libprotobuf)
 gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
-gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::sim gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf)
+gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf)
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
 gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_sources(gecco_core PRIVATE ${GECCO_REVISION_CPP})

@@ -11,7 +11,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
-#include "gecco/policy/flat_walk.hpp"
+#include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 
@@ -217,7 +217,7 @@ void check(const PolicyArgs& a) {
 void walk(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
-  policy::FlatWalkOptions o;
+  eval::FlatWalkOptions o;
   o.seconds = a.seconds;
   o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
   o.decimation = a.decimation;
@@ -230,11 +230,13 @@ void walk(const PolicyArgs& a) {
     if (a.kd >= 0) act.kd = a.kd;
     o.actuator = act;
   }
-  const policy::FlatWalkResult r = policy::runFlatWalk(robot, lp, o);
+  const eval::FlatWalkResult r = eval::runFlatWalk(robot, lp, o);
   std::printf("policy %s on flat ground, command (%g, %g, %g), spawn yaw %g deg, %g s, policy every %d "
               "physics steps\n", lp.spec.name.c_str(), o.command.x(), o.command.y(), o.command.z(),
               a.yaw_deg, a.seconds, a.decimation);
-  std::printf("  actuator: %s\n  world: %s\n", r.actuator.c_str(), r.world.c_str());
+  std::printf("  actuator: %s\n  joint dynamics: %s\n  delays: actuation %d, observation %d physics steps\n"
+              "  world: %s\n", r.actuator.c_str(), r.joint_dynamics.c_str(), r.delays.actuation,
+              r.delays.observation, r.world.c_str());
   std::printf("  distance along the heading %.3f m, forward speed over the second half %.3f m/s, lateral "
               "drift %.3f m, yaw change %+.3f rad\n", r.distance_along_heading, r.forward_speed_last_half,
               r.lateral_drift, r.yaw_change);
@@ -269,7 +271,7 @@ RegisterCommand reg(60, [](CLI::App& root) {
   c->callback([args] { check(*args); });
   auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance: no body below 0.1 m, > 90% of the commanded distance, speed within 10%)");
   common(w);
-  w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm)");
+  w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm, implicit_pd)");
   w->add_option("--kp", args->kp, "Replace the actuator's kp");
   w->add_option("--kd", args->kd, "Replace the actuator's kd");
   w->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();

@@ -7,12 +7,13 @@
 
 #include <cmath>
 
-#include "gecco/policy/flat_walk.hpp"
+#include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
-#include "policy_test_support.hpp"
+#include "../policy/policy_test_support.hpp"
 
 namespace gp = gecco::policy;
+namespace ge = gecco::eval;
 using namespace gecco;
 
 namespace {
@@ -22,12 +23,12 @@ struct Acceptance {
 };
 
 /// Recomputes the acceptance numbers from the rollout's samples (not from its own summary).
-Acceptance measure(const gp::FlatWalkResult& r, double yaw0) {
+Acceptance measure(const ge::FlatWalkResult& r, double yaw0) {
   const auto& a = r.samples.front();
   const auto& b = r.samples.back();
   const Vec2 h(std::cos(yaw0), std::sin(yaw0));
   // Second half of the run: the start-up transient excluded.
-  const gp::WalkSample* mid = &a;
+  const ge::WalkSample* mid = &a;
   for (const auto& s : r.samples)
     if (s.t <= b.t / 2 + 1e-9) mid = &s;
   Acceptance m;
@@ -49,13 +50,13 @@ void walkAndAccept(double yaw_deg) {
   const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
   gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/isaaclab_anymal_c_flat.yaml"),
                                        robot.config);
-  gp::FlatWalkOptions o;
+  ge::FlatWalkOptions o;
   o.seconds = 10.0;
   o.command = Vec3(1.0, 0.0, 0.0);
   o.spawn_yaw = yaw_deg * M_PI / 180.0;
   o.decimation = 4;
   ASSERT_DOUBLE_EQ(o.world.dt, 0.005);
-  const gp::FlatWalkResult r = gp::runFlatWalk(robot, lp, o);
+  const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, o);
   ASSERT_FALSE(r.invalid_action);
   // 500 policy steps + the final state, 20 ms apart: the policy ran at 50 Hz with a 4-step hold.
   ASSERT_EQ(r.samples.size(), 501u);
@@ -91,7 +92,7 @@ TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
   spec.joint_order = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
                       "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
   gp::LoadedPolicy lp = gp::loadPolicy(spec, robot.config);
-  const gp::FlatWalkResult r = gp::runFlatWalk(robot, lp, {});
+  const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, {});
   const Acceptance m = measure(r, 0.0);
   EXPECT_TRUE(m.lowest <= 0.1 || m.lowest_shape <= 0.1 || m.distance <= 9.0 || m.speed < 0.9 || m.speed > 1.1)
       << m.distance << " m at " << m.speed << " m/s";
