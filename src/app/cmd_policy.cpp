@@ -1,5 +1,6 @@
-// gecco-bench policy info|check <policy.yaml>: what the harness makes of a policy file, and one
-// observation through it (compared with the checkpoint's reference_io.json when one is beside it).
+// gecco-bench policy info|check|contract|walk <policy.yaml>: what the harness makes of a policy file,
+// one observation through it (compared with the checkpoint's reference_io.json when one is beside
+// it), what the checkpoint will get before any trial (the contract), and a walk on flat ground.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/contract.hpp"
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
@@ -30,6 +32,8 @@ struct PolicyArgs {
   double yaw_deg = 0.0, seconds = 10.0;
   std::vector<double> command = {1.0, 0.0, 0.0};
   int decimation = 4;
+  // contract
+  std::vector<double> contract_command = {0.0, 0.0, 0.0};
 };
 
 policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
@@ -214,6 +218,17 @@ void check(const PolicyArgs& a) {
 }
 
 
+void contract(const PolicyArgs& a) {
+  robot::Robot robot;
+  const policy::LoadedPolicy lp = load(a, &robot);
+  eval::ContractOptions o;
+  o.decimation = a.decimation;
+  o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
+  if (a.contract_command.size() != 3) throw Error("--command takes three numbers: vx vy wz");
+  o.command = Vec3(a.contract_command[0], a.contract_command[1], a.contract_command[2]);
+  std::fputs(eval::policyContract(robot, lp, o).text().c_str(), stdout);
+}
+
 void walk(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
@@ -269,6 +284,14 @@ RegisterCommand reg(60, [](CLI::App& root) {
   c->add_option("--reference", args->reference, "reference_io.json (default: beside the checkpoint)");
   c->add_option("--tolerance", args->tolerance, "Largest accepted |action difference|")->capture_default_str();
   c->callback([args] { check(*args); });
+  auto* k = cmd->add_subcommand("contract", "What the checkpoint will get, before any trial: rates, actuator, joint "
+                                 "dynamics, delays, joint mapping, and the observation at reset on flat ground");
+  common(k);
+  k->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  k->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();
+  k->add_option("--command", args->contract_command, "Velocity command vx vy wz in the reset observation (default 0 0 0)")
+      ->expected(3);
+  k->callback([args] { contract(*args); });
   auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance: no body below 0.1 m, > 90% of the commanded distance, speed within 10%)");
   common(w);
   w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm, implicit_pd)");

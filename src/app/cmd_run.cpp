@@ -10,6 +10,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/contract.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/progress.hpp"
 #include "gecco/eval/results_file.hpp"
@@ -66,6 +67,10 @@ int runCommand(const RunArgs& a) {
   header.suite_digest = suite.digest();
   header.revision = gitRevision();
   header.sim_params = factory.simParameters();
+  for (const auto& c : eval::suiteContracts(factory)) {
+    header.contracts.push_back(c.line());
+    log::info("contract {}", header.contracts.back());
+  }
   header.shard = shard;
   for (const auto& t : suite.terrains) header.terrains.push_back(t.name);
   for (const auto& p : suite.policies) header.policies.push_back(p.name);

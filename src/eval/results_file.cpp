@@ -115,6 +115,17 @@ struct LineReader {
   }
 };
 
+/// The first pair of lines that differ (the policy contract of one policy, not every policy's).
+std::pair<std::string, std::string> firstDifference(const std::vector<std::string>& a,
+                                                    const std::vector<std::string>& b) {
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string x = i < a.size() ? a[i] : "(none)";
+    const std::string y = i < b.size() ? b[i] : "(none)";
+    if (x != y) return {x, y};
+  }
+  return {"", ""};
+}
+
 RunHeader headerFromJson(const json& j, const fs::path& file) {
   LineReader r{j, file, 1};
   RunHeader h;
@@ -136,6 +147,12 @@ RunHeader headerFromJson(const json& j, const fs::path& file) {
   h.policies = r.strings("policies");
   h.seeds = r.u32("seeds");
   h.trials = r.u32("trials");
+  if (j.contains("contracts")) {
+    h.contracts = r.strings("contracts");
+    if (h.contracts.size() != h.policies.size())
+      r.fail("contracts", "expected one contract per policy (" + std::to_string(h.policies.size()) + "), got " +
+                              std::to_string(h.contracts.size()));
+  }
   return h;
 }
 
@@ -262,6 +279,8 @@ std::string headerToJson(const RunHeader& h) {
   j["policies"] = h.policies;
   j["seeds"] = h.seeds;
   j["trials"] = h.trials;
+  // Written only when known, so that a header without contracts reads and writes as it always did.
+  if (!h.contracts.empty()) j["contracts"] = h.contracts;
   return j.dump();
 }
 
@@ -397,6 +416,10 @@ ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume,
     if (old.revision != header_.revision) refuse("binary revision", old.revision, header_.revision);
     if (old.sim_params != header_.sim_params) refuse("simulator parameters", old.sim_params, header_.sim_params);
     if (old.shard != header_.shard) refuse("shard", old.shard.str(), header_.shard.str());
+    if (!old.contracts.empty() && !header_.contracts.empty() && old.contracts != header_.contracts) {
+      const auto d = firstDifference(old.contracts, header_.contracts);
+      refuse("policy contract", d.first, d.second);
+    }
     if (old.suite_name != header_.suite_name) refuse("suite", old.suite_name, header_.suite_name);
     header_ = old;
     resumed_ = std::move(rf.trials);
@@ -490,6 +513,10 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
     if (h.suite_digest != first.suite_digest) mismatch(part, "suite (digest)", first.suite_digest, h.suite_digest);
     if (h.revision != first.revision) mismatch(part, "binary (revision)", first.revision, h.revision);
     if (h.sim_params != first.sim_params) mismatch(part, "simulator setup", first.sim_params, h.sim_params);
+    if (!h.contracts.empty() && !first.contracts.empty() && h.contracts != first.contracts) {
+      const auto d = firstDifference(first.contracts, h.contracts);
+      mismatch(part, "policy contract", d.first, d.second);
+    }
     if (h.shard.count != first.shard.count)
       mismatch(part, "shard split", first.shard.str(), h.shard.str());
     if (h.terrains != first.terrains || h.policies != first.policies || h.seeds != first.seeds ||

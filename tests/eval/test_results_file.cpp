@@ -484,3 +484,73 @@ TEST(Merge, RefusesMismatchedOrIncompleteParts) {
   const std::string msg = errorOf([&] { merge({p1, p2, p3}, out); });
   EXPECT_NE(msg.find("already exists"), std::string::npos) << msg;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Policy contracts in the header
+
+TEST(ResultsFile, AHeaderWithoutContractsReadsAsBeforeAndWritesNone) {
+  // A header as every run before contracts wrote it: the reader must take it unchanged.
+  const fs::path d = freshDir("old_header");
+  writeText(d / kTrialsFileName,
+            "{\"format\":\"gecco-bench-trials\",\"version\":1,\"suite\":\"unit\",\"suite_digest\":\"digest-A\","
+            "\"revision\":\"rev-1\",\"sim_params\":\"dt=0.005 substeps=4\",\"shard\":\"0/1\",\"created\":\"x\","
+            "\"terrains\":[\"stairs_up\",\"flat\"],\"policies\":[\"gecco\",\"baseline\"],\"seeds\":2,\"trials\":3}\n");
+  const ResultsFile rf = readResults(d);
+  EXPECT_TRUE(rf.header.contracts.empty());
+  EXPECT_EQ(headerToJson(rf.header).find("contracts"), std::string::npos);
+  // ... and a resume of it by a binary that knows contracts goes on.
+  RunHeader now = header();
+  now.contracts = {"gecco: c1", "baseline: c2"};
+  ResultsWriter w(d, now, true);
+  w.append(allTrials(header())[0]);
+  w.close();
+  EXPECT_EQ(readResults(d).trials.size(), 1u);
+}
+
+TEST(ResultsFile, ContractsRoundTripOnePerPolicy) {
+  const fs::path d = freshDir("contracts_rt");
+  RunHeader h = header();
+  h.contracts = {"gecco: dt 0.005 s x 4 = 50 Hz | a", "baseline: dt 0.005 s x 4 = 50 Hz | b"};
+  { ResultsWriter w(d, h, false); }
+  EXPECT_EQ(readResults(d).header.contracts, h.contracts);
+
+  const fs::path bad = freshDir("contracts_count");
+  writeText(bad / kTrialsFileName,
+            "{\"format\":\"gecco-bench-trials\",\"version\":1,\"suite\":\"unit\",\"suite_digest\":\"digest-A\","
+            "\"revision\":\"rev-1\",\"sim_params\":\"\",\"shard\":\"0/1\",\"created\":\"x\",\"terrains\":[\"flat\"],"
+            "\"policies\":[\"gecco\",\"baseline\"],\"seeds\":1,\"trials\":1,\"contracts\":[\"gecco: c\"]}\n");
+  const std::string msg = errorOf([&] { readResults(bad); });
+  EXPECT_NE(msg.find("contracts"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("one contract per policy (2), got 1"), std::string::npos) << msg;
+}
+
+TEST(ResultsWriter, ResumeRefusesAnotherPolicyContractNamingBoth) {
+  const fs::path d = freshDir("contracts_resume");
+  RunHeader h = header();
+  h.contracts = {"gecco: kp=300", "baseline: x"};
+  { ResultsWriter w(d, h, false); }
+  RunHeader now = h;
+  now.contracts[0] = "gecco: kp=150";
+  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  EXPECT_NE(msg.find("policy contract 'gecco: kp=300'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'gecco: kp=150'"), std::string::npos) << msg;
+}
+
+TEST(Merge, RefusesPartsWithAnotherPolicyContractButJoinsPartsWithoutAny) {
+  auto withContracts = [](const fs::path& part, const std::vector<std::string>& c) {
+    auto rf = readResults(part);
+    rf.header.contracts = c;
+    writeResultsFile(part / kTrialsFileName, rf.header, rf.trials);
+  };
+  const fs::path p1 = writeShard("mc_p1", {0, 2}), p2 = writeShard("mc_p2", {1, 2});
+  withContracts(p1, {"gecco: a", "baseline: b"});
+  withContracts(p2, {"gecco: a", "baseline: other"});
+  const fs::path out = freshDir("mc_out");
+  const std::string msg = errorOf([&] { merge({p1, p2}, out); });
+  EXPECT_NE(msg.find("policy contract ('baseline: other')"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("('baseline: b')"), std::string::npos) << msg;
+  // Old parts (no contracts) still merge, with each other and with a part that has them.
+  const fs::path o1 = writeShard("mc_o1", {0, 2}), o2 = writeShard("mc_o2", {1, 2});
+  EXPECT_EQ(merge({o1, o2}, freshDir("mc_out_old")).trials.size(), header().expectedTrials());
+  EXPECT_EQ(merge({p1, o2}, freshDir("mc_out_mixed")).trials.size(), header().expectedTrials());
+}

@@ -383,6 +383,50 @@ TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
   EXPECT_NE(out.find("NOT ACCEPTED"), std::string::npos) << out;
 }
 
+TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
+  std::string out;
+  ASSERT_EQ(runCli("policy contract '" + kFlatPolicy.string() + "'", &out), 0) << out;
+  EXPECT_NE(out.find("physics dt 0.005 s x decimation 4 = policy step 0.02 s (50 Hz)"), std::string::npos) << out;
+  EXPECT_NE(out.find("observation, 48 values"), std::string::npos) << out;
+  EXPECT_NE(out.find("[  6,   9) projected_gravity"), std::string::npos) << out;
+  EXPECT_NE(out.find("LH_HAA     ->   1 LH_HAA"), std::string::npos) << out;
+  EXPECT_NE(out.find("checkpoint metadata: none"), std::string::npos) << out;
+}
+
+TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZero) {
+  const auto f = writePolicyFile("cli_rough_walk", "kind: test_constant\nlayout: " +
+                                                       layoutPath("isaaclab_velocity_rough_235") + "\n");
+  std::string out;
+  // Zero actions stand still: not accepted (exit 1), but walked, with the scan on the flat ground.
+  EXPECT_EQ(runCli("policy walk '" + f.string() + "' --seconds 1", &out), 1) << out;
+  EXPECT_EQ(out.find("height scanner"), std::string::npos) << out;
+  EXPECT_NE(out.find("NOT ACCEPTED"), std::string::npos) << out;
+
+  // A checkpoint whose metadata does not parse: one message naming the file and the key, exit 2.
+  onnx::ModelProto model;
+  {
+    std::ifstream in(std::filesystem::path(GECCO_SHARED_DIR) / "checkpoints/mjw_anymal_c_flat/mjw_anymal.onnx",
+                     std::ios::binary);
+    ASSERT_TRUE(model.ParseFromIstream(&in));
+  }
+  auto* e = model.add_metadata_props();
+  e->set_key("default_joint_pos");
+  e->set_value("0.0,zero,0.0");
+  const auto ckpt = outDir() / "cli_bad_metadata.onnx";
+  {
+    std::ofstream o(ckpt, std::ios::binary);
+    model.SerializeToOstream(&o);
+  }
+  const auto g = writePolicyFile("cli_bad_metadata", "kind: onnx\ncheckpoint: " + ckpt.string() + "\nlayout: " +
+                                                         layoutPath("isaaclab_velocity_flat_48") + "\n");
+  for (const char* sub : {"contract", "walk", "info"}) {
+    EXPECT_EQ(runCli(std::string("policy ") + sub + " '" + g.string() + "'", &out), 2) << out;
+    EXPECT_NE(out.find("cli_bad_metadata.onnx: ONNX metadata 'default_joint_pos': entry 2 'zero' is not a number"),
+              std::string::npos)
+        << out;
+  }
+}
+
 TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
   // Trial results must not depend on how the runner batches environments.
   gp::testing::useSharedDir();

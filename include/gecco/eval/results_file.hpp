@@ -3,7 +3,8 @@
 //
 //   line 1   the header: {"format":"gecco-bench-trials","version":1,"suite":...,"suite_digest":...,
 //            "revision":...,"sim_params":...,"shard":"i/N","created":...,"terrains":[...],
-//            "policies":[...],"seeds":S,"trials":T}
+//            "policies":[...],"seeds":S,"trials":T,"contracts":[...one line per policy...]}
+//            ("contracts" is optional: headers from before it are read as having none)
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
@@ -55,6 +56,10 @@ struct RunHeader {
   std::string suite_digest;       ///< hash of the canonical resolved suite, given by the runner
   std::string revision;           ///< gecco::gitRevision() of the binary that wrote the file
   std::string sim_params;         ///< simulator parameters (time steps, solver, ...) as one string
+  /// Per policy, in `policies` order: its contract with the checkpoint in one line
+  /// (eval::PolicyContract::line()). Empty in headers written before contracts existed; a resume or
+  /// merge compares them only when both sides have them.
+  std::vector<std::string> contracts;
   Shard shard;
   std::string created;            ///< UTC, ISO 8601; filled by ResultsWriter when empty
   std::vector<std::string> terrains;  ///< suite order: the canonical order of terrains
