@@ -52,8 +52,16 @@ class Episode final : public Environment {
     world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world,
                                           f.actuatorPrototype(trial.policy_index).clone());
     world_->addTerrain(terrain_.geometry);
+    world_->setActuationDelay(lp_.spec.delays.actuation);
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
+    obs_delay_ = lp_.spec.delays.observation;
+    if (obs_delay_ > 0) {
+      // Snapshots at the physics steps p with (p + delay) % decimation == 0: the ones a later policy
+      // step observes. Ring slots by the policy step that reads them.
+      reset_state_ = state_;
+      obs_ring_.assign(static_cast<std::size_t>(obs_delay_ / settings_.decimation + 2), state_);
+    }
 
     last_action_ = VecX::Zero(lp_.action_map.size());
     q_des_ = rc.default_joint_pos;
@@ -77,7 +85,7 @@ class Episode final : public Environment {
     term_.out_of_course_margin = suite_.out_of_course_margin;
     behind_limit_ = -(course.start_behind + suite_.out_of_course_margin);
 
-    ctx_.state = &state_;
+    ctx_.state = obs_delay_ > 0 ? &reset_state_ : &state_;
     ctx_.tracker = tracker_out_;
     ctx_.velocity_command = uses_plan_ ? nullptr : &vcmd_;
     ctx_.last_action = &last_action_;
@@ -109,8 +117,16 @@ class Episode final : public Environment {
       lp_.action_map.clip(last_action_);
       lp_.action_map.apply(action, q_des_);
       world_->setJointTargets(q_des_);
-      for (int k = 0; k < settings_.decimation; ++k) world_->step();
+      const int dec = settings_.decimation;
+      for (int k = 0; k < dec; ++k) {
+        world_->step();
+        ++physics_steps_;
+        if (obs_delay_ > 0 && (physics_steps_ + obs_delay_) % dec == 0)
+          world_->readState(obs_ring_[ringSlot((physics_steps_ + obs_delay_) / dec)], /*consume_contact_latch=*/false);
+      }
       world_->readState(state_);
+      if (obs_delay_ > 0)
+        ctx_.state = physics_steps_ - obs_delay_ <= 0 ? &reset_state_ : &obs_ring_[ringSlot(physics_steps_ / dec)];
     }
     const terrain::Course& course = terrain_.course;
     progress_ = plan::courseProgress(course, state_.p_WB);
@@ -165,6 +181,8 @@ class Episode final : public Environment {
     result_.leg_contact = steps_ > 0 ? double(leg_steps_) / double(steps_) : 0.0;
   }
 
+  std::size_t ringSlot(long policy_step) const { return static_cast<std::size_t>(policy_step) % obs_ring_.size(); }
+
   void record() {
     if (!trace_) return;
     TraceStep t;
@@ -209,6 +227,11 @@ class Episode final : public Environment {
   policy::SurfaceMapScanner scanner_;
   std::unique_ptr<sim::World> world_;
   robot::RobotState state_;
+  // Observation delay (policy file `delay.observation`, physics steps): what the policy sees.
+  int obs_delay_ = 0;
+  long physics_steps_ = 0;
+  robot::RobotState reset_state_;
+  std::vector<robot::RobotState> obs_ring_;
   VecX last_action_, q_des_;
   bool uses_plan_ = false;
   std::unique_ptr<plan::ContactTracker> tracker_;
@@ -257,8 +280,14 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     } catch (const Error& e) {
       throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
     }
+    try {
+      policy::checkDelays(policies_.back()->spec, settings_.decimation);
+    } catch (const Error& e) {
+      throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
+    }
     robot::Robot r = robot_;
     r.config.actuator = policies_.back()->actuator;
+    r.config.joint_dynamics = policies_.back()->joint_dynamics;
     try {
       actuators_.push_back(sim::makeActuator(r.config.actuator, static_cast<int>(r.config.joint_order.size())));
     } catch (const Error& e) {
@@ -330,6 +359,12 @@ std::string SuiteEnvironmentFactory::simParameters() const {
     const auto& a = policies_[i]->actuator;
     s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,
                      a.effort_limit);
+    // Only what differs from the plain robot, so that the line of a run without them is unchanged.
+    const auto& jd = policies_[i]->joint_dynamics;
+    if (jd.any()) s += " joint_dynamics=" + jd.describe(robot_.config.joint_order);
+    const auto& d = policies_[i]->spec.delays;
+    if (d.actuation > 0 || d.observation > 0)
+      s += fmt::format(" delay=actuation {} observation {} physics steps", d.actuation, d.observation);
   }
   return s;
 }

@@ -38,7 +38,9 @@ FlatWalkResult runFlatWalk(const robot::Robot& robot, LoadedPolicy& lp, const Fl
   std::vector<bool> carries_foot(robot.model.bodies.size(), false);
   for (const auto& f : robot.config.feet) carries_foot[robot.model.frame(f.frame).body] = true;
 
-  sim::World world(robot, o.world);
+  robot::Robot rb = robot;  // with the policy's joint dynamics (armature, friction, damping)
+  rb.config.joint_dynamics = lp.joint_dynamics;
+  sim::World world(rb, o.world);
   terrain::Geometry g;
   terrain::Box ground;
   ground.center = Vec3(0, 0, -0.5);

@@ -167,7 +167,13 @@ void giveBackCollisionConfig(std::unique_ptr<btDefaultCollisionConfiguration> c)
 //    carry this step's applied and bias forces through M (btMultiBody's mass matrix), so the row
 //    makes the step's velocity change obey (M + a) dqd = dt (tau - h) + J^T lambda: armature added to
 //    the joint's diagonal of the mass matrix, and damping integrated implicitly.
-//  - drive (implicit PD): impulse dt (kp (q_des - q0 - dt qd') - kd qd'), bounded by +-dt effort_limit.
+//  - drive (implicit PD): bounded by +-dt effort_limit, an impulse c - K qd' whose K and c make the
+//    step reproduce the continuous PD's two modes exactly for the joint's effective inertia M (its
+//    J M^-1 J^T in this configuration plus its armature): velocity update qd' = alpha qd0 +
+//    beta (q_des - q0) with alpha = mu1 mu2, beta = (1 + alpha - mu1 - mu2) / dt, mu = exp(r dt) for
+//    the roots r of M r^2 + kd r + kp. Implicit Euler (PhysX's drive) settles 8-11 % slower than
+//    the continuous law at kp 300 / kd 10 on ANYmal's knee, MuJoCo's implicitfast 9-15 % faster;
+//    this settles within 2.5 % (tests/sim/test_joint_dynamics.cpp).
 //  - friction (Coulomb): qd' = 0 with the impulse bounded by +-dt friction.
 // Each soft row "impulse = K (v_hat - qd')" is a constraint qd' + impulse / K = v_hat: compliance
 // 1/K, written into Bullet's row as its CFM (solver: d_lambda = rhs - cfm lambda - J dv jacDiagABInv).
@@ -224,12 +230,33 @@ class JointRows final : public btMultiBodyConstraint {
           K = row.a + dt * row.b;
           target = row.a * (*qd0_)[row.joint] / K;
           break;
-        case Kind::Drive:
-          K = dt * row.kd + dt * dt * row.kp;
-          target = dt * row.kp * ((*q_des_)[row.joint] - (*q0_)[row.joint]) / K;
+        case Kind::Drive: {
+          const double M = 1.0 / inv_m + row.a;
+          const double sigma = 0.5 * row.kd / M, disc = sigma * sigma - row.kp / M;
+          double mu_sum;  // mu1 + mu2, real for real and complex roots alike
+          if (disc >= 0) {
+            const double sq = std::sqrt(disc);
+            mu_sum = std::exp((sq - sigma) * dt) + std::exp(-(sq + sigma) * dt);
+          } else {
+            mu_sum = 2.0 * std::exp(-sigma * dt) * std::cos(std::sqrt(-disc) * dt);
+          }
+          const double alpha = std::max(std::exp(-2.0 * sigma * dt), 1e-12);
+          const double beta = (1.0 + alpha - mu_sum) / dt;
+          // Alone on the joint: M (qd' - qd0) = spring - K qd'  =>  qd' = (M qd0 + spring) / (M + K).
+          K = M * (1.0 - alpha) / alpha;
+          const double spring = beta * ((*q_des_)[row.joint] - (*q0_)[row.joint]) * M / alpha;
+          target = K > 0 ? spring / K : 0.0;
+          if (!(K > 1e-12 * M)) {
+            // No damping: no compliance to write the row with; the spring acts as a bounded impulse.
+            K = 0.0;
+            target = 0.0;
+            lo = hi = std::clamp(spring, -dt * row.limit, dt * row.limit);
+            break;
+          }
           lo = -dt * row.limit;
           hi = dt * row.limit;
           break;
+        }
         case Kind::Friction:
           lo = -dt * row.limit;
           hi = dt * row.limit;
@@ -242,7 +269,7 @@ class JointRows final : public btMultiBodyConstraint {
       c.m_cfm = compliance * c.m_jacDiagABInv;
       c.m_lowerLimit = lo;
       c.m_upperLimit = hi;
-      c.m_appliedImpulse = 0;
+      c.m_appliedImpulse = 0;  // Bullet's articulated warm start replaces it (installJointRows)
       c.m_appliedPushImpulse = 0;
     }
   }
@@ -671,6 +698,7 @@ void World::installJointRows() {
   if (drive && (drive->kp > 0 || drive->kd > 0)) {
     for (int i = 0; i < num_joints_; ++i) {
       JointRows::Row r{JointRows::Kind::Drive, I.policy_to_link[i], i};
+      r.a = value(jd.armature, i);  // part of the inertia the drive moves
       r.kp = drive->kp;
       r.kd = drive->kd;
       r.limit = drive->effort_limit;
@@ -685,7 +713,15 @@ void World::installJointRows() {
       rows.push_back(r);
     }
   }
+  // Warm-start the joint rows from their previous step's impulses, as Bullet does for contacts: the
+  // drive and armature impulses change little from step to step, and 10 Gauss-Seidel sweeps shared
+  // with the contacts do not converge them from zero (the MuJoCo Warp ANYmal policy drifted 0.8 m
+  // sideways in 10 s without it, 0.3 m with it). Only worlds with joint rows: the others keep their
+  // solver settings bit for bit.
+  btContactSolverInfo& si = I.world->getSolverInfo();
+  si.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
   if (rows.empty()) return;
+  si.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
   I.joint_rows = std::make_unique<JointRows>(I.mb.get(), std::move(rows));
   I.joint_rows->finalizeMultiDof();
   I.world->addMultiBodyConstraint(I.joint_rows.get());

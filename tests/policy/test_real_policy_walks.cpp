@@ -44,21 +44,20 @@ Acceptance measure(const gp::FlatWalkResult& r, double yaw0) {
   return m;
 }
 
-void walkAndAccept(double yaw_deg) {
+Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isaaclab_anymal_c_flat.yaml") {
   gp::testing::useSharedDir();
   const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
-  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/isaaclab_anymal_c_flat.yaml"),
-                                       robot.config);
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile(policy_file), robot.config);
   gp::FlatWalkOptions o;
   o.seconds = 10.0;
   o.command = Vec3(1.0, 0.0, 0.0);
   o.spawn_yaw = yaw_deg * M_PI / 180.0;
   o.decimation = 4;
-  ASSERT_DOUBLE_EQ(o.world.dt, 0.005);
+  EXPECT_DOUBLE_EQ(o.world.dt, 0.005);
   const gp::FlatWalkResult r = gp::runFlatWalk(robot, lp, o);
-  ASSERT_FALSE(r.invalid_action);
+  EXPECT_FALSE(r.invalid_action);
   // 500 policy steps + the final state, 20 ms apart: the policy ran at 50 Hz with a 4-step hold.
-  ASSERT_EQ(r.samples.size(), 501u);
+  EXPECT_EQ(r.samples.size(), 501u);
   EXPECT_NEAR(r.samples[1].t - r.samples[0].t, 0.02, 1e-9);
   EXPECT_NEAR(r.samples.back().t, 10.0, 1e-6);
   const Acceptance m = measure(r, o.spawn_yaw);
@@ -73,6 +72,7 @@ void walkAndAccept(double yaw_deg) {
   EXPECT_GT(m.distance, 9.0);
   EXPECT_GE(m.speed, 0.9);
   EXPECT_LE(m.speed, 1.1);
+  return m;
 }
 
 }  // namespace
@@ -80,6 +80,33 @@ void walkAndAccept(double yaw_deg) {
 TEST(RealPolicyWalks, FlatGroundOneMeterPerSecondForTenSeconds) { walkAndAccept(0.0); }
 
 TEST(RealPolicyWalks, FlatGroundFromSpawnYawNinetyDegrees) { walkAndAccept(90.0); }
+
+// The policy NVIDIA's Newton team trained in MuJoCo Warp (../shared/checkpoints/mjw_anymal_c_flat),
+// through policies/mjw_anymal_c_flat.yaml with what its README states: the PD drive 300 / 10 solved
+// in the physics step, joint armature 0.06 kg m^2, the leg-by-leg joint order. No gain is tuned.
+// Newton's acceptance, and its lateral drift at most 0.5 m.
+TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksWithItsImplicitDriveAndArmature) {
+  EXPECT_LE(walkAndAccept(0.0, "policies/mjw_anymal_c_flat.yaml").drift, 0.5);
+}
+
+TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksFromSpawnYawNinetyDegrees) {
+  EXPECT_LE(walkAndAccept(90.0, "policies/mjw_anymal_c_flat.yaml").drift, 0.5);
+}
+
+// The same checkpoint on the robot the harness simulated before joint dynamics existed (explicit PD
+// torques at 300 / 10, no armature): it must fail, or the passing tests above would show nothing.
+TEST(RealPolicyWalks, TheMujocoWarpPolicyFailsAsExplicitPdWithoutArmature) {
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/mjw_anymal_c_flat.yaml"), robot.config);
+  ASSERT_EQ(lp.actuator.type, "implicit_pd");
+  ASSERT_DOUBLE_EQ(lp.joint_dynamics.armature[0], 0.06);
+  lp.actuator.type = "pd";
+  lp.joint_dynamics.armature.setZero();
+  const Acceptance m = measure(gp::runFlatWalk(robot, lp, {}), 0.0);
+  std::printf("explicit PD 300/10 without armature: %.2f m, %.3f m/s, drift %.2f m\n", m.distance, m.speed, m.drift);
+  EXPECT_TRUE(m.distance <= 9.0 || m.speed < 0.9 || m.drift > 0.5) << m.distance << " m at " << m.speed << " m/s";
+}
 
 TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
   // The same policy told its joints come in URDF (leg-by-leg) order: it must fail the acceptance,
