@@ -18,13 +18,18 @@ const robot::Robot& anymal() {
   return r;
 }
 
-robot::Robot withActuator(const std::string& type) {
+robot::Robot withActuator(const std::string& type, double armature = 0.0) {
   robot::Robot r = anymal();
   r.config.actuator.type = type;
   if (type == "pd") {
     r.config.actuator.kp = 80.0;
     r.config.actuator.kd = 2.0;
   }
+  if (type == "implicit_pd") {  // the MuJoCo Warp policy's drive (policies/mjw_anymal_c_flat.yaml)
+    r.config.actuator.kp = 300.0;
+    r.config.actuator.kd = 10.0;
+  }
+  r.config.joint_dynamics.armature.setConstant(armature);
   const char* env = std::getenv("GECCO_SHARED_DIR");  // overrides the build-time ../shared
   r.config.actuator.network =
       fs::path(env && *env ? env : GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
@@ -55,11 +60,11 @@ terrain::Geometry boxes() {
 }
 
 void standingSteps(benchmark::State& state, const std::string& actuator, const terrain::Geometry& g, int iterations,
-                   bool rigid = false) {
+                   bool rigid = false, double armature = 0.0) {
   sim::WorldOptions opt;
   opt.solver_iterations = iterations;
   if (rigid) opt.contact_stiffness = opt.contact_damping = 0.0;
-  sim::World w(withActuator(actuator), opt);
+  sim::World w(withActuator(actuator, armature), opt);
   w.addTerrain(g);
   const auto& cfg = w.robot().config;
   w.reset(Vec3(0, 0, cfg.spawn_height), Quat::Identity(), cfg.default_joint_pos);
@@ -67,7 +72,7 @@ void standingSteps(benchmark::State& state, const std::string& actuator, const t
   for (auto _ : state) w.step();
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(w.actuator().describe().substr(0, actuator.size()) + ", " + std::to_string(iterations) + " iterations" +
-                 (rigid ? ", rigid contact" : ""));
+                 (rigid ? ", rigid contact" : "") + (armature > 0 ? ", armature rows" : ""));
 }
 
 void BM_StandFlatPd(benchmark::State& s) { standingSteps(s, "pd", flat(), 10); }
@@ -77,6 +82,9 @@ void BM_StandOn196BoxesPdRigidContact(benchmark::State& s) { standingSteps(s, "p
 void BM_StandFlatPd50Iterations(benchmark::State& s) { standingSteps(s, "pd", flat(), 50); }
 void BM_StandOn196BoxesPd(benchmark::State& s) { standingSteps(s, "pd", boxes(), 10); }
 void BM_StandOn196BoxesLstm(benchmark::State& s) { standingSteps(s, "lstm", boxes(), 10); }
+// The joint-space rows: 12 armature rows (explicit PD), and 12 armature + 12 drive rows (implicit PD).
+void BM_StandFlatPdArmature(benchmark::State& s) { standingSteps(s, "pd", flat(), 10, false, 0.06); }
+void BM_StandFlatImplicitPdArmature(benchmark::State& s) { standingSteps(s, "implicit_pd", flat(), 10, false, 0.06); }
 
 // A reset rebuilds the Bullet scene (for determinism): what one costs.
 void BM_ResetFlat(benchmark::State& state) {
@@ -96,5 +104,7 @@ BENCHMARK(BM_StandOn196BoxesPdRigidContact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandFlatPd50Iterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandOn196BoxesPd)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandOn196BoxesLstm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StandFlatPdArmature)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StandFlatImplicitPdArmature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ResetFlat)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
