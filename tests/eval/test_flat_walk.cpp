@@ -3,8 +3,11 @@
 // policy file's joint dynamics and delays reach the simulated robot.
 #include <gtest/gtest.h>
 
+#include <onnx/onnx_pb.h>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -158,4 +161,49 @@ TEST(FlatWalk, RefusesDelaysLongerThanTenPolicySteps) {
       policyFile("walk_long_delay", "test_constant", "isaaclab_velocity_flat_48", "delay: {actuation: 41}\n"),
       robot.config);
   EXPECT_THROW(ge::runFlatWalk(robot, lp, {}), gecco::ConfigError);
+}
+
+TEST(FlatWalk, AnMjlabStyleCheckpointWalksFromItsMetadataAsTheShippedPolicyFileWalks) {
+  // The MuJoCo Warp checkpoint with the metadata mjlab's exporter would attach (its README's joint
+  // order, default pose, scale and PD gains, 3 decimals), run from a policy file that names only the
+  // checkpoint, the layout, the command and the armature (which the exporter does not write): the
+  // walk is, to the bit, the one of policies/mjw_anymal_c_flat.yaml, which states all of it by hand.
+  gp::testing::useSharedDir();
+  const auto src = std::filesystem::path(GECCO_SHARED_DIR) / "checkpoints/mjw_anymal_c_flat/mjw_anymal.onnx";
+  onnx::ModelProto model;
+  {
+    std::ifstream in(src, std::ios::binary);
+    ASSERT_TRUE(model.ParseFromIstream(&in)) << src;
+  }
+  const std::vector<std::pair<std::string, std::string>> props = {
+      {"joint_names", "LF_HAA,LF_HFE,LF_KFE,LH_HAA,LH_HFE,LH_KFE,RF_HAA,RF_HFE,RF_KFE,RH_HAA,RH_HFE,RH_KFE"},
+      {"default_joint_pos", "0.000,0.400,-0.800,0.000,-0.400,0.800,0.000,0.400,-0.800,0.000,-0.400,0.800"},
+      {"joint_stiffness", "300.000,300.000,300.000,300.000,300.000,300.000,300.000,300.000,300.000,300.000,300.000,"
+                          "300.000"},
+      {"joint_damping", "10.000,10.000,10.000,10.000,10.000,10.000,10.000,10.000,10.000,10.000,10.000,10.000"},
+      {"action_scale", "0.500,0.500,0.500,0.500,0.500,0.500,0.500,0.500,0.500,0.500,0.500,0.500"}};
+  for (const auto& kv : props) {
+    auto* e = model.add_metadata_props();
+    e->set_key(kv.first);
+    e->set_value(kv.second);
+  }
+  const auto ckpt = gp::testing::outDir() / "walk_mjlab_meta.onnx";
+  {
+    std::ofstream out(ckpt, std::ios::binary);
+    ASSERT_TRUE(model.SerializeToOstream(&out));
+  }
+  const auto file = policyFile("walk_mjlab_meta", "onnx", "isaaclab_velocity_flat_48",
+                               "checkpoint: " + ckpt.string() + "\njoint_dynamics: {armature: 0.06}\n");
+  const robot::Robot robot = projectRobot();
+  gp::LoadedPolicy from_metadata = gp::loadPolicy(file, robot.config);
+  gp::LoadedPolicy by_hand = gp::loadPolicy(sourceFile("policies/mjw_anymal_c_flat.yaml"), robot.config);
+  const ge::FlatWalkResult a = ge::runFlatWalk(robot, from_metadata, {});
+  const ge::FlatWalkResult b = ge::runFlatWalk(robot, by_hand, {});
+  EXPECT_EQ(a.actuator, "implicit_pd kp=300 kd=10 effort_limit=80 (solved in the physics step)");
+  EXPECT_EQ(a.actuator, b.actuator);
+  EXPECT_EQ(a.joint_dynamics, b.joint_dynamics);
+  ASSERT_EQ(a.samples.size(), 501u);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) ASSERT_EQ(a.samples[k].p_WB, b.samples[k].p_WB) << "step " << k;
+  EXPECT_GT(a.distance_along_heading, 9.0);
 }
