@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "gecco/core/error.hpp"
+#include "gecco/eval/flat_walk.hpp"
 #include "gecco/eval/termination.hpp"
 #include "gecco/plan/tracker.hpp"
 
@@ -38,7 +39,8 @@ class Episode final : public Environment {
         settings_(f.settings()),
         terrain_(terrain::generate(f.terrainSpec(trial.terrain_index), trial.key)),
         builder_(lp_.observation),
-        scanner_(terrain_.surface) {
+        scanner_(terrain_.surface),
+        delay_line_(lp_.spec.delays.observation, f.settings().decimation) {
     const robot::Robot& robot = f.robot();
     const robot::RobotConfig& rc = robot.config;
     uses_plan_ = lp_.spec.command == policy::CommandKind::ContactPlan;
@@ -55,13 +57,7 @@ class Episode final : public Environment {
     world_->setActuationDelay(lp_.spec.delays.actuation);
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
-    obs_delay_ = lp_.spec.delays.observation;
-    if (obs_delay_ > 0) {
-      // Snapshots at the physics steps p with (p + delay) % decimation == 0: the ones a later policy
-      // step observes. Ring slots by the policy step that reads them.
-      reset_state_ = state_;
-      obs_ring_.assign(static_cast<std::size_t>(obs_delay_ / settings_.decimation + 2), state_);
-    }
+    delay_line_.reset(state_);
 
     last_action_ = VecX::Zero(lp_.action_map.size());
     q_des_ = rc.default_joint_pos;
@@ -85,7 +81,7 @@ class Episode final : public Environment {
     term_.out_of_course_margin = suite_.out_of_course_margin;
     behind_limit_ = -(course.start_behind + suite_.out_of_course_margin);
 
-    ctx_.state = obs_delay_ > 0 ? &reset_state_ : &state_;
+    ctx_.state = &delay_line_.observed(state_);
     ctx_.tracker = tracker_out_;
     ctx_.velocity_command = uses_plan_ ? nullptr : &vcmd_;
     ctx_.last_action = &last_action_;
@@ -120,13 +116,10 @@ class Episode final : public Environment {
       const int dec = settings_.decimation;
       for (int k = 0; k < dec; ++k) {
         world_->step();
-        ++physics_steps_;
-        if (obs_delay_ > 0 && (physics_steps_ + obs_delay_) % dec == 0)
-          world_->readState(obs_ring_[ringSlot((physics_steps_ + obs_delay_) / dec)], /*consume_contact_latch=*/false);
+        delay_line_.afterPhysicsStep(*world_);
       }
       world_->readState(state_);
-      if (obs_delay_ > 0)
-        ctx_.state = physics_steps_ - obs_delay_ <= 0 ? &reset_state_ : &obs_ring_[ringSlot(physics_steps_ / dec)];
+      ctx_.state = &delay_line_.observed(state_);
     }
     const terrain::Course& course = terrain_.course;
     progress_ = plan::courseProgress(course, state_.p_WB);
@@ -181,8 +174,6 @@ class Episode final : public Environment {
     result_.leg_contact = steps_ > 0 ? double(leg_steps_) / double(steps_) : 0.0;
   }
 
-  std::size_t ringSlot(long policy_step) const { return static_cast<std::size_t>(policy_step) % obs_ring_.size(); }
-
   void record() {
     if (!trace_) return;
     TraceStep t;
@@ -227,11 +218,7 @@ class Episode final : public Environment {
   policy::SurfaceMapScanner scanner_;
   std::unique_ptr<sim::World> world_;
   robot::RobotState state_;
-  // Observation delay (policy file `delay.observation`, physics steps): what the policy sees.
-  int obs_delay_ = 0;
-  long physics_steps_ = 0;
-  robot::RobotState reset_state_;
-  std::vector<robot::RobotState> obs_ring_;
+  ObservationDelayLine delay_line_;  // what the policy sees (policy file `delay.observation`)
   VecX last_action_, q_des_;
   bool uses_plan_ = false;
   std::unique_ptr<plan::ContactTracker> tracker_;
