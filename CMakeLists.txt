@@ -19,7 +19,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -28,6 +28,8 @@ find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
 # Debian ships Bullet built in double precision as a separate set of libraries (bullet-float64.pc).
 pkg_check_modules(BULLET_DOUBLE REQUIRED IMPORTED_TARGET bullet-float64)
+# Mesa's offscreen OpenGL (llvmpipe): videos of trials without a GPU or a display.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # The git revision is stamped into every result file so that merges can refuse foreign parts. It is
 # taken at build time (cmake/revision.cmake), so a rebuild after a commit never carries a stale one.
@@ -62,6 +64,7 @@ gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE
 gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::sim gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf)
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
+gecco_module(render  PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::plan gecco::eval PRIVATE_DEPS PkgConfig::OSMESA assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 target_sources(gecco_core PRIVATE ${GECCO_REVISION_CPP})
 add_dependencies(gecco_core gecco_revision)
@@ -69,7 +72,7 @@ target_compile_definitions(gecco_core PRIVATE GECCO_SOURCE_DIR="${CMAKE_SOURCE_D
 
 file(GLOB_RECURSE app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(gecco-bench ${app_srcs})
-target_link_libraries(gecco-bench PRIVATE gecco::report gecco::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gecco-bench PRIVATE gecco::report gecco::render gecco::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(GECCO_BUILD_TESTS)
   enable_testing()

@@ -9,8 +9,9 @@ foreach(m ${module_dirs})
     file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/*.cpp)
     if(srcs)
       add_executable(test_${m} ${srcs})
-      target_link_libraries(test_${m} PRIVATE gecco::report gecco::eval GTest::gtest_main GTest::gmock
-        nlohmann_json::nlohmann_json yaml-cpp onnx_proto protobuf::libprotobuf)
+      target_link_libraries(test_${m} PRIVATE gecco::report gecco::render gecco::eval GTest::gtest_main GTest::gmock
+        nlohmann_json::nlohmann_json yaml-cpp onnx_proto protobuf::libprotobuf
+        opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
       target_compile_definitions(test_${m} PRIVATE
         GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         GECCO_SHARED_DIR="${GECCO_SHARED_DIR}"

@@ -5,73 +5,48 @@
 #include <algorithm>
 #include <cmath>
 
+#include <cstdio>
 #include <fstream>
 
 #include "command.hpp"
-#include "foot_color.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
-#include "gecco/terrain/preview.hpp"
+#include "gecco/render/scene.hpp"
+#include "gecco/render/side_view.hpp"
+#include "gecco/render/video.hpp"
 
 namespace gecco::app {
 namespace {
 
 struct TraceArgs {
-  std::string suite, terrain, policy, out, robot, png;
+  std::string suite, terrain, policy, out, robot, png, video, frames;
+  std::string camera = "side", size = "640x360";
+  double fps = 30.0;
   int seed = 0, trial = 0;
   double time_limit = -1.0;
 };
 
-// The trial seen from the side: the terrain's cut along the course line, the base's path, each
-// foot's path with its touchdowns and targets, and where a leg other than its foot touched.
-void drawTrace(const eval::TrialTrace& tr, const terrain::Terrain& terrain, double leg_threshold,
-               const std::string& path) {
-  double x_lo = INFINITY, x_hi = -INFINITY;
-  for (const auto& st : tr.steps) {
-    x_lo = std::min(x_lo, st.p_WB.x());
-    x_hi = std::max(x_hi, st.p_WB.x());
-    for (const auto& f : st.feet) {
-      x_lo = std::min(x_lo, f.p_W.x());
-      x_hi = std::max(x_hi, f.p_W.x());
-    }
-  }
-  terrain::ProfileOptions o;
-  o.x_min = std::max(x_lo, -terrain.course.start_behind) - 0.4;
-  o.x_max = x_hi + 0.6;
-  o.pixels_per_metre = std::clamp(1600.0 / (o.x_max - o.x_min), 100.0, 400.0);
-  o.title = fmt::format("{} {} {}: {} after {:.2f} s, {:.2f} m", tr.suite, tr.key.str(), tr.policy,
-                        eval::outcomeName(tr.result.outcome), tr.result.time, tr.result.distance);
-  terrain::ProfileCanvas c(terrain, o);
-  const terrain::Rgb base{20, 20, 90}, black{0, 0, 0};
-  const std::size_t nf = tr.foot_names.size();
-  for (std::size_t i = 0; i < nf; ++i) {
-    const terrain::Rgb col = footColor(tr.foot_names[i]);
-    c.addNote(tr.foot_names[i] + ": path, touchdowns (dots), targets (rings)", col);
-    Vec3 last_target = Vec3::Constant(NAN);
-    for (std::size_t k = 1; k < tr.steps.size(); ++k) {
-      const auto &a = tr.steps[k - 1].feet[i], &b = tr.steps[k].feet[i];
-      c.drawLine(Vec2(a.p_W.x(), a.p_W.z()), Vec2(b.p_W.x(), b.p_W.z()), col, 1);
-      if (b.contact && !a.contact) c.drawCircle(Vec2(b.p_W.x(), b.p_W.z()), 0.012, col, true);
-      if (b.leg_force > leg_threshold) c.drawCircle(Vec2(b.p_W.x(), b.p_W.z() + 0.05), 0.006, black, true);
-      if (b.target_W.allFinite() && !(b.target_W - last_target).isZero(1e-9)) {
-        c.drawCircle(Vec2(b.target_W.x(), b.target_W.z()), 0.02, col, false);
-        last_target = b.target_W;
-      }
-    }
-  }
-  for (std::size_t k = 1; k < tr.steps.size(); ++k)
-    c.drawLine(Vec2(tr.steps[k - 1].p_WB.x(), tr.steps[k - 1].p_WB.z()),
-               Vec2(tr.steps[k].p_WB.x(), tr.steps[k].p_WB.z()), base, 2);
-  c.addNote("base: path; black dots 5 cm over a foot: its leg touches the terrain", base);
-  if (!tr.steps.empty()) c.drawCircle(Vec2(tr.steps.back().p_WB.x(), tr.steps.back().p_WB.z()), 0.02, base, true);
-  c.writePng(path);
+render::RenderOptions renderOptions(const TraceArgs& a) {
+  render::RenderOptions o;
+  o.camera = render::parseCamera(a.camera);
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(a.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x')
+    throw Error("--size '" + a.size + "': expected WIDTHxHEIGHT, e.g. 640x360");
+  o.width = w;
+  o.height = h;
+  o.fps = a.fps;
+  render::validate(o);
+  return o;
 }
 
 int traceCommand(const TraceArgs& a) {
+  // Rendering options are checked before the trial runs: a typo costs no simulation.
+  const render::RenderOptions ro = renderOptions(a);
   eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
   eval::SuiteOverrides o;
   o.terrains = {a.terrain};
@@ -95,10 +70,25 @@ int traceCommand(const TraceArgs& a) {
   std::printf("%s\n", eval::trialToJson(tr.result).c_str());
   std::printf("trace: %s (%zu steps of %.3f s)\n", out.c_str(), tr.steps.size(), tr.policy_dt);
   std::fflush(stdout);
+  if (a.png.empty() && a.video.empty() && a.frames.empty()) return 0;
+  const terrain::Terrain terrain = terrain::generate(factory.terrainSpec(spec.terrain_index), spec.key);
   if (!a.png.empty()) {
-    const terrain::Terrain terrain = terrain::generate(factory.terrainSpec(spec.terrain_index), spec.key);
-    drawTrace(tr, terrain, factory.robot().config.foot_contact_threshold, a.png);
+    render::drawSideView(tr, terrain, factory.robot().config.foot_contact_threshold, a.png);
     std::printf("side view: %s\n", a.png.c_str());
+  }
+  if (a.video.empty() && a.frames.empty()) return 0;
+  // The trace was recorded with the policy's robot (its actuator); the bodies and feet are the suite's.
+  render::SceneRenderer renderer(factory.policyRobot(spec.policy_index), terrain, ro);
+  if (!a.video.empty()) {
+    const render::VideoInfo v = render::writeVideo(renderer, tr, a.video);
+    std::printf("video: %s (%d frames, %dx%d at %g fps, %s camera; drawn at %.0f frames/s)\n", a.video.c_str(),
+                v.frames, v.width, v.height, v.fps, render::cameraName(ro.camera),
+                v.render_seconds > 0 ? v.frames / v.render_seconds : 0.0);
+  }
+  if (!a.frames.empty()) {
+    const render::VideoInfo v = render::writeFrames(renderer, tr, a.frames);
+    std::printf("frames: %s/frame_*.png (%d frames, %dx%d at %g fps)\n", a.frames.c_str(), v.frames, v.width,
+                v.height, v.fps);
   }
   return 0;
 }
@@ -116,6 +106,12 @@ RegisterCommand reg(15, [](CLI::App& root) {
   c->add_option("--time-limit", args->time_limit, "Seconds (default: the suite's)");
   c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
   c->add_option("--png", args->png, "Also draw the trial from the side (terrain cut, base and feet paths) as PNG");
+  c->add_option("--video", args->video, "Also render the trial in 3-D into this MP4 (H.264; needs ffmpeg)");
+  c->add_option("--frames", args->frames, "Also render the trial in 3-D as PNG frames into this folder");
+  c->add_option("--camera", args->camera, "side (from the right, following), follow (behind, above) or top")
+      ->capture_default_str();
+  c->add_option("--size", args->size, "Frame size WIDTHxHEIGHT (even numbers)")->capture_default_str();
+  c->add_option("--fps", args->fps, "Frames per second of simulated time")->capture_default_str();
   c->callback([args] { exitCode() = traceCommand(*args); });
 });
 

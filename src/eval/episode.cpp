@@ -174,6 +174,7 @@ class Episode final : public Environment {
     t.lateral = plan::courseOffset(terrain_.course, state_.p_WB);
     t.p_WB = state_.p_WB;
     t.rpy = rpyOf(state_.q_WB);
+    t.q_WB = state_.q_WB;
     t.v_B = state_.v_WBcom_B;
     t.w_B = state_.w_WB_B;
     t.terrain_height = std::numeric_limits<double>::quiet_NaN();  // over a pit, or a state gone invalid

@@ -193,6 +193,7 @@ struct Loader {
         }
         out.type = ShapeType::ConvexHull;
         out.mesh_file = file;
+        out.mesh_scale = toVec(m->scale);
         out.points = loadMeshPoints(file, toVec(m->scale), what);
         if (out.points.size() < 4) fail(what + ": mesh '" + m->filename + "' has fewer than 4 distinct vertices");
         if (collision) {

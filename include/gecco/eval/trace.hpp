@@ -31,6 +31,7 @@ struct TraceStep {
   double lateral = 0.0;        ///< left of the course line, m
   Vec3 p_WB = Vec3::Zero();    ///< base origin, world, m
   Vec3 rpy = Vec3::Zero();     ///< base roll, pitch, yaw (z-y-x Euler), rad
+  Quat q_WB = Quat::Identity(); ///< base orientation (w, x, y, z); what a renderer poses the robot with
   Vec3 v_B = Vec3::Zero();     ///< base COM velocity, base frame, m/s
   Vec3 w_B = Vec3::Zero();     ///< base angular velocity, base frame, rad/s
   double terrain_height = 0.0; ///< terrain surface under the base origin, m (NaN over a pit)

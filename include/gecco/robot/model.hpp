@@ -26,6 +26,7 @@ struct Shape {
   std::vector<Vec3> points;      ///< ConvexHull: vertices in the shape frame (scale applied, duplicates removed)
   std::string source_link;       ///< URDF link the shape came from (before merging)
   std::filesystem::path mesh_file;  ///< ConvexHull: the resolved mesh file it was read from
+  Vec3 mesh_scale = Vec3::Ones();   ///< ConvexHull: the URDF scale applied to the mesh file's vertices
 };
 
 struct Inertial {
