@@ -66,6 +66,15 @@ gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::sim gecco::plan
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
 gecco_module(render  PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::plan gecco::eval PRIVATE_DEPS PkgConfig::OSMESA assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+# The report's page templates (src/report/templates) are compiled into the binary.
+file(GLOB GECCO_REPORT_TEMPLATES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/report/templates/*)
+set(GECCO_TEMPLATES_CPP ${CMAKE_BINARY_DIR}/generated/report_templates.cpp)
+add_custom_command(OUTPUT ${GECCO_TEMPLATES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/src/report/templates -DOUT=${GECCO_TEMPLATES_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_templates.cmake
+  DEPENDS ${GECCO_REPORT_TEMPLATES} ${CMAKE_SOURCE_DIR}/cmake/embed_templates.cmake
+  COMMENT "report templates")
+target_sources(gecco_report PRIVATE ${GECCO_TEMPLATES_CPP})
 target_sources(gecco_core PRIVATE ${GECCO_REVISION_CPP})
 add_dependencies(gecco_core gecco_revision)
 target_compile_definitions(gecco_core PRIVATE GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,8 +6,15 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/eval/trace.hpp"
+#include "gecco/render/side_view.hpp"
+#include "gecco/render/video.hpp"
 #include "gecco/report/compare.hpp"
+#include "gecco/report/html.hpp"
 #include "gecco/report/report.hpp"
 
 namespace {
@@ -18,7 +25,48 @@ namespace fs = std::filesystem;
 struct ReportArgs {
   std::string run_dir;
   std::string out;
+  int gallery = 0;
+  bool gallery_videos = false;
+  std::string suite;
 };
+
+/// Re-runs the gallery's failed trials (a trial depends only on its key) and draws their side views
+/// (and videos) into <out>/gallery, where report.html finds them.
+void drawGallery(const ReportArgs& a, const fs::path& out) {
+  const eval::ResultsFile rf = eval::readResults(a.run_dir);
+  const report::Summary s = report::summarize(rf);
+  const std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
+  const fs::path suite_path = findProjectFile(suite_file);
+  if (!fs::is_regular_file(suite_path))
+    throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
+  const eval::Suite suite = eval::loadSuite(suite_path);
+  const auto trials = report::galleryTrials(s, rf.trials, a.gallery);
+  if (trials.empty()) return;
+  eval::SuiteEnvironmentFactory factory(suite);
+  const fs::path dir = out / "gallery";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw Error("cannot create gallery folder '" + dir.string() + "'");
+  for (const auto& r : trials) {
+    const eval::TrialSpec spec = eval::findTrial(suite, r.terrain, r.policy, static_cast<int>(r.seed_index),
+                                                 static_cast<int>(r.trial_index));
+    const eval::TrialTrace tr = eval::traceTrial(factory, spec);
+    // A picture of another trial would mislead: the re-run must give the run's record.
+    if (eval::trialToJson(tr.result) != eval::trialToJson(r))
+      throw Error("re-running " + eval::TrialId::of(r).str() + " with suite " + suite_path.string() +
+                  " gives another record than the run's (is it the run's suite, binary and robot?)\n  run:    " +
+                  eval::trialToJson(r) + "\n  re-run: " + eval::trialToJson(tr.result));
+    const terrain::Terrain terrain = terrain::generate(factory.terrainSpec(spec.terrain_index), spec.key);
+    const std::string stem = report::galleryStem(r);
+    render::drawSideView(tr, terrain, factory.robot().config.foot_contact_threshold, dir / (stem + ".png"));
+    if (a.gallery_videos) {
+      render::SceneRenderer renderer(factory.policyRobot(spec.policy_index), terrain, render::RenderOptions{});
+      render::writeVideo(renderer, tr, dir / (stem + ".mp4"));
+    }
+    log::info("gallery: {} ({})", stem, eval::outcomeName(r.outcome));
+  }
+  std::printf("gallery: %zu failed trials re-run and drawn into %s\n", trials.size(), dir.string().c_str());
+}
 
 struct MergeArgs {
   std::vector<std::string> parts;
@@ -38,13 +86,26 @@ struct CompareArgs {
 gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "report", "Write report.md, summary.csv, summary.json, table.tex and success_rates.png of a run");
+      "report",
+      "Write report.md, report.html, summary.csv, summary.json, table.tex and success_rates.png of a run");
   cmd->add_option("run_dir", args->run_dir, "Run folder (holding trials.jsonl) or a trials.jsonl")->required();
   cmd->add_option("--out", args->out, "Folder for the report files (default: the run folder)");
+  cmd->add_option("--gallery", args->gallery,
+                  "Re-run the first N failed trials of each failure reason and cell and draw their side views "
+                  "into report.html's gallery")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--gallery-videos", args->gallery_videos, "With --gallery: also render each one's video (MP4)");
+  cmd->add_option("--suite", args->suite,
+                  "The run's suite file, for --gallery's re-runs and the video commands (default: bench/<suite>.yaml)");
   cmd->callback([args] {
-    const report::Summary s = report::writeRunReport(args->run_dir, args->out);
     const fs::path run(args->run_dir);
     const fs::path out = !args->out.empty() ? fs::path(args->out) : fs::is_directory(run) ? run : run.parent_path();
+    if (args->gallery_videos && args->gallery == 0) throw Error("--gallery-videos needs --gallery N");
+    if (args->gallery > 0) drawGallery(*args, out);
+    report::RunReportOptions ro;
+    ro.suite_file = args->suite;
+    if (args->gallery > 0) ro.gallery_per_reason = args->gallery;
+    const report::Summary s = report::writeRunReport(args->run_dir, args->out, ro);
     std::printf("%s", report::reportMarkdown(s, "").c_str());
     std::printf("\nreport written to %s\n", out.string().c_str());
   });

@@ -120,8 +120,10 @@ int runCommand(const RunArgs& a) {
   std::printf("ran %zu trials in %.1f s (%.2f trials/s) with %d threads\n", todo.size(), wall,
               wall > 0 ? static_cast<double>(todo.size()) / wall : 0.0, threads);
   if (!a.no_report && shard.count == 1) {
-    report::writeRunReport(out);
-    std::printf("report: %s/report.md\n", out.c_str());
+    report::RunReportOptions ro;
+    ro.suite_file = a.suite;
+    report::writeRunReport(out, {}, ro);
+    std::printf("report: %s/report.md, %s/report.html\n", out.c_str(), out.c_str());
   } else if (shard.count > 1) {
     std::printf("shard %s done: merge the parts with `gecco-bench merge <dirs> --out <dir>`\n", shard.str().c_str());
   }

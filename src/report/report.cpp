@@ -10,6 +10,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
+#include "gecco/report/html.hpp"
 
 namespace fs = std::filesystem;
 
@@ -219,7 +220,7 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   if (ec || !fs::is_directory(out_dir))
     throw Error("cannot create report folder '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   ReportFiles f{out_dir / "report.md", out_dir / "summary.csv", out_dir / "summary.json", out_dir / "table.tex",
-                out_dir / "success_rates.png"};
+                out_dir / "success_rates.png", out_dir / "report.html"};
   writeText(f.json, summaryToJson(s));
   writeText(f.csv, summaryCsv(s));
   writeText(f.tex, tableTex(s));
@@ -228,13 +229,20 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   return f;
 }
 
-Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir) {
+Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const RunReportOptions& options) {
   const eval::ResultsFile rf = eval::readResults(run_dir);
   if (rf.truncated_tail)
     log::warn("{}: the run was interrupted; reporting the {} finished trials", rf.path.string(), rf.trials.size());
   Summary s = summarize(rf);
   const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
-  writeReport(s, out);
+  const ReportFiles files = writeReport(s, out);
+  // report.html is written last: it embeds the chart just drawn.
+  HtmlOptions h;
+  h.suite_file = options.suite_file;
+  h.per_reason = options.gallery_per_reason;
+  h.chart_png = files.png;
+  h.gallery_dir = out / "gallery";
+  writeText(files.html, reportHtml(s, rf.trials, h));
   log::info("report of {} trials written to {}", s.total_trials, out.string());
   return s;
 }

@@ -15,6 +15,12 @@ struct ReportFiles {
   std::filesystem::path json;      ///< summary.json
   std::filesystem::path tex;       ///< table.tex
   std::filesystem::path png;       ///< success_rates.png
+  std::filesystem::path html;      ///< report.html (writeRunReport only: its gallery needs the trials)
+};
+
+struct RunReportOptions {
+  std::string suite_file;  ///< named in report.html's commands (empty: bench/<suite name>.yaml)
+  int gallery_per_reason = 3;  ///< failed trials per reason and cell in report.html's gallery
 };
 
 /// "stepping_stones_easy" -> "Stepping-Stones-Easy" (the paper's spelling of terrain names).
@@ -37,7 +43,9 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png);
 /// folder or file that cannot be written.
 ReportFiles writeReport(const Summary& s, const std::filesystem::path& out_dir);
 /// Reads `<run_dir>/trials.jsonl`, summarises it and writes the report into `out_dir` (the run
-/// directory when empty). What `gecco-bench report` and the end of `gecco-bench run` call.
-Summary writeRunReport(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir = {});
+/// directory when empty), report.html included, with the side views found in `<out_dir>/gallery`.
+/// What `gecco-bench report` and the end of `gecco-bench run` call.
+Summary writeRunReport(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir = {},
+                       const RunReportOptions& options = {});
 
 }  // namespace gecco::report

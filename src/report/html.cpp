@@ -1,0 +1,250 @@
+#include "gecco/report/html.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string_view>
+
+#include "gecco/core/error.hpp"
+#include "gecco/report/report.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gecco::report {
+
+namespace templates {
+extern const std::string_view report_html;  // src/report/templates/report.html, embedded by CMake
+}
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  o.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&#39;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+// As report.md prints them, so the two reports read the same.
+std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:.1f}", 100.0 * v) : std::string("-"); }
+
+std::string meanStd(const CellSummary& c) {
+  return std::isfinite(c.std_rate) ? pct(c.mean_rate) + " ± " + pct(c.std_rate) : pct(c.mean_rate);
+}
+
+std::string readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error("cannot read '" + p.string() + "' to embed it in report.html");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string pngDataUri(const fs::path& p) { return "data:image/png;base64," + base64(readBytes(p)); }
+
+/// Replaces every {{key}}; a placeholder left over is a template the code does not fill.
+std::string fill(std::string_view tpl, const std::map<std::string, std::string>& values) {
+  std::string out;
+  std::size_t i = 0;
+  while (true) {
+    const std::size_t a = tpl.find("{{", i);
+    if (a == std::string_view::npos) break;
+    const std::size_t b = tpl.find("}}", a);
+    if (b == std::string_view::npos) break;
+    const std::string key(tpl.substr(a + 2, b - a - 2));
+    const auto it = values.find(key);
+    if (it == values.end()) throw Error("report.html template: no value for {{" + key + "}}");
+    out.append(tpl.substr(i, a - i));
+    out += it->second;
+    i = b + 2;
+  }
+  out.append(tpl.substr(i));
+  return out;
+}
+
+std::string countsLine(const Summary& s) {
+  std::string line = fmt::format("{} trials", s.total_trials);
+  if (s.seeds > 0 && s.trials_per_seed > 0)
+    line += fmt::format(" ({} terrains × {} policies × {} seeds × {} trials)", s.terrains.size(), s.policies.size(),
+                        s.seeds, s.trials_per_seed);
+  if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
+    line += fmt::format(" — <span class=\"incomplete\">incomplete: {} of {} trials</span>", s.total_trials,
+                        s.expected_trials);
+  return line;
+}
+
+std::string successTable(const Summary& s) {
+  std::string h = "<table id=\"success-table\">\n<thead><tr><th>terrain</th>";
+  for (const auto& p : s.policies) h += "<th>" + esc(p) + "</th>";
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& t : s.terrains) {
+    h += "<tr><th>" + esc(t) + "</th>";
+    for (const auto& p : s.policies) {
+      const CellSummary* c = s.find(t, p);
+      if (!c) {
+        h += "<td class=\"rate\">n/a</td>";
+        continue;
+      }
+      h += fmt::format("<td class=\"rate\" data-terrain=\"{}\" data-policy=\"{}\" title=\"95 % Wilson [{}, {}] %, "
+                       "{}/{} pooled\">{}</td>",
+                       esc(t), esc(p), pct(c->wilson95.lo), pct(c->wilson95.hi), c->successes, c->n, meanStd(*c));
+    }
+    h += "</tr>\n";
+  }
+  return h + "</tbody>\n</table>";
+}
+
+std::string cellTable(const Summary& s) {
+  std::string h =
+      "<table id=\"cell-table\">\n<thead><tr><th>terrain</th><th>policy</th><th>n</th><th>mean ± std (%)</th>"
+      "<th>pooled (%)</th><th>95 % Wilson (%)</th><th>per seed (%)</th><th>mean distance (m)</th>"
+      "<th>mean time (s)</th><th>legs on the terrain (% of steps)</th><th>failures</th></tr></thead>\n<tbody>\n";
+  for (const auto& c : s.cells) {
+    std::string seeds, fails;
+    for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
+    for (const auto& [name, n] : c.failures)
+      fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", esc(name), n);
+    h += fmt::format(
+        "<tr data-terrain=\"{}\" data-policy=\"{}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
+        "<td class=\"num\">{}</td><td class=\"num\">{} ({}/{})</td><td class=\"num wilson\">[{}, {}]</td>"
+        "<td class=\"num\">{}</td><td class=\"num\">{:.2f}</td><td class=\"num\">{:.2f}</td><td class=\"num\">{}</td>"
+        "<td>{}</td></tr>\n",
+        esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), c.n, meanStd(c), pct(c.pooled_rate),
+        c.successes, c.n, pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
+        pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
+  }
+  return h + "</tbody>\n</table>";
+}
+
+std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& shown, const HtmlOptions& o,
+                    const std::string& suite_file) {
+  std::string h;
+  for (const auto& c : s.cells) {
+    if (c.failures.empty()) continue;
+    std::int64_t failed = 0;
+    for (const auto& [name, n] : c.failures) failed += n;
+    h += fmt::format("<section class=\"cell\" data-terrain=\"{}\" data-policy=\"{}\">\n<h3>{} / {}: {} of {} trials "
+                     "failed</h3>\n",
+                     esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), failed, c.n);
+    // Reasons in the order their first shown trial comes.
+    std::vector<std::string> reasons;
+    for (const auto& r : shown)
+      if (r.terrain == c.terrain && r.policy == c.policy) {
+        const std::string name = eval::outcomeName(r.outcome);
+        if (std::find(reasons.begin(), reasons.end(), name) == reasons.end()) reasons.push_back(name);
+      }
+    for (const auto& reason : reasons) {
+      const auto it = c.failures.find(reason);
+      const std::int64_t n = it == c.failures.end() ? 0 : it->second;
+      const std::int64_t k = std::min<std::int64_t>(o.per_reason, n);
+      h += fmt::format("<h4>{} ({} {}{})</h4>\n<div class=\"reason\">\n", esc(reason), n, n == 1 ? "trial" : "trials",
+                       k == n ? "" : k == 1 ? ", the first shown" : fmt::format(", the first {} shown", k));
+      for (const auto& r : shown) {
+        if (r.terrain != c.terrain || r.policy != c.policy || eval::outcomeName(r.outcome) != reason) continue;
+        const std::string stem = galleryStem(r);
+        const fs::path png = o.gallery_dir / (stem + ".png"), mp4 = o.gallery_dir / (stem + ".mp4");
+        h += fmt::format("<figure id=\"{}\">\n", esc(stem));
+        if (!o.gallery_dir.empty() && fs::is_regular_file(png))
+          h += fmt::format("<img src=\"{}\" alt=\"side view of {}\">\n", pngDataUri(png), esc(stem));
+        else
+          h += "<div class=\"missing\">side view not drawn yet (<code>gecco-bench report RUN --gallery N</code>)</div>\n";
+        h += fmt::format("<figcaption>seed {} trial {}: {} after {:.2f} s at {:.2f} m, {} stages reached", r.seed_index,
+                         r.trial_index, esc(reason), r.time, r.distance, r.stages_reached);
+        if (!o.gallery_dir.empty() && fs::is_regular_file(mp4))
+          h += fmt::format(" · <a href=\"{}/{}.mp4\">video</a>", esc(o.gallery_dir.filename().string()), esc(stem));
+        h += fmt::format("<pre>{}</pre></figcaption>\n</figure>\n", esc(videoCommand(suite_file, r, stem + ".mp4")));
+      }
+      h += "</div>\n";
+    }
+    h += "</section>\n";
+  }
+  if (h.empty()) h = "<p>No trial failed.</p>\n";
+  return h;
+}
+
+}  // namespace
+
+std::string base64(const std::string& in) {
+  static const char* const abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned(static_cast<unsigned char>(in[i])) << 16) |
+                       (unsigned(static_cast<unsigned char>(in[i + 1])) << 8) | static_cast<unsigned char>(in[i + 2]);
+    out += abc[(v >> 18) & 63], out += abc[(v >> 12) & 63], out += abc[(v >> 6) & 63], out += abc[v & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = unsigned(static_cast<unsigned char>(in[i])) << 16;
+    if (i + 1 < in.size()) v |= unsigned(static_cast<unsigned char>(in[i + 1])) << 8;
+    out += abc[(v >> 18) & 63], out += abc[(v >> 12) & 63];
+    out += i + 1 < in.size() ? abc[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string galleryStem(const eval::TrialResult& r) {
+  return fmt::format("{}_{}_s{}_t{}", r.terrain, r.policy, r.seed_index, r.trial_index);
+}
+
+std::string videoCommand(const std::string& suite_file, const eval::TrialResult& r, const std::string& video) {
+  return fmt::format("gecco-bench trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", suite_file,
+                     r.terrain, r.policy, r.seed_index, r.trial_index, video);
+}
+
+std::string defaultSuiteFile(const Summary& s) { return "bench/" + s.suite_name + ".yaml"; }
+
+std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval::TrialResult> trials, int per_reason) {
+  std::stable_sort(trials.begin(), trials.end(), [](const eval::TrialResult& a, const eval::TrialResult& b) {
+    return std::tie(a.seed_index, a.trial_index) < std::tie(b.seed_index, b.trial_index);
+  });
+  std::vector<eval::TrialResult> out;
+  for (const auto& c : s.cells) {
+    std::map<eval::Outcome, int> taken;
+    for (const auto& r : trials)
+      if (!r.success && r.terrain == c.terrain && r.policy == c.policy && taken[r.outcome] < per_reason) {
+        ++taken[r.outcome];
+        out.push_back(r);
+      }
+  }
+  return out;
+}
+
+std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
+  const std::string suite_file = o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
+  const std::vector<eval::TrialResult> shown = galleryTrials(s, trials, o.per_reason);
+  std::string chart;
+  if (!o.chart_png.empty() && fs::is_regular_file(o.chart_png))
+    chart = "<p><img class=\"chart\" alt=\"success rates per terrain and policy\" src=\"" + pngDataUri(o.chart_png) +
+            "\"></p>";
+  std::string note = fmt::format(
+      "For every cell with failures, its first {} of each reason (by seed, then trial). Each side view "
+      "shows the terrain cut along the course, the base's and the feet's paths, touchdowns (dots), the targets (rings) "
+      "and where a leg other than its foot touched (black dots). The command under each renders its video.",
+      o.per_reason == 1 ? std::string("failed trial") : fmt::format("{} failed trials", o.per_reason));
+  return fill(templates::report_html,
+              {{"suite", esc(s.suite_name)},
+               {"digest", esc(s.suite_digest)},
+               {"revision", esc(s.revision)},
+               {"sim_params", esc(s.sim_params.empty() ? "-" : s.sim_params)},
+               {"counts", countsLine(s)},
+               {"success_table", successTable(s)},
+               {"chart", chart},
+               {"cell_table", cellTable(s)},
+               {"gallery_note", esc(note)},
+               {"gallery", gallery(s, shown, o, suite_file)}});
+}
+
+}  // namespace gecco::report

@@ -1,0 +1,258 @@
+// report.html in a real browser: headless Chromium (Debian's, installed by scripts/setup) opens the
+// page of a small run from the file system, logs no console message, paints a page that is not
+// blank, and its DOM carries summary.json's numbers and a gallery of the run's first failures.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "report_html";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+int shell(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+fs::path chromium() {
+  if (const char* env = std::getenv("GECCO_CHROMIUM")) return env;
+  return "/usr/bin/chromium";
+}
+
+struct Browser {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+/// Chromium headless on a file: URL with `mode` (--dump-dom, --screenshot=...), console messages on
+/// stderr. A fresh profile each time, no network services.
+Browser openInChromium(const fs::path& page, const std::string& mode, const std::string& name) {
+  Browser b;
+  if (!fs::exists(chromium())) {
+    ADD_FAILURE() << "chromium not found at " << chromium()
+                  << ": the report.html tests need Debian's chromium (scripts/setup installs it; "
+                     "GECCO_CHROMIUM names another binary)";
+    return b;
+  }
+  const fs::path profile = kOut / ("profile_" + name);
+  fs::remove_all(profile);
+  fs::create_directories(profile);
+  const fs::path out = kOut / (name + ".stdout"), err = kOut / (name + ".stderr");
+  const std::string cmd = "timeout 120 " + quote(chromium()) +
+                          " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
+                          " --disable-background-networking --disable-component-update --disable-sync"
+                          " --user-data-dir=" + quote(profile) + " --enable-logging=stderr --v=0 " + mode +
+                          " 'file://" + fs::absolute(page).string() + "' > " + quote(out) + " 2> " + quote(err);
+  b.exit_code = shell(cmd);
+  b.out = slurp(out);
+  b.err = slurp(err);
+  return b;
+}
+
+/// The page's console messages in Chromium's log: "...:INFO:CONSOLE(12)] "message", source: ...".
+std::vector<std::string> consoleLines(const std::string& log) {
+  std::vector<std::string> v;
+  std::stringstream ss(log);
+  std::string line;
+  while (std::getline(ss, line))
+    if (line.find(":CONSOLE") != std::string::npos) v.push_back(line);
+  return v;
+}
+
+std::string pct(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", 100.0 * v);
+  return buf;
+}
+
+class ReportHtml : public ::testing::Test {
+ protected:
+  static fs::path run_dir_, suite_;
+
+  // One small run for every test: the shipped reference controllers (no ../shared needed) on flat
+  // ground and stepping stones, where the trot reference stalls within 4 s and fails.
+  static void SetUpTestSuite() {
+    fs::remove_all(kOut);
+    fs::create_directories(kOut);
+    const std::string src = GECCO_SOURCE_DIR;
+    suite_ = kOut / "html.yaml";
+    std::ofstream(suite_) << "name: html\nseed: 11\nseeds: 2\ntrials: 2\nrobot: " << src
+                          << "/robots/anymal_c/robot.yaml\nterrains: [flat, stepping_stones_easy]\n"
+                             "policies:\n  contact: "
+                          << src << "/policies/contact_ref.yaml\n  velocity: " << src
+                          << "/policies/velocity_ref.yaml\nplanner:\n  gait: trot\n  duration: 2\n"
+                             "  initial_duration: 10\ntime_limit: 4.0\nsuccess_distance: 1.0\n";
+    run_dir_ = kOut / "run";
+    const std::string exe = std::string("'") + GECCO_BENCH_EXE + "'";
+    ASSERT_EQ(shell(exe + " -q run " + quote(suite_) + " --out " + quote(run_dir_) + " -j2 > " +
+                    quote(kOut / "run.out") + " 2>&1"),
+              0)
+        << slurp(kOut / "run.out");
+    ASSERT_EQ(shell(exe + " -q report " + quote(run_dir_) + " --gallery 1 --suite " + quote(suite_) + " > " +
+                    quote(kOut / "report.out") + " 2>&1"),
+              0)
+        << slurp(kOut / "report.out");
+  }
+
+  static json summary() { return json::parse(slurp(run_dir_ / "summary.json")); }
+};
+
+fs::path ReportHtml::run_dir_, ReportHtml::suite_;
+
+}  // namespace
+
+TEST_F(ReportHtml, TheSuccessTableInChromiumsDomHasSummaryJsonsMeanStdAndWilsonNumbers) {
+  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "dom");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const std::string& dom = b.out;
+  ASSERT_NE(dom.find("id=\"success-table\""), std::string::npos) << dom.substr(0, 2000);
+
+  std::map<std::pair<std::string, std::string>, std::string> shown, wilson;
+  const std::regex rate_re(R"re(<td class="rate" data-terrain="([^"]+)" data-policy="([^"]+)"[^>]*>([^<]*)</td>)re");
+  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), rate_re); it != std::sregex_iterator(); ++it)
+    shown[{(*it)[1], (*it)[2]}] = (*it)[3];
+  const std::regex row_re(
+      R"re(<tr data-terrain="([^"]+)" data-policy="([^"]+)">.*?<td class="num wilson">([^<]*)</td>)re");
+  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), row_re); it != std::sregex_iterator(); ++it)
+    wilson[{(*it)[1], (*it)[2]}] = (*it)[3];
+
+  const json s = summary();
+  ASSERT_EQ(s["cells"].size(), 4u);
+  EXPECT_EQ(shown.size(), s["cells"].size());
+  EXPECT_EQ(wilson.size(), s["cells"].size());
+  int with_std = 0;
+  for (const auto& c : s["cells"]) {
+    const std::pair<std::string, std::string> key{c["terrain"], c["policy"]};
+    std::string expected = pct(c["mean_rate"].get<double>());
+    if (!c["std_rate"].is_null()) {
+      expected += " ± " + pct(c["std_rate"].get<double>());
+      ++with_std;
+    }
+    EXPECT_EQ(shown[key], expected) << key.first << " / " << key.second;
+    EXPECT_EQ(wilson[key], "[" + pct(c["wilson95"][0].get<double>()) + ", " + pct(c["wilson95"][1].get<double>()) + "]")
+        << key.first << " / " << key.second;
+  }
+  EXPECT_EQ(with_std, 4);  // two seeds: every cell has a std
+}
+
+TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideViewAndVideoCommand) {
+  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "gallery");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // The first failure of each reason per cell, in seed and trial order, read from trials.jsonl.
+  std::map<std::string, json> first;
+  std::ifstream in(run_dir_ / "trials.jsonl");
+  std::string line;
+  std::vector<json> trials;
+  while (std::getline(in, line)) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("success")) trials.push_back(j);
+  }
+  std::sort(trials.begin(), trials.end(), [](const json& a, const json& b) {
+    return std::make_pair(a["seed"].get<int>(), a["trial"].get<int>()) <
+           std::make_pair(b["seed"].get<int>(), b["trial"].get<int>());
+  });
+  for (const auto& t : trials)
+    if (!t["success"].get<bool>()) {
+      const std::string k = t["terrain"].get<std::string>() + "/" + t["policy"].get<std::string>() + "/" +
+                            t["outcome"].get<std::string>();
+      if (!first.count(k)) first[k] = t;
+    }
+  ASSERT_FALSE(first.empty()) << "the run has no failure to show";
+  std::set<std::string> figures;
+  const std::regex fig_re(R"re(<figure id="([^"]+)">)re");
+  for (auto it = std::sregex_iterator(b.out.begin(), b.out.end(), fig_re); it != std::sregex_iterator(); ++it)
+    figures.insert((*it)[1]);
+  EXPECT_EQ(figures.size(), first.size());
+  for (const auto& [k, t] : first) {
+    const std::string stem = t["terrain"].get<std::string>() + "_" + t["policy"].get<std::string>() + "_s" +
+                             std::to_string(t["seed"].get<int>()) + "_t" + std::to_string(t["trial"].get<int>());
+    EXPECT_TRUE(figures.count(stem)) << k;
+    const std::size_t at = b.out.find("<figure id=\"" + stem + "\">");
+    ASSERT_NE(at, std::string::npos) << stem;
+    const std::string fig = b.out.substr(at, b.out.find("</figure>", at) - at);
+    EXPECT_NE(fig.find("<img src=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos) << stem;
+    EXPECT_NE(fig.find("gecco-bench trace " + suite_.string() + " --terrain " + t["terrain"].get<std::string>() +
+                       " --policy " + t["policy"].get<std::string>() + " --seed " + std::to_string(t["seed"].get<int>()) +
+                       " --trial " + std::to_string(t["trial"].get<int>()) + " --video " + stem + ".mp4"),
+              std::string::npos)
+        << fig;
+  }
+  // Self-contained: nothing is fetched from anywhere.
+  EXPECT_EQ(b.out.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(b.out.find("href=\"http"), std::string::npos);
+  EXPECT_EQ(slurp(run_dir_ / "report.html").find("<link"), std::string::npos);
+}
+
+TEST_F(ReportHtml, ChromiumLogsNoConsoleMessageForThePageAndWouldForABrokenOne) {
+  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "console");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto lines = consoleLines(b.err);
+  EXPECT_TRUE(lines.empty()) << lines.front();
+  // The check itself: a page with a script error shows up in the same log.
+  const fs::path bad = kOut / "broken.html";
+  std::ofstream(bad) << "<!DOCTYPE html><html><body><p>x</p><script>notDefinedAnywhere();</script></body></html>";
+  const Browser c = openInChromium(bad, "--dump-dom", "broken");
+  const auto bad_lines = consoleLines(c.err);
+  ASSERT_EQ(bad_lines.size(), 1u) << c.err;
+  EXPECT_NE(bad_lines[0].find("notDefinedAnywhere is not defined"), std::string::npos) << bad_lines[0];
+}
+
+TEST_F(ReportHtml, AScreenshotOfThePageIsNotBlank) {
+  const fs::path shot = kOut / "report.png";
+  fs::remove(shot);
+  const Browser b = openInChromium(run_dir_ / "report.html", "--window-size=1280,1600 --screenshot=" + quote(shot),
+                                   "screenshot");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const cv::Mat img = cv::imread(shot.string());
+  ASSERT_FALSE(img.empty()) << shot << "\n" << b.err;
+  EXPECT_EQ(img.cols, 1280);
+  EXPECT_EQ(img.rows, 1600);
+  // Text, tables and the chart: far from a page of one colour.
+  long ink = 0;
+  std::set<int> colours;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (p[0] < 200 || p[1] < 200 || p[2] < 200) ++ink;
+      colours.insert((p[0] >> 3) << 10 | (p[1] >> 3) << 5 | (p[2] >> 3));
+    }
+  EXPECT_GT(double(ink) / (img.cols * img.rows), 0.02);
+  EXPECT_GT(colours.size(), 50u);
+}
+
+TEST_F(ReportHtml, AGalleryReRunWithAnotherSuiteIsOneErrorAndLeavesTheReportAsItWas) {
+  const std::string before = slurp(run_dir_ / "report.html");
+  // Another suite seed: other terrains and starts, so the re-run trials are not the run's.
+  const fs::path other = kOut / "other.yaml";
+  std::string text = slurp(suite_);
+  text.replace(text.find("seed: 11"), 8, "seed: 12");
+  std::ofstream(other) << text;
+  const std::string out = (kOut / "other.out").string();
+  const int rc = shell(std::string("'") + GECCO_BENCH_EXE + "' report " + quote(run_dir_) + " --gallery 1 --suite " +
+                       quote(other) + " > '" + out + "' 2>&1");
+  EXPECT_EQ(rc, 2);
+  const std::string msg = slurp(out);
+  EXPECT_NE(msg.find("gives another record than the run's"), std::string::npos) << msg;
+  EXPECT_EQ(slurp(run_dir_ / "report.html"), before);
+}
