@@ -2,6 +2,7 @@
 // the robot where the camera looks, and leave the trial's record as the runner gives it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "gecco/eval/episode.hpp"
@@ -18,6 +20,7 @@
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/render/scene.hpp"
 #include "gecco/render/video.hpp"
 
@@ -26,7 +29,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "render";
+// One folder per process: ctest runs each test in a process of its own, two at a time.
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "render" / ("p" + std::to_string(getpid()));
+
+// A process's folder goes when all its tests passed (what failed stays to be looked at).
+class RemoveOutputWhenPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) fs::remove_all(kOut);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanUp =
+    ::testing::AddGlobalTestEnvironment(new RemoveOutputWhenPassed);
 
 fs::path suiteFile() {
   fs::create_directories(kOut);
@@ -188,6 +202,42 @@ TEST(RenderFrames, AFrameWithoutTheRobotHasNoneOfItsOrange) {
   EXPECT_EQ(orangeBlob(bgr).count, 0);
 }
 
+TEST(RenderFrames, TheOfficialDescriptionsVisualMeshesAreDrawnInsteadOfPrimitives) {
+  // ANYmal's published URDF (../shared) has Collada visuals; the project's repeats its primitives.
+  const Traced t = traced("velocity");
+  const std::string yaml = [] {
+    std::ifstream in(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const fs::path official = kOut / "robot_official.yaml";
+  std::string text = yaml;
+  const std::string from = "urdf: anymal_c.urdf";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(),
+               "urdf: " + std::string(GECCO_SHARED_DIR) + "/robots/anymal_c_simple_description/urdf/anymal.urdf");
+  std::ofstream(official) << text;
+  const robot::Robot meshes = robot::loadRobot(official);
+  int mesh_visuals = 0;
+  for (const auto& b : meshes.model.bodies)
+    for (const auto& v : b.visuals) mesh_visuals += !v.mesh_file.empty();
+  ASSERT_GT(mesh_visuals, 10);
+
+  render::RenderOptions o = small();
+  o.overlay = false;
+  auto orange = [&](const robot::Robot& r) {
+    render::SceneRenderer sr(r, t.terrain, o);
+    const terrain::RgbImage img = sr.renderFrame(t.trace, 0);
+    cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.pixels.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    return orangeBlob(bgr);
+  };
+  const Blob with_meshes = orange(meshes);
+  const Blob primitives = orange(t.factory->policyRobot(t.spec.policy_index));
+  EXPECT_GT(with_meshes.count, 60);
+  EXPECT_NEAR(with_meshes.cx, primitives.cx, 192 * 0.05);  // the same pose: the same place
+  EXPECT_NE(with_meshes.count, primitives.count);          // other shapes: another outline
+}
+
 TEST(RenderTrace, TheRenderedTrialsRecordIsTheRunnersRecord) {
   const eval::Suite s = eval::loadSuite(suiteFile());
   eval::SuiteEnvironmentFactory f(s);
@@ -211,6 +261,11 @@ TEST(RenderTrace, TheRenderedTrialsRecordIsTheRunnersRecord) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(expected + "\n"), std::string::npos) << r.output << "\nexpected:\n" << expected;
   EXPECT_TRUE(fs::file_size(mp4) > 1000);
+  // The last frame is held for a second (30 frames) after the trial's own frames.
+  const auto record = nlohmann::json::parse(expected);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(kOut / "cli_frames")) files += e.path().extension() == ".png";
+  EXPECT_EQ(files, static_cast<int>(std::floor(record["time"].get<double>() * 30 + 1e-6)) + 1 + 30);
 }
 
 TEST(RenderTrace, AnUnwritableVideoPathIsOneErrorNamingItAndTheCsvIsStillWritten) {

@@ -3,6 +3,7 @@
 // blank, and its DOM carries summary.json's numbers and a gallery of the run's first failures.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -21,7 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "report_html";
+// One folder per process: ctest runs each test in a process of its own, two at a time.
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "report_html" / ("p" + std::to_string(getpid()));
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -115,7 +117,17 @@ class ReportHtml : public ::testing::Test {
         << slurp(kOut / "report.out");
   }
 
+  static void TearDownTestSuite() {
+    if (::testing::UnitTest::GetInstance()->current_test_suite()->Passed()) fs::remove_all(kOut);
+  }
+
   static json summary() { return json::parse(slurp(run_dir_ / "summary.json")); }
+
+  /// The page's DOM after Chromium loaded it, and its log; read once for the tests that need it.
+  static const Browser& dom() {
+    static const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "dom");
+    return b;
+  }
 };
 
 fs::path ReportHtml::run_dir_, ReportHtml::suite_;
@@ -123,18 +135,18 @@ fs::path ReportHtml::run_dir_, ReportHtml::suite_;
 }  // namespace
 
 TEST_F(ReportHtml, TheSuccessTableInChromiumsDomHasSummaryJsonsMeanStdAndWilsonNumbers) {
-  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "dom");
+  const Browser& b = dom();
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const std::string& dom = b.out;
-  ASSERT_NE(dom.find("id=\"success-table\""), std::string::npos) << dom.substr(0, 2000);
+  const std::string& page = b.out;
+  ASSERT_NE(page.find("id=\"success-table\""), std::string::npos) << page.substr(0, 2000);
 
   std::map<std::pair<std::string, std::string>, std::string> shown, wilson;
   const std::regex rate_re(R"re(<td class="rate" data-terrain="([^"]+)" data-policy="([^"]+)"[^>]*>([^<]*)</td>)re");
-  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), rate_re); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), rate_re); it != std::sregex_iterator(); ++it)
     shown[{(*it)[1], (*it)[2]}] = (*it)[3];
   const std::regex row_re(
       R"re(<tr data-terrain="([^"]+)" data-policy="([^"]+)">.*?<td class="num wilson">([^<]*)</td>)re");
-  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), row_re); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), row_re); it != std::sregex_iterator(); ++it)
     wilson[{(*it)[1], (*it)[2]}] = (*it)[3];
 
   const json s = summary();
@@ -157,7 +169,7 @@ TEST_F(ReportHtml, TheSuccessTableInChromiumsDomHasSummaryJsonsMeanStdAndWilsonN
 }
 
 TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideViewAndVideoCommand) {
-  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "gallery");
+  const Browser& b = dom();
   ASSERT_EQ(b.exit_code, 0) << b.err;
   // The first failure of each reason per cell, in seed and trial order, read from trials.jsonl.
   std::map<std::string, json> first;
@@ -205,7 +217,7 @@ TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideVi
 }
 
 TEST_F(ReportHtml, ChromiumLogsNoConsoleMessageForThePageAndWouldForABrokenOne) {
-  const Browser b = openInChromium(run_dir_ / "report.html", "--dump-dom", "console");
+  const Browser& b = dom();
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto lines = consoleLines(b.err);
   EXPECT_TRUE(lines.empty()) << lines.front();
@@ -255,4 +267,24 @@ TEST_F(ReportHtml, AGalleryReRunWithAnotherSuiteIsOneErrorAndLeavesTheReportAsIt
   const std::string msg = slurp(out);
   EXPECT_NE(msg.find("gives another record than the run's"), std::string::npos) << msg;
   EXPECT_EQ(slurp(run_dir_ / "report.html"), before);
+}
+
+TEST_F(ReportHtml, GalleryVideosAreRenderedBesideTheSideViewsAndLinkedFromThePage) {
+  const fs::path out = kOut / "with_videos";
+  fs::remove_all(out);
+  const std::string log = (kOut / "videos.out").string();
+  ASSERT_EQ(shell(std::string("'") + GECCO_BENCH_EXE + "' -q report " + quote(run_dir_) + " --out " + quote(out) +
+                  " --gallery 1 --gallery-videos --suite " + quote(suite_) + " > '" + log + "' 2>&1"),
+            0)
+      << slurp(log);
+  const std::string html = slurp(out / "report.html");
+  int videos = 0;
+  for (const auto& e : fs::directory_iterator(out / "gallery"))
+    if (e.path().extension() == ".mp4") {
+      ++videos;
+      EXPECT_GT(fs::file_size(e.path()), 1000u) << e.path();
+      EXPECT_NE(html.find("href=\"gallery/" + e.path().filename().string() + "\""), std::string::npos) << e.path();
+      EXPECT_TRUE(fs::exists(out / "gallery" / (e.path().stem().string() + ".png"))) << e.path();
+    }
+  EXPECT_EQ(videos, 2);  // the contact reference's time limits, one per terrain
 }
