@@ -288,7 +288,7 @@ Mat4 lookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
 }  // namespace
 
 struct SceneRenderer::Impl {
-  const robot::Robot& robot;
+  robot::Robot robot;  // a copy: the renderer may outlive the caller's
   terrain::Course course;
   std::vector<Mesh> bodies;  // per body, in its frame
   GLuint terrain_list = 0;
@@ -309,12 +309,15 @@ struct SceneRenderer::Impl {
 
     const Color base = rgb(SceneRenderer::baseColor());
     const Color leg{0.22f, 0.22f, 0.25f}, foot{0.08f, 0.08f, 0.08f};
+    std::vector<std::string> foot_links;
+    for (const auto& f : r.config.feet) foot_links.push_back(f.frame);
     for (std::size_t b = 0; b < r.model.bodies.size(); ++b) {
       const auto& body = r.model.bodies[b];
       const auto& shapes = body.visuals.empty() ? body.collisions : body.visuals;
       Mesh m;
       for (const auto& s : shapes) {
-        const bool is_foot = s.type == robot::ShapeType::Sphere && s.source_link.find("FOOT") != std::string::npos;
+        const bool is_foot = s.type == robot::ShapeType::Sphere &&
+                             std::find(foot_links.begin(), foot_links.end(), s.source_link) != foot_links.end();
         addShape(m, s, b == 0 ? base : is_foot ? foot : leg);
       }
       bodies.push_back(std::move(m));

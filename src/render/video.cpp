@@ -1,6 +1,7 @@
 #include "gecco/render/video.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,7 +40,8 @@ class Encoder {
  public:
   Encoder(const fs::path& out, int w, int h, double fps) : out_(out) {
     int fds[2];
-    if (pipe(fds) != 0) throw Error(std::string("video: pipe: ") + std::strerror(errno));
+    // Close-on-exec, so that no other child ever holds the pipe open (dup2 onto 0 clears it for ffmpeg).
+    if (pipe2(fds, O_CLOEXEC) != 0) throw Error(std::string("video: pipe: ") + std::strerror(errno));
     const std::string size = fmt::format("{}x{}", w, h), rate = fmt::format("{}", fps);
     const std::string file = out.string();
     std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
@@ -54,8 +56,6 @@ class Encoder {
     if (pid_ == 0) {
       // -nostdin stops ffmpeg reading keys from the terminal; its frames come on fd 0 all the same.
       dup2(fds[0], 0);
-      close(fds[0]);
-      close(fds[1]);
       execvp("ffmpeg", argv.data());
       _exit(127);
     }

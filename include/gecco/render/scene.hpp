@@ -47,7 +47,7 @@ int frameCount(const eval::TrialTrace& trace, const RenderOptions& o);
 class SceneRenderer {
  public:
   /// Builds the terrain's and the robot's triangles once. `robot` must be the one the trace was
-  /// recorded with (its feet and policy joint order). Throws gecco::Error if no GL context can be
+  /// recorded with (its feet and policy joint order); neither argument need outlive the renderer. Throws gecco::Error if no GL context can be
   /// made or a visual mesh cannot be read.
   SceneRenderer(const robot::Robot& robot, const terrain::Terrain& terrain, const RenderOptions& options);
   ~SceneRenderer();
