@@ -111,6 +111,9 @@ class ReportHtml : public ::testing::Test {
                     quote(kOut / "run.out") + " 2>&1"),
               0)
         << slurp(kOut / "run.out");
+    // `run` writes the page itself; `report --gallery` below rewrites it with the side views.
+    ASSERT_TRUE(fs::is_regular_file(run_dir_ / "report.html"));
+    ASSERT_NE(slurp(run_dir_ / "report.html").find("side view not drawn yet"), std::string::npos);
     ASSERT_EQ(shell(exe + " -q report " + quote(run_dir_) + " --gallery 1 --suite " + quote(suite_) + " > " +
                     quote(kOut / "report.out") + " 2>&1"),
               0)
