@@ -93,18 +93,20 @@ class ReportHtml : public ::testing::Test {
   static fs::path run_dir_, suite_;
 
   // One small run for every test: the shipped reference controllers (no ../shared needed) on flat
-  // ground and stepping stones, where the trot reference stalls within 4 s and fails.
+  // ground and stepping stones in 3 s trials. The contact reference's slow trot never makes the 1 m
+  // (time_limit); the velocity reference walks it on flat ground and falls between the stones in 3
+  // of 4 trials (body_contact): rates of 0, 25 +- 35.4 and 100 %, and two failure reasons.
   static void SetUpTestSuite() {
     fs::remove_all(kOut);
     fs::create_directories(kOut);
     const std::string src = GECCO_SOURCE_DIR;
     suite_ = kOut / "html.yaml";
     std::ofstream(suite_) << "name: html\nseed: 11\nseeds: 2\ntrials: 2\nrobot: " << src
-                          << "/robots/anymal_c/robot.yaml\nterrains: [flat, stepping_stones_easy]\n"
+                          << "/robots/anymal_c/robot.yaml\nterrains: [flat, stepping_stones]\n"
                              "policies:\n  contact: "
                           << src << "/policies/contact_ref.yaml\n  velocity: " << src
                           << "/policies/velocity_ref.yaml\nplanner:\n  gait: trot\n  duration: 2\n"
-                             "  initial_duration: 10\ntime_limit: 4.0\nsuccess_distance: 1.0\n";
+                             "  initial_duration: 10\ntime_limit: 3.0\nsuccess_distance: 1.0\n";
     run_dir_ = kOut / "run";
     const std::string exe = std::string("'") + GECCO_BENCH_EXE + "'";
     ASSERT_EQ(shell(exe + " -q run " + quote(suite_) + " --out " + quote(run_dir_) + " -j2 > " +
@@ -289,5 +291,5 @@ TEST_F(ReportHtml, GalleryVideosAreRenderedBesideTheSideViewsAndLinkedFromThePag
       EXPECT_NE(html.find("href=\"gallery/" + e.path().filename().string() + "\""), std::string::npos) << e.path();
       EXPECT_TRUE(fs::exists(out / "gallery" / (e.path().stem().string() + ".png"))) << e.path();
     }
-  EXPECT_EQ(videos, 2);  // the contact reference's time limits, one per terrain
+  EXPECT_EQ(videos, 3);  // the contact reference's time limit on each terrain, the velocity one's fall
 }
