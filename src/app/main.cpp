@@ -1,7 +1,9 @@
 // gecco-bench: the command line. Each module's subcommands live in their own cmd_*.cpp file.
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
@@ -26,8 +28,36 @@ int& exitCode() {
 
 }  // namespace gecco::app
 
+namespace {
+
+// Dry parsing keeps every option, positional and validator check but drops the work the commands
+// would do: each subcommand's callback is cleared before the parse.
+void dropCallbacks(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->callback(std::function<void()>{});
+    dropCallbacks(*sub);
+  }
+}
+
+std::string parsedPath(CLI::App& app) {
+  std::string path;
+  for (CLI::App* sub : app.get_subcommands()) path += " " + sub->get_name() + parsedPath(*sub);
+  return path;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace gecco;
+  // Hidden first argument `--dry-parse`: validate a command line against the real CLI and run nothing
+  // (exit 0 if it parses, 2 if not). The documentation test checks every command of README.md and
+  // docs/ this way, so a renamed option breaks the build of the docs, not a user's first try.
+  const bool dry_parse = argc > 1 && std::strcmp(argv[1], "--dry-parse") == 0;
+  if (dry_parse) {
+    argv[1] = argv[0];
+    ++argv;
+    --argc;
+  }
   CLI::App root{"gecco-bench: a benchmark harness for legged-robot locomotion policies on Bullet"};
   root.require_subcommand(1);
   // Flag callbacks run before subcommand callbacks, so the level is set before any work starts.
@@ -39,9 +69,14 @@ int main(int argc, char** argv) {
   std::stable_sort(entries.begin(), entries.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [order, factory] : entries) factory(root);
+  if (dry_parse) dropCallbacks(root);
 
   try {
     root.parse(argc, argv);
+    if (dry_parse) {
+      std::printf("dry-parse ok: gecco-bench%s\n", parsedPath(root).c_str());
+      return 0;
+    }
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; every usage error is "bad input" (2), like a bad file.
     return root.exit(e) == 0 ? 0 : 2;
