@@ -1,0 +1,337 @@
+// The command lines that README.md and docs/ show a user must parse against the real CLI: each is
+// fed to `gecco-bench --dry-parse`, which runs CLI11's parse (subcommands, options, positionals,
+// validators) and none of the work. A renamed option or subcommand then fails here, not for a reader.
+#include <gtest/gtest.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A command line found in a document. `mention` is an inline `code span` in prose, which may name a
+/// command without its required arguments ("`gecco-bench merge` joins the parts"); a line of a code
+/// block or a CI file is a command to copy and must parse completely.
+struct DocCommand {
+  std::string where;  // file:line
+  std::string text;
+  bool mention = false;
+};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+bool startsWith(const std::string& s, const std::string& p) { return s.compare(0, p.size(), p) == 0; }
+
+bool isBenchCommand(const std::string& s) {
+  for (const char* exe : {"gecco-bench", "build/gecco-bench", "./build/gecco-bench"}) {
+    const std::string e(exe);
+    if (s == e || startsWith(s, e + " ")) return true;
+  }
+  return false;
+}
+
+/// Shell-like word splitting of one command line: quotes and backslashes as a shell reads them;
+/// the command ends at an unquoted pipe, list operator, redirection or comment.
+std::vector<std::string> splitWords(const std::string& line) {
+  std::vector<std::string> words;
+  std::string cur;
+  bool in_word = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '\'') {
+      const auto end = line.find('\'', i + 1);
+      cur += line.substr(i + 1, end == std::string::npos ? std::string::npos : end - i - 1);
+      i = end == std::string::npos ? line.size() : end;
+      in_word = true;
+    } else if (c == '"') {
+      for (++i; i < line.size() && line[i] != '"'; ++i) {
+        if (line[i] == '\\' && i + 1 < line.size() && std::string("\"\\$`").find(line[i + 1]) != std::string::npos)
+          ++i;
+        cur += line[i];
+      }
+      in_word = true;
+    } else if (c == '\\' && i + 1 < line.size()) {
+      cur += line[++i];
+      in_word = true;
+    } else if (c == ' ' || c == '\t') {
+      if (in_word) words.push_back(cur);
+      cur.clear();
+      in_word = false;
+    } else if (std::string("|;&<>").find(c) != std::string::npos || (c == '#' && !in_word)) {
+      break;
+    } else {
+      cur += c;
+      in_word = true;
+    }
+  }
+  if (in_word) words.push_back(cur);
+  return words;
+}
+
+/// Inline code spans of one paragraph (lines joined, so that a span may wrap) that start with the
+/// binary; `lines` holds each joined line's number.
+void spanCommands(const std::vector<std::pair<int, std::string>>& lines, const std::string& file,
+                  std::vector<DocCommand>& out) {
+  std::string text;
+  std::vector<std::pair<std::size_t, int>> starts;  // offset in text -> line number
+  for (const auto& [n, l] : lines) {
+    starts.emplace_back(text.size(), n);
+    text += l + " ";
+  }
+  for (std::size_t b = text.find('`'); b != std::string::npos; b = text.find('`', b)) {
+    const auto e = text.find('`', b + 1);
+    if (e == std::string::npos) break;
+    std::string span = text.substr(b + 1, e - b - 1);
+    while (span.find("  ") != std::string::npos) span.replace(span.find("  "), 2, " ");
+    span = trim(span);
+    if (isBenchCommand(span)) {
+      int line = starts.front().second;
+      for (const auto& [off, n] : starts)
+        if (off <= b) line = n;
+      out.push_back({file + ":" + std::to_string(line), span, true});
+    }
+    b = e + 1;
+  }
+}
+
+/// Command lines of a markdown text: every logical line (backslash continuations joined) of a fenced
+/// code block that starts with the gecco-bench binary, optionally after a `$ ` prompt, and every
+/// inline code span outside the blocks that does.
+std::vector<DocCommand> markdownCommands(const std::string& text, const std::string& file) {
+  std::vector<DocCommand> out;
+  std::istringstream in(text);
+  std::string line, pending;
+  std::vector<std::pair<int, std::string>> paragraph;
+  int n = 0, pending_start = 0;
+  bool fenced = false;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string t = trim(line);
+    if (startsWith(t, "```")) {
+      spanCommands(paragraph, file, out);
+      paragraph.clear();
+      fenced = !fenced;
+      pending.clear();
+      continue;
+    }
+    if (fenced) {
+      if (pending.empty()) pending_start = n;
+      std::string part = t;
+      const bool continued = !part.empty() && part.back() == '\\';
+      if (continued) part.pop_back();
+      pending += part + " ";
+      if (continued) continue;
+      std::string cmd = trim(pending);
+      pending.clear();
+      if (startsWith(cmd, "$ ")) cmd = trim(cmd.substr(2));
+      if (isBenchCommand(cmd)) out.push_back({file + ":" + std::to_string(pending_start), cmd, false});
+      continue;
+    }
+    if (t.empty()) {
+      spanCommands(paragraph, file, out);
+      paragraph.clear();
+    } else {
+      paragraph.emplace_back(n, t);
+    }
+  }
+  spanCommands(paragraph, file, out);
+  return out;
+}
+
+/// Command lines of a CI file (YAML): a line, after a list dash and a `run:` or `script:` key, that
+/// starts with the binary; backslash continuations joined.
+std::vector<DocCommand> ciFileCommands(const std::string& text, const std::string& file) {
+  std::vector<DocCommand> out;
+  std::istringstream in(text);
+  std::string line, pending;
+  int n = 0, start = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    std::string t = trim(line);
+    if (pending.empty()) {
+      if (startsWith(t, "- ")) t = trim(t.substr(2));
+      for (const char* key : {"run:", "script:"})
+        if (startsWith(t, key)) t = trim(t.substr(std::string(key).size()));
+      if (!isBenchCommand(t)) continue;
+      start = n;
+    }
+    const bool continued = !t.empty() && t.back() == '\\';
+    if (continued) t.pop_back();
+    pending += t + " ";
+    if (continued) continue;
+    out.push_back({file + ":" + std::to_string(start), trim(pending), false});
+    pending.clear();
+  }
+  return out;
+}
+
+struct Outcome {
+  int status = -1;
+  std::string output;
+};
+
+/// Runs the binary with `--dry-parse` and the command's arguments (no shell), stdout and stderr joined.
+Outcome dryParse(const std::vector<std::string>& words) {
+  std::vector<std::string> args{GECCO_BENCH_EXE, "--dry-parse"};
+  args.insert(args.end(), words.begin() + 1, words.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
+  posix_spawn_file_actions_addclose(&fa, fds[0]);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(fds[1]);
+  Outcome o;
+  char buf[4096];
+  for (ssize_t k; (k = read(fds[0], buf, sizeof buf)) > 0;) o.output.append(buf, static_cast<std::size_t>(k));
+  close(fds[0]);
+  if (rc != 0) return o;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+/// Empty when the command parses; else why not. A mention may leave out required arguments (CLI11
+/// reports a missing one before an unknown option, so a mention without them is checked for its
+/// subcommands only). A mention that stops short of a subcommand ("`gecco-bench plan`") fails: an
+/// unknown subcommand gives the same message.
+std::string check(const DocCommand& c) {
+  const Outcome o = dryParse(splitWords(c.text));
+  if (o.status == 0) return "";
+  if (c.mention && o.status == 2 && o.output.find("is required") != std::string::npos &&
+      o.output.find("A subcommand is required") == std::string::npos)
+    return "";
+  return c.where + ": `" + c.text + "` (exit " + std::to_string(o.status) + "): " + trim(o.output);
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<DocCommand> projectDocCommands() {
+  const fs::path root(GECCO_SOURCE_DIR);
+  std::vector<fs::path> files{root / "README.md"};
+  if (fs::is_directory(root / "docs"))
+    for (const auto& e : fs::recursive_directory_iterator(root / "docs"))
+      if (e.is_regular_file()) files.push_back(e.path());
+  std::sort(files.begin() + 1, files.end());
+  std::vector<DocCommand> all;
+  for (const fs::path& f : files) {
+    const std::string rel = fs::relative(f, root).string();
+    const std::string ext = f.extension().string();
+    std::vector<DocCommand> found;
+    if (ext == ".md") found = markdownCommands(readFile(f), rel);
+    else if (ext == ".yml" || ext == ".yaml") found = ciFileCommands(readFile(f), rel);
+    all.insert(all.end(), found.begin(), found.end());
+  }
+  return all;
+}
+
+TEST(DocCommands, EveryCommandLineInTheReadmeAndDocsParsesAgainstTheCli) {
+  const std::vector<DocCommand> commands = projectDocCommands();
+  std::size_t full = 0;
+  for (const auto& c : commands) full += c.mention ? 0 : 1;
+  // A checker that finds nothing passes anything: the README alone shows more than this.
+  ASSERT_GE(full, 10u) << "too few command lines found in README.md and docs/";
+  std::string failures;
+  for (const auto& c : commands) {
+    const std::string why = check(c);
+    if (!why.empty()) failures += why + "\n";
+  }
+  EXPECT_TRUE(failures.empty()) << failures;
+  std::printf("checked %zu command lines (%zu mentions)\n", commands.size(), commands.size() - full);
+}
+
+TEST(DocCommands, ABogusOptionAnUnknownSubcommandOrAMissingArgumentInACodeBlockFails) {
+  const std::string md =
+      "# t\n"
+      "```bash\n"
+      "build/gecco-bench run bench/smoke.yaml --no-such-option 3\n"
+      "gecco-bench frobnicate bench/smoke.yaml\n"
+      "gecco-bench merge --out x\n"
+      "gecco-bench compare --reference a.json --candidate b --tolerance lots\n"
+      "gecco-bench run bench/smoke.yaml \\\n"
+      "    --shard 1/8 --threads 2 --out run/part_1\n"
+      "```\n"
+      "A mention: `gecco-bench merge` and a wrong one: `gecco-bench\n"
+      "frobnicate`, wrapped.\n";
+  const std::vector<DocCommand> cs = markdownCommands(md, "t.md");
+  ASSERT_EQ(cs.size(), 7u);
+  EXPECT_NE(check(cs[0]), "");
+  EXPECT_NE(check(cs[0]).find("no-such-option"), std::string::npos) << check(cs[0]);
+  EXPECT_NE(check(cs[1]), "");
+  EXPECT_NE(check(cs[2]), "");
+  EXPECT_NE(check(cs[3]), "");
+  EXPECT_EQ(cs[4].where, "t.md:7");
+  EXPECT_EQ(check(cs[4]), "");
+  EXPECT_TRUE(cs[5].mention);
+  EXPECT_EQ(check(cs[5]), "");
+  EXPECT_EQ(cs[6].text, "gecco-bench frobnicate");
+  EXPECT_EQ(cs[6].where, "t.md:10");
+  EXPECT_NE(check(cs[6]), "");
+}
+
+TEST(DocCommands, CiFileRunLinesAreFound) {
+  const std::string yml =
+      "steps:\n"
+      "  - run: build/gecco-bench run bench/smoke.yaml --threads 2 --out run\n"
+      "  - run: |\n"
+      "      build/gecco-bench compare --reference results/smoke/summary.json \\\n"
+      "        --candidate run --markdown verdict.md\n"
+      "      echo done\n";
+  const std::vector<DocCommand> cs = ciFileCommands(yml, "ci.yml");
+  ASSERT_EQ(cs.size(), 2u);
+  EXPECT_EQ(cs[1].where, "ci.yml:4");
+  EXPECT_EQ(check(cs[0]), "");
+  EXPECT_EQ(check(cs[1]), "");
+}
+
+TEST(DocCommands, WordsSplitAsAShellSplitsThemAndEndAtAPipeOrRedirection) {
+  EXPECT_EQ(splitWords("gecco-bench run 'a b' \"c \\\"d\\\"\" e\\ f"),
+            (std::vector<std::string>{"gecco-bench", "run", "a b", "c \"d\"", "e f"}));
+  EXPECT_EQ(splitWords("gecco-bench report run | tee out.txt"),
+            (std::vector<std::string>{"gecco-bench", "report", "run"}));
+  EXPECT_EQ(splitWords("gecco-bench report run > out.txt"), (std::vector<std::string>{"gecco-bench", "report", "run"}));
+  EXPECT_EQ(splitWords("gecco-bench report run   # a comment"),
+            (std::vector<std::string>{"gecco-bench", "report", "run"}));
+  EXPECT_EQ(splitWords("gecco-bench run s --shard $SLURM_ARRAY_TASK_ID/8 && echo"),
+            (std::vector<std::string>{"gecco-bench", "run", "s", "--shard", "$SLURM_ARRAY_TASK_ID/8"}));
+}
+
+TEST(DocCommands, DryParseRunsNothing) {
+  const fs::path out = fs::path(GECCO_TEST_OUTPUT_DIR) / "doc_commands_dry_parse_run";
+  fs::remove_all(out);
+  const Outcome o = dryParse({"gecco-bench", "run", "bench/smoke.yaml", "--trials", "1", "--out", out.string()});
+  EXPECT_EQ(o.status, 0) << o.output;
+  EXPECT_NE(o.output.find("dry-parse ok: gecco-bench run"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(out)) << "a dry parse must not start the run";
+}
+
+}  // namespace
