@@ -7,8 +7,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
 #include <algorithm>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -194,7 +197,8 @@ Outcome dryParse(const std::vector<std::string>& words) {
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   int fds[2];
-  if (pipe(fds) != 0) return {};
+  // Close-on-exec, so that a child spawned by another checking thread does not hold this pipe open.
+  if (pipe2(fds, O_CLOEXEC) != 0) return {};
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
@@ -260,10 +264,17 @@ TEST(DocCommands, EveryCommandLineInTheReadmeAndDocsParsesAgainstTheCli) {
   for (const auto& c : commands) full += c.mention ? 0 : 1;
   // A checker that finds nothing passes anything: the README alone shows more than this.
   ASSERT_GE(full, 10u) << "too few command lines found in README.md and docs/";
+  // Each check starts the binary (about 0.2 s of library loading): a few at a time.
   std::string failures;
-  for (const auto& c : commands) {
-    const std::string why = check(c);
-    if (!why.empty()) failures += why + "\n";
+  constexpr std::size_t kParallel = 4;
+  for (std::size_t i = 0; i < commands.size(); i += kParallel) {
+    std::vector<std::future<std::string>> running;
+    for (std::size_t j = i; j < std::min(commands.size(), i + kParallel); ++j)
+      running.push_back(std::async(std::launch::async, [&c = commands[j]] { return check(c); }));
+    for (auto& r : running) {
+      const std::string why = r.get();
+      if (!why.empty()) failures += why + "\n";
+    }
   }
   EXPECT_TRUE(failures.empty()) << failures;
   std::printf("checked %zu command lines (%zu mentions)\n", commands.size(), commands.size() - full);
