@@ -103,7 +103,8 @@ void spanCommands(const std::vector<std::pair<int, std::string>>& lines, const s
     std::string span = text.substr(b + 1, e - b - 1);
     while (span.find("  ") != std::string::npos) span.replace(span.find("  "), 2, " ");
     span = trim(span);
-    if (isBenchCommand(span)) {
+    // The binary's name alone ("the binary is `build/gecco-bench`") names it; it is no command line.
+    if (isBenchCommand(span) && span.find(' ') != std::string::npos) {
       int line = starts.front().second;
       for (const auto& [off, n] : starts)
         if (off <= b) line = n;
