@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 
 namespace gecco {
 
@@ -120,7 +121,7 @@ void ConfigNode::allowKeys(const std::vector<std::string>& allowed) const {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       throw ConfigError(file(), markLine(kv.first, line()), joinKey(keyPath(), k),
-                        "unknown key (allowed here: " + list + ")");
+                        "unknown key" + didYouMean(k, allowed) + " (allowed here: " + list + ")");
     }
   }
 }
@@ -248,13 +249,7 @@ std::string ConfigNode::getString(const std::string& key, std::optional<std::str
 
 std::string ConfigNode::getEnum(const std::string& key, std::initializer_list<const char*> choices,
                                 std::optional<std::string> def) const {
-  const std::string v = getString(key, def);
-  for (const char* c : choices)
-    if (v == c) return v;
-  std::string list;
-  for (const char* c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
-  auto node = find(key);
-  (node ? *node : *this).fail("'" + v + "' is not one of: " + list);
+  return getEnum(key, std::vector<std::string>(choices.begin(), choices.end()), def);
 }
 
 std::string ConfigNode::getEnum(const std::string& key, const std::vector<std::string>& choices,
@@ -266,7 +261,7 @@ std::string ConfigNode::getEnum(const std::string& key, const std::vector<std::s
     list += (list.empty() ? "" : ", ") + c;
   }
   auto node = find(key);
-  (node ? *node : *this).fail("'" + v + "' is not one of: " + list);
+  (node ? *node : *this).fail("'" + v + "' is not one of: " + list + didYouMean(v, choices));
 }
 
 std::vector<double> ConfigNode::getDoubleVector(const std::string& key, long expected_size) const {

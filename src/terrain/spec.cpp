@@ -7,6 +7,7 @@
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/terrain/terrain.hpp"
 
 namespace gecco::terrain {
@@ -217,8 +218,8 @@ TerrainSpec loadTerrainSpec(const std::string& name_or_path) {
     if (!fs::exists(file)) {
       std::string known;
       for (const auto& n : terrainNames()) known += (known.empty() ? "" : ", ") + n;
-      throw Error("unknown terrain '" + name_or_path + "' (no terrains/" + name_or_path +
-                  ".yaml; known: " + (known.empty() ? "none" : known) + ")");
+      throw Error("unknown terrain '" + name_or_path + "'" + didYouMean(name_or_path, terrainNames()) +
+                  " (no terrains/" + name_or_path + ".yaml; known: " + (known.empty() ? "none" : known) + ")");
     }
   }
   return parseTerrainSpec(readTextFile(file), file.stem().string(), file.string());

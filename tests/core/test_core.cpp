@@ -4,6 +4,7 @@
 #include <set>
 
 #include "gecco/core/config.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/core/types.hpp"
 
@@ -99,6 +100,51 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
     EXPECT_NE(std::string(e.what()).find("robot.yaml:3: key 'actuator.kdd': unknown key"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(Config, UnknownKeyAndEnumValueSuggestTheClosestAllowedOne) {
+  auto c = ConfigNode::loadString("actuator:\n  kp: 80\n  kdd: 2\ntype: lsmt\n", "robot.yaml");
+  try {
+    c.at("actuator").allowKeys({"kp", "kd", "effort_limit"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key (did you mean 'kd'?)"), std::string::npos) << e.what();
+  }
+  try {
+    c.getEnum("type", {"pd", "lstm", "implicit_pd"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("(did you mean 'lstm'?)"), std::string::npos) << e.what();
+  }
+  // Nothing close: no suggestion, only the list.
+  auto far = ConfigNode::loadString("zzzzzz: 1\n", "a.yaml");
+  try {
+    far.allowKeys({"kp", "kd"});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("did you mean"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Suggest, EditDistanceCountsInsertionsDeletionsAndSubstitutions) {
+  EXPECT_EQ(editDistance("", ""), 0u);
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3u);  // the textbook pair: k->s, e->i, +g
+  EXPECT_EQ(editDistance("flat", ""), 4u);
+  EXPECT_EQ(editDistance("stairs_up", "stairs_upp"), 1u);
+  EXPECT_EQ(editDistance("velocity_rf", "velocity_ref"), 1u);
+  EXPECT_EQ(editDistance("ab", "ba"), 2u);  // a transposition is two edits here
+}
+
+TEST(Suggest, ClosestNameTakesTyposAndAbbreviationsButNotStrangers) {
+  const std::vector<std::string> terrains = {"flat", "slope_up", "slope_down", "stairs_up", "stairs_down", "rough"};
+  EXPECT_EQ(closestName("stairs_upp", terrains), "stairs_up");
+  EXPECT_EQ(closestName("slope-down", terrains), "slope_down");
+  EXPECT_EQ(closestName("flta", terrains), "");      // 2 edits in 4 letters is not a typo
+  EXPECT_EQ(closestName("stairs", terrains), "stairs_up");  // a prefix: the first that has it
+  EXPECT_EQ(closestName("lava", terrains), "");
+  EXPECT_EQ(closestName("flat", terrains), "");  // an exact name needs no suggestion
+  EXPECT_EQ(didYouMean("rugh", terrains), " (did you mean 'rough'?)");
+  EXPECT_EQ(didYouMean("lava", terrains), "");
 }
 
 TEST(Config, WrongTypeAndRangeAreErrors) {
