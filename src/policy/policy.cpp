@@ -9,6 +9,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/reference/reference_policy.hpp"
 
@@ -160,6 +161,19 @@ std::filesystem::path resolvedPath(const ConfigNode& n) {
   return n.resolvePath(expandPathVariables(n.asString(), n));
 }
 
+// A path key's file must exist: the error then names this file, line and key, not only the path
+// (a policy file copied out of policies/ otherwise fails with a bare "layouts/x.yaml: not found").
+std::filesystem::path existingPath(const ConfigNode& n, const std::string& what) {
+  const std::filesystem::path p = resolvedPath(n);
+  if (!std::filesystem::is_regular_file(p)) {
+    const std::string given = n.asString();
+    const bool relative = given.find("${") == std::string::npos && std::filesystem::path(given).is_relative();
+    n.fail(p.string() + ": " + what + " not found" +
+           (relative ? " (a relative path is relative to the folder of " + n.file() + ")" : std::string()));
+  }
+  return p;
+}
+
 }  // namespace
 
 PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& options) {
@@ -174,17 +188,18 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
   if (!hasPolicyKind(spec.kind)) {
     std::string list;
     for (const auto& k : policyKinds()) list += (list.empty() ? "" : ", ") + k;
-    kind.fail("unknown policy kind '" + spec.kind + "' (known: " + list + ")");
+    kind.fail("unknown policy kind '" + spec.kind + "'" + didYouMean(spec.kind, policyKinds()) + " (known: " + list +
+              ")");
   }
   if (options.checkpoint) {
     spec.checkpoint = *options.checkpoint;
   } else if (auto c = root.find("checkpoint")) {
-    spec.checkpoint = resolvedPath(*c);
+    spec.checkpoint = existingPath(*c, "checkpoint");
   } else if (spec.kind == "onnx") {
     root.at("checkpoint");  // throws "required key is missing"
   }
   const ConfigNode layout = root.at("layout");
-  spec.layout = loadObservationLayout(resolvedPath(layout));
+  spec.layout = loadObservationLayout(existingPath(layout, "observation layout"));
 
   if (auto a = root.find("action")) {
     a->allowKeys({"scale", "offset", "clip"});

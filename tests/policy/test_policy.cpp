@@ -175,6 +175,26 @@ TEST(PolicyErrors, MissingCheckpointNamesTheFile) {
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
 }
 
+// A policy file copied out of policies/ keeps `layout: layouts/...`, relative to its old folder:
+// the error names the copy, the line and the key, not only a path that is nowhere.
+TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
+  const auto f = writePolicyFile("copied_out", "kind: onnx\ncheckpoint: " +
+                                                   (std::filesystem::path(GECCO_SHARED_DIR) /
+                                                    "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx")
+                                                       .string() +
+                                                   "\nlayout: layouts/isaaclab_velocity_flat_48.yaml\n");
+  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  EXPECT_NE(msg.find(f.string() + ":3: key 'layout'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("observation layout not found"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("relative to the folder of " + f.string()), std::string::npos) << msg;
+}
+
+TEST(PolicyErrors, AnUnknownKindSuggestsTheClosestKnownOne) {
+  const auto f = writePolicyFile("typo_kind", "kind: onxx\nlayout: " + layoutPath("isaaclab_velocity_flat_48") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  EXPECT_NE(msg.find("did you mean 'onnx'?"), std::string::npos) << msg;
+}
+
 TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
   const auto bogus = outDir() / "not_a_model.onnx";
   gp::testing::writeText(bogus, "this is a text file, not a protobuf\n");
