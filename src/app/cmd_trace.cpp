@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
@@ -27,7 +28,8 @@ struct TraceArgs {
   std::string camera = "side", size = "640x360";
   double fps = 30.0;
   int seed = 0, trial = 0;
-  double time_limit = -1.0;
+  std::optional<double> time_limit;
+  std::vector<std::string> checkpoints;
 };
 
 render::RenderOptions renderOptions(const TraceArgs& a) {
@@ -50,8 +52,12 @@ int traceCommand(const TraceArgs& a) {
   eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
   eval::SuiteOverrides o;
   o.terrains = {a.terrain};
-  o.policies = {a.policy};
-  o.time_limit = a.time_limit;
+  // NAME=path.yaml adds (or replaces) NAME as in `run --policy`; either way the trace is NAME's.
+  const auto eq = a.policy.find('=');
+  if (eq != std::string::npos) o.policies = {a.policy};
+  o.only = {a.policy.substr(0, eq)};
+  o.checkpoints = a.checkpoints;
+  if (a.time_limit) o.time_limit = *a.time_limit;
   o.robot = a.robot;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
@@ -103,7 +109,9 @@ RegisterCommand reg(15, [](CLI::App& root) {
   c->add_option("--seed", args->seed, "Seed index (0-based), the record's \"seed\"")->check(CLI::NonNegativeNumber);
   c->add_option("--trial", args->trial, "Trial index (0-based), the record's \"trial\"")->check(CLI::NonNegativeNumber);
   c->add_option("--out", args->out, "CSV file (default: trace_<terrain>_<policy>_s<seed>_t<trial>.csv)");
-  c->add_option("--time-limit", args->time_limit, "Seconds (default: the suite's)");
+  c->add_option_function<double>("--time-limit", [args](const double& v) { args->time_limit = v; },
+                                 "Seconds (default: the suite's)");
+  c->add_option("--checkpoint", args->checkpoints, "NAME=model.onnx, as in `run --checkpoint`");
   c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
   c->add_option("--png", args->png, "Also draw the trial from the side (terrain cut, base and feet paths) as PNG");
   c->add_option("--video", args->video, "Also render the trial in 3-D into this MP4 (H.264; needs ffmpeg)");

@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   }
   CLI::App root{"gecco-bench: a benchmark harness for legged-robot locomotion policies on Bullet"};
   root.require_subcommand(1);
+  // -q and -v are accepted after the subcommand too (`gecco-bench run bench/smoke.yaml -q`).
+  root.fallthrough();
   // Flag callbacks run before subcommand callbacks, so the level is set before any work starts.
   root.add_flag_callback("-v,--verbose", [] { log::setLevel(log::Level::Debug); }, "Debug logging");
   root.add_flag_callback("-q,--quiet", [] { log::setLevel(log::Level::Warn); }, "Warnings and errors only");

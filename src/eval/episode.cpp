@@ -24,6 +24,12 @@ plan::StartPose trialStart(const Suite& suite, const terrain::Course& course, co
   return s;
 }
 
+plan::ContactPlan trialPlan(const Suite& suite, const TrialKey& key, const terrain::Terrain& terrain,
+                            const std::vector<std::string>& foot_names) {
+  return plan::planForTrial(key, terrain.course, terrain.surface, suite.planner, trialStart(suite, terrain.course, key),
+                            foot_names);
+}
+
 namespace {
 
 /// One trial: a World on the trial's terrain, the policy's command source, and the bookkeeping
@@ -66,7 +72,7 @@ class Episode final : public Environment {
     if (uses_plan_) {
       step_length_ = plan::drawStepLength(trial.key, suite_.planner);
       tracker_ = std::make_unique<plan::ContactTracker>(
-          plan::planForTrial(trial.key, course, terrain_.surface, suite_.planner, start, foot_names),
+          trialPlan(suite_, trial.key, terrain_, foot_names),
           settings_.policyDt(), foot_names);
       tracker_out_ = &tracker_->observe(state_);
     } else {
@@ -264,7 +270,9 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
   for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
   for (const auto& p : suite_.policies) {
     try {
-      policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_.config)));
+      policy::LoadOptions opt;
+      if (!p.checkpoint.empty()) opt.checkpoint = p.checkpoint;
+      policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_.config, opt)));
     } catch (const Error& e) {
       throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
     }

@@ -273,8 +273,7 @@ void forEachTrialPlan(const Suite& suite, const robot::Robot& robot, int threads
       const TrialKey key{suite.seed, suite.terrains[ti].name, static_cast<std::uint32_t>(r.seed),
                          static_cast<std::uint32_t>(r.trial)};
       const terrain::Terrain tr = terrain::generate(specs[ti], key);
-      const plan::ContactPlan p =
-          plan::planForTrial(key, tr.course, tr.surface, suite.planner, trialStart(suite, tr.course, key), foot_names);
+      const plan::ContactPlan p = trialPlan(suite, key, tr, foot_names);
       for (const auto& st : p.stages) r.progress.push_back(st.base ? plan::courseProgress(tr.course, st.base->p_W) : 0.0);
       fn(k, std::move(r), tr, p);
     });

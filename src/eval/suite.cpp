@@ -8,6 +8,7 @@
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/terrain/terrain.hpp"
 
 namespace gecco::eval {
@@ -34,7 +35,8 @@ std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
   if (!fs::exists(named)) {
     std::string known;
     for (const auto& n : terrain::terrainNames()) known += (known.empty() ? "" : ", ") + n;
-    at.fail("unknown terrain '" + spec + "' (no terrains/" + spec + ".yaml; known: " + known + ")");
+    at.fail("unknown terrain '" + spec + "'" + didYouMean(spec, terrain::terrainNames()) + " (no terrains/" + spec +
+            ".yaml; known: " + known + ")");
   }
   return named.string();
 }
@@ -121,45 +123,98 @@ Suite loadSuite(const fs::path& file) {
   if (!policies.isMap() || policies.size() == 0) policies.fail("expected a map of policy name: file");
   for (const std::string& name : policies.keys()) {
     const ConfigNode p = policies.at(name);
-    s.policies.push_back({name, resolveSuitePath(p, p.asString())});
+    s.policies.push_back({name, resolveSuitePath(p, p.asString()), {}});
   }
   return s;
 }
 
+namespace {
+
+std::vector<std::string> policyNames(const Suite& suite) {
+  std::vector<std::string> names;
+  for (const auto& p : suite.policies) names.push_back(p.name);
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// "name=value" of a repeatable flag; both parts must be non-empty.
+std::pair<std::string, std::string> splitAssignment(const std::string& flag, const std::string& arg,
+                                                    const std::string& what) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+    throw Error(flag + " " + arg + ": expected NAME=" + what);
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
+SuitePolicy& namedPolicy(Suite& suite, const std::string& flag, const std::string& arg, const std::string& name) {
+  for (auto& p : suite.policies)
+    if (p.name == name) return p;
+  throw Error(flag + " " + arg + ": the suite " + suite.file.string() + " has no policy named '" + name + "'" +
+              didYouMean(name, policyNames(suite)) + " (it has: " + joined(policyNames(suite)) + ")");
+}
+
+template <typename T>
+T checkedCount(const std::optional<T>& v, T current, T lo, T hi, const char* flag) {
+  if (!v) return current;
+  if (!(*v >= lo && *v <= hi))
+    throw Error(fmt::format("{} {}: must be between {} and {}", flag, *v, lo, hi));
+  return *v;
+}
+
+}  // namespace
+
 void applyOverrides(Suite& suite, const SuiteOverrides& o) {
-  if (!o.policies.empty()) {
-    std::vector<SuitePolicy> out;
-    for (const std::string& p : o.policies) {
-      const auto eq = p.find('=');
-      if (eq == std::string::npos) {
-        auto it = std::find_if(suite.policies.begin(), suite.policies.end(),
-                               [&](const SuitePolicy& sp) { return sp.name == p; });
-        if (it == suite.policies.end()) {
-          throw Error("--policy " + p + ": the suite " + suite.file.string() + " has no policy named '" + p +
-                      "' (give name=path.yaml to add one)");
-        }
-        out.push_back(*it);
-      } else {
-        const std::string name = p.substr(0, eq), path = p.substr(eq + 1);
-        if (name.empty()) throw Error("--policy " + p + ": empty policy name");
-        const fs::path f = findProjectFile(path);
-        if (!fs::exists(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
-        out.push_back({name, f});
-      }
+  for (const std::string& p : o.policies) {
+    if (p.find('=') == std::string::npos) {
+      // The old meaning ("keep only this one") silently dropped the suite's other policies.
+      throw Error("--policy " + p + ": expected NAME=path.yaml (to run only the suite's '" + p + "', use --only " +
+                  p + ")");
     }
+    const auto [name, path] = splitAssignment("--policy", p, "path.yaml");
+    const fs::path f = findProjectFile(path);
+    if (!fs::is_regular_file(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
+    auto it = std::find_if(suite.policies.begin(), suite.policies.end(),
+                           [&](const SuitePolicy& sp) { return sp.name == name; });
+    if (it != suite.policies.end()) *it = SuitePolicy{name, f, {}};
+    else suite.policies.push_back({name, f, {}});
+  }
+  for (const std::string& c : o.checkpoints) {
+    const auto [name, path] = splitAssignment("--checkpoint", c, "model.onnx");
+    SuitePolicy& sp = namedPolicy(suite, "--checkpoint", c, name);
+    const fs::path f = fs::absolute(path);
+    if (!fs::is_regular_file(f)) throw Error("--checkpoint " + c + ": checkpoint file '" + path + "' not found");
+    sp.checkpoint = f;
+  }
+  if (!o.only.empty()) {
+    std::set<std::string> keep;
+    for (const std::string& n : o.only) {
+      if (n.empty()) throw Error("--only: empty policy name");
+      keep.insert(namedPolicy(suite, "--only", n, n).name);
+    }
+    std::vector<SuitePolicy> out;
+    for (const auto& p : suite.policies)
+      if (keep.count(p.name)) out.push_back(p);
     suite.policies = out;
   }
   if (!o.terrains.empty()) {
     const ConfigNode cli = ConfigNode::loadString("terrains: []", "--terrain");
     suite.terrains.clear();
+    std::set<std::string> seen;
     for (const std::string& t : o.terrains) {
       SuiteTerrain st;
       st.name = fs::path(t).stem().string();
       try {
         st.spec = resolveTerrainSpec(cli, t);
       } catch (const ConfigError&) {
-        throw Error("--terrain " + t + ": unknown terrain (no terrains/" + t + ".yaml and no such file)");
+        throw Error("--terrain " + t + ": unknown terrain" + didYouMean(t, terrain::terrainNames()) + " (no terrains/" +
+                    t + ".yaml and no such file; known: " + joined(terrain::terrainNames()) + ")");
       }
+      if (!seen.insert(st.name).second) throw Error("--terrain " + t + ": terrain '" + st.name + "' is given twice");
       suite.terrains.push_back(st);
     }
   }
@@ -168,10 +223,11 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     if (!fs::is_regular_file(f)) throw Error("--robot " + o.robot + ": robot file not found");
     suite.robot = f;
   }
-  if (o.trials_per_seed > 0) suite.trials_per_seed = o.trials_per_seed;
-  if (o.num_seeds > 0) suite.num_seeds = o.num_seeds;
-  if (o.batch_size > 0) suite.batch_size = o.batch_size;
-  if (o.time_limit > 0) suite.time_limit = o.time_limit;
+  // The same bounds as the suite file's keys (loadSuite).
+  suite.trials_per_seed = checkedCount(o.trials_per_seed, suite.trials_per_seed, 1, 1000000, "--trials");
+  suite.num_seeds = checkedCount(o.num_seeds, suite.num_seeds, 1, 1000, "--seeds");
+  suite.batch_size = checkedCount(o.batch_size, suite.batch_size, 1, 4096, "--batch");
+  suite.time_limit = checkedCount(o.time_limit, suite.time_limit, 0.1, 3600.0, "--time-limit");
 }
 
 std::string Suite::canonicalText() const {
@@ -195,7 +251,12 @@ std::string Suite::canonicalText() const {
   s += "terrains:\n";
   for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
   s += "policies:\n";
-  for (const auto& p : policies) s += fmt::format("  - {}: {}\n", p.name, fileDigest(p.file));
+  for (const auto& p : policies) {
+    s += fmt::format("  - {}: {}", p.name, fileDigest(p.file));
+    // Only with an override, so that the digest of every run without one is unchanged.
+    if (!p.checkpoint.empty()) s += fmt::format(" checkpoint {}", fileDigest(p.checkpoint));
+    s += "\n";
+  }
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/suggest.hpp"
 
 namespace gecco::eval {
 
@@ -16,15 +17,22 @@ TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::s
     for (const auto& x : list) s += (s.empty() ? "" : ", ") + x.name;
     return s;
   };
+  auto list = [](const auto& items) {
+    std::vector<std::string> v;
+    for (const auto& x : items) v.push_back(x.name);
+    return v;
+  };
   int ti = -1, pi = -1;
   for (std::size_t i = 0; i < suite.terrains.size(); ++i)
     if (suite.terrains[i].name == terrain) ti = static_cast<int>(i);
   for (std::size_t i = 0; i < suite.policies.size(); ++i)
     if (suite.policies[i].name == policy) pi = static_cast<int>(i);
   if (ti < 0)
-    throw Error(fmt::format("suite {}: no terrain '{}' (it has: {})", suite.file.string(), terrain, names(suite.terrains)));
+    throw Error(fmt::format("suite {}: no terrain '{}'{} (it has: {})", suite.file.string(), terrain,
+                            didYouMean(terrain, list(suite.terrains)), names(suite.terrains)));
   if (pi < 0)
-    throw Error(fmt::format("suite {}: no policy '{}' (it has: {})", suite.file.string(), policy, names(suite.policies)));
+    throw Error(fmt::format("suite {}: no policy '{}'{} (it has: {})", suite.file.string(), policy,
+                            didYouMean(policy, list(suite.policies)), names(suite.policies)));
   if (seed_index < 0 || seed_index >= suite.num_seeds)
     throw Error(fmt::format("suite {}: seed {} is outside 0..{}", suite.file.string(), seed_index, suite.num_seeds - 1));
   if (trial_index < 0 || trial_index >= suite.trials_per_seed)

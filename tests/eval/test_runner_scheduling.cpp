@@ -80,7 +80,7 @@ Suite toySuite() {
   s.num_seeds = 3;
   s.trials_per_seed = 25;
   s.terrains = {{"flat", ""}, {"stairs", ""}};
-  s.policies = {{"a", ""}, {"b", ""}};
+  s.policies = {{"a", "", {}}, {"b", "", {}}};
   return s;
 }
 

@@ -109,7 +109,7 @@ TEST(Suite, CommandLineOverrides) {
   const std::string pol = policyFile();
   Suite s = loadSuite(writeSuite("o.yaml", "name: t\nterrains: [flat, stairs_up]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
   SuiteOverrides o;
-  o.policies = {"b"};
+  o.only = {"b"};
   o.terrains = {"narrow_beam"};
   o.trials_per_seed = 2;
   o.num_seeds = 1;
@@ -120,11 +120,80 @@ TEST(Suite, CommandLineOverrides) {
   EXPECT_EQ(s.terrains[0].name, "narrow_beam");
   EXPECT_EQ(enumerateTrials(s).size(), 2u);
   SuiteOverrides bad;
-  bad.policies = {"zzz"};
+  bad.only = {"zzz"};
   EXPECT_THROW(applyOverrides(s, bad), Error);
   SuiteOverrides bad_t;
   bad_t.terrains = {"lava"};
   EXPECT_THROW(applyOverrides(s, bad_t), Error);
+}
+
+// --policy NAME=FILE adds one policy or replaces one in place; the others stay. --only filters last.
+TEST(Suite, PolicyOverrideAddsOrReplacesOneAndKeepsTheOthers) {
+  const std::string pol = policyFile();
+  const fs::path other = fs::path(GECCO_SOURCE_DIR) / "policies" / "contact_ref.yaml";
+  const Suite base = loadSuite(writeSuite("add.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
+  Suite s = base;
+  SuiteOverrides o;
+  o.policies = {"c=" + other.string(), "a=" + other.string()};
+  applyOverrides(s, o);
+  ASSERT_EQ(s.policies.size(), 3u);
+  EXPECT_EQ(s.policies[0].name, "a");
+  EXPECT_EQ(s.policies[0].file, other);
+  EXPECT_EQ(s.policies[1].name, "b");
+  EXPECT_EQ(s.policies[1].file, base.policies[1].file);
+  EXPECT_EQ(s.policies[2].name, "c");
+  Suite only = base;
+  SuiteOverrides oo;
+  oo.policies = {"c=" + other.string()};
+  oo.only = {"c", "a"};
+  applyOverrides(only, oo);
+  ASSERT_EQ(only.policies.size(), 2u);
+  EXPECT_EQ(only.policies[0].name, "a");
+  EXPECT_EQ(only.policies[1].name, "c");
+  auto message = [&](const SuiteOverrides& bad) {
+    Suite copy = base;
+    try {
+      applyOverrides(copy, bad);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SuiteOverrides bare;
+  bare.policies = {"a"};
+  EXPECT_NE(message(bare).find("use --only a"), std::string::npos) << message(bare);
+  SuiteOverrides typo;
+  typo.only = {"bb"};
+  EXPECT_NE(message(typo).find("did you mean 'b'?"), std::string::npos) << message(typo);
+  SuiteOverrides zero;
+  zero.trials_per_seed = 0;
+  EXPECT_NE(message(zero).find("--trials 0"), std::string::npos) << message(zero);
+  SuiteOverrides negative;
+  negative.num_seeds = -1;
+  EXPECT_NE(message(negative).find("--seeds -1"), std::string::npos) << message(negative);
+  SuiteOverrides no_time;
+  no_time.time_limit = 0.0;
+  EXPECT_NE(message(no_time).find("--time-limit 0"), std::string::npos) << message(no_time);
+}
+
+// --checkpoint keeps the policy file and enters the digest; a run without one keeps its digest.
+TEST(Suite, CheckpointOverrideEntersTheDigestOnlyWhenGiven) {
+  const std::string pol = policyFile();
+  const Suite base = loadSuite(writeSuite("ck.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"));
+  const fs::path ck = fs::path(GECCO_TEST_OUTPUT_DIR) / "suites" / "ck.onnx";
+  std::ofstream(ck) << "bytes";
+  Suite s = base;
+  SuiteOverrides o;
+  o.checkpoints = {"a=" + ck.string()};
+  applyOverrides(s, o);
+  EXPECT_EQ(s.policies[0].file, base.policies[0].file);
+  EXPECT_EQ(s.policies[0].checkpoint, ck);
+  EXPECT_NE(s.digest(), base.digest());
+  EXPECT_EQ(base.canonicalText().find("checkpoint"), std::string::npos);
+  Suite missing = base;
+  SuiteOverrides m;
+  m.checkpoints = {"a=" + (ck.parent_path() / "nowhere.onnx").string()};
+  EXPECT_THROW(applyOverrides(missing, m), Error);
 }
 
 // Another robot file (the same robot with foot_contact: link, say) is another suite: its trials

@@ -79,6 +79,12 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
 /// its key (the ground point under the base origin, and the heading).
 plan::StartPose trialStart(const Suite& suite, const terrain::Course& course, const TrialKey& key);
 
+/// The contact plan a contact-plan trial follows: the suite's planner, the trial's step length and
+/// start (trialStart), the robot's feet in `foot_names` order. Episodes, `plan show` and `plan reach`
+/// all take their plan from here, so the plan drawn is the plan run.
+plan::ContactPlan trialPlan(const Suite& suite, const TrialKey& key, const terrain::Terrain& terrain,
+                            const std::vector<std::string>& foot_names);
+
 /// Runs one trial alone, recording every policy step (the same trial, to the bit, as in a run).
 TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial);
 

@@ -5,6 +5,7 @@
 // policy meets the same trials (paired comparison).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace gecco::eval {
 struct SuitePolicy {
   std::string name;                 ///< the name reports use (e.g. "contact_ref")
   std::filesystem::path file;       ///< policies/<x>.yaml, resolved
+  /// A checkpoint replacing the policy file's `checkpoint:` (`run --checkpoint`); empty: the file's.
+  std::filesystem::path checkpoint;
 };
 
 struct SuiteTerrain {
@@ -58,16 +61,31 @@ struct Suite {
 /// the project root. Unknown keys, a terrain or policy that does not exist -> ConfigError naming the key.
 Suite loadSuite(const std::filesystem::path& file);
 
-/// Command-line overrides (empty/negative fields leave the suite's value).
+/// Command-line overrides. Every field is optional; a given value outside what a suite file may
+/// hold (0 trials, -1 seeds, ...) is refused with a message naming its flag, never ignored.
 struct SuiteOverrides {
-  std::vector<std::string> policies;  ///< "name=path.yaml" (replaces the policy list), or "name" to keep only it
+  /// "name=path.yaml": adds that policy, or replaces the file of the suite's policy of that name
+  /// (same position); the suite's other policies stay (`run --policy`).
+  std::vector<std::string> policies;
+  /// "name=model.onnx": the checkpoint of the named policy (after `policies`), its policy file
+  /// kept (`run --checkpoint`). The checkpoint's content enters the digest.
+  std::vector<std::string> checkpoints;
+  /// Policy names: just these, in the suite's order (`run --only`, applied last).
+  std::vector<std::string> only;
   std::vector<std::string> terrains;  ///< terrain names or files (replaces the list)
   std::string robot;                  ///< robot.yaml replacing the suite's (e.g. another foot_contact)
-  int trials_per_seed = -1;
-  int num_seeds = -1;
-  int batch_size = -1;
-  double time_limit = -1.0;
+  std::optional<int> trials_per_seed;
+  std::optional<int> num_seeds;
+  std::optional<int> batch_size;
+  std::optional<double> time_limit;   ///< s
+
+  bool any() const {
+    return !policies.empty() || !checkpoints.empty() || !only.empty() || !terrains.empty() || !robot.empty() ||
+           trials_per_seed || num_seeds || batch_size || time_limit;
+  }
 };
+/// Throws gecco::Error naming the flag (--policy, --only, --trials, ...) for a bad override: an
+/// unknown name (with the closest known one), a missing file, a count out of range.
 void applyOverrides(Suite& suite, const SuiteOverrides& o);
 
 /// One trial of one policy.

@@ -1,0 +1,247 @@
+// `gecco-bench run` as a user types it: --policy keeps the suite's other policies, --only,
+// --checkpoint, impossible overrides refused naming their flag, -q, and a run with overrides
+// interrupted by Ctrl-C (SIGINT) continued by `run --resume --out DIR` alone.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gecco/eval/results_file.hpp"
+#include "test_files.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using namespace gecco;
+
+namespace {
+
+const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "run_cli";
+const std::string kExe = GECCO_BENCH_EXE;
+const std::string kSmoke = std::string(GECCO_SOURCE_DIR) + "/bench/smoke.yaml";
+const std::string kPolicies = std::string(GECCO_SOURCE_DIR) + "/policies/";
+
+struct Cli {
+  int code;
+  std::string out, err;
+};
+
+// Runs gecco-bench with `args` (a shell word list), stdout and stderr captured apart.
+Cli run(const std::string& args) {
+  fs::create_directories(kOut);
+  const fs::path o = kOut / "stdout.txt", e = kOut / "stderr.txt";
+  const int code = test::shell("GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' " + kExe + " " + args + " >" +
+                               o.string() + " 2>" + e.string());
+  return {code, test::readFile(o), test::readFile(e)};
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = kOut / name;
+  fs::remove_all(d);
+  return d;
+}
+
+// The trial lines of a run folder (no header), in file order.
+std::vector<std::string> trialLines(const fs::path& dir) {
+  std::ifstream in(dir / "trials.jsonl");
+  std::vector<std::string> out;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+std::size_t lineCount(const fs::path& file) {
+  std::ifstream in(file);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) n += !line.empty();
+  return n;
+}
+
+// Short trials: 1 seed x 1 trial of 0.5 s per cell.
+const std::string kTiny = " --terrain flat --seeds 1 --trials 1 --time-limit 0.5 -j 1 --no-report";
+
+}  // namespace
+
+TEST(RunCli, PolicyAddsOneNamedPolicyAndKeepsTheSuitesOthers) {
+  const fs::path d = fresh("add");
+  const Cli r = run("run " + kSmoke + " --policy mine=" + kPolicies + "velocity_ref.yaml" + kTiny + " --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto h = eval::readResults(d).header;
+  EXPECT_EQ(h.policies, (std::vector<std::string>{"contact_ref", "velocity_ref", "mine"}));
+  EXPECT_EQ(trialLines(d).size(), 3u);
+}
+
+TEST(RunCli, PolicyOfAnExistingNameReplacesItsFileInPlace) {
+  const fs::path d = fresh("replace");
+  // velocity_ref's name, contact_ref's file: the same trial as contact_ref's, under velocity_ref.
+  const Cli r = run("run " + kSmoke + " --policy velocity_ref=" + kPolicies + "contact_ref.yaml" + kTiny + " --out " +
+                    d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto f = eval::readResults(d);
+  EXPECT_EQ(f.header.policies, (std::vector<std::string>{"contact_ref", "velocity_ref"}));
+  ASSERT_EQ(f.trials.size(), 2u);
+  eval::TrialResult a = f.trials[0], b = f.trials[1];
+  if (a.policy != "contact_ref") std::swap(a, b);
+  b.policy = a.policy;
+  EXPECT_EQ(eval::trialToJson(a), eval::trialToJson(b));
+}
+
+TEST(RunCli, OnlyRunsJustTheNamedPoliciesAndSuggestsAName) {
+  const fs::path d = fresh("only");
+  const Cli r = run("run " + kSmoke + " --policy mine=" + kPolicies + "velocity_ref.yaml --only mine,contact_ref" +
+                    kTiny + " --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The suite's order, then the added one.
+  EXPECT_EQ(eval::readResults(d).header.policies, (std::vector<std::string>{"contact_ref", "mine"}));
+
+  const fs::path bad = fresh("only_bad");
+  const Cli b = run("run " + kSmoke + " --only velocity_rf" + kTiny + " --out " + bad.string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("--only velocity_rf"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("did you mean 'velocity_ref'?"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(bad));
+  // A bare name was "keep only this one" before: refused, pointing at --only.
+  const Cli bare = run("run " + kSmoke + " --policy velocity_ref" + kTiny + " --out " + bad.string());
+  EXPECT_EQ(bare.code, 2);
+  EXPECT_NE(bare.err.find("use --only velocity_ref"), std::string::npos) << bare.err;
+}
+
+TEST(RunCli, ImpossibleOverridesAreRefusedNamingTheFlag) {
+  const fs::path d = fresh("impossible");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--trials 0", "--trials 0"},          {"--trials -3", "--trials -3"},
+      {"--seeds 0", "--seeds 0"},            {"--seeds -1", "--seeds -1"},
+      {"--batch 0", "--batch 0"},            {"--time-limit 0", "--time-limit 0"},
+      {"--terrain lava", "--terrain lava"},  {"--terrain stairs_upp", "did you mean 'stairs_up'?"},
+      {"--threads 0", "--threads"},          {"--checkpoint contact_ref", "--checkpoint contact_ref"},
+      {"--checkpoint nobody=x.onnx", "no policy named 'nobody'"},
+  };
+  for (const auto& [flag, expected] : cases) {
+    const Cli r = run("run " + kSmoke + " " + flag + " --out " + d.string());
+    EXPECT_EQ(r.code, 2) << flag;
+    EXPECT_NE((r.err + r.out).find(expected), std::string::npos) << flag << ": " << r.err << r.out;
+    EXPECT_FALSE(fs::exists(d)) << flag;
+  }
+}
+
+TEST(RunCli, QuietPrintsNothingButErrors) {
+  const fs::path d = fresh("quiet");
+  const Cli r = run("run " + kSmoke + " -q --only velocity_ref --terrain flat --seeds 1 --trials 2 --time-limit 0.5 -j 1 --out " +
+                    d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(d / "report.md"));
+  EXPECT_EQ(trialLines(d).size(), 2u);
+  // Without -q the same run talks (so the test above can fail).
+  const fs::path loud = fresh("loud");
+  const Cli l = run("run " + kSmoke + " --only velocity_ref --terrain flat --seeds 1 --trials 2 --time-limit 0.5 -j 1 --out " +
+                    loud.string());
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_NE(l.err.find("2/2 trials"), std::string::npos) << l.err;
+  const Cli e = run("run " + kSmoke + " -q --trials 0");
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("--trials 0"), std::string::npos) << e.err;
+}
+
+TEST(RunCli, CheckpointReplacesTheOnnxAndKeepsThePolicyFile) {
+  const fs::path ckpt = fs::path(GECCO_SHARED_DIR) / "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx";
+  ASSERT_TRUE(fs::exists(ckpt)) << ckpt;
+  const fs::path copy = kOut / "my_checkpoint.onnx";
+  fs::create_directories(kOut);
+  fs::copy_file(ckpt, copy, fs::copy_options::overwrite_existing);
+  const std::string base = "run " + kSmoke + " --policy isaac=" + kPolicies + "isaaclab_anymal_c_flat.yaml --only isaac" + kTiny;
+  const fs::path a = fresh("ckpt_file"), b = fresh("ckpt_copy");
+  ASSERT_EQ(run(base + " --out " + a.string()).code, 0);
+  const Cli r = run(base + " --checkpoint isaac=" + copy.string() + " --out " + b.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The same bytes walk the same trial, under another digest (a resume never mixes the two).
+  EXPECT_EQ(trialLines(a), trialLines(b));
+  EXPECT_NE(eval::readResults(a).header.suite_digest, eval::readResults(b).header.suite_digest);
+  // The file given is the one loaded: a file that is no ONNX model fails, naming it.
+  const fs::path bogus = kOut / "not_a_model.onnx";
+  test::writeFile(kOut, "not_a_model.onnx", "not a protobuf\n");
+  const Cli wrong = run(base + " --checkpoint isaac=" + bogus.string() + " --out " + fresh("ckpt_bogus").string());
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("not_a_model.onnx"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("not an ONNX model"), std::string::npos) << wrong.err;
+  const Cli missing = run(base + " --checkpoint isaac=" + (kOut / "nowhere.onnx").string() + " --out " +
+                          fresh("ckpt_missing").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("--checkpoint isaac="), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("not found"), std::string::npos) << missing.err;
+}
+
+// Ctrl-C of a run with overrides, then the printed command: the resumed run ends with the trial
+// lines of an uninterrupted run with the same overrides.
+TEST(RunCli, ResumeAfterCtrlCOfAnOverriddenRunContinuesFromTheRunFolderAlone) {
+  const std::string overrides = " --only velocity_ref --terrain flat --terrain rough --seeds 2 --trials 6 --time-limit 2 "
+                                "--batch 1 -j 1";
+  const fs::path whole = fresh("resume_whole"), part = fresh("resume_part");
+  ASSERT_EQ(run("run " + kSmoke + overrides + " --no-report -q --out " + whole.string()).code, 0);
+  const auto expected = trialLines(whole);
+  ASSERT_EQ(expected.size(), 24u);
+
+  // The child, started as a shell would; SIGINT once it has written a few trials.
+  const fs::path err = kOut / "interrupted_stderr.txt";
+  std::vector<std::string> words = {kExe, "run", kSmoke, "--only", "velocity_ref", "--terrain", "flat", "--terrain",
+                                    "rough", "--seeds", "2", "--trials", "6", "--time-limit", "2", "--batch", "1",
+                                    "-j", "1", "--out", part.string()};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 1);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, kExe.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  const fs::path trials = part / "trials.jsonl";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (lineCount(trials) < 1 + 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130) << test::readFile(err);
+  const std::size_t kept = trialLines(part).size();
+  EXPECT_GE(kept, 3u);
+  EXPECT_LT(kept, expected.size()) << "the run ended before the interrupt reached it";
+
+  // The hint, run exactly as printed (gecco-bench is the binary under test).
+  const std::string text = test::readFile(err);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("\n  gecco-bench (run [^\n]*)\n"))) << text;
+  EXPECT_EQ(m[1].str(), "run --resume --out " + part.string());
+  const Cli resumed = run(m[1].str() + " -q");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(trialLines(part), expected);
+  // The resumed folder is a whole run: it reports like the uninterrupted one.
+  EXPECT_TRUE(fs::exists(part / "report.md"));
+}
+
+TEST(RunCli, ResumeWithoutARunRecordNeedsTheSuite) {
+  const fs::path d = fresh("no_record");
+  fs::create_directories(d);
+  const Cli r = run("run --resume --out " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("run.json not found"), std::string::npos) << r.err;
+}
