@@ -1,9 +1,12 @@
 // gecco-bench plan show | check: the fixed evaluation planner (or a user's plan file) on a terrain.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "command.hpp"
@@ -24,29 +27,39 @@ namespace {
 
 struct ShowArgs {
   std::string terrain;
-  std::uint64_t seed = 0;
+  std::string suite = "bench/paper.yaml";
+  std::optional<std::uint64_t> suite_seed;  // the suite's seed when not given
   std::uint32_t seed_index = 0;
   std::uint32_t trial = 0;
-  std::string png, json, yaml, plan_file, gait = "single_step";
+  std::string png, json, yaml, plan_file, gait;  // gait: the suite's when empty
   double ppm = 150.0;
   bool labels = true;
 };
 
+// The plan of one trial of a suite, made as the trial's episode makes it (eval::trialPlan): the
+// suite's planner, seed, start jitter and robot feet. Any terrain can be drawn with the suite's
+// planner; a terrain of the suite is that suite's trial.
 void show(const ShowArgs& a) {
-  const terrain::TerrainSpec spec = terrain::loadTerrainSpec(a.terrain);
-  const TrialKey key{a.seed, spec.name, a.seed_index, a.trial};
+  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
+  eval::SuiteOverrides ov;
+  ov.terrains = {a.terrain};
+  eval::applyOverrides(suite, ov);
+  if (a.suite_seed) suite.seed = *a.suite_seed;
+  if (!a.gait.empty()) suite.planner.gait = plan::gaitFromName(a.gait);
+  const terrain::TerrainSpec spec = terrain::loadTerrainSpec(suite.terrains.front().spec);
+  const TrialKey key{suite.seed, suite.terrains.front().name, a.seed_index, a.trial};
   const terrain::Terrain tr = terrain::generate(spec, key);
-  plan::EvaluationPlannerParams params;
-  params.gait = plan::gaitFromName(a.gait);
   plan::ContactPlan p;
   std::string what;
   if (!a.plan_file.empty()) {
     p = plan::loadPlan(a.plan_file);
     what = a.plan_file;
   } else {
-    const double L = plan::drawStepLength(key, params);
-    p = plan::planEvaluation(tr.course, plan::SurfaceFootholds(tr.surface), L, params);
-    what = std::string("evaluation plan, ") + plan::gaitName(params.gait) + ", step " + std::to_string(L).substr(0, 5) + " m";
+    std::vector<std::string> feet;
+    for (const auto& f : robot::loadRobotConfig(suite.robot).feet) feet.push_back(f.name);
+    p = eval::trialPlan(suite, key, tr, feet);
+    what = fmt::format("suite {} evaluation plan, {}, step {:.4f} m", suite.name, plan::gaitName(suite.planner.gait),
+                       plan::drawStepLength(key, suite.planner));
   }
   double reach = 0.0;
   if (!p.stages.empty() && p.stages.back().base) reach = plan::courseProgress(tr.course, p.stages.back().base->p_W);
@@ -93,8 +106,8 @@ eval::Suite suiteWithOverrides(const std::string& file, const std::vector<std::s
   eval::Suite suite = eval::loadSuite(findProjectFile(file));
   eval::SuiteOverrides o;
   o.terrains = terrains;
-  o.num_seeds = seeds;
-  o.trials_per_seed = trials;
+  if (seeds > 0) o.num_seeds = seeds;
+  if (trials > 0) o.trials_per_seed = trials;
   eval::applyOverrides(suite, o);
   return suite;
 }
@@ -268,17 +281,20 @@ RegisterCommand reg(40, [](CLI::App& root) {
   auto a = std::make_shared<ShowArgs>();
   auto* s = pl->add_subcommand("show", "A trial's evaluation plan (or --plan file) drawn on the terrain preview");
   s->add_option("terrain", a->terrain, "Terrain name (see 'terrain list') or a terrain .yaml file")->required();
-  s->add_option("--seed", a->seed, "Suite seed of the trial key")->capture_default_str();
-  s->add_option("--seed-index", a->seed_index, "Seed index of the trial key")->capture_default_str();
-  s->add_option("--trial", a->trial, "Trial index of the trial key")->capture_default_str();
+  s->add_option("--suite", a->suite, "Suite whose planner, seed and robot make the plan")->capture_default_str();
+  s->add_option("--seed", a->seed_index, "Seed index (0-based), the record's \"seed\", as in `trace`")
+      ->capture_default_str();
+  s->add_option("--trial", a->trial, "Trial index (0-based), the record's \"trial\", as in `trace`")
+      ->capture_default_str();
+  s->add_option_function<std::uint64_t>("--suite-seed", [a](const std::uint64_t& v) { a->suite_seed = v; },
+                                        "Suite seed of the trial key (default: the suite's)");
   s->add_option("--png", a->png, "Write the footholds on the terrain preview (PNG)");
   s->add_option("--json", a->json, "Save the plan as JSON");
   s->add_option("--yaml", a->yaml, "Save the plan as YAML");
   s->add_option("--plan", a->plan_file, "Draw this plan file (.json/.yaml) instead of planning");
-  s->add_option("--gait", a->gait, "Evaluation gait: single_step (default), trot, pace, bound, pronk")
-      ->capture_default_str();
+  s->add_option("--gait", a->gait, "Evaluation gait replacing the suite's: single_step, trot, pace, bound, pronk");
   s->add_option("--ppm", a->ppm, "Pixels per metre")->capture_default_str()->check(CLI::PositiveNumber);
-  s->add_flag("!--no-labels", a->labels, "Do not print stage numbers");
+  s->add_flag_callback("--no-labels", [a] { a->labels = false; }, "Do not print stage numbers");
   s->callback([a] { show(*a); });
 
   auto r = std::make_shared<ReachArgs>();

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "gecco/eval/episode.hpp"
+#include "gecco/eval/suite.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/plan_io.hpp"
 #include "gecco/terrain/terrain.hpp"
@@ -36,15 +38,19 @@ fs::path dir() {
 TEST(PlanCli, ShowWritesPngAndTheSamePlanAsTheLibrary) {
   const fs::path png = dir() / "stones.png", js = dir() / "stones.json";
   fs::remove(png);
-  const CliRun r = run("plan show stepping_stones --seed 9 --trial 4 --png " + png.string() + " --json " + js.string());
+  const CliRun r = run("plan show stepping_stones --suite-seed 9 --seed 1 --trial 4 --png " + png.string() + " --json " +
+                       js.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GT(fs::file_size(png), 1000u);
-  // The saved plan is the one the library makes for that key.
-  const gecco::TrialKey key{9, "stepping_stones", 0, 4};
+  // The saved plan is the one the library makes for that key with the paper suite's planner, from
+  // the trial's start.
+  const gecco::eval::Suite suite = gecco::eval::loadSuite(fs::path(GECCO_SOURCE_DIR) / "bench/paper.yaml");
+  const gecco::TrialKey key{9, "stepping_stones", 1, 4};
   const auto t = gecco::terrain::generate(gecco::terrain::loadTerrainSpec("stepping_stones"), key);
-  EXPECT_EQ(gecco::plan::loadPlan(js), gecco::plan::planForTrial(key, t.course, t.surface));
+  EXPECT_EQ(gecco::plan::loadPlan(js),
+            gecco::plan::planForTrial(key, t.course, t.surface, suite.planner, gecco::eval::trialStart(suite, t.course, key)));
   // And it can be drawn back from the file.
-  EXPECT_EQ(run("plan show stepping_stones --seed 9 --trial 4 --plan " + js.string() + " --png " + png.string()).code, 0);
+  EXPECT_EQ(run("plan show stepping_stones --seed 1 --trial 4 --plan " + js.string() + " --png " + png.string()).code, 0);
 }
 
 TEST(PlanCli, CheckReportsBadFilesWithFileLineKey) {
