@@ -117,7 +117,8 @@ gecco::app::RegisterCommand reg_merge(71, [](CLI::App& root) {
       "merge", "Join the shard parts of one run (--shard i/N) into one run folder, refusing mismatched parts");
   cmd->add_option("parts", args->parts, "The part run folders")->required();
   cmd->add_option("--out", args->out, "Output run folder (must not hold a trials.jsonl yet)")->required();
-  cmd->add_flag("!--no-report", args->report, "Do not write the report files of the merged run");
+  // A callback, not a negated flag: CLI11 prints a negated flag's default as "--no-report{false}".
+  cmd->add_flag_callback("--no-report", [args] { args->report = false; }, "Do not write the report files of the merged run");
   cmd->callback([args] {
     std::vector<fs::path> parts(args->parts.begin(), args->parts.end());
     const eval::ResultsFile merged = eval::merge(parts, args->out);

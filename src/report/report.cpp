@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -193,9 +194,20 @@ std::string tableTex(const Summary& s) {
   for (const auto& p : s.policies) tex += " & " + texEscape(p);
   tex += " \\\\\n\\midrule\n";
   for (const auto& t : s.terrains) {
-    double best = -1.0;
+    // Bold a strictly best mean of the row, compared at the printed precision: a tie (every policy
+    // at 100.0, or at 0.0) has no best, and 0.0 is never "best" at anything.
+    std::map<std::string, int> printed;
+    std::string best;
+    double best_rate = -1.0;
     for (const auto& p : s.policies)
-      if (const CellSummary* c = s.find(t, p)) best = std::max(best, c->mean_rate);
+      if (const CellSummary* c = s.find(t, p)) {
+        ++printed[pct(c->mean_rate)];
+        if (c->mean_rate > best_rate) {
+          best_rate = c->mean_rate;
+          best = pct(c->mean_rate);
+        }
+      }
+    const bool has_best = s.policies.size() > 1 && !best.empty() && printed[best] == 1 && best != pct(0.0);
     tex += texEscape(displayName(t));
     for (const auto& p : s.policies) {
       const CellSummary* c = s.find(t, p);
@@ -203,9 +215,8 @@ std::string tableTex(const Summary& s) {
         tex += " & --";
         continue;
       }
-      // Bold the best mean of the row, compared at the printed precision so ties are all bold.
       const std::string m = pct(c->mean_rate);
-      const std::string mean = m == pct(best) ? "\\textbf{" + m + "}" : m;
+      const std::string mean = has_best && m == best ? "\\textbf{" + m + "}" : m;
       tex += " & " + mean + (std::isfinite(c->std_rate) ? " $\\pm$ " + pct(c->std_rate) : std::string());
     }
     tex += " \\\\\n";

@@ -147,13 +147,18 @@ PreviewCanvas::PreviewCanvas(const Terrain& t, const PreviewOptions& o) : impl_(
     const double v = hi - (hi - lo) * k / 4.0;
     const int r = by0 + (by1 - by0) * k / 4;
     cv::line(M, cv::Point(bx + bw, r), cv::Point(bx + bw + 4, r), cv::Scalar(0, 0, 0), 1);
-    cv::putText(M, fmt("%+.2f", v), cv::Point(bx + bw + 6, r + 4), cv::FONT_HERSHEY_SIMPLEX, 0.36,
+    cv::putText(M, heightLabel(v), cv::Point(bx + bw + 6, r + 4), cv::FONT_HERSHEY_SIMPLEX, 0.36,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   const int py = std::min(by1 + 12, I.img.height - 20);
   cv::rectangle(M, cv::Point(bx, py), cv::Point(bx + bw, py + 10), cv::Scalar(70, 30, 30), cv::FILLED);
   cv::putText(M, fmt("pit %.2f", c.pit_floor_z), cv::Point(bx + bw + 4, py + 9), cv::FONT_HERSHEY_SIMPLEX, 0.36,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+}
+
+std::string heightLabel(double height_m) {
+  const std::string s = fmt("%+.2f", height_m);
+  return s == "+0.00" || s == "-0.00" ? "0.00" : s;
 }
 
 PreviewCanvas::~PreviewCanvas() = default;

@@ -127,6 +127,39 @@ TEST(ReportFiles, TexTableIsBooktabsWithBestMeanInBold) {
   EXPECT_NE(tex.find("3$\\times$10 trials"), std::string::npos);
 }
 
+// Three rows: a tie at 100 %, both at 0 %, and a strict best: only the strict best is bold.
+TEST(ReportFiles, TexTableBoldsOnlyAStrictlyBestNonZeroMean) {
+  eval::RunHeader h = test::fixtureHeader();
+  h.terrains = {"flat", "stairs_up", "rough"};
+  h.seeds = 1;
+  h.trials = 2;
+  const std::map<std::pair<std::string, std::string>, int> wins = {
+      {{"flat", "gecco"}, 2},      {{"flat", "baseline"}, 2},     {{"stairs_up", "gecco"}, 0},
+      {{"stairs_up", "baseline"}, 0}, {{"rough", "gecco"}, 1}, {{"rough", "baseline"}, 0}};
+  std::vector<eval::TrialResult> trials;
+  for (const auto& [cell, k] : wins)
+    for (std::uint32_t t = 0; t < 2; ++t) {
+      eval::TrialResult r;
+      r.terrain = cell.first;
+      r.policy = cell.second;
+      r.trial_index = t;
+      r.key = TrialKey{11, cell.first, 0, t}.hash();
+      r.success = static_cast<int>(t) < k;
+      r.outcome = r.success ? eval::Outcome::Success : eval::Outcome::BodyContact;
+      r.distance = r.success ? 5.0 : 1.0;
+      r.time = 4.0;
+      trials.push_back(r);
+    }
+  const fs::path d = test::outputDir("tex_ties");
+  writeReport(summarize(h, trials), d);
+  const std::string tex = slurp(d / "table.tex");
+  EXPECT_NE(tex.find("Flat & 100.0 & 100.0 \\\\"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("Stairs-Up & 0.0 & 0.0 \\\\"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("Rough & \\textbf{50.0} & 0.0 \\\\"), std::string::npos) << tex;
+  EXPECT_EQ(tex.find("\\textbf{0.0}"), std::string::npos) << tex;
+  EXPECT_EQ(tex.find("\\textbf{100.0}"), std::string::npos) << tex;
+}
+
 TEST(ReportFiles, MarkdownHasTheRateTableAndFailureReasons) {
   const fs::path d = test::outputDir("md");
   writeReport(summarize(test::fixtureHeader(), test::fixtureTrials()), d);

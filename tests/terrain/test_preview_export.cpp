@@ -82,6 +82,14 @@ TEST(TerrainPreview, StairsColourRisesWithHeight) {
   EXPECT_LT(green(2.9), green(4.9));
 }
 
+TEST(TerrainPreview, ColourBarLabelsAreSignedAndZeroHasNoSign) {
+  EXPECT_EQ(terrain::heightLabel(-0.001), "0.00");  // printf's "%+.2f" gives "-0.00"
+  EXPECT_EQ(terrain::heightLabel(0.0), "0.00");
+  EXPECT_EQ(terrain::heightLabel(0.004), "0.00");
+  EXPECT_EQ(terrain::heightLabel(-0.25), "-0.25");
+  EXPECT_EQ(terrain::heightLabel(1.0), "+1.00");
+}
+
 TEST(TerrainProfile, TheStairsCutIsSolidUpToEachTreadAndOpenAboveIt) {
   const Terrain t = make("stairs_up");
   ProfileOptions o;

@@ -88,6 +88,10 @@ class ProfileCanvas {
   std::unique_ptr<Impl> impl_;
 };
 
+/// A colour-bar height label, m, signed to 2 decimals: "+0.25", "-0.10"; a height that prints as zero
+/// is "0.00" (printf gives "-0.00" for -0.001, which reads as a bug on a legend).
+std::string heightLabel(double height_m);
+
 /// The preview of a terrain, written as PNG.
 void writePreviewPng(const Terrain& terrain, const std::filesystem::path& path, const PreviewOptions& options = {});
 
