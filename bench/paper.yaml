@@ -1,5 +1,6 @@
 # The GeCCo paper's evaluation: 3 seeds x 500 trials on every terrain, for the shipped policies.
-# Success = 5 m of progress along the course without a termination (benchmark_spec.md).
+# Success = 5 m of progress along the course without a termination (the GeCCo paper's
+# benchmark, as ../shared/reference/benchmark_spec.md beside the checkout states it).
 name: paper
 seed: 2026
 seeds: 3

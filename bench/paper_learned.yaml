@@ -1,7 +1,8 @@
 # bench/paper.yaml with a learned velocity baseline beside the reference controllers: NVIDIA's
 # IsaacLab-trained ANYmal C flat policy (needs ../shared, or GECCO_SHARED_DIR, for its checkpoint and
 # the LSTM actuator network). Every trial key is the paper suite's, so its trials pair with results/paper.
-# Success = 5 m of progress along the course without a termination (benchmark_spec.md).
+# Success = 5 m of progress along the course without a termination (the GeCCo paper's
+# benchmark, as ../shared/reference/benchmark_spec.md beside the checkout states it).
 name: paper_learned
 seed: 2026
 seeds: 3

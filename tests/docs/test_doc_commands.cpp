@@ -347,3 +347,39 @@ TEST(DocCommands, DryParseRunsNothing) {
 }
 
 }  // namespace
+
+// results/README.md says which binary produced each committed folder; the folder's summary.json
+// says it too (its "revision"): a claim that is not the file's is a wrong claim.
+TEST(DocCommands, ResultsReadmeNamesEachFoldersSummaryRevision) {
+  const fs::path results = fs::path(GECCO_SOURCE_DIR) / "results";
+  std::ifstream in(results / "README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(results)) {
+    const fs::path summary = entry.path() / "summary.json";
+    if (!fs::is_regular_file(summary)) continue;
+    const std::string name = entry.path().filename().string();
+    std::ifstream js(summary);
+    std::stringstream jss;
+    jss << js.rdbuf();
+    const std::string j = jss.str();
+    const std::string key = "\"revision\": \"";
+    auto at = j.find(key);
+    if (at == std::string::npos) at = j.find("\"revision\":\"");
+    ASSERT_NE(at, std::string::npos) << summary;
+    const std::size_t v = j.find('"', j.find(':', at) + 1) + 1;
+    const std::string revision = j.substr(v, 7);
+    // The folder's bullet: from "- `name/" to the next bullet.
+    const std::string head = "- `" + name + "/";
+    const auto b = text.find(head);
+    ASSERT_NE(b, std::string::npos) << "results/README.md does not describe results/" << name;
+    const auto e = text.find("\n- ", b + 1);
+    const std::string bullet = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    EXPECT_NE(bullet.find("binary `" + revision), std::string::npos)
+        << "results/" << name << "/summary.json has revision " << revision << "; its README bullet says:\n" << bullet;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+}
