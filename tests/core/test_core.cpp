@@ -103,7 +103,7 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
 }
 
 TEST(Config, UnknownKeyAndEnumValueSuggestTheClosestAllowedOne) {
-  auto c = ConfigNode::loadString("actuator:\n  kp: 80\n  kdd: 2\ntype: lsmt\n", "robot.yaml");
+  auto c = ConfigNode::loadString("actuator:\n  kp: 80\n  kdd: 2\ntype: lstmm\n", "robot.yaml");
   try {
     c.at("actuator").allowKeys({"kp", "kd", "effort_limit"});
     FAIL() << "no error";

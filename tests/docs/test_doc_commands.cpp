@@ -376,7 +376,14 @@ TEST(DocCommands, ResultsReadmeNamesEachFoldersSummaryRevision) {
     const auto b = text.find(head);
     ASSERT_NE(b, std::string::npos) << "results/README.md does not describe results/" << name;
     const auto e = text.find("\n- ", b + 1);
-    const std::string bullet = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    std::string bullet = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    // One space for every run of blanks and line breaks: a claim may wrap.
+    std::string flat;
+    for (char c : bullet) {
+      const bool blank = c == ' ' || c == '\n';
+      if (!(blank && !flat.empty() && flat.back() == ' ')) flat += blank ? ' ' : c;
+    }
+    bullet = flat;
     EXPECT_NE(bullet.find("binary `" + revision), std::string::npos)
         << "results/" << name << "/summary.json has revision " << revision << "; its README bullet says:\n" << bullet;
     ++checked;

@@ -183,7 +183,7 @@ TEST(ContactTrotReach, TheStairsVariantClimbsATenCentimetreFlightThatContactRefD
   const std::string cmd = std::string(GECCO_BENCH_EXE) + " -q run " GECCO_SOURCE_DIR "/bench/stairs_sweep.yaml" +
                           " --terrain stairs_up_10 --seeds 1 --trials 1 -j 2 --out " + dir +
                           " --policy contact_ref_stairs=" GECCO_SOURCE_DIR "/policies/contact_ref_stairs.yaml" +
-                          " --policy contact_ref=" GECCO_SOURCE_DIR "/policies/contact_ref.yaml > /dev/null";
+                          " --only contact_ref_stairs,contact_ref > /dev/null";
   ASSERT_EQ(test::shell(cmd), 0) << cmd;
   std::ifstream in(dir + "/trials.jsonl");
   std::string line;
