@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
 
 namespace fs = std::filesystem;
@@ -31,47 +32,7 @@ std::string hex16(std::uint64_t v) {
   return buf;
 }
 
-// Strict readers for summary.json that name the file and the key path of a bad value.
-struct JsonAt {
-  const nlohmann::json& j;
-  std::string path;
-  const std::string& file;
-
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw Error(file + ": key '" + path + "': " + problem);
-  }
-  JsonAt operator[](const char* key) const {
-    if (!j.is_object()) fail("expected an object");
-    auto it = j.find(key);
-    const std::string p = path.empty() ? key : path + "." + key;
-    if (it == j.end()) throw Error(file + ": key '" + p + "': missing");
-    return {*it, p, file};
-  }
-  JsonAt operator[](std::size_t i) const { return {j[i], path + "[" + std::to_string(i) + "]", file}; }
-  std::string str() const {
-    if (!j.is_string()) fail("expected a string");
-    return j.get<std::string>();
-  }
-  double num() const {
-    if (j.is_null()) return kNaN;
-    if (!j.is_number()) fail("expected a number");
-    return j.get<double>();
-  }
-  std::int64_t integer() const {
-    if (!j.is_number_integer() || j.get<std::int64_t>() < 0) fail("expected a non-negative integer");
-    return j.get<std::int64_t>();
-  }
-  std::vector<std::string> strings() const {
-    if (!j.is_array()) fail("expected a list of names");
-    std::vector<std::string> v;
-    for (std::size_t i = 0; i < j.size(); ++i) v.push_back((*this)[i].str());
-    return v;
-  }
-  std::size_t size() const {
-    if (!j.is_array()) fail("expected a list");
-    return j.size();
-  }
-};
+std::int64_t count(const JsonValue& v) { return v.asInt(0, std::numeric_limits<std::int64_t>::max()); }
 
 }  // namespace
 
@@ -217,41 +178,41 @@ std::string summaryToJson(const Summary& s) {
 }
 
 Summary readSummaryJson(const fs::path& path) {
-  const std::string file = path.string();
-  const std::string text = readTextFile(path);
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(file + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!root.is_object() || !root.contains("format") || root["format"] != kFormatName)
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such summary file");
+  return parseSummaryJson(readTextFile(path), path.string());
+}
+
+Summary parseSummaryJson(const std::string& text, const std::string& file) {
+  const JsonValue root = JsonValue::parse(text, file);
+  if (!root.isObject() || !root.has("format") || !root.at("format").isString() ||
+      root.at("format").asString() != kFormatName)
     throw Error(file + ": not a gecco-bench summary (no \"format\": \"" + kFormatName + "\")");
-  JsonAt r{root, "", file};
-  if (r["version"].integer() != kSummaryFormatVersion)
-    throw Error(file + ": summary format version " + std::to_string(r["version"].integer()) +
-                "; this binary reads version " + std::to_string(kSummaryFormatVersion));
+  const JsonValue version = root.at("version");
+  if (count(version) != kSummaryFormatVersion)
+    version.fail("summary format version " + std::to_string(count(version)) + "; this binary reads version " +
+                 std::to_string(kSummaryFormatVersion));
   Summary s;
-  s.suite_name = r["suite"].str();
-  s.suite_digest = r["suite_digest"].str();
-  s.revision = r["revision"].str();
-  s.sim_params = r["sim_params"].str();
-  s.terrains = r["terrains"].strings();
-  s.policies = r["policies"].strings();
-  s.seeds = static_cast<std::uint32_t>(r["seeds"].integer());
-  s.trials_per_seed = static_cast<std::uint32_t>(r["trials_per_seed"].integer());
-  s.total_trials = r["counts"]["trials"].integer();
-  s.expected_trials = r["counts"]["expected_trials"].integer();
-  s.std_ddof = static_cast<int>(r["std_ddof"].integer());
+  s.suite_name = root.at("suite").asString();
+  s.suite_digest = root.at("suite_digest").asString();
+  s.revision = root.at("revision").asString();
+  s.sim_params = root.at("sim_params").asString();
+  s.terrains = root.at("terrains").asStringVector();
+  s.policies = root.at("policies").asStringVector();
+  s.seeds = static_cast<std::uint32_t>(root.at("seeds").asUInt(std::numeric_limits<std::uint32_t>::max()));
+  s.trials_per_seed =
+      static_cast<std::uint32_t>(root.at("trials_per_seed").asUInt(std::numeric_limits<std::uint32_t>::max()));
+  s.total_trials = count(root.at("counts").at("trials"));
+  s.expected_trials = count(root.at("counts").at("expected_trials"));
+  s.std_ddof = static_cast<int>(count(root.at("std_ddof")));
 
   std::map<std::string, std::vector<std::uint64_t>> keys;
-  const JsonAt tk = r["trial_keys"];
-  if (!tk.j.is_object()) tk.fail("expected an object");
-  for (auto it = tk.j.begin(); it != tk.j.end(); ++it) {
-    const JsonAt e{it.value(), "trial_keys." + it.key(), file};
-    std::istringstream ss(e.str());
+  const JsonValue tk = root.at("trial_keys");
+  for (const auto& terrain : tk.keys()) {
+    const JsonValue e = tk.at(terrain);
+    std::istringstream ss(e.asString());
     std::string word;
-    auto& v = keys[it.key()];
+    auto& v = keys[terrain];
     while (ss >> word) {
       std::size_t used = 0;
       std::uint64_t k = 0;
@@ -265,36 +226,37 @@ Summary readSummaryJson(const fs::path& path) {
     }
   }
 
-  const JsonAt cells = r["cells"];
+  const JsonValue cells = root.at("cells");
+  if (!cells.isArray()) cells.fail("expected a list");
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const JsonAt cj = cells[i];
+    const JsonValue cj = cells[i];
     CellSummary c;
-    c.terrain = cj["terrain"].str();
-    c.policy = cj["policy"].str();
-    c.n = cj["n"].integer();
-    c.successes = cj["successes"].integer();
-    c.mean_rate = cj["mean_rate"].num();
-    c.std_rate = cj["std_rate"].num();
-    c.pooled_rate = cj["pooled_rate"].num();
-    const JsonAt w = cj["wilson95"];
-    if (w.size() != 2) w.fail("expected [lo, hi]");
-    c.wilson95 = Interval{w[std::size_t(0)].num(), w[std::size_t(1)].num()};
-    c.mean_distance = cj["mean_distance"].num();
-    c.mean_time = cj["mean_time"].num();
+    c.terrain = cj.at("terrain").asString();
+    c.policy = cj.at("policy").asString();
+    c.n = count(cj.at("n"));
+    c.successes = count(cj.at("successes"));
+    c.mean_rate = cj.at("mean_rate").asNumberOrNaN();
+    c.std_rate = cj.at("std_rate").asNumberOrNaN();
+    c.pooled_rate = cj.at("pooled_rate").asNumberOrNaN();
+    const JsonValue w = cj.at("wilson95");
+    if (!w.isArray() || w.size() != 2) w.fail("expected [lo, hi]");
+    c.wilson95 = Interval{w[0].asNumberOrNaN(), w[1].asNumberOrNaN()};
+    c.mean_distance = cj.at("mean_distance").asNumberOrNaN();
+    c.mean_time = cj.at("mean_time").asNumberOrNaN();
     // Summaries written before the field existed do not have it.
-    c.mean_leg_contact = cj.j.contains("mean_leg_contact") ? cj["mean_leg_contact"].num() : kNaN;
-    const JsonAt seeds = cj["seeds"];
+    const auto legs = cj.find("mean_leg_contact");
+    c.mean_leg_contact = legs ? legs->asNumberOrNaN() : kNaN;
+    const JsonValue seeds = cj.at("seeds");
+    if (!seeds.isArray()) seeds.fail("expected a list");
     for (std::size_t k = 0; k < seeds.size(); ++k) {
-      const JsonAt sj = seeds[k];
-      c.seeds.push_back({static_cast<std::uint32_t>(sj["seed"].integer()), sj["n"].integer(),
-                         sj["successes"].integer(), sj["rate"].num()});
+      const JsonValue sj = seeds[k];
+      c.seeds.push_back({static_cast<std::uint32_t>(sj.at("seed").asUInt(std::numeric_limits<std::uint32_t>::max())),
+                         count(sj.at("n")), count(sj.at("successes")), sj.at("rate").asNumberOrNaN()});
     }
-    const JsonAt fails = cj["failures"];
-    if (!fails.j.is_object()) fails.fail("expected an object");
-    for (auto it = fails.j.begin(); it != fails.j.end(); ++it)
-      c.failures[it.key()] = JsonAt{it.value(), fails.path + "." + it.key(), file}.integer();
-    const JsonAt bits_at = cj["success_bits"];
-    const std::string bits = bits_at.str();
+    const JsonValue fails = cj.at("failures");
+    for (const auto& name : fails.keys()) c.failures[name] = count(fails.at(name));
+    const JsonValue bits_at = cj.at("success_bits");
+    const std::string bits = bits_at.asString();
     const auto& tkeys = keys[c.terrain];
     if (bits.size() != tkeys.size())
       bits_at.fail(std::to_string(bits.size()) + " bits for the " + std::to_string(tkeys.size()) +

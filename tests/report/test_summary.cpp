@@ -1,6 +1,8 @@
 // Summary numbers against hand counts of the fixture run (report_fixture.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -144,8 +146,10 @@ TEST(SummaryJson, BadFilesNameTheFileAndKey) {
     }
     return std::string("(no error)");
   };
+  // "n" may begin null; the "o" after it cannot: the error is at column 4.
   std::ofstream(d / "garbage.json") << "{ not json";
-  EXPECT_NE(errorOf(d / "garbage.json").find("garbage.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(errorOf(d / "garbage.json").find("garbage.json:1: JSON syntax error at column 4"), std::string::npos)
+      << errorOf(d / "garbage.json");
   std::ofstream(d / "foreign.json") << R"({"name": "x"})";
   EXPECT_NE(errorOf(d / "foreign.json").find("not a gecco-bench summary"), std::string::npos);
 
@@ -154,5 +158,14 @@ TEST(SummaryJson, BadFilesNameTheFileAndKey) {
   no_n.replace(no_n.find("\"n\":"), 4, "\"N\":");
   std::ofstream(d / "no_n.json") << no_n;
   EXPECT_NE(errorOf(d / "no_n.json").find("key 'cells[0].n': missing"), std::string::npos) << errorOf(d / "no_n.json");
+  // A bad value names its line, counted here from the text: the line of the first seed's "n".
+  std::string bad_n = text;
+  const std::size_t second = bad_n.find("\"n\":", bad_n.find("\"n\":") + 1);
+  bad_n.replace(second, 4, "\"n\": \"many\",\"x\":");
+  const auto line = 1 + std::count(bad_n.begin(), bad_n.begin() + static_cast<std::ptrdiff_t>(second), '\n');
+  std::ofstream(d / "bad_n.json") << bad_n;
+  EXPECT_NE(errorOf(d / "bad_n.json").find("bad_n.json:" + std::to_string(line) + ": key 'cells[0].seeds[0].n': expected an integer"),
+            std::string::npos)
+      << errorOf(d / "bad_n.json");
   EXPECT_NE(errorOf(d / "missing.json").find("missing.json"), std::string::npos);
 }

@@ -70,8 +70,10 @@ inline Summary summarize(const eval::ResultsFile& rf) { return summarize(rf.head
 
 /// summary.json text (stable key order; the file the regression gate reads).
 std::string summaryToJson(const Summary& s);
-/// Reads a summary.json; errors name the file and the key.
+/// Reads a summary.json; errors name the file, the line and the key.
 Summary readSummaryJson(const std::filesystem::path& file);
+/// readSummaryJson on text in memory; `file` names it in messages.
+Summary parseSummaryJson(const std::string& text, const std::string& file);
 /// A run directory (or a trials.jsonl) is summarised; a .json file is read as a summary.json.
 Summary loadSummary(const std::filesystem::path& run_dir_or_summary);
 
