@@ -107,7 +107,14 @@ int runCommand(const RunArgs& a) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   const auto t0 = std::chrono::steady_clock::now();
-  eval::runTrials(todo, factory, ro);
+  try {
+    eval::runTrials(todo, factory, ro);
+  } catch (const Error& e) {
+    // A full disk: the file keeps whole records only; say how to continue once there is space.
+    if (!writer.failed()) throw;
+    progress.finish();
+    throw Error(std::string(e.what()) + ":\n  gecco-bench run " + a.suite + " --resume --out " + out);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
   writer.close();

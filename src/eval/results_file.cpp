@@ -1,25 +1,29 @@
 #include "gecco/eval/results_file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/json.hpp"
 #include "gecco/core/log.hpp"
+#include "gecco/core/unique_fd.hpp"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 namespace gecco::eval {
 
@@ -50,7 +54,7 @@ bool parseHex16(const std::string& s, std::uint64_t* out) {
 
 // JSON has no NaN or infinity; a non-finite value (e.g. a tracking error with no stage ended) is
 // written as null and read back as NaN.
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 fs::path trialsPath(const fs::path& p) {
   std::error_code ec;
@@ -62,58 +66,13 @@ std::string where(const fs::path& file, std::size_t line) {
   return file.string() + ":" + std::to_string(line);
 }
 
-// Field readers that name the file, line and key of a bad value.
-struct LineReader {
-  const json& j;
-  const fs::path& file;
-  std::size_t line;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw Error(where(file, line) + ": key '" + key + "': " + problem);
-  }
-  const json& at(const char* key) const {
-    auto it = j.find(key);
-    if (it == j.end()) fail(key, "missing");
-    return *it;
-  }
-  std::string str(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_string()) fail(key, "expected a string");
-    return v.get<std::string>();
-  }
-  std::uint32_t u32(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_number_unsigned() || v.get<std::uint64_t>() > std::numeric_limits<std::uint32_t>::max())
-      fail(key, "expected a non-negative integer");
-    return static_cast<std::uint32_t>(v.get<std::uint64_t>());
-  }
-  int i32(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_number_integer()) fail(key, "expected an integer");
-    return v.get<int>();
-  }
-  double num(const char* key) const {
-    const json& v = at(key);
-    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!v.is_number()) fail(key, "expected a number");
-    return v.get<double>();
-  }
-  bool boolean(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_boolean()) fail(key, "expected true or false");
-    return v.get<bool>();
-  }
-  std::vector<std::string> strings(const char* key) const {
-    const json& v = at(key);
-    if (!v.is_array()) fail(key, "expected a list of names");
-    std::vector<std::string> out;
-    for (const auto& e : v) {
-      if (!e.is_string()) fail(key, "expected a list of names");
-      out.push_back(e.get<std::string>());
-    }
-    return out;
-  }
-};
+// Field readers over core's JsonValue: every error names the file, the line and the key.
+std::uint32_t u32(const JsonValue& v, const char* key) {
+  return static_cast<std::uint32_t>(v.at(key).asUInt(std::numeric_limits<std::uint32_t>::max()));
+}
+int i32(const JsonValue& v, const char* key) {
+  return static_cast<int>(v.at(key).asInt(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
 
 /// The first pair of lines that differ (the policy contract of one policy, not every policy's).
 std::pair<std::string, std::string> firstDifference(const std::vector<std::string>& a,
@@ -126,57 +85,58 @@ std::pair<std::string, std::string> firstDifference(const std::vector<std::strin
   return {"", ""};
 }
 
-RunHeader headerFromJson(const json& j, const fs::path& file) {
-  LineReader r{j, file, 1};
+RunHeader headerFromJson(const JsonValue& j) {
   RunHeader h;
-  h.format_version = r.i32("version");
+  h.format_version = i32(j, "version");
   if (h.format_version != kResultsFormatVersion)
-    throw Error(where(file, 1) + ": results format version " + std::to_string(h.format_version) +
-                "; this binary reads version " + std::to_string(kResultsFormatVersion));
-  h.suite_name = r.str("suite");
-  h.suite_digest = r.str("suite_digest");
-  h.revision = r.str("revision");
-  h.sim_params = r.str("sim_params");
+    j.at("version").fail("results format version " + std::to_string(h.format_version) +
+                         "; this binary reads version " + std::to_string(kResultsFormatVersion));
+  h.suite_name = j.at("suite").asString();
+  h.suite_digest = j.at("suite_digest").asString();
+  h.revision = j.at("revision").asString();
+  h.sim_params = j.at("sim_params").asString();
   try {
-    h.shard = Shard::parse(r.str("shard"));
+    h.shard = Shard::parse(j.at("shard").asString());
+  } catch (const ConfigError&) {
+    throw;
   } catch (const Error& e) {
-    r.fail("shard", e.what());
+    j.at("shard").fail(e.what());
   }
-  h.created = r.str("created");
-  h.terrains = r.strings("terrains");
-  h.policies = r.strings("policies");
-  h.seeds = r.u32("seeds");
-  h.trials = r.u32("trials");
-  if (j.contains("contracts")) {
-    h.contracts = r.strings("contracts");
+  h.created = j.at("created").asString();
+  h.terrains = j.at("terrains").asStringVector();
+  h.policies = j.at("policies").asStringVector();
+  h.seeds = u32(j, "seeds");
+  h.trials = u32(j, "trials");
+  if (const auto c = j.find("contracts")) {
+    h.contracts = c->asStringVector();
     if (h.contracts.size() != h.policies.size())
-      r.fail("contracts", "expected one contract per policy (" + std::to_string(h.policies.size()) + "), got " +
-                              std::to_string(h.contracts.size()));
+      c->fail("expected one contract per policy (" + std::to_string(h.policies.size()) + "), got " +
+              std::to_string(h.contracts.size()));
   }
   return h;
 }
 
-TrialResult trialFromJson(const json& j, const fs::path& file, std::size_t line) {
-  LineReader r{j, file, line};
-  if (!j.is_object()) throw Error(where(file, line) + ": corrupt trial record: not a JSON object");
+TrialResult trialFromJson(const JsonValue& j) {
+  if (!j.isObject()) j.fail("corrupt trial record: not a JSON object");
   TrialResult t;
-  t.terrain = r.str("terrain");
-  t.policy = r.str("policy");
-  t.seed_index = r.u32("seed");
-  t.trial_index = r.u32("trial");
-  if (!parseHex16(r.str("key"), &t.key)) r.fail("key", "expected 16 hex digits");
-  t.success = r.boolean("success");
-  const std::string outcome = r.str("outcome");
-  if (!parseOutcome(outcome, &t.outcome)) r.fail("outcome", "unknown outcome '" + outcome + "'");
+  t.terrain = j.at("terrain").asString();
+  t.policy = j.at("policy").asString();
+  t.seed_index = u32(j, "seed");
+  t.trial_index = u32(j, "trial");
+  if (!parseHex16(j.at("key").asString(), &t.key)) j.at("key").fail("expected 16 hex digits");
+  t.success = j.at("success").asBool();
+  const std::string outcome = j.at("outcome").asString();
+  if (!parseOutcome(outcome, &t.outcome)) j.at("outcome").fail("unknown outcome '" + outcome + "'");
   if (t.success != (t.outcome == Outcome::Success))
-    r.fail("success", "disagrees with outcome '" + outcome + "'");
-  t.distance = r.num("distance");
-  t.time = r.num("time");
-  t.stages_reached = r.i32("stages");
-  t.mean_tracking_error = r.num("tracking_error");
-  t.step_length = r.num("step_length");
+    j.at("success").fail("disagrees with outcome '" + outcome + "'");
+  t.distance = j.at("distance").asNumberOrNaN();
+  t.time = j.at("time").asNumberOrNaN();
+  t.stages_reached = i32(j, "stages");
+  t.mean_tracking_error = j.at("tracking_error").asNumberOrNaN();
+  t.step_length = j.at("step_length").asNumberOrNaN();
   // Absent from records written before it existed: unknown, not zero.
-  t.leg_contact = j.contains("leg_contact") ? r.num("leg_contact") : std::numeric_limits<double>::quiet_NaN();
+  const auto legs = j.find("leg_contact");
+  t.leg_contact = legs ? legs->asNumberOrNaN() : std::numeric_limits<double>::quiet_NaN();
   return t;
 }
 
@@ -285,17 +245,21 @@ std::string headerToJson(const RunHeader& h) {
 }
 
 ResultsFile readResults(const fs::path& path) {
-  ResultsFile out;
-  out.path = trialsPath(path);
-  const fs::path& file = out.path;
+  const fs::path file = trialsPath(path);
   std::error_code ec;
   if (!fs::exists(file, ec)) throw Error(file.string() + ": no such results file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string() + ": cannot open results file for reading");
   std::ostringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.empty()) throw Error(file.string() + ":1: empty file: not a gecco-bench results file (no header)");
+  return parseResults(ss.str(), file);
+}
+
+ResultsFile parseResults(const std::string& text, const fs::path& file) {
+  ResultsFile out;
+  out.path = file;
+  const std::string name = file.string();
+  if (text.empty()) throw Error(name + ":1: empty file: not a gecco-bench results file (no header)");
 
   std::set<TrialId> seen;
   std::map<std::string, std::size_t> terrains, policies;
@@ -306,21 +270,24 @@ ResultsFile readResults(const fs::path& path) {
     const bool last_without_newline = nl == std::string::npos;
     const std::size_t end = last_without_newline ? text.size() : nl;
     const std::string content = text.substr(pos, end - pos);
-    json j;
+    std::optional<JsonValue> j;
     std::string parse_error;
     try {
-      j = json::parse(content);
-    } catch (const json::parse_error& e) {
-      parse_error = e.what();
+      j = JsonValue::parse(content, name, static_cast<int>(line));
+    } catch (const ConfigError& e) {
+      // Keep the problem only: the message below names the file and line itself.
+      const std::string what = e.what(), prefix = where(file, line) + ": ";
+      parse_error = what.compare(0, prefix.size(), prefix) == 0 ? what.substr(prefix.size()) : what;
     }
     if (line == 1) {
-      if (!parse_error.empty() || !j.is_object() || !j.contains("format") || j["format"] != kFormatName)
+      if (!j || !j->isObject() || !j->has("format") || !j->at("format").isString() ||
+          j->at("format").asString() != kFormatName)
         throw Error(where(file, 1) + ": not a gecco-bench results file (the first line is not a '" +
                     kFormatName + "' header)");
-      out.header = headerFromJson(j, file);
+      out.header = headerFromJson(*j);
       terrains = orderMap(out.header.terrains);
       policies = orderMap(out.header.policies);
-    } else if (!parse_error.empty()) {
+    } else if (!j) {
       // A record cut short by a kill can only be the last one, and only without its newline.
       if (last_without_newline) {
         out.truncated_tail = true;
@@ -330,11 +297,11 @@ ResultsFile readResults(const fs::path& path) {
       throw Error(where(file, line) + ": corrupt trial record" +
                   (content.empty() ? std::string(" (empty line)") : ": " + parse_error));
     } else {
-      TrialResult t = trialFromJson(j, file, line);
+      TrialResult t = trialFromJson(*j);
       if (!terrains.count(t.terrain))
-        throw Error(where(file, line) + ": terrain '" + t.terrain + "' is not one of the header's terrains");
+        j->at("terrain").fail("terrain '" + t.terrain + "' is not one of the header's terrains");
       if (!policies.count(t.policy))
-        throw Error(where(file, line) + ": policy '" + t.policy + "' is not one of the header's policies");
+        j->at("policy").fail("policy '" + t.policy + "' is not one of the header's policies");
       if (!seen.insert(TrialId::of(t)).second)
         throw Error(where(file, line) + ": trial " + TrialId::of(t).str() + " appears twice");
       out.trials.push_back(std::move(t));
@@ -364,17 +331,17 @@ void writeResultsFile(const fs::path& file, const RunHeader& header, const std::
   std::string data = headerToJson(header) + "\n";
   for (const auto& t : trials) data += trialToJson(t) + "\n";
   const fs::path tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
+  UniqueFd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+  if (!fd) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
   try {
-    writeAll(fd, data, tmp);
-    if (::fsync(fd) != 0) throw Error(tmp.string() + ": fsync failed: " + std::strerror(errno));
+    writeAll(fd.get(), data, tmp);
+    if (::fsync(fd.get()) != 0) throw Error(tmp.string() + ": fsync failed: " + std::strerror(errno));
+    if (fd.close() != 0) throw Error(tmp.string() + ": close failed: " + std::strerror(errno));
   } catch (...) {
-    ::close(fd);
+    fd.reset();
     ::unlink(tmp.c_str());
     throw;
   }
-  ::close(fd);
   std::error_code ec;
   fs::rename(tmp, file, ec);
   if (ec) {
@@ -392,12 +359,53 @@ void sortResultsFile(const fs::path& run_dir_or_file) {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+
+// Holds `dir`/run.lock with flock for as long as the returned handle lives: a second writer of the
+// same folder (another `run`, a `--resume` while the first still runs) is refused instead of
+// interleaving lines. The kernel drops the lock when the process dies, however it dies, so a kill
+// never leaves a stale lock behind (the file stays; its content is only the holder's pid).
+UniqueFd lockRunDirectory(const fs::path& dir) {
+  const fs::path lock = dir / kLockFileName;
+  UniqueFd fd(::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644));
+  if (!fd) throw Error("cannot create the run lock '" + lock.string() + "': " + std::strerror(errno));
+  if (::flock(fd.get(), LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK) throw Error("cannot lock '" + lock.string() + "': " + std::strerror(errno));
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd.get(), buf, sizeof buf - 1, 0);
+    std::string holder = n > 0 ? std::string(buf, std::size_t(n)) : std::string();
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    throw Error("'" + dir.string() + "' is in use by another gecco-bench run" +
+                (holder.empty() ? std::string() : " (pid " + holder + ")") + ", which holds " + lock.string() +
+                "; wait for it to end, or choose another output folder");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd.get(), 0) == 0) (void)!::pwrite(fd.get(), pid.data(), pid.size(), 0);
+  return fd;
+}
+
+// Fault injection (tests and docs/reliability.md): GECCO_FAULT_DISK_BYTES=N makes the results file
+// behave as if the disk were full once it holds N bytes: the write that crosses N writes what fits
+// and then fails with ENOSPC, as write(2) does on a full disk.
+std::uint64_t faultDiskLimit() {
+  const char* v = std::getenv("GECCO_FAULT_DISK_BYTES");
+  if (!v || !*v) return std::numeric_limits<std::uint64_t>::max();
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(v, &end, 10);
+  if (*end != '\0') throw Error("GECCO_FAULT_DISK_BYTES='" + std::string(v) + "': expected a byte count");
+  return n;
+}
+
+}  // namespace
+
 ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume, bool fsync)
-    : path_(dir / kTrialsFileName), header_(std::move(header)), fsync_(fsync) {
+    : path_(dir / kTrialsFileName), header_(std::move(header)), fsync_(fsync), disk_limit_(faultDiskLimit()) {
   if (header_.terrains.empty() || header_.policies.empty())
     throw Error("results header for '" + path_.string() + "' lists no terrains or no policies");
   if (header_.created.empty()) header_.created = utcNowIso8601();
   prepareDirectory(dir);
+  // Before the file is read or cut: a live writer's last line may look cut short.
+  lock_ = lockRunDirectory(dir);
 
   std::error_code ec;
   const bool exists = fs::exists(path_, ec) && fs::file_size(path_, ec) > 0;
@@ -438,19 +446,24 @@ ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume,
     need_newline = in.get() != '\n';
   }
 
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw Error("cannot write results file '" + path_.string() + "': " + std::strerror(errno));
+  fd_ = UniqueFd(::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644));
+  if (!fd_) throw Error("cannot write results file '" + path_.string() + "': " + std::strerror(errno));
+  if (!exists && ::ftruncate(fd_.get(), 0) != 0)
+    throw Error(path_.string() + ": cannot truncate: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_.get(), &st) != 0) throw Error(path_.string() + ": cannot stat: " + std::strerror(errno));
+  size_ = static_cast<std::uint64_t>(st.st_size);
   try {
     if (!exists) {
-      if (::ftruncate(fd_, 0) != 0) throw Error(path_.string() + ": cannot truncate: " + std::strerror(errno));
-      writeAll(fd_, headerToJson(header_) + "\n", path_);
+      writeRecord(headerToJson(header_) + "\n");
     } else if (need_newline) {
-      writeAll(fd_, "\n", path_);
+      writeRecord("\n");
     }
-    if (fsync_) ::fsync(fd_);
+    if (fsync_) ::fsync(fd_.get());
   } catch (...) {
-    ::close(fd_);
-    fd_ = -1;
+    fd_.reset();
+    // A header that did not fit leaves no file that later looks like a foreign one.
+    if (!exists) ::unlink(path_.c_str());
     throw;
   }
 }
@@ -472,24 +485,55 @@ std::size_t ResultsWriter::written() const {
   return written_;
 }
 
+void ResultsWriter::writeRecord(const std::string& data) {
+  if (!failure_.empty()) throw Error(failure_);
+  const bool over = disk_limit_ - std::min(disk_limit_, size_) < data.size();
+  try {
+    if (over) {
+      writeAll(fd_.get(), data.substr(0, std::size_t(disk_limit_ - std::min(disk_limit_, size_))), path_);
+      throw Error(path_.string() + ": write failed: " + std::strerror(ENOSPC) + " (GECCO_FAULT_DISK_BYTES)");
+    }
+    writeAll(fd_.get(), data, path_);
+  } catch (const Error& e) {
+    // Take back the part of the record that did get written, so the file ends with its last whole
+    // record; if even that fails, the reader still skips a cut-short last line.
+    const bool cut = ::ftruncate(fd_.get(), static_cast<off_t>(size_)) == 0;
+    const std::size_t kept = done_at_open_.size() + written_;
+    failure_ = std::string(e.what()) + "; " + path_.string() + " keeps its " + std::to_string(kept) +
+               " complete trial records" + (cut ? "" : " (and a cut-short last line, skipped when it is read)") +
+               "; free space, then continue the run with --resume";
+    throw Error(failure_);
+  }
+  size_ += data.size();
+}
+
 void ResultsWriter::append(const TrialResult& r) {
   const std::string line = trialToJson(r) + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
-  if (fd_ < 0) throw Error(path_.string() + ": results writer is closed");
+  if (!fd_) throw Error(path_.string() + ": results writer is closed");
+  if (!failure_.empty()) throw Error(failure_);
   const TrialId id = TrialId::of(r);
   if (!done_.insert(id).second) throw Error(path_.string() + ": trial " + id.str() + " was already written");
-  writeAll(fd_, line, path_);
-  if (fsync_ && ::fsync(fd_) != 0) throw Error(path_.string() + ": fsync failed: " + std::strerror(errno));
+  try {
+    writeRecord(line);
+  } catch (...) {
+    done_.erase(id);
+    throw;
+  }
+  if (fsync_ && ::fsync(fd_.get()) != 0) throw Error(path_.string() + ": fsync failed: " + std::strerror(errno));
   ++written_;
+}
+
+bool ResultsWriter::failed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !failure_.empty();
 }
 
 void ResultsWriter::close() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (fd_ < 0) return;
-  const int fd = fd_;
-  fd_ = -1;
-  if (fsync_) ::fsync(fd);
-  if (::close(fd) != 0) throw Error(path_.string() + ": close failed: " + std::strerror(errno));
+  if (!fd_) return;
+  if (fsync_) ::fsync(fd_.get());
+  if (fd_.close() != 0) throw Error(path_.string() + ": close failed: " + std::strerror(errno));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -288,7 +288,7 @@ TEST(ResultsFile, WrongFormatVersionOrIncompleteHeaderIsRefused) {
   v2.replace(v2.find("\"version\":1"), 11, "\"version\":2");
   writeText(d / kTrialsFileName, v2 + "\n");
   std::string msg = errorOf([&] { readResults(d); });
-  EXPECT_NE(msg.find(":1: results format version 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(":1: key 'version': results format version 2"), std::string::npos) << msg;
 
   std::string no_digest = h;
   no_digest.replace(no_digest.find("\"suite_digest\""), 14, "\"suite_digestX\"");
@@ -303,7 +303,7 @@ TEST(ResultsFile, TrialOutsideTheHeaderOrTwiceIsRefused) {
   TrialResult stranger = t[0];
   stranger.terrain = "lava";
   writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(stranger) + "\n");
-  EXPECT_NE(errorOf([&] { readResults(d); }).find(":3: terrain 'lava'"), std::string::npos);
+  EXPECT_NE(errorOf([&] { readResults(d); }).find(":3: key 'terrain': terrain 'lava' is not one of the header's terrains"), std::string::npos);
   writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(t[1]) +
                                      "\n" + trialToJson(t[0]) + "\n");
   EXPECT_NE(errorOf([&] { readResults(d); }).find(":4: trial stairs_up/gecco/s0/t0 appears twice"),

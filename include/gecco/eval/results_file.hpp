@@ -8,7 +8,8 @@
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
-// reader tolerates (and a resumed writer cuts off before appending). Anything else that does not
+// reader tolerates (and a resumed writer cuts off before appending). A full disk leaves whole lines
+// only (the writer takes back a partial record), and a folder has one writer at a time (run.lock). Anything else that does not
 // parse is an error naming the file and line: finished work is never silently dropped.
 //
 // Canonical order of trials (used when sorting and merging): terrain in the suite's order (header
@@ -24,6 +25,7 @@
 #include <tuple>
 #include <vector>
 
+#include "gecco/core/unique_fd.hpp"
 #include "gecco/eval/trial_result.hpp"
 
 namespace gecco::eval {
@@ -32,6 +34,8 @@ namespace gecco::eval {
 inline constexpr int kResultsFormatVersion = 1;
 /// The file name inside a run directory.
 inline constexpr const char* kTrialsFileName = "trials.jsonl";
+/// Beside it: locked (flock) by the run that writes the folder, for as long as that run lives.
+inline constexpr const char* kLockFileName = "run.lock";
 
 /// Part `index` of `count`, 0-based as `--shard`: "0/3", "1/3", "2/3"; "0/1" is a
 /// whole run.
@@ -110,6 +114,9 @@ std::string headerToJson(const RunHeader& h);
 /// line that is not the last one, a trial of a terrain or policy the header does not list, and a
 /// trial that appears twice. A last line cut short is skipped (truncated_tail).
 ResultsFile readResults(const std::filesystem::path& path);
+/// readResults on text in memory (what the fuzz target and tests feed): `file` names it in messages
+/// and becomes ResultsFile::path; nothing is read from disk.
+ResultsFile parseResults(const std::string& text, const std::filesystem::path& file);
 
 /// Sorts in the canonical order (see the top of this file) given the suite's terrain and policy
 /// order; names missing from the lists sort after the listed ones, by name.
@@ -127,10 +134,19 @@ void sortResultsFile(const std::filesystem::path& run_dir_or_file);
 /// Appends trials to `<dir>/trials.jsonl` as they finish. Thread-safe: append() may be called from
 /// any worker thread; each record is one write(2) of one line followed by a flush to the kernel
 /// (and fsync when asked), so a kill keeps every record append() returned from.
+///
+/// One writer per folder: the constructor takes an exclusive flock on `<dir>/run.lock` and keeps it
+/// until the writer is destroyed (not at close(), so the sort and report after a run stay covered);
+/// a second writer of the folder, in this process or another, is refused naming the holder's pid.
+///
+/// A failed write (a full disk: ENOSPC) takes back the part of the record it wrote, so the file still
+/// ends with a whole record, and leaves the writer failed: that append and every later one throw the
+/// same message, naming the file, the count of records it keeps and --resume. Test seam: the
+/// environment variable GECCO_FAULT_DISK_BYTES=N makes the file act as if the disk filled at N bytes.
 class ResultsWriter {
  public:
-  /// Creates `dir` when needed and opens the file before any work starts, so an unwritable folder
-  /// fails here with a message naming it.
+  /// Creates `dir` when needed, locks it, and opens the file before any work starts, so an
+  /// unwritable or busy folder fails here with a message naming it.
   /// - resume = false: refuses a directory that already holds a non-empty trials.jsonl (nothing
   ///   written is ever overwritten); writes `header` as the first line.
   /// - resume = true: when the file exists, reads it, refuses it when its suite digest, revision,
@@ -151,18 +167,25 @@ class ResultsWriter {
   const RunHeader& header() const { return header_; }
   const std::filesystem::path& path() const { return path_; }
   std::size_t written() const;  ///< records appended by this writer
+  bool failed() const;          ///< a write failed; appends throw from then on
 
   /// Appends one record. Throws gecco::Error on a write failure (disk full, ...) or when the trial
   /// is already in the file (a runner bug that would double-count it).
   void append(const TrialResult& r);
-  /// Flushes and closes; further appends throw. The destructor closes too.
+  /// Flushes and closes the file; further appends throw. The lock stays until destruction.
   void close();
 
  private:
+  void writeRecord(const std::string& data);  // caller holds mutex_ (or is the constructor)
+
   std::filesystem::path path_;
   RunHeader header_;
   bool fsync_ = false;
-  int fd_ = -1;
+  std::uint64_t disk_limit_;  // GECCO_FAULT_DISK_BYTES, or no limit
+  std::uint64_t size_ = 0;    // bytes of the file, all whole records
+  UniqueFd lock_;
+  UniqueFd fd_;
+  std::string failure_;       // the first write failure's message
   mutable std::mutex mutex_;
   std::vector<TrialResult> resumed_;
   std::set<TrialId> done_at_open_;
