@@ -49,6 +49,20 @@ std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
   return (projectRoot() / "results" / "runs" / name).string();
 }
 
+// The command that continues this run: the suite and every option that changes its trials (a
+// resume with other options is refused: the folder's header pins the suite digest).
+std::string resumeCommand(const RunArgs& a, const std::string& out) {
+  std::string c = "gecco-bench run " + a.suite;
+  for (const auto& p : a.overrides.policies) c += " --policy " + p;
+  for (const auto& t : a.overrides.terrains) c += " --terrain " + t;
+  if (!a.overrides.robot.empty()) c += " --robot " + a.overrides.robot;
+  if (a.overrides.trials_per_seed > 0) c += " --trials " + std::to_string(a.overrides.trials_per_seed);
+  if (a.overrides.num_seeds > 0) c += " --seeds " + std::to_string(a.overrides.num_seeds);
+  if (a.overrides.time_limit > 0) c += fmt::format(" --time-limit {}", a.overrides.time_limit);
+  if (!a.shard.empty()) c += " --shard " + a.shard;
+  return c + " --resume --out " + out;
+}
+
 int runCommand(const RunArgs& a) {
   eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
   eval::applyOverrides(suite, a.overrides);
@@ -113,7 +127,7 @@ int runCommand(const RunArgs& a) {
     // A full disk: the file keeps whole records only; say how to continue once there is space.
     if (!writer.failed()) throw;
     progress.finish();
-    throw Error(std::string(e.what()) + ":\n  gecco-bench run " + a.suite + " --resume --out " + out);
+    throw Error(std::string(e.what()) + ":\n  " + resumeCommand(a, out));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
@@ -123,8 +137,8 @@ int runCommand(const RunArgs& a) {
 
   if (g_stop) {
     std::fprintf(stderr,
-                 "interrupted: %zu trials are kept in %s; continue with:\n  gecco-bench run %s --resume --out %s\n",
-                 writer.written() + (mine - todo.size()), writer.path().string().c_str(), a.suite.c_str(), out.c_str());
+                 "interrupted: %zu trials are kept in %s; continue with:\n  %s\n",
+                 writer.written() + (mine - todo.size()), writer.path().string().c_str(), resumeCommand(a, out).c_str());
     exitCode() = 130;
     return 130;
   }

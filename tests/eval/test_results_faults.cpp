@@ -267,12 +267,14 @@ TEST(ResultsFaultsCli, ARunOnAFullDiskStopsWithTheMessageAndResumeEqualsAnUninte
   const std::size_t header_bytes = first_line.find('\n') + 1;
   const std::size_t record_bytes = trialToJson(ref.trials[0]).size() + 1;
   const std::string limit = std::to_string(header_bytes + 4 * record_bytes + record_bytes / 2);
-  EXPECT_EQ(test::shell("GECCO_FAULT_DISK_BYTES=" + limit + " " + exe + " -q run " + suite + " --out " +
+  // (--trials 3 is the suite's own count: an option the resume command must repeat.)
+  EXPECT_EQ(test::shell("GECCO_FAULT_DISK_BYTES=" + limit + " " + exe + " -q run " + suite + " --trials 3 --out " +
                         cut.string() + " -j 2 --no-report 2> " + err.string()),
             2);
   const std::string msg = test::readFile(err);
   EXPECT_NE(msg.find("write failed: No space left on device"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("gecco-bench run " + suite + " --resume --out " + cut.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gecco-bench run " + suite + " --trials 3 --resume --out " + cut.string()), std::string::npos)
+      << msg;
 
   // Whole lines only, each one equal to the uninterrupted run's line of that trial.
   const ResultsFile partial = readResults(cut);
@@ -313,4 +315,36 @@ TEST(ResultsFaultsCli, ASecondRunIntoAFolderALiveRunHoldsIsRefused) {
         << msg;
   }
   EXPECT_EQ(test::readFile(dir / kTrialsFileName), before);
+}
+
+TEST(ResultsFaultsCli, ARunOnARealFullTmpfsKeepsWholeLinesAndResumesElsewhere) {
+  // A private mount namespace (unshare -m) holds an 8 KiB tmpfs that no other process sees: one page
+  // for run.lock, one for trials.jsonl (its 1.6 KB header and about 9 of the 12 records).
+  if (test::shell("unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs /mnt' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "needs unshare -m and mount (root in a mount namespace); the GECCO_FAULT_DISK_BYTES tests "
+                    "cover the same path";
+  const std::string exe = GECCO_BENCH_EXE, suite = suiteFile().string();
+  const fs::path full = freshDir("tmpfs_full"), mnt = freshDir("tmpfs_mnt"), kept = freshDir("tmpfs_kept");
+  fs::create_directories(mnt);
+  fs::create_directories(kept);
+  ASSERT_EQ(test::shell(exe + " -q run " + suite + " --out " + full.string() + " -j 2 --no-report 2> /dev/null"), 0);
+  const fs::path err = kOut / "tmpfs.err", rc = kOut / "tmpfs.rc";
+  ASSERT_EQ(test::shell("unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs " + mnt.string() + " && " + exe + " -q run " +
+                        suite + " --out " + (mnt / "run").string() + " -j 2 --no-report 2> " + err.string() +
+                        "; echo $? > " + rc.string() + "; cp -r " + (mnt / "run").string() + " " + kept.string() + "'"),
+            0);
+  EXPECT_EQ(test::readFile(rc), "2\n");
+  const std::string msg = test::readFile(err);
+  EXPECT_NE(msg.find("write failed: No space left on device"), std::string::npos) << msg;
+  const ResultsFile partial = readResults(kept / "run");
+  EXPECT_FALSE(partial.truncated_tail);
+  EXPECT_GE(partial.trials.size(), 1u);
+  EXPECT_LT(partial.trials.size(), 12u);
+  const auto ref_lines = trialLines(readResults(full));
+  for (const auto& [id, line] : trialLines(partial)) EXPECT_EQ(line, ref_lines.at(id)) << id;
+  // Moved to a disk with space, the run resumes and ends as the uninterrupted one.
+  ASSERT_EQ(test::shell(exe + " -q run " + suite + " --out " + (kept / "run").string() +
+                        " -j 1 --resume --no-report 2> /dev/null"),
+            0);
+  EXPECT_EQ(trialLines(readResults(kept / "run")), ref_lines);
 }
