@@ -46,6 +46,25 @@ std::string fileDigest(const fs::path& p) {
 
 }  // namespace
 
+std::size_t totalTrials(const Suite& s) {
+  return s.terrains.size() * s.policies.size() * std::size_t(std::max(0, s.num_seeds)) *
+         std::size_t(std::max(0, s.trials_per_seed));
+}
+
+namespace {
+
+// Empty when the run fits kMaxTrialsPerRun. The counts are each bounded (seeds <= 1000, trials <=
+// 10^6, terrains and policies by the file's length), so the product fits 64 bits.
+std::string runSizeProblem(const Suite& s) {
+  const std::size_t n = totalTrials(s);
+  if (n <= kMaxTrialsPerRun) return "";
+  return fmt::format("the suite asks for {} terrains x {} policies x {} seeds x {} trials = {} trials; the limit is "
+                     "{} per run (about 1 KB of memory each; see eval/suite.hpp): split it into several suites",
+                     s.terrains.size(), s.policies.size(), s.num_seeds, s.trials_per_seed, n, kMaxTrialsPerRun);
+}
+
+}  // namespace
+
 Suite loadSuite(const fs::path& file) {
   const ConfigNode cfg = ConfigNode::loadFile(file);
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
@@ -123,6 +142,7 @@ Suite loadSuite(const fs::path& file) {
     const ConfigNode p = policies.at(name);
     s.policies.push_back({name, resolveSuitePath(p, p.asString())});
   }
+  if (const std::string over = runSizeProblem(s); !over.empty()) (cfg.has("trials") ? cfg.at("trials") : cfg).fail(over);
   return s;
 }
 
@@ -168,8 +188,15 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     if (!fs::is_regular_file(f)) throw Error("--robot " + o.robot + ": robot file not found");
     suite.robot = f;
   }
+  // The suite file's ranges (loadSuite) hold for the options too.
+  if (o.trials_per_seed > 1000000)
+    throw Error("--trials " + std::to_string(o.trials_per_seed) + ": must be at most 1000000 (as a suite's 'trials')");
+  if (o.num_seeds > 1000)
+    throw Error("--seeds " + std::to_string(o.num_seeds) + ": must be at most 1000 (as a suite's 'seeds')");
   if (o.trials_per_seed > 0) suite.trials_per_seed = o.trials_per_seed;
   if (o.num_seeds > 0) suite.num_seeds = o.num_seeds;
+  if (const std::string over = runSizeProblem(suite); !over.empty())
+    throw Error("--trials/--seeds/--terrain/--policy: " + over);
   if (o.batch_size > 0) suite.batch_size = o.batch_size;
   if (o.time_limit > 0) suite.time_limit = o.time_limit;
 }

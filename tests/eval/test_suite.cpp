@@ -187,3 +187,45 @@ TEST(Suite, StairsSweepIsThePaperSuiteOnARiserLadder) {
     EXPECT_NEAR(top, ladder[k], 1e-12) << name;
   }
 }
+
+// Limits that protect the machine: a run's size is refused when the suite is read, naming the key.
+TEST(SuiteLimits, ARunOfMoreTrialsThanTheLimitIsRefusedAtTheTrialsKey) {
+  // 2 x 1 x 1000 x 1000 = 2,000,000 trials: each count is in its own range, their product is not.
+  const auto p = writeSuite("huge.yaml", "name: t\nseeds: 1000\ntrials: 1000\nterrains: [flat, rough]\n"
+                                         "policies:\n  a: " + policyFile() + "\n");
+  const std::string msg = expectConfigError(p);
+  EXPECT_NE(msg.find("huge.yaml:3: key 'trials': the suite asks for 2 terrains x 1 policies x 1000 seeds x 1000 "
+                     "trials = 2000000 trials; the limit is 1000000 per run"),
+            std::string::npos)
+      << msg;
+  // Exactly at the limit it loads (and nothing is enumerated yet).
+  const auto at = writeSuite("at_limit.yaml", "name: t\nseeds: 1000\ntrials: 1000\nterrains: [flat]\n"
+                                              "policies:\n  a: " + policyFile() + "\n");
+  EXPECT_EQ(totalTrials(loadSuite(at)), 1000000u);
+}
+
+TEST(SuiteLimits, CommandLineCountsKeepTheFileRangesAndTheRunLimit) {
+  const auto p = writeSuite("small.yaml", "name: t\nseeds: 1\ntrials: 2\nterrains: [flat, rough]\n"
+                                          "policies:\n  a: " + policyFile() + "\n");
+  auto messageOf = [&](SuiteOverrides o) {
+    Suite s = loadSuite(p);
+    try {
+      applyOverrides(s, o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  SuiteOverrides o;
+  o.trials_per_seed = 2000000;
+  EXPECT_EQ(messageOf(o), "--trials 2000000: must be at most 1000000 (as a suite's 'trials')");
+  o = {};
+  o.num_seeds = 1001;
+  EXPECT_EQ(messageOf(o), "--seeds 1001: must be at most 1000 (as a suite's 'seeds')");
+  o = {};
+  o.trials_per_seed = 1000;
+  o.num_seeds = 501;  // 2 x 1 x 501 x 1000 = 1,002,000
+  EXPECT_NE(messageOf(o).find("= 1002000 trials; the limit is 1000000 per run"), std::string::npos) << messageOf(o);
+  o.num_seeds = 500;  // 1,000,000: allowed
+  EXPECT_EQ(messageOf(o), "(no error)");
+}

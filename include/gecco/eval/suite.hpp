@@ -54,6 +54,16 @@ struct Suite {
   std::string canonicalText() const;
 };
 
+/// Most trials one run (all its shards together) may hold. Memory per trial, at its peak (the end of a
+/// run): its TrialSpec (~64 B, enumerated twice: all trials, then this shard's), its TrialResult in
+/// the runner (~150 B), and the sort of trials.jsonl (its line, ~250 B, read, parsed and written
+/// again: ~650 B): about 1 KB, so 1 GB at the limit, on a machine whose 2 cores would also need 21 h
+/// for it (13 trials/s). 37 times the paper suite (27,000); a larger study is several suites.
+inline constexpr std::size_t kMaxTrialsPerRun = 1'000'000;
+
+/// terrains x policies x seeds x trials per seed.
+std::size_t totalTrials(const Suite& s);
+
 /// Reads and validates a suite file. Paths inside are resolved relative to the suite file, then to
 /// the project root. Unknown keys, a terrain or policy that does not exist -> ConfigError naming the key.
 Suite loadSuite(const std::filesystem::path& file);
@@ -68,6 +78,8 @@ struct SuiteOverrides {
   int batch_size = -1;
   double time_limit = -1.0;
 };
+/// Applies `o`; a --trials or --seeds outside the suite file's ranges, or a run that then exceeds
+/// kMaxTrialsPerRun, is a gecco::Error naming the option.
 void applyOverrides(Suite& suite, const SuiteOverrides& o);
 
 /// One trial of one policy.
