@@ -73,6 +73,55 @@ void parseCourse(const ConfigNode& root, CourseParams& c) {
   }
 }
 
+// Refuses a terrain above kMaxHeightfieldSamples or kMaxTerrainBoxes at the key that sets its
+// resolution. The counts follow generate.cpp's layout, in doubles so that nothing overflows first.
+void checkSize(const ConfigNode& root, const TerrainSpec& s) {
+  const CourseParams& c = s.course;
+  auto at = [&](const char* section, const char* key) {
+    return root.has(section) && root.at(section).has(key) ? root.at(section).at(key)
+                                                        : root.has(section) ? root.at(section) : root;
+  };
+  auto tooMany = [](double n, double limit, const std::string& what, const std::string& how) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "this terrain would need %.4g %s; the limit is %.4g (memory: see terrain.hpp): %s",
+                  n, what.c_str(), limit, how.c_str());
+    return std::string(buf);
+  };
+  const double width = 2.0 * c.half_width;
+  switch (s.generator) {
+    case Generator::Rough: {
+      const double n = (c.feature_length / s.rough.spacing + 2.0) * (width / s.rough.spacing + 2.0);
+      if (n > kMaxHeightfieldSamples)
+        at("rough", "spacing").fail(tooMany(n, kMaxHeightfieldSamples, "heightfield samples",
+                                            "use a coarser rough.spacing or a smaller course"));
+      break;
+    }
+    case Generator::Stairs: {
+      const double steps = s.stairs.num_steps > 0 ? s.stairs.num_steps : std::ceil(c.feature_length / s.stairs.tread);
+      const double boxes = s.stairs.direction == StairsParams::Direction::Pyramid ? 2.0 * steps : steps;
+      if (boxes > kMaxTerrainBoxes)
+        at("stairs", "tread").fail(tooMany(boxes, kMaxTerrainBoxes, "boxes (steps)", "use a longer stairs.tread"));
+      break;
+    }
+    case Generator::SteppingStones: {
+      const auto& p = s.stones;
+      const double n = std::ceil(c.feature_length / (p.stone_length + p.gap)) * p.columns;
+      if (n > kMaxTerrainBoxes)
+        at("stepping_stones", "stone_length")
+            .fail(tooMany(n, kMaxTerrainBoxes, "boxes (stones)", "use longer stones or wider gaps"));
+      break;
+    }
+    case Generator::RandomBoxes: {
+      const double w = s.boxes.grid_width;
+      const double n = std::ceil(c.feature_length / w) * std::ceil(width / w);
+      if (n > kMaxTerrainBoxes)
+        at("random_boxes", "grid_width").fail(tooMany(n, kMaxTerrainBoxes, "boxes", "use a larger random_boxes.grid_width"));
+      break;
+    }
+    default: break;
+  }
+}
+
 }  // namespace
 
 TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& name, const std::string& file) {
@@ -180,6 +229,8 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& na
     s.boxes.grid_width = positive(n, "grid_width", std::nullopt, 5.0);
     s.boxes.height = nonNegative(n, "height", 0.1, 1.0);
   }
+
+  checkSize(root, s);
 
   // At least the goal plus a margin: a robot that reaches the goal must still have ground under it.
   constexpr double kGoalMargin = 0.5;

@@ -353,3 +353,47 @@ TEST(TerrainBadInput, CourseTooShortForTheGoal) {
   EXPECT_NE(msg.find("short of goal_distance"), std::string::npos) << msg;
   EXPECT_NE(msg.find(p), std::string::npos) << msg;
 }
+
+// Limits that protect the machine: a terrain that would allocate too much is refused when its file
+// is read, at the key that sets its resolution, before any memory is taken.
+namespace {
+std::string terrainError(const std::string& yaml) {
+  try {
+    parseTerrainSpec(yaml, "big", "terrains/big.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(TerrainLimits, AHeightfieldOfTenToTheTenSamplesIsRefusedAtItsSpacing) {
+  // 1000 m x 1000 m at 0.01 m: 10^5 x 10^5 samples, 240 GB.
+  const std::string msg = terrainError(
+      "generator: rough\ncourse: {feature_length: 1000, half_width: 500}\nrough:\n  spacing: 0.01\n");
+  EXPECT_NE(msg.find("terrains/big.yaml:4: key 'rough.spacing': this terrain would need 1e+10 heightfield samples; "
+                     "the limit is 1e+06"),
+            std::string::npos)
+      << msg;
+  // The same course at 1 m spacing: 1002 x 1002 samples, just over; 10 m course at 0.01 m: 1002 x 102, under.
+  EXPECT_NE(terrainError("generator: rough\ncourse: {feature_length: 1000, half_width: 500}\nrough:\n  spacing: 1.0\n")
+                .find("1.004e+06 heightfield samples"),
+            std::string::npos);
+  EXPECT_EQ(terrainError("generator: rough\ncourse: {feature_length: 10, half_width: 0.5}\nrough:\n  spacing: 0.01\n"),
+            "(no error)");
+}
+
+TEST(TerrainLimits, TerrainsOfTooManyBoxesAreRefusedAtTheKeyThatMakesThem) {
+  EXPECT_NE(terrainError("generator: stairs\ncourse: {feature_length: 1000}\nstairs:\n  direction: up\n"
+                         "  tread: 0.001\n  riser: 0.1\n")
+                .find("big.yaml:5: key 'stairs.tread': this terrain would need 1e+06 boxes (steps); the limit is 2e+04"),
+            std::string::npos);
+  EXPECT_NE(terrainError("generator: random_boxes\ncourse: {feature_length: 1000, half_width: 10}\nrandom_boxes:\n"
+                         "  grid_width: 0.05\n")
+                .find("big.yaml:4: key 'random_boxes.grid_width': this terrain would need 8e+06 boxes"),
+            std::string::npos);
+  EXPECT_NE(terrainError("generator: stepping_stones\ncourse: {feature_length: 1000}\nstepping_stones:\n"
+                         "  stone_length: 0.05\n  stone_width: 0.05\n  gap: 0.05\n  columns: 99\n")
+                .find("big.yaml:4: key 'stepping_stones.stone_length': this terrain would need 9.9e+05 boxes (stones)"),
+            std::string::npos);
+}

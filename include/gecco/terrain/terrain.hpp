@@ -72,6 +72,17 @@ struct RandomBoxesParams {
   double height = 0.10;        ///< cell tops uniform in [-height, +height]
 };
 
+/// Limits a terrain file may not exceed, so that a typo'd spacing is refused when the file is read and
+/// not met as an out-of-memory kill mid-run. Every live environment (threads x batch: 32 on 2 cores
+/// with batch 16) builds its own terrain.
+/// - heightfield samples: 24 B each (the Geometry's heights, Bullet's copy, the SurfaceMap's), so
+///   24 MB per terrain and 0.8 GB for 32 environments at the limit: 1000 x 1000 samples, e.g. 0.1 m
+///   over 100 m x 100 m; the shipped rough course has 2,400.
+/// - boxes: about 1 KB each (a Bullet body and shape, the Box, its SurfaceMap entry), so 20 MB per
+///   terrain and 0.6 GB for 32 environments at the limit; shipped terrains have at most about 100.
+inline constexpr double kMaxHeightfieldSamples = 1e6;
+inline constexpr double kMaxTerrainBoxes = 2e4;
+
 struct TerrainSpec {
   std::string name;           ///< the file's stem
   std::string file;           ///< where it was read from (for messages)
