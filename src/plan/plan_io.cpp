@@ -82,6 +82,9 @@ ContactPlan planFromConfig(const ConfigNode& root) {
 
   const ConfigNode stages = root.at("stages");
   if (!stages.isSequence()) stages.fail("expected a list of stages");
+  if (stages.size() > kMaxPlanStages)
+    stages.fail(fmt::format("{} stages; the limit is {} (more than any trial can walk: see plan_io.hpp)",
+                            stages.size(), kMaxPlanStages));
   for (std::size_t s = 0; s < stages.size(); ++s) {
     const ConfigNode st = stages[s];
     if (!st.isMap()) st.fail("a stage must be a map with 'feet'");
@@ -110,11 +113,24 @@ ContactPlan planFromConfig(const ConfigNode& root) {
   return plan;
 }
 
+namespace {
+
+std::string sizeProblem(std::uintmax_t bytes) {
+  return fmt::format("a plan file of {} bytes; the limit is {} bytes ({} MiB: see plan_io.hpp)", bytes,
+                     kMaxPlanFileBytes, kMaxPlanFileBytes >> 20);
+}
+
+}  // namespace
+
 ContactPlan parsePlan(const std::string& text, const std::string& name) {
+  if (text.size() > kMaxPlanFileBytes) throw ConfigError(name, 0, "", sizeProblem(text.size()));
   return planFromConfig(ConfigNode::loadString(text, name));
 }
 
 ContactPlan loadPlan(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
+  if (!ec && bytes > kMaxPlanFileBytes) throw ConfigError(file.string(), 0, "", sizeProblem(bytes));
   return planFromConfig(ConfigNode::loadFile(file));
 }
 

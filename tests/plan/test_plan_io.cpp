@@ -233,3 +233,42 @@ TEST(PlanIo, SampledPlansRoundTrip) {
     expectBitEqual(p, parsePlan(planToYaml(p), "s.yaml"));
   }
 }
+
+// Limits that protect the machine: too many stages are refused at the 'stages' key, and a file too
+// large to parse safely before a byte of it is parsed.
+namespace {
+std::string stagesText(std::size_t n) {
+  std::string t = "foot_names: [A]\nstages:\n";
+  for (std::size_t i = 0; i < n; ++i) t += "  - feet: {A: {center: [0, 0, 0]}}\n";
+  return t;
+}
+}  // namespace
+
+TEST(PlanLimits, MoreStagesThanTheLimitAreRefusedAtTheStagesKey) {
+  const ConfigError e = parseError(stagesText(kMaxPlanStages + 1), "plans/long.yaml");
+  EXPECT_EQ(e.line(), 3);  // the list begins on the line after "stages:"
+  EXPECT_EQ(e.key(), "stages");
+  EXPECT_NE(std::string(e.what()).find("10001 stages; the limit is 10000"), std::string::npos) << e.what();
+  EXPECT_EQ(parsePlan(stagesText(kMaxPlanStages), "plans/long.yaml").stages.size(), 10000u);
+}
+
+TEST(PlanLimits, AFileOfTenToTheSevenStagesIsRefusedBeforeItIsRead) {
+  // 10^7 stages are about 5 GB of text; a sparse file of that size costs no disk, and the refusal
+  // must come from its size alone (reading it would take minutes, parsing it hundreds of GB).
+  const auto f = outDir() / "ten_million_stages.json";
+  std::ofstream(f).close();
+  std::filesystem::resize_file(f, 5'000'000'000ull);
+  try {
+    loadPlan(f);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), f.string());
+    EXPECT_NE(std::string(e.what()).find("a plan file of 5000000000 bytes; the limit is 8388608 bytes (8 MiB"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(f);
+  // One byte over the limit in memory: refused by size, not by its (invalid) content.
+  const ConfigError e = parseError(std::string(kMaxPlanFileBytes + 1, '['), "mem.json");
+  EXPECT_NE(std::string(e.what()).find("a plan file of 8388609 bytes"), std::string::npos) << e.what();
+}

@@ -15,6 +15,7 @@
 // Reading goes through gecco::ConfigNode (for both formats: JSON is YAML), so a bad file is a
 // ConfigError naming file, line and key. Writing prints every double in its shortest round-trip
 // form, so write -> read gives back the same plan bit for bit.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
@@ -22,6 +23,15 @@
 #include "gecco/plan/contact_plan.hpp"
 
 namespace gecco::plan {
+
+/// Limits a plan file may not exceed, refused before the parse (size) or when the stages are read:
+/// - stages: a stage lasts at least one policy step (0.02 s), a realistic one two or more, so 10,000
+///   stages are 200-400 s of walking, more than any trial (the evaluation planner's flat plan has 117);
+/// - bytes: yaml-cpp's tree costs about 75 bytes of memory per byte of text (measured: a 10 MB plan of
+///   20,000 stages peaks at 750 MB), so 8 MiB (10,000 stages as pretty-printed JSON) is 0.6 GB at the
+///   limit; a plan of 10^7 stages (5 GB of text) is refused before a byte of it is parsed.
+inline constexpr std::size_t kMaxPlanStages = 10'000;
+inline constexpr std::size_t kMaxPlanFileBytes = 8u << 20;
 
 enum class PlanFormat { Json, Yaml };
 
