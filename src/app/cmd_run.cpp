@@ -145,6 +145,9 @@ std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
   return (projectRoot() / "results" / "runs" / name).string();
 }
 
+// The command that continues this run: run.json in the folder holds the suite and every override.
+std::string resumeCommand(const std::string& out) { return "gecco-bench run --resume --out " + out; }
+
 int runCommand(RunArgs a) {
   if (a.resume && a.out.empty()) throw Error("--resume needs --out <run dir> (the directory of the run to continue)");
   if (a.resume) readRunArgs(a);
@@ -209,7 +212,14 @@ int runCommand(RunArgs a) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   const auto t0 = std::chrono::steady_clock::now();
-  eval::runTrials(todo, factory, ro);
+  try {
+    eval::runTrials(todo, factory, ro);
+  } catch (const Error& e) {
+    // A full disk: the file keeps whole records only; say how to continue once there is space.
+    if (!writer.failed()) throw;
+    progress.finish();
+    throw Error(std::string(e.what()) + ":\n  " + resumeCommand(out));
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) progress->finish();
   writer.close();

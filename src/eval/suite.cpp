@@ -48,6 +48,25 @@ std::string fileDigest(const fs::path& p) {
 
 }  // namespace
 
+std::size_t totalTrials(const Suite& s) {
+  return s.terrains.size() * s.policies.size() * std::size_t(std::max(0, s.num_seeds)) *
+         std::size_t(std::max(0, s.trials_per_seed));
+}
+
+namespace {
+
+// Empty when the run fits kMaxTrialsPerRun. The counts are each bounded (seeds <= 1000, trials <=
+// 10^6, terrains and policies by the file's length), so the product fits 64 bits.
+std::string runSizeProblem(const Suite& s) {
+  const std::size_t n = totalTrials(s);
+  if (n <= kMaxTrialsPerRun) return "";
+  return fmt::format("the suite asks for {} terrains x {} policies x {} seeds x {} trials = {} trials; the limit is "
+                     "{} per run (about 1 KB of memory each; see eval/suite.hpp): split it into several suites",
+                     s.terrains.size(), s.policies.size(), s.num_seeds, s.trials_per_seed, n, kMaxTrialsPerRun);
+}
+
+}  // namespace
+
 Suite loadSuite(const fs::path& file) {
   const ConfigNode cfg = ConfigNode::loadFile(file);
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
@@ -125,6 +144,7 @@ Suite loadSuite(const fs::path& file) {
     const ConfigNode p = policies.at(name);
     s.policies.push_back({name, resolveSuitePath(p, p.asString()), {}});
   }
+  if (const std::string over = runSizeProblem(s); !over.empty()) (cfg.has("trials") ? cfg.at("trials") : cfg).fail(over);
   return s;
 }
 
@@ -228,6 +248,8 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
   suite.num_seeds = checkedCount(o.num_seeds, suite.num_seeds, 1, 1000, "--seeds");
   suite.batch_size = checkedCount(o.batch_size, suite.batch_size, 1, 4096, "--batch");
   suite.time_limit = checkedCount(o.time_limit, suite.time_limit, 0.1, 3600.0, "--time-limit");
+  if (const std::string over = runSizeProblem(suite); !over.empty())
+    throw Error("--trials/--seeds/--terrain/--policy: " + over);
 }
 
 std::string Suite::canonicalText() const {
