@@ -217,7 +217,7 @@ int runCommand(RunArgs a) {
   } catch (const Error& e) {
     // A full disk: the file keeps whole records only; say how to continue once there is space.
     if (!writer.failed()) throw;
-    progress.finish();
+    if (progress) progress->finish();
     throw Error(std::string(e.what()) + ":\n  " + resumeCommand(out));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
