@@ -26,6 +26,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
+# SHA-256 of checkpoints and policy files (core/digest): OpenSSL's libcrypto.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Debian ships Bullet built in double precision as a separate set of libraries (bullet-float64.pc).
 pkg_check_modules(BULLET_DOUBLE REQUIRED IMPORTED_TARGET bullet-float64)
 # Mesa's offscreen OpenGL (llvmpipe): videos of trials without a GPU or a display.
@@ -57,12 +59,12 @@ function(gecco_module name)
   target_link_libraries(gecco_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
 endfunction()
 
-gecco_module(core    PUBLIC_DEPS Eigen3::Eigen fmt::fmt PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+gecco_module(core    PUBLIC_DEPS Eigen3::Eigen fmt::fmt PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
 gecco_module(robot   PUBLIC_DEPS gecco::core PRIVATE_DEPS urdfdom::urdfdom_model assimp::assimp)
 gecco_module(terrain PUBLIC_DEPS gecco::core PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE_DEPS PkgConfig::BULLET_DOUBLE onnx_proto protobuf::libprotobuf)
 gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
-gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf)
+gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf nlohmann_json::nlohmann_json)
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)
 gecco_module(render  PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::plan gecco::eval PRIVATE_DEPS PkgConfig::OSMESA assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(report  PUBLIC_DEPS gecco::core gecco::eval PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
