@@ -71,6 +71,10 @@ int runCommand(const RunArgs& a) {
     header.contracts.push_back(c.line());
     log::info("contract {}", header.contracts.back());
   }
+  for (std::size_t i = 0; i < suite.policies.size(); ++i) {
+    header.identities.push_back(policy::identify(suite.policies[i].name, factory.policy(static_cast<int>(i)).spec));
+    log::info("identity {}", header.identities.back().line());
+  }
   header.shard = shard;
   for (const auto& t : suite.terrains) header.terrains.push_back(t.name);
   for (const auto& p : suite.policies) header.policies.push_back(p.name);

@@ -153,6 +153,16 @@ RunHeader headerFromJson(const json& j, const fs::path& file) {
       r.fail("contracts", "expected one contract per policy (" + std::to_string(h.policies.size()) + "), got " +
                               std::to_string(h.contracts.size()));
   }
+  if (j.contains("identities")) {
+    h.identities = policy::identitiesFromJson(j["identities"].dump(), where(file, 1) + ": key 'identities'");
+    if (h.identities.size() != h.policies.size())
+      r.fail("identities", "expected one identity per policy (" + std::to_string(h.policies.size()) + "), got " +
+                               std::to_string(h.identities.size()));
+    for (std::size_t i = 0; i < h.identities.size(); ++i)
+      if (h.identities[i].role != h.policies[i])
+        r.fail("identities", "identity " + std::to_string(i) + " is of policy '" + h.identities[i].role +
+                                 "', the header's policy " + std::to_string(i) + " is '" + h.policies[i] + "'");
+  }
   return h;
 }
 
@@ -281,6 +291,7 @@ std::string headerToJson(const RunHeader& h) {
   j["trials"] = h.trials;
   // Written only when known, so that a header without contracts reads and writes as it always did.
   if (!h.contracts.empty()) j["contracts"] = h.contracts;
+  if (!h.identities.empty()) j["identities"] = nlohmann::ordered_json::parse(policy::identitiesToJson(h.identities));
   return j.dump();
 }
 
@@ -420,6 +431,12 @@ ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume,
       const auto d = firstDifference(old.contracts, header_.contracts);
       refuse("policy contract", d.first, d.second);
     }
+    if (!old.identities.empty() && !header_.identities.empty()) {
+      const std::string d = policy::identitiesDiffer(old.identities, header_.identities);
+      if (!d.empty())
+        throw Error("cannot resume '" + path_.string() + "': it was written with " + d +
+                    " of this run (another policy file or checkpoint); use a new output folder");
+    }
     if (old.suite_name != header_.suite_name) refuse("suite", old.suite_name, header_.suite_name);
     header_ = old;
     resumed_ = std::move(rf.trials);
@@ -516,6 +533,12 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
     if (!h.contracts.empty() && !first.contracts.empty() && h.contracts != first.contracts) {
       const auto d = firstDifference(first.contracts, h.contracts);
       mismatch(part, "policy contract", d.first, d.second);
+    }
+    if (!h.identities.empty() && !first.identities.empty()) {
+      const std::string d = policy::identitiesDiffer(first.identities, h.identities);
+      if (!d.empty())
+        throw Error("merge: '" + part.path.string() + "' ran other policy files or checkpoints than '" + first_name +
+                    "': " + d + "; refusing to join them");
     }
     if (h.shard.count != first.shard.count)
       mismatch(part, "shard split", first.shard.str(), h.shard.str());

@@ -57,6 +57,7 @@ OnnxGraphInfo inspectBytes(const std::vector<char>& bytes, const std::filesystem
   for (const auto& t : g.initializer()) inits.insert(t.name());
   OnnxGraphInfo info;
   info.producer = model.producer_name();
+  info.producer_version = model.producer_version();
   for (const auto& kv : model.metadata_props()) info.metadata.emplace_back(kv.key(), kv.value());
   for (const auto& op : model.opset_import())
     if (op.domain().empty() || op.domain() == "ai.onnx") info.opset = op.version();

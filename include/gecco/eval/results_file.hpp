@@ -4,7 +4,8 @@
 //   line 1   the header: {"format":"gecco-bench-trials","version":1,"suite":...,"suite_digest":...,
 //            "revision":...,"sim_params":...,"shard":"i/N","created":...,"terrains":[...],
 //            "policies":[...],"seeds":S,"trials":T,"contracts":[...one line per policy...]}
-//            ("contracts" is optional: headers from before it are read as having none)
+//            ("contracts" is optional: headers from before it are read as having none),
+//            "identities":[...one object per policy: policy::identitiesToJson...] (optional likewise)
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "gecco/eval/trial_result.hpp"
+#include "gecco/policy/identity.hpp"
 
 namespace gecco::eval {
 
@@ -60,6 +62,10 @@ struct RunHeader {
   /// (eval::PolicyContract::line()). Empty in headers written before contracts existed; a resume or
   /// merge compares them only when both sides have them.
   std::vector<std::string> contracts;
+  /// Per policy, in `policies` order: which files it was (policy file, checkpoint, digests). Empty in
+  /// headers written before identities existed; a resume or merge compares them only when both
+  /// sides have them, and refuses differing digests naming both identities.
+  std::vector<policy::PolicyIdentity> identities;
   Shard shard;
   std::string created;            ///< UTC, ISO 8601; filled by ResultsWriter when empty
   std::vector<std::string> terrains;  ///< suite order: the canonical order of terrains

@@ -24,7 +24,8 @@ struct OnnxGraphInfo {
   int output_size = -1;   ///< last output dimension, -1 if the graph does not say
   bool dynamic_batch = false;
   long long opset = 0;
-  std::string producer;
+  std::string producer;           ///< ModelProto producer_name ("pytorch", ...), empty if not written
+  std::string producer_version;   ///< ModelProto producer_version
   std::vector<std::string> extra_inputs;  ///< further graph inputs (recurrent state: h_in, c_in)
   /// The model's metadata_props (key, value) in file order; parseCheckpointMetadata interprets them.
   std::vector<std::pair<std::string, std::string>> metadata;

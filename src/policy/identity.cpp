@@ -1,0 +1,162 @@
+#include "gecco/policy/identity.hpp"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "gecco/core/digest.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/policy/onnx_policy.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gecco::policy {
+
+namespace {
+
+// `p` relative to `base` when it lies inside it.
+bool under(const fs::path& p, const fs::path& base, fs::path* rel) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(p, ec);
+  const fs::path b = fs::weakly_canonical(base, ec);
+  if (ec) return false;
+  const fs::path r = a.lexically_relative(b);
+  if (r.empty() || *r.begin() == "..") return false;
+  *rel = r;
+  return true;
+}
+
+}  // namespace
+
+std::string displayPath(const fs::path& p) {
+  fs::path rel;
+  if (under(p, sharedDir(), &rel)) return "${GECCO_SHARED_DIR}/" + rel.generic_string();
+  if (under(p, projectRoot(), &rel)) return rel.generic_string();
+  std::error_code ec;
+  return fs::weakly_canonical(p, ec).generic_string();
+}
+
+PolicyIdentity identify(const std::string& role, const PolicySpec& spec) {
+  PolicyIdentity id;
+  id.role = role;
+  id.kind = spec.kind;
+  id.policy_file = displayPath(spec.file);
+  id.policy_sha256 = sha256File(spec.file).sha256;
+  if (!spec.checkpoint.empty()) {
+    id.has_checkpoint = true;
+    id.checkpoint = displayPath(spec.checkpoint);
+    const FileDigest d = sha256File(spec.checkpoint);
+    id.checkpoint_bytes = d.bytes;
+    id.checkpoint_sha256 = d.sha256;
+    if (spec.kind == "onnx") {
+      const OnnxGraphInfo g = inspectOnnx(spec.checkpoint);
+      id.producer = g.producer;
+      id.producer_version = g.producer_version;
+      id.metadata = g.metadata;
+    }
+  }
+  return id;
+}
+
+std::string PolicyIdentity::line() const {
+  std::string s = fmt::format("{}: {} {} sha256 {}", role, kind, policy_file, policy_sha256);
+  if (!has_checkpoint) return s + " | no checkpoint (reference controller)";
+  s += fmt::format(" | checkpoint {} {} bytes sha256 {}", checkpoint, checkpoint_bytes, checkpoint_sha256);
+  if (!producer.empty() || !producer_version.empty())
+    s += " | producer " + (producer.empty() ? std::string("?") : producer) +
+         (producer_version.empty() ? "" : " " + producer_version);
+  s += metadata.empty() ? " | no metadata" : fmt::format(" | metadata {} keys", metadata.size());
+  if (recorded != "run") s += " | computed at " + recorded + " time";
+  return s;
+}
+
+std::string identitiesToJson(const std::vector<PolicyIdentity>& ids) {
+  using oj = nlohmann::ordered_json;
+  oj a = oj::array();
+  for (const auto& id : ids) {
+    oj j;
+    j["role"] = id.role;
+    j["kind"] = id.kind;
+    j["policy_file"] = id.policy_file;
+    j["policy_sha256"] = id.policy_sha256;
+    if (id.has_checkpoint) {
+      j["checkpoint"] = id.checkpoint;
+      j["checkpoint_bytes"] = id.checkpoint_bytes;
+      j["checkpoint_sha256"] = id.checkpoint_sha256;
+      j["producer"] = id.producer;
+      j["producer_version"] = id.producer_version;
+      oj m = oj::object();
+      for (const auto& [k, v] : id.metadata) m[k] = v;
+      j["metadata"] = m;
+    } else {
+      j["checkpoint"] = nullptr;
+    }
+    j["recorded"] = id.recorded;
+    a.push_back(j);
+  }
+  return a.dump();
+}
+
+std::vector<PolicyIdentity> identitiesFromJson(const std::string& text, const std::string& where) {
+  using oj = nlohmann::ordered_json;
+  oj a;
+  try {
+    a = oj::parse(text);
+  } catch (const oj::parse_error& e) {
+    throw Error(where + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!a.is_array()) throw Error(where + ": expected a list of policy identities");
+  std::vector<PolicyIdentity> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const oj& j = a[i];
+    const std::string at = fmt::format("{}[{}]", where, i);
+    if (!j.is_object()) throw Error(at + ": expected an object");
+    auto str = [&](const char* key) {
+      auto it = j.find(key);
+      if (it == j.end() || !it->is_string()) throw Error(at + ": key '" + key + "': expected a string");
+      return it->get<std::string>();
+    };
+    PolicyIdentity id;
+    id.role = str("role");
+    id.kind = str("kind");
+    id.policy_file = str("policy_file");
+    id.policy_sha256 = str("policy_sha256");
+    id.recorded = str("recorded");
+    if (id.recorded != "run" && id.recorded != "report")
+      throw Error(at + ": key 'recorded': expected \"run\" or \"report\", got '" + id.recorded + "'");
+    auto ck = j.find("checkpoint");
+    if (ck == j.end()) throw Error(at + ": key 'checkpoint': missing (null for a reference controller)");
+    if (!ck->is_null()) {
+      id.has_checkpoint = true;
+      id.checkpoint = str("checkpoint");
+      id.checkpoint_sha256 = str("checkpoint_sha256");
+      auto b = j.find("checkpoint_bytes");
+      if (b == j.end() || !b->is_number_unsigned())
+        throw Error(at + ": key 'checkpoint_bytes': expected a non-negative integer");
+      id.checkpoint_bytes = b->get<std::uint64_t>();
+      id.producer = str("producer");
+      id.producer_version = str("producer_version");
+      auto m = j.find("metadata");
+      if (m == j.end() || !m->is_object()) throw Error(at + ": key 'metadata': expected an object");
+      for (auto it = m->begin(); it != m->end(); ++it) {
+        if (!it->is_string()) throw Error(at + ": key 'metadata." + it.key() + "': expected a string");
+        id.metadata.emplace_back(it.key(), it->get<std::string>());
+      }
+    }
+    out.push_back(std::move(id));
+  }
+  return out;
+}
+
+std::string identitiesDiffer(const std::vector<PolicyIdentity>& a, const std::vector<PolicyIdentity>& b) {
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string x = i < a.size() ? a[i].line() : "(none)";
+    const std::string y = i < b.size() ? b[i].line() : "(none)";
+    if (i >= a.size() || i >= b.size() || a[i].role != b[i].role || !a[i].sameBytes(b[i]))
+      return "policy identity '" + x + "' against '" + y + "'";
+  }
+  return "";
+}
+
+}  // namespace gecco::policy
