@@ -10,6 +10,8 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
+#include "gecco/core/paths.hpp"
+#include "gecco/eval/identity.hpp"
 #include "gecco/report/html.hpp"
 
 namespace fs = std::filesystem;
@@ -95,6 +97,8 @@ void writeText(const fs::path& file, const std::string& text) {
   if (!out) throw Error("write failed: '" + file.string() + "'");
 }
 
+std::string displayPathOf(const fs::path& p) { return policy::displayPath(p); }
+
 }  // namespace
 
 std::string displayName(const std::string& name) {
@@ -110,6 +114,39 @@ std::string displayName(const std::string& name) {
     }
   }
   return o;
+}
+
+std::string identitiesMarkdown(const Summary& s) {
+  std::string md = "## Policies: the files that ran\n\n";
+  if (s.identities.empty()) {
+    md += "Not recorded: " + (s.identities_note.empty() ? std::string("the run's header predates policy identities.")
+                                                       : s.identities_note) + "\n";
+    return md;
+  }
+  md += "| policy | kind | policy file | its sha256 | checkpoint | bytes | checkpoint sha256 | ONNX producer | metadata |\n"
+        "|---|---|---|---|---|---:|---|---|---|\n";
+  bool later = false;
+  for (const auto& id : s.identities) {
+    later |= id.recorded != "run";
+    std::string meta;
+    for (const auto& [k, v] : id.metadata) meta += (meta.empty() ? "" : ", ") + k;
+    if (!id.has_checkpoint) {
+      md += fmt::format("| {} | {} | `{}` | `{}` | none (reference controller) | | | | |\n", mdEscape(id.role), id.kind,
+                        id.policy_file, id.policy_sha256);
+      continue;
+    }
+    const std::string producer = id.producer.empty() && id.producer_version.empty()
+                                     ? std::string("-")
+                                     : mdEscape(id.producer + (id.producer_version.empty() ? "" : " " + id.producer_version));
+    md += fmt::format("| {} | {} | `{}` | `{}` | `{}` | {} | `{}` | {} | {} |\n", mdEscape(id.role), id.kind,
+                      id.policy_file, id.policy_sha256, id.checkpoint, id.checkpoint_bytes, id.checkpoint_sha256,
+                      producer, meta.empty() ? std::string("none") : mdEscape(meta));
+  }
+  if (later)
+    md += "\nComputed at report time, not by the run: " +
+          (s.identities_note.empty() ? std::string("the run's header predates policy identities.") : s.identities_note) +
+          "\n";
+  return md;
 }
 
 std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
@@ -132,6 +169,8 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
     md += "\n";
   }
   if (!chart_file.empty()) md += "\n![success rates](" + chart_file + ")\n";
+
+  md += "\n" + identitiesMarkdown(s);
 
   md += "\n## Per terrain and policy\n\n"
         "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
@@ -234,6 +273,22 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   if (rf.truncated_tail)
     log::warn("{}: the run was interrupted; reporting the {} finished trials", rf.path.string(), rf.trials.size());
   Summary s = summarize(rf);
+  if (s.identities.empty()) {
+    // A header from before identities: hash the files now, if they provably are the ones run.
+    const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);
+    std::string problem;
+    s.identities = eval::reportTimeIdentities(rf.header, suite, &problem);
+    if (s.identities.empty()) {
+      s.identities_note = "the run's header predates policy identities, and they cannot be computed now: " + problem + ".";
+      log::warn("{}: {}", rf.path.string(), s.identities_note);
+    } else {
+      s.identities_note = "the run's header predates policy identities; " + displayPathOf(suite) +
+                          " has the run's suite digest " + s.suite_digest +
+                          " (which covers the bytes of its policy files, not of the checkpoints), so the policy files "
+                          "are those run; the checkpoints were hashed as found at report time (`report` time).";
+      log::info("{}: policy identities computed at report time from {}", rf.path.string(), suite.string());
+    }
+  }
   const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
   const ReportFiles files = writeReport(s, out);
   // report.html is written last: it embeds the chart just drawn.

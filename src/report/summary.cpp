@@ -81,8 +81,15 @@ const CellSummary* Summary::find(const std::string& terrain, const std::string& 
   return nullptr;
 }
 
+const policy::PolicyIdentity* Summary::identity(const std::string& policy) const {
+  for (const auto& id : identities)
+    if (id.role == policy) return &id;
+  return nullptr;
+}
+
 Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in) {
   Summary s;
+  s.identities = header.identities;
   s.suite_name = header.suite_name;
   s.suite_digest = header.suite_digest;
   s.revision = header.revision;
@@ -156,6 +163,9 @@ std::string summaryToJson(const Summary& s) {
   j["trials_per_seed"] = s.trials_per_seed;
   j["counts"] = {{"trials", s.total_trials}, {"expected_trials", s.expected_trials}, {"cells", s.cells.size()}};
   j["std_ddof"] = s.std_ddof;
+  // Only when known, so that a summary of an old run reads and writes as it did.
+  if (!s.identities.empty()) j["identities"] = oj::parse(policy::identitiesToJson(s.identities));
+  if (!s.identities_note.empty()) j["identities_note"] = s.identities_note;
   j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
                "wilson95 is the 95% Wilson interval of pooled_rate; success_bits[i] is the success ('1'), "
                "failure ('0') or absence ('-') of the trial trial_keys[terrain][i]";
@@ -243,6 +253,13 @@ Summary readSummaryJson(const fs::path& path) {
   s.total_trials = r["counts"]["trials"].integer();
   s.expected_trials = r["counts"]["expected_trials"].integer();
   s.std_ddof = static_cast<int>(r["std_ddof"].integer());
+  if (root.contains("identities")) {
+    s.identities = policy::identitiesFromJson(root["identities"].dump(), file + ": key 'identities'");
+    for (const auto& id : s.identities)
+      if (std::find(s.policies.begin(), s.policies.end(), id.role) == s.policies.end())
+        throw Error(file + ": key 'identities': identity of policy '" + id.role + "', which 'policies' does not list");
+  }
+  if (root.contains("identities_note")) s.identities_note = r["identities_note"].str();
 
   std::map<std::string, std::vector<std::uint64_t>> keys;
   const JsonAt tk = r["trial_keys"];

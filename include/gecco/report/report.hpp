@@ -27,6 +27,8 @@ struct RunReportOptions {
 std::string displayName(const std::string& name);
 
 std::string reportMarkdown(const Summary& s, const std::string& chart_file = "success_rates.png");
+/// report.md's "Policies" section: each policy's identity (files, digests, producer, metadata keys).
+std::string identitiesMarkdown(const Summary& s);
 /// One row per cell; rates as fractions; an undefined value (std of one seed) is an empty field.
 /// Columns: terrain, policy, n, successes, seeds, mean_rate, std_rate, pooled_rate, wilson_lo,
 /// wilson_hi, mean_distance, mean_time, mean_leg_contact, seed_rates (';'-separated), then

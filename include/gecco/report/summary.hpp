@@ -59,9 +59,16 @@ struct Summary {
   std::int64_t total_trials = 0;      ///< trials summarised
   std::int64_t expected_trials = 0;   ///< trials of the complete run (0: not known)
   int std_ddof = 1;
+  /// Per policy, `policies` order: the files that ran (from the run header, or computed at report
+  /// time for an older header: policy::PolicyIdentity::recorded says which). Empty when unknown.
+  std::vector<policy::PolicyIdentity> identities;
+  /// Why `identities` is empty or computed later (e.g. the suite file changed since the run).
+  std::string identities_note;
   std::vector<CellSummary> cells;     ///< cells with at least one trial, canonical order
 
   const CellSummary* find(const std::string& terrain, const std::string& policy) const;
+  /// The identity of `policy`, or nullptr when not known.
+  const policy::PolicyIdentity* identity(const std::string& policy) const;
 };
 
 /// Summarises a run's trials (any order; a partial run gives the cells it has).
