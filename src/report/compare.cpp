@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <fmt/ranges.h>
 
 #include "gecco/core/error.hpp"
 #include "gecco/report/stats.hpp"
@@ -27,7 +29,33 @@ int GateResult::regressions() const {
   return n;
 }
 
-GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt) {
+Summary applyRoles(const Summary& cand, const std::vector<std::pair<std::string, std::string>>& roles) {
+  Summary out = cand;
+  for (const auto& [from, to] : roles) {
+    if (std::find(cand.policies.begin(), cand.policies.end(), from) == cand.policies.end())
+      throw Error("--role " + from + "=" + to + ": the candidate has no policy '" + from + "' (it has: " +
+                  fmt::format("{}", fmt::join(cand.policies, ", ")) + ")");
+    if (from != to && std::find(cand.policies.begin(), cand.policies.end(), to) != cand.policies.end())
+      throw Error("--role " + from + "=" + to + ": the candidate already has a policy '" + to +
+                  "'; map it away too or choose another role");
+  }
+  auto rename = [&](std::string& name) {
+    for (const auto& [from, to] : roles)
+      if (name == from) {
+        name = to;
+        return;
+      }
+  };
+  for (auto& p : out.policies) rename(p);
+  for (auto& c : out.cells) rename(c.policy);
+  for (auto& id : out.identities) rename(id.role);
+  return out;
+}
+
+GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt_in) {
+  GateOptions opt = opt_in;
+  if (opt.policies.empty())
+    for (const auto& r : opt.roles) opt.policies.push_back(r.second);
   if (!(opt.tolerance >= 0.0 && opt.tolerance < 1.0))
     throw Error(fmt::format("--tolerance {}: expected a fraction in [0, 1) (0.05 = 5 percentage points)", opt.tolerance));
   if (!(opt.alpha > 0.0 && opt.alpha < 1.0)) throw Error(fmt::format("--alpha {}: expected a value in (0, 1)", opt.alpha));
@@ -98,16 +126,66 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
     const double eps = 1e-12;
     if (-x.delta > opt.tolerance + eps && x.p < opt.alpha) x.verdict = Verdict::Regression;
     else if (x.delta > opt.tolerance + eps && x.p < opt.alpha) x.verdict = Verdict::Improvement;
+    x.min_detectable = x.paired ? minDetectableDrop(x.shared, x.k_ref, opt.alpha, opt.tolerance)
+                                : std::numeric_limits<double>::quiet_NaN();
     if (x.paired && (x.shared < rc.n || x.shared < cc.n))
       r.notes.push_back(fmt::format("{}/{}: paired on the {} trials both runs share (reference {}, candidate {}).",
                                     x.terrain, x.policy, x.shared, rc.n, cc.n));
     r.cells.push_back(x);
+  }
+  std::vector<std::string> roles;
+  for (const auto& c : r.cells)
+    if (std::find(roles.begin(), roles.end(), c.policy) == roles.end()) roles.push_back(c.policy);
+  for (const auto& role : roles) {
+    GateResult::RoleIdentity ri;
+    ri.role = role;
+    ri.reference = ref.identity(role);
+    ri.candidate = cand.identity(role);
+    if (ri.reference && ri.candidate) {
+      ri.identical_checkpoint = ri.reference->sameCheckpoint(*ri.candidate);
+      ri.identical_files = ri.reference->sameBytes(*ri.candidate);
+    }
+    r.identities.push_back(ri);
   }
   if (any_unpaired)
     r.notes.push_back("Cells marked *unpaired* share no trial keys with the reference (another suite seed?): "
                       "they are judged with a two-proportion z test on the pooled rates instead of McNemar.");
   return r;
 }
+
+namespace {
+
+std::string idLine(const policy::PolicyIdentity* id) {
+  if (!id) return "not recorded (a run from before policy identities)";
+  std::string s = "`" + id->policy_file + "` (sha256 `" + id->policy_sha256 + "`)";
+  if (!id->has_checkpoint) s += ", no checkpoint (reference controller)";
+  else {
+    s += ", checkpoint `" + id->checkpoint + "`, " + std::to_string(id->checkpoint_bytes) + " bytes, sha256 `" +
+         id->checkpoint_sha256 + "`";
+    if (!id->producer.empty() || !id->producer_version.empty())
+      s += ", producer " + id->producer + (id->producer_version.empty() ? "" : " " + id->producer_version);
+  }
+  if (id->recorded != "run") s += " (computed at report time)";
+  return s;
+}
+
+std::string identityMarkdown(const GateResult& r) {
+  std::string md;
+  for (const auto& ri : r.identities) {
+    md += "- `" + ri.role + "` reference: " + idLine(ri.reference) + "\n";
+    md += "- `" + ri.role + "` candidate: " + idLine(ri.candidate) + "\n";
+    if (ri.identical_files)
+      md += "- **`" + ri.role + "`: identical checkpoints** (and policy files): the candidate is byte for byte the "
+            "reference's policy; this run only re-checks determinism.\n";
+    else if (ri.identical_checkpoint && ri.reference->has_checkpoint)
+      md += "- **`" + ri.role + "`: warning: the candidate's checkpoint is byte-identical to the reference's** "
+            "(sha256 `" + ri.candidate->checkpoint_sha256 + "`); only the policy file differs, so any change comes "
+            "from its settings, not from a new network.\n";
+  }
+  return md.empty() ? md : md + "\n";
+}
+
+}  // namespace
 
 std::string gateMarkdown(const GateResult& r, const std::string& ref_label, const Summary& ref,
                          const std::string& cand_label, const Summary& cand) {
@@ -123,21 +201,30 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
                     ref.revision, ref.total_trials);
   md += fmt::format("- candidate: `{}` (suite `{}`, revision `{}`, {} trials)\n\n", cand_label, cand.suite_name,
                     cand.revision, cand.total_trials);
-  md += "| terrain | policy | reference | candidate | delta | trials | lost | gained | p | verdict |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  md += identityMarkdown(r);
+  md += "| terrain | policy | reference | candidate | delta | trials | lost | gained | p | smallest detectable drop | verdict |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& c : r.cells) {
     const std::string verdict = c.verdict == Verdict::Regression ? "**REGRESSION**" : verdictName(c.verdict);
-    md += fmt::format("| {} | {} | {} | {} | {:+.1f} pp | {} | {} | {} | {} | {} |\n", c.terrain, c.policy,
+    const std::string detectable =
+        !c.paired ? std::string("-")
+        : std::isfinite(c.min_detectable)
+            ? fmt::format("{:.1f} pp", 100.0 * c.min_detectable)
+            : std::string("none (reference passed ") + std::to_string(c.k_ref) + ")";
+    md += fmt::format("| {} | {} | {} | {} | {:+.1f} pp | {} | {} | {} | {} | {} | {} |\n", c.terrain, c.policy,
                       pct(c.ref_rate), pct(c.cand_rate), 100.0 * c.delta,
                       c.paired ? std::to_string(c.shared) : fmt::format("{} / {} *unpaired*", c.n_ref, c.n_cand),
-                      c.paired ? std::to_string(c.b) : "-", c.paired ? std::to_string(c.c) : "-", p_str(c.p), verdict);
+                      c.paired ? std::to_string(c.b) : "-", c.paired ? std::to_string(c.c) : "-", p_str(c.p),
+                      detectable, verdict);
   }
   md += fmt::format(
       "\nRule: a cell regresses when its success rate drops by more than {:.1f} percentage points **and** the "
       "exact two-sided McNemar test on the paired trials (matched by trial key; *lost* = passed in the reference, "
       "failed in the candidate; *gained* = the reverse) gives p < {}. Rates and delta are over the compared "
-      "trials.\n",
-      100.0 * r.options.tolerance, r.options.alpha);
+      "trials. *Smallest detectable drop*: the least drop this cell could have flagged at its number of trials, "
+      "had every change been a loss (at least {} lost with none gained for p < {}, and more than the tolerance); "
+      "a smaller true drop passes unseen. To detect smaller drops, run more trials per cell (docs/ci.md).\n",
+      100.0 * r.options.tolerance, r.options.alpha, mcnemarMinLost(r.options.alpha), r.options.alpha);
   if (!r.untested.empty()) {
     md += "\nNot gated (no reference):";
     for (const auto& u : r.untested) md += " `" + u + "`";

@@ -26,6 +26,10 @@ struct GateOptions {
   /// Judge only the cells of these policies (empty: every reference cell). For gating one new
   /// checkpoint run under a reference policy's name against a reference summary of several.
   std::vector<std::string> policies;
+  /// Pair by role: (candidate policy name, reference policy name). The candidate's policy is judged
+  /// as the reference's (its cells and identity renamed), so a checkpoint run under another name
+  /// still pairs. When given and `policies` is empty, only these roles are judged.
+  std::vector<std::pair<std::string, std::string>> roles;
 };
 
 enum class Verdict { Ok, Regression, Improvement };
@@ -43,6 +47,9 @@ struct CellComparison {
   double ref_rate = 0.0, cand_rate = 0.0, delta = 0.0;
   double p = 1.0;
   Verdict verdict = Verdict::Ok;
+  /// The smallest drop (fraction) this cell could have flagged at its n and the reference's
+  /// successes (report::minDetectableDrop, paired cells); NaN: no drop detectable.
+  double min_detectable = 0.0;
 };
 
 struct GateResult {
@@ -50,10 +57,26 @@ struct GateResult {
   std::vector<CellComparison> cells;     ///< reference order
   std::vector<std::string> untested;     ///< candidate cells the reference lacks ("terrain/policy")
   std::vector<std::string> notes;        ///< e.g. differing suite digests
+  /// Per judged role: the two sides' identities (when known) and whether the checkpoints are the
+  /// same bytes.
+  struct RoleIdentity {
+    std::string role;
+    const policy::PolicyIdentity* reference = nullptr;  ///< into the reference Summary (may be null)
+    const policy::PolicyIdentity* candidate = nullptr;  ///< into the candidate Summary (renamed role)
+    bool identical_checkpoint = false;
+    bool identical_files = false;                       ///< checkpoint and policy file
+  };
+  std::vector<RoleIdentity> identities;
   bool regression() const;
   int regressions() const;
 };
 
+/// `candidate` with `roles` applied (cells, policies and identities renamed to the reference's roles).
+/// Throws gecco::Error naming a role the candidate does not have.
+Summary applyRoles(const Summary& candidate, const std::vector<std::pair<std::string, std::string>>& roles);
+
+/// Compares `candidate` (with options.roles already applied: see applyRoles) with `reference`. The
+/// GateResult's identities point into both summaries: keep them alive while it is used.
 GateResult compareSummaries(const Summary& reference, const Summary& candidate, const GateOptions& options);
 
 /// The verdict as markdown for a CI comment: headline, a table of every cell, the rule.

@@ -37,4 +37,31 @@ double mcnemarExactP(std::int64_t b, std::int64_t c);
 /// p = 1 when the pooled rate is 0 or 1 (the samples cannot differ) or a sample is empty.
 double twoProportionP(std::int64_t k1, std::int64_t n1, std::int64_t k2, std::int64_t n2);
 
+// ---------------------------------------------------------------------------------------------
+// What the gate can detect (its power). The gate flags a cell when, on its n paired trials with
+// b lost and c gained, (b - c) / n > tolerance and mcnemarExactP(b, c) < alpha (compare.hpp).
+
+/// The fewest lost trials, none gained, for which McNemar's p < alpha: the smallest b with
+/// 2 * 0.5^b < alpha (6 at alpha = 0.05: 2/64 = 0.031, while 5 lost give 2/32 = 0.0625).
+std::int64_t mcnemarMinLost(double alpha);
+
+/// The smallest drop (a fraction: lost / n) the gate could flag in a cell of n paired trials whose
+/// reference passed k_ref of them: the best case, every change a loss, L = max(mcnemarMinLost,
+/// floor(tolerance n) + 1) lost. NaN when no drop is detectable (L > k_ref: too few reference
+/// successes to lose, e.g. a cell at 0 %).
+double minDetectableDrop(std::int64_t n, std::int64_t k_ref, double alpha, double tolerance);
+
+/// The largest min(b, c) for which McNemar's p < alpha on m discordant pairs, -1 if none.
+std::int64_t mcnemarCritical(std::int64_t m, double alpha);
+
+/// Exact power of the gate on n paired trials when each trial independently is lost with
+/// probability p_lost, gained with p_gained (p_lost + p_gained <= 1; the true drop is p_lost -
+/// p_gained): the sum over every outcome (b, c) of its trinomial probability where the gate flags.
+double gatePower(std::int64_t n, double p_lost, double p_gained, double alpha, double tolerance);
+
+/// The smallest n in [1, n_max] with gatePower(n, ...) >= power, 0 if none. (Exact tests' power is
+/// not monotone in n; this is the first n that reaches it.)
+std::int64_t trialsForPower(double p_lost, double p_gained, double alpha, double tolerance, double power,
+                            std::int64_t n_max = 5000);
+
 }  // namespace gecco::report

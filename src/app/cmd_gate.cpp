@@ -1,0 +1,103 @@
+// gecco-bench gate: "is checkpoint B worse than checkpoint A on the same suite?" The reference is A's
+// summary (a committed summary.json or an artifact of A's run), the candidate is B's run; cells
+// pair by policy role, so B may run under another name or from a renamed file.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "command.hpp"
+#include "gecco/core/error.hpp"
+#include "gecco/report/compare.hpp"
+#include "gecco/report/summary.hpp"
+
+namespace gecco::app {
+namespace {
+
+struct GateArgs {
+  std::string reference;
+  std::string candidate;
+  std::vector<std::string> roles;
+  double tolerance = 0.05;
+  double alpha = 0.05;
+  std::string markdown_out;
+};
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+// The (candidate, reference) pairs: --role CAND=REF as given; without any, the roles both sides
+// have by name, or the two policies when each side has exactly one.
+std::vector<std::pair<std::string, std::string>> pairRoles(const GateArgs& a, const report::Summary& ref,
+                                                           const report::Summary& cand, std::string* note) {
+  std::vector<std::pair<std::string, std::string>> roles;
+  for (const auto& r : a.roles) {
+    const auto eq = r.find('=');
+    const std::string from = eq == std::string::npos ? r : r.substr(0, eq);
+    const std::string to = eq == std::string::npos ? r : r.substr(eq + 1);
+    if (from.empty() || to.empty()) throw Error("--role " + r + ": expected CANDIDATE=REFERENCE (policy names)");
+    if (!has(ref.policies, to))
+      throw Error("--role " + r + ": the reference has no policy '" + to + "' (it has: " +
+                  fmt::format("{}", fmt::join(ref.policies, ", ")) + ")");
+    roles.emplace_back(from, to);
+  }
+  if (!roles.empty()) return roles;
+  for (const auto& p : cand.policies)
+    if (has(ref.policies, p)) roles.emplace_back(p, p);
+  if (roles.empty() && ref.policies.size() == 1 && cand.policies.size() == 1) {
+    roles.emplace_back(cand.policies[0], ref.policies[0]);
+    *note = "The candidate's only policy `" + cand.policies[0] + "` is judged as the reference's only policy `" +
+            ref.policies[0] + "` (no role in common; map roles explicitly with --role CANDIDATE=REFERENCE).";
+  }
+  if (roles.empty())
+    throw Error("no policy of the candidate (" + fmt::format("{}", fmt::join(cand.policies, ", ")) +
+                ") is a policy of the reference (" + fmt::format("{}", fmt::join(ref.policies, ", ")) +
+                "); pair them with --role CANDIDATE=REFERENCE");
+  return roles;
+}
+
+RegisterCommand reg(73, [](CLI::App& root) {
+  auto args = std::make_shared<GateArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "gate",
+      "Is checkpoint B worse than checkpoint A? Judge B's run against A's summary, cell by cell, paired by "
+      "policy role. Exit 0: pass, 1: regression, 2: bad input");
+  cmd->add_option("--reference", args->reference, "A's summary.json (committed or an artifact), or A's run folder")
+      ->required();
+  cmd->add_option("--candidate", args->candidate, "B's run folder (or its summary.json)")->required();
+  cmd->add_option("--role", args->roles,
+                  "CANDIDATE=REFERENCE: judge the candidate's policy CANDIDATE as the reference's REFERENCE "
+                  "(repeatable; default: the policy names both have)");
+  cmd->add_option("--tolerance", args->tolerance,
+                  "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
+      ->capture_default_str();
+  cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
+  cmd->add_option("--markdown", args->markdown_out,
+                  "Also write the verdict to this file (append it to $GITHUB_STEP_SUMMARY in a CI job)");
+  cmd->callback([args] {
+    const report::Summary ref = report::loadSummary(args->reference);
+    const report::Summary cand_run = report::loadSummary(args->candidate);
+    std::string note;
+    const auto roles = pairRoles(*args, ref, cand_run, &note);
+    const report::Summary cand = report::applyRoles(cand_run, roles);
+    report::GateOptions opt;
+    opt.tolerance = args->tolerance;
+    opt.alpha = args->alpha;
+    opt.roles = roles;
+    report::GateResult r = report::compareSummaries(ref, cand, opt);
+    if (!note.empty()) r.notes.insert(r.notes.begin(), note);
+    const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
+    std::printf("%s", md.c_str());
+    if (!args->markdown_out.empty()) {
+      std::ofstream out(args->markdown_out, std::ios::binary | std::ios::trunc);
+      out << md;
+      if (!out) throw Error("cannot write '" + args->markdown_out + "'");
+    }
+    exitCode() = r.regression() ? 1 : 0;
+  });
+});
+
+}  // namespace
+}  // namespace gecco::app
