@@ -144,7 +144,7 @@ gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
   cmd->callback([args] {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand = report::loadSummary(args->candidate);
-    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha, args->policies, {}});
+    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha, args->policies});
     const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
     std::printf("%s", md.c_str());
     if (!args->markdown_out.empty()) {

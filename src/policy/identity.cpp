@@ -86,8 +86,9 @@ std::string identitiesToJson(const std::vector<PolicyIdentity>& ids) {
       j["checkpoint_sha256"] = id.checkpoint_sha256;
       j["producer"] = id.producer;
       j["producer_version"] = id.producer_version;
-      oj m = oj::object();
-      for (const auto& [k, v] : id.metadata) m[k] = v;
+      // [key, value] pairs, not an object: file order survives any JSON reader.
+      oj m = oj::array();
+      for (const auto& [k, v] : id.metadata) m.push_back({k, v});
       j["metadata"] = m;
     } else {
       j["checkpoint"] = nullptr;
@@ -138,10 +139,11 @@ std::vector<PolicyIdentity> identitiesFromJson(const std::string& text, const st
       id.producer = str("producer");
       id.producer_version = str("producer_version");
       auto m = j.find("metadata");
-      if (m == j.end() || !m->is_object()) throw Error(at + ": key 'metadata': expected an object");
-      for (auto it = m->begin(); it != m->end(); ++it) {
-        if (!it->is_string()) throw Error(at + ": key 'metadata." + it.key() + "': expected a string");
-        id.metadata.emplace_back(it.key(), it->get<std::string>());
+      if (m == j.end() || !m->is_array()) throw Error(at + ": key 'metadata': expected a list of [key, value]");
+      for (const auto& kv : *m) {
+        if (!kv.is_array() || kv.size() != 2 || !kv[0].is_string() || !kv[1].is_string())
+          throw Error(at + ": key 'metadata': expected [key, value] strings, got " + kv.dump());
+        id.metadata.emplace_back(kv[0].get<std::string>(), kv[1].get<std::string>());
       }
     }
     out.push_back(std::move(id));

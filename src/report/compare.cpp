@@ -52,10 +52,7 @@ Summary applyRoles(const Summary& cand, const std::vector<std::pair<std::string,
   return out;
 }
 
-GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt_in) {
-  GateOptions opt = opt_in;
-  if (opt.policies.empty())
-    for (const auto& r : opt.roles) opt.policies.push_back(r.second);
+GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt) {
   if (!(opt.tolerance >= 0.0 && opt.tolerance < 1.0))
     throw Error(fmt::format("--tolerance {}: expected a fraction in [0, 1) (0.05 = 5 percentage points)", opt.tolerance));
   if (!(opt.alpha > 0.0 && opt.alpha < 1.0)) throw Error(fmt::format("--alpha {}: expected a value in (0, 1)", opt.alpha));

@@ -2,8 +2,13 @@
 
 #include <cmath>
 #include <set>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "gecco/core/config.hpp"
+#include "gecco/core/digest.hpp"
+#include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/core/types.hpp"
 
@@ -156,4 +161,30 @@ TEST(Types, ProjectedGravityAndYaw) {
   EXPECT_TRUE(quatFromRpy(lock.x(), lock.y(), lock.z()).isApprox(quatFromRpy(0.2, M_PI / 2, 0.5), 1e-9));
   const Quat q = quatWxyz(0.5, 0.5, 0.5, 0.5);
   EXPECT_TRUE(toWxyz(q).isApprox(Vec4(0.5, 0.5, 0.5, 0.5)));
+}
+
+// SHA-256 against the FIPS 180-2 examples (Appendix B) and `sha256sum` of the empty file.
+TEST(Sha256, MatchesFipsExamples) {
+  EXPECT_EQ(gecco::sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(gecco::sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(gecco::sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(Sha256, FileOfAMillionAsIsReadInChunks) {
+  // FIPS 180-2 B.3: one million 'a', larger than the reader's 64 KiB chunk.
+  const auto dir = std::filesystem::temp_directory_path() / ("gecco_sha_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto f = dir / "a.bin";
+  std::ofstream(f, std::ios::binary) << std::string(1000000, 'a');
+  const gecco::FileDigest d = gecco::sha256File(f);
+  EXPECT_EQ(d.bytes, 1000000u);
+  EXPECT_EQ(d.sha256, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  try {
+    gecco::sha256File(dir / "missing.onnx");
+    ADD_FAILURE() << "a missing file hashed";
+  } catch (const gecco::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.onnx"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -214,7 +214,7 @@ TEST(Gate, MarkdownVerdictListsEveryCell) {
   const GateResult g = compareSummaries(r6, c6, {0.05, 0.05, {}});
   const std::string md = gateMarkdown(g, "ref.json", r6, "run/", c6);
   EXPECT_NE(md.find("FAIL (1 of 1 cells regressed)"), std::string::npos) << md;
-  EXPECT_NE(md.find("| flat | p | 100.0 % | 70.0 % | -30.0 pp | 20 | 6 | 0 | 0.0312 | **REGRESSION** |"),
+  EXPECT_NE(md.find("| flat | p | 100.0 % | 70.0 % | -30.0 pp | 20 | 6 | 0 | 0.0312 | 30.0 pp | **REGRESSION** |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("more than 5.0 percentage points"), std::string::npos);

@@ -80,3 +80,54 @@ TEST(TwoProportion, PooledZTestByHand) {
   EXPECT_EQ(twoProportionP(3, 0, 1, 2), 1.0);
   EXPECT_NEAR(twoProportionP(30, 100, 30, 100), 1.0, 1e-15);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The gate's power. Reference values: hand counts (2 * 0.5^b) and Python's math.comb sums, a brute
+// force over every (lost, gained) outcome of the trinomial with the McNemar p summed in integers
+// (not this code's critical-value recursion).
+
+TEST(GatePower, FewestLostTrialsForSignificance) {
+  EXPECT_EQ(mcnemarMinLost(0.05), 6);  // 2/64 = 0.031 < 0.05, while 5 lost give 2/32 = 0.0625
+  EXPECT_EQ(mcnemarMinLost(0.01), 8);  // 2/256 = 0.0078; 7 lost give 2/128 = 0.0156
+  EXPECT_EQ(mcnemarMinLost(0.10), 5);  // 2/32 = 0.0625; 4 lost give 0.125
+}
+
+TEST(GatePower, McNemarCriticalValuesByHand) {
+  EXPECT_EQ(mcnemarCritical(5, 0.05), -1);  // even 5-0 gives p = 0.0625
+  EXPECT_EQ(mcnemarCritical(6, 0.05), 0);
+  // m = 20: 2 P(X <= 5) = 2 * 21700 / 2^20 = 0.0414, 2 P(X <= 6) = 2 * 60460 / 2^20 = 0.115.
+  EXPECT_EQ(mcnemarCritical(20, 0.05), 5);
+}
+
+TEST(GatePower, SmallestDetectableDropPerCell) {
+  EXPECT_DOUBLE_EQ(minDetectableDrop(24, 24, 0.05, 0.05), 6.0 / 24.0);    // the smoke cell: 25 pp
+  EXPECT_DOUBLE_EQ(minDetectableDrop(500, 500, 0.05, 0.05), 26.0 / 500.0);  // the tolerance binds: > 25 lost
+  EXPECT_DOUBLE_EQ(minDetectableDrop(24, 6, 0.05, 0.05), 0.25);
+  EXPECT_TRUE(std::isnan(minDetectableDrop(24, 5, 0.05, 0.05)));  // 5 reference successes cannot lose 6
+  EXPECT_TRUE(std::isnan(minDetectableDrop(24, 0, 0.05, 0.05)));  // a cell at 0 % cannot drop
+}
+
+TEST(GatePower, OneWayDropIsABinomialTail) {
+  // n = 24, every change a loss with p = 0.25: flagged iff lost >= 6, P = 1 - P(Bin(24, 0.25) <= 5).
+  EXPECT_NEAR(gatePower(24, 0.25, 0.0, 0.05, 0.05), 0.5778447981760486, 1e-12);
+}
+
+TEST(GatePower, TwoWayChangesMatchABruteForceSum) {
+  EXPECT_NEAR(gatePower(30, 0.30, 0.05, 0.05, 0.05), 0.5699226047901473, 1e-12);
+  EXPECT_NEAR(gatePower(40, 0.20, 0.05, 0.05, 0.0), 0.363696770148643, 1e-12);
+  EXPECT_NEAR(gatePower(113, 0.12, 0.02, 0.05, 0.0), 0.7991505986012599, 1e-12);
+  EXPECT_NEAR(gatePower(114, 0.12, 0.02, 0.05, 0.0), 0.8035668737098571, 1e-12);
+}
+
+TEST(GatePower, TrialsPerCellForFiveAndTenPointDrops) {
+  // One-way (the reference passes, the candidate loses a share): the Python scan of the binomial
+  // tail gives 157 and 78 trials for 80 % power at alpha 0.05, tolerance 0.
+  EXPECT_EQ(trialsForPower(0.05, 0.0, 0.05, 0.0, 0.8), 157);
+  EXPECT_EQ(trialsForPower(0.10, 0.0, 0.05, 0.0, 0.8), 78);
+  EXPECT_EQ(trialsForPower(0.10, 0.0, 0.05, 0.05, 0.8), 78);
+  // With 2 % of trials gained too, the brute force above: 113 falls short, 114 reaches 0.8.
+  EXPECT_EQ(trialsForPower(0.12, 0.02, 0.05, 0.0, 0.8), 114);
+  // A true drop equal to the tolerance is flagged only when the observed drop overshoots it: at
+  // most about half the time, whatever n.
+  EXPECT_EQ(trialsForPower(0.05, 0.0, 0.05, 0.05, 0.8, 2000), 0);
+}

@@ -25,11 +25,8 @@ struct GateOptions {
   double alpha = 0.05;      ///< significance level of the test
   /// Judge only the cells of these policies (empty: every reference cell). For gating one new
   /// checkpoint run under a reference policy's name against a reference summary of several.
+  /// (The gate command judges only the paired roles this way, after applyRoles.)
   std::vector<std::string> policies;
-  /// Pair by role: (candidate policy name, reference policy name). The candidate's policy is judged
-  /// as the reference's (its cells and identity renamed), so a checkpoint run under another name
-  /// still pairs. When given and `policies` is empty, only these roles are judged.
-  std::vector<std::pair<std::string, std::string>> roles;
 };
 
 enum class Verdict { Ok, Regression, Improvement };
@@ -71,11 +68,12 @@ struct GateResult {
   int regressions() const;
 };
 
-/// `candidate` with `roles` applied (cells, policies and identities renamed to the reference's roles).
-/// Throws gecco::Error naming a role the candidate does not have.
+/// Pairing by role: `candidate` with each (candidate policy name, reference policy name) of `roles`
+/// applied, its cells, policies and identities renamed to the reference's role, so a checkpoint run
+/// under another name still pairs. Throws gecco::Error naming a role the candidate does not have.
 Summary applyRoles(const Summary& candidate, const std::vector<std::pair<std::string, std::string>>& roles);
 
-/// Compares `candidate` (with options.roles already applied: see applyRoles) with `reference`. The
+/// Compares `candidate` (roles already applied: see applyRoles) with `reference`. The
 /// GateResult's identities point into both summaries: keep them alive while it is used.
 GateResult compareSummaries(const Summary& reference, const Summary& candidate, const GateOptions& options);
 

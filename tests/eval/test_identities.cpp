@@ -1,0 +1,187 @@
+// Policy identities in results headers: written, read, old headers still read, and a resume or
+// merge of other bytes refused naming both identities. No ../shared needed (policy files only).
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <unistd.h>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/rng.hpp"
+#include "gecco/eval/identity.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/eval/suite.hpp"
+#include "test_files.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / "identities" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+policy::PolicyIdentity onnxId(const std::string& role, const std::string& ckpt_sha) {
+  policy::PolicyIdentity id;
+  id.role = role;
+  id.kind = "onnx";
+  id.policy_file = "policies/" + role + ".yaml";
+  id.policy_sha256 = std::string(64, 'a');
+  id.has_checkpoint = true;
+  id.checkpoint = "${GECCO_SHARED_DIR}/checkpoints/" + role + "/policy.onnx";
+  id.checkpoint_bytes = 164513;
+  id.checkpoint_sha256 = ckpt_sha;
+  id.producer = "pytorch";
+  id.producer_version = "1.13.0";
+  id.metadata = {{"joint_names", "LF_HAA,LH_HAA"}, {"action_scale", "0.5"}};
+  return id;
+}
+
+policy::PolicyIdentity refId(const std::string& role) {
+  policy::PolicyIdentity id;
+  id.role = role;
+  id.kind = "contact_trot";
+  id.policy_file = "policies/" + role + ".yaml";
+  id.policy_sha256 = std::string(64, 'b');
+  return id;
+}
+
+RunHeader header() {
+  RunHeader h;
+  h.suite_name = "unit";
+  h.suite_digest = "digest-A";
+  h.revision = "rev-1";
+  h.sim_params = "dt=0.005";
+  h.terrains = {"flat"};
+  h.policies = {"learned", "contact_ref"};
+  h.seeds = 1;
+  h.trials = 2;
+  h.identities = {onnxId("learned", std::string(64, 'c')), refId("contact_ref")};
+  return h;
+}
+
+TrialResult trial(const std::string& policy, std::uint32_t t) {
+  TrialResult r;
+  r.terrain = "flat";
+  r.policy = policy;
+  r.trial_index = t;
+  r.key = TrialKey{7, "flat", 0, t}.hash();
+  r.success = true;
+  r.outcome = Outcome::Success;
+  return r;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
+  const fs::path d = fresh("roundtrip");
+  const RunHeader h = header();
+  { ResultsWriter w(d, h, false); }
+  const RunHeader back = readResults(d).header;
+  ASSERT_EQ(back.identities.size(), 2u);
+  const auto& a = back.identities[0];
+  EXPECT_EQ(a.role, "learned");
+  EXPECT_TRUE(a.has_checkpoint);
+  EXPECT_EQ(a.checkpoint, "${GECCO_SHARED_DIR}/checkpoints/learned/policy.onnx");
+  EXPECT_EQ(a.checkpoint_bytes, 164513u);
+  EXPECT_EQ(a.checkpoint_sha256, std::string(64, 'c'));
+  EXPECT_EQ(a.producer, "pytorch");
+  EXPECT_EQ(a.producer_version, "1.13.0");
+  ASSERT_EQ(a.metadata.size(), 2u);
+  EXPECT_EQ(a.metadata[0].first, "joint_names");  // file order kept
+  EXPECT_EQ(a.recorded, "run");
+  const auto& b = back.identities[1];
+  EXPECT_FALSE(b.has_checkpoint);
+  EXPECT_EQ(b.kind, "contact_trot");
+  EXPECT_NE(b.line().find("no checkpoint (reference controller)"), std::string::npos) << b.line();
+  // The header line holds the reference controller's checkpoint as null, as the format says.
+  const std::string first_line = test::readFile(d / kTrialsFileName);
+  EXPECT_NE(first_line.find("\"checkpoint\":null"), std::string::npos) << first_line;
+}
+
+TEST(PolicyIdentity, AHeaderWithoutIdentitiesReadsAndResumesAsBefore) {
+  const fs::path d = fresh("old");
+  RunHeader old = header();
+  old.identities.clear();
+  { ResultsWriter w(d, old, false); }
+  EXPECT_EQ(test::readFile(d / kTrialsFileName).find("identities"), std::string::npos);
+  EXPECT_TRUE(readResults(d).header.identities.empty());
+  ResultsWriter w(d, header(), true);  // a binary that records identities continues it
+  w.append(trial("learned", 0));
+  w.close();
+  EXPECT_EQ(readResults(d).trials.size(), 1u);
+}
+
+TEST(PolicyIdentity, ResumeWithAnotherCheckpointIsRefusedNamingBoth) {
+  const fs::path d = fresh("resume");
+  { ResultsWriter w(d, header(), false); }
+  RunHeader now = header();
+  now.identities[0].checkpoint_sha256 = std::string(64, 'd');
+  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  EXPECT_NE(msg.find("sha256 " + std::string(64, 'c')), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sha256 " + std::string(64, 'd')), std::string::npos) << msg;
+  EXPECT_NE(msg.find("new output folder"), std::string::npos) << msg;
+  // The same bytes found under another path (another checkout) resume.
+  RunHeader moved = header();
+  moved.identities[0].checkpoint = "/elsewhere/policy.onnx";
+  ResultsWriter w(d, moved, true);
+}
+
+TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
+  RunHeader h = header();
+  h.shard = {0, 2};
+  const fs::path p0 = fresh("m0"), p1 = fresh("m1");
+  writeResultsFile(p0 / kTrialsFileName, h, {trial("learned", 0), trial("contact_ref", 0)});
+  h.shard = {1, 2};
+  h.identities[1].policy_sha256 = std::string(64, 'e');
+  writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
+  const std::string msg = errorOf([&] { merge({p0, p1}, fresh("m_out")); });
+  EXPECT_NE(msg.find("other policy files or checkpoints"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
+  EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
+}
+
+TEST(PolicyIdentity, HeaderWithAnIdentityOfAnotherPolicyIsRefusedNamingTheKey) {
+  const fs::path d = fresh("badrole");
+  RunHeader h = header();
+  std::swap(h.identities[0], h.identities[1]);
+  writeResultsFile(d / kTrialsFileName, h, {});
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("identities"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'contact_ref'"), std::string::npos) << msg;
+}
+
+TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
+  // A reference controller's policy file copied with known bytes: its digest is a literal
+  // (sha256sum of this exact text), its path absolute (outside the project).
+  const fs::path dir = fs::temp_directory_path() / ("gecco_identify_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string text = fmt::format("name: contact_ref\nkind: contact_trot\nlayout: {}/policies/layouts/gecco_actor_77.yaml\n"
+                                       "command: contact_plan\n",
+                                       GECCO_SOURCE_DIR);
+  const fs::path f = test::writeFile(dir, "p.yaml", text);
+  const policy::PolicyIdentity id = policy::identify("contact_ref", policy::loadPolicySpec(f));
+  ASSERT_EQ(test::shell("sha256sum '" + f.string() + "' > '" + (dir / "sum.txt").string() + "'"), 0);
+  EXPECT_EQ(id.policy_sha256, test::readFile(dir / "sum.txt").substr(0, 64));
+  EXPECT_FALSE(id.has_checkpoint);
+  EXPECT_EQ(id.policy_file, fs::weakly_canonical(f).generic_string());
+}
