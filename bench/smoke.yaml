@@ -1,9 +1,10 @@
-# The paper suite's shape, small enough for CI: every terrain, 3 seeds x 8 trials.
+# The paper suite's shape, small enough for CI: every terrain, 3 seeds x 16 trials (48 per cell: the gate
+# flags a cell losing 6 of 48 trials, 12.5 points; see docs/ci.md for what that can and cannot detect).
 # CI gates this run against results/smoke/summary.json (gecco-bench compare).
 name: smoke
 seed: 2026
 seeds: 3
-trials: 8
+trials: 16
 robot: ../robots/anymal_c/robot.yaml
 terrains:
   - flat
