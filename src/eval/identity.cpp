@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/paths.hpp"
 
 namespace fs = std::filesystem;
 
@@ -32,20 +33,32 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
   std::vector<SuiteTerrain> terrains;
   for (const auto& name : h.terrains) {
     auto it = std::find_if(s.terrains.begin(), s.terrains.end(), [&](const SuiteTerrain& t) { return t.name == name; });
-    if (it == s.terrains.end()) {
-      *problem = suite_file.string() + " has no terrain '" + name + "' the run has";
+    if (it != s.terrains.end()) {
+      terrains.push_back(*it);
+      continue;
+    }
+    // Added with --terrain NAME: the shipped terrain of that name (the digest below checks it).
+    const fs::path tf = findProjectFile("terrains/" + name + ".yaml");
+    if (!fs::is_regular_file(tf, ec)) {
+      *problem = suite_file.string() + " has no terrain '" + name + "' the run has, nor terrains/" + name + ".yaml";
       return {};
     }
-    terrains.push_back(*it);
+    terrains.push_back({name, tf.string()});
   }
   std::vector<SuitePolicy> policies;
   for (const auto& name : h.policies) {
     auto it = std::find_if(s.policies.begin(), s.policies.end(), [&](const SuitePolicy& p) { return p.name == name; });
-    if (it == s.policies.end()) {
-      *problem = suite_file.string() + " has no policy '" + name + "' the run has";
+    if (it != s.policies.end()) {
+      policies.push_back(*it);
+      continue;
+    }
+    // Added with --policy NAME=policies/NAME.yaml: the shipped file of that name (checked by the digest).
+    const fs::path f = findProjectFile("policies/" + name + ".yaml");
+    if (!fs::is_regular_file(f, ec)) {
+      *problem = suite_file.string() + " has no policy '" + name + "' the run has, nor policies/" + name + ".yaml";
       return {};
     }
-    policies.push_back(*it);
+    policies.push_back({name, f});
   }
   s.terrains = terrains;
   s.policies = policies;

@@ -285,7 +285,7 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
       s.identities_note = "the run's header predates policy identities; " + displayPathOf(suite) +
                           " has the run's suite digest " + s.suite_digest +
                           " (which covers the bytes of its policy files, not of the checkpoints), so the policy files "
-                          "are those run; the checkpoints were hashed as found at report time (`report` time).";
+                          "are those run; the checkpoints were hashed as found when `report` ran.";
       log::info("{}: policy identities computed at report time from {}", rf.path.string(), suite.string());
     }
   }

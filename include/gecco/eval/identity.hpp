@@ -16,7 +16,8 @@ std::vector<policy::PolicyIdentity> suiteIdentities(const Suite& suite);
 
 /// For a header without identities: the identities of the policies of `suite_file`, marked as
 /// recorded at "report" time, but only when that file, narrowed to the header's terrains, policies,
-/// seeds and trials, has the run's suite digest. The digest covers the suite's settings and the
+/// seeds and trials, has the run's suite digest. A terrain or policy the file lacks (added with
+/// --terrain / --policy) is taken as the shipped terrains/NAME.yaml or policies/NAME.yaml. The digest covers the suite's settings and the
 /// bytes of its robot, terrain and policy files, so a match proves the policy files are the ones
 /// run; a checkpoint's bytes are not covered by it (the identity's `recorded` says so). Returns an
 /// empty list and sets `*problem` (a sentence naming the file and both digests) otherwise.
