@@ -1,14 +1,19 @@
-# The gecco-bench regression gate for a new checkpoint, as a GitHub Actions workflow.
+# The gecco-bench regression gate for a new checkpoint, as a GitHub Actions workflow: is checkpoint
+# B (this job's) worse than checkpoint A (the accepted one, whose summary is committed)?
 # Copy to .github/workflows/checkpoint-gate.yml in your clone of gecco-bench (docs/ci.md explains
-# each step). It builds gecco-bench, fetches the candidate checkpoint, runs the smoke suite on it,
-# compares the run with the committed summary of the checkpoint it replaces, writes the markdown
-# verdict as the job summary and fails the job on a regression (compare's exit code 1) or bad
-# input (2).
+# each step). It checks out and builds gecco-bench, puts the candidate checkpoint under
+# $GECCO_SHARED_DIR, runs the smoke suite on it, gates the run against the accepted checkpoint's
+# summary, writes the markdown verdict as the job summary and fails the job on a regression (the
+# gate's exit code 1) or bad input (2).
 #
-# Repository variables to set: CHECKPOINT_URL (where the candidate .onnx can be downloaded) and
-# ACTUATOR_URL (the ANYdrive LSTM network anydrive_v3_lstm.onnx, if the policy file uses `type: lstm`).
-# Files to commit: policies/my_policy.yaml (checkpoint: ${GECCO_SHARED_DIR}/checkpoints/my_policy/policy.onnx)
-# and ci/reference/my_policy_smoke.json (the accepted checkpoint's summary.json, docs/ci.md).
+# Where the checkpoint comes from (repository variables; set one): CHECKPOINT_URL (a download: an
+# artifact of the training job, object storage) or CHECKPOINT_PATH (a file in the repository, e.g.
+# Git LFS); with neither, $GECCO_SHARED_DIR must already hold it (a self-hosted runner with the
+# shared folder mounted: set GECCO_SHARED_DIR below to it). ACTUATOR_URL / ACTUATOR_PATH likewise
+# for the ANYdrive LSTM network the IsaacLab policy file's actuator names.
+# Files to commit: policies/my_policy.yaml (name: my_policy,
+# checkpoint: ${GECCO_SHARED_DIR}/checkpoints/my_policy/policy.onnx) and
+# ci/reference/my_policy_smoke.json (the accepted checkpoint's summary.json, docs/ci.md).
 name: checkpoint-gate
 on:
   pull_request:
@@ -21,6 +26,10 @@ jobs:
     timeout-minutes: 60
     env:
       GECCO_SHARED_DIR: ${{ github.workspace }}/shared
+      CHECKPOINT_URL: ${{ vars.CHECKPOINT_URL }}
+      CHECKPOINT_PATH: ${{ vars.CHECKPOINT_PATH }}
+      ACTUATOR_URL: ${{ vars.ACTUATOR_URL }}
+      ACTUATOR_PATH: ${{ vars.ACTUATOR_PATH }}
     steps:
       - name: Tools the checkout needs
         run: apt-get update -qq && apt-get install -y -qq git ca-certificates curl
@@ -29,18 +38,25 @@ jobs:
         run: bash scripts/setup build
       - name: Get the candidate checkpoint (and the actuator network its policy file names)
         run: |
-          mkdir -p "$GECCO_SHARED_DIR/checkpoints/my_policy" "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm"
-          curl -fsSL "${{ vars.CHECKPOINT_URL }}" -o "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"
-          curl -fsSL "${{ vars.ACTUATOR_URL }}" -o "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx"
+          set -eu
+          ckpt="$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"
+          net="$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx"
+          mkdir -p "$(dirname "$ckpt")" "$(dirname "$net")"
+          if [ -n "$CHECKPOINT_URL" ]; then curl -fsSL "$CHECKPOINT_URL" -o "$ckpt"
+          elif [ -n "$CHECKPOINT_PATH" ]; then cp "$CHECKPOINT_PATH" "$ckpt"; fi
+          if [ -n "$ACTUATOR_URL" ]; then curl -fsSL "$ACTUATOR_URL" -o "$net"
+          elif [ -n "$ACTUATOR_PATH" ]; then cp "$ACTUATOR_PATH" "$net"; fi
+          test -s "$ckpt" || { echo "no checkpoint at $ckpt (set CHECKPOINT_URL or CHECKPOINT_PATH)"; exit 2; }
+          sha256sum "$ckpt"
       - name: Check the policy file against the checkpoint
         run: build/gecco-bench policy info policies/my_policy.yaml
       - name: Run the smoke suite on the checkpoint
         run: build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --threads 2 --out run
-      - name: Compare with the accepted checkpoint's summary
-        run: build/gecco-bench compare --reference ci/reference/my_policy_smoke.json --candidate run --policy my_policy --markdown verdict.md
+      - name: Gate against the accepted checkpoint's summary
+        run: build/gecco-bench gate --reference ci/reference/my_policy_smoke.json --candidate run --markdown verdict.md
       - name: Verdict as the job summary
         if: always()
-        run: test -f verdict.md && cat verdict.md >> "$GITHUB_STEP_SUMMARY" || echo "no verdict (the run failed before the gate)" >> "$GITHUB_STEP_SUMMARY"
+        run: test -f verdict.md && cat verdict.md >> "$GITHUB_STEP_SUMMARY" || echo "no verdict (the job failed before the gate)" >> "$GITHUB_STEP_SUMMARY"
       - name: Keep the run
         if: always()
         uses: actions/upload-artifact@v4

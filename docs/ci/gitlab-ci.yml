@@ -1,14 +1,18 @@
-# The gecco-bench regression gate for a new checkpoint, as a GitLab CI job.
-# Copy into .gitlab-ci.yml of your clone of gecco-bench (docs/ci.md explains each step). It builds
-# gecco-bench, fetches the candidate checkpoint, runs the smoke suite on it, compares the run with
-# the committed summary of the checkpoint it replaces and fails the pipeline on a regression
-# (compare's exit code 1) or bad input (2). The markdown verdict is printed in the job log
-# (after_script) and linked from the merge request as an exposed artifact.
+# The gecco-bench regression gate for a new checkpoint, as a GitLab CI job: is checkpoint B (this
+# pipeline's) worse than checkpoint A (the accepted one, whose summary is committed)?
+# Copy into .gitlab-ci.yml of your clone of gecco-bench (docs/ci.md explains each step). It checks
+# out and builds gecco-bench, puts the candidate checkpoint under $GECCO_SHARED_DIR, runs the smoke
+# suite on it, gates the run against the accepted checkpoint's summary and fails the pipeline on a
+# regression (the gate's exit code 1) or bad input (2). The markdown verdict is printed in the job
+# log (after_script) and linked from the merge request as an exposed artifact.
 #
-# CI/CD variables to set: CHECKPOINT_URL (where the candidate .onnx can be downloaded) and
-# ACTUATOR_URL (the ANYdrive LSTM network anydrive_v3_lstm.onnx, if the policy file uses `type: lstm`).
-# Files to commit: policies/my_policy.yaml (checkpoint: ${GECCO_SHARED_DIR}/checkpoints/my_policy/policy.onnx)
-# and ci/reference/my_policy_smoke.json (the accepted checkpoint's summary.json, docs/ci.md).
+# Where the checkpoint comes from (CI/CD variables; set one): CHECKPOINT_URL (a download: an
+# artifact of the training job, object storage) or CHECKPOINT_PATH (a file in the repository, e.g.
+# Git LFS); with neither, $GECCO_SHARED_DIR must already hold it (a runner with the shared folder
+# mounted). ACTUATOR_URL / ACTUATOR_PATH likewise for the ANYdrive LSTM network.
+# Files to commit: policies/my_policy.yaml (name: my_policy,
+# checkpoint: ${GECCO_SHARED_DIR}/checkpoints/my_policy/policy.onnx) and
+# ci/reference/my_policy_smoke.json (the accepted checkpoint's summary.json, docs/ci.md).
 checkpoint-gate:
   image: debian:12
   timeout: 1h
@@ -18,14 +22,15 @@ checkpoint-gate:
     - apt-get update -qq && apt-get install -y -qq git ca-certificates curl
     - bash scripts/setup build
     - mkdir -p "$GECCO_SHARED_DIR/checkpoints/my_policy" "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm"
-    - curl -fsSL "$CHECKPOINT_URL" -o "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"
-    - curl -fsSL "$ACTUATOR_URL" -o "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx"
+    - if [ -n "${CHECKPOINT_URL:-}" ]; then curl -fsSL "$CHECKPOINT_URL" -o "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"; elif [ -n "${CHECKPOINT_PATH:-}" ]; then cp "$CHECKPOINT_PATH" "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"; fi
+    - if [ -n "${ACTUATOR_URL:-}" ]; then curl -fsSL "$ACTUATOR_URL" -o "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx"; elif [ -n "${ACTUATOR_PATH:-}" ]; then cp "$ACTUATOR_PATH" "$GECCO_SHARED_DIR/actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx"; fi
+    - sha256sum "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"
   script:
     - build/gecco-bench policy info policies/my_policy.yaml
     - build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --threads 2 --out run
-    - build/gecco-bench compare --reference ci/reference/my_policy_smoke.json --candidate run --policy my_policy --markdown verdict.md
+    - build/gecco-bench gate --reference ci/reference/my_policy_smoke.json --candidate run --markdown verdict.md
   after_script:
-    - cat verdict.md || echo "no verdict (the run failed before the gate)"
+    - cat verdict.md || echo "no verdict (the job failed before the gate)"
   artifacts:
     when: always
     expose_as: gecco-bench verdict
