@@ -1,0 +1,130 @@
+// `report` of a run whose header predates policy identities: they are computed from the suite file
+// only when its digest proves the policy files are the ones run, and marked as computed later.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gecco/core/rng.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/report/report.hpp"
+
+using namespace gecco;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSrc = GECCO_SOURCE_DIR;
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / "identity_report" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string sha256sum(const fs::path& f, const fs::path& dir) {
+  const fs::path out = dir / "sum.txt";
+  const int rc = std::system(("sha256sum '" + f.string() + "' > '" + out.string() + "'").c_str());
+  return rc == 0 ? slurp(out).substr(0, 64) : "";
+}
+
+std::string suiteYaml(const std::string& policies) {
+  return "name: idsuite\nseed: 3\nseeds: 1\ntrials: 9\nrobot: " + kSrc + "/robots/anymal_c/robot.yaml\n" +
+         "terrains:\n  - flat\npolicies:\n" + policies;
+}
+
+// A run of `header` (no identities) with one successful trial per policy.
+fs::path writeRun(const fs::path& dir, const eval::RunHeader& h) {
+  fs::create_directories(dir);
+  std::vector<eval::TrialResult> v;
+  for (const auto& p : h.policies) {
+    eval::TrialResult r;
+    r.terrain = "flat";
+    r.policy = p;
+    r.key = TrialKey{3, "flat", 0, 0}.hash();
+    r.success = true;
+    r.outcome = eval::Outcome::Success;
+    v.push_back(r);
+  }
+  eval::writeResultsFile(dir / eval::kTrialsFileName, h, v);
+  return dir;
+}
+
+}  // namespace
+
+TEST(ReportTimeIdentities, ComputedFromAMatchingSuiteAndMarkedAsSuch) {
+  const fs::path d = fresh("match");
+  const std::string contact = kSrc + "/policies/contact_ref.yaml";
+  const std::string stairs = kSrc + "/policies/contact_ref_stairs.yaml";
+  // The suite file lists contact_ref only; the run added contact_ref_stairs by name (--policy
+  // contact_ref_stairs=policies/contact_ref_stairs.yaml) and ran 2 trials per seed (--trials 2).
+  const fs::path suite = d / "idsuite.yaml";
+  std::ofstream(suite) << suiteYaml("  contact_ref: " + contact + "\n");
+  std::ofstream(d / "as_run.yaml") << suiteYaml("  contact_ref: " + contact + "\n  contact_ref_stairs: " + stairs + "\n");
+  eval::Suite as_run = eval::loadSuite(d / "as_run.yaml");
+  as_run.trials_per_seed = 2;
+  eval::RunHeader h;
+  h.suite_name = "idsuite";
+  h.suite_digest = as_run.digest();
+  h.revision = "old";
+  h.terrains = {"flat"};
+  h.policies = {"contact_ref", "contact_ref_stairs"};
+  h.seeds = 1;
+  h.trials = 2;
+  const fs::path run = writeRun(d / "run", h);
+
+  report::RunReportOptions o;
+  o.suite_file = suite.string();
+  const report::Summary s = report::writeRunReport(run, d / "out", o);
+  ASSERT_EQ(s.identities.size(), 2u) << s.identities_note;
+  EXPECT_EQ(s.identities[0].role, "contact_ref");
+  EXPECT_EQ(s.identities[0].policy_file, "policies/contact_ref.yaml");
+  EXPECT_EQ(s.identities[0].policy_sha256, sha256sum(contact, d));
+  EXPECT_EQ(s.identities[1].policy_sha256, sha256sum(stairs, d));
+  EXPECT_FALSE(s.identities[1].has_checkpoint);
+  EXPECT_EQ(s.identities[0].recorded, "report");
+  const std::string md = slurp(d / "out" / "report.md");
+  EXPECT_NE(md.find("Computed at report time, not by the run"), std::string::npos) << md;
+  EXPECT_NE(md.find("`" + sha256sum(stairs, d) + "`"), std::string::npos) << md;
+  const std::string js = slurp(d / "out" / "summary.json");
+  EXPECT_NE(js.find("\"recorded\": \"report\""), std::string::npos) << js;
+  // ... and they survive reading the summary back (what compare and gate read).
+  EXPECT_EQ(report::readSummaryJson(d / "out" / "summary.json").identities.size(), 2u);
+}
+
+TEST(ReportTimeIdentities, RefusedWhenThePolicyFilesNoLongerMatchTheRun) {
+  const fs::path d = fresh("changed");
+  const fs::path suite = d / "idsuite.yaml";
+  std::ofstream(suite) << suiteYaml("  contact_ref: " + kSrc + "/policies/contact_ref.yaml\n");
+  eval::RunHeader h;
+  h.suite_name = "idsuite";
+  h.suite_digest = "0123456789abcdef";  // what the run had: not what the files give now
+  h.revision = "old";
+  h.terrains = {"flat"};
+  h.policies = {"contact_ref"};
+  h.seeds = 1;
+  h.trials = 9;
+  const fs::path run = writeRun(d / "run", h);
+  report::RunReportOptions o;
+  o.suite_file = suite.string();
+  const report::Summary s = report::writeRunReport(run, d / "out", o);
+  EXPECT_TRUE(s.identities.empty());
+  EXPECT_NE(s.identities_note.find("the run has 0123456789abcdef"), std::string::npos) << s.identities_note;
+  const std::string md = slurp(d / "out" / "report.md");
+  EXPECT_NE(md.find("Not recorded: the run's header predates policy identities, and they cannot be computed now"),
+            std::string::npos)
+      << md;
+}
