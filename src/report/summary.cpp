@@ -42,8 +42,15 @@ const CellSummary* Summary::find(const std::string& terrain, const std::string& 
   return nullptr;
 }
 
+const policy::PolicyIdentity* Summary::identity(const std::string& policy) const {
+  for (const auto& id : identities)
+    if (id.role == policy) return &id;
+  return nullptr;
+}
+
 Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in) {
   Summary s;
+  s.identities = header.identities;
   s.suite_name = header.suite_name;
   s.suite_digest = header.suite_digest;
   s.revision = header.revision;
@@ -117,6 +124,9 @@ std::string summaryToJson(const Summary& s) {
   j["trials_per_seed"] = s.trials_per_seed;
   j["counts"] = {{"trials", s.total_trials}, {"expected_trials", s.expected_trials}, {"cells", s.cells.size()}};
   j["std_ddof"] = s.std_ddof;
+  // Only when known, so that a summary of an old run reads and writes as it did.
+  if (!s.identities.empty()) j["identities"] = oj::parse(policy::identitiesToJson(s.identities));
+  if (!s.identities_note.empty()) j["identities_note"] = s.identities_note;
   j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
                "wilson95 is the 95% Wilson interval of pooled_rate; success_bits[i] is the success ('1'), "
                "failure ('0') or absence ('-') of the trial trial_keys[terrain][i]";
@@ -205,6 +215,13 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
   s.total_trials = count(root.at("counts").at("trials"));
   s.expected_trials = count(root.at("counts").at("expected_trials"));
   s.std_ddof = static_cast<int>(count(root.at("std_ddof")));
+  if (const auto ids = root.find("identities")) {
+    s.identities = policy::identitiesFromJson(*ids);
+    for (std::size_t i = 0; i < s.identities.size(); ++i)
+      if (std::find(s.policies.begin(), s.policies.end(), s.identities[i].role) == s.policies.end())
+        (*ids)[i].fail("identity of policy '" + s.identities[i].role + "', which 'policies' does not list");
+  }
+  if (const auto note = root.find("identities_note")) s.identities_note = note->asString();
 
   std::map<std::string, std::vector<std::uint64_t>> keys;
   const JsonValue tk = root.at("trial_keys");
