@@ -51,7 +51,7 @@ jobs:
       - name: Check the policy file against the checkpoint
         run: build/gecco-bench policy info policies/my_policy.yaml
       - name: Run the smoke suite on the checkpoint
-        run: build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --threads 2 --out run
+        run: build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --only my_policy --threads 2 --out run
       - name: Gate against the accepted checkpoint's summary
         run: build/gecco-bench gate --reference ci/reference/my_policy_smoke.json --candidate run --markdown verdict.md
       - name: Verdict as the job summary

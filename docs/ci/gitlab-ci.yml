@@ -27,7 +27,7 @@ checkpoint-gate:
     - sha256sum "$GECCO_SHARED_DIR/checkpoints/my_policy/policy.onnx"
   script:
     - build/gecco-bench policy info policies/my_policy.yaml
-    - build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --threads 2 --out run
+    - build/gecco-bench run bench/smoke.yaml --policy my_policy=policies/my_policy.yaml --only my_policy --threads 2 --out run
     - build/gecco-bench gate --reference ci/reference/my_policy_smoke.json --candidate run --markdown verdict.md
   after_script:
     - cat verdict.md || echo "no verdict (the job failed before the gate)"
