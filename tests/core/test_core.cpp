@@ -28,11 +28,17 @@ TEST(Rng, StreamsAndKeysAreIndependent) {
 
 TEST(Rng, KeyHashIsStableAcrossReleases) {
   // Pinned: results files store this hash; changing it silently breaks paired comparisons and merges.
-  EXPECT_EQ(TrialKey({0, "", 0, 0}).hash(), TrialKey({0, "", 0, 0}).hash());
-  const std::uint64_t h = TrialKey({1, "flat", 0, 0}).hash();
-  EXPECT_EQ(h, mix64(mix64(mix64(1) ^ hashString("flat")) ^ 0));
+  // The literals come from tests/core/rng_reference.py, a Python rewrite of the documented algorithm
+  // (FNV-1a 64 of the terrain, SplitMix64's finaliser chained over seed, terrain, seed<<32|trial).
+  EXPECT_EQ(TrialKey({0, "", 0, 0}).hash(), 0xa6bbc8dcbe30928cULL);
+  EXPECT_EQ(TrialKey({1, "flat", 0, 0}).hash(), 0xe3e5099de17cebefULL);
+  EXPECT_EQ(TrialKey({42, "stairs_up", 2, 499}).hash(), 0xc28e867940e3ed8aULL);
+  EXPECT_EQ(TrialKey({7, "gaps", 4294967295u, 1}).hash(), 0x2f4ad437cbf641f1ULL);
+  // Published vectors of the two building blocks: SplitMix64's first output from state 0, and FNV-1a 64.
+  EXPECT_EQ(mix64(0), 0xe220a8397b1dcdafULL);
   EXPECT_EQ(hashString(""), 0xcbf29ce484222325ULL);
-  EXPECT_EQ(hashString("a"), 0xaf63dc4c8601ec8cULL);  // FNV-1a test vector
+  EXPECT_EQ(hashString("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(hashString("foobar"), 0x85944171f73967e8ULL);
 }
 
 TEST(Rng, UniformMomentsAndRange) {

@@ -1,28 +1,40 @@
 // The observation builder and the action map run every policy step for every environment: they
-// must not allocate. Counted by replacing the global operator new for this test binary (counting
-// only while a flag is set on the calling thread).
+// must not allocate. Counted by interposing malloc, calloc and realloc for this test binary (glibc):
+// operator new lands in malloc too, and Eigen's dynamic matrices call malloc directly, so counting
+// operator new alone would miss a temporary VecX.
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
+#include <vector>
 
 #include "gecco/policy/action_map.hpp"
 #include "gecco/policy/observation.hpp"
 #include "policy_test_support.hpp"
 
 namespace {
-thread_local bool g_counting = false;
+std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  count();
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+extern "C" void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
 
 namespace gp = gecco::policy;
 using namespace gecco;
@@ -64,11 +76,20 @@ TEST(NoAllocation, BuildingObservationsAndMappingActionsDoesNotAllocate) {
   }
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
-  // The counter does count: a vector allocation while counting is seen.
+  // The counter does count: both an operator new and an Eigen heap matrix while counting are seen.
+  g_allocations = 0;
   g_counting = true;
   std::vector<double>* v = new std::vector<double>(3);
   g_counting = false;
   delete v;
+  EXPECT_GE(g_allocations.load(), 1);
+  g_allocations = 0;
+  g_counting = true;
+  {
+    VecX tmp = VecX::Constant(64, 1.0);
+    last[0] += tmp.sum() * 0.0;
+  }
+  g_counting = false;
   EXPECT_GE(g_allocations.load(), 1);
   EXPECT_NEAR(o235(3, 48), 0.55 - 0.5, 1e-12);
 }

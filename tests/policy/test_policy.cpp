@@ -101,10 +101,25 @@ TEST(PolicyFile, ClonesRunIndependentlyAndAgree) {
   gp::testing::useSharedDir();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, anymalConfig());
   auto other = lp.policy->clone();
-  MatX obs = MatX::Constant(3, 48, 0.2), a1, a2;
-  lp.policy->act(obs, a1);
-  other->act(obs, a2);
-  EXPECT_EQ(a1, a2);
+  // Interleaved, with different inputs and batch sizes: a clone that shared the network's buffers
+  // or blob shapes with its source would hand one its neighbour's rows or a stale shape.
+  MatX obs_a = MatX::Constant(3, 48, 0.2), obs_b(5, 48), a_first, b_out, a_again;
+  Rng rng(11);
+  for (Eigen::Index i = 0; i < obs_b.size(); ++i) obs_b.data()[i] = rng.uniform(-1, 1);
+  lp.policy->act(obs_a, a_first);
+  other->act(obs_b, b_out);
+  lp.policy->act(obs_a, a_again);
+  // The uninterleaved reference: a separately loaded policy given each input alone.
+  gp::LoadedPolicy ref = gp::loadPolicy(kFlatPolicy, anymalConfig());
+  MatX ref_a, ref_b;
+  ref.policy->act(obs_a, ref_a);
+  ref.policy->clone()->act(obs_b, ref_b);
+  ASSERT_EQ(a_first.rows(), 3);
+  ASSERT_EQ(b_out.rows(), 5);
+  EXPECT_EQ(a_first, ref_a);
+  EXPECT_EQ(a_again, ref_a);
+  EXPECT_EQ(b_out, ref_b);
+  EXPECT_GT((b_out.topRows(3) - a_first).cwiseAbs().maxCoeff(), 1e-3);  // the inputs did differ
 }
 
 TEST(PolicyFile, CheckpointOverrideReplacesThePath) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
 
 #include "gecco/core/error.hpp"
 #include "gecco/sim/actuator.hpp"
@@ -345,5 +346,14 @@ TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
   cfg.type = "lstm";
   cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
   cfg.output_scale = 10.0;
-  EXPECT_THROW(makeActuator(cfg, 12), Error);
+  try {
+    makeActuator(cfg, 12);
+    FAIL() << "a config whose output_scale contradicts the network was accepted";
+  } catch (const Error& e) {
+    // The scale check's own message: a missing or unreadable network would throw another Error.
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("anydrive_v3_lstm.onnx: the network's scales"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("differ from the actuator config"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("output_scale 10"), std::string::npos) << msg;
+  }
 }
