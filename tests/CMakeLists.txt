@@ -1,6 +1,34 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Tests that need ../shared open their body with GECCO_REQUIRE_SHARED() (tests/support/shared_data.hpp).
+# The sources are scanned for it here: those tests get the ctest label `shared`, the others run with
+# GECCO_TEST_LABEL=unshared (the macro fails there instead of skipping, so a misplaced one shows).
+# A source edit re-runs this scan (CMAKE_CONFIGURE_DEPENDS).
+function(gecco_discover_tests target srcs)
+  set(shared_tests "")
+  foreach(src ${srcs})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
+    file(READ ${src} text)
+    string(REGEX MATCHALL "TEST(_F)?\\([ \t\r\n]*[A-Za-z0-9_]+,[ \t\r\n]*[A-Za-z0-9_]+[ \t\r\n]*\\)[ \t\r\n]*{[ \t\r\n]*GECCO_REQUIRE_SHARED\\(\\)"
+           found "${text}")
+    foreach(f ${found})
+      string(REGEX REPLACE "^TEST(_F)?\\([ \t\r\n]*([A-Za-z0-9_]+),[ \t\r\n]*([A-Za-z0-9_]+).*$" "\\2.\\3" name "${f}")
+      list(APPEND shared_tests ${name})
+    endforeach()
+  endforeach()
+  if(shared_tests)
+    list(JOIN shared_tests ":" filter)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${filter}"
+      PROPERTIES TIMEOUT 900 LABELS shared)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${filter}"
+      PROPERTIES TIMEOUT 900 ENVIRONMENT GECCO_TEST_LABEL=unshared)
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT 900 ENVIRONMENT GECCO_TEST_LABEL=unshared)
+  endif()
+endfunction()
+
 # One test executable per module: tests/<module>/*.cpp -> test_<module>.
 set(GECCO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared reference folder beside the checkout")
 file(GLOB module_dirs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -17,8 +45,9 @@ foreach(m ${module_dirs})
         GECCO_SHARED_DIR="${GECCO_SHARED_DIR}"
         GECCO_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output"
         GECCO_BENCH_EXE="$<TARGET_FILE:gecco-bench>")
+      target_include_directories(test_${m} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       add_dependencies(test_${m} gecco-bench)
-      gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+      gecco_discover_tests(test_${m} "${srcs}")
     endif()
   endif()
 endforeach()

@@ -12,6 +12,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "support/threads.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -181,12 +182,12 @@ TEST(ResultsFile, ConcurrentAppendsGiveWholeLines) {
   const auto all = allTrials(h);
   {
     ResultsWriter w(d, h, false);
-    std::vector<std::thread> threads;
+    gecco::testing::ThreadGroup threads;
     for (int k = 0; k < 4; ++k)
-      threads.emplace_back([&, k] {
+      threads.run([&, k] {
         for (std::size_t i = k; i < all.size(); i += 4) w.append(all[i]);
       });
-    for (auto& t : threads) t.join();
+    threads.join();
   }
   auto rf = readResults(d);
   ASSERT_EQ(rf.trials.size(), all.size());

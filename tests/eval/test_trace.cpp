@@ -204,7 +204,30 @@ TEST(TraceCommand, WritesTheCsvAndTheRecordAndRefusesBadInputWithoutAFile) {
   std::string record;
   std::getline(in, record);
   EXPECT_NE(record.find("\"terrain\":\"flat\",\"policy\":\"velocity\",\"seed\":1,\"trial\":1"), std::string::npos) << record;
-  EXPECT_TRUE(fs::exists(csv));
+  // The file's content against the same trial run by the batched runner in this process: its
+  // record is the command's, and the rows run from the reset (t = 0) to where that trial ended.
+  const Suite s = loadSuite(suite);
+  SuiteEnvironmentFactory f(s);
+  RunnerOptions o;
+  const auto runner = runTrials({findTrial(s, "flat", "velocity", 1, 1)}, f, o);
+  ASSERT_EQ(runner.size(), 1u);
+  EXPECT_EQ(record, trialToJson(runner[0]));
+  std::ifstream rows_in(csv);
+  std::string line;
+  ASSERT_TRUE(std::getline(rows_in, line));
+  const auto header = splitCsv(line);
+  ASSERT_GE(header.size(), 3u);
+  ASSERT_EQ(header[0], "time");
+  ASSERT_EQ(header[2], "progress");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(rows_in, line)) rows.push_back(splitCsv(line));
+  ASSERT_GE(rows.size(), 2u);
+  const double dt = std::stod(rows[1][0]) - std::stod(rows[0][0]);
+  EXPECT_NEAR(dt, 0.02, 1e-9);  // the 50 Hz policy step
+  EXPECT_EQ(rows.size(), static_cast<std::size_t>(std::llround(runner[0].time / 0.02)) + 1);
+  EXPECT_DOUBLE_EQ(std::stod(rows.front()[0]), 0.0);
+  EXPECT_NEAR(std::stod(rows.back()[0]), runner[0].time, 1e-9);
+  EXPECT_NEAR(std::stod(rows.back()[2]), runner[0].distance, 6e-5);  // written to 0.1 mm
   const fs::path never = kOut / "never.csv";
   EXPECT_EQ(test::shell(exe + " trace " + suite.string() + " --terrain flat --policy velocity --trial 9 --out " +
                never.string() + " 2> " + log.string()),

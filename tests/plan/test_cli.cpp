@@ -1,6 +1,7 @@
 // gecco-bench plan show / check, run as a user would.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +9,10 @@
 
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/plan_io.hpp"
+#include "gecco/terrain/preview.hpp"
 #include "gecco/terrain/terrain.hpp"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace fs = std::filesystem;
 
@@ -45,6 +49,45 @@ TEST(PlanCli, ShowWritesPngAndTheSamePlanAsTheLibrary) {
   EXPECT_EQ(gecco::plan::loadPlan(js), gecco::plan::planForTrial(key, t.course, t.surface));
   // And it can be drawn back from the file.
   EXPECT_EQ(run("plan show stepping_stones --seed 9 --trial 4 --plan " + js.string() + " --png " + png.string()).code, 0);
+}
+
+// The drawing's content: at every foothold of the library's plan for that key, the pixel has its
+// foot's colour (the legend's literals: LF red, RF orange, LH blue, RH cyan).
+TEST(PlanCli, ShowDrawsEveryFootholdInItsFootsColour) {
+  const fs::path png = dir() / "stones_dots.png";
+  fs::remove(png);
+  const CliRun r = run("plan show stepping_stones --seed 9 --trial 4 --no-labels --png " + png.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty()) << png;
+  const gecco::TrialKey key{9, "stepping_stones", 0, 4};
+  const auto t = gecco::terrain::generate(gecco::terrain::loadTerrainSpec("stepping_stones"), key);
+  const auto plan = gecco::plan::planForTrial(key, t.course, t.surface);
+  gecco::terrain::PreviewOptions o;
+  o.pixels_per_metre = 150.0;  // the command's default
+  o.title = "x";
+  const gecco::terrain::PreviewCanvas canvas(t, o);
+  ASSERT_EQ(img.cols, canvas.image().width);
+  ASSERT_EQ(img.rows, canvas.image().height);
+  auto colour = [](const std::string& foot) -> cv::Vec3b {  // BGR
+    if (foot.rfind("LF", 0) == 0) return {0, 0, 200};
+    if (foot.rfind("RF", 0) == 0) return {0, 140, 255};
+    if (foot.rfind("LH", 0) == 0) return {220, 60, 0};
+    return {220, 190, 0};
+  };
+  std::size_t dots = 0, right = 0;
+  for (std::size_t s = 0; s < plan.stages.size(); ++s)
+    for (std::size_t i = 0; i < plan.numFeet(); ++i) {
+      const auto& c = plan.stages[s].feet[i].center_W;
+      const gecco::Vec2 px = canvas.toPixel(gecco::Vec2(c.x(), c.y()));
+      ++dots;
+      if (img.at<cv::Vec3b>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x()))) ==
+          colour(plan.foot_names[i]))
+        ++right;
+    }
+  ASSERT_GT(dots, 20u);
+  // A later foot's dot may cover an earlier one where two footholds lie within a dot's radius.
+  EXPECT_GE(right, dots * 9 / 10) << right << " of " << dots;
 }
 
 TEST(PlanCli, CheckReportsBadFilesWithFileLineKey) {

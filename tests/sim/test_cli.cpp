@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "gecco/robot/config.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -46,6 +48,24 @@ TEST(SimStandCli, PrintsHeightsAndASummaryAndSucceedsWhenStanding) {
   EXPECT_NE(r.output.find("summary: actuator pd steady height 0.51"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("stands"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("# world bullet"), std::string::npos) << r.output;  // every solver setting logged
+}
+
+// "stands" at the height the robot's geometry gives: the base over the contact spheres' centres at
+// the default pose (the kinematic chain of the URDF, no simulator) plus the spheres' radius, less a
+// few millimetres of PD sag under the robot's weight and contact penetration.
+TEST(SimStandCli, TheSteadyHeightIsTheDefaultPosesKinematicHeight) {
+  const auto r = bench("sim stand --seconds 3 --rate 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto at = r.output.find("steady height ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double steady = std::stod(r.output.substr(at + std::string("steady height ").size()));
+  const auto robot = gecco::robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
+  double centre_depth = 0.0;
+  for (std::size_t i = 0; i < robot.config.feet.size(); ++i)
+    centre_depth -= gecco::robot::footPositionInBase(robot, i, robot.config.default_joint_pos).z() / 4.0;
+  const double kinematic = centre_depth + robot.config.feet[0].radius;
+  EXPECT_LT(steady, kinematic + 1e-3) << "kinematic " << kinematic;
+  EXPECT_GT(steady, kinematic - 0.015) << "kinematic " << kinematic;
 }
 
 TEST(SimStandCli, RunsTheLstmActuatorFromTheSharedNetwork) {

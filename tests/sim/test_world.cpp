@@ -10,6 +10,8 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/stand.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/shared_data.hpp"
+#include "support/threads.hpp"
 
 using namespace gecco;
 using namespace gecco::sim;
@@ -560,14 +562,14 @@ TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
   seq.addTerrain(flatGround());
   const auto ref = trial(seq);
   std::vector<std::vector<double>> results(2);
-  std::vector<std::thread> threads;
+  gecco::testing::ThreadGroup threads;
   for (int t = 0; t < 2; ++t)
-    threads.emplace_back([&, t] {
+    threads.run([&, t] {
       World w(r);
       w.addTerrain(flatGround());
       results[t] = trial(w);
     });
-  for (auto& th : threads) th.join();
+  threads.join();
   for (const auto& res : results) {
     ASSERT_EQ(res.size(), ref.size());
     EXPECT_EQ(0, std::memcmp(res.data(), ref.data(), ref.size() * sizeof(double)));
@@ -584,7 +586,8 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
   step.half_extents = Vec3(0.1, 0.5, 0.01);
   g.boxes.push_back(step);
   std::vector<double> first, second;
-  std::thread([&] {
+  gecco::testing::ThreadGroup thread;
+  thread.run([&] {
     {
       World a(r);
       a.addTerrain(g);
@@ -593,7 +596,8 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
     World b(r);
     b.addTerrain(g);
     second = trial(b);
-  }).join();
+  });
+  thread.join();
   ASSERT_EQ(first.size(), second.size());
   EXPECT_EQ(0, std::memcmp(first.data(), second.data(), first.size() * sizeof(double)));
 }

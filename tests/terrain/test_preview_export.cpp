@@ -5,11 +5,14 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "gecco/core/error.hpp"
 #include "gecco/terrain/export.hpp"
@@ -199,6 +202,82 @@ TEST(TerrainCli, ListNamesTheSuiteAndPreviewWritesAPng) {
                          obj.string() + "\" > /dev/null 2>&1").c_str()),
             0);
   EXPECT_TRUE(fs::exists(obj));
+  // The preview's content: the library's canvas for the same key, pixel for pixel, with the goal
+  // line red at x = 5 m.
+  const cv::Mat img = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty()) << png;
+  PreviewOptions po;
+  po.title = "narrow_beam  (seed 3, seed index 0, trial 0)";  // what the command puts on it
+  PreviewCanvas c(generate(loadTerrainSpec("narrow_beam"), TrialKey{3, "narrow_beam", 0, 0}), po);
+  ASSERT_EQ(img.cols, c.image().width);
+  ASSERT_EQ(img.rows, c.image().height);
+  std::size_t differing = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b bgr = img.at<cv::Vec3b>(y, x);
+      const Rgb want = c.image().at(x, y);
+      if (bgr[2] != want.r || bgr[1] != want.g || bgr[0] != want.b) ++differing;
+    }
+  EXPECT_EQ(differing, 0u);
+  const Vec2 g = c.toPixel(Vec2(5.0, -0.3));
+  const cv::Vec3b goal = img.at<cv::Vec3b>(static_cast<int>(g.y()), static_cast<int>(g.x()));
+  EXPECT_GT(goal[2], 200);
+  EXPECT_LT(goal[1], 60);
+}
+
+namespace {
+// The highest surface of a mesh file above (x, y): the max over its triangles whose footprint holds
+// the point (walls, seen edge-on from above, have none), NaN where nothing is.
+double topAt(const aiScene* s, double x, double y) {
+  double best = std::nan("");
+  for (unsigned i = 0; i < s->mNumMeshes; ++i) {
+    const aiMesh* m = s->mMeshes[i];
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      if (m->mFaces[f].mNumIndices != 3) continue;
+      const aiVector3D& a = m->mVertices[m->mFaces[f].mIndices[0]];
+      const aiVector3D& b = m->mVertices[m->mFaces[f].mIndices[1]];
+      const aiVector3D& c = m->mVertices[m->mFaces[f].mIndices[2]];
+      const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+      if (std::abs(det) < 1e-12) continue;
+      const double u = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / det;
+      const double v = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / det;
+      if (u < -1e-9 || v < -1e-9 || u + v > 1 + 1e-9) continue;
+      const double z = a.z + u * (b.z - a.z) + v * (c.z - a.z);
+      if (!(z <= best)) best = z;
+    }
+  }
+  return best;
+}
+}  // namespace
+
+// The exported file against the terrains' analytic heights: the paper's stairs (a 0.20 m riser per
+// 0.25 m tread from the end of the start platform at x = 0.8 m) and the 15 deg ramp from there.
+TEST(TerrainCli, ExportedMeshesHaveTheAnalyticHeightsAtSamplePoints) {
+  const fs::path dir = outDir("terrain_cli");
+  Assimp::Importer imp;
+  const fs::path stairs = dir / "stairs_up.obj";
+  fs::remove(stairs);
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain export stairs_up --seed 5 --out \"" +
+                         stairs.string() + "\" > /dev/null 2>&1").c_str()),
+            0);
+  const aiScene* s = imp.ReadFile(stairs.string(), 0);
+  ASSERT_NE(s, nullptr) << imp.GetErrorString();
+  EXPECT_NEAR(topAt(s, 0.0, 0.1), 0.0, 1e-6);
+  for (int k = 0; k < 8; ++k)
+    EXPECT_NEAR(topAt(s, 0.8 + 0.25 * k + 0.125, 0.1), 0.20 * (k + 1), 1e-5) << "tread " << k;
+
+  const fs::path slope = dir / "slope_up.obj";
+  fs::remove(slope);
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain export slope_up --seed 5 --out \"" +
+                         slope.string() + "\" > /dev/null 2>&1").c_str()),
+            0);
+  Assimp::Importer imp2;
+  const aiScene* r = imp2.ReadFile(slope.string(), 0);
+  ASSERT_NE(r, nullptr) << imp2.GetErrorString();
+  const double tan15 = std::tan(15.0 * M_PI / 180.0);
+  EXPECT_NEAR(topAt(r, 0.0, -0.2), 0.0, 1e-6);
+  for (double x : {1.0, 1.7, 2.5, 3.9})
+    EXPECT_NEAR(topAt(r, x, -0.2), (x - 0.8) * tan15, 1e-5) << "x " << x;
 }
 
 TEST(TerrainCli, PreviewOfAnUnknownTerrainExitsNonZeroNamingIt) {
