@@ -1,0 +1,96 @@
+// Resume and merge compare the header's simulator line: results made under other physics settings
+// are not the same run, whatever the suite digest says.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "gecco/core/error.hpp"
+#include "gecco/core/rng.hpp"
+#include "gecco/eval/results_file.hpp"
+
+using namespace gecco;
+using namespace gecco::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / "results_simline" / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+RunHeader header(const std::string& sim, Shard shard = {0, 1}) {
+  RunHeader h;
+  h.suite_name = "unit";
+  h.suite_digest = "digest-A";
+  h.revision = "rev-1";
+  h.sim_params = sim;
+  h.shard = shard;
+  h.terrains = {"flat"};
+  h.policies = {"p"};
+  h.seeds = 1;
+  h.trials = 2;
+  return h;
+}
+
+TrialResult trial(std::uint32_t t) {
+  TrialResult r;
+  r.terrain = "flat";
+  r.policy = "p";
+  r.trial_index = t;
+  r.key = TrialKey{7, "flat", 0, t}.hash();
+  r.success = true;
+  r.outcome = Outcome::Success;
+  r.distance = 1.0 + t;
+  r.time = 2.0;
+  return r;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(ResultsSimLine, ResumeUnderAnotherSimulatorLineIsRefusedNamingBoth) {
+  const fs::path d = freshDir("resume");
+  {
+    ResultsWriter w(d, header("dt=0.005 iterations=10"), false);
+    w.append(trial(0));
+  }
+  const std::string msg = errorOf([&] { ResultsWriter(d, header("dt=0.0025 iterations=10"), true); });
+  EXPECT_NE(msg.find("cannot resume"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("simulator parameters 'dt=0.005 iterations=10', this run has 'dt=0.0025 iterations=10'"),
+            std::string::npos)
+      << msg;
+  // Refused before anything was written: the trial is still there, alone.
+  EXPECT_EQ(readResults(d).trials.size(), 1u);
+  // The same line resumes.
+  ResultsWriter again(d, header("dt=0.005 iterations=10"), true);
+  EXPECT_EQ(again.resumed().size(), 1u);
+}
+
+TEST(ResultsSimLine, MergeOfPartsUnderDifferentSimulatorLinesIsRefusedNamingBoth) {
+  const fs::path a = freshDir("part0"), b = freshDir("part1"), out = freshDir("merged");
+  {
+    ResultsWriter w(a, header("dt=0.005", {0, 2}), false);
+    w.append(trial(0));
+  }
+  {
+    ResultsWriter w(b, header("dt=0.004", {1, 2}), false);
+    w.append(trial(1));
+  }
+  const std::string msg = errorOf([&] { merge({a, b}, out); });
+  EXPECT_NE(msg.find("is from a different simulator setup ('dt=0.004')"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("('dt=0.005'); refusing to join them"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(out / kTrialsFileName));
+}
