@@ -12,6 +12,7 @@
 #include "gecco/eval/contract.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 namespace ge = gecco::eval;
@@ -38,6 +39,7 @@ bool has(const std::string& hay, const std::string& needle) { return hay.find(ne
 }  // namespace
 
 TEST(PolicyContract, TheIsaacLabFlatPolicyGetsWhatItsReadmeSays) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const robot::Robot robot = projectRobot();
   const gp::LoadedPolicy lp = gp::loadPolicy(sourceFile("policies/isaaclab_anymal_c_flat.yaml"), robot.config);

@@ -18,6 +18,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/actuator.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 namespace ge = gecco::eval;
@@ -126,6 +127,7 @@ TEST(FlatWalk, ADelayedObservationShowsTheRobotAsItWasThatManyPhysicsStepsEarlie
 }
 
 TEST(FlatWalk, ThePolicyFilesJointDynamicsAndDelaysReachTheSimulatedRobot) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const robot::Robot robot = projectRobot();
   const std::string base =
@@ -164,6 +166,7 @@ TEST(FlatWalk, RefusesDelaysLongerThanTenPolicySteps) {
 }
 
 TEST(FlatWalk, AnMjlabStyleCheckpointWalksFromItsMetadataAsTheShippedPolicyFileWalks) {
+  GECCO_REQUIRE_SHARED();
   // The MuJoCo Warp checkpoint with the metadata mjlab's exporter would attach (its README's joint
   // order, default pose, scale and PD gains, 3 decimals), run from a policy file that names only the
   // checkpoint, the layout, the command and the armature (which the exporter does not write): the

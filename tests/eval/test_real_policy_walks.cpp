@@ -11,6 +11,7 @@
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 #include "../policy/policy_test_support.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 namespace ge = gecco::eval;
@@ -78,25 +79,30 @@ Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isa
 
 }  // namespace
 
-TEST(RealPolicyWalks, FlatGroundOneMeterPerSecondForTenSeconds) { walkAndAccept(0.0); }
+TEST(RealPolicyWalks, FlatGroundOneMeterPerSecondForTenSeconds) {
+  GECCO_REQUIRE_SHARED(); walkAndAccept(0.0); }
 
-TEST(RealPolicyWalks, FlatGroundFromSpawnYawNinetyDegrees) { walkAndAccept(90.0); }
+TEST(RealPolicyWalks, FlatGroundFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED(); walkAndAccept(90.0); }
 
 // The policy NVIDIA's Newton team trained in MuJoCo Warp (../shared/checkpoints/mjw_anymal_c_flat),
 // through policies/mjw_anymal_c_flat.yaml with what its README states: the PD drive 300 / 10 solved
 // in the physics step, joint armature 0.06 kg m^2, the leg-by-leg joint order. No gain is tuned.
 // Newton's acceptance, and its lateral drift at most 0.5 m.
 TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksWithItsImplicitDriveAndArmature) {
+  GECCO_REQUIRE_SHARED();
   EXPECT_LE(walkAndAccept(0.0, "policies/mjw_anymal_c_flat.yaml").drift, 0.5);
 }
 
 TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED();
   EXPECT_LE(walkAndAccept(90.0, "policies/mjw_anymal_c_flat.yaml").drift, 0.5);
 }
 
 // The same checkpoint on the robot the harness simulated before joint dynamics existed (explicit PD
 // torques at 300 / 10, no armature): it must fail, or the passing tests above would show nothing.
 TEST(RealPolicyWalks, TheMujocoWarpPolicyFailsAsExplicitPdWithoutArmature) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
   gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/mjw_anymal_c_flat.yaml"), robot.config);
@@ -110,6 +116,7 @@ TEST(RealPolicyWalks, TheMujocoWarpPolicyFailsAsExplicitPdWithoutArmature) {
 }
 
 TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
+  GECCO_REQUIRE_SHARED();
   // The same policy told its joints come in URDF (leg-by-leg) order: it must fail the acceptance,
   // or the acceptance would not be evidence of anything.
   gp::testing::useSharedDir();

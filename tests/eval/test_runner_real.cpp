@@ -16,6 +16,7 @@
 #include "gecco/report/compare.hpp"
 #include "gecco/report/summary.hpp"
 #include "test_files.hpp"
+#include "support/shared_data.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -61,6 +62,7 @@ std::vector<TrialResult> runWith(const Suite& s, int threads, int batch, const s
 }  // namespace
 
 TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   const Suite s = loadSuite(write("det.yaml", suiteText("det", flatPolicy())));
   const auto all = enumerateTrials(s);
@@ -81,6 +83,7 @@ TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
 }
 
 TEST(RunnerReal, TheRealPolicyWalksOnFlatAndFailsOnStairsBlind) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   const Suite s = loadSuite(write("walk.yaml", suiteText("walk", flatPolicy())));
   const auto res = runWith(s, 2, 8, enumerateTrials(s));
@@ -98,6 +101,7 @@ TEST(RunnerReal, TheRealPolicyWalksOnFlatAndFailsOnStairsBlind) {
 }
 
 TEST(RunnerReal, KilledRunResumedEqualsAnUninterruptedRun) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   const fs::path suite = write("resume.yaml", suiteText("resume", flatPolicy()));
   const std::string exe = GECCO_BENCH_EXE;
@@ -124,6 +128,7 @@ TEST(RunnerReal, KilledRunResumedEqualsAnUninterruptedRun) {
 }
 
 TEST(RunnerReal, NonFiniteActionsEndOnlyTheirTrialAsInvalidAction) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   const fs::path pol = write("nan_policy.yaml",
                              "name: nan_rows\nkind: test_constant\nlayout: " + std::string(GECCO_SOURCE_DIR) +
@@ -142,6 +147,7 @@ TEST(RunnerReal, NonFiniteActionsEndOnlyTheirTrialAsInvalidAction) {
 }
 
 TEST(RunnerReal, BadInputFailsWithOneMessageAndKeepsFinishedWork) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   const std::string exe = GECCO_BENCH_EXE;
   const fs::path err = kOut / "err.txt";
@@ -218,6 +224,7 @@ report::Summary summarizeRun(const Suite& s, const std::vector<TrialResult>& res
 }  // namespace
 
 TEST(RunnerReal, GateFlagsANoisyCheckpointAndPassesAnIdenticalRerun) {
+  GECCO_REQUIRE_SHARED();
   useShared();
   registerNoisyKind();
   const std::string isaac = std::string(GECCO_SOURCE_DIR) + "/policies/isaaclab_anymal_c_flat.yaml";

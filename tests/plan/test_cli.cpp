@@ -75,19 +75,38 @@ TEST(PlanCli, ShowDrawsEveryFootholdInItsFootsColour) {
     if (foot.rfind("LH", 0) == 0) return {220, 60, 0};
     return {220, 190, 0};
   };
-  std::size_t dots = 0, right = 0;
+  // The dots in drawing order (a foot that stays put is drawn once): a later dot covers an earlier
+  // one, and the hind feet step into the fore feet's footholds, so the colour expected at a
+  // foothold is that of the last dot covering it. Centres within a pixel of another colour's rim
+  // are left out.
+  struct Dot {
+    gecco::Vec2 px;
+    cv::Vec3b bgr;
+  };
+  std::vector<Dot> drawn;
   for (std::size_t s = 0; s < plan.stages.size(); ++s)
     for (std::size_t i = 0; i < plan.numFeet(); ++i) {
       const auto& c = plan.stages[s].feet[i].center_W;
-      const gecco::Vec2 px = canvas.toPixel(gecco::Vec2(c.x(), c.y()));
-      ++dots;
-      if (img.at<cv::Vec3b>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x()))) ==
-          colour(plan.foot_names[i]))
-        ++right;
+      if (s > 0 && c == plan.stages[s - 1].feet[i].center_W) continue;
+      drawn.push_back({canvas.toPixel(gecco::Vec2(c.x(), c.y())), colour(plan.foot_names[i])});
     }
-  ASSERT_GT(dots, 20u);
-  // A later foot's dot may cover an earlier one where two footholds lie within a dot's radius.
-  EXPECT_GE(right, dots * 9 / 10) << right << " of " << dots;
+  const double r_px = 0.022 * 150.0;
+  std::size_t checked = 0, right = 0;
+  for (std::size_t k = 0; k < drawn.size(); ++k) {
+    cv::Vec3b want = drawn[k].bgr;
+    bool ambiguous = false;
+    for (std::size_t j = k + 1; j < drawn.size(); ++j) {
+      const double d = (drawn[j].px - drawn[k].px).norm();
+      if (d < r_px - 1.5) want = drawn[j].bgr;
+      else if (d < r_px + 1.5 && drawn[j].bgr != want) ambiguous = true;
+    }
+    if (ambiguous) continue;
+    ++checked;
+    const gecco::Vec2& p = drawn[k].px;
+    if (img.at<cv::Vec3b>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x()))) == want) ++right;
+  }
+  ASSERT_GT(checked, 40u) << drawn.size() << " dots drawn";
+  EXPECT_EQ(right, checked);
 }
 
 TEST(PlanCli, CheckReportsBadFilesWithFileLineKey) {

@@ -24,6 +24,7 @@
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 #include "policy_test_support.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 using namespace gecco;
@@ -127,6 +128,7 @@ bool has(const std::string& hay, const std::string& needle) { return hay.find(ne
 }  // namespace
 
 TEST(CheckpointMetadata, APolicyFileNamingOnlyCheckpointLayoutAndCommandTakesTheRestFromTheMetadata) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto ckpt = checkpointWith("mjlab_meta", mjlabProps());
   const robot::RobotConfig rc = projectRobot();
@@ -163,6 +165,7 @@ TEST(CheckpointMetadata, APolicyFileNamingOnlyCheckpointLayoutAndCommandTakesThe
 }
 
 TEST(CheckpointMetadata, APolicyFileThatAgreesWithTheMetadataLoadsAsBefore) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto ckpt = checkpointWith("mjlab_agree", mjlabProps());
   const gp::LoadedPolicy lp = gp::loadPolicy(
@@ -179,6 +182,7 @@ TEST(CheckpointMetadata, APolicyFileThatAgreesWithTheMetadataLoadsAsBefore) {
 }
 
 TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMessage) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto ckpt = checkpointWith("mjlab_contra", mjlabProps());
   const robot::RobotConfig rc = projectRobot();
@@ -220,6 +224,7 @@ TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMes
 }
 
 TEST(CheckpointMetadata, MetadataThatDoesNotParseIsRefusedNamingFileAndKey) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const robot::RobotConfig rc = projectRobot();
   struct Case {
@@ -252,6 +257,7 @@ TEST(CheckpointMetadata, MetadataThatDoesNotParseIsRefusedNamingFileAndKey) {
 }
 
 TEST(CheckpointMetadata, PerJointGainsThatDifferAreRefusedRatherThanAveraged) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   std::vector<double> kp(12, 300.0);
   kp[5] = 150.0;
@@ -278,6 +284,7 @@ TEST(CheckpointMetadata, ANumberAgreesWithWhatRoundsToItAtThePrecisionItWasWritt
 }
 
 TEST(CheckpointMetadata, TheShippedCheckpointsCarryNoneAndLoadUnchanged) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const gp::LoadedPolicy lp =
       gp::loadPolicy(sourceFile("policies/isaaclab_anymal_c_flat.yaml"), projectRobot());

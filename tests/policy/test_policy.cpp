@@ -8,6 +8,7 @@
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "policy_test_support.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 using namespace gecco;
@@ -50,6 +51,7 @@ std::string layoutPath(const std::string& name) {
 }  // namespace
 
 TEST(PolicyFile, ShippedFlatPolicyReproducesReferenceIoThroughTheHarnessPath) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto robot = anymalConfig();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
@@ -86,6 +88,7 @@ TEST(PolicyFile, ShippedFlatPolicyReproducesReferenceIoThroughTheHarnessPath) {
 }
 
 TEST(PolicyFile, ShippedFlatPolicyMapsActionsToDefaultPlusHalfAction) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto robot = anymalConfig();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
@@ -98,6 +101,7 @@ TEST(PolicyFile, ShippedFlatPolicyMapsActionsToDefaultPlusHalfAction) {
 }
 
 TEST(PolicyFile, ClonesRunIndependentlyAndAgree) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, anymalConfig());
   auto other = lp.policy->clone();
@@ -123,6 +127,7 @@ TEST(PolicyFile, ClonesRunIndependentlyAndAgree) {
 }
 
 TEST(PolicyFile, CheckpointOverrideReplacesThePath) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   gp::LoadOptions opt;
   opt.checkpoint = outDir() / "does_not_exist.onnx";
@@ -201,6 +206,7 @@ TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
 }
 
 TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto f = writePolicyFile(
       "wrong_inputs", "kind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
@@ -364,6 +370,7 @@ int runCli(const std::string& args, std::string* out) {
 }  // namespace
 
 TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   const int rc = runCli("policy check '" + kFlatPolicy.string() + "'", &out);
   EXPECT_EQ(rc, 0) << out;
@@ -371,6 +378,7 @@ TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
 }
 
 TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   const int rc = runCli("policy info '" + kFlatPolicy.string() + "'", &out);
   EXPECT_EQ(rc, 0) << out;
@@ -389,6 +397,7 @@ TEST(PolicyCli, BadPolicyFileExitsWithOneClearMessage) {
 }
 
 TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 10", &out), 0) << out;
   EXPECT_NE(out.find("ACCEPTED"), std::string::npos) << out;
@@ -399,6 +408,7 @@ TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
 }
 
 TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   ASSERT_EQ(runCli("policy contract '" + kFlatPolicy.string() + "'", &out), 0) << out;
   EXPECT_NE(out.find("physics dt 0.005 s x decimation 4 = policy step 0.02 s (50 Hz)"), std::string::npos) << out;
@@ -409,6 +419,7 @@ TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
 }
 
 TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZero) {
+  GECCO_REQUIRE_SHARED();
   const auto f = writePolicyFile("cli_rough_walk", "kind: test_constant\nlayout: " +
                                                        layoutPath("isaaclab_velocity_rough_235") + "\n");
   std::string out;
@@ -443,6 +454,7 @@ TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZer
 }
 
 TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
+  GECCO_REQUIRE_SHARED();
   // Trial results must not depend on how the runner batches environments.
   gp::testing::useSharedDir();
   const auto mish = outDir() / "bitwise_mish77.onnx";

@@ -23,6 +23,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/render/scene.hpp"
 #include "gecco/render/video.hpp"
+#include "support/shared_data.hpp"
 
 using namespace gecco;
 namespace fs = std::filesystem;
@@ -203,6 +204,7 @@ TEST(RenderFrames, AFrameWithoutTheRobotHasNoneOfItsOrange) {
 }
 
 TEST(RenderFrames, TheOfficialDescriptionsVisualMeshesAreDrawnInsteadOfPrimitives) {
+  GECCO_REQUIRE_SHARED();
   // ANYmal's published URDF (../shared) has Collada visuals; the project's repeats its primitives.
   const Traced t = traced("velocity");
   const std::string yaml = [] {

@@ -10,6 +10,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/robot/config.hpp"
 #include "gecco/robot/model.hpp"
+#include "support/shared_data.hpp"
 
 using namespace gecco;
 using namespace gecco::robot;
@@ -64,6 +65,7 @@ Mat3 boxInertia(double m, double x, double y, double z) {
 // --- the official ANYmal C description -------------------------------------------------------
 
 TEST(UrdfLoader, OfficialAnymalHasPublishedMassAndTwelveJoints) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel m = loadOfficial();
   // Independent figure: the sum of every <mass value="..."> in the file, read as plain text.
   const std::string text = readTextFile(kOfficialUrdf);

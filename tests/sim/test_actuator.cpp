@@ -12,6 +12,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/sim/actuator.hpp"
+#include "support/shared_data.hpp"
 
 using namespace gecco;
 using namespace gecco::sim;
@@ -76,6 +77,7 @@ TEST(PdActuator, ClipsAtTheEffortLimit) {
 }
 
 TEST(LstmOnnx, ReadsTwoLayersOfHiddenEightAndTheBakedScales) {
+  GECCO_REQUIRE_SHARED();
   const auto w = loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx");
   EXPECT_EQ(w.layers.size(), 2u);
   EXPECT_EQ(w.hidden, 8);
@@ -88,6 +90,7 @@ TEST(LstmOnnx, ReadsTwoLayersOfHiddenEightAndTheBakedScales) {
 
 // The shared reference: 20 calls from zero state with constant inputs, torque per call, from torch.
 TEST(LstmActuator, MatchesTheReferenceSequencesTo1e4) {
+  GECCO_REQUIRE_SHARED();
   std::ifstream f(kLstmDir / "reference_io.json");
   ASSERT_TRUE(f) << "missing reference_io.json";
   const auto ref = nlohmann::json::parse(f);
@@ -180,6 +183,7 @@ void gaitInputs(int step, int joints, VecX& q_des, VecX& qd) {
 // kernel is 5.4e-6 N m rms, 9.3e-5 worst (at 1.3 rad, 14 rad/s, where the torque swings 30 N m per
 // step); an exp2 biased by 3 ulp (2e-7) would be 2.2e-5 rms, 1.7e-4 worst.
 TEST(LstmActuator, AgreesWithADoublePrecisionEvaluationToFloatRounding) {
+  GECCO_REQUIRE_SHARED();
   const int n = 12;
   auto act = lstm(n);
   auto* net = dynamic_cast<LstmActuator*>(act.get());
@@ -208,6 +212,7 @@ TEST(LstmActuator, AgreesWithADoublePrecisionEvaluationToFloatRounding) {
 // Joints are padded to groups of 4 and run in blocks of 16: a joint's torque must not depend on how
 // many joints share the actuator, bit for bit.
 TEST(LstmActuator, AJointsTorqueDoesNotDependOnTheJointCount) {
+  GECCO_REQUIRE_SHARED();
   const int big = 21;  // two blocks, the second one partial and padded
   auto all = lstm(big);
   std::vector<std::unique_ptr<Actuator>> single;
@@ -226,6 +231,7 @@ TEST(LstmActuator, AJointsTorqueDoesNotDependOnTheJointCount) {
 // The AVX-512 and AVX2 kernels (where the CPU has them) and the SSE2 one every x86-64 CPU runs give
 // the same bits.
 TEST(LstmActuator, TheKernelsOfEveryVectorWidthAgreeBitForBit) {
+  GECCO_REQUIRE_SHARED();
   const auto w = loadLstmOnnx(kLstmDir / "anydrive_v3_lstm.onnx");
   for (const auto kernel : {LstmActuator::Kernel::Fastest, LstmActuator::Kernel::Avx2}) {
     for (int n : {12, 21, 40}) {
@@ -248,6 +254,7 @@ TEST(LstmActuator, TheKernelsOfEveryVectorWidthAgreeBitForBit) {
 // Clones share the network's weights but not its state: two clones fed different inputs each give
 // what a fresh actuator given the same inputs gives.
 TEST(LstmActuator, ClonesKeepTheirOwnStateWhileSharingWeights) {
+  GECCO_REQUIRE_SHARED();
   auto proto = lstm(12);
   auto a = proto->clone(), b = proto->clone();
   auto fresh_a = lstm(12), fresh_b = lstm(12);
@@ -268,6 +275,7 @@ TEST(LstmActuator, ClonesKeepTheirOwnStateWhileSharingWeights) {
 }
 
 TEST(LstmActuator, ANonFiniteInputGivesThatJointNaNUntilReset) {
+  GECCO_REQUIRE_SHARED();
   auto act = lstm(3);
   VecX q_des = VecX::Constant(3, 0.2), q = VecX::Zero(3), qd = VecX::Constant(3, 1.0), tau(3);
   qd[1] = std::numeric_limits<double>::quiet_NaN();
@@ -285,6 +293,7 @@ TEST(LstmActuator, ANonFiniteInputGivesThatJointNaNUntilReset) {
 // clone() is what every trial's World gets: the parameters, and the state of a fresh actuator
 // whatever the prototype went through.
 TEST(Actuator, ACloneComputesLikeAFreshActuatorNotLikeItsSteppedPrototype) {
+  GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
   cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
   cfg.kp = 80.0;
@@ -312,6 +321,7 @@ TEST(Actuator, ACloneComputesLikeAFreshActuatorNotLikeItsSteppedPrototype) {
 }
 
 TEST(LstmActuator, ClipsTheNetworkOutputWithTheDcCurve) {
+  GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
   cfg.type = "lstm";
   cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";
@@ -342,6 +352,7 @@ TEST(MakeActuator, RejectsUnknownTypesAndMissingNetworks) {
 }
 
 TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
+  GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
   cfg.type = "lstm";
   cfg.network = kLstmDir / "anydrive_v3_lstm.onnx";

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "gecco/robot/config.hpp"
+#include "support/shared_data.hpp"
 
 namespace fs = std::filesystem;
 
@@ -69,6 +70,7 @@ TEST(SimStandCli, TheSteadyHeightIsTheDefaultPosesKinematicHeight) {
 }
 
 TEST(SimStandCli, RunsTheLstmActuatorFromTheSharedNetwork) {
+  GECCO_REQUIRE_SHARED();
   const auto r = bench("sim stand --seconds 2 --actuator lstm");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("# actuator lstm network="), std::string::npos) << r.output;

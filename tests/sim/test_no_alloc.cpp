@@ -9,6 +9,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/actuator.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/shared_data.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -46,6 +47,7 @@ TEST(NoAllocation, TheCountingHookSeesAnAllocation) {
 }
 
 TEST(NoAllocation, ActuatorComputeDoesNotAllocate) {
+  GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
   cfg.network = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
   for (const char* type : {"pd", "dc_motor", "lstm"}) {

@@ -444,6 +444,7 @@ TEST(WorldStanding, PdActuatorStandsStill) {
 }
 
 TEST(WorldStanding, LstmActuatorStandsStill) {
+  GECCO_REQUIRE_SHARED();
   World w(withActuator(anymal(), "lstm", 0, 0));
   w.addTerrain(flatGround());
   const auto rep = runStand(w);
@@ -475,6 +476,7 @@ TEST(WorldStanding, DcMotorAtIsaacLabGainsHoldsButSagsAndPitches) {
 
 // The official URDF (fixed links merged by the loader) stands like the project's own description.
 TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
+  GECCO_REQUIRE_SHARED();
   robot::Robot official = anymal();
   robot::UrdfOptions uo;
   uo.package_paths = {fs::path(GECCO_SHARED_DIR) / "robots"};
@@ -534,6 +536,7 @@ std::vector<double> trial(World& w) {
 }  // namespace
 
 TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   terrain::Geometry g = flatGround();
   terrain::Box step;
@@ -557,6 +560,7 @@ TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
 
 // One World per thread: worlds share no state, so trials run concurrently equal the sequential one.
 TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   World seq(r);
   seq.addTerrain(flatGround());
@@ -579,6 +583,7 @@ TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
 // A World hands its Bullet collision configuration (manifold and algorithm pools, used) to the next
 // World built on its thread. On a new thread the first World has fresh pools, the second the first's.
 TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   terrain::Geometry g = flatGround();
   terrain::Box step;
@@ -605,6 +610,7 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
 // A World given an actuator (a clone of a suite's prototype) uses it and runs the trial of a World
 // that built the same actuator from robot.yaml itself.
 TEST(WorldDeterminism, AGivenActuatorIsUsedAndEqualsTheOneRobotYamlNames) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   const auto prototype = makeActuator(r.config.actuator, static_cast<int>(r.config.joint_order.size()));
   World own(r);
