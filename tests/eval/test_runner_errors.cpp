@@ -9,6 +9,7 @@
 #include <string>
 
 #include "gecco/core/error.hpp"
+#include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"

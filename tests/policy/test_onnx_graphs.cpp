@@ -46,7 +46,7 @@ void save(const onnx::ModelProto& model, const std::filesystem::path& file) {
 // y = Reshape(Transpose(x), [-1, n]): the identity for one row, but a batch of two interleaves the
 // rows' values (row 0 becomes x0[0], x1[0], x0[1], x1[1], ...). A graph that declares a dynamic
 // batch yet mixes rows like this is what the probe exists to catch.
-onnx::ModelProto rowMixingModel(int n) {
+onnx::ModelProto rowMixingModel(int n, bool fixed_rows = false) {
   onnx::ModelProto model = emptyModel();
   onnx::GraphProto* g = model.mutable_graph();
   addIo(g->add_input(), "obs", n);
@@ -55,7 +55,7 @@ onnx::ModelProto rowMixingModel(int n) {
   shape->set_name("shape");
   shape->set_data_type(onnx::TensorProto::INT64);
   shape->add_dims(2);
-  shape->add_int64_data(-1);
+  shape->add_int64_data(fixed_rows ? 1 : -1);  // [1, n]: a batch of two cannot be reshaped at all
   shape->add_int64_data(n);
   onnx::NodeProto* t = g->add_node();
   t->set_op_type("Transpose");
@@ -102,6 +102,18 @@ TEST(OnnxProbe, ADynamicBatchThatMixesRowsFallsBackToRowByRowAndStaysCorrect) {
   p->act(obs, act);
   ASSERT_EQ(act.rows(), 3);
   ASSERT_EQ(act.cols(), 4);
+  EXPECT_EQ(act, obs);
+}
+
+TEST(OnnxProbe, ADynamicBatchThatFailsOnTwoRowsFallsBackToRowByRow) {
+  const auto file = gp::testing::outDir() / "one_row_reshape.onnx";
+  save(rowMixingModel(3, true), file);
+  auto p = gp::OnnxPolicy::load(file, 3, 3);
+  EXPECT_FALSE(p->batched());
+  MatX obs(2, 3), act;
+  obs << 1.5, -2.0, 0.25,  //
+      -0.75, 3.0, 8.0;
+  p->act(obs, act);
   EXPECT_EQ(act, obs);
 }
 

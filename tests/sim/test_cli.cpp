@@ -51,22 +51,36 @@ TEST(SimStandCli, PrintsHeightsAndASummaryAndSucceedsWhenStanding) {
   EXPECT_NE(r.output.find("# world bullet"), std::string::npos) << r.output;  // every solver setting logged
 }
 
-// "stands" at the height the robot's geometry gives: the base over the contact spheres' centres at
-// the default pose (the kinematic chain of the URDF, no simulator) plus the spheres' radius, less a
-// few millimetres of PD sag under the robot's weight and contact penetration.
-TEST(SimStandCli, TheSteadyHeightIsTheDefaultPosesKinematicHeight) {
-  const auto r = bench("sim stand --seconds 3 --rate 2");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto at = r.output.find("steady height ");
-  ASSERT_NE(at, std::string::npos) << r.output;
-  const double steady = std::stod(r.output.substr(at + std::string("steady height ").size()));
+// "stands" at the height the robot's geometry gives. Kinematic height: the base over the contact
+// spheres' centres at the default pose (the URDF's kinematic chain, no simulator) plus their radius.
+// Under its weight a PD leg sags by about m g / kp: at kp 500 a few millimetres below that height,
+// at robot.yaml's kp 80 some 500/80 times as far. The feet carry the robot's weight, m g.
+TEST(SimStandCli, TheSteadyHeightIsTheKinematicHeightLessAPdSagThatScalesWithOneOverKp) {
+  auto steadyOf = [](const auto& r) {
+    const auto at = r.output.find("steady height ");
+    return at == std::string::npos ? -1.0 : std::stod(r.output.substr(at + std::string("steady height ").size()));
+  };
+  const auto soft = bench("sim stand --seconds 3 --rate 2");
+  const auto stiff = bench("sim stand --seconds 3 --rate 2 --kp 500 --kd 10");
+  ASSERT_EQ(soft.exit_code, 0) << soft.output;
+  ASSERT_EQ(stiff.exit_code, 0) << stiff.output;
+  EXPECT_NE(stiff.output.find(": stands"), std::string::npos) << stiff.output;
   const auto robot = gecco::robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
+  ASSERT_EQ(robot.config.actuator.kp, 80.0);
   double centre_depth = 0.0;
   for (std::size_t i = 0; i < robot.config.feet.size(); ++i)
     centre_depth -= gecco::robot::footPositionInBase(robot, i, robot.config.default_joint_pos).z() / 4.0;
   const double kinematic = centre_depth + robot.config.feet[0].radius;
-  EXPECT_LT(steady, kinematic + 1e-3) << "kinematic " << kinematic;
-  EXPECT_GT(steady, kinematic - 0.015) << "kinematic " << kinematic;
+  const double h80 = steadyOf(soft), h500 = steadyOf(stiff);
+  EXPECT_LT(h500, kinematic + 1e-3) << "kinematic " << kinematic;
+  EXPECT_GT(h500, kinematic - 0.01) << "kinematic " << kinematic;
+  const double ratio = (kinematic - h80) / (kinematic - h500);
+  EXPECT_GT(ratio, 0.8 * 500.0 / 80.0) << h80 << " " << h500 << " " << kinematic;
+  EXPECT_LT(ratio, 1.2 * 500.0 / 80.0) << h80 << " " << h500 << " " << kinematic;
+  const double mg = robot.model.totalMass() * 9.81;
+  const auto carry = stiff.output.find("feet carry ");
+  ASSERT_NE(carry, std::string::npos) << stiff.output;
+  EXPECT_NEAR(std::stod(stiff.output.substr(carry + std::string("feet carry ").size())), mg, 0.5);
 }
 
 TEST(SimStandCli, RunsTheLstmActuatorFromTheSharedNetwork) {

@@ -60,16 +60,17 @@ TEST(WorldJointLimits, TheUrdfUpperLimitHoldsAJointDrivenPastItAndNothingHoldsIt
   EXPECT_GT(free, 0.49 + 0.3);
 }
 
-// LF_HFE has no effective URDF limit (+-3 pi); swung 2.5 rad the thigh meets the base, which
-// self-collision stops (the base and the thigh are not parent and child) and nothing else does.
-TEST(WorldSelfCollision, AThighSwungIntoTheBaseStopsOnlyWithSelfCollision) {
+// LF_HAA swung 2.5 rad inward with the URDF limits off: the left fore leg sweeps under the base
+// into the right one's space, which self-collision stops (at about -1.4 rad; the legs and the base
+// are not parent and child) and nothing else does.
+TEST(WorldSelfCollision, ALegSwungUnderTheBodyStopsOnlyWithSelfCollision) {
   const robot::Robot r = stiffAnymal();
   WorldOptions on, off;
+  on.joint_limits = off.joint_limits = false;
   off.self_collision = false;
-  const double q0 = r.config.default_joint_pos[jointIndex(r, "LF_HFE")];
-  const double target = q0 + 2.5;
-  const double blocked = drive(r, on, "LF_HFE", target);
-  const double through = drive(r, off, "LF_HFE", target);
-  EXPECT_NEAR(through, target, 0.05);
-  EXPECT_LT(blocked, target - 0.3) << "the thigh went through the base";
+  const double target = r.config.default_joint_pos[jointIndex(r, "LF_HAA")] - 2.5;
+  const double blocked = drive(r, on, "LF_HAA", target);
+  const double through = drive(r, off, "LF_HAA", target);
+  EXPECT_NEAR(through, target, 0.1);
+  EXPECT_GT(blocked, target + 0.8) << "the leg went through the body";
 }
