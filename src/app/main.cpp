@@ -30,14 +30,12 @@ int& exitCode() {
 
 namespace {
 
-// Dry parsing keeps every option, positional and validator check but drops the work the commands
-// would do: each subcommand's callback is cleared before the parse.
-void dropCallbacks(CLI::App& app) {
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-    sub->callback(std::function<void()>{});
-    dropCallbacks(*sub);
-  }
-}
+// Dry parsing keeps every option, positional and validator check but does none of the work the
+// commands would do. Thrown by the root's parse-complete callback in --dry-parse mode: CLI11 runs it after every
+// option, requirement and check, before any subcommand's callback. The callbacks are left in place
+// (not replaced by empty ones) because they own the state their options write into: dropping them
+// freed that state, and parsing then wrote into freed memory (a crash depending on stack layout).
+struct DryParseDone {};
 
 std::string parsedPath(CLI::App& app) {
   std::string path;
@@ -69,14 +67,13 @@ int main(int argc, char** argv) {
   std::stable_sort(entries.begin(), entries.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [order, factory] : entries) factory(root);
-  if (dry_parse) dropCallbacks(root);
+  if (dry_parse) root.parse_complete_callback([] { throw DryParseDone{}; });
 
   try {
     root.parse(argc, argv);
-    if (dry_parse) {
-      std::printf("dry-parse ok: gecco-bench%s\n", parsedPath(root).c_str());
-      return 0;
-    }
+  } catch (const DryParseDone&) {
+    std::printf("dry-parse ok: gecco-bench%s\n", parsedPath(root).c_str());
+    return 0;
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; every usage error is "bad input" (2), like a bad file.
     return root.exit(e) == 0 ? 0 : 2;

@@ -82,6 +82,7 @@ TEST(UrdfLoader, OfficialAnymalHasPublishedMassAndTwelveJoints) {
 }
 
 TEST(UrdfLoader, OfficialBaseMergesShellsSensorsAndHaaDrives) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel m = loadOfficial();
   const Body& base = m.bodies.at(0);
   EXPECT_EQ(base.name, "base");
@@ -109,6 +110,7 @@ TEST(UrdfLoader, OfficialBaseMergesShellsSensorsAndHaaDrives) {
 }
 
 TEST(UrdfLoader, BodiesAreTopologicalBaseFirst) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel m = loadOfficial();
   for (std::size_t b = 1; b < m.bodies.size(); ++b) {
     EXPECT_GE(m.bodies[b].parent, 0);
@@ -121,6 +123,7 @@ TEST(UrdfLoader, BodiesAreTopologicalBaseFirst) {
 }
 
 TEST(UrdfLoader, JointOriginsAtZeroMatchPublishedPositions) {
+  GECCO_REQUIRE_SHARED();
   // The conventions sheet's joint-origin positions at q = 0 (base frame), independent of the loader.
   const RobotModel m = loadOfficial();
   const auto T = bodyPosesInBase(m, VecX::Zero(static_cast<Eigen::Index>(m.bodies.size())));
@@ -142,6 +145,7 @@ TEST(UrdfLoader, JointOriginsAtZeroMatchPublishedPositions) {
 }
 
 TEST(UrdfLoader, FootContactSphereIsInTheFootFrame) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel m = loadOfficial();
   const Frame& foot = m.frame("LF_FOOT");
   const Body& shank = m.bodies.at(foot.body);
@@ -158,6 +162,7 @@ TEST(UrdfLoader, FootContactSphereIsInTheFootFrame) {
 }
 
 TEST(UrdfLoader, ColladaZUpMeshesKeepTheirAxes) {
+  GECCO_REQUIRE_SHARED();
   // foot.dae is the foot with its adapter tube, about 0.3 m long along the FOOT frame's z axis. If
   // the importer applied the COLLADA Z_UP -> Y-up rotation, the long axis would come out along y.
   const RobotModel m = loadOfficial();
@@ -185,6 +190,7 @@ TEST(UrdfLoader, ColladaZUpMeshesKeepTheirAxes) {
 // --- the project's own ANYmal C ------------------------------------------------------------------
 
 TEST(ProjectAnymal, SameMovingBodiesAsTheOfficialDescription) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel ref = loadOfficial();
   const RobotModel own = loadUrdf(kProjectUrdf);
   EXPECT_TRUE(own.warnings.empty());
@@ -306,6 +312,7 @@ TEST(UrdfLoader, FixedJointMergeFollowsParallelAxisTheorem) {
 }
 
 TEST(UrdfLoader, MergedUrdfRoundTripsThroughToUrdf) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel ref = loadOfficial();
   const fs::path out = outDir("roundtrip") / "merged.urdf";
   writeFile(out, toUrdf(ref, {"LF_FOOT"}));
@@ -637,6 +644,7 @@ TEST(UrdfLoader, ContinuousAndPrismaticJointsAndWorldRoot) {
 }
 
 TEST(UrdfLoader, OfficialAnymalWarnsAboutItsSelfFilterOnly) {
+  GECCO_REQUIRE_SHARED();
   const RobotModel m = loadOfficial();
   ASSERT_EQ(m.warnings.size(), 1u) << (m.warnings.empty() ? "" : m.warnings[0]);
   EXPECT_TRUE(contains(m.warnings[0], "<self_filter>")) << m.warnings[0];
