@@ -8,6 +8,7 @@
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "policy_test_support.hpp"
+#include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
 using namespace gecco;
@@ -50,6 +51,7 @@ std::string layoutPath(const std::string& name) {
 }  // namespace
 
 TEST(PolicyFile, ShippedFlatPolicyReproducesReferenceIoThroughTheHarnessPath) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto robot = anymalConfig();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
@@ -86,6 +88,7 @@ TEST(PolicyFile, ShippedFlatPolicyReproducesReferenceIoThroughTheHarnessPath) {
 }
 
 TEST(PolicyFile, ShippedFlatPolicyMapsActionsToDefaultPlusHalfAction) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto robot = anymalConfig();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, robot);
@@ -98,16 +101,33 @@ TEST(PolicyFile, ShippedFlatPolicyMapsActionsToDefaultPlusHalfAction) {
 }
 
 TEST(PolicyFile, ClonesRunIndependentlyAndAgree) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   gp::LoadedPolicy lp = gp::loadPolicy(kFlatPolicy, anymalConfig());
   auto other = lp.policy->clone();
-  MatX obs = MatX::Constant(3, 48, 0.2), a1, a2;
-  lp.policy->act(obs, a1);
-  other->act(obs, a2);
-  EXPECT_EQ(a1, a2);
+  // Interleaved, with different inputs and batch sizes: a clone that shared the network's buffers
+  // or blob shapes with its source would hand one its neighbour's rows or a stale shape.
+  MatX obs_a = MatX::Constant(3, 48, 0.2), obs_b(5, 48), a_first, b_out, a_again;
+  Rng rng(11);
+  for (Eigen::Index i = 0; i < obs_b.size(); ++i) obs_b.data()[i] = rng.uniform(-1, 1);
+  lp.policy->act(obs_a, a_first);
+  other->act(obs_b, b_out);
+  lp.policy->act(obs_a, a_again);
+  // The uninterleaved reference: a separately loaded policy given each input alone.
+  gp::LoadedPolicy ref = gp::loadPolicy(kFlatPolicy, anymalConfig());
+  MatX ref_a, ref_b;
+  ref.policy->act(obs_a, ref_a);
+  ref.policy->clone()->act(obs_b, ref_b);
+  ASSERT_EQ(a_first.rows(), 3);
+  ASSERT_EQ(b_out.rows(), 5);
+  EXPECT_EQ(a_first, ref_a);
+  EXPECT_EQ(a_again, ref_a);
+  EXPECT_EQ(b_out, ref_b);
+  EXPECT_GT((b_out.topRows(3) - a_first).cwiseAbs().maxCoeff(), 1e-3);  // the inputs did differ
 }
 
 TEST(PolicyFile, CheckpointOverrideReplacesThePath) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   gp::LoadOptions opt;
   opt.checkpoint = outDir() / "does_not_exist.onnx";
@@ -206,6 +226,7 @@ TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
 }
 
 TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
+  GECCO_REQUIRE_SHARED();
   gp::testing::useSharedDir();
   const auto f = writePolicyFile(
       "wrong_inputs", "kind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
@@ -369,6 +390,7 @@ int runCli(const std::string& args, std::string* out) {
 }  // namespace
 
 TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   const int rc = runCli("policy check '" + kFlatPolicy.string() + "'", &out);
   EXPECT_EQ(rc, 0) << out;
@@ -376,6 +398,7 @@ TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
 }
 
 TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   const int rc = runCli("policy info '" + kFlatPolicy.string() + "'", &out);
   EXPECT_EQ(rc, 0) << out;
@@ -394,6 +417,7 @@ TEST(PolicyCli, BadPolicyFileExitsWithOneClearMessage) {
 }
 
 TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 10", &out), 0) << out;
   EXPECT_NE(out.find("ACCEPTED"), std::string::npos) << out;
@@ -404,6 +428,7 @@ TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
 }
 
 TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
+  GECCO_REQUIRE_SHARED();
   std::string out;
   ASSERT_EQ(runCli("policy contract '" + kFlatPolicy.string() + "'", &out), 0) << out;
   EXPECT_NE(out.find("physics dt 0.005 s x decimation 4 = policy step 0.02 s (50 Hz)"), std::string::npos) << out;
@@ -414,6 +439,7 @@ TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
 }
 
 TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZero) {
+  GECCO_REQUIRE_SHARED();
   const auto f = writePolicyFile("cli_rough_walk", "kind: test_constant\nlayout: " +
                                                        layoutPath("isaaclab_velocity_rough_235") + "\n");
   std::string out;
@@ -448,6 +474,7 @@ TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZer
 }
 
 TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
+  GECCO_REQUIRE_SHARED();
   // Trial results must not depend on how the runner batches environments.
   gp::testing::useSharedDir();
   const auto mish = outDir() / "bitwise_mish77.onnx";

@@ -10,6 +10,8 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/stand.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/shared_data.hpp"
+#include "support/threads.hpp"
 
 using namespace gecco;
 using namespace gecco::sim;
@@ -442,6 +444,7 @@ TEST(WorldStanding, PdActuatorStandsStill) {
 }
 
 TEST(WorldStanding, LstmActuatorStandsStill) {
+  GECCO_REQUIRE_SHARED();
   World w(withActuator(anymal(), "lstm", 0, 0));
   w.addTerrain(flatGround());
   const auto rep = runStand(w);
@@ -473,6 +476,7 @@ TEST(WorldStanding, DcMotorAtIsaacLabGainsHoldsButSagsAndPitches) {
 
 // The official URDF (fixed links merged by the loader) stands like the project's own description.
 TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
+  GECCO_REQUIRE_SHARED();
   robot::Robot official = anymal();
   robot::UrdfOptions uo;
   uo.package_paths = {fs::path(GECCO_SHARED_DIR) / "robots"};
@@ -532,6 +536,7 @@ std::vector<double> trial(World& w) {
 }  // namespace
 
 TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   terrain::Geometry g = flatGround();
   terrain::Box step;
@@ -555,19 +560,20 @@ TEST(WorldDeterminism, TrialsAfterResetEqualAFreshWorldsTrialBitForBit) {
 
 // One World per thread: worlds share no state, so trials run concurrently equal the sequential one.
 TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   World seq(r);
   seq.addTerrain(flatGround());
   const auto ref = trial(seq);
   std::vector<std::vector<double>> results(2);
-  std::vector<std::thread> threads;
+  gecco::testing::ThreadGroup threads;
   for (int t = 0; t < 2; ++t)
-    threads.emplace_back([&, t] {
+    threads.run([&, t] {
       World w(r);
       w.addTerrain(flatGround());
       results[t] = trial(w);
     });
-  for (auto& th : threads) th.join();
+  threads.join();
   for (const auto& res : results) {
     ASSERT_EQ(res.size(), ref.size());
     EXPECT_EQ(0, std::memcmp(res.data(), ref.data(), ref.size() * sizeof(double)));
@@ -577,6 +583,7 @@ TEST(WorldDeterminism, WorldsOnSeparateThreadsEqualTheSequentialTrial) {
 // A World hands its Bullet collision configuration (manifold and algorithm pools, used) to the next
 // World built on its thread. On a new thread the first World has fresh pools, the second the first's.
 TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   terrain::Geometry g = flatGround();
   terrain::Box step;
@@ -584,7 +591,8 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
   step.half_extents = Vec3(0.1, 0.5, 0.01);
   g.boxes.push_back(step);
   std::vector<double> first, second;
-  std::thread([&] {
+  gecco::testing::ThreadGroup thread;
+  thread.run([&] {
     {
       World a(r);
       a.addTerrain(g);
@@ -593,7 +601,8 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
     World b(r);
     b.addTerrain(g);
     second = trial(b);
-  }).join();
+  });
+  thread.join();
   ASSERT_EQ(first.size(), second.size());
   EXPECT_EQ(0, std::memcmp(first.data(), second.data(), first.size() * sizeof(double)));
 }
@@ -601,6 +610,7 @@ TEST(WorldDeterminism, AWorldAfterAnotherOnTheSameThreadEqualsTheFirstBitForBit)
 // A World given an actuator (a clone of a suite's prototype) uses it and runs the trial of a World
 // that built the same actuator from robot.yaml itself.
 TEST(WorldDeterminism, AGivenActuatorIsUsedAndEqualsTheOneRobotYamlNames) {
+  GECCO_REQUIRE_SHARED();
   const auto r = withActuator(anymal(), "lstm", 0, 0);
   const auto prototype = makeActuator(r.config.actuator, static_cast<int>(r.config.joint_order.size()));
   World own(r);
