@@ -37,6 +37,16 @@ std::string typeName(const YAML::Node& n) {
   }
 }
 
+/// A map key as text. YAML allows a list or a map as a key (`[a]: 1`, `? {b: 2}`), which
+/// yaml-cpp's as<std::string>() refuses with an exception that names neither the file nor the key.
+std::string keyText(const YAML::Node& key, const std::string& file, int fallback_line,
+                    const std::string& parent_path) {
+  if (!key.IsScalar())
+    throw ConfigError(file, markLine(key, fallback_line), parent_path,
+                      "a key must be a name, found " + typeName(key) + " as a key");
+  return key.Scalar();
+}
+
 }  // namespace
 
 ConfigNode::ConfigNode(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
@@ -105,7 +115,7 @@ ConfigNode ConfigNode::at(const std::string& key) const {
 std::vector<std::string> ConfigNode::keys() const {
   std::vector<std::string> out;
   if (!impl_->node.IsMap()) return out;
-  for (const auto& kv : impl_->node) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : impl_->node) out.push_back(keyText(kv.first, file(), line(), keyPath()));
   return out;
 }
 
@@ -115,7 +125,7 @@ void ConfigNode::allowKeys(const std::vector<std::string>& allowed) const {
     fail("expected a map, found " + typeName(impl_->node));
   }
   for (const auto& kv : impl_->node) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = keyText(kv.first, file(), line(), keyPath());
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

@@ -101,6 +101,25 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
   }
 }
 
+// Found by fuzz_plan_yaml (tests/fuzz_regressions/plan_yaml): a flow list as a key escaped as
+// yaml-cpp's "bad conversion", naming neither file nor key.
+TEST(Config, AKeyThatIsAListOrAMapIsAConfigErrorAtItsLine) {
+  auto c = ConfigNode::loadString("actuator:\n  kp: 80\n  [kd, 2]: 1\n", "robot.yaml");
+  for (int which = 0; which < 2; ++which) {
+    try {
+      if (which == 0) c.at("actuator").allowKeys({"kp", "kd"});
+      else (void)c.at("actuator").keys();
+      FAIL() << "no error";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), "robot.yaml");
+      EXPECT_EQ(e.line(), 3);
+      EXPECT_EQ(e.key(), "actuator");
+      EXPECT_NE(std::string(e.what()).find("a key must be a name, found a list as a key"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Config, WrongTypeAndRangeAreErrors) {
   auto c = ConfigNode::loadString("kp: fast\nkd: -1\nv: [1, 2]\n", "a.yaml");
   EXPECT_THROW(c.getDouble("kp"), ConfigError);
