@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -39,11 +40,23 @@ std::vector<std::string> dimsOf(const onnx::ValueInfoProto& v) {
   return out;
 }
 
-int lastDim(const std::vector<std::string>& dims) {
-  if (dims.empty()) return -1;
+bool allDigits(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+/// The last dimension as a size, -1 when it is symbolic. dim_value is an int64 and dim_param free
+/// text, so a digit string need not fit an int: such a graph is refused here, by name, rather than
+/// letting std::stoi's out_of_range reach the user without the file.
+int lastDim(const std::vector<std::string>& dims, const std::filesystem::path& file, const char* what,
+            const std::string& name) {
+  if (dims.empty() || !allDigits(dims.back())) return -1;
   const std::string& s = dims.back();
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return -1;
-  return std::stoi(s);
+  int v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+    throw Error(file.string() + ": the ONNX graph's " + what + " '" + name + "' declares " + s +
+                " values, more than any observation or action vector can have");
+  return v;
 }
 
 OnnxGraphInfo inspectBytes(const std::vector<char>& bytes, const std::filesystem::path& file) {
@@ -75,12 +88,12 @@ OnnxGraphInfo inspectBytes(const std::vector<char>& bytes, const std::filesystem
   if (g.output_size() == 0) throw Error(file.string() + ": the ONNX graph has no output");
   info.output_name = g.output(0).name();
   info.output_dims = dimsOf(g.output(0));
-  info.input_size = lastDim(info.input_dims);
-  info.output_size = lastDim(info.output_dims);
+  info.input_size = lastDim(info.input_dims, file, "input", info.input_name);
+  info.output_size = lastDim(info.output_dims, file, "output", info.output_name);
   if (!info.input_dims.empty()) {
+    // A fixed batch is a positive number; digits beyond int64 are a (huge) fixed batch too.
     const std::string& b = info.input_dims.front();
-    info.dynamic_batch = !(b.find_first_not_of("0123456789") == std::string::npos && !b.empty() &&
-                           std::stoll(b) > 0);
+    info.dynamic_batch = !(allDigits(b) && b.find_first_not_of('0') != std::string::npos);
   }
   return info;
 }

@@ -185,6 +185,41 @@ TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
   EXPECT_NE(msg.find("not_a_model.onnx"), std::string::npos) << msg;
 }
 
+// Found reading the graph checks while writing fuzz_onnx (tests/fuzz_regressions/onnx): a digit
+// string beyond int in a dimension made std::stoi / std::stoll throw out_of_range, a message
+// without the file.
+TEST(PolicyErrors, ADimensionBeyondIntIsRefusedNamingTheFileAndTheTensor) {
+  const auto file = outDir() / "huge_dim.onnx";
+  auto rewrite = [&](const std::function<void(onnx::GraphProto&)>& edit) {
+    gp::testing::writeOnnx(gp::testing::randomMlp({4, 3}, false, 7), file);
+    onnx::ModelProto m;
+    {
+      std::ifstream in(file, std::ios::binary);
+      ASSERT_TRUE(m.ParseFromIstream(&in));
+    }
+    edit(*m.mutable_graph());
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    ASSERT_TRUE(m.SerializeToOstream(&out));
+  };
+  auto dims = [](onnx::ValueInfoProto* v) { return v->mutable_type()->mutable_tensor_type()->mutable_shape(); };
+
+  rewrite([&](onnx::GraphProto& g) { dims(g.mutable_input(0))->mutable_dim(1)->set_dim_value(99999999999LL); });
+  std::string msg = expectError([&] { gp::inspectOnnx(file); });
+  EXPECT_NE(msg.find("huge_dim.onnx: the ONNX graph's input 'obs' declares 99999999999 values"), std::string::npos)
+      << msg;
+
+  rewrite([&](onnx::GraphProto& g) { dims(g.mutable_output(0))->mutable_dim(1)->set_dim_param("4294967296"); });
+  msg = expectError([&] { gp::inspectOnnx(file); });
+  EXPECT_NE(msg.find("output 'actions' declares 4294967296 values"), std::string::npos) << msg;
+
+  // A batch beyond int64 is still a fixed batch (not dynamic), and the sizes still read.
+  rewrite([&](onnx::GraphProto& g) { dims(g.mutable_input(0))->mutable_dim(0)->set_dim_param("99999999999999999999"); });
+  const gp::OnnxGraphInfo info = gp::inspectOnnx(file);
+  EXPECT_FALSE(info.dynamic_batch);
+  EXPECT_EQ(info.input_size, 4);
+  EXPECT_EQ(info.output_size, 3);
+}
+
 TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
   gp::testing::useSharedDir();
   const auto f = writePolicyFile(
