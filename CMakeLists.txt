@@ -12,6 +12,28 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
 option(GECCO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GECCO_BUILD_BENCH "Build the Google Benchmark perf suite" ON)
+# Both change how every object file is compiled, so each wants its own build directory
+# (build-fuzz, build-asan); see docs/reliability_fuzzing.md.
+option(GECCO_FUZZ "Build the libFuzzer targets of bench/fuzz (clang only; tests and perf off)" OFF)
+option(GECCO_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(GECCO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GECCO_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The fuzz build exists for its fuzz targets only; gtest and perf would double its build time.
+  set(GECCO_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(GECCO_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  set(GECCO_SANITIZE ON CACHE BOOL "" FORCE)
+  # Coverage instrumentation for every library; only the fuzz executables link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(GECCO_SANITIZE)
+  # No recovery: a UBSan report is a failed test (or a fuzzer crash), not a line in a log.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -89,4 +111,8 @@ if(GECCO_BUILD_TESTS)
 endif()
 if(GECCO_BUILD_BENCH)
   add_subdirectory(bench/perf)
+endif()
+if(GECCO_FUZZ OR GECCO_BUILD_TESTS)
+  # GECCO_FUZZ: the libFuzzer executables; tests: their regression inputs as plain ctest tests.
+  add_subdirectory(bench/fuzz)
 endif()

@@ -1,0 +1,57 @@
+# Fuzz targets: one per parser that reads outside input (targets/<name>.cpp, each defining
+# LLVMFuzzerTestOneInput). The same source is linked twice:
+#   GECCO_FUZZ=ON (clang)   fuzz_<name>: libFuzzer's main, coverage + ASan + UBSan (bench/fuzz/run)
+#   normal build (tests on) fuzz_regress_<name>: regression_main.cpp feeds every file of
+#                           tests/fuzz_regressions/<name>/, one ctest test per target, no libFuzzer
+set(GECCO_FUZZ_TARGETS robot terrain policy suite plan_json plan_yaml onnx results)
+
+function(gecco_fuzz_sources name out)
+  # plan_json and plan_yaml are one parser fed through two file extensions (two corpora, two dicts).
+  if(name MATCHES "^plan_")
+    set(${out} ${CMAKE_CURRENT_SOURCE_DIR}/targets/plan.cpp PARENT_SCOPE)
+  else()
+    set(${out} ${CMAKE_CURRENT_SOURCE_DIR}/targets/${name}.cpp PARENT_SCOPE)
+  endif()
+endfunction()
+
+function(gecco_fuzz_configure tgt name)
+  # Each target links only its parser's module, so that a fuzz build needs no more than that.
+  set(module_of_robot robot)
+  set(module_of_terrain terrain)
+  set(module_of_policy policy)
+  set(module_of_onnx policy)
+  set(module_of_plan_json plan)
+  set(module_of_plan_yaml plan)
+  set(module_of_suite eval)
+  set(module_of_results eval)
+  target_link_libraries(${tgt} PRIVATE gecco::${module_of_${name}})
+  target_include_directories(${tgt} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(name STREQUAL "plan_json")
+    target_compile_definitions(${tgt} PRIVATE GECCO_FUZZ_PLAN_EXT=".json")
+  elseif(name STREQUAL "plan_yaml")
+    target_compile_definitions(${tgt} PRIVATE GECCO_FUZZ_PLAN_EXT=".yaml")
+  endif()
+endfunction()
+
+if(GECCO_FUZZ)
+  add_custom_target(fuzz_targets)
+  foreach(name ${GECCO_FUZZ_TARGETS})
+    gecco_fuzz_sources(${name} src)
+    add_executable(fuzz_${name} ${src})
+    gecco_fuzz_configure(fuzz_${name} ${name})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets fuzz_${name})
+  endforeach()
+  add_executable(fuzz_onnx_seeds onnx_seeds.cpp)
+  target_link_libraries(fuzz_onnx_seeds PRIVATE onnx_proto protobuf::libprotobuf)
+  add_dependencies(fuzz_targets fuzz_onnx_seeds)
+else()
+  foreach(name ${GECCO_FUZZ_TARGETS})
+    gecco_fuzz_sources(${name} src)
+    add_executable(fuzz_regress_${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/regression_main.cpp)
+    gecco_fuzz_configure(fuzz_regress_${name} ${name})
+    add_test(NAME FuzzRegression.${name}
+             COMMAND fuzz_regress_${name} ${CMAKE_SOURCE_DIR}/tests/fuzz_regressions/${name})
+    set_tests_properties(FuzzRegression.${name} PROPERTIES TIMEOUT 300 LABELS fuzz)
+  endforeach()
+endif()

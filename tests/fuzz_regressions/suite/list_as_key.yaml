@@ -1,0 +1,3 @@
+name: s
+terrains: [flat]
+policies: {? [a]: b}
