@@ -66,10 +66,13 @@ std::vector<MetadataNumber> numbers(const std::filesystem::path& file, const std
     if (dot != std::string::npos) {
       const auto e = tok.find_first_of("eE", dot);
       const std::size_t stop = e == std::string::npos ? tok.size() : e;
-      // "1.5e-3" has 1 written decimal of the mantissa, 4 of the number.
-      int exp = 0;
-      if (e != std::string::npos) exp = std::atoi(tok.c_str() + e + 1);
-      n.decimals = std::max(0, static_cast<int>(stop - dot - 1) - exp);
+      // "1.5e-3" has 1 written decimal of the mantissa, 4 of the number. The exponent is text of
+      // any length ("0.0e-2147483648" is a finite 0): strtol saturates where atoi overflowed, and
+      // beyond kMaxDecimals the precision means "exactly" anyway (a double has < 800 digits).
+      constexpr long kMaxDecimals = 1000;
+      long exp = 0;
+      if (e != std::string::npos) exp = std::clamp(std::strtol(tok.c_str() + e + 1, nullptr, 10), -kMaxDecimals, kMaxDecimals);
+      n.decimals = static_cast<int>(std::clamp(static_cast<long>(stop - dot - 1) - exp, 0L, kMaxDecimals));
     }
     out.push_back(n);
   }

@@ -277,6 +277,23 @@ TEST(CheckpointMetadata, ANumberAgreesWithWhatRoundsToItAtThePrecisionItWasWritt
   EXPECT_FALSE(m.joint_damping[0].agrees(0.26));
 }
 
+// Found while writing fuzz_onnx (tests/fuzz_regressions/onnx/exponent_int_min.onnx): the exponent
+// went through atoi and "1 - INT_MIN" overflowed (UBSan: signed integer overflow).
+TEST(CheckpointMetadata, AnExponentOfAnyLengthGivesAFinitePrecision) {
+  const auto m = gp::parseCheckpointMetadata(
+      "x.onnx", {{"default_joint_pos", "0.0e-2147483648, 0.0e-99999999999999999999"}});
+  ASSERT_EQ(m.default_joint_pos.size(), 3u);
+  // 0 written with more decimals than a double has digits: it agrees with 0 only.
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(m.default_joint_pos[i].value, 0.0);
+    EXPECT_GT(m.default_joint_pos[i].decimals, 800);
+    EXPECT_TRUE(m.default_joint_pos[i].agrees(0.0));
+    EXPECT_FALSE(m.default_joint_pos[i].agrees(1e-300));
+  }
+  // "5.0e+2147483648" is infinite: refused as before, not a wrapped exponent.
+  EXPECT_THROW(gp::parseCheckpointMetadata("x.onnx", {{"action_scale", "5.0e+2147483648"}}), gecco::Error);
+}
+
 TEST(CheckpointMetadata, TheShippedCheckpointsCarryNoneAndLoadUnchanged) {
   gp::testing::useSharedDir();
   const gp::LoadedPolicy lp =
