@@ -310,7 +310,8 @@ ResultsFile readResults(const fs::path& path) {
     std::string parse_error;
     try {
       j = json::parse(content);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+      // Not only parse_error: a number beyond double ("1e400") is nlohmann's out_of_range.
       parse_error = e.what();
     }
     if (line == 1) {

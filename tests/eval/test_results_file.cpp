@@ -223,6 +223,29 @@ TEST(ResultsFile, CorruptMiddleLineIsAnErrorNamingFileAndLine) {
   EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
 }
 
+// Found by fuzz_results (tests/fuzz_regressions/results): nlohmann reports a number beyond double
+// as out_of_range, not parse_error, and it escaped readResults without file or line.
+TEST(ResultsFile, ANumberBeyondDoubleIsACorruptRecordNamingItsLine) {
+  const fs::path d = writeRun("overflow", 3);
+  auto l = lines(d / kTrialsFileName);
+  const auto pos = l[2].find("\"distance\":");
+  ASSERT_NE(pos, std::string::npos);
+  l[2].insert(pos + 11, "1e400,\"x\":");
+  std::string text;
+  for (const auto& s : l) text += s + "\n";
+  writeText(d / kTrialsFileName, text);
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find((d / kTrialsFileName).string() + ":3: corrupt trial record"), std::string::npos) << msg;
+  // The same record as the last line without its newline is a torn tail, as a cut-short one is.
+  l.resize(3);
+  text.clear();
+  for (std::size_t i = 0; i < l.size(); ++i) text += l[i] + (i + 1 < l.size() ? "\n" : "");
+  writeText(d / kTrialsFileName, text);
+  const ResultsFile rf = readResults(d);
+  EXPECT_TRUE(rf.truncated_tail);
+  EXPECT_EQ(rf.trials.size(), 1u);
+}
+
 TEST(ResultsFile, RecordWithABadFieldNamesLineAndKey) {
   const fs::path d = writeRun("badfield", 3);
   auto l = lines(d / kTrialsFileName);
