@@ -282,7 +282,7 @@ TEST(CheckpointMetadata, ANumberAgreesWithWhatRoundsToItAtThePrecisionItWasWritt
 TEST(CheckpointMetadata, AnExponentOfAnyLengthGivesAFinitePrecision) {
   const auto m = gp::parseCheckpointMetadata(
       "x.onnx", {{"default_joint_pos", "0.0e-2147483648, 0.0e-99999999999999999999"}});
-  ASSERT_EQ(m.default_joint_pos.size(), 3u);
+  ASSERT_EQ(m.default_joint_pos.size(), 2u);
   // 0 written with more decimals than a double has digits: it agrees with 0 only.
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(m.default_joint_pos[i].value, 0.0);
