@@ -23,16 +23,26 @@
 namespace gecco::fuzz {
 
 /// /dev/shm (memory, not the shared disk) per process: fuzzers run side by side.
+/// Removed at a normal exit (ctest's replays, a fuzz run that ends); bench/fuzz/run removes it
+/// after a crash.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
+  struct Scratch {
+    std::filesystem::path dir;
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  // Built in place from the path (a Scratch is never copied, so no copy removes the folder).
+  static const Scratch scratch{[] {
     std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : "/tmp";
     auto d = base / ("gecco-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     // Warnings of half-valid inputs would be printed millions of times.
     log::setLevel(log::Level::Quiet);
     return d;
-  }();
-  return dir;
+  }()};
+  return scratch.dir;
 }
 
 /// Writes `bytes` to scratchDir()/name (sub folders created) and returns the path.
