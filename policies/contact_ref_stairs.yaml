@@ -1,5 +1,5 @@
-# contact-ref with the reach placement (experimental, not the suites' default): contact_ref's
-# controller (policies/contact_ref.yaml; its parameters but for those below) where the targets'
+# contact-ref with the reach placement (kind contact_ref_stairs; experimental, not the suites'
+# default): contact_ref's controller (policies/contact_ref.yaml; its parameters but for those below) where the targets'
 # heights spread more than 0.15 m and the usual body placement leaves a leg out of reach, places
 # the body for the legs' reach instead (pitch up to 0.7 rad nose up and 0.5 rad nose down, height,
 # a fore-aft shift), leaves out the learnt landing aim and lets step-down swings finish their
@@ -10,7 +10,7 @@
 # does not; it fails on the paper's 0.20 m flights and on the way down from 0.15 m. It is not the
 # default because it costs the paper suite elsewhere (README, "The riser sweep").
 name: contact_ref_stairs
-kind: contact_trot
+kind: contact_ref_stairs
 layout: layouts/gecco_actor_77.yaml
 command: contact_plan
 action:
@@ -23,37 +23,10 @@ actuator:
   kp: 150.0
   kd: 4.0
   effort_limit: 80.0
+# contact_ref's parameters that differ for the flights (the reach placement, the step-down travel
+# and the step-up bulge are the kind's own: ContactRefStairsController in contact_ref.hpp).
 params:
-  swing_time: 0.2
-  clearance: 0.08
-  max_correction: 0.02
-  aim_gain: 0.3
-  max_aim: 0.06
-  velocity_gain: 2.0
-  shift_gain: 12.0
-  max_shift_speed: 0.5
-  capture_tolerance: 0.006
-  target_filter: 0.5
-  slip_guard: 0.4
-  reach_down: 0.005
-  reach_delay: 1
-  long_step: 0.22
-  long_step_speed: 0.9
-  max_swing_time: 0.5
   max_pitch_up: 0.7
   shift_timeout: 0.5
-  swing_outward: 0.1
-  landing_damping: 0.05
-  lift_reach: 0.2
   push_gain: 3.0
   max_push: 0.2
-  reach_placement: true
-  reach_spread: 0.15
-  reach_leg_max: 0.58
-  reach_max_pitch: 0.5
-  reach_max_pitch_up: 0.7
-  reach_shift: 0.15
-  reach_shift_gain: 2.0
-  reach_pitch_weight: 0.5
-  reach_shift_weight: 0.02
-  step_down_travel_end: 0.65

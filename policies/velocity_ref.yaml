@@ -17,5 +17,4 @@ actuator:
   kd: 4.0
   effort_limit: 80.0
 params:
-  swing_time: 0.25
-  clearance: 0.08
+  swing_time: 0.25   # s (the kind's default 0.3; its other choices are constants, velocity_ref.hpp)

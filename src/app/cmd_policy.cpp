@@ -13,6 +13,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/contract.hpp"
+#include "gecco/eval/episode.hpp"
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
@@ -40,7 +41,10 @@ policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
   *robot_out = robot::loadRobot(findProjectFile(a.robot));
   policy::LoadOptions opt;
   if (!a.checkpoint.empty()) opt.checkpoint = std::filesystem::path(a.checkpoint);
-  return policy::loadPolicy(findProjectFile(a.file), robot_out->config, opt);
+  // The runner's world at this command's decimation: what a reference controller is run with.
+  const eval::EpisodeSettings es;
+  opt.run = policy::RunSettings{es.world.dt * a.decimation, es.world.gravity};
+  return policy::loadPolicy(findProjectFile(a.file), *robot_out, opt);
 }
 
 std::string range(double lo, double hi) {
@@ -156,7 +160,7 @@ void check(const PolicyArgs& a) {
   ctx.robot = &cfg;
   MatX obs(1, lp.observation.size()), act;
   lp.observation.build(ctx, obs, 0);
-  lp.policy->actWithContext(obs, {&ctx}, act);
+  lp.policy->act(obs, act);
   std::printf("policy %s: one observation (standing in the default pose, zero command)\n",
               lp.spec.name.c_str());
   std::printf("  observation (%d):", static_cast<int>(obs.cols()));

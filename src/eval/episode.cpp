@@ -243,10 +243,7 @@ class Episode final : public Environment {
 class PolicyAdapter final : public BatchPolicy {
  public:
   PolicyAdapter(std::unique_ptr<policy::Policy> p, int batch) : p_(std::move(p)) { p_->setNumEnvs(batch); }
-  void act(const MatX& obs, const std::vector<const policy::ObservationContext*>& contexts,
-           MatX& actions) override {
-    p_->actWithContext(obs, contexts, actions);
-  }
+  void act(const MatX& obs, MatX& actions) override { p_->act(obs, actions); }
   void reset(const std::vector<int>& rows) override { p_->reset(rows); }
 
  private:
@@ -264,7 +261,9 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
   for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
   for (const auto& p : suite_.policies) {
     try {
-      policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_.config)));
+      policy::LoadOptions opt;
+      opt.run = policy::RunSettings{settings_.policyDt(), settings_.world.gravity};
+      policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_, opt)));
     } catch (const Error& e) {
       throw Error("policy '" + p.name + "' of suite " + suite_.file.string() + ": " + e.what());
     }
@@ -320,11 +319,10 @@ TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial) 
   policy->reset({0});
   VecX row(env.observationSize());
   MatX obs(1, env.observationSize()), actions;
-  const std::vector<const policy::ObservationContext*> contexts{env.context()};
   while (!env.done()) {
     env.observe(row);
     obs.row(0) = row.transpose();
-    policy->act(obs, contexts, actions);
+    policy->act(obs, actions);
     env.act(actions.row(0).transpose());
   }
   tr.result = env.result();

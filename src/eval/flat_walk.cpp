@@ -122,7 +122,7 @@ FlatWalkResult runFlatWalk(const robot::Robot& robot_in, policy::LoadedPolicy& l
     r.samples.push_back(sample(robot, s, carries_foot));
     ctx.state = &delayed.observed(s);
     obs_builder.build(ctx, obs, 0);
-    lp.policy->actWithContext(obs, {&ctx}, act);
+    lp.policy->act(obs, act);
     if (!policy::allFinite(act.row(0))) {
       r.invalid_action = true;
       break;

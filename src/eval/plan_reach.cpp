@@ -10,7 +10,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/terrain/terrain.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 
 #include "suite_plans.hpp"
 
@@ -70,7 +70,7 @@ int PlanReach::firstUnreachable() const {
 }
 
 PlanReachChecker::PlanReachChecker(const robot::Robot& robot, ReachSearch search)
-    : kin_(std::make_unique<policy::reference::QuadrupedKinematics>(robot)), search_(search) {
+    : kin_(std::make_unique<robot::QuadrupedKinematics>(robot)), search_(search) {
   if (search_.pitch_step <= 0 || search_.fore_aft_step <= 0 || search_.height_step <= 0 ||
       search_.height_max < search_.height_min)
     throw Error("plan reach: search steps must be positive and height_max >= height_min");
@@ -166,7 +166,7 @@ StageReach PlanReachChecker::checkStage(const plan::Stage& stage, const terrain:
     qs->clear();
     for (const Vec3& p : cand[i]) {
       const Vec3 p_B = R.transpose() * (p - b);
-      const policy::reference::LegIk ik = kin_->inverse(i, p_B);
+      const robot::LegIk ik = kin_->inverse(i, p_B);
       // The analytic inverse hangs the foot below the hip; FK(IK) catches points it cannot hang.
       if (ik.reachable && (kin_->footPosition(i, ik.q) - p_B).norm() < 1e-3) qs->emplace_back(ik.q, p);
     }

@@ -6,7 +6,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/plan_reach.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 
 #include "suite_plans.hpp"
 
@@ -16,7 +16,7 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kMoved = 1e-3;  // m: a target that moves less than this has stayed
 
-bool diagonal(const policy::reference::QuadrupedKinematics& kin, int a, int b) {
+bool diagonal(const robot::QuadrupedKinematics& kin, int a, int b) {
   return kin.isFront(a) != kin.isFront(b) && kin.isLeft(a) != kin.isLeft(b);
 }
 
@@ -49,7 +49,7 @@ DiagonalStatics PlanReachChecker::diagonalStatics(const Iso3& T_WB, const VecX& 
   Mat3 JtR[2];  // J^T R^T: world force on the foot -> joint torque
   for (int k = 0; k < 2; ++k) {
     qleg[k] = kin_->legJoints(legs[k], q);
-    grav[k] = kin_->legGravityTorque(legs[k], qleg[k], g_B);
+    grav[k] = kin_->legGravityTorque(legs[k], qleg[k], g_B, kGravity);
     JtR[k] = kin_->footJacobian(legs[k], qleg[k]).transpose() * R.transpose();
   }
   // Joint torques that hold the leg against its own weight and the ground's push f.
@@ -143,7 +143,7 @@ StageSupport PlanReachChecker::checkSupport(const plan::Stage& before, const pla
     const Iso3 T_BW = T_WB.inverse();
     for (int i = 0; i < n; ++i) {
       const Vec3 p_B = T_BW * stage.feet[i].center_W;
-      const policy::reference::LegIk ik = kin_->inverse(i, p_B);
+      const robot::LegIk ik = kin_->inverse(i, p_B);
       const bool reach = ik.reachable && (kin_->footPosition(i, ik.q) - p_B).norm() <= 1e-3;
       const bool stands = i == stay[0] || i == stay[1];
       if (stands && !reach) return false;

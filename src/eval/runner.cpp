@@ -76,7 +76,6 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
   const int n_obs = slots[0].env->observationSize();
   MatX obs(rows, n_obs), actions;
   VecX row(n_obs);
-  std::vector<const policy::ObservationContext*> contexts(static_cast<std::size_t>(rows));
   while (!sh.stopping()) {
     int live = -1;
     for (int s = 0; s < rows; ++s)
@@ -90,16 +89,12 @@ void runQueue(Shared& sh, PolicyQueue& q, int batch) {
       if (slots[s].env) {
         slots[s].env->observe(row);
         obs.row(s) = row.transpose();
-        contexts[s] = slots[s].env->context();
       }
     }
     for (int s = 0; s < rows; ++s) {
-      if (!slots[s].env) {
-        obs.row(s) = obs.row(live);
-        contexts[s] = contexts[live];
-      }
+      if (!slots[s].env) obs.row(s) = obs.row(live);
     }
-    policy->act(obs, contexts, actions);
+    policy->act(obs, actions);
     for (int s = 0; s < rows; ++s) {
       Slot& slot = slots[s];
       if (!slot.env) continue;

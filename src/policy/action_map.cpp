@@ -33,6 +33,14 @@ ActionMap::ActionMap(VecX scale, VecX offset, std::vector<int> checkpoint_to_rob
   if (!(clip_lo_ <= clip_hi_)) throw Error("action map: clip lower bound exceeds the upper bound");
 }
 
+void ActionMap::invert(const Eigen::Ref<const VecX>& q_des, Eigen::Ref<VecX> action) const {
+  const int n = size();
+  if (action.size() != n || q_des.size() != n)
+    throw Error("action map: expected " + std::to_string(n) + " joint targets, got " + std::to_string(q_des.size()));
+  for (int i = 0; i < n; ++i) action[i] = (q_des[ckpt_to_robot_[i]] - offset_[i]) / scale_[i];
+  clip(action);
+}
+
 bool ActionMap::hasClip() const { return std::isfinite(clip_lo_) || std::isfinite(clip_hi_); }
 
 void ActionMap::clip(Eigen::Ref<VecX> action) const {

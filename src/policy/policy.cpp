@@ -11,6 +11,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/reference/reference_policy.hpp"
+#include "gecco/robot/model.hpp"
 
 namespace gecco::policy {
 
@@ -72,13 +73,17 @@ struct Registry {
 Registry& registry() {
   static Registry* r = [] {
     auto* reg = new Registry();
-    reg->kinds["onnx"] = [](const PolicySpec& spec, const robot::RobotConfig& robot) {
+    reg->kinds["onnx"] = [](const robot::Robot& r, const LoadedPolicy& lp) {
+      const PolicySpec& spec = lp.spec;
+      const robot::RobotConfig& robot = r.config;
       const int m = spec.joint_order.empty() ? static_cast<int>(robot.joint_order.size())
                                               : static_cast<int>(spec.joint_order.size());
       return std::unique_ptr<Policy>(
           OnnxPolicy::load(spec.checkpoint, spec.layout.size(), m, spec.threads));
     };
-    reg->kinds["test_constant"] = [](const PolicySpec& spec, const robot::RobotConfig& robot) {
+    reg->kinds["test_constant"] = [](const robot::Robot& r, const LoadedPolicy& lp) {
+      const PolicySpec& spec = lp.spec;
+      const robot::RobotConfig& robot = r.config;
       double value = 0.0;
       std::vector<int> nan_rows, inf_rows;
       if (spec.params) {
@@ -90,7 +95,7 @@ Registry& registry() {
       return std::unique_ptr<Policy>(std::make_unique<ConstantPolicy>(
           spec.layout.size(), static_cast<int>(robot.joint_order.size()), value, nan_rows, inf_rows));
     };
-    // Reference controllers: contact_trot, velocity_ref, contact_crawl (src/policy/reference/).
+    // Reference controllers: contact_ref, contact_ref_stairs, velocity_ref (src/policy/reference/).
     reference::addReferenceKinds(
         [reg](const std::string& kind, PolicyFactory f) { reg->kinds[kind] = std::move(f); });
     return reg;
@@ -428,8 +433,10 @@ void mergeActuator(robot::ActuatorConfig& a, const PolicySpec& spec, const Check
 
 }  // namespace
 
-LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const LoadOptions& options) {
+  const robot::RobotConfig& robot = loaded_robot.config;
   LoadedPolicy lp;
+  lp.run = options.run;
   const int nj = static_cast<int>(robot.joint_order.size());
   const std::string where = spec.file.string();
   // A missing checkpoint is reported by the kind's factory, with the other checks in their order.
@@ -486,17 +493,29 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot) {
     if (it == r.kinds.end()) throw Error(where + ": unknown policy kind '" + spec.kind + "'");
     factory = it->second;
   }
-  lp.policy = factory(spec, robot);
-  if (!lp.policy) throw Error(where + ": policy kind '" + spec.kind + "' returned no policy");
+  lp.spec = std::move(spec);
+  lp.policy = factory(loaded_robot, lp);
+  const PolicySpec& spec_ = lp.spec;
+  if (!lp.policy) throw Error(where + ": policy kind '" + spec_.kind + "' returned no policy");
   if (lp.policy->inputSize() != lp.observation.size())
     throw Error(where + ": the policy takes " + std::to_string(lp.policy->inputSize()) +
-                " observation values but the layout " + spec.layout.file.string() + " has " +
+                " observation values but the layout " + spec_.layout.file.string() + " has " +
                 std::to_string(lp.observation.size()));
   if (lp.policy->outputSize() != nj)
     throw Error(where + ": the policy returns " + std::to_string(lp.policy->outputSize()) +
                 " actions but the robot has " + std::to_string(nj) + " joints");
-  lp.spec = std::move(spec);
   return lp;
+}
+
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& config, const LoadOptions& options) {
+  robot::Robot r;
+  r.config = config;
+  robot::UrdfOptions uo;
+  uo.package_paths = config.package_paths;
+  uo.load_meshes = false;
+  r.model = robot::loadUrdf(config.urdf, uo);
+  for (const std::string& j : config.joint_order) r.policy_to_body.push_back(r.model.bodyOfJoint(j));
+  return loadPolicy(std::move(spec), r, options);
 }
 
 void checkDelays(const PolicySpec& spec, int decimation) {
@@ -514,7 +533,11 @@ void checkDelays(const PolicySpec& spec, int decimation) {
 
 LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
                         const LoadOptions& options) {
-  return loadPolicy(loadPolicySpec(file, options), robot);
+  return loadPolicy(loadPolicySpec(file, options), robot, options);
+}
+
+LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::Robot& robot, const LoadOptions& options) {
+  return loadPolicy(loadPolicySpec(file, options), robot, options);
 }
 
 }  // namespace gecco::policy

@@ -51,9 +51,9 @@ std::shared_ptr<std::vector<VecX>>& recorded() {
 }
 
 void registerRecorder() {
-  gp::registerPolicyKind("test_recording", [](const gp::PolicySpec& spec, const robot::RobotConfig& robot) {
+  gp::registerPolicyKind("test_recording", [](const robot::Robot& robot, const gp::LoadedPolicy& lp) {
     return std::unique_ptr<gp::Policy>(std::make_unique<RecordingPolicy>(
-        spec.layout.size(), static_cast<int>(robot.joint_order.size()), recorded()));
+        lp.spec.layout.size(), static_cast<int>(robot.config.joint_order.size()), recorded()));
   });
 }
 

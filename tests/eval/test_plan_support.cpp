@@ -10,7 +10,7 @@
 #include "gecco/eval/plan_reach.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 #include "gecco/robot/config.hpp"
 #include "gecco/terrain/terrain.hpp"
 #include "test_files.hpp"
@@ -55,7 +55,7 @@ plan::Stage moved(plan::Stage st, std::initializer_list<int> feet, double dx) {
 }
 
 // The legs solved for the stance's feet under a level base at T.
-VecX legsUnder(const policy::reference::QuadrupedKinematics& kin, const plan::Stage& stance, const Iso3& T) {
+VecX legsUnder(const robot::QuadrupedKinematics& kin, const plan::Stage& stance, const Iso3& T) {
   VecX q = kin.defaultJointPos();
   for (int i = 0; i < 4; ++i) {
     const auto ik = kin.inverse(i, T.inverse() * stance.feet[static_cast<std::size_t>(i)].center_W);
@@ -120,7 +120,7 @@ TEST(PlanSupport, ATorqueLimitBelowWhatTheLegsNeedMakesTheStageNotHoldable) {
 // forces through finite differences of the forward kinematics (not the Jacobian).
 TEST(DiagonalStatics, TheForcesBalanceTheWeightAndTheTorquesDoTheirVirtualWork) {
   const PlanReachChecker checker(anymal());
-  const policy::reference::QuadrupedKinematics kin(anymal());
+  const robot::QuadrupedKinematics kin(anymal());
   // Feet at a level 0.9 m x 0.2 m stance; the base level at 0.5 m, moved sideways (the legs
   // re-solved under it) until the centre of mass is over the RF-LH line.
   const plan::Stage stand = standingStage();
@@ -161,7 +161,7 @@ TEST(DiagonalStatics, TheForcesBalanceTheWeightAndTheTorquesDoTheirVirtualWork) 
   double largest = 0.0;
   for (int k = 0; k < 2; ++k) {
     const Vec3 ql = kin.legJoints(legs[k], q);
-    const Vec3 grav = kin.legGravityTorque(legs[k], ql, g_B);
+    const Vec3 grav = kin.legGravityTorque(legs[k], ql, g_B, 9.81);
     const Vec3 f_B = T.linear().transpose() * st.force_W[k];
     for (int j = 0; j < 3; ++j) {
       constexpr double h = 1e-6;
@@ -178,7 +178,7 @@ TEST(DiagonalStatics, TheForcesBalanceTheWeightAndTheTorquesDoTheirVirtualWork) 
 
 TEST(DiagonalStatics, ACentreOfMassOffTheDiagonalHasNoBalance) {
   const PlanReachChecker checker(anymal());
-  const policy::reference::QuadrupedKinematics kin(anymal());
+  const robot::QuadrupedKinematics kin(anymal());
   const plan::Stage stand = standingStage();
   // Both diagonals of the 0.9 m x 0.2 m stance cross at its centre: a base 8 cm to the left of it
   // puts the centre of mass about 8 cm off each (the COM lies within a few mm of the base origin).

@@ -195,7 +195,8 @@ class NoisyPolicy final : public policy::Policy {
 
 void registerNoisyKind() {
   if (policy::hasPolicyKind("test_noisy_onnx")) return;
-  policy::registerPolicyKind("test_noisy_onnx", [](const policy::PolicySpec& spec, const robot::RobotConfig& robot) {
+  policy::registerPolicyKind("test_noisy_onnx", [](const robot::Robot& robot, const policy::LoadedPolicy& lp) {
+    const policy::PolicySpec& spec = lp.spec;
     policy::PolicySpec inner = spec;
     inner.kind = "onnx";
     const double stddev = spec.params ? spec.params->getDouble("stddev", 1.0, 0.0) : 1.0;

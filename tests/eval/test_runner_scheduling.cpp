@@ -53,7 +53,7 @@ class ToyEnv : public Environment {
 class ToyPolicy : public BatchPolicy {
  public:
   explicit ToyPolicy(int index) : index_(index) {}
-  void act(const MatX& obs, const std::vector<const policy::ObservationContext*>&, MatX& actions) override {
+  void act(const MatX& obs, MatX& actions) override {
     actions.resize(obs.rows(), 1);
     for (Eigen::Index r = 0; r < obs.rows(); ++r) actions(r, 0) = (index_ + 1) * obs(r, 1) * std::cos(obs(r, 0));
   }

@@ -137,9 +137,7 @@ TEST(GeccoNetwork, RunsEndToEndAgainstAContactPlanWithInputsAndOutputsCheckedInd
       ctx[e].last_action = &envs[e].last_action;
       lp.observation.build(ctx[e], obs, e);
     }
-    std::vector<const gp::ObservationContext*> cptr;
-    for (auto& c : ctx) cptr.push_back(&c);
-    lp.policy->actWithContext(obs, cptr, actions);
+    lp.policy->act(obs, actions);
     ASSERT_EQ(actions.rows(), B);
     ASSERT_EQ(actions.cols(), 12);
 

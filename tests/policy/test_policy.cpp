@@ -282,7 +282,8 @@ TEST(PolicyKinds, RegisteredKindIsCreatedFromItsPolicyFile) {
     std::unique_ptr<gp::Policy> clone() const override { return std::make_unique<Echo>(*this); }
     std::string describe() const override { return "echo"; }
   };
-  gp::registerPolicyKind("echo_test", [](const gp::PolicySpec& s, const robot::RobotConfig&) {
+  gp::registerPolicyKind("echo_test", [](const robot::Robot&, const gp::LoadedPolicy& lp) {
+    const gp::PolicySpec& s = lp.spec;
     if (s.params) s.params->allowKeys({"gain"});
     return std::unique_ptr<gp::Policy>(std::make_unique<Echo>(s.layout.size()));
   });

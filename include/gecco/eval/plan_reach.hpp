@@ -20,7 +20,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/terrain/surface_map.hpp"
 
-namespace gecco::policy::reference {
+namespace gecco::robot {
 class QuadrupedKinematics;
 }
 
@@ -131,7 +131,7 @@ class PlanReachChecker {
   const std::vector<Vec3>& bodySamples() const { return body_points_B_; }
 
  private:
-  std::unique_ptr<policy::reference::QuadrupedKinematics> kin_;
+  std::unique_ptr<robot::QuadrupedKinematics> kin_;
   bool clear(const std::vector<Vec3>& pts_B, const Iso3& T_WB, const terrain::SurfaceMap& map) const;
   bool legClear(int leg, const Vec3& q_leg, const Iso3& T_WB, const terrain::SurfaceMap& map) const;
 

@@ -28,8 +28,8 @@ class Environment {
   virtual void act(const Eigen::Ref<const VecX>& action) = 0;
   virtual bool done() const = 0;
   virtual TrialResult result() const = 0;
-  /// What the observation was computed from (for reference controllers that need more than the
-  /// observation vector); nullptr when the environment has none.
+  /// What the observation was computed from, for tests and traces to inspect (never given to a
+  /// policy: a policy sees its observation row only); nullptr when the environment has none.
   virtual const policy::ObservationContext* context() const { return nullptr; }
 };
 
@@ -37,9 +37,8 @@ class Environment {
 class BatchPolicy {
  public:
   virtual ~BatchPolicy() = default;
-  /// obs: B x n rows, one per active slot, with each row's context; actions: B x m (resized here).
-  virtual void act(const MatX& obs, const std::vector<const policy::ObservationContext*>& contexts,
-                   MatX& actions) = 0;
+  /// obs: B x n rows, one per active slot; actions: B x m (resized here).
+  virtual void act(const MatX& obs, MatX& actions) = 0;
   /// The environments in rows `rows` start new trials (recurrent state, controller state).
   virtual void reset(const std::vector<int>& rows) = 0;
 };

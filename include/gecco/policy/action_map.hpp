@@ -33,6 +33,9 @@ class ActionMap {
   void clip(Eigen::Ref<VecX> action) const;
   /// q_des (robot policy order, size()) from a raw action (checkpoint order); applies the clip.
   void apply(const Eigen::Ref<const VecX>& action, Eigen::Ref<VecX> q_des) const;
+  /// The inverse: the raw action (checkpoint order) whose apply() gives `q_des` (robot policy
+  /// order), clipped. For controllers that answer through a policy file's action map.
+  void invert(const Eigen::Ref<const VecX>& q_des, Eigen::Ref<VecX> action) const;
 
  private:
   VecX scale_, offset_;

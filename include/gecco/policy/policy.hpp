@@ -44,13 +44,6 @@ class Policy {
   /// obs: B x n, one row per environment slot; actions: resized to B x m. Row i of the output
   /// belongs to row i of the input (and, for recurrent policies, to recurrent slot i).
   virtual void act(const MatX& obs, MatX& actions) = 0;
-  /// Like act(), with each row's context (borrowed, size B). Reference controllers that need more
-  /// than the observation (world positions, the plan) override this; the default ignores contexts.
-  /// Runners call this one.
-  virtual void actWithContext(const MatX& obs, const std::vector<const ObservationContext*>& contexts,
-                              MatX& actions) {
-    act(obs, actions);
-  }
 
   /// Recurrent state: the number of environment slots to keep state for (default: none kept).
   virtual void setNumEnvs(int num_envs) {}
@@ -106,6 +99,12 @@ struct PolicySpec {
   int threads = 1;                        ///< inference threads per network (the runner parallelises)
 };
 
+/// How the caller will run the policy: for kinds that model the robot (the reference controllers).
+struct RunSettings {
+  double control_dt = 0.0;  ///< s per policy step (eval: EpisodeSettings::policyDt())
+  double gravity = 0.0;     ///< m/s^2 (eval: the world's gravity)
+};
+
 /// Everything needed to run a policy on one robot.
 struct LoadedPolicy {
   PolicySpec spec;
@@ -119,16 +118,19 @@ struct LoadedPolicy {
   CheckpointMetadata metadata;
   /// What the metadata supplied or confirmed, one phrase each ("joint_order from joint_names", ...).
   std::vector<std::string> from_metadata;
+  /// LoadOptions::run, as given (empty: the caller did not say how it runs the policy).
+  std::optional<RunSettings> run;
 };
 
-/// Creates a policy of a registered kind. Called after the spec is validated; `spec.params` holds
-/// the kind's own settings (the factory should allowKeys them).
-using PolicyFactory =
-    std::function<std::unique_ptr<Policy>(const PolicySpec& spec, const robot::RobotConfig& robot)>;
+/// Creates a policy of a registered kind from what loading built: `loaded` holds the validated
+/// spec (`spec.params`: the kind's own settings, which the factory should allowKeys), the layout's
+/// builder, the action map, the joint map, the effective actuator and the run settings; `robot` is
+/// the robot it will drive (model and config). `loaded.policy` is still empty.
+using PolicyFactory = std::function<std::unique_ptr<Policy>(const robot::Robot& robot, const LoadedPolicy& loaded)>;
 
-/// Adds a policy kind (e.g. registerPolicyKind("contact_ref", ...)). Replacing "onnx" is refused.
+/// Adds a policy kind (e.g. registerPolicyKind("my_controller", ...)). Replacing "onnx" is refused.
 /// Thread-safe. Note: a static registrar object in a static library is dropped by the linker
-/// unless something references its file; register from code that is called (see registry.cpp).
+/// unless something references its file; register from code that is called (policy.cpp's registry).
 void registerPolicyKind(const std::string& kind, PolicyFactory factory);
 bool hasPolicyKind(const std::string& kind);
 std::vector<std::string> policyKinds();
@@ -136,6 +138,8 @@ std::vector<std::string> policyKinds();
 struct LoadOptions {
   /// Replaces the file's checkpoint path (command line --checkpoint).
   std::optional<std::filesystem::path> checkpoint;
+  /// How the policy will be run (the reference controllers need it; checkpoints ignore it).
+  std::optional<RunSettings> run;
 };
 
 /// Reads and validates a policy file (no checkpoint is opened). Paths in it are relative to the
@@ -154,9 +158,12 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
 /// default pose, which joint_pos_rel and the default_pose action offset use. Where the file (or
 /// robot.yaml, for the pose) says something the metadata contradicts, loading fails with one
 /// message naming both files, both keys and both values.
+LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::Robot& robot, const LoadOptions& options = {});
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& robot, const LoadOptions& options = {});
+/// The same for a robot given by its config alone: its URDF is read here (without meshes).
 LoadedPolicy loadPolicy(const std::filesystem::path& file, const robot::RobotConfig& robot,
                         const LoadOptions& options = {});
-LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot);
+LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& robot, const LoadOptions& options = {});
 
 /// Refuses delays longer than Delays::kMaxPolicySteps policy steps of `decimation` physics steps,
 /// naming the policy file's line and key.

@@ -3,346 +3,330 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gecco/core/error.hpp"
-#include "gecco/policy/reference/common.hpp"
-
 namespace gecco::policy::reference {
 
-ContactRefParams parseContactRefParams(const ConfigNode& node, ContactRefParams d) {
-  node.allowKeys({"dt", "base_height", "swing_time", "pair_swing_time", "clearance", "land_speed",
-                  "max_land_depth", "press_tolerance", "shift_tolerance", "shift_timeout", "com_margin",
-                  "body_speed", "body_turn_rate", "max_lead", "slip_tolerance", "max_pitch",
-                  "feedforward_stiffness", "settle_time", "pairs", "touchdown_phase"});
-  d.dt = node.getDouble("dt", d.dt, 1e-4, 1.0);
-  d.base_height = node.getDouble("base_height", d.base_height, 0.2, 1.0);
-  d.swing_time = node.getDouble("swing_time", d.swing_time, 0.1, 3.0);
-  d.pair_swing_time = node.getDouble("pair_swing_time", d.pair_swing_time, 0.1, 3.0);
-  d.clearance = node.getDouble("clearance", d.clearance, 0.0, 0.4);
-  d.land_speed = node.getDouble("land_speed", d.land_speed, 0.0, 2.0);
-  d.max_land_depth = node.getDouble("max_land_depth", d.max_land_depth, 0.0, 0.5);
-  d.press_tolerance = node.getDouble("press_tolerance", d.press_tolerance, 0.0, 0.5);
-  d.shift_tolerance = node.getDouble("shift_tolerance", d.shift_tolerance, 0.0, 0.5);
-  d.com_margin = node.getDouble("com_margin", d.com_margin, 0.0, 0.5);
-  d.shift_timeout = node.getDouble("shift_timeout", d.shift_timeout, 0.0, 10.0);
-  d.body_speed = node.getDouble("body_speed", d.body_speed, 0.01, 3.0);
-  d.body_turn_rate = node.getDouble("body_turn_rate", d.body_turn_rate, 0.01, 5.0);
-  d.max_lead = node.getDouble("max_lead", d.max_lead, 0.0, 0.5);
-  d.slip_tolerance = node.getDouble("slip_tolerance", d.slip_tolerance, 0.0, 1.0);
-  d.max_pitch = node.getDouble("max_pitch", d.max_pitch, 0.0, 1.2);
-  d.feedforward_stiffness = node.getDouble("feedforward_stiffness", d.feedforward_stiffness, 0.0);
-  d.settle_time = node.getDouble("settle_time", d.settle_time, 0.0, 10.0);
-  d.pairs = node.getBool("pairs", d.pairs);
-  d.touchdown_phase = node.getDouble("touchdown_phase", d.touchdown_phase, 0.0, 1.0);
-  return d;
+const std::vector<Param<ContactRefParams>>& contactRefParamTable() {
+  using P = ContactRefParams;
+  static const std::vector<Param<P>> table = {
+      {"capture_tolerance", &P::capture_tolerance, 0.0, 0.5, "m"},
+      {"shift_timeout", &P::shift_timeout, 0.0, 10.0, "s"},
+      {"max_pitch_up", &P::max_pitch_up, 0.0, 1.2, "rad"},
+      {"push_gain", &P::push_gain, 0.0, 50.0, "1/s"},
+      {"max_push", &P::max_push, 0.0, 1.0, "share of the weight"},
+  };
+  return table;
 }
 
-ContactRefController::ContactRefController(const QuadrupedKinematics& kin, ContactRefParams params)
-    : kin_(&kin), p_(params), legs_(kin.numLegs()) {}
+ContactRefController::ContactRefController(const QuadrupedKinematics& kin, ContactRefParams params,
+                                           ControlTiming timing)
+    : TrotCore(kin, timing), p_(params), legs_(kin.numLegs()) {
+  for (const Vec3& f : nominal_B_) nominal_xy_ += f.head<2>();
+  nominal_xy_ /= static_cast<int>(nominal_B_.size());
+}
 
 void ContactRefController::reset() {
+  resetCore();
   legs_.assign(kin_->numLegs(), LegState{});
-  steps_ = 0;
-  pending_ = -1;
-  pending_time_ = 0.0;
-  started_ = false;
-  last_com_target_.setZero();
-  balance_target_.setZero();
-  balance_leg_ = -1;
-  yaw_B_ = yaw_D_ = pitch_D_ = 0.0;
-  t_B_ = t_D_ = Vec3::Zero();
+  stand_time_ = 0.0;
+  v_filt_.setZero();
+  z_base_ = ground_filt_ = pitch_filt_ = 0.0;
+  filt_init_ = false;
 }
 
-namespace {
-
-double horizontalDistance(const Vec3& a, const Vec3& b) { return (a - b).head<2>().norm(); }
-
-Mat3 rotZ(double yaw) { return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix(); }
-
-}  // namespace
-
-VecX ContactRefController::step(const ContactRefInput& in) {
-  const int n = kin_->numLegs();
-  if (static_cast<int>(in.foot_B.size()) != n || static_cast<int>(in.error_B.size()) != n ||
-      static_cast<int>(in.contact.size()) != n || static_cast<int>(in.satisfied.size()) != n)
-    throw Error("contact-ref: observation has the wrong number of feet");
-  return stepCrawl(in);
+std::vector<Vec3> ContactRefController::targets(const ReferenceInput& in, const Sensed& s) const {
+  std::vector<Vec3> target(s.p.size());
+  for (std::size_t i = 0; i < target.size(); ++i) target[i] = s.R_HB * (in.foot_B[i] + in.error_B[i]);
+  return target;
 }
 
-VecX ContactRefController::stepCrawl(const ContactRefInput& in) {
-  const int n = kin_->numLegs();
-  const double t_now = steps_ * p_.dt;
-  ++steps_;
-  const bool settling = t_now < p_.settle_time;
-  const Mat3 R_HB = horizontalFromBase(in.g_B);
+ContactRefController::BodyGoal ContactRefController::planBody(const Sensed&, const std::vector<Vec3>& target) const {
+  const int n = static_cast<int>(target.size());
+  BodyGoal g;
+  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
+  int nfore = 0, nhind = 0;
+  for (int i = 0; i < n; ++i) {
+    g.centre += target[i];
+    if (kin_->isFront(i)) fore += target[i], ++nfore;
+    else hind += target[i], ++nhind;
+  }
+  g.centre /= n;
+  g.v = clampNorm(Vec2(kPositionGain * (g.centre.head<2>() - nominal_xy_)), kMaxSpeed);
+  if (nfore > 0 && nhind > 0) {
+    g.has_axis = true;
+    const Vec3 axis = fore / nfore - hind / nhind;
+    g.w = std::clamp(kYawGain * std::atan2(axis.y(), axis.x()), -kMaxYawRate, kMaxYawRate);
+    // Nose down is positive; a climb may want more nose-up pitch than a descent nose-down.
+    g.pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch_up, kMaxPitch);
+  }
+  return g;
+}
 
-  // --- 0. base estimate in the odometry frame from the anchored stance feet -------------------
-  // Tilt comes from gravity; heading and position from a 2D Procrustes fit of the stance feet's
-  // measured positions onto their anchors (with fewer than two, the heading is integrated).
-  std::vector<Vec3> pH(n);
-  for (int i = 0; i < n; ++i) pH[i] = R_HB * in.foot_B[i];
-  if (!started_) {
-    started_ = true;
-    yaw_B_ = 0.0;
-    t_B_ = Vec3::Zero();
-    for (int i = 0; i < n; ++i) legs_[i].anchor_O = pH[i];
-  } else {
-    std::vector<int> fit;
+ContactRefController::BodyPose ContactRefController::filterBody(const Sensed& s, const BodyGoal& goal) {
+  const double dt = timing_.dt;
+  BodyPose out;
+  // Filtered in a frame that does not move with the base (its dead-reckoned height): a riser or a
+  // slope's first target then raises and pitches the body smoothly instead of kicking it.
+  z_base_ += s.v_H.z() * dt;
+  const double ground_w = z_base_ + goal.centre.z();
+  if (!filt_init_) ground_filt_ = ground_w, pitch_filt_ = goal.pitch, filt_init_ = true;
+  const double a = std::min(1.0, dt / kTargetFilter);
+  ground_filt_ += a * (ground_w - ground_filt_);
+  pitch_filt_ += a * (goal.pitch - pitch_filt_);
+  out.ground = ground_filt_ - z_base_;
+  out.pitch = pitch_filt_;
+  // The targets' centre jumps half a step at every stage: filtered, the body walks at the plan's
+  // mean pace instead of lurching (a lurch on a diagonal support tips it about the diagonal).
+  const double alpha = std::min(1.0, dt / kSpeedFilter);
+  v_filt_ += alpha * (goal.v - v_filt_);
+  out.v_plan = v_filt_;
+  return out;
+}
+
+Vec2 ContactRefController::gait(const ReferenceInput& in, const Sensed& s, const std::vector<Vec3>& target,
+                                const Vec2& v_plan, bool settling) {
+  const int n = kin_->numLegs();
+  const double dt = timing_.dt;
+  Vec2 v_des = v_plan;
+  bool any_swing = false;
+  for (const auto& L : legs_) any_swing = any_swing || L.swing;
+  if (!any_swing) stand_time_ += dt;
+  const Vec2 com = (s.R_HB * kin_->centerOfMass(in.q)).head<2>();
+  const double omega_inv = std::sqrt(std::max(p_.base_height, 0.1) / timing_.gravity);
+  // Line of the support pair `q`: unit direction and signed distance of the capture point (two
+  // point feet exert no moment about their line, so an offset left at lift-off grows in the swing).
+  auto supportLine = [&](int q, Vec2* dir, Vec2* normal, double* dist) {
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero();
     for (int i = 0; i < n; ++i)
-      if (legs_[i].phase == Phase::Stance && in.contact[i]) fit.push_back(i);
-    const Vec3 w_H = R_HB * in.w_B;
-    if (fit.size() >= 2) {
-      Vec2 ca = Vec2::Zero(), cb = Vec2::Zero();
-      double za = 0, zb = 0;
-      for (int i : fit) {
-        ca += pH[i].head<2>();
-        cb += legs_[i].anchor_O.head<2>();
-        za += pH[i].z();
-        zb += legs_[i].anchor_O.z();
-      }
-      ca /= fit.size();
-      cb /= fit.size();
-      double sc = 0, ss = 0;
-      for (int i : fit) {
-        const Vec2 a = pH[i].head<2>() - ca, b = legs_[i].anchor_O.head<2>() - cb;
-        sc += a.dot(b);
-        ss += a.x() * b.y() - a.y() * b.x();
-      }
-      yaw_B_ = std::atan2(ss, sc);
-      const Vec2 txy = cb - Eigen::Rotation2Dd(yaw_B_).toRotationMatrix() * ca;
-      t_B_ = Vec3(txy.x(), txy.y(), (zb - za) / fit.size());
-    } else {
-      yaw_B_ += w_H.z() * p_.dt;
-      t_B_ += rotZ(yaw_B_) * (R_HB * in.v_B) * p_.dt;
-    }
-  }
-  const Mat3 R_OB = rotZ(yaw_B_) * R_HB;
-  auto toO = [&](const Vec3& v_B) { return Vec3(R_OB * v_B + t_B_); };
-  std::vector<Vec3> p(n), tgt(n);
-  for (int i = 0; i < n; ++i) {
-    p[i] = toO(in.foot_B[i]);
-    tgt[i] = toO(in.foot_B[i] + in.error_B[i]);
-  }
-
-  // --- 1. swings and landings advance; contacts end them -------------------------------------
-  auto touchDown = [&](int i) {
-    legs_[i].phase = Phase::Stance;
-    legs_[i].anchor_O = p[i];
+      if (pairOf(i) == q) (kin_->isFront(i) ? a : b) = s.p[i].head<2>();
+    *dir = (a - b).norm() > 1e-6 ? Vec2((a - b).normalized()) : Vec2(1, 0);
+    *normal = Vec2(-dir->y(), dir->x());
+    const Vec2 cp = com + omega_inv * s.v_H.head<2>();
+    *dist = normal->dot(cp - b);
   };
-  for (int i = 0; i < n; ++i) {
-    LegState& L = legs_[i];
-    if (L.phase == Phase::Swing) {
-      L.t += p_.dt;
-      if (in.contact[i] && L.t >= p_.touchdown_phase * L.duration) {
-        touchDown(i);
-      } else if (L.t >= L.duration) {
-        L.phase = Phase::Land;
-        L.land_depth = 0.0;
-      }
-    } else if (L.phase == Phase::Land) {
-      if (in.contact[i]) {
-        touchDown(i);
-      } else {
-        L.land_depth = std::min(L.land_depth + p_.land_speed * p_.dt, p_.max_land_depth);
-      }
-    } else if (in.contact[i]) {
-      // Stance: a foot that slid far from its anchor is re-anchored where it is; an anchor below a
-      // foot that stands on the ground only presses it harder, so it comes up to the foot.
-      if ((p[i] - L.anchor_O).norm() > p_.slip_tolerance) L.anchor_O = p[i];
-      L.anchor_O.z() = std::max(L.anchor_O.z(), p[i].z() - 0.01);
-    } else {
-      // Stance without ground (a bounce, an unloaded foot): reach down for it, a little.
-      L.anchor_O.z() = std::max(L.anchor_O.z() - p_.land_speed * p_.dt, p[i].z() - 0.03);
-    }
+  if (any_swing) {
+    int swing_pair = 0;
+    for (int i = 0; i < n; ++i)
+      if (legs_[i].swing) swing_pair = pairOf(i);
+    Vec2 dir, nrm;
+    double dist;
+    supportLine(1 - swing_pair, &dir, &nrm, &dist);
+    return dir * dir.dot(v_plan);
   }
-
-  // --- 2. which stance feet must move, and lift-offs -----------------------------------------
+  if (settling || stand_time_ < kMinStandTime - 1e-9) return v_des;
   std::vector<bool> need(n, false);
-  int airborne = 0;
+  double score[2] = {0.0, 0.0};
   for (int i = 0; i < n; ++i) {
+    need[i] = !in.satisfied[i] && in.error_B[i].norm() > kStepTolerance;
+    if (need[i]) score[pairOf(i)] += in.error_B[i].norm();
+  }
+  if (!(score[0] > 0.0 || score[1] > 0.0)) return v_des;
+  const int pair = score[0] >= score[1] ? 0 : 1;
+  Vec2 dir, nrm;
+  double dist;
+  supportLine(1 - pair, &dir, &nrm, &dist);
+  const Vec2 shift = clampNorm(-kShiftGain * dist * nrm, kMaxShiftSpeed);
+  v_des = dir * dir.dot(v_plan) + shift;
+  // A goal far fore or aft of its foot's place is a body lagging the plan: stepping then lands the
+  // foot at full reach, unloaded. The place has the legs plumb under the pitched body; sideways
+  // offsets do not count (the plan's stance is narrower than the default pose's).
+  bool in_reach = true;
+  for (int i = 0; i < n; ++i) {
+    if (!need[i] || pairOf(i) != pair) continue;
+    const Vec3 place = s.R_HB * Vec3(nominal_B_[i].x(), nominal_B_[i].y(), 0.0);
+    in_reach = in_reach && std::abs(target[i].x() - place.x()) <= kLiftReach;
+  }
+  if ((std::abs(dist) <= p_.capture_tolerance && in_reach) || stand_time_ >= p_.shift_timeout) {
+    for (int i = 0; i < n; ++i) {
+      if (!need[i] || pairOf(i) != pair) continue;
+      LegState& L = legs_[i];
+      L.swing = true;
+      L.landing = false;
+      L.t = 0.0;
+      L.depth = 0.0;
+      L.apex = -1.0;  // set at the swing's first step, once the foothold is known
+    }
+    stand_time_ = 0.0;
+    v_des = dir * dir.dot(v_plan);
+  }
+  return v_des;
+}
+
+SwingProfile ContactRefController::swingProfile(int, const LegState& L) const {
+  return SwingProfile{L.d0, L.apex, L.duration};
+}
+
+void ContactRefController::swing(const ReferenceInput& in, const Sensed& s, const std::vector<Vec3>& target,
+                                 const Vec2& v_des, const BodyGoal& goal_body, std::vector<Vec3>* cmd,
+                                 std::vector<bool>* stance) {
+  const double dt = timing_.dt;
+  const Mat3& R_HB = s.R_HB;
+  const Vec2 corr = clampNorm(Vec2(kRaibertGain * (s.v_H.head<2>() - v_des)), kMaxCorrection);
+  for (int i = 0; i < kin_->numLegs(); ++i) {
     LegState& L = legs_[i];
-    if (L.phase != Phase::Stance) {
-      ++airborne;
+    if (!L.swing) continue;
+    Vec3 goal = target[i];
+    goal.head<2>() += corr;
+    // The reach is measured from the default foot place under the body as it is pitched.
+    const Vec2 hip = (R_HB * nominal_B_[i]).head<2>();
+    Vec2 off = goal.head<2>() - hip;
+    if (off.norm() > kMaxReach) goal.head<2>() = hip + off * (kMaxReach / off.norm());
+    Vec3 aimed = goal;
+    if (goal_body.apply_aim) aimed.x() += L.aim;
+    if (L.apex < 0.0) {
+      L.d0 = s.p[i] - aimed;
+      L.apex = swingApex(L.d0.z(), kClearance);
+      // A long step at the normal swing time arrives fast and overshoots: it gets extra time.
+      const double extra = std::max(0.0, L.d0.head<2>().norm() - kLongStep) / kLongStepSpeed;
+      L.duration = std::min(kSwingTime + extra, std::max(kSwingTime, kMaxSwingTime));
+    }
+    L.t += dt;
+    const double sw = L.t / L.duration;
+    // Late in the swing and while landing the command leans back against the foot's velocity over
+    // the ground (task-space damping on top of the joints' PD).
+    Vec3 lean = Vec3::Zero();
+    if (L.landing || sw > kSwingTravelEnd) {
+      const Vec3 q_leg = kin_->legJoints(i, in.q), qd_leg = kin_->legJoints(i, in.qd);
+      const Vec3 v_foot = s.v_H + s.w_H.cross(s.p[i]) + R_HB * (kin_->footJacobian(i, q_leg) * qd_leg);
+      lean.head<2>() = -kLandingDamping * v_foot.head<2>();
+    }
+    const bool touched = in.contact[i] && sw > kTouchdownShare;
+    // Each leg learns its systematic fore-aft landing miss (PD lag and impact overshoot) and aims
+    // short by it; the sideways miss is mostly the balance correction and is left alone.
+    auto land = [&] {
+      L.swing = L.landing = false;
+      L.aim = std::clamp(L.aim + kAimGain * (goal.x() - s.p[i].x()), -kMaxAim, kMaxAim);
+    };
+    if (L.landing || sw >= 1.0) {
+      if (touched || L.depth >= kMaxLandDepth) {
+        land();
+        continue;
+      }
+      L.landing = true;
+      L.depth = std::min(L.depth + kLandSpeed * dt, kMaxLandDepth);
+      (*stance)[i] = false;
+      (*cmd)[i] = R_HB.transpose() * (aimed - Vec3(0, 0, L.depth) + lean);
       continue;
     }
-    if (settling || in.satisfied[i]) continue;
-    const double dxy = horizontalDistance(tgt[i], p[i]);
-    // Close to its target but not satisfied: it stays in stance and reaches down (above).
-    if (dxy > p_.press_tolerance || (in.contact[i] && std::abs(tgt[i].z() - p[i].z()) > 0.05))
-      need[i] = true;
-  }
-  if (pending_ >= 0 && !need[pending_]) pending_ = -1;
-
-  auto liftOff = [&](int i, double duration) {
-    LegState& L = legs_[i];
-    L.phase = Phase::Swing;
-    L.t = 0.0;
-    L.duration = duration;
-    L.d0 = p[i] - tgt[i];
-    L.apex = swingApex(L.d0.z(), p_.clearance);
-    ++airborne;
-  };
-
-  if (!settling && airborne == 0) {
-    bool lifted = false;
-    if (p_.pairs && pending_ < 0) {
-      for (int i = 0; i < n && !lifted; ++i) {
-        for (int j = i + 1; j < n && !lifted; ++j) {
-          const bool diagonal =
-              kin_->isFront(i) != kin_->isFront(j) && kin_->isLeft(i) != kin_->isLeft(j);
-          if (!diagonal || !need[i] || !need[j]) continue;
-          bool others_down = true;
-          for (int k = 0; k < n; ++k)
-            if (k != i && k != j && !in.contact[k]) others_down = false;
-          if (!others_down) continue;
-          liftOff(i, p_.pair_swing_time);
-          liftOff(j, p_.pair_swing_time);
-          lifted = true;
-        }
-      }
+    if (touched) {
+      land();
+      continue;
     }
-    if (!lifted && pending_ < 0) {
-      double best = -1.0;
-      for (int i = 0; i < n; ++i) {
-        if (!need[i]) continue;
-        const double e = horizontalDistance(tgt[i], p[i]) + std::abs(tgt[i].z() - p[i].z());
-        if (e > best + 1e-12) {
-          best = e;
-          pending_ = i;
-        }
-      }
-      pending_time_ = 0.0;
-    }
+    (*stance)[i] = false;
+    (*cmd)[i] = R_HB.transpose() * (aimed + swingOffset(swingProfile(i, L), sw) + lean);
   }
+}
 
-  // --- 3. body placement ---------------------------------------------------------------------
-  // Reference footholds: where a stance foot stands, where a moving foot is going.
-  std::vector<Vec3> ref(n);
-  for (int i = 0; i < n; ++i)
-    ref[i] = (legs_[i].phase == Phase::Stance && !need[i]) ? legs_[i].anchor_O : tgt[i];
-
-  const Vec3 com_B = kin_->centerOfMass(in.q);
-  const Vec3 com_O = toO(com_B);
-  std::vector<int> support;
-  for (int i = 0; i < n; ++i)
-    if (legs_[i].phase == Phase::Stance && in.contact[i] && i != pending_) support.push_back(i);
-
-  Vec2 com_target = Vec2::Zero();
-  int single_swing = pending_;
-  if (single_swing < 0 && airborne == 1)
-    for (int i = 0; i < n; ++i)
-      if (legs_[i].phase != Phase::Stance) single_swing = i;
-  if (single_swing >= 0 && support.size() == 3 && single_swing != balance_leg_) {
-    // Chosen once per step (from the desired COM), then held until the foot is down again: a
-    // target that followed the measured COM would let the body drift.
-    std::vector<Vec2> tri;
-    for (int i : support) tri.push_back(legs_[i].anchor_O.head<2>());
-    const Vec3 com_D = rotZ(yaw_D_) * Eigen::AngleAxisd(pitch_D_, Vec3::UnitY()) * com_B + t_D_;
-    balance_target_ = balancePoint(tri, com_D.head<2>(), p_.com_margin);
-    balance_leg_ = single_swing;
+void ContactRefController::reachDown(const ReferenceInput& in, const Sensed& s, const std::vector<bool>& stance,
+                                     bool settling, std::vector<Vec3>* cmd) {
+  // A stance foot that lost the ground feels for it straight down; the stance drive would fold it
+  // up while levelling the body, which then tips towards it.
+  for (int i = 0; i < kin_->numLegs(); ++i) {
+    legs_[i].air = (stance[i] && !in.contact[i]) ? legs_[i].air + 1 : 0;
+    if (!settling && legs_[i].air >= kReachDelay)
+      (*cmd)[i] = s.R_HB.transpose() * (s.p[i] - Vec3(0, 0, kReachDown));
   }
-  if (single_swing < 0) balance_leg_ = -1;
-  if (single_swing >= 0 && balance_leg_ == single_swing) {
-    com_target = balance_target_;
-  } else if (single_swing >= 0) {
-    com_target = last_com_target_;  // a support foot is bouncing: keep the balance point
-  } else {
-    for (int i = 0; i < n; ++i) com_target += ref[i].head<2>();
-    com_target /= n;
-  }
+}
 
-  last_com_target_ = com_target;
-  if (pending_ >= 0) {
-    pending_time_ += p_.dt;
-    const bool shifted = (com_target - com_O.head<2>()).norm() < p_.shift_tolerance;
-    if (support.size() == 3 && (shifted || pending_time_ >= p_.shift_timeout)) {
-      liftOff(pending_, p_.swing_time);
-      pending_ = -1;
-    }
-  }
+Vec2 ContactRefController::push(const Vec2& e_v) const {
+  // The stance drive's foot moves are a soft spring sideways through the PD joints; a small force
+  // pushes a drifting body back (capped low: a larger one slid feet off the stones).
+  return clampNorm(Vec2(kin_->totalMass() * p_.push_gain * e_v), p_.max_push * kin_->totalMass() * timing_.gravity);
+}
 
-  // Heading, slope and height from the reference footholds.
-  double mean_z = 0.0;
-  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
-  int nf = 0, nh = 0;
-  for (int i = 0; i < n; ++i) {
-    mean_z += ref[i].z();
-    if (kin_->isFront(i)) {
-      fore += ref[i];
-      ++nf;
-    } else {
-      hind += ref[i];
-      ++nh;
-    }
-  }
-  mean_z /= n;
-  double yaw_star = yaw_D_, pitch_star = 0.0;
-  if (nf > 0 && nh > 0) {
-    const Vec3 axis = fore / nf - hind / nh;
-    yaw_star = std::atan2(axis.y(), axis.x());
-    const double run = axis.head<2>().norm();
-    if (run > 1e-3) pitch_star = std::clamp(-std::atan2(axis.z(), run), -p_.max_pitch, p_.max_pitch);
-  }
+VecX ContactRefController::step(const ReferenceInput& in) {
+  const int n = kin_->numLegs();
+  const bool settling = tick(kSettleTime);
+  const Sensed s = sense(in);
+  const std::vector<Vec3> target = targets(in, s);
+  BodyGoal goal = planBody(s, target);
+  if (settling) goal.v.setZero(), goal.w = 0.0;
+  const BodyPose pose = filterBody(s, goal);
+  const Vec2 v_des = gait(in, s, target, pose.v_plan, settling);
 
-  // The desired base moves towards its target at bounded rates, and never far ahead of the base.
-  if (settling || steps_ == 1) {
-    yaw_D_ = yaw_B_;
-    pitch_D_ = 0.0;
-    t_D_ = t_B_;
-  } else {
-    const double turn = p_.body_turn_rate * p_.dt;
-    yaw_D_ += std::clamp(wrapAngle(yaw_star - yaw_D_), -turn, turn);
-    pitch_D_ += std::clamp(pitch_star - pitch_D_, -turn, turn);
-    const Mat3 R_OD = rotZ(yaw_D_) * Eigen::AngleAxisd(pitch_D_, Vec3::UnitY()).toRotationMatrix();
-    // Where the base origin must be for the COM (same joint configuration) to sit on its target.
-    const Vec3 com_off = R_OD * com_B;
-    const Vec3 goal(com_target.x() - com_off.x(), com_target.y() - com_off.y(), mean_z + p_.base_height);
-    t_D_ += clampNorm(goal - t_D_, p_.body_speed * p_.dt);
-    t_D_ = t_B_ + clampNorm(t_D_ - t_B_, p_.max_lead);
-  }
-  const Mat3 R_OD = rotZ(yaw_D_) * Eigen::AngleAxisd(pitch_D_, Vec3::UnitY()).toRotationMatrix();
+  const Vec2 e_v = v_des - s.v_H.head<2>();
+  const double e_w = goal.w - s.w_H.z();
+  if (!settling) integrate(e_v, e_w, kVelocityIntegral, kMaxIntegral);
 
-  // --- 4. foot commands (base frame) ---------------------------------------------------------
   std::vector<Vec3> cmd(n);
-  const Mat3 R_BO = R_OB.transpose();
-  for (int i = 0; i < n; ++i) {
-    const LegState& L = legs_[i];
-    if (settling) {
-      cmd[i] = kin_->footPosition(i, kin_->legJoints(i, kin_->defaultJointPos()));
-    } else if (L.phase == Phase::Swing) {
-      SwingProfile prof{L.d0, L.apex, L.duration};
-      const Vec3 c_O = tgt[i] + swingOffset(prof, (L.t + p_.dt) / L.duration);
-      cmd[i] = R_BO * (c_O - t_B_);
-    } else if (L.phase == Phase::Land) {
-      const Vec3 c_O = tgt[i] - Vec3(0, 0, L.land_depth + p_.land_speed * p_.dt);
-      cmd[i] = R_BO * (c_O - t_B_);
-    } else {
-      // Stance: the anchor seen from the desired base, so the joints carry the body there.
-      cmd[i] = R_OD.transpose() * (L.anchor_O - t_D_);
-    }
-  }
+  std::vector<bool> stance(n, true);
+  swing(in, s, target, v_des, goal, &cmd, &stance);
 
-  // --- 5. joint targets: IK plus the feedforward the PD needs to hold the load ----------------
-  const Vec3 up_B = -in.g_B.normalized();
-  std::vector<Vec3> support_p;
-  for (int i : support) support_p.push_back(p[i]);
-  const std::vector<double> f = distributeWeight(support_p, com_O, kin_->totalMass() * 9.81);
-  std::vector<double> force(n, 0.0);
-  for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
-
-  VecX q_des = in.q;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 q_meas = kin_->legJoints(i, in.q);
-    Vec3 q_leg = kin_->inverse(i, cmd[i]).q;
-    if (p_.feedforward_stiffness > 0) {
-      Vec3 tau = -kin_->legGravityTorque(i, q_meas, in.g_B);
-      if (force[i] > 0) tau -= kin_->footJacobian(i, q_meas).transpose() * (force[i] * up_B);
-      q_leg += tau / p_.feedforward_stiffness;
-    }
-    kin_->setLegJoints(i, q_leg, &q_des);
+  Vec2 v_ref = Vec2::Zero();
+  double w_ref = 0.0;
+  if (!settling) {
+    v_ref = v_des + kVelocityGain * e_v + integral_.head<2>();
+    w_ref = goal.w + kVelocityGain * e_w + integral_.z();
   }
-  for (int j = 0; j < q_des.size(); ++j)
-    q_des[j] = std::clamp(q_des[j], kin_->lowerLimits()[j], kin_->upperLimits()[j]);
+  carry(drive(p_.base_height), s, v_ref, w_ref, pose.ground, pose.pitch, stance, settling, &cmd);
+  reachDown(in, s, stance, settling, &cmd);
+
+  const bool forces = !settling && p_.feedforward_stiffness > 0;
+  const Vec2 push_H = forces ? push(e_v) : Vec2::Zero();
+  VecX q_des = jointTargets(*kin_, in.q, in.g_B, timing_.gravity, cmd, stance, p_.feedforward_stiffness, push_H);
+  if (forces) {
+    std::vector<bool> held(n);
+    for (int i = 0; i < n; ++i) held[i] = stance[i] && in.contact[i];
+    limitToFriction(*kin_, in.q, in.g_B, timing_.gravity, held, kSlipGuard, p_.feedforward_stiffness, &q_des);
+  }
   return q_des;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ContactRefStairsController::ContactRefStairsController(const QuadrupedKinematics& kin, ContactRefParams params,
+                                                       ControlTiming timing)
+    : ContactRefController(kin, params, timing), reach_(defaultReachQuery(kin)) {
+  reach_.max_pitch = 0.5;
+  reach_.max_pitch_up = 0.7;
+  reach_.max_shift = 0.15;
+  reach_.pitch_weight = 0.5;
+  reach_.shift_weight = 0.02;
+}
+
+ContactRefController::BodyGoal ContactRefStairsController::planBody(const Sensed& s,
+                                                                    const std::vector<Vec3>& target) const {
+  BodyGoal g = ContactRefController::planBody(s, target);
+  if (!g.has_axis) return g;
+  const int n = static_cast<int>(target.size());
+  // Does the usual placement leave a leg out of reach of its target on steeply spread targets?
+  const Mat3 Ry = Eigen::AngleAxisd(g.pitch, Vec3::UnitY()).toRotationMatrix();
+  double longest = 0.0, zlo = 1e9, zhi = -1e9;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 hip = Ry * reach_.hips_B[i] + Vec3(0, 0, g.centre.z() + p_.base_height);
+    longest = std::max(longest, (hip - target[i]).norm());
+    zlo = std::min(zlo, target[i].z());
+    zhi = std::max(zhi, target[i].z());
+  }
+  if (!(longest > kLegMax && zhi - zlo > kSpread)) return g;
+  ReachQuery q = reach_;
+  q.feet_H = target;
+  q.pitch_ref = g.pitch;
+  const ReachPose rp = reachPlacement(q);
+  g.pitch = rp.pitch;
+  g.centre.z() = rp.height - p_.base_height;
+  g.v.x() += kShiftGain * rp.shift;
+  // The learnt aim is learnt on level steps; on a flight it puts a step-down onto the nosing.
+  g.apply_aim = false;
+  // The heading from where the feet stand (and the swinging ones' targets): on a flight the
+  // targets' axis turns with every stage's new pair, the feet's only with a landing.
+  Vec3 sfore = Vec3::Zero(), shind = Vec3::Zero();
+  int nfore = 0, nhind = 0;
+  for (int i = 0; i < n; ++i) {
+    (kin_->isFront(i) ? sfore : shind) += legs_[i].swing ? target[i] : s.p[i];
+    (kin_->isFront(i) ? nfore : nhind) += 1;
+  }
+  const Vec3 saxis = sfore / nfore - shind / nhind;
+  g.w = std::clamp(kYawGain * std::atan2(saxis.y(), saxis.x()), -kMaxYawRate, kMaxYawRate);
+  return g;
+}
+
+SwingProfile ContactRefStairsController::swingProfile(int leg, const LegState& L) const {
+  SwingProfile prof = ContactRefController::swingProfile(leg, L);
+  if (L.d0.z() > kStepDown) prof.travel_end = kStepDownTravelEnd;
+  // Onto a higher foothold under a pitched body the leg's plane needs more abduction than the joint
+  // has; bulging the path outwards keeps it inside. Not on the way down (it lands outside).
+  if (-L.d0.z() > kOutwardRise) prof.bulge_y = (kin_->isLeft(leg) ? 1.0 : -1.0) * kOutward;
+  return prof;
 }
 
 }  // namespace gecco::policy::reference

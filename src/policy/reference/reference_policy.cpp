@@ -5,108 +5,192 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/reference/contact_ref.hpp"
-#include "gecco/policy/reference/contact_trot.hpp"
 #include "gecco/policy/reference/velocity_ref.hpp"
-#include "policy_base.hpp"
-#include "gecco/robot/model.hpp"
 
 namespace gecco::policy::reference {
 namespace {
-class ContactRefPolicy final : public ReferencePolicyBase<ContactRefController, ContactRefParams> {
+
+// Reads terms of an observation row back to raw values by name.
+class ObservationDecoder {
  public:
-  using ReferencePolicyBase::ReferencePolicyBase;
-  void act(const MatX& obs, MatX& actions) override {
-    const int nj = common_->num_joints, nf = common_->num_feet;
-    actions.resize(obs.rows(), nj);
-    ContactRefInput in;
-    for (Eigen::Index r = 0; r < obs.rows(); ++r) {
-      in.v_B = decoder_.read(obs, r, "base_lin_vel", 3);
-      in.w_B = decoder_.read(obs, r, "base_ang_vel", 3);
-      in.g_B = decoder_.read(obs, r, "projected_gravity", 3);
-      in.contact = flags(decoder_.read(obs, r, "foot_contact", nf));
-      in.foot_B = vec3s(decoder_.read(obs, r, "foot_pos_base", 3 * nf));
-      in.error_B = vec3s(decoder_.read(obs, r, "contact_command_error_base", 3 * nf));
-      in.satisfied = flags(decoder_.read(obs, r, "contact_satisfied", nf));
-      in.q = common_->robotJoints(decoder_.read(obs, r, "joint_pos_rel", nj), true);
-      in.qd = common_->robotJoints(decoder_.read(obs, r, "joint_vel", nj), false);
-      common_->toActions(env(r).step(in), r, actions);
-    }
+  ObservationDecoder(const ObservationLayout& layout, const std::string& who) : layout_(layout), who_(who) {
+    for (std::size_t i = 0; i < layout.terms.size(); ++i) index_.emplace(layout.terms[i].name, static_cast<int>(i));
   }
-  std::unique_ptr<Policy> clone() const override {
-    return std::make_unique<ContactRefPolicy>(common_, decoder_, params_, input_size_);
+  void require(std::initializer_list<const char*> names) const {
+    for (const char* name : names)
+      if (!index_.count(name))
+        throw Error(who_ + ": observation layout '" + layout_.name + "' (" + layout_.file.string() +
+                    ") has no term '" + name + "', which the controller needs");
   }
-  std::string describe() const override {
-    return "contact_crawl (model-based single-step contact-plan tracker: swing trajectories, analytic leg IK, "
-           "static-balance body shifts), feedforward stiffness " +
-           std::to_string(params_.feedforward_stiffness);
+  /// Raw values of term `name` from row `row` of `obs`; zeros when the layout lacks it.
+  VecX read(const MatX& obs, Eigen::Index row, const std::string& name, int size) const {
+    const auto it = index_.find(name);
+    if (it == index_.end()) return VecX::Zero(size);
+    const TermSpec& t = layout_.terms[it->second];
+    const int off = layout_.offsetOf(it->second);
+    VecX out(t.size);
+    for (int k = 0; k < t.size; ++k) out[k] = (t.scale[k] != 0.0 ? obs(row, off + k) / t.scale[k] : 0.0) + t.offset[k];
+    return out;
   }
+
+ private:
+  ObservationLayout layout_;
+  std::string who_;
+  std::map<std::string, int> index_;
 };
 
-class VelocityRefPolicy final : public ReferencePolicyBase<VelocityRefController, VelocityRefParams> {
- public:
-  using ReferencePolicyBase::ReferencePolicyBase;
-  void act(const MatX& obs, MatX& actions) override {
-    const int nj = common_->num_joints;
-    actions.resize(obs.rows(), nj);
-    VelocityRefInput in;
-    for (Eigen::Index r = 0; r < obs.rows(); ++r) {
-      in.v_B = decoder_.read(obs, r, "base_lin_vel", 3);
-      in.w_B = decoder_.read(obs, r, "base_ang_vel", 3);
-      in.g_B = decoder_.read(obs, r, "projected_gravity", 3);
-      const VecX c = decoder_.read(obs, r, "velocity_commands", 3);
-      in.command = plan::VelocityCommand{c[0], c[1], c[2]};
-      in.q = common_->robotJoints(decoder_.read(obs, r, "joint_pos_rel", nj), true);
-      in.qd = common_->robotJoints(decoder_.read(obs, r, "joint_vel", nj), false);
-      common_->toActions(env(r).step(in), r, actions);
-    }
-  }
-  std::unique_ptr<Policy> clone() const override {
-    return std::make_unique<VelocityRefPolicy>(common_, decoder_, params_, input_size_);
-  }
-  std::string describe() const override {
-    return "velocity_ref (blind Raibert trot), swing " + std::to_string(params_.swing_time) + " s";
-  }
-};
-
-double paramDt(const PolicySpec& spec) {
-  return spec.params && spec.params->has("dt") ? spec.params->getDouble("dt", 0.02, 1e-4, 1.0) : 0.02;
+std::vector<bool> flags(const VecX& v) {
+  std::vector<bool> out(v.size());
+  for (int i = 0; i < v.size(); ++i) out[i] = v[i] > 0.5;
+  return out;
 }
+std::vector<Vec3> vec3s(const VecX& v) {
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = v.segment<3>(3 * i);
+  return out;
+}
+
+// What every environment slot of one policy shares: built once at load time.
+struct Shared {
+  std::shared_ptr<const QuadrupedKinematics> kin;
+  ActionMap map;
+  std::vector<int> ckpt_to_robot;
+  ObservationDecoder decoder;
+  ControlTiming timing;
+  int input_size = 0;
+  std::string description;
+
+  // Robot-order joints from a checkpoint-order term (relative: plus the default pose).
+  VecX robotJoints(const VecX& ckpt, bool relative) const {
+    VecX q(ckpt.size());
+    for (int i = 0; i < ckpt.size(); ++i) {
+      const int r = ckpt_to_robot[i];
+      q[r] = ckpt[i] + (relative ? kin->defaultJointPos()[r] : 0.0);
+    }
+    return q;
+  }
+  void decode(const MatX& obs, Eigen::Index r, ReferenceInput* in) const {
+    const int nj = kin->numJoints(), nf = kin->numLegs();
+    in->v_B = decoder.read(obs, r, "base_lin_vel", 3);
+    in->w_B = decoder.read(obs, r, "base_ang_vel", 3);
+    in->g_B = decoder.read(obs, r, "projected_gravity", 3);
+    in->contact = flags(decoder.read(obs, r, "foot_contact", nf));
+    in->satisfied = flags(decoder.read(obs, r, "contact_satisfied", nf));
+    in->foot_B = vec3s(decoder.read(obs, r, "foot_pos_base", 3 * nf));
+    in->error_B = vec3s(decoder.read(obs, r, "contact_command_error_base", 3 * nf));
+    const VecX c = decoder.read(obs, r, "velocity_commands", 3);
+    in->command = plan::VelocityCommand{c[0], c[1], c[2]};
+    in->q = robotJoints(decoder.read(obs, r, "joint_pos_rel", nj), true);
+    in->qd = robotJoints(decoder.read(obs, r, "joint_vel", nj), false);
+  }
+};
+
+// One Policy for every reference controller: decode each row, step that row's controller, answer
+// through the action map's inverse.
+template <class Controller, class Params>
+class ReferencePolicy final : public Policy {
+ public:
+  ReferencePolicy(std::shared_ptr<const Shared> shared, Params params)
+      : shared_(std::move(shared)), params_(params) {}
+  int inputSize() const override { return shared_->input_size; }
+  int outputSize() const override { return shared_->kin->numJoints(); }
+  int maxBatch() const override { return 1 << 20; }
+  void setNumEnvs(int num_envs) override {
+    num_envs = std::max(num_envs, 0);
+    while (static_cast<int>(envs_.size()) < num_envs) envs_.emplace_back(*shared_->kin, params_, shared_->timing);
+    if (static_cast<int>(envs_.size()) > num_envs) envs_.erase(envs_.begin() + num_envs, envs_.end());
+  }
+  void reset(const std::vector<int>& env_ids) override {
+    for (int id : env_ids) {
+      if (id >= static_cast<int>(envs_.size())) setNumEnvs(id + 1);
+      envs_[id].reset();
+    }
+  }
+  bool isRecurrent() const override { return true; }
+  void act(const MatX& obs, MatX& actions) override {
+    const int nj = shared_->kin->numJoints();
+    actions.resize(obs.rows(), nj);
+    ReferenceInput in;
+    VecX a(nj);
+    for (Eigen::Index r = 0; r < obs.rows(); ++r) {
+      shared_->decode(obs, r, &in);
+      if (r >= static_cast<Eigen::Index>(envs_.size())) setNumEnvs(static_cast<int>(r) + 1);
+      shared_->map.invert(envs_[r].step(in), a);
+      actions.row(r) = a.transpose();
+    }
+  }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ReferencePolicy>(shared_, params_); }
+  std::string describe() const override { return shared_->description; }
+
+ private:
+  std::shared_ptr<const Shared> shared_;
+  Params params_;
+  std::vector<Controller> envs_;
+};
+
+std::shared_ptr<const Shared> makeShared(const robot::Robot& robot, const LoadedPolicy& lp, const std::string& kind,
+                                         const std::string& description, std::initializer_list<const char*> terms) {
+  const PolicySpec& spec = lp.spec;
+  const std::string who = kind + " (" + spec.file.string() + ")";
+  if (!lp.run)
+    throw Error(who + ": a reference controller needs the run's policy period and gravity (LoadOptions::run)");
+  for (int i = 0; i < lp.action_map.size(); ++i)
+    if (lp.action_map.scale()[i] == 0.0) throw Error(spec.file.string() + ": " + who + " needs a non-zero action.scale");
+  ObservationDecoder decoder(spec.layout, who);
+  decoder.require(terms);
+  auto kin = std::make_shared<const QuadrupedKinematics>(robot.model, robot.config);
+  return std::make_shared<const Shared>(Shared{kin, lp.action_map, lp.action_map.checkpointToRobot(), decoder,
+                                               ControlTiming{lp.run->control_dt, lp.run->gravity},
+                                               spec.layout.size(), description});
+}
+
+// The feedforward divides torques by the actuator's stiffness (0 for a non-PD actuator: none).
+double feedforwardStiffness(const LoadedPolicy& lp) {
+  return (lp.actuator.type == "pd" || lp.actuator.type == "dc_motor") ? lp.actuator.kp : 0.0;
+}
+
+template <class P>
+P robotParams(const robot::Robot& robot, const LoadedPolicy& lp, const std::vector<Param<P>>& table) {
+  P p;
+  p.feedforward_stiffness = feedforwardStiffness(lp);
+  p.base_height = robot.config.nominal_base_height - robot.config.feet.front().radius;
+  if (lp.spec.params) p = readParams(*lp.spec.params, table, p);
+  return p;
+}
+
+constexpr std::initializer_list<const char*> kContactTerms = {
+    "projected_gravity", "base_lin_vel", "foot_contact", "foot_pos_base", "contact_command_error_base",
+    "contact_satisfied", "joint_pos_rel"};
 
 }  // namespace
 
-std::unique_ptr<Policy> makeContactRefPolicy(const PolicySpec& spec, const robot::RobotConfig& robot) {
-  const std::string who = "contact_crawl (" + spec.file.string() + ")";
-  auto common = std::make_shared<const Common>(spec, robot, who);
-  ObservationDecoder dec(spec.layout);
-  for (const char* t : {"projected_gravity", "foot_contact", "foot_pos_base",
-                        "contact_command_error_base", "contact_satisfied", "joint_pos_rel"})
-    dec.require(t, who);
-  ContactRefParams p;
-  if (common->actuator_kp > 0) p.feedforward_stiffness = common->actuator_kp;
-  p.base_height = robot.nominal_base_height - robot.feet.front().radius;
-  p.dt = paramDt(spec);
-  if (spec.params) p = parseContactRefParams(*spec.params, p);
-  return std::make_unique<ContactRefPolicy>(common, dec, p, spec.layout.size());
+std::unique_ptr<Policy> makeContactRefPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
+  auto shared = makeShared(robot, lp, "contact_ref", "contact_ref (model-based trot steered by the contact plan)",
+                           kContactTerms);
+  return std::make_unique<ReferencePolicy<ContactRefController, ContactRefParams>>(
+      shared, robotParams(robot, lp, contactRefParamTable()));
 }
 
-std::unique_ptr<Policy> makeVelocityRefPolicy(const PolicySpec& spec, const robot::RobotConfig& robot) {
-  const std::string who = "velocity_ref (" + spec.file.string() + ")";
-  auto common = std::make_shared<const Common>(spec, robot, who);
-  ObservationDecoder dec(spec.layout);
-  for (const char* t : {"projected_gravity", "velocity_commands", "joint_pos_rel", "base_lin_vel"})
-    dec.require(t, who);
-  VelocityRefParams p;
-  if (common->actuator_kp > 0) p.feedforward_stiffness = common->actuator_kp;
-  p.base_height = robot.nominal_base_height - robot.feet.front().radius;
-  p.dt = paramDt(spec);
-  if (spec.params) p = parseVelocityRefParams(*spec.params, p);
-  return std::make_unique<VelocityRefPolicy>(common, dec, p, spec.layout.size());
+std::unique_ptr<Policy> makeContactRefStairsPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
+  auto shared = makeShared(robot, lp, "contact_ref_stairs",
+                           "contact_ref_stairs (contact_ref with the body placed for the legs' reach on flights)",
+                           kContactTerms);
+  return std::make_unique<ReferencePolicy<ContactRefStairsController, ContactRefParams>>(
+      shared, robotParams(robot, lp, contactRefParamTable()));
+}
+
+std::unique_ptr<Policy> makeVelocityRefPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
+  const VelocityRefParams p = robotParams(robot, lp, velocityRefParamTable());
+  auto shared = makeShared(robot, lp, "velocity_ref",
+                           "velocity_ref (blind Raibert trot), swing " + std::to_string(p.swing_time) + " s",
+                           {"projected_gravity", "velocity_commands", "joint_pos_rel", "base_lin_vel"});
+  return std::make_unique<ReferencePolicy<VelocityRefController, VelocityRefParams>>(shared, p);
 }
 
 void addReferenceKinds(const std::function<void(const std::string&, PolicyFactory)>& add) {
-  add("contact_crawl", makeContactRefPolicy);
+  add("contact_ref", makeContactRefPolicy);
+  add("contact_ref_stairs", makeContactRefStairsPolicy);
   add("velocity_ref", makeVelocityRefPolicy);
-  add("contact_trot", makeContactTrotPolicy);
 }
 
 }  // namespace gecco::policy::reference

@@ -1,118 +1,171 @@
 #pragma once
-// contact-crawl (policy kind "contact_crawl", policies/contact_crawl.yaml; experimental: on the
-// planner's 0.2 m stance it tips sideways, see README): a one-foot-at-a-time contact-plan tracker.
-// The shipped contact reference is contact_trot.hpp. It reads only
-// what GeCCo's actor observes (ContactRefInput: the quantities of the 77-value observation) and
-// returns joint position targets, which the policy wrapper turns into actions through the same
-// action map as a checkpoint (q_des = offset + scale * a).
-//
-// Inside, per environment and policy step:
-//  * each foot is in stance, swing or landing. A stance foot whose target is not satisfied and is
-//    out of reach of a vertical press becomes a swing candidate; at most one swing group is in the
-//    air at a time: a diagonal pair together (trot-like; also how pronk, pace and bound stages are
-//    served, pair by pair or foot by foot), otherwise one foot after the body has shifted its
-//    centre of mass over the centroid of the three others (the single-step gait's static balance);
-//  * a swing runs from the lift-off point to target = foot_B + error_B, re-anchored on the target
-//    each step (the tracker reports the error against the world-fixed target, so the target in the
-//    base frame is exact every step), with an apex above the higher end (step-ups and downs);
-//  * stance feet stay where they are in the world: each is anchored, at touchdown, in an odometry
-//    frame O (z up) in which the base pose is estimated every step from the stance feet (tilt from
-//    projected gravity, heading and position by a 2D Procrustes fit of the measured feet onto their
-//    anchors). A desired base pose D moves at bounded speed towards its target (height above the
-//    mean foothold, heading along the footprint, pitch along the footholds' slope, no roll, COM
-//    over the support centroid) and never far ahead of the estimate; stance commands are the
-//    anchors seen from D, so the joint controllers carry the body there. A feedforward of the leg
-//    weights and of each stance foot's share of the body weight (J^T f, divided by the actuator
-//    stiffness) removes the PD's sag.
-// Targets a swing never reaches (out of the leg's workspace) are clamped by the IK.
-#include <string>
+// contact_ref (policy kind "contact_ref", policies/contact_ref.yaml): the shipped contact-plan
+// follower, velocity_ref's trot steered by the plan. Reads only GeCCo's 77-value actor observation
+// (gecco_actor_77.yaml) and returns joint position targets (robot policy order). Per policy step:
+//   sense      feet by forward kinematics in B and H, the targets (foot_B + error_B: exact, since
+//              the tracker measures the error against the world-fixed target);
+//   planBody   the body velocity towards the targets' centre, the heading along their hind-to-fore
+//              axis, the height and pitch from their mean height and slope;
+//   filterBody low-pass of the height/pitch targets and of the speed (targets jump at each stage);
+//   gait       a diagonal pair holding unsatisfied targets lifts off once the capture point lies on
+//              the other pair's line and its goals lie within lift reach;
+//   swing      each swinging foot onto its target (Raibert-corrected, reach-capped, landing aim),
+//              leaning back against its own velocity late in the swing and while landing;
+//   stance     the stance drive carries the body; a stance foot without contact reaches down;
+//   joints     IK + feedforward with a horizontal push for the velocity error, and each held
+//              foot's implied force kept inside a friction cone.
+// The measurements behind each choice: docs/reference_controllers_record.md.
+#include <memory>
 #include <vector>
 
-#include "gecco/core/config.hpp"
-#include "gecco/core/types.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
 
 namespace gecco::policy::reference {
 
-/// One environment's view at a policy step: the GeCCo actor's observation, decoded (raw values).
-/// Feet in robot.yaml order; joint vectors in the robot's policy order.
-struct ContactRefInput {
-  Vec3 v_B = Vec3::Zero();                  ///< base linear velocity, base frame
-  Vec3 w_B = Vec3::Zero();                  ///< base angular velocity, base frame
-  Vec3 g_B = Vec3(0, 0, -1);                ///< projected gravity (unit)
-  std::vector<bool> contact;                ///< foot touches the ground
-  std::vector<Vec3> foot_B;                 ///< contact-sphere centres, base frame
-  std::vector<Vec3> error_B;                ///< target centre minus foot, base frame
-  std::vector<bool> satisfied;              ///< contact command satisfied
-  VecX q, qd;                               ///< joint positions and velocities (absolute), rad
-};
-
+/// What a policy file may change (params: of the policy file, read through contactRefParamTable).
 struct ContactRefParams {
-  double dt = 0.02;                 ///< policy period, s
-  double base_height = 0.52;        ///< base origin above the mean foothold (foot-sphere centre), m
-  double swing_time = 0.45;         ///< single-foot swing, s
-  double pair_swing_time = 0.35;    ///< diagonal-pair swing, s
-  double clearance = 0.09;          ///< apex above the higher end of a swing, m
-  double land_speed = 0.3;          ///< descent after the swing's end until contact, m/s
-  double max_land_depth = 0.15;     ///< how far below the target a landing searches, m
-  double press_tolerance = 0.04;    ///< unsatisfied foot this close (horizontally) to its target: press down, don't swing, m
-  double shift_tolerance = 0.025;   ///< COM within this of the support centroid before a single lift-off, m
-  double com_margin = 0.05;         ///< the COM must be this far inside the three-foot support before a single lift-off, m
-  double shift_timeout = 1.5;       ///< lift off anyway after this long, s
-  double body_speed = 0.3;          ///< how fast the desired base pose moves towards its target, m/s
-  double body_turn_rate = 0.5;      ///< the same for heading and pitch, rad/s
-  double max_lead = 0.06;           ///< the desired base never runs further than this ahead of the estimate, m
-  double slip_tolerance = 0.05;     ///< a stance foot this far from its anchor is re-anchored where it is, m
-  double max_pitch = 0.45;          ///< cap on the slope-following pitch, rad
-  double feedforward_stiffness = 80;///< N m/rad the feedforward torques are divided by (the actuator's kp); 0 disables
-  double settle_time = 0.6;         ///< hold all feet after a reset, s
-  bool pairs = true;                ///< lift diagonal pairs together when both must move
-  double touchdown_phase = 0.7;     ///< a contact after this fraction of the swing ends it
+  double base_height = 0.52;        ///< m, base above the targets' mean (robot.yaml's nominal height less the foot radius)
+  double feedforward_stiffness = 0; ///< N m/rad, the actuator's kp the feedforward is divided by (0: no feedforward)
+  double capture_tolerance = 0.006; ///< m: lift off when the capture point is this close to the support line
+  double shift_timeout = 1.0;       ///< s: lift off anyway after this long in double support
+  double max_pitch_up = 0.35;       ///< rad, nose-up cap of the body pitch (nose down: kMaxPitch)
+  double push_gain = 5.0;           ///< 1/s: horizontal stance force per kg and m/s of velocity error
+  double max_push = 0.05;           ///< the push's cap, share of the weight
 };
+const std::vector<Param<ContactRefParams>>& contactRefParamTable();
 
-/// Reads the `params` map of contact_ref.yaml (unknown keys are errors). Missing keys keep `def`.
-ContactRefParams parseContactRefParams(const ConfigNode& node, ContactRefParams def = {});
-
-class ContactRefController {
+class ContactRefController : protected TrotCore {
  public:
-  ContactRefController(const QuadrupedKinematics& kin, ContactRefParams params);
+  // Constants no shipped file or test changes (values and reasons: the record in docs/).
+  static constexpr double kSwingTime = 0.2;        ///< s (0.3 tips the body about the diagonal)
+  static constexpr double kClearance = 0.08;       ///< m, apex above the higher end of a swing
+  static constexpr double kPositionGain = 2.0;     ///< 1/s, body speed per m of offset from the targets' centre
+  static constexpr double kMaxSpeed = 0.4;         ///< m/s
+  static constexpr double kYawGain = 2.0;          ///< 1/s per rad of heading error to the targets' axis
+  static constexpr double kMaxYawRate = 0.5;       ///< rad/s
+  static constexpr double kRaibertGain = 0.15;     ///< s, foothold shift per m/s of velocity error
+  static constexpr double kMaxCorrection = 0.02;   ///< m (more puts feet over stone edges; the planner keeps 0.05)
+  static constexpr double kStepTolerance = 0.06;   ///< m, an unsatisfied foot farther than this from its target steps
+  static constexpr double kMaxReach = 0.32;        ///< m, foothold cap from the default place under the pitched body
+  static constexpr double kMinStandTime = 0.04;    ///< s of double support between swings
+  static constexpr double kLandSpeed = 0.3;        ///< m/s, descent after the swing until contact
+  static constexpr double kMaxLandDepth = 0.1;     ///< m
+  static constexpr double kVelocityGain = 2.0;     ///< stance drive: reference = desired + this x error
+  static constexpr double kVelocityIntegral = 1.0; ///< 1/s
+  static constexpr double kMaxIntegral = 0.1;      ///< m/s (more winds up on the diagonal stances' lateral error)
+  static constexpr double kMaxPitch = 0.35;        ///< rad, nose-down cap of the body pitch
+  static constexpr double kSettleTime = 0.4;       ///< s, all feet held after a reset
+  static constexpr double kShiftGain = 12.0;       ///< 1/s, double-support speed per m of capture-point offset
+  static constexpr double kMaxShiftSpeed = 0.5;    ///< m/s
+  static constexpr double kAimGain = 0.3;          ///< share of each fore-aft landing miss added to the aim
+  static constexpr double kMaxAim = 0.06;          ///< m
+  static constexpr double kSpeedFilter = 0.6;      ///< s, low-pass on the desired body velocity
+  static constexpr double kTargetFilter = 0.5;     ///< s, low-pass on the body's height and pitch targets
+  static constexpr double kSlipGuard = 0.4;        ///< friction coefficient the held feet's forces are kept to
+  static constexpr double kReachDown = 0.005;      ///< m per step a stance foot without contact is sent down
+  static constexpr int kReachDelay = 1;            ///< steps without contact before it is
+  static constexpr double kLongStep = 0.22;        ///< m, a longer swing (horizontally) gets extra time ...
+  static constexpr double kLongStepSpeed = 0.9;    ///< ... (length - kLongStep) / this, m/s
+  static constexpr double kMaxSwingTime = 0.5;     ///< s, the cap of a stretched swing
+  static constexpr double kLandingDamping = 0.05;  ///< s, the swing's end and landing lean back by this x the foot's velocity
+  static constexpr double kLiftReach = 0.2;        ///< m, a pair waits while a goal lies farther fore-aft from its plumb place
+  static constexpr double kTouchdownShare = 0.7;   ///< a contact after this share of the swing ends it
 
-  /// Clears the phase state of one environment (episode start).
+  ContactRefController(const QuadrupedKinematics& kin, ContactRefParams params, ControlTiming timing);
+  virtual ~ContactRefController() = default;
+  ContactRefController(const ContactRefController&) = default;
   void reset();
   /// Joint position targets (robot policy order) for this step.
-  VecX step(const ContactRefInput& in);
-
-  enum class Phase { Stance, Swing, Land };
-  Phase phase(int leg) const { return legs_[leg].phase; }
+  VecX step(const ReferenceInput& in);
+  bool swinging(int leg) const { return legs_[leg].swing; }
   const ContactRefParams& params() const { return p_; }
 
- private:
-  VecX stepCrawl(const ContactRefInput& in);
   struct LegState {
-    Phase phase = Phase::Stance;
-    double t = 0.0;          ///< time in the current swing or landing, s
-    double duration = 0.4;
-    Vec3 d0 = Vec3::Zero();  ///< lift-off minus target, odometry frame
-    double apex = 0.1;
-    double land_depth = 0.0; ///< extra descent below the target so far, m
-    Vec3 anchor_O = Vec3::Zero();  ///< stance: where the foot stands, odometry frame
+    bool swing = false;
+    bool landing = false;   ///< swing time is over, still searching for the ground
+    double t = 0.0;         ///< s into the swing
+    Vec3 d0 = Vec3::Zero(); ///< lift-off minus aimed goal, H
+    double apex = 0.08;     ///< m; < 0: set at the swing's first step
+    double depth = 0.0;     ///< m searched below the goal while landing
+    int air = 0;            ///< consecutive policy steps in stance without contact
+    double aim = 0.0;       ///< learnt fore-aft offset of the swing goal, m
+    double duration = 0.2;  ///< this swing's time, s
   };
-  const QuadrupedKinematics* kin_;
+  /// What the plan asks of the body (H frame).
+  struct BodyGoal {
+    Vec3 centre = Vec3::Zero();  ///< mean target, m
+    Vec2 v = Vec2::Zero();       ///< desired horizontal velocity, m/s
+    double w = 0.0;              ///< desired yaw rate, rad/s
+    double pitch = 0.0;          ///< rad, nose down positive
+    bool has_axis = false;       ///< fore and hind targets exist (heading and pitch are defined)
+    bool apply_aim = true;       ///< the learnt landing aim applies
+  };
+  /// The body's filtered height and pitch targets and its planned speed.
+  struct BodyPose {
+    double ground = 0.0;         ///< m, H, relative to the base
+    double pitch = 0.0;          ///< rad
+    Vec2 v_plan = Vec2::Zero();  ///< m/s
+  };
+
+  // The stages of step(), in order; each reads and changes only what it names.
+  /// Targets (foot + error) in H.
+  std::vector<Vec3> targets(const ReferenceInput& in, const Sensed& s) const;
+  /// The body's goal from the targets (pure); the stairs variant adds its placement.
+  virtual BodyGoal planBody(const Sensed& s, const std::vector<Vec3>& target) const;
+  /// Low-passes the goal's height and pitch (in a frame dead-reckoned from the vertical velocity)
+  /// and its velocity.
+  BodyPose filterBody(const Sensed& s, const BodyGoal& goal);
+  /// Lift-off: counts double support, starts a pair's swings; returns the body velocity to drive.
+  Vec2 gait(const ReferenceInput& in, const Sensed& s, const std::vector<Vec3>& target, const Vec2& v_plan,
+            bool settling);
+  /// Swinging feet's commands (B) and stance flags (false for a foot in the air).
+  void swing(const ReferenceInput& in, const Sensed& s, const std::vector<Vec3>& target, const Vec2& v_des,
+             const BodyGoal& goal, std::vector<Vec3>* cmd, std::vector<bool>* stance);
+  /// A stance foot without contact for kReachDelay steps is sent kReachDown below where it is.
+  void reachDown(const ReferenceInput& in, const Sensed& s, const std::vector<bool>& stance, bool settling,
+                 std::vector<Vec3>* cmd);
+  /// Horizontal stance force (N, H) for the velocity error, capped at max_push of the weight.
+  Vec2 push(const Vec2& e_v) const;
+  /// Swing profile of leg `leg`'s current swing; the stairs variant shapes it.
+  virtual SwingProfile swingProfile(int leg, const LegState& L) const;
+
+  const LegState& leg(int i) const { return legs_[i]; }
+  using TrotCore::sense;
+  using TrotCore::nominalFeet;
+
+ protected:
   ContactRefParams p_;
   std::vector<LegState> legs_;
-  int steps_ = 0;
-  int pending_ = -1;          ///< leg waiting for the body shift before its lift-off
-  double pending_time_ = 0.0;
-  // Odometry frame O: z up, fixed to the ground while feet stand (drifts only with slips). The base
-  // estimate B (from the stance feet) and the desired base D, both as yaw + position; D also pitches.
-  bool started_ = false;
-  double yaw_B_ = 0.0;
-  Vec3 t_B_ = Vec3::Zero();
-  double yaw_D_ = 0.0, pitch_D_ = 0.0;
-  Vec3 t_D_ = Vec3::Zero();
-  Vec2 last_com_target_ = Vec2::Zero();
-  Vec2 balance_target_ = Vec2::Zero();  ///< COM target for the current single step
-  int balance_leg_ = -1;                ///< the leg it was chosen for
+  Vec2 nominal_xy_ = Vec2::Zero();  ///< mean of the default feet, B
+  double stand_time_ = 0.0;
+  Vec2 v_filt_ = Vec2::Zero();
+  double z_base_ = 0.0;       ///< base height by dead reckoning of the vertical velocity (only differences are used)
+  double ground_filt_ = 0.0;  ///< filtered mean target height, same reference as z_base_
+  double pitch_filt_ = 0.0;
+  bool filt_init_ = false;
+};
+
+/// contact_ref_stairs (kind "contact_ref_stairs", policies/contact_ref_stairs.yaml): contact_ref
+/// that, where the targets' heights spread more than kSpread and the usual placement leaves a hip
+/// farther than kLegMax from its target, places the body by reachPlacement (and then leaves out the
+/// learnt aim and heads by where the feet stand); step-down swings travel before they descend and
+/// step-up swings bulge outwards (the abduction joints otherwise sat at their limit).
+class ContactRefStairsController final : public ContactRefController {
+ public:
+  static constexpr double kSpread = 0.15;        ///< m, highest minus lowest target
+  static constexpr double kLegMax = 0.58;        ///< m, hip (HFE origin) to target
+  static constexpr double kShiftGain = 2.0;      ///< 1/s, body speed per m of the placement's shift
+  static constexpr double kStepDownTravelEnd = 0.65;  ///< share of a step-down swing (> kStepDown) by which it has travelled
+  static constexpr double kStepDown = 0.05;      ///< m
+  static constexpr double kOutward = 0.1;        ///< m, bulge of a swing onto a foothold more than kOutwardRise up
+  static constexpr double kOutwardRise = 0.05;   ///< m
+
+  ContactRefStairsController(const QuadrupedKinematics& kin, ContactRefParams params, ControlTiming timing);
+  BodyGoal planBody(const Sensed& s, const std::vector<Vec3>& target) const override;
+  SwingProfile swingProfile(int leg, const LegState& L) const override;
+
+ private:
+  ReachQuery reach_;  ///< hips, leg lengths, ranges and weights set once; feet and pitch_ref per step
 };
 
 }  // namespace gecco::policy::reference

@@ -1,15 +1,14 @@
 #pragma once
-// The reference controllers behind the Policy interface, as policy kinds "contact_trot" (the
-// shipped contact reference, policies/contact_ref.yaml), "velocity_ref" (policies/velocity_ref.yaml)
-// and "contact_crawl" (the experimental single-step tracker, policies/contact_crawl.yaml).
+// The reference controllers behind the Policy interface, as policy kinds "contact_ref" (the
+// shipped contact reference, policies/contact_ref.yaml), "contact_ref_stairs" (its stairs
+// variant, policies/contact_ref_stairs.yaml) and "velocity_ref" (policies/velocity_ref.yaml).
 //
-// They read nothing but the observation row a checkpoint would get: the layout's terms are decoded
-// back to raw values (raw = value / scale + offset, the inverse of the layout's processing; a clip
-// that binds loses information, as it would for a network), and their joint targets are returned
-// as raw actions through the inverse of the policy file's action map (a = (q_des - offset) / scale,
-// checkpoint joint order), so the runner applies the same map as for a checkpoint.
-// Each environment slot keeps its own controller state (phases, lift-off points): reset() clears
-// the given slots, setNumEnvs() sizes them; isRecurrent() is true for that reason.
+// They read nothing but the observation row a checkpoint would get, decoded back to raw values
+// through the policy's layout (raw = value / scale + offset; a clip that binds loses information,
+// as it would for a network), and answer through the inverse of the policy's action map, so the
+// runner treats them exactly like a checkpoint. Kinematics come from the loaded robot, the control
+// period and gravity from the run (LoadedPolicy::run). Each environment slot keeps its own
+// controller state: reset() clears the given slots, setNumEnvs() sizes them (isRecurrent()).
 #include <functional>
 #include <memory>
 #include <string>
@@ -18,12 +17,13 @@
 
 namespace gecco::policy::reference {
 
-/// Adds "contact_trot", "velocity_ref" and "contact_crawl" through `add` (the policy registry calls this once).
+/// Adds the three kinds through `add` (the policy registry calls this once).
 void addReferenceKinds(const std::function<void(const std::string&, PolicyFactory)>& add);
 
 /// Factories (also usable directly, e.g. by tests). Throw gecco::Error / ConfigError for a layout
-/// that lacks a term the controller needs, or bad params.
-std::unique_ptr<Policy> makeContactRefPolicy(const PolicySpec& spec, const robot::RobotConfig& robot);
-std::unique_ptr<Policy> makeVelocityRefPolicy(const PolicySpec& spec, const robot::RobotConfig& robot);
+/// that lacks a term the controller needs, bad params, or a load without run settings.
+std::unique_ptr<Policy> makeContactRefPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
+std::unique_ptr<Policy> makeContactRefStairsPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
+std::unique_ptr<Policy> makeVelocityRefPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
 
 }  // namespace gecco::policy::reference

@@ -1,4 +1,4 @@
-#include "gecco/policy/reference/common.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,47 +41,6 @@ Vec3 swingOffset(const SwingProfile& p, double s) {
   off.z() = z;
   off.y() += p.bulge_y * std::sin(M_PI * std::min(1.0, s / te));
   return off;
-}
-
-Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double margin) {
-  const int n = static_cast<int>(support.size());
-  Vec2 centroid = Vec2::Zero();
-  for (const Vec2& v : support) centroid += v;
-  if (n == 0) return from;
-  centroid /= n;
-  if (n < 3) return centroid;
-  // Signed distances to the edges of the (convex, either orientation) support polygon, positive inside.
-  double area2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const Vec2& a = support[i];
-    const Vec2& b = support[(i + 1) % n];
-    area2 += a.x() * b.y() - a.y() * b.x();
-  }
-  const double orient = area2 >= 0 ? 1.0 : -1.0;
-  auto edgeDistance = [&](int i, const Vec2& p) {
-    const Vec2& a = support[i];
-    const Vec2& b = support[(i + 1) % n];
-    const Vec2 e = b - a;
-    const double len = e.norm();
-    if (len < 1e-9) return 1e9;
-    return orient * (e.x() * (p.y() - a.y()) - e.y() * (p.x() - a.x())) / len;
-  };
-  double inner = 1e9;
-  for (int i = 0; i < n; ++i) inner = std::min(inner, edgeDistance(i, centroid));
-  const double m = std::min(margin, 0.8 * inner);
-  // Distances are linear along from -> centroid: the first point with every distance >= m.
-  double lambda = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double d0 = edgeDistance(i, from), d1 = edgeDistance(i, centroid);
-    if (d0 >= m) continue;
-    if (d1 - d0 <= 1e-12) {
-      lambda = 1.0;
-      continue;
-    }
-    lambda = std::max(lambda, (m - d0) / (d1 - d0));
-  }
-  lambda = std::clamp(lambda, 0.0, 1.0);
-  return from + lambda * (centroid - from);
 }
 
 ReachPose reachPlacement(const ReachQuery& q) {
@@ -189,8 +148,8 @@ void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Ve
   }
 }
 
-void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<bool>& held,
-                     double mu, double stiffness, VecX* q_des) {
+void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, double gravity,
+                     const std::vector<bool>& held, double mu, double stiffness, VecX* q_des) {
   // 5 cm of damping: below a singular value of J (a nearly straight leg) the force along the leg
   // is not resolved from the torques; the cone test then sees the sideways part only.
   constexpr double kDamping = 0.05;
@@ -199,9 +158,9 @@ void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& 
     if (!held[i]) continue;
     const Vec3 q_meas = kin.legJoints(i, q);
     const Mat3 J = kin.footJacobian(i, q_meas);
-    const Vec3 gravity = kin.legGravityTorque(i, q_meas, g_B);
+    const Vec3 tau_g = kin.legGravityTorque(i, q_meas, g_B, gravity);
     // Torques from the PD minus what the leg's own weight takes: what the ground pushes against.
-    const Vec3 tau = stiffness * (kin.legJoints(i, *q_des) - q_meas) + gravity;
+    const Vec3 tau = stiffness * (kin.legJoints(i, *q_des) - q_meas) + tau_g;
     const Mat3 JJt = J * J.transpose() + kDamping * kDamping * Mat3::Identity();
     const Vec3 f = R_HB * (-JJt.ldlt().solve(J * tau));  // ground on foot, H frame
     Vec3 g = f;
@@ -210,12 +169,13 @@ void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& 
     if (side > cap) g.head<2>() *= cap / side;
     if ((g - f).squaredNorm() < 1e-12) continue;
     const Vec3 tau_new = tau - J.transpose() * (R_HB.transpose() * (g - f));
-    kin.setLegJoints(i, q_meas + (tau_new - gravity) / stiffness, q_des);
+    kin.setLegJoints(i, q_meas + (tau_new - tau_g) / stiffness, q_des);
   }
 }
 
-VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
-                  const std::vector<bool>& stance, double ff_stiffness, const Vec2& push_H) {
+VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, double gravity,
+                  const std::vector<Vec3>& cmd, const std::vector<bool>& stance, double ff_stiffness,
+                  const Vec2& push_H) {
   const int n = kin.numLegs();
   const Mat3 R_HB = horizontalFromBase(g_B);
   std::vector<Vec3> support_p;
@@ -231,7 +191,7 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
   double h = 0.0;
   for (const Vec3& sp : support_p) h += com_H.z() - sp.z();
   if (!support_p.empty()) h /= static_cast<double>(support_p.size());
-  const double weight = kin.totalMass() * 9.81;
+  const double weight = kin.totalMass() * gravity;
   const std::vector<double> f = distributeWeight(support_p, com_H, weight, -h * push_H);
   std::vector<double> force(n, 0.0);
   for (std::size_t k = 0; k < support.size(); ++k) force[support[k]] = f[k];
@@ -242,7 +202,7 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
     const Vec3 q_meas = kin.legJoints(i, q);
     Vec3 q_leg = kin.inverse(i, cmd[i]).q;
     if (ff_stiffness > 0) {
-      Vec3 tau = -kin.legGravityTorque(i, q_meas, g_B);
+      Vec3 tau = -kin.legGravityTorque(i, q_meas, g_B, gravity);
       if (force[i] > 0) {
         // Each stance foot pushes its share of the horizontal force, in proportion to its load.
         tau -= kin.footJacobian(i, q_meas).transpose() * (force[i] * up_B + push_B * (force[i] / weight));
@@ -253,6 +213,51 @@ VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B
   }
   for (int j = 0; j < q_des.size(); ++j) q_des[j] = std::clamp(q_des[j], kin.lowerLimits()[j], kin.upperLimits()[j]);
   return q_des;
+}
+
+TrotCore::TrotCore(const QuadrupedKinematics& kin, ControlTiming timing) : kin_(&kin), timing_(timing) {
+  for (int i = 0; i < kin.numLegs(); ++i)
+    nominal_B_.push_back(kin.footPosition(i, kin.legJoints(i, kin.defaultJointPos())));
+}
+
+void TrotCore::resetCore() {
+  steps_ = 0;
+  integral_.setZero();
+}
+
+bool TrotCore::tick(double settle_time) {
+  const double t_now = steps_ * timing_.dt;
+  ++steps_;
+  return t_now < settle_time;
+}
+
+TrotCore::Sensed TrotCore::sense(const ReferenceInput& in) const {
+  const int n = kin_->numLegs();
+  Sensed s;
+  s.R_HB = horizontalFromBase(in.g_B);
+  s.pB.resize(n);
+  s.p.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.pB[i] = kin_->footPosition(i, kin_->legJoints(i, in.q));
+    s.p[i] = s.R_HB * s.pB[i];
+  }
+  s.v_H = s.R_HB * in.v_B;
+  s.w_H = s.R_HB * in.w_B;
+  return s;
+}
+
+void TrotCore::integrate(const Vec2& e_v, double e_w, double rate, double cap) {
+  integral_.head<2>() += rate * timing_.dt * e_v;
+  integral_.z() += rate * timing_.dt * e_w;
+  for (int k = 0; k < 3; ++k) integral_[k] = std::clamp(integral_[k], -cap, cap);
+}
+
+void TrotCore::carry(const StanceDrive& drive, const Sensed& s, const Vec2& v_ref, double w_ref, double ground,
+                     double pitch, const std::vector<bool>& stance, bool settling, std::vector<Vec3>* cmd) const {
+  stanceCommands(drive, s.R_HB, s.pB, v_ref, w_ref, ground, pitch, stance, cmd);
+  if (settling)
+    for (std::size_t i = 0; i < stance.size(); ++i)
+      if (stance[i]) (*cmd)[i] = nominal_B_[i];
 }
 
 }  // namespace gecco::policy::reference

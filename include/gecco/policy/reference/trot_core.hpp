@@ -1,12 +1,63 @@
 #pragma once
-// Small pieces both reference controllers share: the gravity-aligned frame, swing trajectories,
-// the vertical force split over the stance feet, and the joint-target assembly (IK + feedforward).
+// The trot core both reference controllers (contact_ref, velocity_ref) are built on: the decoded
+// observation they read, their parameter tables, the gravity-aligned frame, swing trajectories, the
+// stance drive, the vertical force split over the stance feet and the joint-target assembly (IK +
+// feedforward), and TrotCore, the per-environment state and stages the two trots share.
+//
+// Frames: B the base frame (x forward, y left, z up), H its gravity-aligned companion (same
+// heading, z up, origin at the base). Units SI, angles in rad. Joint vectors in the robot's policy
+// order; feet in robot.yaml order.
+#include <string>
 #include <vector>
 
+#include "gecco/core/config.hpp"
 #include "gecco/core/types.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/plan/velocity_command.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 
 namespace gecco::policy::reference {
+
+using robot::QuadrupedKinematics;
+
+/// One environment's observation at a policy step, decoded back to raw values (the terms a layout
+/// lacks stay zero; each controller's factory requires the terms it reads).
+struct ReferenceInput {
+  Vec3 v_B = Vec3::Zero();                 ///< base linear velocity, B, m/s
+  Vec3 w_B = Vec3::Zero();                 ///< base angular velocity, B, rad/s
+  Vec3 g_B = Vec3(0, 0, -1);               ///< projected gravity (unit), B
+  std::vector<bool> contact;               ///< foot touches the ground
+  std::vector<Vec3> foot_B;                ///< contact-sphere centres, B, m
+  std::vector<Vec3> error_B;               ///< contact target centre minus foot, B, m
+  std::vector<bool> satisfied;             ///< contact command satisfied
+  plan::VelocityCommand command;           ///< velocity command (velocity layouts)
+  VecX q, qd;                              ///< joint positions (absolute) and velocities, rad, rad/s
+};
+
+/// How a controller runs: its period and the world's gravity (the episode's and world's settings).
+struct ControlTiming {
+  double dt = 0.0;       ///< s per policy step
+  double gravity = 0.0;  ///< m/s^2
+};
+
+/// One row of a controller's parameter table: the policy file key, the field it sets, its
+/// inclusive range and unit. Each parameter is written once, here; defaults are the fields'.
+template <class P>
+struct Param {
+  const char* key;
+  double P::*field;
+  double lo, hi;
+  const char* unit;
+};
+/// Reads `node` (a policy file's `params:`) through `table` into `p`: unknown keys, wrong types and
+/// out-of-range values are ConfigErrors naming the file, line and key.
+template <class P>
+P readParams(const ConfigNode& node, const std::vector<Param<P>>& table, P p) {
+  std::vector<std::string> keys;
+  for (const Param<P>& t : table) keys.emplace_back(t.key);
+  node.allowKeys(keys);
+  for (const Param<P>& t : table) p.*t.field = node.getDouble(t.key, p.*t.field, t.lo, t.hi);
+  return p;
+}
 
 /// Rotation from the base frame B to its gravity-aligned companion H: same heading as B, z up.
 /// `g_B` is the unit gravity direction in B (projected gravity). Built as the smallest rotation
@@ -43,12 +94,6 @@ double swingApex(double dz_liftoff, double clearance);
 /// taken); negative results are clipped to 0 and the rest rescaled. Empty input: empty result.
 std::vector<double> distributeWeight(const std::vector<Vec3>& p, const Vec3& com, double weight,
                                      const Vec2& lever = Vec2::Zero());
-
-/// Where to put the centre of mass before lifting a foot: the first point on the way from `from`
-/// to the centroid of the support polygon (convex, vertices in order) that lies at least `margin`
-/// inside every edge (or 80 % of the centroid's own distance, for small polygons). A point that is
-/// already inside by the margin stays where it is, so the body moves no more than it must.
-Vec2 balancePoint(const std::vector<Vec2>& support, const Vec2& from, double margin);
 
 /// Where to put the base so that every leg reaches its foothold: the legs' hips (HFE origins, base
 /// frame) and footholds (gravity-aligned frame H, relative to the base), searched over pitch and a
@@ -115,15 +160,58 @@ void stanceCommands(const StanceDrive& d, const Mat3& R_HB, const std::vector<Ve
 /// with the leg's own weight carried (tau = -J^T f - gravity torque); near a straight leg the
 /// force is taken by damped least squares. Without it a lightly loaded foot that the stance drive
 /// pushes sideways slides, and on a stone or a tread it slides off the edge.
-void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<bool>& held,
-                     double mu, double stiffness, VecX* q_des);
+void limitToFriction(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, double gravity,
+                     const std::vector<bool>& held, double mu, double stiffness, VecX* q_des);
 
 /// Joint targets (policy order) for foot commands `cmd` (base frame): analytic IK, plus the
 /// feedforward a PD of stiffness `ff_stiffness` needs (legs' own gravity and each stance foot's
 /// share of the weight, J^T f / kp; 0 disables), clamped to the joint limits. `push_H` (N,
 /// gravity-aligned frame) is a horizontal force the stance feet add, each in proportion to its
-/// share of the weight, with the shares shifted to take its moment about the COM.
-VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, const std::vector<Vec3>& cmd,
-                  const std::vector<bool>& stance, double ff_stiffness, const Vec2& push_H = Vec2::Zero());
+/// share of the weight, with the shares shifted to take its moment about the COM. `gravity` m/s^2.
+VecX jointTargets(const QuadrupedKinematics& kin, const VecX& q, const Vec3& g_B, double gravity,
+                  const std::vector<Vec3>& cmd, const std::vector<bool>& stance, double ff_stiffness,
+                  const Vec2& push_H = Vec2::Zero());
+
+/// What both trots share per environment: the clock, the measured feet, the velocity-error
+/// integral, and the stance stage (drive, settle). Diagonal pairs: pair 0 = LF + RH, pair 1 = RF + LH.
+class TrotCore {
+ public:
+  /// Feet measured from the joints (forward kinematics) in B and H, and the base's velocities in H.
+  struct Sensed {
+    Mat3 R_HB = Mat3::Identity();
+    std::vector<Vec3> pB, p;   ///< feet, B and H
+    Vec3 v_H = Vec3::Zero(), w_H = Vec3::Zero();
+  };
+  TrotCore(const QuadrupedKinematics& kin, ControlTiming timing);
+  /// Both trots' stance drive at `base_height`: feet commanded 0.04 s ahead along the reference
+  /// motion, gain 1.5, at most 5 cm and 0.1 rad per step (no file has changed them).
+  static StanceDrive drive(double base_height) { return StanceDrive{base_height, 0.04, 1.5, 0.05, 0.1}; }
+  const QuadrupedKinematics& kinematics() const { return *kin_; }
+  const ControlTiming& timing() const { return timing_; }
+  /// Feet at the default pose, B.
+  const std::vector<Vec3>& nominalFeet() const { return nominal_B_; }
+  int pairOf(int leg) const { return kin_->isFront(leg) == kin_->isLeft(leg) ? 0 : 1; }
+  const Vec3& integral() const { return integral_; }
+
+  /// Stage: the feet and base velocities of `in` in B and H.
+  Sensed sense(const ReferenceInput& in) const;
+
+ protected:
+  /// Advances the clock one step; true while the start's settle time has not passed.
+  bool tick(double settle_time);
+  /// Adds `rate` dt (e_v, e_w) to the velocity-error integral, each component capped at +-cap.
+  void integrate(const Vec2& e_v, double e_w, double rate, double cap);
+  /// Stage: stance feet commands (cmd, B) that carry the body along (v_ref, w_ref) at `ground` +
+  /// drive.base_height, pitched `pitch`; while settling the stance feet hold the default pose.
+  void carry(const StanceDrive& drive, const Sensed& s, const Vec2& v_ref, double w_ref, double ground,
+             double pitch, const std::vector<bool>& stance, bool settling, std::vector<Vec3>* cmd) const;
+  void resetCore();
+
+  const QuadrupedKinematics* kin_;
+  ControlTiming timing_;
+  std::vector<Vec3> nominal_B_;
+  int steps_ = 0;
+  Vec3 integral_ = Vec3::Zero();  ///< (vx, vy, wz) error integral, m/s and rad/s
+};
 
 }  // namespace gecco::policy::reference

@@ -19,7 +19,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/robot/model.hpp"
 
-namespace gecco::policy::reference {
+namespace gecco::robot {
 
 struct LegIk {
   Vec3 q = Vec3::Zero();   ///< (HAA, HFE, KFE), rad
@@ -30,8 +30,8 @@ class QuadrupedKinematics {
  public:
   /// Legs in robot.yaml `feet` order. Throws gecco::Error if a foot's chain to the base is not
   /// three revolute joints with the axes described above.
-  QuadrupedKinematics(const robot::RobotModel& model, const robot::RobotConfig& config);
-  explicit QuadrupedKinematics(const robot::Robot& robot)
+  QuadrupedKinematics(const RobotModel& model, const RobotConfig& config);
+  explicit QuadrupedKinematics(const Robot& robot)
       : QuadrupedKinematics(robot.model, robot.config) {}
 
   int numLegs() const { return static_cast<int>(legs_.size()); }
@@ -67,7 +67,7 @@ class QuadrupedKinematics {
   /// Joint torques (HAA, HFE, KFE) that gravity exerts on the leg's own links, for a unit gravity
   /// direction g_B in the base frame (projected gravity) and the given magnitude. An actuator
   /// compensates them by adding their negative.
-  Vec3 legGravityTorque(int leg, const Vec3& q_leg, const Vec3& g_B, double g = 9.81) const;
+  Vec3 legGravityTorque(int leg, const Vec3& q_leg, const Vec3& g_B, double g) const;
   /// Centre of mass of the whole robot in the base frame, joints in policy order.
   Vec3 centerOfMass(const VecX& q_policy) const;
   double totalMass() const { return total_mass_; }
@@ -110,4 +110,4 @@ class QuadrupedKinematics {
   double total_mass_ = 0;
 };
 
-}  // namespace gecco::policy::reference
+}  // namespace gecco::robot

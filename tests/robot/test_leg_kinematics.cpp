@@ -6,11 +6,11 @@
 #include <cmath>
 
 #include "gecco/core/rng.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 #include "gecco/robot/config.hpp"
 
 using namespace gecco;
-using gecco::policy::reference::QuadrupedKinematics;
+using gecco::robot::QuadrupedKinematics;
 
 namespace {
 

@@ -1,11 +1,11 @@
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "gecco/core/error.hpp"
 
-namespace gecco::policy::reference {
+namespace gecco::robot {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -31,8 +31,8 @@ int signOf(double v) { return v >= 0.0 ? 1 : -1; }
 
 }  // namespace
 
-QuadrupedKinematics::QuadrupedKinematics(const robot::RobotModel& model,
-                                         const robot::RobotConfig& config) {
+QuadrupedKinematics::QuadrupedKinematics(const RobotModel& model,
+                                         const RobotConfig& config) {
   num_joints_ = static_cast<int>(config.joint_order.size());
   if (config.default_joint_pos.size() != num_joints_)
     throw Error(config.file.string() + ": default_joint_pos has " +
@@ -234,4 +234,4 @@ Vec3 QuadrupedKinematics::centerOfMass(const VecX& q_policy) const {
   return total_mass_ > 0 ? Vec3(sum / total_mass_) : Vec3::Zero();
 }
 
-}  // namespace gecco::policy::reference
+}  // namespace gecco::robot
