@@ -1,11 +1,11 @@
-// The reference controllers' per-step cost (one thread): contact-trot's step for a standing robot
-// with and without the reach placement active (items: controller steps; the runner makes one per
+// The reference controllers' per-step cost (one thread): contact_ref's step for a standing robot,
+// and contact_ref_stairs' with its reach placement idle and searching (items: controller steps; the runner makes one per
 // environment and policy step), and the placement's pose search alone.
 #include <benchmark/benchmark.h>
 
-#include "gecco/policy/reference/common.hpp"
-#include "gecco/policy/reference/contact_trot.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/policy/reference/contact_ref.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 #include "gecco/robot/config.hpp"
 
 namespace ref = gecco::policy::reference;
@@ -14,16 +14,16 @@ using gecco::VecX;
 
 namespace {
 
-const ref::QuadrupedKinematics& kin() {
+const gecco::robot::QuadrupedKinematics& kin() {
   static const gecco::robot::Robot robot = gecco::robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
-  static const ref::QuadrupedKinematics k(robot);
+  static const gecco::robot::QuadrupedKinematics k(robot);
   return k;
 }
 
 // A standing robot whose front targets lie `drop` m below its feet (0.35: out of reach, the
 // placement searches every step).
-ref::ContactTrotInput standing(double drop) {
-  ref::ContactTrotInput in;
+ref::ReferenceInput standing(double drop) {
+  ref::ReferenceInput in;
   const int n = kin().numLegs();
   in.q = kin().defaultJointPos();
   in.qd = VecX::Zero(in.q.size());
@@ -36,14 +36,16 @@ ref::ContactTrotInput standing(double drop) {
   return in;
 }
 
-void BM_ContactTrotStep(benchmark::State& st, bool placement, double drop) {
-  ref::ContactTrotParams p;
-  p.reach_placement = placement;
-  ref::ContactTrotController c(kin(), p);
-  const ref::ContactTrotInput in = standing(drop);
+template <class Controller>
+void BM_ContactRefStep(benchmark::State& st, double drop) {
+  Controller c(kin(), ref::ContactRefParams{}, ref::ControlTiming{0.02, 9.81});
+  const ref::ReferenceInput in = standing(drop);
   for (auto _ : st) benchmark::DoNotOptimize(c.step(in));
   st.SetItemsProcessed(st.iterations());
 }
+void BM_ContactRefLevel(benchmark::State& st) { BM_ContactRefStep<ref::ContactRefController>(st, 0.0); }
+void BM_StairsIdle(benchmark::State& st) { BM_ContactRefStep<ref::ContactRefStairsController>(st, 0.0); }
+void BM_StairsSearching(benchmark::State& st) { BM_ContactRefStep<ref::ContactRefStairsController>(st, 0.35); }
 
 // The search's pitch range, nose up and nose down: 0.5 / 0.5 rad, the controller's default (41
 // pitches); 0.7 / 0.5 rad, policies/contact_ref_stairs.yaml (49).
@@ -59,9 +61,9 @@ void BM_ReachPlacementSearch(benchmark::State& st, double up, double down) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ContactTrotStep, level, false, 0.0);
-BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_idle, true, 0.0);
-BENCHMARK_CAPTURE(BM_ContactTrotStep, placement_searching, true, 0.35);
+BENCHMARK(BM_ContactRefLevel);
+BENCHMARK(BM_StairsIdle);
+BENCHMARK(BM_StairsSearching);
 BENCHMARK_CAPTURE(BM_ReachPlacementSearch, pitch_0_5, 0.5, 0.5);
 BENCHMARK_CAPTURE(BM_ReachPlacementSearch, up_0_7_down_0_5, 0.7, 0.5);
 

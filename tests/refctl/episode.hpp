@@ -75,13 +75,21 @@ struct EpisodeSetup {
   double stop_after_finish = 1.0; ///< keep running this long after the plan finishes, s
 };
 
+/// How these tests run a policy: the runner's default world, 4 physics steps per policy step.
+inline policy::LoadOptions runOptions() {
+  const sim::WorldOptions w;
+  policy::LoadOptions o;
+  o.run = policy::RunSettings{w.dt * 4, w.gravity};
+  return o;
+}
+
 inline EpisodeResult runEpisode(const EpisodeSetup& setup) {
   const robot::Robot& robot = anymal();
   // REFCTL_POLICY replaces the policy file (parameter studies); tests never set it.
   const std::string file = std::getenv("REFCTL_POLICY") ? std::string(std::getenv("REFCTL_POLICY"))
                          : setup.policy_file.front() == '/' ? setup.policy_file
                                                             : GECCO_SOURCE_DIR "/" + setup.policy_file;
-  policy::LoadedPolicy lp = policy::loadPolicy(file, robot.config);
+  policy::LoadedPolicy lp = policy::loadPolicy(file, robot, runOptions());
   sim::World world(robot);
   world.addTerrain(setup.terrain);
   world.setActuator(sim::makeActuator(lp.actuator, world.numJoints()));

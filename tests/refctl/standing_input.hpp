@@ -1,21 +1,21 @@
 #pragma once
-// ANYmal's leg kinematics for the controller tests, and a contact-trot observation of a robot
+// ANYmal's leg kinematics for the controller tests, and a contact_ref observation of a robot
 // standing still in its default pose, every foot on the ground at its target (the tests edit
 // targets and flags from there).
 #include "episode.hpp"
-#include "gecco/policy/reference/contact_trot.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
+#include "gecco/robot/leg_kinematics.hpp"
 
 namespace refctl_test {
 
 /// ANYmal C's leg kinematics, built once.
-inline const gecco::policy::reference::QuadrupedKinematics& anymalKinematics() {
-  static const gecco::policy::reference::QuadrupedKinematics k(anymal());
+inline const gecco::robot::QuadrupedKinematics& anymalKinematics() {
+  static const gecco::robot::QuadrupedKinematics k(anymal());
   return k;
 }
 
-inline gecco::policy::reference::ContactTrotInput standingInput(const gecco::policy::reference::QuadrupedKinematics& kin) {
-  gecco::policy::reference::ContactTrotInput in;
+inline gecco::policy::reference::ReferenceInput standingInput(const gecco::robot::QuadrupedKinematics& kin) {
+  gecco::policy::reference::ReferenceInput in;
   const int n = kin.numLegs();
   in.q = kin.defaultJointPos();
   in.qd = gecco::VecX::Zero(in.q.size());

@@ -1,4 +1,4 @@
-// contact-ref (policies/contact_ref.yaml, kind contact_trot) through the real trial runner: the
+// contact-ref (policies/contact_ref.yaml, kind contact_ref) through the real trial runner: the
 // fixed evaluation planner's trot plan on the flat course, short trials.
 #include <gtest/gtest.h>
 
@@ -20,8 +20,8 @@ namespace {
 Suite flatTrotSuite(int trials, double time_limit) {
   const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "refctl";
   fs::create_directories(dir);
-  const fs::path file = dir / "contact_trot_flat.yaml";
-  std::ofstream(file) << "name: contact_trot_flat\nseed: 2026\nseeds: 1\ntrials: " << trials
+  const fs::path file = dir / "contact_ref_flat.yaml";
+  std::ofstream(file) << "name: contact_ref_flat\nseed: 2026\nseeds: 1\ntrials: " << trials
                       << "\nrobot: " GECCO_SOURCE_DIR "/robots/anymal_c/robot.yaml\nterrains: [flat]\n"
                          "policies:\n  contact_ref: " GECCO_SOURCE_DIR "/policies/contact_ref.yaml\n"
                          "planner: {gait: trot, duration: 2, initial_duration: 10}\n"

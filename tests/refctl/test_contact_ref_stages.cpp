@@ -1,7 +1,7 @@
-// contact-ref's legs (kind contact_trot): the friction limit on each stance foot's force, the
-// low-pass on the body's height target, the reach for lost ground, and the swing's reach cap. The
-// controller is fed hand-made observations of a robot standing in the default pose; what it asks
-// of the legs is read back from its joint targets by forward kinematics.
+// contact_ref's step, stage by stage (contact_ref.hpp): planBody, filterBody, gait, swing,
+// reachDown, push and the joint stage's friction limit and force split, each fed hand-made inputs
+// of a robot standing in the default pose and checked against values worked out here (closed-form
+// filters, geometry by hand, forces through a numeric Jacobian), not the controller's own output.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,9 +9,8 @@
 #include "episode.hpp"
 #include "standing_input.hpp"
 #include "gecco/core/types.hpp"
-#include "gecco/policy/reference/common.hpp"
-#include "gecco/policy/reference/contact_trot.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/policy/reference/contact_ref.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
 
 using namespace gecco;
 using namespace gecco::policy::reference;
@@ -20,6 +19,15 @@ using namespace refctl_test;
 namespace {
 
 const QuadrupedKinematics& kin() { return anymalKinematics(); }
+constexpr double kDt = 0.02, kG = 9.81;
+const ControlTiming kTiming{kDt, kG};
+
+// Parameters with the feedforward off: joint targets are then the IK of the foot commands.
+ContactRefParams ikOnly() {
+  ContactRefParams p;
+  p.feedforward_stiffness = 0.0;
+  return p;
+}
 
 // Foot point by forward kinematics; its Jacobian by central differences (not footJacobian).
 Mat3 numericJacobian(int leg, const Vec3& q) {
@@ -37,7 +45,7 @@ Mat3 numericJacobian(int leg, const Vec3& q) {
 // the leg's weight carried: kp (q_des - q) + gravity torque = -J^T f, solved exactly.
 Vec3 impliedForce(int leg, const VecX& q, const VecX& q_des, double kp) {
   const Vec3 qm = kin().legJoints(leg, q);
-  const Vec3 tau = kp * (kin().legJoints(leg, q_des) - qm) + kin().legGravityTorque(leg, qm, Vec3(0, 0, -1));
+  const Vec3 tau = kp * (kin().legJoints(leg, q_des) - qm) + kin().legGravityTorque(leg, qm, Vec3(0, 0, -1), kG);
   return -numericJacobian(leg, qm).transpose().inverse() * tau;
 }
 
@@ -45,18 +53,19 @@ Vec3 impliedForce(int leg, const VecX& q, const VecX& q_des, double kp) {
 // inverse of impliedForce, through the same numeric Jacobian).
 VecX targetForForce(const VecX& q, int leg, const Vec3& f, double kp, VecX q_des) {
   const Vec3 qm = kin().legJoints(leg, q);
-  const Vec3 tau = -numericJacobian(leg, qm).transpose() * f - kin().legGravityTorque(leg, qm, Vec3(0, 0, -1));
+  const Vec3 tau = -numericJacobian(leg, qm).transpose() * f - kin().legGravityTorque(leg, qm, Vec3(0, 0, -1), kG);
   kin().setLegJoints(leg, qm + tau / kp, &q_des);
   return q_des;
 }
 
-ContactTrotInput standing() { return standingInput(kin()); }
+ReferenceInput standing() { return standingInput(kin()); }
+using C = ContactRefController;
 
 Vec3 commandedFoot(const VecX& q_des, int leg) { return kin().footPosition(leg, kin().legJoints(leg, q_des)); }
 
 }  // namespace
 
-TEST(ContactTrotStance, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) {
+TEST(ContactRefJointStage, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) {
   const double kp = 150.0, mu = 0.4;
   const VecX q = kin().defaultJointPos();
   VecX q_des = q;
@@ -70,7 +79,7 @@ TEST(ContactTrotStance, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) 
   ASSERT_NEAR((f0 - Vec3(-120, 0, 100)).norm(), 0.0, 1e-6);  // the two helpers are inverses
 
   VecX limited = q_des;
-  limitToFriction(kin(), q, Vec3(0, 0, -1), {true, true, true, false}, mu, kp, &limited);
+  limitToFriction(kin(), q, Vec3(0, 0, -1), kG, {true, true, true, false}, mu, kp, &limited);
 
   // Leg 0 ends on the cone (the damped solve inside makes it a few percent off the exact one),
   // with its vertical push kept.
@@ -85,7 +94,7 @@ TEST(ContactTrotStance, TheFrictionLimitKeepsEachStanceFootsForceInsideTheCone) 
   EXPECT_LT(impliedForce(2, q, limited, kp).norm(), 0.15 * 60.0);
 }
 
-TEST(ContactTrotStance, APushIsSharedOverTheStanceFeetWithItsMomentTakenByTheirLoads) {
+TEST(ContactRefJointStage, APushIsSharedOverTheStanceFeetWithItsMomentTakenByTheirLoads) {
   // Each foot where it stands, all four in stance, level: the joint targets' implied forces
   // (through a numeric Jacobian) must carry the weight, add up to the push, and leave no moment
   // about the COM around the horizontal axes, the push's own moment at the feet included.
@@ -94,7 +103,7 @@ TEST(ContactTrotStance, APushIsSharedOverTheStanceFeetWithItsMomentTakenByTheirL
   std::vector<Vec3> cmd;
   for (int i = 0; i < kin().numLegs(); ++i) cmd.push_back(kin().footPosition(i, kin().legJoints(i, q)));
   const Vec2 push(30.0, -20.0);
-  const VecX q_des = jointTargets(kin(), q, Vec3(0, 0, -1), cmd, {true, true, true, true}, kp, push);
+  const VecX q_des = jointTargets(kin(), q, Vec3(0, 0, -1), kG, cmd, {true, true, true, true}, kp, push);
   const Vec3 com = kin().centerOfMass(q);
   Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
   for (int i = 0; i < kin().numLegs(); ++i) {
@@ -110,91 +119,108 @@ TEST(ContactTrotStance, APushIsSharedOverTheStanceFeetWithItsMomentTakenByTheirL
   EXPECT_NEAR(moment.y(), 0.0, 1e-3);
 }
 
-TEST(ContactTrotStance, ABodyDriftingSidewaysInFourFootStanceIsPushedBackByTheCappedForce) {
-  // Two controllers alike but for the push, fed the same standing robot drifting sideways at
-  // 0.3 m/s: their joint targets differ by exactly the push, against the drift, at its cap
-  // (m x push_gain x 0.3 m/s is three times max_push x the weight).
-  ContactTrotParams p;
-  p.feedforward_stiffness = 150.0;
-  p.slip_guard = 0.0;  // the cone limit would act on both
-  ContactTrotParams off = p;
-  off.push_gain = 0.0;
-  ASSERT_GT(p.push_gain * 0.3, 2.0 * p.max_push * 9.81);
-  ContactTrotController pushed(kin(), p), plain(kin(), off);
-  ContactTrotInput in = standing();
-  const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
-  for (int k = 0; k < settle; ++k) pushed.step(in), plain.step(in);
-  in.v_B = Vec3(0.0, 0.3, 0.0);
-  const VecX a = pushed.step(in), b = plain.step(in);
-  Vec3 diff = Vec3::Zero();
+
+TEST(ContactRefPush, AVelocityErrorIsPushedAgainstAtPushGainUpToItsCapOfTheWeight) {
+  // m push_gain |e| against e below the cap; above it the cap, max_push of the weight, along e.
+  ContactRefParams p;
+  const C c(kin(), p, kTiming);
+  const double m = kin().totalMass();
+  const Vec2 small = c.push(Vec2(0.01, 0.0));
+  EXPECT_NEAR(small.x(), m * 5.0 * 0.01, 1e-9);
+  EXPECT_NEAR(small.y(), 0.0, 1e-12);
+  const Vec2 big = c.push(Vec2(0.0, -0.3));
+  EXPECT_NEAR(big.y(), -0.05 * m * 9.81, 1e-9);
+  EXPECT_NEAR(big.x(), 0.0, 1e-12);
+}
+
+TEST(ContactRefPlanBody, TheGoalPointsAtTheTargetsCentreAlongTheirAxisAndSlope) {
+  // Every target 0.1 m ahead of its default foot, the fore ones 0.05 m up: the body is asked for
+  // position_gain x 0.1 m/s forward, no yaw, and a nose-up pitch of atan(0.05 / fore-hind distance).
+  C c(kin(), ikOnly(), kTiming);
+  const ReferenceInput in = standing();
+  const TrotCore::Sensed s = c.sense(in);
+  std::vector<Vec3> target;
+  Vec3 fore = Vec3::Zero(), hind = Vec3::Zero();
   for (int i = 0; i < kin().numLegs(); ++i) {
-    EXPECT_FALSE(pushed.swinging(i));
-    diff += impliedForce(i, in.q, a, p.feedforward_stiffness) - impliedForce(i, in.q, b, p.feedforward_stiffness);
+    target.push_back(in.foot_B[i] + Vec3(0.1, 0, kin().isFront(i) ? 0.05 : 0.0));
+    (kin().isFront(i) ? fore : hind) += in.foot_B[i] / 2.0;
   }
-  EXPECT_NEAR(diff.y(), -p.max_push * kin().totalMass() * 9.81, 1e-3);
-  EXPECT_NEAR(diff.x(), 0.0, 1e-3);
-  EXPECT_NEAR(diff.z(), 0.0, 1e-3);
+  const double length = (fore - hind).head<2>().norm();  // ~0.9 m for ANYmal C's default pose
+  const double rise = fore.z() - hind.z() + 0.05;          // the default feet's own difference plus the step
+  const double mean_z = (fore.z() + hind.z()) / 2.0 + 0.025;
+  const C::BodyGoal g = c.planBody(s, target);
+  EXPECT_NEAR(g.v.x(), 2.0 * 0.1, 1e-9);
+  EXPECT_NEAR(g.v.y(), 0.0, 1e-9);
+  EXPECT_NEAR(g.w, 0.0, 1e-9);
+  EXPECT_NEAR(g.pitch, -std::atan2(rise, length), 1e-9);
+  EXPECT_NEAR(g.centre.z(), mean_z, 1e-9);
+  EXPECT_TRUE(g.apply_aim);
+  // Far ahead the speed saturates at max_speed; a 0.4 m climb over the body length caps the
+  // nose-up pitch at max_pitch_up.
+  for (auto& t : target) t.x() += 1.0;
+  for (int i = 0; i < kin().numLegs(); ++i)
+    if (kin().isFront(i)) target[i].z() += 0.35;
+  const C::BodyGoal far = c.planBody(s, target);
+  EXPECT_NEAR(far.v.norm(), 0.4, 1e-9);
+  EXPECT_NEAR(far.pitch, -0.35, 1e-12);
 }
 
-TEST(ContactTrotStance, ARiserRaisesTheBodyTargetGraduallyAndThenFully) {
-  // All four targets 4 cm up at once (a step smaller than the stance drive's per-step cap,
-  // max_translation): without the filter the whole correction goes into the first step.
-  auto run = [](double filter) {
-    ContactTrotParams p;
-    p.target_filter = filter;
-    p.slip_guard = 0.0;
-    p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
-    ContactTrotController c(kin(), p);
-    ContactTrotInput in = standing();
-    const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
-    VecX before;
-    for (int k = 0; k < settle + 5; ++k) before = c.step(in);
-    for (auto& e : in.error_B) e = Vec3(0, 0, 0.04);
-    std::vector<double> drop;  // how far the stance feet are sent down relative to the body, per step
-    for (int k = 0; k < 150; ++k) drop.push_back(commandedFoot(before, 0).z() - commandedFoot(c.step(in), 0).z());
-    return drop;
-  };
-  const auto filtered = run(0.5), raw = run(0.0);
-  EXPECT_NEAR(raw[0], 1.5 * 0.04, 1e-6);  // kicked: pose_gain x the whole rise
-  EXPECT_LT(filtered[0], 0.3 * raw[0]);  // eased
-  EXPECT_GT(filtered[0], 0.0);
-  // The filtered target reaches the same height: after 3 s (six time constants) the command is
-  // the unfiltered one.
-  EXPECT_NEAR(filtered.back(), raw.back(), 1e-3);
+TEST(ContactRefPlanBody, TargetsTurnedAboutTheBodyAskForYawAtYawGainUpToItsCap) {
+  C c(kin(), ikOnly(), kTiming);
+  const ReferenceInput in = standing();
+  const TrotCore::Sensed s = c.sense(in);
+  for (double yaw : {0.1, 0.5}) {
+    const Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    std::vector<Vec3> target;
+    for (const Vec3& f : in.foot_B) target.push_back(R * f);
+    EXPECT_NEAR(c.planBody(s, target).w, std::min(2.0 * yaw, 0.5), 1e-9) << yaw;
+  }
 }
 
-TEST(ContactTrotStance, AStanceFootThatLostTheGroundReachesDownAfterTheDelay) {
-  ContactTrotParams p;
-  p.slip_guard = 0.0;  // only the reach differs between the two controllers below
-  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
-  p.reach_delay = 2;
-  p.reach_down = 0.01;
-  ContactTrotController lost(kin(), p), held(kin(), p);
-  ContactTrotInput in = standing();
-  const int settle = static_cast<int>(std::ceil(p.settle_time / p.dt)) + 1;
-  for (int k = 0; k < settle; ++k) lost.step(in), held.step(in);
-  ContactTrotInput off = in;
-  off.contact[0] = false;
-  for (int k = 1; k <= p.reach_delay + 1; ++k) {
-    const VecX a = lost.step(off), b = held.step(in);
-    const Vec3 d = commandedFoot(a, 0) - in.foot_B[0];
-    if (k < p.reach_delay) {
-      // a one-step flicker changes nothing
-      EXPECT_LT((commandedFoot(a, 0) - commandedFoot(b, 0)).norm(), 1e-9) << "step " << k;
-    } else {
-      // Straight down (the body is level here) by reach_down from where the foot is.
-      EXPECT_NEAR(d.z(), -p.reach_down, 1e-6) << "step " << k;
-      EXPECT_LT(d.head<2>().norm(), 1e-6) << "step " << k;
-    }
-    for (int i = 1; i < kin().numLegs(); ++i)
-      EXPECT_LT((commandedFoot(a, i) - commandedFoot(b, i)).norm(), 1e-9) << "leg " << i;
+TEST(ContactRefFilterBody, HeightPitchAndSpeedFollowAStepAsFirstOrderLags) {
+  // A step of the goal (centre 0.04 m up, pitch 0.1 rad, speed 0.3 m/s) after a first, level
+  // step: after k more steps each has covered 1 - (1 - a)^k of it, a = dt / time constant
+  // (0.5 s for height and pitch, 0.6 s for the speed); the base does not move (v_H = 0).
+  C c(kin(), ikOnly(), kTiming);
+  const TrotCore::Sensed s = c.sense(standing());
+  C::BodyGoal g;
+  g.centre = Vec3(0, 0, -0.5);
+  const C::BodyPose first = c.filterBody(s, g);
+  EXPECT_NEAR(first.ground, -0.5, 1e-12);  // the first step initialises the filter
+  g.centre.z() = -0.46;
+  g.pitch = 0.1;
+  g.v = Vec2(0.3, 0.0);
+  const double a = kDt / 0.5, b = kDt / 0.6;
+  C::BodyPose pose;
+  for (int k = 1; k <= 50; ++k) {
+    pose = c.filterBody(s, g);
+    const double done = 1.0 - std::pow(1.0 - a, k);
+    EXPECT_NEAR(pose.ground, -0.5 + 0.04 * done, 1e-12) << k;
+    EXPECT_NEAR(pose.pitch, 0.1 * done, 1e-12) << k;
+    EXPECT_NEAR(pose.v_plan.x(), 0.3 * (1.0 - std::pow(1.0 - b, k)), 1e-12) << k;
+  }
+}
+
+TEST(ContactRefFilterBody, TheHeightFilterHoldsItsTargetInTheWorldWhileTheBaseRises) {
+  // The goal's centre relative to the base drops as fast as the base rises (a fixed world
+  // target): the filtered ground relative to the base then drops with it, exactly.
+  C c(kin(), ikOnly(), kTiming);
+  ReferenceInput in = standing();
+  in.v_B = Vec3(0, 0, 0.1);
+  const TrotCore::Sensed s = c.sense(in);
+  C::BodyGoal g;
+  g.centre = Vec3(0, 0, -0.5);
+  for (int k = 0; k < 20; ++k) {
+    const C::BodyPose pose = c.filterBody(s, g);
+    EXPECT_NEAR(pose.ground, g.centre.z(), 1e-12) << k;
+    g.centre.z() -= 0.1 * kDt;
   }
 }
 
 namespace {
 // Steps `c` on `in` until LF lifts off (at most 400 steps), then clears LF's contact so that its
 // swing runs its full time. Returns the policy step (1-based) that lifted it, -1 if none did.
-int liftOffLf(ContactTrotController& c, ContactTrotInput& in) {
+int liftOffLf(C& c, ReferenceInput& in) {
   int lifted = -1;
   for (int k = 1; k <= 400 && lifted < 0; ++k) {
     c.step(in);
@@ -203,17 +229,34 @@ int liftOffLf(ContactTrotController& c, ContactTrotInput& in) {
   in.contact[0] = false;
   return lifted;
 }
+const int kSettleSteps = static_cast<int>(std::ceil(C::kSettleTime / kDt)) + 1;
 }  // namespace
 
-TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitchedBody) {
+TEST(ContactRefReachDown, AStanceFootWithoutContactIsSentStraightDownFromWhereItIs) {
+  // After the settle time, LF loses contact: from that step its command is 5 mm below where it
+  // stands (the body is level); the other legs' commands are those of a controller whose LF kept
+  // its contact.
+  ContactRefController lost(kin(), ikOnly(), kTiming), held(kin(), ikOnly(), kTiming);
+  ReferenceInput in = standing();
+  for (int k = 0; k < kSettleSteps; ++k) lost.step(in), held.step(in);
+  ReferenceInput off = in;
+  off.contact[0] = false;
+  for (int k = 1; k <= 3; ++k) {
+    const VecX a = lost.step(off), b = held.step(in);
+    const Vec3 d = commandedFoot(a, 0) - in.foot_B[0];
+    EXPECT_NEAR(d.z(), -0.005, 1e-6) << "step " << k;
+    EXPECT_LT(d.head<2>().norm(), 1e-6) << "step " << k;
+    for (int i = 1; i < kin().numLegs(); ++i)
+      EXPECT_LT((commandedFoot(a, i) - commandedFoot(b, i)).norm(), 1e-9) << "leg " << i;
+  }
+}
+
+TEST(ContactRefSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitchedBody) {
   // The body pitched 0.5 rad nose down (as on slope_down) and LF's target 0.15 m behind where the
   // default pose puts that foot in the gravity-aligned frame: well within max_reach of it, but
   // 0.45 m from the body-frame place, which a cap measured there pulls 0.13 m forward.
-  ContactTrotParams p;
-  p.slip_guard = 0.0;
-  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
-  ContactTrotController c(kin(), p);
-  ContactTrotInput in = standing();
+  C c(kin(), ikOnly(), kTiming);
+  ReferenceInput in = standing();
   const double pitch = 0.5;
   const Mat3 R_WB = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
   in.g_B = R_WB.transpose() * Vec3(0, 0, -1);
@@ -223,30 +266,24 @@ TEST(ContactTrotSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitc
   ASSERT_TRUE(kin().isFront(leg) && kin().isLeft(leg));
   const Vec3 nominal_H = R_HB * in.foot_B[leg];
   const Vec3 target_H = nominal_H - Vec3(0.15, 0, 0);
-  ASSERT_GT((target_H.head<2>() - in.foot_B[leg].head<2>()).norm(), p.max_reach + 0.1);
+  ASSERT_GT((target_H.head<2>() - in.foot_B[leg].head<2>()).norm(), C::kMaxReach + 0.1);
   in.error_B[leg] = R_HB.transpose() * target_H - in.foot_B[leg];
   in.satisfied[leg] = false;
 
   liftOffLf(c, in);
   ASSERT_TRUE(c.swinging(leg)) << "LF never lifted off";
-  // The swing started in the step that set it (s = 0.1); the foot is kept off the ground so the
-  // swing runs its full time; at its end the command is the swing goal (or, if the clock's sum
-  // reached s = 1 exactly, the goal less the landing's first step down).
-  const int steps = static_cast<int>(std::lround(p.swing_time / p.dt));
+  const int steps = static_cast<int>(std::lround(C::kSwingTime / kDt));
   VecX q_des;
   for (int s = 1; s < steps; ++s) q_des = c.step(in);
   const Vec3 goal_H = R_HB * commandedFoot(q_des, leg);
   // Only the Raibert correction (capped at max_correction) separates goal and target.
-  EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), p.max_correction + 1e-6);
-  EXPECT_NEAR(goal_H.z(), target_H.z(), p.land_speed * p.dt + 1e-3);
+  EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), C::kMaxCorrection + 1e-6);
+  EXPECT_NEAR(goal_H.z(), target_H.z(), C::kLandSpeed * kDt + 1e-3);
 }
 
 namespace {
-// A standing controller whose LF target lies `step` m ahead of the foot (LF alone needs to step);
-// it is stepped until LF lifts off. Returns the controller and the input, LF's contact cleared so
-// that its swing runs its full time.
-ContactTrotInput lfStepsAhead(ContactTrotController& c, double step) {
-  ContactTrotInput in = standing();
+ReferenceInput lfStepsAhead(C& c, double step) {
+  ReferenceInput in = standing();
   in.error_B[0] = Vec3(step, 0, 0);
   in.satisfied[0] = false;
   liftOffLf(c, in);
@@ -254,109 +291,87 @@ ContactTrotInput lfStepsAhead(ContactTrotController& c, double step) {
 }
 }  // namespace
 
-TEST(ContactTrotSwing, ALongStepGetsALongerSwingAndAShortOneTheNormalTime) {
-  ContactTrotParams p;
-  p.slip_guard = 0.0;
-  p.landing_damping = 0.0;
-  p.feedforward_stiffness = 0.0;  // joint targets = IK of the foot commands, nothing added
+TEST(ContactRefSwing, ALongStepGetsALongerSwingAndAShortOneTheNormalTime) {
   // Steps in the air after lift-off until the swing's time is up (the landing phase begins).
   auto swingSteps = [&](double step) {
-    ContactTrotController c(kin(), p);
-    ContactTrotInput in = lfStepsAhead(c, step);
+    C c(kin(), ikOnly(), kTiming);
+    ReferenceInput in = lfStepsAhead(c, step);
     EXPECT_TRUE(c.swinging(0));
     VecX prev = c.step(in);
-    // In the landing phase the command descends at land_speed (its sideways part still moves with
-    // the Raibert correction): count steps until it does.
+    // In the landing phase the command descends at land_speed: count steps until it does.
     for (int k = 2; k < 200; ++k) {
       const VecX q = c.step(in);
       const Vec3 d = commandedFoot(q, 0) - commandedFoot(prev, 0);
       prev = q;
-      if (std::abs(d.z() + p.land_speed * p.dt) < 1e-6) return k;
+      if (std::abs(d.z() + C::kLandSpeed * kDt) < 1e-6) return k;
     }
     return -1;
   };
-  // Backwards steps, so that both targets are within the leg's reach and max_reach.
   const int n_short = swingSteps(-0.15), n_long = swingSteps(-0.31);
   ASSERT_GT(n_short, 0);
   ASSERT_GT(n_long, 0);
-  // 0.15 m: swing_time, 0.2 s (the count ends a step into the landing: 10 calls after lift-off);
-  // 0.31 m: (0.31 - 0.22) / 0.9 = 0.1 s more, five more steps.
-  EXPECT_EQ(n_short, static_cast<int>(std::lround(p.swing_time / p.dt)));
-  EXPECT_NEAR(n_long - n_short, (0.31 - p.long_step) / p.long_step_speed / p.dt, 1.0);
+  // 0.15 m: 0.2 s, ten calls after lift-off; 0.31 m: (0.31 - 0.22) / 0.9 = 0.1 s more, five steps.
+  EXPECT_EQ(n_short, 10);
+  EXPECT_NEAR(n_long - n_short, 5, 1.0);
 }
 
-TEST(ContactTrotSwing, TheSwingsEndLeansBackAgainstTheFootsVelocityOverTheGround) {
-  // Two controllers, one with the landing damping, fed the same swing while the base moves forward
-  // at 0.5 m/s (the swinging foot with it, its joints still): late in the swing the damped one's
-  // command lies landing_damping x 0.5 m/s further back; early in the swing they agree.
-  ContactTrotParams damped, plain;
-  damped.slip_guard = plain.slip_guard = 0.0;
-  damped.feedforward_stiffness = plain.feedforward_stiffness = 0.0;
-  plain.landing_damping = 0.0;
-  ContactTrotController a(kin(), damped), b(kin(), plain);
-  ContactTrotInput ia = lfStepsAhead(a, 0.15), ib = lfStepsAhead(b, 0.15);
+TEST(ContactRefSwing, TheSwingsEndLeansBackAgainstTheFootsOwnVelocity) {
+  // Two controllers fed the same LF swing, one told LF's joints move its foot forward at 0.5 m/s
+  // (joint velocities through a numeric Jacobian; nothing else reads them): from the swing's last
+  // 15 % on, its command lies landing_damping x 0.5 m/s further back; before, they agree.
+  C a(kin(), ikOnly(), kTiming), b(kin(), ikOnly(), kTiming);
+  ReferenceInput ia = lfStepsAhead(a, 0.15), ib = lfStepsAhead(b, 0.15);
   ASSERT_TRUE(a.swinging(0) && b.swinging(0));
-  ia.v_B = ib.v_B = Vec3(0.5, 0, 0);
-  const int steps = static_cast<int>(std::lround(damped.swing_time / damped.dt));
+  const int steps = static_cast<int>(std::lround(C::kSwingTime / kDt));
   for (int s = 2; s <= steps; ++s) {  // the lift-off step was s = 1 (0.1 of the swing)
+    const Vec3 qd_leg = numericJacobian(0, kin().legJoints(0, ia.q)).inverse() * Vec3(0.5, 0, 0);
+    kin().setLegJoints(0, qd_leg, &ia.qd);
     const Vec3 d = commandedFoot(a.step(ia), 0) - commandedFoot(b.step(ib), 0);
-    if (s <= 8) {
+    if (s / 10.0 <= kSwingTravelEnd + 1e-9) {
       EXPECT_LT(d.norm(), 1e-9) << "step " << s;
     } else {
-      EXPECT_NEAR(d.x(), -damped.landing_damping * 0.5, 1e-6) << "step " << s;
-      EXPECT_NEAR(d.y(), 0.0, 1e-9) << "step " << s;
+      EXPECT_NEAR(d.x(), -0.05 * 0.5, 1e-4) << "step " << s;
+      EXPECT_NEAR(d.y(), 0.0, 1e-4) << "step " << s;
     }
   }
 }
 
-TEST(ContactTrotSwing, ASwingOntoAHigherFootholdBulgesOutwardsAndLevelAndDownwardOnesDoNot) {
-  // Two controllers alike but for swing_outward, fed the same LF swing: onto a foothold 0.15 m
-  // ahead and 0.15 m up, the one with it commands the foot 0.1 sin(pi s / travel_end) further left
-  // (LF is a left leg; the body is level, so base and gravity-aligned frames agree) and nothing
-  // else differs; on a level step and a step 0.15 m down the two commands are the same.
-  auto difference = [](const Vec3& target, int step) {
-    ContactTrotParams with, without;
-    with.slip_guard = without.slip_guard = 0.0;
-    with.feedforward_stiffness = without.feedforward_stiffness = 0.0;  // joint targets = IK of the commands
-    with.swing_outward = 0.1;
-    ContactTrotController a(kin(), with), b(kin(), without);
-    ContactTrotInput in_a = standing(), in_b = standing();
-    for (ContactTrotInput* in : {&in_a, &in_b}) {
-      in->error_B[0] = target;
-      in->satisfied[0] = false;
-    }
-    liftOffLf(a, in_a);
-    liftOffLf(b, in_b);
-    EXPECT_TRUE(a.swinging(0) && b.swinging(0));
-    Vec3 d = Vec3::Zero();
-    for (int s = 2; s <= step; ++s) d = commandedFoot(a.step(in_a), 0) - commandedFoot(b.step(in_b), 0);
-    return d;
-  };
-  ASSERT_TRUE(kin().isLeft(0));
-  const ContactTrotParams p;
-  ASSERT_GT(0.15, p.outward_rise);
-  // The lift-off step is 0.1 of the 0.2 s swing; step k is at s = k / 10.
-  for (int k : {3, 5, 8}) {
-    const double s = k / 10.0;
-    const Vec3 up = difference(Vec3(0.15, 0, 0.15), k);
-    EXPECT_NEAR(up.y(), 0.1 * std::sin(M_PI * s / kSwingTravelEnd), 1e-6) << "step " << k;
-    EXPECT_NEAR(up.x(), 0.0, 1e-6) << "step " << k;
-    EXPECT_NEAR(up.z(), 0.0, 1e-6) << "step " << k;
-    EXPECT_LT(difference(Vec3(0.15, 0, 0), k).norm(), 1e-9) << "step " << k;
-    EXPECT_LT(difference(Vec3(0.15, 0, -0.15), k).norm(), 1e-9) << "step " << k;
+TEST(ContactRefStairsSwing, StepUpsBulgeOutwardsStepDownsTravelFirstAndLevelStepsAreLeftAlone) {
+  // The stairs variant's profile: lift-off 0.15 m below the goal (d0.z < -0.05) bulges 0.1 m
+  // outwards (left legs +y, right legs -y); 0.10 m above it (d0.z > 0.05) travels by 0.65 of the
+  // swing; level, neither. contact_ref's own profile never does either.
+  ContactRefStairsController st(kin(), ikOnly(), kTiming);
+  C plain(kin(), ikOnly(), kTiming);
+  C::LegState L;
+  L.d0 = Vec3(-0.2, 0, -0.15);
+  L.apex = 0.23;
+  for (int leg = 0; leg < kin().numLegs(); ++leg) {
+    const SwingProfile up = st.swingProfile(leg, L);
+    EXPECT_DOUBLE_EQ(up.bulge_y, kin().isLeft(leg) ? 0.1 : -0.1) << leg;
+    EXPECT_DOUBLE_EQ(up.travel_end, kSwingTravelEnd);
+    EXPECT_DOUBLE_EQ(plain.swingProfile(leg, L).bulge_y, 0.0);
   }
+  L.d0 = Vec3(-0.2, 0, 0.1);
+  EXPECT_DOUBLE_EQ(st.swingProfile(0, L).travel_end, 0.65);
+  EXPECT_DOUBLE_EQ(st.swingProfile(0, L).bulge_y, 0.0);
+  EXPECT_DOUBLE_EQ(plain.swingProfile(0, L).travel_end, kSwingTravelEnd);
+  L.d0 = Vec3(-0.2, 0, 0.02);
+  EXPECT_DOUBLE_EQ(st.swingProfile(0, L).travel_end, kSwingTravelEnd);
+  EXPECT_DOUBLE_EQ(st.swingProfile(0, L).bulge_y, 0.0);
+  EXPECT_EQ(st.swingProfile(0, L).d0, L.d0);
+  EXPECT_DOUBLE_EQ(st.swingProfile(0, L).apex, 0.23);
 }
 
 namespace {
 // Policy steps until LF lifts off, its target `ahead_H` m ahead of where it stands (gravity-aligned
 // frame), the body pitched `pitch` rad nose down; -1 if it does not within 400 steps. The capture
 // point counts as on the support line wherever it is, so only the reach gate holds the pair back.
-int stepsToLiftOff(ContactTrotParams p, const Vec3& ahead_H, double pitch) {
-  p.slip_guard = 0.0;
+int stepsToLiftOff(const Vec3& ahead_H, double pitch) {
+  ContactRefParams p = ikOnly();
   p.capture_tolerance = 0.5;
   p.shift_timeout = 5.0;
-  ContactTrotController c(kin(), p);
-  ContactTrotInput in = standing();
+  C c(kin(), p, kTiming);
+  ReferenceInput in = standing();
   in.g_B = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix().transpose() * Vec3(0, 0, -1);
   const Mat3 R_HB = horizontalFromBase(in.g_B);
   in.error_B[0] = R_HB.transpose() * ahead_H;
@@ -364,43 +379,48 @@ int stepsToLiftOff(ContactTrotParams p, const Vec3& ahead_H, double pitch) {
   return liftOffLf(c, in);
 }
 
-// The first step a pair may lift off at: the one after the start's settling time.
-int firstLiftOffStep(const ContactTrotParams& p) { return static_cast<int>(std::lround(p.settle_time / p.dt)) + 1; }
+// The first step a pair may lift off at: the one after the start's settling time (0.4 s).
+constexpr int kFirstLiftOff = 21;
 }  // namespace
 
-TEST(ContactTrotGait, APairWaitsInDoubleSupportWhileAGoalLiesBeyondLiftReachOfItsFootsPlace) {
-  const ContactTrotParams p;
-  ASSERT_GT(p.lift_reach, 0.0);
-  ContactTrotParams off = p;
-  off.lift_reach = 0.0;
-  // Right after the start's settling time: the goal within reach, or any goal without the gate.
-  const int first = firstLiftOffStep(p);
-  EXPECT_EQ(stepsToLiftOff(p, Vec3(p.lift_reach - 0.03, 0, 0), 0.0), first);
-  EXPECT_EQ(stepsToLiftOff(off, Vec3(p.lift_reach + 0.03, 0, 0), 0.0), first);
+TEST(ContactRefGait, APairWaitsInDoubleSupportWhileAGoalLiesBeyondLiftReachOfItsFootsPlace) {
+  const double reach = 0.2;
+  EXPECT_EQ(stepsToLiftOff(Vec3(reach - 0.03, 0, 0), 0.0), kFirstLiftOff);
   // Beyond it the body is still in these observations, so the goal never comes within reach: the
   // pair goes when the double support times out (5 s here). Behind the foot as well as ahead.
   // (The double support's clock is a sum of dt: it may pass 5 s a step late.)
-  const int timeout = static_cast<int>(std::lround(5.0 / p.dt));
-  for (double x : {p.lift_reach + 0.03, -p.lift_reach - 0.03}) {
-    const int k = stepsToLiftOff(p, Vec3(x, 0, 0), 0.0);
-    EXPECT_TRUE(k == timeout || k == timeout + 1) << x << ": " << k;
+  for (double x : {reach + 0.03, -reach - 0.03}) {
+    const int k = stepsToLiftOff(Vec3(x, 0, 0), 0.0);
+    EXPECT_TRUE(k == 250 || k == 251) << x << ": " << k;
   }
   // Sideways offsets do not count (the planner's stance is 0.2 m narrower than the default pose's).
-  EXPECT_EQ(stepsToLiftOff(p, Vec3(0.1, -0.2, 0), 0.0), first);
+  EXPECT_EQ(stepsToLiftOff(Vec3(0.1, -0.2, 0), 0.0), kFirstLiftOff);
 }
 
-TEST(ContactTrotGait, LiftReachIsMeasuredFromTheFootsPlaceWithTheLegsPlumbUnderThePitchedBody) {
+TEST(ContactRefGait, LiftReachIsMeasuredFromTheFootsPlaceWithTheLegsPlumbUnderThePitchedBody) {
   // Pitched 0.26 rad nose down (slope_down's 15 degrees), the default pose leans the front legs
   // back: the foot stands ~0.13 m behind the place its hip's plumb line gives. A goal at that place
-  // plus 0.1 m is within lift_reach of it (not of the foot's default-pose place); one at the plumb
-  // place plus lift_reach + 0.03 m waits.
-  const ContactTrotParams p;
-  const double pitch = 0.26;
+  // plus 0.1 m is within lift reach of it (not of the foot's default-pose place); one at the plumb
+  // place plus lift reach + 0.03 m waits.
+  const double pitch = 0.26, reach = 0.2;
   const Mat3 R_HB = Eigen::AngleAxisd(pitch, Vec3::UnitY()).toRotationMatrix();
   const Vec3 foot_B = kin().footPosition(0, kin().legJoints(0, kin().defaultJointPos()));
   const double lean = (R_HB * Vec3(foot_B.x(), foot_B.y(), 0.0)).x() - (R_HB * foot_B).x();
   ASSERT_GT(lean, 0.1);
-  ASSERT_GT(lean + 0.1, p.lift_reach);
-  EXPECT_EQ(stepsToLiftOff(p, Vec3(lean + 0.1, 0, 0), pitch), firstLiftOffStep(p));
-  EXPECT_GE(stepsToLiftOff(p, Vec3(lean + p.lift_reach + 0.03, 0, 0), pitch), static_cast<int>(std::lround(5.0 / p.dt)));
+  ASSERT_GT(lean + 0.1, reach);
+  EXPECT_EQ(stepsToLiftOff(Vec3(lean + 0.1, 0, 0), pitch), kFirstLiftOff);
+  EXPECT_GE(stepsToLiftOff(Vec3(lean + reach + 0.03, 0, 0), pitch), 250);
+}
+
+TEST(ContactRefGait, APairLiftsOffOnlyOnceTheCapturePointReachesTheOtherPairsLine) {
+  // The body drifting sideways at 0.3 m/s puts the capture point sqrt(h / g) x 0.3 m off every
+  // diagonal's line (~7 cm, far beyond the 6 mm tolerance): the pair waits for the shift_timeout
+  // (1 s of double support), and the gait asks the body to move towards the line meanwhile.
+  C c(kin(), ikOnly(), kTiming);
+  ReferenceInput in = standing();
+  in.error_B[0] = Vec3(0.1, 0, 0);
+  in.satisfied[0] = false;
+  in.v_B = Vec3(0, 0.3, 0);
+  const int k = liftOffLf(c, in);
+  EXPECT_TRUE(k == 50 || k == 51) << k;  // 1 s of double support counted from the first step
 }

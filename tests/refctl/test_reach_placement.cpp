@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "../eval/test_files.hpp"
@@ -15,9 +16,8 @@
 #include "standing_input.hpp"
 #include "gecco/core/config.hpp"
 #include "gecco/core/types.hpp"
-#include "gecco/policy/reference/common.hpp"
-#include "gecco/policy/reference/contact_trot.hpp"
-#include "gecco/policy/reference/leg_kinematics.hpp"
+#include "gecco/policy/reference/contact_ref.hpp"
+#include "gecco/policy/reference/trot_core.hpp"
 
 using namespace gecco;
 using namespace gecco::policy::reference;
@@ -96,24 +96,26 @@ TEST(ReachPlacement, TheNoseUpAndNoseDownEndsOfThePitchRangeAreCappedEachByItsOw
   EXPECT_NEAR(pitchFor(-0.3, -1.0, 0.2), 0.2, 1e-9);
 }
 
-TEST(ContactTrotParamsFile, ANoseUpCapLeftOutOfAPolicyFileIsTheSymmetricOne) {
-  // The stairs variant sets the nose-up caps alone; a file without them keeps the symmetric caps
-  // (the sentinel -1), and a cap outside [0, 1.2] rad is refused with the key's name.
-  const ContactTrotParams without =
-      parseContactTrotParams(ConfigNode::loadString("max_pitch: 0.4\nreach_max_pitch: 0.6\n", "p.yaml"));
-  EXPECT_DOUBLE_EQ(without.max_pitch, 0.4);
-  EXPECT_LT(without.max_pitch_up, 0.0);
-  EXPECT_LT(without.reach_max_pitch_up, 0.0);
-  const ContactTrotParams with =
-      parseContactTrotParams(ConfigNode::loadString("max_pitch_up: 0.7\nreach_max_pitch_up: 0.8\n", "p.yaml"));
+TEST(ContactRefParamsFile, TheTableSetsTheKeysGivenKeepsTheRestAndNamesABadKey) {
+  // The stairs variant's nose-up cap alone: the other fields keep the struct's defaults; a cap
+  // outside [0, 1.2] rad and a key not in the table are refused naming the key.
+  const ContactRefParams d;
+  const ContactRefParams with =
+      readParams(ConfigNode::loadString("max_pitch_up: 0.7\n", "p.yaml"), contactRefParamTable(), d);
   EXPECT_DOUBLE_EQ(with.max_pitch_up, 0.7);
-  EXPECT_DOUBLE_EQ(with.reach_max_pitch_up, 0.8);
-  EXPECT_DOUBLE_EQ(with.max_pitch, ContactTrotParams{}.max_pitch);
-  try {
-    parseContactTrotParams(ConfigNode::loadString("max_pitch_up: 1.5\n", "p.yaml"));
-    FAIL() << "a 1.5 rad cap was taken";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("max_pitch_up"), std::string::npos) << e.what();
+  EXPECT_DOUBLE_EQ(with.shift_timeout, 1.0);
+  EXPECT_DOUBLE_EQ(with.push_gain, 5.0);
+  EXPECT_DOUBLE_EQ(with.max_push, 0.05);
+  EXPECT_DOUBLE_EQ(with.capture_tolerance, 0.006);
+  for (const char* bad : {"max_pitch_up: 1.5\n", "max_pitch: 0.4\n"}) {
+    try {
+      readParams(ConfigNode::loadString(bad, "p.yaml"), contactRefParamTable(), d);
+      FAIL() << "taken: " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(bad).substr(0, std::string(bad).find(':'))), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("p.yaml"), std::string::npos) << e.what();
+    }
   }
 }
 
@@ -150,23 +152,22 @@ TEST(SwingProfile, ABulgeMovesThePathSidewaysUntilTheTravelEndsAndLeavesTheRestA
 }
 
 namespace {
-ContactTrotInput standing() { return standingInput(kin()); }
-
 // Joint targets of 60 steps of a standing robot whose targets are offset by `front` (front feet)
-// and `hind`, with and without the placement.
+// and `hind`, by contact_ref_stairs (placement) or contact_ref.
 std::vector<VecX> stand(bool placement, const Vec3& front, const Vec3& hind) {
-  ContactTrotParams p;
-  p.reach_placement = placement;
-  ContactTrotController c(kin(), p);
-  ContactTrotInput in = standing();
+  const ControlTiming timing{0.02, 9.81};
+  std::unique_ptr<ContactRefController> c =
+      placement ? std::make_unique<ContactRefStairsController>(kin(), ContactRefParams{}, timing)
+                : std::make_unique<ContactRefController>(kin(), ContactRefParams{}, timing);
+  ReferenceInput in = standingInput(kin());
   for (int i = 0; i < kin().numLegs(); ++i) in.error_B[i] = kin().isFront(i) ? front : hind;
   std::vector<VecX> out;
-  for (int k = 0; k < 60; ++k) out.push_back(c.step(in));
+  for (int k = 0; k < 60; ++k) out.push_back(c->step(in));
   return out;
 }
 }  // namespace
 
-TEST(ContactTrotReach, LevelTargetsAreLeftToTheUsualPlacementAndSpreadOnesOutOfReachAreNot) {
+TEST(ContactRefStairsReach, LevelTargetsAreLeftToTheUsualPlacementAndSpreadOnesOutOfReachAreNot) {
   // Targets a step ahead, level: every leg within reach, the placement stays out (same targets to
   // the last bit). The front targets 0.35 m down as well: out of reach, the placement moves the body.
   EXPECT_EQ(stand(true, Vec3(0.1, 0, 0), Vec3(0.1, 0, 0)), stand(false, Vec3(0.1, 0, 0), Vec3(0.1, 0, 0)));
@@ -175,7 +176,7 @@ TEST(ContactTrotReach, LevelTargetsAreLeftToTheUsualPlacementAndSpreadOnesOutOfR
   EXPECT_GT((with.back() - without.back()).norm(), 0.05);
 }
 
-TEST(ContactTrotReach, TheStairsVariantClimbsATenCentimetreFlightThatContactRefDoesNot) {
+TEST(ContactRefStairsReach, TheStairsVariantClimbsATenCentimetreFlightThatContactRefDoesNot) {
   // One trial of bench/stairs_sweep.yaml's 0.10 m flight for each policy, through the runner: the
   // variant walks the 5 m (in about 42 s), contact_ref falls on the flight (about 2.7 m).
   const std::string dir = GECCO_TEST_OUTPUT_DIR "/refctl/reach_stairs";
