@@ -5,7 +5,7 @@
 
 namespace gecco::eval {
 
-/// Why a trial ended. "none" means it reached the goal.
+/// Why a trial ended ("success": it reached the goal; outcomeName gives each one's name).
 enum class Outcome {
   Success,        ///< progressed goal_distance along the course without a termination
   BodyContact,    ///< a termination body (robot.yaml) touched the terrain

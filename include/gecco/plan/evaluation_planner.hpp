@@ -3,10 +3,9 @@
 // gait of length in [0.15, 0.2] m and width of 0.2 m").
 //
 // Decisions (ours, where the paper is silent):
-// - The default gait is the single-step gait (a crawl: one foot at a time, LH LF RH RF). It is the
-//   paper's "stepping gait" read literally, it keeps three feet on the ground at every moment, which
-//   is what a narrow beam and 0.35 m stones need, and it is the gait the model-based reference
-//   controller balances statically. `gait` switches to trot (or any skeleton) for policies that want it.
+// - The options' default gait is the single-step gait (one foot at a time, LH LF RH RF): the paper's
+//   "stepping gait" read literally, three feet on the ground at every moment. Every shipped suite
+//   sets `gait: trot` (bench/*.yaml), the plans the shipped contact_ref follows.
 // - Step length: drawn once per trial, uniform in [0.15, 0.20] m, from Rng::forKey(key, "plan").
 // - Stance width 0.2 m: left footholds 0.10 m left of the course line, right ones 0.10 m right.
 //   Stance length 0.9054 m: ANYmal C's fore/hind foot x (+-0.4527 m, foot-sphere centres at the
