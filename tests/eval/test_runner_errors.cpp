@@ -46,7 +46,7 @@ struct HoldThenThrow : gp::Policy {
 // 0.5 s trials (25 policy steps, ended by the time limit: holding the pose goes nowhere), 1 x 6 on flat.
 Suite holdSuite() {
   if (!gp::hasPolicyKind("hold_then_throw_test"))
-    gp::registerPolicyKind("hold_then_throw_test", [](const gp::PolicySpec&, const robot::RobotConfig&) {
+    gp::registerPolicyKind("hold_then_throw_test", [](const robot::Robot&, const gp::LoadedPolicy&) {
       return std::unique_ptr<gp::Policy>(std::make_unique<HoldThenThrow>());
     });
   const std::string src = GECCO_SOURCE_DIR;
