@@ -88,7 +88,14 @@ void writeRunArgs(const fs::path& dir, const nlohmann::json& j) {
   {
     std::ofstream f(tmp);
     f << j.dump(2) << "\n";
-    if (!f) throw Error("cannot write " + tmp.string());
+    // The data reaches the disk at close: a full disk shows only there (an empty run.json would
+    // make the folder impossible to resume by itself).
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error("cannot write " + file.string() + " (the run's suite and overrides, for --resume)");
+    }
   }
   fs::rename(tmp, file);
 }

@@ -525,11 +525,15 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
 LoadedPolicy loadPolicy(PolicySpec spec, const robot::RobotConfig& config, const LoadOptions& options) {
   robot::Robot r;
   r.config = config;
-  robot::UrdfOptions uo;
-  uo.package_paths = config.package_paths;
-  uo.load_meshes = false;
-  r.model = robot::loadUrdf(config.urdf, uo);
-  for (const std::string& j : config.joint_order) r.policy_to_body.push_back(r.model.bodyOfJoint(j));
+  // Only the reference controllers need the model; a config made in code for an ONNX policy may
+  // name no URDF (such a controller then refuses the load itself).
+  if (!config.urdf.empty()) {
+    robot::UrdfOptions uo;
+    uo.package_paths = config.package_paths;
+    uo.load_meshes = false;
+    r.model = robot::loadUrdf(config.urdf, uo);
+    for (const std::string& j : config.joint_order) r.policy_to_body.push_back(r.model.bodyOfJoint(j));
+  }
   return loadPolicy(std::move(spec), r, options);
 }
 

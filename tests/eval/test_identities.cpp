@@ -175,7 +175,7 @@ TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
   // (sha256sum of this exact text), its path absolute (outside the project).
   const fs::path dir = fs::temp_directory_path() / ("gecco_identify_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string text = fmt::format("name: contact_ref\nkind: contact_trot\nlayout: {}/policies/layouts/gecco_actor_77.yaml\n"
+  const std::string text = fmt::format("name: contact_ref\nkind: contact_ref\nlayout: {}/policies/layouts/gecco_actor_77.yaml\n"
                                        "command: contact_plan\n",
                                        GECCO_SOURCE_DIR);
   const fs::path f = test::writeFile(dir, "p.yaml", text);

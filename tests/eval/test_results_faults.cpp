@@ -318,8 +318,8 @@ TEST(ResultsFaultsCli, ASecondRunIntoAFolderALiveRunHoldsIsRefused) {
 }
 
 TEST(ResultsFaultsCli, ARunOnARealFullTmpfsKeepsWholeLinesAndResumesElsewhere) {
-  // A private mount namespace (unshare -m) holds an 8 KiB tmpfs that no other process sees: one page
-  // for run.lock, one for trials.jsonl (its 1.6 KB header and about 9 of the 12 records).
+  // A private mount namespace (unshare -m) holds a 12 KiB tmpfs that no other process sees: one page
+  // for run.lock, one for run.json, one for trials.jsonl (its header and some of the 12 records).
   if (test::shell("unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs /mnt' > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "needs unshare -m and mount (root in a mount namespace); the GECCO_FAULT_DISK_BYTES tests "
                     "cover the same path";
@@ -329,7 +329,7 @@ TEST(ResultsFaultsCli, ARunOnARealFullTmpfsKeepsWholeLinesAndResumesElsewhere) {
   fs::create_directories(kept);
   ASSERT_EQ(test::shell(exe + " -q run " + suite + " --out " + full.string() + " -j 2 --no-report 2> /dev/null"), 0);
   const fs::path err = kOut / "tmpfs.err", rc = kOut / "tmpfs.rc";
-  ASSERT_EQ(test::shell("unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs " + mnt.string() + " && " + exe + " -q run " +
+  ASSERT_EQ(test::shell("unshare -m sh -c 'mount -t tmpfs -o size=12k tmpfs " + mnt.string() + " && " + exe + " -q run " +
                         suite + " --out " + (mnt / "run").string() + " -j 2 --no-report 2> " + err.string() +
                         "; echo $? > " + rc.string() + "; cp -r " + (mnt / "run").string() + " " + kept.string() + "'"),
             0);

@@ -10,6 +10,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/suite.hpp"
 #include "gecco/report/summary.hpp"
 #include "test_files.hpp"
 
@@ -76,11 +77,22 @@ TEST(ResultsV1, TheCheckedInShardReadsWithItsHeaderAndTrials) {
 
 TEST(ResultsV1, ResumingItWithAnotherBinaryIsRefusedAndLeavesTheFileAlone) {
   const fs::path d = copyShard(0, "resume_cli");
+  // The shipped policy files the fixture's suite names have changed since it was written (the
+  // reference controllers' clean-up), so its recorded digest no longer matches and would be refused
+  // first. Give the copy today's digest: what is left to refuse is the binary revision alone.
+  {
+    std::string text = test::readFile(d / kTrialsFileName);
+    const std::string from = "\"suite_digest\":\"d7b8f6bd8d12d113\"";
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), "\"suite_digest\":\"" + loadSuite(kData / "suite.yaml").digest() + "\"");
+    test::writeFile(d, kTrialsFileName, text);
+  }
   const std::string before = test::readFile(d / kTrialsFileName);
   const std::string out =
       bench("run suite.yaml --resume --shard 0/2 --threads 1 --out '" + d.string() + "'", kOut / "resume_cli.txt");
   EXPECT_EQ(out.rfind("2: ", 0), 0u) << out;
-  // The suite digest still matches (else that would be named first): only the binary differs.
+  // The suite digest matches (else that would be named first): only the binary differs.
   EXPECT_NE(out.find("it was written with binary revision '2a2fb32193b1'"), std::string::npos) << out;
   EXPECT_EQ(test::readFile(d / kTrialsFileName), before);
 }

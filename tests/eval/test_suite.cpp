@@ -287,10 +287,10 @@ TEST(SuiteLimits, CommandLineCountsKeepTheFileRangesAndTheRunLimit) {
   };
   SuiteOverrides o;
   o.trials_per_seed = 2000000;
-  EXPECT_EQ(messageOf(o), "--trials 2000000: must be at most 1000000 (as a suite's 'trials')");
+  EXPECT_EQ(messageOf(o), "--trials 2000000: must be between 1 and 1000000");
   o = {};
   o.num_seeds = 1001;
-  EXPECT_EQ(messageOf(o), "--seeds 1001: must be at most 1000 (as a suite's 'seeds')");
+  EXPECT_EQ(messageOf(o), "--seeds 1001: must be between 1 and 1000");
   o = {};
   o.trials_per_seed = 1000;
   o.num_seeds = 501;  // 2 x 1 x 501 x 1000 = 1,002,000

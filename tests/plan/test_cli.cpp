@@ -62,13 +62,17 @@ TEST(PlanCli, ShowWritesPngAndTheSamePlanAsTheLibrary) {
 TEST(PlanCli, ShowDrawsEveryFootholdInItsFootsColour) {
   const fs::path png = dir() / "stones_dots.png";
   fs::remove(png);
-  const CliRun r = run("plan show stepping_stones --seed 9 --trial 4 --no-labels --png " + png.string());
+  // Suite seed 9, seed index 1, trial 4 of bench/paper.yaml (the command's default suite).
+  const CliRun r = run("plan show stepping_stones --suite-seed 9 --seed 1 --trial 4 --no-labels --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const cv::Mat img = cv::imread(png.string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty()) << png;
-  const gecco::TrialKey key{9, "stepping_stones", 0, 4};
+  const gecco::TrialKey key{9, "stepping_stones", 1, 4};
   const auto t = gecco::terrain::generate(gecco::terrain::loadTerrainSpec("stepping_stones"), key);
-  const auto plan = gecco::plan::planForTrial(key, t.course, t.surface);
+  // The plan the trial runs (the drawing is under test here, not the planner).
+  gecco::eval::Suite suite = gecco::eval::loadSuite(fs::path(GECCO_SOURCE_DIR) / "bench/paper.yaml");
+  suite.seed = 9;
+  const auto plan = gecco::eval::trialPlan(suite, key, t, {"LF_FOOT", "LH_FOOT", "RF_FOOT", "RH_FOOT"});
   gecco::terrain::PreviewOptions o;
   o.pixels_per_metre = 150.0;  // the command's default
   o.title = "x";

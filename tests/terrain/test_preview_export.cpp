@@ -201,12 +201,12 @@ TEST(TerrainCli, ListNamesTheSuiteAndPreviewWritesAPng) {
     EXPECT_NE(text.find(n), std::string::npos) << text;
   const fs::path png = dir / "beam.png";
   fs::remove(png);
-  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain preview narrow_beam --seed 3 --png \"" +
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain preview narrow_beam --suite-seed 3 --png \"" +
                          png.string() + "\" > /dev/null 2>&1").c_str()),
             0);
   EXPECT_TRUE(fs::exists(png));
   const fs::path obj = dir / "beam.obj";
-  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain export narrow_beam --seed 3 --trial 2 --out \"" +
+  ASSERT_EQ(std::system((std::string("\"") + GECCO_BENCH_EXE + "\" terrain export narrow_beam --suite-seed 3 --trial 2 --out \"" +
                          obj.string() + "\" > /dev/null 2>&1").c_str()),
             0);
   EXPECT_TRUE(fs::exists(obj));
@@ -215,7 +215,7 @@ TEST(TerrainCli, ListNamesTheSuiteAndPreviewWritesAPng) {
   const cv::Mat img = cv::imread(png.string(), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty()) << png;
   PreviewOptions po;
-  po.title = "narrow_beam  (seed 3, seed index 0, trial 0)";  // what the command puts on it
+  po.title = "narrow_beam  (suite seed 3, seed 0, trial 0)";  // what the command puts on it
   PreviewCanvas c(generate(loadTerrainSpec("narrow_beam"), TrialKey{3, "narrow_beam", 0, 0}), po);
   ASSERT_EQ(img.cols, c.image().width);
   ASSERT_EQ(img.rows, c.image().height);
