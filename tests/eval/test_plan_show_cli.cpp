@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+
+#include <unistd.h>
 #include <fstream>
 #include <map>
 #include <set>
@@ -25,7 +27,9 @@ const std::string kSmoke = std::string(GECCO_SOURCE_DIR) + "/bench/smoke.yaml";
 
 std::string cli(const std::string& args, int* code) {
   fs::create_directories(kOut);
-  const fs::path o = kOut / "out.txt";
+  // Per process and call: ctest -j runs this binary's tests in parallel processes.
+  static int calls = 0;
+  const fs::path o = kOut / ("out_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
   *code = test::shell("GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' " + std::string(GECCO_BENCH_EXE) + " " +
                       args + " >" + o.string() + " 2>&1");
   return test::readFile(o);

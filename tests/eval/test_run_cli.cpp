@@ -41,7 +41,10 @@ struct Cli {
 // Runs gecco-bench with `args` (a shell word list), stdout and stderr captured apart.
 Cli run(const std::string& args) {
   fs::create_directories(kOut);
-  const fs::path o = kOut / "stdout.txt", e = kOut / "stderr.txt";
+  // Per process and call: ctest -j runs this binary's tests in parallel processes.
+  static int calls = 0;
+  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
+  const fs::path o = kOut / ("stdout_" + tag + ".txt"), e = kOut / ("stderr_" + tag + ".txt");
   const int code = test::shell("GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' " + kExe + " " + args + " >" +
                                o.string() + " 2>" + e.string());
   return {code, test::readFile(o), test::readFile(e)};
