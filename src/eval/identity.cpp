@@ -30,38 +30,29 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
   }
   // The run may have narrowed the suite (--terrain, --policy NAME, --trials, --seeds): narrow the
   // file the same way before comparing digests.
-  std::vector<SuiteTerrain> terrains;
-  for (const auto& name : h.terrains) {
-    auto it = std::find_if(s.terrains.begin(), s.terrains.end(), [&](const SuiteTerrain& t) { return t.name == name; });
-    if (it != s.terrains.end()) {
-      terrains.push_back(*it);
-      continue;
+  // Each name of the run from the suite file, or else the shipped file of that name (added with
+  // --terrain NAME or --policy NAME=policies/NAME.yaml; the digest below checks it).
+  auto narrow = [&](auto& entries, const std::vector<std::string>& names, const char* what, const char* folder) {
+    std::remove_reference_t<decltype(entries)> out;
+    for (const auto& name : names) {
+      auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.name == name; });
+      if (it != entries.end()) {
+        out.push_back(*it);
+        continue;
+      }
+      const fs::path f = findProjectFile(std::string(folder) + "/" + name + ".yaml");
+      if (!fs::is_regular_file(f, ec)) {
+        *problem = suite_file.string() + " has no " + what + " '" + name + "' the run has, nor " + folder + "/" +
+                   name + ".yaml";
+        return false;
+      }
+      out.push_back({name, f});
     }
-    // Added with --terrain NAME: the shipped terrain of that name (the digest below checks it).
-    const fs::path tf = findProjectFile("terrains/" + name + ".yaml");
-    if (!fs::is_regular_file(tf, ec)) {
-      *problem = suite_file.string() + " has no terrain '" + name + "' the run has, nor terrains/" + name + ".yaml";
-      return {};
-    }
-    terrains.push_back({name, tf.string()});
-  }
-  std::vector<SuitePolicy> policies;
-  for (const auto& name : h.policies) {
-    auto it = std::find_if(s.policies.begin(), s.policies.end(), [&](const SuitePolicy& p) { return p.name == name; });
-    if (it != s.policies.end()) {
-      policies.push_back(*it);
-      continue;
-    }
-    // Added with --policy NAME=policies/NAME.yaml: the shipped file of that name (checked by the digest).
-    const fs::path f = findProjectFile("policies/" + name + ".yaml");
-    if (!fs::is_regular_file(f, ec)) {
-      *problem = suite_file.string() + " has no policy '" + name + "' the run has, nor policies/" + name + ".yaml";
-      return {};
-    }
-    policies.push_back({name, f});
-  }
-  s.terrains = terrains;
-  s.policies = policies;
+    entries = std::move(out);
+    return true;
+  };
+  if (!narrow(s.terrains, h.terrains, "terrain", "terrains") || !narrow(s.policies, h.policies, "policy", "policies"))
+    return {};
   if (h.seeds > 0) s.num_seeds = static_cast<int>(h.seeds);
   if (h.trials > 0) s.trials_per_seed = static_cast<int>(h.trials);
   if (s.digest() != h.suite_digest) {
