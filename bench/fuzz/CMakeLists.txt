@@ -3,7 +3,7 @@
 #   GECCO_FUZZ=ON (clang)   fuzz_<name>: libFuzzer's main, coverage + ASan + UBSan (bench/fuzz/run)
 #   normal build (tests on) fuzz_regress_<name>: regression_main.cpp feeds every file of
 #                           tests/fuzz_regressions/<name>/, one ctest test per target, no libFuzzer
-set(GECCO_FUZZ_TARGETS robot terrain policy suite plan_json plan_yaml onnx results)
+set(GECCO_FUZZ_TARGETS robot terrain policy suite plan_json plan_yaml onnx results summary)
 
 function(gecco_fuzz_sources name out)
   # plan_json and plan_yaml are one parser fed through two file extensions (two corpora, two dicts).
@@ -24,6 +24,7 @@ function(gecco_fuzz_configure tgt name)
   set(module_of_plan_yaml plan)
   set(module_of_suite eval)
   set(module_of_results eval)
+  set(module_of_summary report)
   target_link_libraries(${tgt} PRIVATE gecco::${module_of_${name}})
   target_include_directories(${tgt} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(name STREQUAL "plan_json")

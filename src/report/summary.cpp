@@ -1,6 +1,7 @@
 #include "gecco/report/summary.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -231,15 +232,12 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
     std::string word;
     auto& v = keys[terrain];
     while (ss >> word) {
-      std::size_t used = 0;
-      std::uint64_t k = 0;
-      try {
-        k = std::stoull(word, &used, 16);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != word.size() || word.size() != 16) e.fail("'" + word + "' is not a 16-digit hex trial key");
-      v.push_back(k);
+      // Digits only: stoull alone would take "0x..", "+.." and "-.." (wrapping to a different key).
+      const bool hex = word.size() == 16 && std::all_of(word.begin(), word.end(), [](unsigned char ch) {
+                         return std::isxdigit(ch) != 0;
+                       });
+      if (!hex) e.fail("'" + word + "' is not a 16-digit hex trial key");
+      v.push_back(std::stoull(word, nullptr, 16));
     }
   }
 

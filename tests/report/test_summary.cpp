@@ -169,3 +169,30 @@ TEST(SummaryJson, BadFilesNameTheFileAndKey) {
       << errorOf(d / "bad_n.json");
   EXPECT_NE(errorOf(d / "missing.json").find("missing.json"), std::string::npos);
 }
+
+// A trial key is exactly 16 hex digits. strtoull's own grammar is wider: "0x" and "+" prefixes, and
+// a "-" that wraps to another key, which would pair the gate's trials with the wrong ones.
+TEST(SummaryJson, ATrialKeyWithASignOrPrefixIsRefusedNamingTheKey) {
+  const auto d = test::outputDir("summary_json_keys");
+  const std::string text = summaryToJson(summarize(test::fixtureHeader(), test::fixtureTrials()));
+  nlohmann::json j = nlohmann::json::parse(text);
+  const std::string keys = j["trial_keys"]["stairs_up"];
+  const std::string first = keys.substr(0, 16);
+  for (const std::string& bad : {"0x" + first.substr(2), "-" + first.substr(1), "+" + first.substr(1),
+                                " " + first.substr(1)}) {
+    nlohmann::json k = j;
+    k["trial_keys"]["stairs_up"] = bad + keys.substr(16);
+    const auto file = d / "bad_key.json";
+    std::ofstream(file) << k.dump(2);
+    try {
+      readSummaryJson(file);
+      ADD_FAILURE() << "accepted the trial key '" << bad << "'";
+    } catch (const gecco::Error& e) {
+      // A leading space splits into a 15-digit word, which is refused the same way.
+      const std::string word = bad[0] == ' ' ? bad.substr(1) : bad;
+      EXPECT_NE(std::string(e.what()).find("key 'trial_keys.stairs_up': '" + word + "' is not a 16-digit hex trial key"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
