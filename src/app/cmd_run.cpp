@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <cstdlib>
 #include <ctime>
@@ -12,6 +13,7 @@
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/json.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/contract.hpp"
@@ -110,32 +112,36 @@ void readRunArgs(RunArgs& a) {
                   "the overrides the run was started with");
     return;
   }
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readTextFile(file));
-    if (j.value("format", "") != "gecco-bench-run-args") throw Error("not a gecco-bench run.json");
-    if (a.suite.empty()) a.suite = j.at("suite").get<std::string>();
-    if (a.shard.empty() && j.contains("shard")) a.shard = j.at("shard").get<std::string>();
-    if (a.overrides.any()) return;  // the command line's overrides win; the digest check guards them
-    const auto& ov = j.at("overrides");
-    auto list = [&](const char* key) {
-      return ov.contains(key) ? ov.at(key).get<std::vector<std::string>>() : std::vector<std::string>{};
-    };
-    eval::SuiteOverrides& o = a.overrides;
-    o.policies = list("policy");
-    o.checkpoints = list("checkpoint");
-    o.only = list("only");
-    o.terrains = list("terrain");
-    o.robot = ov.value("robot", "");
-    if (ov.contains("trials")) o.trials_per_seed = ov.at("trials").get<int>();
-    if (ov.contains("seeds")) o.num_seeds = ov.at("seeds").get<int>();
-    if (ov.contains("batch")) o.batch_size = ov.at("batch").get<int>();
-    if (ov.contains("time_limit")) o.time_limit = ov.at("time_limit").get<double>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(file.string() + ": " + e.what());
-  } catch (const Error& e) {
-    throw Error(file.string() + ": " + e.what());
+  // core JsonValue, like every file the harness reads back: a hand-edited run.json gets file:line:key.
+  const JsonValue j = JsonValue::loadFile(file);
+  if (!j.isObject() || !j.has("format") || !j.at("format").isString() ||
+      j.at("format").asString() != "gecco-bench-run-args")
+    throw Error(file.string() + ": not a gecco-bench run.json (no \"format\": \"gecco-bench-run-args\")");
+  if (a.suite.empty()) a.suite = j.at("suite").asString();
+  if (a.shard.empty()) {
+    if (const auto shard = j.find("shard")) a.shard = shard->asString();
   }
+  if (a.overrides.any()) return;  // the command line's overrides win; the digest check guards them
+  const JsonValue ov = j.at("overrides");
+  auto list = [&](const char* key) {
+    const auto v = ov.find(key);
+    return v ? v->asStringVector() : std::vector<std::string>{};
+  };
+  // Range checks are the suite's, as for the same value given on the command line.
+  auto count = [&](const char* key, std::optional<int>& out) {
+    if (const auto v = ov.find(key))
+      out = static_cast<int>(v->asInt(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  };
+  eval::SuiteOverrides& o = a.overrides;
+  o.policies = list("policy");
+  o.checkpoints = list("checkpoint");
+  o.only = list("only");
+  o.terrains = list("terrain");
+  if (const auto robot = ov.find("robot")) o.robot = robot->asString();
+  count("trials", o.trials_per_seed);
+  count("seeds", o.num_seeds);
+  count("batch", o.batch_size);
+  if (const auto t = ov.find("time_limit")) o.time_limit = t->asNumberOrNaN();
 }
 
 std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {

@@ -248,3 +248,24 @@ TEST(RunCli, ResumeWithoutARunRecordNeedsTheSuite) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("run.json not found"), std::string::npos) << r.err;
 }
+
+// run.json is read back like every file the harness writes: a hand edit that breaks it is named by
+// file, line and key, and the run folder is left as it was.
+TEST(RunCli, ResumeFromADamagedRunRecordNamesItsFileLineAndKey) {
+  const fs::path d = fresh("bad_record");
+  fs::create_directories(d);
+  {
+    std::ofstream(d / "run.json") << "{\n  \"format\": \"gecco-bench-run-args\",\n  \"suite\": \"bench/smoke.yaml\",\n"
+                                     "  \"overrides\": {\n    \"trials\": \"many\"\n  }\n}\n";
+  }
+  const Cli r = run("run --resume --out " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find((d / "run.json").string() + ":5: key 'overrides.trials': expected an integer"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(d / "trials.jsonl"));
+
+  std::ofstream(d / "run.json") << "{\"suite\": \"bench/smoke.yaml\"}\n";
+  const Cli foreign = run("run --resume --out " + d.string());
+  EXPECT_EQ(foreign.code, 2);
+  EXPECT_NE(foreign.err.find("not a gecco-bench run.json"), std::string::npos) << foreign.err;
+}
