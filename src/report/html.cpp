@@ -173,6 +173,38 @@ std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& show
   return h;
 }
 
+// The files that ran, as report.md's "Policies" section: a reader of the page alone can tell which
+// checkpoint produced these numbers.
+std::string identityTable(const Summary& s) {
+  const std::string why = s.identities_note.empty() ? std::string("the run's header predates policy identities.")
+                                                    : s.identities_note;
+  if (s.identities.empty()) return "<p class=\"note\">Not recorded: " + esc(why) + "</p>\n";
+  std::string h =
+      "<table id=\"identity-table\">\n<thead><tr><th>policy</th><th>kind</th><th>policy file</th><th>its sha256</th>"
+      "<th>checkpoint</th><th>bytes</th><th>checkpoint sha256</th><th>ONNX producer</th><th>metadata</th></tr></thead>\n"
+      "<tbody>\n";
+  bool later = false;
+  for (const auto& id : s.identities) {
+    later |= id.recorded != "run";
+    h += fmt::format("<tr data-policy=\"{}\"><td>{}</td><td>{}</td><td><code>{}</code></td><td class=\"sha\"><code>{}</code></td>",
+                     esc(id.role), esc(id.role), esc(id.kind), esc(id.policy_file), esc(id.policy_sha256));
+    if (!id.has_checkpoint) {
+      h += "<td colspan=\"5\">none (reference controller)</td></tr>\n";
+      continue;
+    }
+    std::string meta;
+    for (const auto& [k, v] : id.metadata) meta += (meta.empty() ? "" : ", ") + k;
+    const std::string producer = id.producer + (id.producer_version.empty() ? "" : " " + id.producer_version);
+    h += fmt::format(
+        "<td><code>{}</code></td><td class=\"num\">{}</td><td class=\"sha\"><code>{}</code></td><td>{}</td><td>{}</td></tr>\n",
+        esc(id.checkpoint), id.checkpoint_bytes, esc(id.checkpoint_sha256), producer.empty() ? "-" : esc(producer),
+        meta.empty() ? "none" : esc(meta));
+  }
+  h += "</tbody>\n</table>\n";
+  if (later) h += "<p class=\"note\">Computed at report time, not by the run: " + esc(why) + "</p>\n";
+  return h;
+}
+
 }  // namespace
 
 std::string base64(const std::string& in) {
@@ -243,6 +275,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"success_table", successTable(s)},
                {"chart", chart},
                {"cell_table", cellTable(s)},
+               {"identity_table", identityTable(s)},
                {"gallery_note", esc(note)},
                {"gallery", gallery(s, shown, o, suite_file)}});
 }

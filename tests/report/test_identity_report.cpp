@@ -12,6 +12,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/suite.hpp"
+#include "gecco/report/html.hpp"
 #include "gecco/report/report.hpp"
 
 using namespace gecco;
@@ -103,6 +104,16 @@ TEST(ReportTimeIdentities, ComputedFromAMatchingSuiteAndMarkedAsSuch) {
   EXPECT_NE(js.find("\"recorded\": \"report\""), std::string::npos) << js;
   // ... and they survive reading the summary back (what compare and gate read).
   EXPECT_EQ(report::readSummaryJson(d / "out" / "summary.json").identities.size(), 2u);
+  // The page says the same: a row per policy with its file's digest, and when it was computed.
+  const std::string html = slurp(d / "out" / "report.html");
+  for (const auto& [role, file] : {std::pair{std::string("contact_ref"), contact}, std::pair{std::string("contact_ref_stairs"), stairs}}) {
+    const std::size_t row = html.find("<tr data-policy=\"" + role + "\">");
+    ASSERT_NE(row, std::string::npos) << role << "\n" << html;
+    const std::string tr = html.substr(row, html.find("</tr>", row) - row);
+    EXPECT_NE(tr.find("<code>" + sha256sum(file, d) + "</code>"), std::string::npos) << tr;
+    EXPECT_NE(tr.find("none (reference controller)"), std::string::npos) << tr;
+  }
+  EXPECT_NE(html.find("Computed at report time, not by the run"), std::string::npos);
 }
 
 TEST(ReportTimeIdentities, RefusedWhenThePolicyFilesNoLongerMatchTheRun) {
@@ -127,4 +138,40 @@ TEST(ReportTimeIdentities, RefusedWhenThePolicyFilesNoLongerMatchTheRun) {
   EXPECT_NE(md.find("Not recorded: the run's header predates policy identities, and they cannot be computed now"),
             std::string::npos)
       << md;
+  const std::string html = slurp(d / "out" / "report.html");
+  EXPECT_EQ(html.find("id=\"identity-table\""), std::string::npos);
+  EXPECT_NE(html.find("Not recorded: the run&#39;s header predates policy identities, and they cannot be computed now"),
+            std::string::npos);
+}
+
+// A checkpoint policy's row in report.html: path, size, digest, producer and the metadata keys, all
+// escaped (metadata comes from whoever exported the network).
+TEST(ReportHtmlIdentities, ACheckpointRowCarriesItsPathSizeDigestProducerAndEscapedMetadataKeys) {
+  report::Summary s;
+  s.suite_name = "ids";
+  s.policies = {"mine"};
+  policy::PolicyIdentity id;
+  id.role = "mine";
+  id.kind = "onnx";
+  id.policy_file = "policies/mine.yaml";
+  id.policy_sha256 = std::string(64, 'a');
+  id.has_checkpoint = true;
+  id.checkpoint = "${GECCO_SHARED_DIR}/checkpoints/x/policy.onnx";
+  id.checkpoint_bytes = 163840;
+  id.checkpoint_sha256 = std::string(64, 'b');
+  id.producer = "pytorch";
+  id.producer_version = "2.1.0";
+  id.metadata = {{"run_path", "a/b"}, {"<script>", "x"}};
+  s.identities = {id};
+  const std::string html = report::reportHtml(s, {}, report::HtmlOptions{});
+  const std::size_t row = html.find("<tr data-policy=\"mine\">");
+  ASSERT_NE(row, std::string::npos) << html;
+  const std::string tr = html.substr(row, html.find("</tr>", row) - row);
+  EXPECT_NE(tr.find("<code>${GECCO_SHARED_DIR}/checkpoints/x/policy.onnx</code>"), std::string::npos) << tr;
+  EXPECT_NE(tr.find(">163840<"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("<code>" + std::string(64, 'b') + "</code>"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("pytorch 2.1.0"), std::string::npos) << tr;
+  EXPECT_NE(tr.find("run_path, &lt;script&gt;"), std::string::npos) << tr;
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_EQ(html.find("Computed at report time"), std::string::npos);
 }

@@ -171,6 +171,14 @@ TEST_F(ReportHtml, TheSuccessTableInChromiumsDomHasSummaryJsonsMeanStdAndWilsonN
         << key.first << " / " << key.second;
   }
   EXPECT_EQ(with_std, 4);  // two seeds: every cell has a std
+  // The files that ran: one row per policy, its file's digest as summary.json records it.
+  ASSERT_EQ(s["identities"].size(), 2u);
+  for (const auto& id : s["identities"]) {
+    const std::size_t row = page.find("<tr data-policy=\"" + id["role"].get<std::string>() + "\">");
+    ASSERT_NE(row, std::string::npos) << id["role"];
+    EXPECT_NE(page.substr(row, page.find("</tr>", row) - row).find(id["policy_sha256"].get<std::string>()),
+              std::string::npos);
+  }
 }
 
 TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideViewAndVideoCommand) {
