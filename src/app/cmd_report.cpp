@@ -2,8 +2,10 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "command.hpp"
+#include "run_record.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
@@ -20,6 +22,9 @@
 namespace {
 
 using namespace gecco;
+using gecco::app::RunRecord;
+using gecco::app::readRunRecord;
+using gecco::app::suiteOf;
 namespace fs = std::filesystem;
 
 struct ReportArgs {
@@ -35,11 +40,20 @@ struct ReportArgs {
 void drawGallery(const ReportArgs& a, const fs::path& out) {
   const eval::ResultsFile rf = eval::readResults(a.run_dir);
   const report::Summary s = report::summarize(rf);
-  const std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
+  // The suite as it ran: run.json's file and overrides (a run with --policy, --terrain or --trials
+  // is not the suite file's); --suite, or bench/<name>.yaml for a folder from before run.json.
+  const std::optional<RunRecord> rec = a.suite.empty() ? readRunRecord(rf.path.parent_path()) : std::nullopt;
+  std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
+  if (rec) suite_file = rec->suite;
   const fs::path suite_path = findProjectFile(suite_file);
   if (!fs::is_regular_file(suite_path))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
-  const eval::Suite suite = eval::loadSuite(suite_path);
+  const eval::Suite suite = rec ? suiteOf(*rec) : eval::loadSuite(suite_path);
+  if (suite.digest() != rf.header.suite_digest)
+    throw Error("--gallery re-runs trials of the run's suite, but " + suite_path.string() +
+                (rec ? " with run.json's overrides" : "") + " has digest " + suite.digest() + " and the run " +
+                rf.header.suite_digest + " (the suite file changed since the run" +
+                (rec ? "" : ", or the run had overrides: name its suite with --suite") + ")");
   const auto trials = report::galleryTrials(s, rf.trials, a.gallery);
   if (trials.empty()) return;
   eval::SuiteEnvironmentFactory factory(suite);

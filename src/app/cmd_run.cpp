@@ -1,8 +1,6 @@
 // gecco-bench run: the main job. Suite -> trials -> batched runner -> trials.jsonl -> report.
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <csignal>
 #include <fstream>
 #include <limits>
@@ -12,8 +10,8 @@
 #include <thread>
 
 #include "command.hpp"
+#include "run_record.hpp"
 #include "gecco/core/error.hpp"
-#include "gecco/core/json.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/contract.hpp"
@@ -42,106 +40,19 @@ struct RunArgs {
   eval::SuiteOverrides overrides;
 };
 
-// A run folder's run.json: the suite file and the overrides it was started with, so that
-// `run --resume --out DIR` alone continues a run started with --terrain, --policy, --trials, ...
-// (its digest then matches the header's). Paths are stored absolute: a resume may start elsewhere.
-constexpr const char* kRunArgsFile = "run.json";
-
-std::string absolutePath(const std::string& p) { return fs::absolute(findProjectFile(p)).lexically_normal().string(); }
-
-// NAME=path with the path made absolute.
-std::string absoluteAssignment(const std::string& arg) {
-  const auto eq = arg.find('=');
-  if (eq == std::string::npos) return arg;
-  return arg.substr(0, eq + 1) + absolutePath(arg.substr(eq + 1));
-}
-
-nlohmann::json runArgsJson(const std::string& suite_file, const std::string& shard, const eval::SuiteOverrides& o) {
-  nlohmann::json j;
-  j["format"] = "gecco-bench-run-args";
-  j["version"] = 1;
-  j["suite"] = absolutePath(suite_file);
-  if (!shard.empty()) j["shard"] = shard;
-  nlohmann::json ov = nlohmann::json::object();
-  auto list = [&](const char* key, const std::vector<std::string>& v, bool paths) {
-    if (v.empty()) return;
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& x : v) a.push_back(paths ? absoluteAssignment(x) : x);
-    ov[key] = a;
-  };
-  list("policy", o.policies, true);
-  list("checkpoint", o.checkpoints, true);
-  list("only", o.only, false);
-  std::vector<std::string> terrains;
-  for (const auto& t : o.terrains)
-    terrains.push_back(t.find('/') != std::string::npos || fs::path(t).has_extension() ? absolutePath(t) : t);
-  list("terrain", terrains, false);
-  if (!o.robot.empty()) ov["robot"] = absolutePath(o.robot);
-  if (o.trials_per_seed) ov["trials"] = *o.trials_per_seed;
-  if (o.num_seeds) ov["seeds"] = *o.num_seeds;
-  if (o.batch_size) ov["batch"] = *o.batch_size;
-  if (o.time_limit) ov["time_limit"] = *o.time_limit;
-  j["overrides"] = ov;
-  return j;
-}
-
-void writeRunArgs(const fs::path& dir, const nlohmann::json& j) {
-  const fs::path file = dir / kRunArgsFile, tmp = dir / (std::string(kRunArgsFile) + ".tmp");
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    // The data reaches the disk at close: a full disk shows only there (an empty run.json would
-    // make the folder impossible to resume by itself).
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error("cannot write " + file.string() + " (the run's suite and overrides, for --resume)");
-    }
-  }
-  fs::rename(tmp, file);
-}
-
 // Fills `a` from DIR/run.json: the suite when not given, the overrides when none are given.
 void readRunArgs(RunArgs& a) {
-  const fs::path file = fs::path(a.out) / kRunArgsFile;
-  if (!fs::exists(file)) {
+  const auto rec = readRunRecord(a.out);
+  if (!rec) {
     if (a.suite.empty())
-      throw Error("--resume --out " + a.out + ": " + file.string() +
+      throw Error("--resume --out " + a.out + ": " + (fs::path(a.out) / kRunRecordFile).string() +
                   " not found (a run folder from before run.json, or not a run folder): give the suite file and "
                   "the overrides the run was started with");
     return;
   }
-  // core JsonValue, like every file the harness reads back: a hand-edited run.json gets file:line:key.
-  const JsonValue j = JsonValue::loadFile(file);
-  if (!j.isObject() || !j.has("format") || !j.at("format").isString() ||
-      j.at("format").asString() != "gecco-bench-run-args")
-    throw Error(file.string() + ": not a gecco-bench run.json (no \"format\": \"gecco-bench-run-args\")");
-  if (a.suite.empty()) a.suite = j.at("suite").asString();
-  if (a.shard.empty()) {
-    if (const auto shard = j.find("shard")) a.shard = shard->asString();
-  }
-  if (a.overrides.any()) return;  // the command line's overrides win; the digest check guards them
-  const JsonValue ov = j.at("overrides");
-  auto list = [&](const char* key) {
-    const auto v = ov.find(key);
-    return v ? v->asStringVector() : std::vector<std::string>{};
-  };
-  // Range checks are the suite's, as for the same value given on the command line.
-  auto count = [&](const char* key, std::optional<int>& out) {
-    if (const auto v = ov.find(key))
-      out = static_cast<int>(v->asInt(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
-  };
-  eval::SuiteOverrides& o = a.overrides;
-  o.policies = list("policy");
-  o.checkpoints = list("checkpoint");
-  o.only = list("only");
-  o.terrains = list("terrain");
-  if (const auto robot = ov.find("robot")) o.robot = robot->asString();
-  count("trials", o.trials_per_seed);
-  count("seeds", o.num_seeds);
-  count("batch", o.batch_size);
-  if (const auto t = ov.find("time_limit")) o.time_limit = t->asNumberOrNaN();
+  if (a.suite.empty()) a.suite = rec->suite;
+  if (a.shard.empty()) a.shard = rec->shard;
+  if (!a.overrides.any()) a.overrides = rec->overrides;  // the command line's win; the digest check guards them
 }
 
 std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
@@ -196,7 +107,7 @@ int runCommand(RunArgs a) {
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
   eval::ResultsWriter writer(out, header, a.resume);
-  if (!a.resume || !fs::exists(fs::path(out) / kRunArgsFile)) writeRunArgs(out, runArgsJson(a.suite, a.shard, a.overrides));
+  if (!a.resume || !fs::exists(fs::path(out) / kRunRecordFile)) writeRunRecord(out, {a.suite, a.shard, a.overrides});
 
   const auto all = eval::enumerateTrials(suite);
   std::vector<eval::TrialSpec> todo;
@@ -248,7 +159,7 @@ int runCommand(RunArgs a) {
                  "interrupted: %zu trials are kept in %s; continue with (the suite and overrides are in %s):\n"
                  "  gecco-bench run --resume --out %s\n",
                  writer.written() + (mine - todo.size()), writer.path().string().c_str(),
-                 (fs::path(out) / kRunArgsFile).string().c_str(), out.c_str());
+                 (fs::path(out) / kRunRecordFile).string().c_str(), out.c_str());
     exitCode() = 130;
     return 130;
   }

@@ -278,8 +278,40 @@ TEST_F(ReportHtml, AGalleryReRunWithAnotherSuiteIsOneErrorAndLeavesTheReportAsIt
                        quote(other) + " > '" + out + "' 2>&1");
   EXPECT_EQ(rc, 2);
   const std::string msg = slurp(out);
-  EXPECT_NE(msg.find("gives another record than the run's"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--gallery re-runs trials of the run's suite, but " + other.string() + " has digest "),
+            std::string::npos)
+      << msg;
   EXPECT_EQ(slurp(run_dir_ / "report.html"), before);
+}
+
+// A run with overrides (--only, --trials) is not its suite file: the gallery re-runs the suite as
+// run.json recorded it, with no --suite needed; without run.json it cannot know, and says so.
+TEST_F(ReportHtml, TheGalleryOfAnOverriddenRunReRunsTheSuiteAsRunJsonRecordedIt) {
+  const std::string exe = std::string("'") + GECCO_BENCH_EXE + "'";
+  const fs::path dir = kOut / "overridden";
+  ASSERT_EQ(shell(exe + " -q run " + quote(suite_) + " --only velocity --trials 1 --terrain stepping_stones --out " +
+                  quote(dir) + " -j2 > " + quote(kOut / "overridden.out") + " 2>&1"),
+            0)
+      << slurp(kOut / "overridden.out");
+  std::vector<std::string> failed;
+  std::ifstream in(dir / "trials.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("success") && !j["success"].get<bool>())
+      failed.push_back("stepping_stones_velocity_s" + std::to_string(j["seed"].get<int>()) + "_t" +
+                       std::to_string(j["trial"].get<int>()));
+  }
+  ASSERT_FALSE(failed.empty()) << "the overridden run has no failure to draw";
+  const fs::path out = kOut / "overridden_report.out";
+  ASSERT_EQ(shell(exe + " report " + quote(dir) + " --gallery 2 > " + quote(out) + " 2>&1"), 0) << slurp(out);
+  for (const auto& stem : failed) EXPECT_TRUE(fs::is_regular_file(dir / "gallery" / (stem + ".png"))) << stem;
+
+  fs::remove(dir / "run.json");
+  ASSERT_EQ(shell(exe + " report " + quote(dir) + " --gallery 2 > " + quote(out) + " 2>&1"), 2);
+  EXPECT_NE(slurp(out).find("no file 'bench/html.yaml' (name it with --suite)"), std::string::npos) << slurp(out);
+  // The suite file itself is not what ran (one policy, one terrain, one trial): refused by digest.
+  ASSERT_EQ(shell(exe + " report " + quote(dir) + " --gallery 2 --suite " + quote(suite_) + " > " + quote(out) + " 2>&1"), 2);
+  EXPECT_NE(slurp(out).find("or the run had overrides: name its suite with --suite"), std::string::npos) << slurp(out);
 }
 
 TEST_F(ReportHtml, GalleryVideosAreRenderedBesideTheSideViewsAndLinkedFromThePage) {
