@@ -5,12 +5,12 @@
 #include <optional>
 
 #include "command.hpp"
-#include "run_record.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/run_record.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
 #include "gecco/render/side_view.hpp"
@@ -22,9 +22,6 @@
 namespace {
 
 using namespace gecco;
-using gecco::app::RunRecord;
-using gecco::app::readRunRecord;
-using gecco::app::suiteOf;
 namespace fs = std::filesystem;
 
 struct ReportArgs {
@@ -42,13 +39,13 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   const report::Summary s = report::summarize(rf);
   // The suite as it ran: run.json's file and overrides (a run with --policy, --terrain or --trials
   // is not the suite file's); --suite, or bench/<name>.yaml for a folder from before run.json.
-  const std::optional<RunRecord> rec = a.suite.empty() ? readRunRecord(rf.path.parent_path()) : std::nullopt;
+  const std::optional<eval::RunRecord> rec = a.suite.empty() ? eval::readRunRecord(rf.path.parent_path()) : std::nullopt;
   std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
   if (rec) suite_file = rec->suite;
   const fs::path suite_path = findProjectFile(suite_file);
   if (!fs::is_regular_file(suite_path))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
-  const eval::Suite suite = rec ? suiteOf(*rec) : eval::loadSuite(suite_path);
+  const eval::Suite suite = rec ? eval::suiteOf(*rec) : eval::loadSuite(suite_path);
   if (suite.digest() != rf.header.suite_digest)
     throw Error("--gallery re-runs trials of the run's suite, but " + suite_path.string() +
                 (rec ? " with run.json's overrides" : "") + " has digest " + suite.digest() + " and the run " +

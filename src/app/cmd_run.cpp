@@ -10,7 +10,6 @@
 #include <thread>
 
 #include "command.hpp"
-#include "run_record.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
@@ -18,6 +17,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/progress.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/run_record.hpp"
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/report/report.hpp"
@@ -42,10 +42,10 @@ struct RunArgs {
 
 // Fills `a` from DIR/run.json: the suite when not given, the overrides when none are given.
 void readRunArgs(RunArgs& a) {
-  const auto rec = readRunRecord(a.out);
+  const auto rec = eval::readRunRecord(a.out);
   if (!rec) {
     if (a.suite.empty())
-      throw Error("--resume --out " + a.out + ": " + (fs::path(a.out) / kRunRecordFile).string() +
+      throw Error("--resume --out " + a.out + ": " + (fs::path(a.out) / eval::kRunRecordFile).string() +
                   " not found (a run folder from before run.json, or not a run folder): give the suite file and "
                   "the overrides the run was started with");
     return;
@@ -107,7 +107,7 @@ int runCommand(RunArgs a) {
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
   eval::ResultsWriter writer(out, header, a.resume);
-  if (!a.resume || !fs::exists(fs::path(out) / kRunRecordFile)) writeRunRecord(out, {a.suite, a.shard, a.overrides});
+  if (!a.resume || !fs::exists(fs::path(out) / eval::kRunRecordFile)) eval::writeRunRecord(out, {a.suite, a.shard, a.overrides});
 
   const auto all = eval::enumerateTrials(suite);
   std::vector<eval::TrialSpec> todo;
@@ -159,7 +159,7 @@ int runCommand(RunArgs a) {
                  "interrupted: %zu trials are kept in %s; continue with (the suite and overrides are in %s):\n"
                  "  gecco-bench run --resume --out %s\n",
                  writer.written() + (mine - todo.size()), writer.path().string().c_str(),
-                 (fs::path(out) / kRunRecordFile).string().c_str(), out.c_str());
+                 (fs::path(out) / eval::kRunRecordFile).string().c_str(), out.c_str());
     exitCode() = 130;
     return 130;
   }

@@ -14,6 +14,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/run_record.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
 #include "gecco/render/scene.hpp"
@@ -24,7 +25,7 @@ namespace gecco::app {
 namespace {
 
 struct TraceArgs {
-  std::string suite, terrain, policy, out, robot, png, video, frames;
+  std::string suite, run, terrain, policy, out, robot, png, video, frames;
   std::string camera = "side", size = "640x360";
   double fps = 30.0;
   int seed = 0, trial = 0;
@@ -49,7 +50,19 @@ render::RenderOptions renderOptions(const TraceArgs& a) {
 int traceCommand(const TraceArgs& a) {
   // Rendering options are checked before the trial runs: a typo costs no simulation.
   const render::RenderOptions ro = renderOptions(a);
-  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
+  if (a.suite.empty() == a.run.empty())
+    throw Error("trace: give either a suite file or --run DIR (a run folder, whose run.json has the suite as it ran)");
+  eval::Suite suite;
+  if (!a.run.empty()) {
+    const auto rec = eval::readRunRecord(a.run);
+    if (!rec)
+      throw Error("--run " + a.run + ": no " + eval::kRunRecordFile +
+                  " (a run folder from before run.json, or not a run folder): give the suite file instead");
+    suite = eval::suiteOf(*rec);
+  } else {
+    suite = eval::loadSuite(findProjectFile(a.suite));
+  }
+  // On top of the suite (and a run's overrides): this one terrain and policy, and trace's own options.
   eval::SuiteOverrides o;
   o.terrains = {a.terrain};
   // NAME=path.yaml adds (or replaces) NAME as in `run --policy`; either way the trace is NAME's.
@@ -103,7 +116,10 @@ RegisterCommand reg(15, [](CLI::App& root) {
   auto args = std::make_shared<TraceArgs>();
   CLI::App* c = root.add_subcommand(
       "trace", "Re-run one trial of a suite alone and write its state at every policy step (CSV): why did it fail?");
-  c->add_option("suite", args->suite, "Suite file (bench/paper.yaml, bench/smoke.yaml)")->required();
+  c->add_option("suite", args->suite, "Suite file (bench/paper.yaml, bench/smoke.yaml); or --run");
+  c->add_option("--run", args->run,
+                "Instead of the suite file: a run folder, whose run.json gives the suite as it ran (with its "
+                "--policy, --terrain, --trials, ... overrides)");
   c->add_option("--terrain", args->terrain, "Terrain name (or file), as in `run --terrain`")->required();
   c->add_option("--policy", args->policy, "Policy name of the suite, or name=path.yaml, as in `run --policy`")->required();
   c->add_option("--seed", args->seed, "Seed index (0-based), the record's \"seed\"")->check(CLI::NonNegativeNumber);

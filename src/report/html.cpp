@@ -231,8 +231,8 @@ std::string galleryStem(const eval::TrialResult& r) {
   return fmt::format("{}_{}_s{}_t{}", r.terrain, r.policy, r.seed_index, r.trial_index);
 }
 
-std::string videoCommand(const std::string& suite_file, const eval::TrialResult& r, const std::string& video) {
-  return fmt::format("gecco-bench trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", suite_file,
+std::string videoCommand(const std::string& source, const eval::TrialResult& r, const std::string& video) {
+  return fmt::format("gecco-bench trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", source,
                      r.terrain, r.policy, r.seed_index, r.trial_index, video);
 }
 
@@ -255,7 +255,8 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
 }
 
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
-  const std::string suite_file = o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
+  const std::string suite_file =
+      !o.run_dir.empty() ? "--run " + o.run_dir : o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
   const std::vector<eval::TrialResult> shown = galleryTrials(s, trials, o.per_reason);
   std::string chart;
   if (!o.chart_png.empty() && fs::is_regular_file(o.chart_png))

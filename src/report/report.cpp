@@ -13,6 +13,7 @@
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/identity.hpp"
+#include "gecco/eval/run_record.hpp"
 #include "gecco/report/html.hpp"
 
 namespace fs = std::filesystem;
@@ -305,6 +306,8 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   // report.html is written last: it embeds the chart just drawn.
   HtmlOptions h;
   h.suite_file = options.suite_file;
+  std::error_code ec;
+  if (fs::is_regular_file(rf.path.parent_path() / eval::kRunRecordFile, ec)) h.run_dir = rf.path.parent_path().string();
   h.per_reason = options.gallery_per_reason;
   h.chart_png = files.png;
   h.gallery_dir = out / "gallery";

@@ -258,3 +258,41 @@ TEST(TraceCommand, PngDrawsTheTrialFromTheSideAndABadPathFailsKeepingTheCsv) {
   EXPECT_NE(test::readFile(log).find("x.png"), std::string::npos) << test::readFile(log);
   EXPECT_TRUE(fs::exists(csv2));
 }
+
+// `trace --run DIR` takes the suite as the run ran it from run.json: a run with --time-limit 1.5
+// traces 1.5 s trials, where the suite file alone would give its own limit.
+TEST(TraceCommand, RunTakesTheSuiteAndOverridesFromTheRunFolderAndNeedsItsRecord) {
+  const std::string exe = GECCO_BENCH_EXE;
+  traceSuite();
+  const fs::path suite = kOut / "trace.yaml", dir = kOut / "traced_run", log = kOut / "run_cmd.txt";
+  fs::remove_all(dir);
+  ASSERT_EQ(test::shell(exe + " -q run " + suite.string() + " --only velocity --terrain flat --trials 1 --seeds 1 "
+                        "--time-limit 1.5 --out " + dir.string() + " > " + log.string() + " 2>&1"),
+            0)
+      << test::readFile(log);
+  std::ifstream trials(dir / "trials.jsonl");
+  std::string header, run_record;
+  std::getline(trials, header);
+  std::getline(trials, run_record);
+  ASSERT_FALSE(run_record.empty());
+  const fs::path csv = kOut / "run_cmd.csv";
+  ASSERT_EQ(test::shell(exe + " trace --run " + dir.string() + " --terrain flat --policy velocity --out " + csv.string() +
+                        " > " + log.string()),
+            0)
+      << test::readFile(log);
+  std::ifstream in(log);
+  std::string record;
+  std::getline(in, record);
+  EXPECT_EQ(record, run_record);
+  // It walks slower than 1 m in 1.5 s: the trial ends at run.json's limit, not the suite's 4 s.
+  EXPECT_NE(record.find("\"outcome\":\"time_limit\""), std::string::npos) << record;
+  EXPECT_NE(record.find("\"time\":1.49999"), std::string::npos) << record;
+
+  EXPECT_EQ(test::shell(exe + " trace " + suite.string() + " --run " + dir.string() +
+                        " --terrain flat --policy velocity 2> " + log.string()),
+            2);
+  EXPECT_NE(test::readFile(log).find("give either a suite file or --run DIR"), std::string::npos) << test::readFile(log);
+  fs::remove(dir / "run.json");
+  EXPECT_EQ(test::shell(exe + " trace --run " + dir.string() + " --terrain flat --policy velocity 2> " + log.string()), 2);
+  EXPECT_NE(test::readFile(log).find("--run " + dir.string() + ": no run.json"), std::string::npos) << test::readFile(log);
+}

@@ -217,7 +217,7 @@ TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideVi
     ASSERT_NE(at, std::string::npos) << stem;
     const std::string fig = b.out.substr(at, b.out.find("</figure>", at) - at);
     EXPECT_NE(fig.find("<img src=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos) << stem;
-    EXPECT_NE(fig.find("gecco-bench trace " + suite_.string() + " --terrain " + t["terrain"].get<std::string>() +
+    EXPECT_NE(fig.find("gecco-bench trace --run " + run_dir_.string() + " --terrain " + t["terrain"].get<std::string>() +
                        " --policy " + t["policy"].get<std::string>() + " --seed " + std::to_string(t["seed"].get<int>()) +
                        " --trial " + std::to_string(t["trial"].get<int>()) + " --video " + stem + ".mp4"),
               std::string::npos)
@@ -305,6 +305,28 @@ TEST_F(ReportHtml, TheGalleryOfAnOverriddenRunReRunsTheSuiteAsRunJsonRecordedIt)
   const fs::path out = kOut / "overridden_report.out";
   ASSERT_EQ(shell(exe + " report " + quote(dir) + " --gallery 2 > " + quote(out) + " 2>&1"), 0) << slurp(out);
   for (const auto& stem : failed) EXPECT_TRUE(fs::is_regular_file(dir / "gallery" / (stem + ".png"))) << stem;
+
+  // The page's command for the first figure, run as printed (from kOut, where its video lands),
+  // re-runs that very trial: its record is the run's.
+  const std::string page = slurp(dir / "report.html");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(page, m, std::regex("<pre>gecco-bench (trace --run [^<]*)</pre>"))) << page;
+  const std::string cmd = m[1].str();
+  EXPECT_NE(cmd.find("--run " + dir.string() + " --terrain stepping_stones --policy velocity --seed "), std::string::npos)
+      << cmd;
+  const fs::path traced = kOut / "traced.out";
+  ASSERT_EQ(shell("cd " + quote(kOut) + " && " + exe + " -q " + cmd + " > " + quote(traced) + " 2>&1"), 0) << slurp(traced);
+  const json record = json::parse(slurp(traced).substr(0, slurp(traced).find('\n')));
+  bool found = false;
+  std::ifstream again(dir / "trials.jsonl");
+  for (std::string line; std::getline(again, line);) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("seed") && j["seed"] == record["seed"] && j["trial"] == record["trial"]) {
+      EXPECT_EQ(j, record);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found) << record;
 
   fs::remove(dir / "run.json");
   ASSERT_EQ(shell(exe + " report " + quote(dir) + " --gallery 2 > " + quote(out) + " 2>&1"), 2);

@@ -16,6 +16,9 @@ namespace gecco::report {
 struct HtmlOptions {
   /// Suite file named in the gallery's commands (empty: bench/<suite name>.yaml).
   std::string suite_file;
+  /// The run folder, when it holds run.json: the commands then read the suite as it ran from there
+  /// (`trace --run DIR`), overrides included, instead of naming the suite file.
+  std::string run_dir;
   /// Failed trials shown per failure reason of each cell.
   int per_reason = 3;
   /// success_rates.png, embedded when it exists.
@@ -33,8 +36,9 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
 /// "stairs_up_gecco_s0_t12": the file name (without extension) of a trial's side view and video.
 std::string galleryStem(const eval::TrialResult& r);
 
-/// The command that re-runs the trial and renders its video.
-std::string videoCommand(const std::string& suite_file, const eval::TrialResult& r, const std::string& video);
+/// The command that re-runs the trial and renders its video. `source` is a suite file, or
+/// "--run DIR" for a run folder with run.json.
+std::string videoCommand(const std::string& source, const eval::TrialResult& r, const std::string& video);
 
 /// The suite file the commands name by default: bench/<suite name>.yaml.
 std::string defaultSuiteFile(const Summary& s);

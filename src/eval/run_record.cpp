@@ -1,4 +1,4 @@
-#include "run_record.hpp"
+#include "gecco/eval/run_record.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,7 @@
 #include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
 
-namespace gecco::app {
+namespace gecco::eval {
 namespace fs = std::filesystem;
 
 namespace {
@@ -26,7 +26,7 @@ std::string absoluteAssignment(const std::string& arg) {
 }
 
 std::string recordJson(const RunRecord& r) {
-  const eval::SuiteOverrides& o = r.overrides;
+  const SuiteOverrides& o = r.overrides;
   nlohmann::json j;
   j["format"] = kFormat;
   j["version"] = 1;
@@ -96,7 +96,7 @@ std::optional<RunRecord> readRunRecord(const fs::path& dir) {
     if (const auto v = ov.find(key))
       out = static_cast<int>(v->asInt(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
   };
-  eval::SuiteOverrides& o = r.overrides;
+  SuiteOverrides& o = r.overrides;
   o.policies = list("policy");
   o.checkpoints = list("checkpoint");
   o.only = list("only");
@@ -109,10 +109,10 @@ std::optional<RunRecord> readRunRecord(const fs::path& dir) {
   return r;
 }
 
-eval::Suite suiteOf(const RunRecord& r) {
-  eval::Suite suite = eval::loadSuite(findProjectFile(r.suite));
-  eval::applyOverrides(suite, r.overrides);
+Suite suiteOf(const RunRecord& r) {
+  Suite suite = loadSuite(findProjectFile(r.suite));
+  applyOverrides(suite, r.overrides);
   return suite;
 }
 
-}  // namespace gecco::app
+}  // namespace gecco::eval

@@ -8,14 +8,14 @@
 
 #include "gecco/eval/suite.hpp"
 
-namespace gecco::app {
+namespace gecco::eval {
 
 inline constexpr const char* kRunRecordFile = "run.json";
 
 struct RunRecord {
   std::string suite;  ///< absolute path of the suite file
   std::string shard;  ///< "i/N" or ""
-  eval::SuiteOverrides overrides;
+  SuiteOverrides overrides;
 };
 
 /// Writes DIR/run.json (through a temporary file: a full disk never leaves a half record). Paths in
@@ -25,6 +25,6 @@ void writeRunRecord(const std::filesystem::path& dir, const RunRecord& r);
 /// is a ConfigError naming its line and key.
 std::optional<RunRecord> readRunRecord(const std::filesystem::path& dir);
 /// The suite as the run ran it: the recorded file with the recorded overrides applied.
-eval::Suite suiteOf(const RunRecord& r);
+Suite suiteOf(const RunRecord& r);
 
-}  // namespace gecco::app
+}  // namespace gecco::eval

@@ -1,0 +1,72 @@
+// run.json: what `run` records of its own command line, read back by `run --resume`, `report
+// --gallery` and `trace --run`.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gecco/core/error.hpp"
+#include "gecco/eval/run_record.hpp"
+
+namespace fs = std::filesystem;
+using namespace gecco;
+
+namespace {
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(GECCO_TEST_OUTPUT_DIR) / "run_record" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST(RunRecord, EveryOverrideComesBackAndPathsBecomeAbsolute) {
+  const fs::path d = fresh("round_trip");
+  const std::string src = GECCO_SOURCE_DIR;
+  eval::RunRecord r;
+  r.suite = src + "/bench/smoke.yaml";
+  r.shard = "2/3";
+  r.overrides.policies = {"mine=" + src + "/policies/../policies/velocity_ref.yaml"};
+  r.overrides.only = {"mine"};
+  r.overrides.terrains = {"flat", src + "/terrains/rough.yaml"};
+  r.overrides.trials_per_seed = 7;
+  r.overrides.num_seeds = 2;
+  r.overrides.batch_size = 4;
+  r.overrides.time_limit = 2.5;
+  eval::writeRunRecord(d, r);
+  EXPECT_FALSE(fs::exists(d / "run.json.tmp"));
+  const auto back = eval::readRunRecord(d);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->suite, src + "/bench/smoke.yaml");
+  EXPECT_EQ(back->shard, "2/3");
+  // lexically normal: the ".." is gone, the name stays.
+  EXPECT_EQ(back->overrides.policies, std::vector<std::string>{"mine=" + src + "/policies/velocity_ref.yaml"});
+  EXPECT_EQ(back->overrides.only, std::vector<std::string>{"mine"});
+  EXPECT_EQ(back->overrides.terrains, (std::vector<std::string>{"flat", src + "/terrains/rough.yaml"}));
+  EXPECT_EQ(back->overrides.trials_per_seed, 7);
+  EXPECT_EQ(back->overrides.num_seeds, 2);
+  EXPECT_EQ(back->overrides.batch_size, 4);
+  EXPECT_EQ(back->overrides.time_limit, 2.5);
+  EXPECT_FALSE(back->overrides.robot.size());
+  // The suite as it ran: the overrides are applied.
+  const eval::Suite s = eval::suiteOf(*back);
+  ASSERT_EQ(s.policies.size(), 1u);
+  EXPECT_EQ(s.policies[0].name, "mine");
+  EXPECT_EQ(s.trials_per_seed, 7);
+  EXPECT_EQ(s.time_limit, 2.5);
+}
+
+TEST(RunRecord, AFolderWithoutOneHasNoneAndAForeignFileIsAnErrorNamingIt) {
+  const fs::path d = fresh("none");
+  EXPECT_FALSE(eval::readRunRecord(d).has_value());
+  std::ofstream(d / "run.json") << "{\"format\": \"something-else\", \"suite\": \"x\"}\n";
+  try {
+    eval::readRunRecord(d);
+    ADD_FAILURE() << "a foreign run.json was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "run.json").string() + ": not a gecco-bench run.json"), std::string::npos)
+        << e.what();
+  }
+  std::ofstream(d / "run.json") << "{\"format\": \"gecco-bench-run-args\", \"suite\": \"x\", \"suite\": \"y\"}\n";
+  EXPECT_THROW(eval::readRunRecord(d), ConfigError);  // a key given twice
+}
