@@ -7,6 +7,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -18,10 +19,20 @@ namespace gecco::policy {
 
 namespace {
 
+/// A checkpoint larger than this is refused before it is read. Its bytes are held once (shared by
+/// every environment's clone), parsed once into protobuf's tree and once into OpenCV's net: about
+/// three copies, 0.75 GB at the limit. Locomotion policies are 0.1-10 MB (the shared ones 164 kB).
+constexpr std::uintmax_t kMaxCheckpointBytes = 256u << 20;
+
 std::shared_ptr<const std::vector<char>> readBytes(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw Error(file.string() + ": checkpoint not found");
   if (std::filesystem::is_directory(file))
     throw Error(file.string() + ": is a directory, not an ONNX checkpoint");
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxCheckpointBytes)
+    throw Error(file.string() + ": the checkpoint is " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(kMaxCheckpointBytes >> 20) + " MiB an ONNX policy may have (kMaxCheckpointBytes)");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string() + ": cannot open the checkpoint for reading");
   auto bytes = std::make_shared<std::vector<char>>((std::istreambuf_iterator<char>(in)),

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -26,6 +27,17 @@ namespace fs = std::filesystem;
 
 namespace gecco::robot {
 namespace {
+
+/// Sizes a robot description may have: beyond them a file is refused before it is read, naming the
+/// limit, instead of an out-of-memory kill while parsing.
+/// - URDF: urdfdom's tinyxml tree and the merged model cost about 20 bytes of memory per byte of
+///   text (measured: a 16 MB URDF of 40,000 links peaks at 420 MB RSS in `robot info`, 3.6 s), so
+///   16 MiB is ~0.35 GB; ANYmal C's URDFs are 24 kB and 64 kB.
+/// - a mesh file: ANYmal C's 36 Collada meshes (8.3 MB) add 10 MB to `robot info`; 64 MiB per file
+///   bounds one assimp import well under a gigabyte (the largest of them is 1.5 MB).
+constexpr std::uintmax_t kMaxUrdfBytes = 16u << 20;
+constexpr std::uintmax_t kMaxMeshBytes = 64u << 20;
+
 
 // urdfdom reports parse problems through console_bridge only (parseURDF just returns null), so the
 // messages are captured to put them into the one error the user sees.
@@ -121,6 +133,11 @@ struct Loader {
   /// All vertices of a mesh file in its own frame (node transforms applied, URDF scale applied),
   /// duplicates removed.
   std::vector<Vec3> loadMeshPoints(const fs::path& file, const Vec3& scale, const std::string& what) {
+    std::error_code size_ec;
+    const std::uintmax_t bytes = fs::file_size(file, size_ec);
+    if (!size_ec && bytes > kMaxMeshBytes)
+      fail(what + ": mesh '" + file.string() + "' is " + std::to_string(bytes) + " bytes, more than the " +
+           std::to_string(kMaxMeshBytes >> 20) + " MiB a mesh file may have (kMaxMeshBytes)");
     Assimp::Importer importer;
     // URDF meshes are expressed in the link frame as written. The Collada importer would otherwise
     // rotate Z_UP files (all of ANYmal's) into Y-up.
@@ -339,6 +356,11 @@ struct Loader {
 
   void run() {
     std::string text;
+    std::error_code size_ec;
+    const std::uintmax_t bytes = fs::file_size(urdf_path, size_ec);
+    if (!size_ec && bytes > kMaxUrdfBytes)
+      throw Error(urdf_path.string() + ": the URDF is " + std::to_string(bytes) + " bytes, more than the " +
+                  std::to_string(kMaxUrdfBytes >> 20) + " MiB a robot description may have (kMaxUrdfBytes)");
     try {
       text = readTextFile(urdf_path);
     } catch (const Error&) {

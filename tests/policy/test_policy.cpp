@@ -535,3 +535,24 @@ TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
     }
   }
 }
+
+// A checkpoint of more than 256 MiB (a wrong file, a dataset saved as .onnx) is refused from its
+// size, before a byte is read: the test file is sparse, so it costs no disk and no time.
+TEST(PolicyErrors, ACheckpointBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
+  const std::filesystem::path big = outDir() / "huge_checkpoint.onnx";
+  { std::ofstream(big) << "not read"; }
+  const std::uintmax_t bytes = (256u << 20) + 1;
+  std::filesystem::resize_file(big, bytes);
+  for (const auto& load : std::vector<std::function<void()>>{[&] { gp::inspectOnnx(big); },
+                                                              [&] { gp::OnnxPolicy::load(big, 48, 12); }}) {
+    const std::string msg = expectError(load);
+    EXPECT_NE(msg.find(big.string() + ": the checkpoint is 268435457 bytes, more than the 256 MiB an ONNX policy may have"),
+              std::string::npos)
+        << msg;
+  }
+  // At the limit itself the size is no reason: the bytes are read and refused for what they are.
+  std::filesystem::resize_file(big, bytes - 1);
+  const std::string at = expectError([&] { gp::inspectOnnx(big); });
+  EXPECT_EQ(at.find("MiB an ONNX policy may have"), std::string::npos) << at;
+  std::filesystem::remove(big);
+}

@@ -649,3 +649,28 @@ TEST(UrdfLoader, OfficialAnymalWarnsAboutItsSelfFilterOnly) {
   ASSERT_EQ(m.warnings.size(), 1u) << (m.warnings.empty() ? "" : m.warnings[0]);
   EXPECT_TRUE(contains(m.warnings[0], "<self_filter>")) << m.warnings[0];
 }
+
+// A URDF over 16 MiB or a mesh over 64 MiB is refused from its size before it is parsed (the
+// files here are sparse: no disk, no time). At the limit the size is no reason.
+TEST(BadInput, AUrdfOrAMeshBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
+  const fs::path dir = outDir("size_limits");
+  const fs::path urdf = dir / "huge.urdf";
+  writeFile(urdf, "<robot name=\"x\">");
+  fs::resize_file(urdf, (16u << 20) + 1);
+  std::string e = errorOf([&] { loadUrdf(urdf); });
+  EXPECT_TRUE(contains(e, urdf.string() + ": the URDF is 16777217 bytes, more than the 16 MiB a robot description may have"))
+      << e;
+  fs::resize_file(urdf, 16u << 20);
+  e = errorOf([&] { loadUrdf(urdf); });
+  EXPECT_FALSE(contains(e, "MiB a robot description may have")) << e;
+  fs::remove(urdf);
+
+  const fs::path mesh = dir / "meshes/huge.obj";
+  writeFile(mesh, kTetObj);
+  fs::resize_file(mesh, (64u << 20) + 1);
+  writeFile(dir / "meshy.urdf", meshUrdf("meshes/huge.obj"));
+  e = errorOf([&] { loadUrdf(dir / "meshy.urdf"); });
+  EXPECT_TRUE(contains(e, "mesh '" + mesh.string() + "' is 67108865 bytes, more than the 64 MiB a mesh file may have")) << e;
+  EXPECT_TRUE(contains(e, (dir / "meshy.urdf").string())) << e;
+  fs::remove(mesh);
+}
