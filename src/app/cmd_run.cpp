@@ -163,7 +163,15 @@ int runCommand(RunArgs a) {
     exitCode() = 130;
     return 130;
   }
-  eval::sortResultsFile(out);
+  try {
+    eval::sortResultsFile(out);
+  } catch (const Error& e) {
+    // The sort writes a sorted copy beside the file and renames it: on a full disk the copy fails
+    // and the file stays as the run wrote it, whole and complete, only in finishing order.
+    throw Error(std::string(e.what()) + "\n  every trial of the run is kept in " + writer.path().string() +
+                " (whole lines, in the order they finished); sorting it writes a copy, which needs as much free space "
+                "again: free space, then sort it and write the report with\n  " + resumeCommand(out));
+  }
   if (quiet) {
     if (!a.no_report && shard.count == 1) {
       report::RunReportOptions ro;

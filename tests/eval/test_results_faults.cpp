@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <regex>
 #include <set>
 
 #include "gecco/core/error.hpp"
@@ -347,4 +348,43 @@ TEST(ResultsFaultsCli, ARunOnARealFullTmpfsKeepsWholeLinesAndResumesElsewhere) {
                         " -j 1 --resume --no-report 2> /dev/null"),
             0);
   EXPECT_EQ(trialLines(readResults(kept / "run")), ref_lines);
+}
+
+// The run fits, its sort does not: the sort writes a sorted copy beside trials.jsonl, so a disk
+// with room for one copy fails there. The run stops naming the command that finishes it, the file
+// keeps every trial (whole lines, finishing order), no copy is left behind, and the command, run
+// where there is space, sorts it into the uninterrupted run's file.
+TEST(ResultsFaultsCli, ASortThatDoesNotFitKeepsEveryTrialAndTheResumeCommandSortsIt) {
+  if (test::shell("unshare -m sh -c 'mount -t tmpfs -o size=8k tmpfs /mnt' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "needs unshare -m and mount (root in a mount namespace)";
+  const std::string exe = GECCO_BENCH_EXE, suite = suiteFile().string();
+  const fs::path full = freshDir("sort_full"), mnt = freshDir("sort_mnt"), kept = freshDir("sort_kept");
+  fs::create_directories(mnt);
+  fs::create_directories(kept);
+  ASSERT_EQ(test::shell(exe + " -q run " + suite + " --out " + full.string() + " -j 2 --no-report 2> /dev/null"), 0);
+  const std::uintmax_t bytes = fs::file_size(full / "trials.jsonl");
+  // A page each for run.lock and run.json, and the pages of one copy of trials.jsonl.
+  const std::uintmax_t pages = 2 + (bytes + 4095) / 4096;
+  const fs::path err = kOut / "sort.err", rc = kOut / "sort.rc";
+  ASSERT_EQ(test::shell("unshare -m sh -c 'mount -t tmpfs -o size=" + std::to_string(pages * 4) + "k tmpfs " +
+                        mnt.string() + " && " + exe + " -q run " + suite + " --out " + (mnt / "run").string() +
+                        " -j 2 --no-report 2> " + err.string() + "; echo $? > " + rc.string() + "; cp -r " +
+                        (mnt / "run").string() + " " + kept.string() + "'"),
+            0);
+  EXPECT_EQ(test::readFile(rc), "2\n");
+  const std::string msg = test::readFile(err);
+  EXPECT_NE(msg.find("trials.jsonl.tmp: write failed: No space left on device"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("every trial of the run is kept in " + (mnt / "run" / "trials.jsonl").string()), std::string::npos)
+      << msg;
+  EXPECT_FALSE(fs::exists(kept / "run" / "trials.jsonl.tmp"));
+  const ResultsFile unsorted = readResults(kept / "run");
+  EXPECT_FALSE(unsorted.truncated_tail);
+  const auto ref_lines = trialLines(readResults(full));
+  EXPECT_EQ(trialLines(unsorted), ref_lines);  // all 12, each as the uninterrupted run wrote it
+  // The printed command, on a disk with space, sorts it: byte for byte the uninterrupted run's file
+  // (but for the header's start time).
+  ASSERT_EQ(test::shell(exe + " -q run --resume --out " + (kept / "run").string() + " --no-report 2> /dev/null"), 0);
+  const std::regex created("\"created\":\"[^\"]*\"");
+  EXPECT_EQ(std::regex_replace(test::readFile(kept / "run" / "trials.jsonl"), created, ""),
+            std::regex_replace(test::readFile(full / "trials.jsonl"), created, ""));
 }
