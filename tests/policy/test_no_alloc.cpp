@@ -4,42 +4,20 @@
 // operator new alone would miss a temporary VecX.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <vector>
 
 #include "gecco/policy/action_map.hpp"
 #include "gecco/policy/observation.hpp"
 #include "policy_test_support.hpp"
+#include "support/alloc_counter.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  count();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  count();
-  return __libc_realloc(p, n);
-}
+using gecco::testing::allocationsDuring;
 
 namespace gp = gecco::policy;
 using namespace gecco;
 
 TEST(NoAllocation, BuildingObservationsAndMappingActionsDoesNotAllocate) {
+  GECCO_REQUIRE_ALLOCATION_COUNTING();
   const auto robot = gp::testing::anymalConfig();
   gp::ObservationBuilder rough(
       gp::loadObservationLayout(gp::testing::sourceFile("policies/layouts/isaaclab_velocity_rough_235.yaml")),
@@ -67,29 +45,22 @@ TEST(NoAllocation, BuildingObservationsAndMappingActionsDoesNotAllocate) {
   MatX o235(8, 235), o77(8, 77);
   gp::ActionMap am(VecX::Constant(12, 0.5), robot.default_joint_pos, {0, 4, 8, 2, 6, 10, 1, 5, 9, 3, 7, 11});
 
-  g_allocations = 0;
-  g_counting = true;
-  for (int r = 0; r < 8; ++r) {
-    rough.build(ctx, o235, r);
-    gecco77.build(ctx, o77, r);
-    am.apply(last, q_des);
-  }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(allocationsDuring([&] {
+              for (int r = 0; r < 8; ++r) {
+                rough.build(ctx, o235, r);
+                gecco77.build(ctx, o77, r);
+                am.apply(last, q_des);
+              }
+            }),
+            0);
   // The counter does count: both an operator new and an Eigen heap matrix while counting are seen.
-  g_allocations = 0;
-  g_counting = true;
-  std::vector<double>* v = new std::vector<double>(3);
-  g_counting = false;
+  std::vector<double>* v = nullptr;
+  EXPECT_GE(allocationsDuring([&] { v = new std::vector<double>(3); }), 1);
   delete v;
-  EXPECT_GE(g_allocations.load(), 1);
-  g_allocations = 0;
-  g_counting = true;
-  {
-    VecX tmp = VecX::Constant(64, 1.0);
-    last[0] += tmp.sum() * 0.0;
-  }
-  g_counting = false;
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_GE(allocationsDuring([&] {
+              VecX tmp = VecX::Constant(64, 1.0);
+              last[0] += tmp.sum() * 0.0;
+            }),
+            1);
   EXPECT_NEAR(o235(3, 48), 0.55 - 0.5, 1e-12);
 }

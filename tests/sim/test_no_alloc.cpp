@@ -2,41 +2,20 @@
 // malloc is interposed in this test binary (glibc) to count heap allocations around the calls.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstddef>
 #include <filesystem>
 
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/actuator.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/shared_data.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
 
 using namespace gecco;
 namespace fs = std::filesystem;
-
-namespace {
-template <typename F>
-long allocationsDuring(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-}  // namespace
+using gecco::testing::allocationsDuring;
 
 TEST(NoAllocation, TheCountingHookSeesAnAllocation) {
+  GECCO_REQUIRE_ALLOCATION_COUNTING();
   // Guards the guard: if malloc were not interposed the tests below could not fail.
   const long n = allocationsDuring([] {
     VecX v(1000);
@@ -48,6 +27,7 @@ TEST(NoAllocation, TheCountingHookSeesAnAllocation) {
 
 TEST(NoAllocation, ActuatorComputeDoesNotAllocate) {
   GECCO_REQUIRE_SHARED();
+  GECCO_REQUIRE_ALLOCATION_COUNTING();
   robot::ActuatorConfig cfg;
   cfg.network = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
   for (const char* type : {"pd", "dc_motor", "lstm"}) {
@@ -64,6 +44,7 @@ TEST(NoAllocation, ActuatorComputeDoesNotAllocate) {
 }
 
 TEST(NoAllocation, SteadyStateStepAndReadStateDoNotAllocate) {
+  GECCO_REQUIRE_ALLOCATION_COUNTING();
   auto r = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
   sim::World w(r);
   terrain::Geometry g;
