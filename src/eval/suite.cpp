@@ -195,7 +195,10 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
       throw Error("--policy " + p + ": expected NAME=path.yaml (to run only the suite's '" + p + "', use --only " +
                   p + ")");
     }
-    const auto [name, path] = splitAssignment("--policy", p, "path.yaml");
+    // Not a structured binding: the lambda below captures the name (C++17 cannot capture one).
+    const auto assignment = splitAssignment("--policy", p, "path.yaml");
+    const std::string& name = assignment.first;
+    const std::string& path = assignment.second;
     const fs::path f = findProjectFile(path);
     if (!fs::is_regular_file(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
     auto it = std::find_if(suite.policies.begin(), suite.policies.end(),
