@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gecco/eval/results_file.hpp"
+#include "support/shared_data.hpp"
 #include "test_files.hpp"
 
 extern char** environ;
@@ -163,6 +164,7 @@ TEST(RunCli, QuietPrintsNothingButErrors) {
 }
 
 TEST(RunCli, CheckpointReplacesTheOnnxAndKeepsThePolicyFile) {
+  GECCO_REQUIRE_SHARED();
   const fs::path ckpt = fs::path(GECCO_SHARED_DIR) / "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx";
   ASSERT_TRUE(fs::exists(ckpt)) << ckpt;
   const fs::path copy = kOut / "my_checkpoint.onnx";

@@ -198,10 +198,10 @@ TEST(PolicyErrors, MissingCheckpointNamesTheFile) {
 // A policy file copied out of policies/ keeps `layout: layouts/...`, relative to its old folder:
 // the error names the copy, the line and the key, not only a path that is nowhere.
 TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
-  const auto f = writePolicyFile("copied_out", "kind: onnx\ncheckpoint: " +
-                                                   (std::filesystem::path(GECCO_SHARED_DIR) /
-                                                    "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx")
-                                                       .string() +
+  // The checkpoint only has to exist: the spec is refused at its layout before the network is read.
+  const std::filesystem::path ckpt = outDir() / "copied_out_checkpoint.onnx";
+  std::ofstream(ckpt) << "not read";
+  const auto f = writePolicyFile("copied_out", "kind: onnx\ncheckpoint: " + ckpt.string() +
                                                    "\nlayout: layouts/isaaclab_velocity_flat_48.yaml\n");
   const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find(f.string() + ":3: key 'layout'"), std::string::npos) << msg;
