@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/contract.hpp"
 #include "gecco/eval/episode.hpp"
@@ -181,7 +182,7 @@ void check(const PolicyArgs& a) {
   std::filesystem::path ref = a.reference;
   if (ref.empty() && !lp.spec.checkpoint.empty()) {
     const auto beside = lp.spec.checkpoint.parent_path() / "reference_io.json";
-    if (std::filesystem::exists(beside)) ref = beside;
+    if (pathExists(beside)) ref = beside;
   }
   if (ref.empty()) {
     std::printf("no reference_io.json beside the checkpoint: nothing to compare\n");

@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
@@ -43,7 +44,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
   if (rec) suite_file = rec->suite;
   const fs::path suite_path = findProjectFile(suite_file);
-  if (!fs::is_regular_file(suite_path))
+  if (!isRegularFile(suite_path))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
   const eval::Suite suite = rec ? eval::suiteOf(*rec) : eval::loadSuite(suite_path);
   if (suite.digest() != rf.header.suite_digest)
@@ -57,7 +58,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   const fs::path dir = out / "gallery";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Error("cannot create gallery folder '" + dir.string() + "'");
+  if (ec || !isDirectory(dir)) throw Error("cannot create gallery folder '" + dir.string() + "'");
   for (const auto& r : trials) {
     const eval::TrialSpec spec = eval::findTrial(suite, r.terrain, r.policy, static_cast<int>(r.seed_index),
                                                  static_cast<int>(r.trial_index));
@@ -110,7 +111,7 @@ gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
                   "The run's suite file, for --gallery's re-runs and the video commands (default: bench/<suite>.yaml)");
   cmd->callback([args] {
     const fs::path run(args->run_dir);
-    const fs::path out = !args->out.empty() ? fs::path(args->out) : fs::is_directory(run) ? run : run.parent_path();
+    const fs::path out = !args->out.empty() ? fs::path(args->out) : isDirectory(run) ? run : run.parent_path();
     if (args->gallery_videos && args->gallery == 0) throw Error("--gallery-videos needs --gallery N");
     if (args->gallery > 0) drawGallery(*args, out);
     report::RunReportOptions ro;

@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/contract.hpp"
@@ -107,7 +108,7 @@ int runCommand(RunArgs a) {
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
   eval::ResultsWriter writer(out, header, a.resume);
-  if (!a.resume || !fs::exists(fs::path(out) / eval::kRunRecordFile)) eval::writeRunRecord(out, {a.suite, a.shard, a.overrides});
+  if (!a.resume || !pathExists(fs::path(out) / eval::kRunRecordFile)) eval::writeRunRecord(out, {a.suite, a.shard, a.overrides});
 
   const auto all = eval::enumerateTrials(suite);
   std::vector<eval::TrialSpec> todo;

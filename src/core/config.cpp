@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/core/suggest.hpp"
 
@@ -66,8 +67,8 @@ ConfigNode ConfigNode::loadString(const std::string& text, const std::string& na
 }
 
 ConfigNode ConfigNode::loadFile(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path.string(), 0, "", "file not found");
-  if (std::filesystem::is_directory(path))
+  if (!pathExists(path)) throw ConfigError(path.string(), 0, "", "file not found");
+  if (isDirectory(path))
     throw ConfigError(path.string(), 0, "", "is a directory, not a file");
   return loadString(readTextFile(path), path.string());
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 
 #ifndef GECCO_SOURCE_DIR
 #define GECCO_SOURCE_DIR "."
@@ -25,9 +26,9 @@ std::filesystem::path projectRoot() {
 }
 
 std::filesystem::path findProjectFile(const std::filesystem::path& p) {
-  if (p.is_absolute() || std::filesystem::exists(p)) return p;
+  if (p.is_absolute() || pathExists(p)) return p;
   const auto in_root = projectRoot() / p;
-  if (std::filesystem::exists(in_root)) return in_root;
+  if (pathExists(in_root)) return in_root;
   return p;
 }
 

@@ -7,6 +7,7 @@
 
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/core/suggest.hpp"
 #include "gecco/terrain/terrain.hpp"
@@ -19,9 +20,9 @@ namespace {
 /// Suite paths are relative to the suite file first, then to the project root.
 fs::path resolveSuitePath(const ConfigNode& at, const std::string& p) {
   const fs::path local = at.resolvePath(p);
-  if (fs::exists(local)) return local;
+  if (pathExists(local)) return local;
   const fs::path in_project = findProjectFile(p);
-  if (fs::exists(in_project)) return in_project;
+  if (pathExists(in_project)) return in_project;
   at.fail("file '" + p + "' not found (looked in " + local.parent_path().string() + " and " +
           projectRoot().string() + ")");
 }
@@ -32,7 +33,7 @@ std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
     return resolveSuitePath(at, spec).string();
   }
   const fs::path named = findProjectFile(fs::path("terrains") / (spec + ".yaml"));
-  if (!fs::exists(named)) {
+  if (!pathExists(named)) {
     std::string known;
     for (const auto& n : terrain::terrainNames()) known += (known.empty() ? "" : ", ") + n;
     at.fail("unknown terrain '" + spec + "'" + didYouMean(spec, terrain::terrainNames()) + " (no terrains/" + spec +
@@ -42,7 +43,7 @@ std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
 }
 
 std::string fileDigest(const fs::path& p) {
-  if (!fs::exists(p)) return "missing";
+  if (!pathExists(p)) return "missing";
   return fmt::format("{:016x}", hashString(readTextFile(p)));
 }
 
@@ -200,7 +201,7 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     const std::string& name = assignment.first;
     const std::string& path = assignment.second;
     const fs::path f = findProjectFile(path);
-    if (!fs::is_regular_file(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
+    if (!isRegularFile(f)) throw Error("--policy " + p + ": policy file '" + path + "' not found");
     auto it = std::find_if(suite.policies.begin(), suite.policies.end(),
                            [&](const SuitePolicy& sp) { return sp.name == name; });
     if (it != suite.policies.end()) *it = SuitePolicy{name, f, {}};
@@ -210,7 +211,7 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     const auto [name, path] = splitAssignment("--checkpoint", c, "model.onnx");
     SuitePolicy& sp = namedPolicy(suite, "--checkpoint", c, name);
     const fs::path f = fs::absolute(path);
-    if (!fs::is_regular_file(f)) throw Error("--checkpoint " + c + ": checkpoint file '" + path + "' not found");
+    if (!isRegularFile(f)) throw Error("--checkpoint " + c + ": checkpoint file '" + path + "' not found");
     sp.checkpoint = f;
   }
   if (!o.only.empty()) {
@@ -243,7 +244,7 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
   }
   if (!o.robot.empty()) {
     const fs::path f = findProjectFile(o.robot);
-    if (!fs::is_regular_file(f)) throw Error("--robot " + o.robot + ": robot file not found");
+    if (!isRegularFile(f)) throw Error("--robot " + o.robot + ": robot file not found");
     suite.robot = f;
   }
   // The same bounds as the suite file's keys (loadSuite).

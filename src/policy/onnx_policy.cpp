@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 
 namespace gecco::policy {
@@ -25,8 +26,8 @@ namespace {
 constexpr std::uintmax_t kMaxCheckpointBytes = 256u << 20;
 
 std::shared_ptr<const std::vector<char>> readBytes(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw Error(file.string() + ": checkpoint not found");
-  if (std::filesystem::is_directory(file))
+  if (!pathExists(file)) throw Error(file.string() + ": checkpoint not found");
+  if (isDirectory(file))
     throw Error(file.string() + ": is a directory, not an ONNX checkpoint");
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/core/suggest.hpp"
 #include "gecco/policy/onnx_policy.hpp"
@@ -170,7 +171,7 @@ std::filesystem::path resolvedPath(const ConfigNode& n) {
 // (a policy file copied out of policies/ otherwise fails with a bare "layouts/x.yaml: not found").
 std::filesystem::path existingPath(const ConfigNode& n, const std::string& what) {
   const std::filesystem::path p = resolvedPath(n);
-  if (!std::filesystem::is_regular_file(p)) {
+  if (!isRegularFile(p)) {
     const std::string given = n.asString();
     const bool relative = given.find("${") == std::string::npos && std::filesystem::path(given).is_relative();
     n.fail(p.string() + ": " + what + " not found" +
@@ -282,7 +283,7 @@ robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
   a.velocity_limit = n.getDouble("velocity_limit", a.velocity_limit, 1e-9);
   if (auto net = n.find("network")) {
     a.network = resolvedPath(*net);
-    if (!std::filesystem::exists(a.network))
+    if (!pathExists(a.network))
       net->fail("actuator network not found: " + a.network.string());
   }
   a.input_scale_pos = n.getDouble("input_scale_pos", a.input_scale_pos);
@@ -455,7 +456,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
   const int nj = static_cast<int>(robot.joint_order.size());
   const std::string where = spec.file.string();
   // A missing checkpoint is reported by the kind's factory, with the other checks in their order.
-  if (spec.kind == "onnx" && std::filesystem::is_regular_file(spec.checkpoint))
+  if (spec.kind == "onnx" && isRegularFile(spec.checkpoint))
     lp.metadata = readCheckpointMetadata(spec.checkpoint);
   mergeJointOrder(spec, lp.metadata, lp.from_metadata);
   if (!spec.joint_order.empty()) {

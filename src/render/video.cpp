@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 
 namespace fs = std::filesystem;
 
@@ -138,7 +139,7 @@ VideoInfo writeVideo(SceneRenderer& r, const eval::TrialTrace& tr, const fs::pat
 VideoInfo writeFrames(SceneRenderer& r, const eval::TrialTrace& tr, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
+  if (ec || !isDirectory(dir))
     throw Error("cannot create frames folder '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   const RenderOptions& o = r.options();
   VideoInfo info{frameCount(tr, o), o.width, o.height, o.fps, 0.0};

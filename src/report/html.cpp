@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/report/report.hpp"
 
 namespace fs = std::filesystem;
@@ -155,13 +156,13 @@ std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& show
         const std::string stem = galleryStem(r);
         const fs::path png = o.gallery_dir / (stem + ".png"), mp4 = o.gallery_dir / (stem + ".mp4");
         h += fmt::format("<figure id=\"{}\">\n", esc(stem));
-        if (!o.gallery_dir.empty() && fs::is_regular_file(png))
+        if (!o.gallery_dir.empty() && isRegularFile(png))
           h += fmt::format("<img src=\"{}\" alt=\"side view of {}\">\n", pngDataUri(png), esc(stem));
         else
           h += "<div class=\"missing\">side view not drawn yet (<code>gecco-bench report RUN --gallery N</code>)</div>\n";
         h += fmt::format("<figcaption>seed {} trial {}: {} after {:.2f} s at {:.2f} m, {} stages reached", r.seed_index,
                          r.trial_index, esc(reason), r.time, r.distance, r.stages_reached);
-        if (!o.gallery_dir.empty() && fs::is_regular_file(mp4))
+        if (!o.gallery_dir.empty() && isRegularFile(mp4))
           h += fmt::format(" · <a href=\"{}/{}.mp4\">video</a>", esc(o.gallery_dir.filename().string()), esc(stem));
         h += fmt::format("<pre>{}</pre></figcaption>\n</figure>\n", esc(videoCommand(suite_file, r, stem + ".mp4")));
       }
@@ -259,7 +260,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
       !o.run_dir.empty() ? "--run " + o.run_dir : o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
   const std::vector<eval::TrialResult> shown = galleryTrials(s, trials, o.per_reason);
   std::string chart;
-  if (!o.chart_png.empty() && fs::is_regular_file(o.chart_png))
+  if (!o.chart_png.empty() && isRegularFile(o.chart_png))
     chart = "<p><img class=\"chart\" alt=\"success rates per terrain and policy\" src=\"" + pngDataUri(o.chart_png) +
             "\"></p>";
   std::string note = fmt::format(

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/identity.hpp"
@@ -268,7 +269,7 @@ std::string tableTex(const Summary& s) {
 ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir))
+  if (ec || !isDirectory(out_dir))
     throw Error("cannot create report folder '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   ReportFiles f{out_dir / "report.md", out_dir / "summary.csv", out_dir / "summary.json", out_dir / "table.tex",
                 out_dir / "success_rates.png", out_dir / "report.html"};

@@ -8,6 +8,7 @@
 
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,7 +35,7 @@ ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig&
   if (auto n = node.find("network")) a.network = n->resolvePath(n->asString());
   if (a.type == "lstm") {
     if (a.network.empty()) node.fail("type 'lstm' needs a 'network' file");
-    if (!fs::is_regular_file(a.network)) {
+    if (!isRegularFile(a.network)) {
       node.at("network").fail("actuator network file '" + a.network.string() + "' not found");
     }
   }
@@ -163,7 +164,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   {
     const ConfigNode u = root.at("urdf");
     c.urdf = u.resolvePath(u.asString());
-    if (!fs::is_regular_file(c.urdf)) u.fail("URDF file '" + c.urdf.string() + "' not found");
+    if (!isRegularFile(c.urdf)) u.fail("URDF file '" + c.urdf.string() + "' not found");
   }
   if (auto pp = root.find("package_paths")) {
     for (std::size_t i = 0; i < pp->size(); ++i) {

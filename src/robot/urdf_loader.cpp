@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/robot/model.hpp"
 
@@ -110,7 +111,7 @@ struct Loader {
         for (const fs::path& cand : {root / pkg / inner, root.filename() == pkg ? root / inner : fs::path()}) {
           if (cand.empty()) continue;
           tried.push_back(cand.string());
-          if (fs::is_regular_file(cand)) return cand;
+          if (isRegularFile(cand)) return cand;
         }
       }
       return {};
@@ -118,14 +119,14 @@ struct Loader {
     fs::path p = uri.rfind(file_prefix, 0) == 0 ? fs::path(uri.substr(file_prefix.size())) : fs::path(uri);
     if (p.is_absolute()) {
       tried.push_back(p.string());
-      return fs::is_regular_file(p) ? p : fs::path();
+      return isRegularFile(p) ? p : fs::path();
     }
     const fs::path local = fs::absolute(urdf_path).parent_path() / p;
     tried.push_back(local.string());
-    if (fs::is_regular_file(local)) return local;
+    if (isRegularFile(local)) return local;
     for (const fs::path& root : options.package_paths) {
       tried.push_back((root / p).string());
-      if (fs::is_regular_file(root / p)) return root / p;
+      if (isRegularFile(root / p)) return root / p;
     }
     return {};
   }

@@ -6,6 +6,7 @@
 
 #include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/core/suggest.hpp"
 #include "gecco/terrain/terrain.hpp"
@@ -263,10 +264,10 @@ TerrainSpec loadTerrainSpec(const std::string& name_or_path) {
   const bool looks_like_path = as_path.has_extension() || name_or_path.find('/') != std::string::npos;
   if (looks_like_path) {
     file = findProjectFile(as_path);
-    if (!fs::exists(file)) throw Error(name_or_path + ": terrain file not found");
+    if (!pathExists(file)) throw Error(name_or_path + ": terrain file not found");
   } else {
     file = findProjectFile(fs::path("terrains") / (name_or_path + ".yaml"));
-    if (!fs::exists(file)) {
+    if (!pathExists(file)) {
       std::string known;
       for (const auto& n : terrainNames()) known += (known.empty() ? "" : ", ") + n;
       throw Error("unknown terrain '" + name_or_path + "'" + didYouMean(name_or_path, terrainNames()) +

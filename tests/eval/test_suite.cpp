@@ -298,3 +298,31 @@ TEST(SuiteLimits, CommandLineCountsKeepTheFileRangesAndTheRunLimit) {
   o.num_seeds = 500;  // 1,000,000: allowed
   EXPECT_EQ(messageOf(o), "(no error)");
 }
+
+// A name the system refuses (a component longer than NAME_MAX, 255 bytes) is "not found" at its
+// key, like any missing file: std::filesystem's status call threw filesystem_error for it, which
+// reached the user without the suite file or the key (found by fuzz_suite).
+TEST(Suite, AFileNameTooLongForTheSystemIsNotFoundAtItsKey) {
+  const std::string huge(300, 'x');
+  const std::string pol = policyFile();
+  const auto robot = writeSuite("long_robot.yaml", "name: t\nrobot: ../" + huge + ".yaml\nterrains: [flat]\npolicies:\n  a: " +
+                                                       pol + "\n");
+  std::string msg = expectConfigError(robot);
+  EXPECT_NE(msg.find(":2: key 'robot': file '../" + huge + ".yaml' not found"), std::string::npos) << msg;
+  const auto policy = writeSuite("long_policy.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + huge + "/p.yaml\n");
+  msg = expectConfigError(policy);
+  EXPECT_NE(msg.find(":4: key 'policies.a': file '" + huge + "/p.yaml' not found"), std::string::npos) << msg;
+  const auto terrain = writeSuite("long_terrain.yaml", "name: t\nterrains: [" + huge + "]\npolicies:\n  a: " + pol + "\n");
+  msg = expectConfigError(terrain);
+  EXPECT_NE(msg.find("unknown terrain '" + huge + "'"), std::string::npos) << msg;
+  // The same name given as a flag: a plain error naming the flag, not filesystem_error.
+  Suite s = loadSuite(writeSuite("short.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"));
+  SuiteOverrides o;
+  o.robot = huge + ".yaml";
+  try {
+    applyOverrides(s, o);
+    ADD_FAILURE() << "a robot named by 300 x's was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--robot " + huge + ".yaml: robot file not found"), std::string::npos) << e.what();
+  }
+}
