@@ -556,3 +556,14 @@ TEST(PolicyErrors, ACheckpointBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
   EXPECT_EQ(at.find("MiB an ONNX policy may have"), std::string::npos) << at;
   std::filesystem::remove(big);
 }
+
+// A checkpoint or layout path the system refuses (a 300-byte component) is "not found" at its key;
+// the status call threw filesystem_error without the policy file or key (found by fuzz_policy).
+TEST(PolicyErrors, APathTooLongForTheSystemIsNotFoundAtItsKey) {
+  const std::string huge(300, 'y');
+  const auto f = writePolicyFile("long_checkpoint", "kind: onnx\ncheckpoint: " + huge + ".onnx\nlayout: " +
+                                                        layoutPath("isaaclab_velocity_flat_48") + "\n");
+  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  EXPECT_NE(msg.find(f.string() + ":2: key 'checkpoint'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(huge + ".onnx: checkpoint not found"), std::string::npos) << msg;
+}
