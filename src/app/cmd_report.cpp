@@ -41,8 +41,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   // The suite as it ran: run.json's file and overrides (a run with --policy, --terrain or --trials
   // is not the suite file's); --suite, or bench/<name>.yaml for a folder from before run.json.
   const std::optional<eval::RunRecord> rec = a.suite.empty() ? eval::readRunRecord(rf.path.parent_path()) : std::nullopt;
-  std::string suite_file = a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
-  if (rec) suite_file = rec->suite;
+  const std::string suite_file = rec ? rec->suite : a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
   const fs::path suite_path = findProjectFile(suite_file);
   if (!isRegularFile(suite_path))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");

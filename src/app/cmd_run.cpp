@@ -3,7 +3,6 @@
 
 #include <csignal>
 #include <fstream>
-#include <limits>
 #include <optional>
 #include <cstdlib>
 #include <ctime>

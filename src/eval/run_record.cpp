@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "gecco/core/error.hpp"
+#include "gecco/core/fs_query.hpp"
 #include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
 
@@ -77,8 +78,7 @@ void writeRunRecord(const fs::path& dir, const RunRecord& r) {
 
 std::optional<RunRecord> readRunRecord(const fs::path& dir) {
   const fs::path file = dir / kRunRecordFile;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return std::nullopt;
+  if (!pathExists(file)) return std::nullopt;
   // core JsonValue, like every file the harness reads back: a hand-edited run.json gets file:line:key.
   const JsonValue j = JsonValue::loadFile(file);
   if (!j.isObject() || !j.has("format") || !j.at("format").isString() || j.at("format").asString() != kFormat)

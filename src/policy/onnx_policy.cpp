@@ -29,9 +29,7 @@ std::shared_ptr<const std::vector<char>> readBytes(const std::filesystem::path& 
   if (!pathExists(file)) throw Error(file.string() + ": checkpoint not found");
   if (isDirectory(file))
     throw Error(file.string() + ": is a directory, not an ONNX checkpoint");
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (!ec && size > kMaxCheckpointBytes)
+  if (const std::uintmax_t size = fileSize(file); size > kMaxCheckpointBytes)
     throw Error(file.string() + ": the checkpoint is " + std::to_string(size) + " bytes, more than the " +
                 std::to_string(kMaxCheckpointBytes >> 20) + " MiB an ONNX policy may have (kMaxCheckpointBytes)");
   std::ifstream in(file, std::ios::binary);

@@ -129,7 +129,7 @@ std::string cellTable(const Summary& s) {
 }
 
 std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& shown, const HtmlOptions& o,
-                    const std::string& suite_file) {
+                    const std::string& source) {
   std::string h;
   for (const auto& c : s.cells) {
     if (c.failures.empty()) continue;
@@ -164,7 +164,7 @@ std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& show
                          r.trial_index, esc(reason), r.time, r.distance, r.stages_reached);
         if (!o.gallery_dir.empty() && isRegularFile(mp4))
           h += fmt::format(" · <a href=\"{}/{}.mp4\">video</a>", esc(o.gallery_dir.filename().string()), esc(stem));
-        h += fmt::format("<pre>{}</pre></figcaption>\n</figure>\n", esc(videoCommand(suite_file, r, stem + ".mp4")));
+        h += fmt::format("<pre>{}</pre></figcaption>\n</figure>\n", esc(videoCommand(source, r, stem + ".mp4")));
       }
       h += "</div>\n";
     }
@@ -256,7 +256,8 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
 }
 
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
-  const std::string suite_file =
+  // What the gallery's commands re-run: the run folder's run.json, else the suite file.
+  const std::string source =
       !o.run_dir.empty() ? "--run " + o.run_dir : o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
   const std::vector<eval::TrialResult> shown = galleryTrials(s, trials, o.per_reason);
   std::string chart;
@@ -279,7 +280,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"cell_table", cellTable(s)},
                {"identity_table", identityTable(s)},
                {"gallery_note", esc(note)},
-               {"gallery", gallery(s, shown, o, suite_file)}});
+               {"gallery", gallery(s, shown, o, source)}});
 }
 
 }  // namespace gecco::report

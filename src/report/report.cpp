@@ -307,8 +307,7 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   // report.html is written last: it embeds the chart just drawn.
   HtmlOptions h;
   h.suite_file = options.suite_file;
-  std::error_code ec;
-  if (fs::is_regular_file(rf.path.parent_path() / eval::kRunRecordFile, ec)) h.run_dir = rf.path.parent_path().string();
+  if (isRegularFile(rf.path.parent_path() / eval::kRunRecordFile)) h.run_dir = rf.path.parent_path().string();
   h.per_reason = options.gallery_per_reason;
   h.chart_png = files.png;
   h.gallery_dir = out / "gallery";

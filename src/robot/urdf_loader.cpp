@@ -39,7 +39,6 @@ namespace {
 constexpr std::uintmax_t kMaxUrdfBytes = 16u << 20;
 constexpr std::uintmax_t kMaxMeshBytes = 64u << 20;
 
-
 // urdfdom reports parse problems through console_bridge only (parseURDF just returns null), so the
 // messages are captured to put them into the one error the user sees.
 class CaptureHandler : public console_bridge::OutputHandler {
@@ -134,9 +133,7 @@ struct Loader {
   /// All vertices of a mesh file in its own frame (node transforms applied, URDF scale applied),
   /// duplicates removed.
   std::vector<Vec3> loadMeshPoints(const fs::path& file, const Vec3& scale, const std::string& what) {
-    std::error_code size_ec;
-    const std::uintmax_t bytes = fs::file_size(file, size_ec);
-    if (!size_ec && bytes > kMaxMeshBytes)
+    if (const std::uintmax_t bytes = fileSize(file); bytes > kMaxMeshBytes)
       fail(what + ": mesh '" + file.string() + "' is " + std::to_string(bytes) + " bytes, more than the " +
            std::to_string(kMaxMeshBytes >> 20) + " MiB a mesh file may have (kMaxMeshBytes)");
     Assimp::Importer importer;
@@ -357,9 +354,7 @@ struct Loader {
 
   void run() {
     std::string text;
-    std::error_code size_ec;
-    const std::uintmax_t bytes = fs::file_size(urdf_path, size_ec);
-    if (!size_ec && bytes > kMaxUrdfBytes)
+    if (const std::uintmax_t bytes = fileSize(urdf_path); bytes > kMaxUrdfBytes)
       throw Error(urdf_path.string() + ": the URDF is " + std::to_string(bytes) + " bytes, more than the " +
                   std::to_string(kMaxUrdfBytes >> 20) + " MiB a robot description may have (kMaxUrdfBytes)");
     try {
