@@ -1,6 +1,7 @@
 #pragma once
 // Files and shell commands for the eval tests that drive gecco-bench or write suites.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -10,12 +11,16 @@
 
 namespace gecco::test {
 
-/// Writes `text` to dir/name (creating dir) and returns the path.
+/// Writes `text` to dir/name (creating dir) and returns the path. Through a file of this process
+/// and a rename: ctest -j runs tests of one binary at once, and several write the same suite file,
+/// so a reader must see the old file or the new one, never one cut short mid-write.
 inline std::filesystem::path writeFile(const std::filesystem::path& dir, const std::string& name,
                                        const std::string& text) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / name;
-  std::ofstream(p) << text;
+  const std::filesystem::path tmp = dir / (name + ".tmp" + std::to_string(::getpid()));
+  std::ofstream(tmp) << text;
+  std::filesystem::rename(tmp, p);
   return p;
 }
 
