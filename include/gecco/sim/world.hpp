@@ -1,22 +1,28 @@
 #pragma once
-// sim::World: one robot on static terrain in a Bullet btMultiBodyDynamicsWorld (double precision).
-// The only module that includes Bullet, and only in its sources: this header is engine-free so that a
-// second engine needs only a second World.
+// sim::World: one robot on static terrain, stepped by one physics engine behind a narrow backend.
+//
+// World holds what is the same for every engine: joint targets and the actuation delay line, the
+// actuator model's call every physics step, the termination-contact latch, profiling and the
+// assembly of RobotState (frames, foot contacts, leg forces) from what the engine reports. The
+// engine's part (src/sim/backend.hpp, private to this module) builds the scene from the robot and
+// the terrain, steps it, and reports raw state, terrain contacts and terrain-only ray hits. Bullet
+// (btMultiBody, double precision) is the default; MuJoCo is the second engine. No engine type
+// appears in this header.
 //
 // Frames (monogram notation): B = the URDF base-link frame, which is what every public pose means.
-// Bullet's own base frame is the base's centre-of-mass principal-axes frame (for ANYmal C's merged
-// base it is turned by about 180 degrees); World converts at the boundary and never lets it out.
-// Joint vectors are in the robot's POLICY joint order (robot.yaml `joint_order`), mapped to Bullet's
-// links by joint name.
+// Engines keep their own body frames (Bullet's is the base's principal-axes frame, turned by about
+// 180 degrees for ANYmal C's merged base); the backend converts and never lets them out.
+// Joint vectors are in the robot's POLICY joint order (robot.yaml `joint_order`), mapped to the
+// engine's joints by name.
 //
 // Threads: a World has no global state; use one World per thread. A World is reusable across
-// trials: reset() rebuilds every Bullet object that carries state (world, broadphase, contact
-// caches, multibody) from the stored robot and terrain, so a trial after reset() is bit-identical to
-// the same trial in a freshly constructed World (Bullet's resetBase/resetJointState path keeps
-// contact caches and warm-starting impulses and is not deterministic).
+// trials: reset() rebuilds every engine object that carries state, so a trial after reset() is
+// bit-identical to the same trial in a freshly constructed World.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gecco/core/types.hpp"
 #include "gecco/robot/config.hpp"
@@ -26,12 +32,17 @@
 
 namespace gecco::sim {
 
-/// Every physics and solver parameter World uses, pinned (Bullet's hidden defaults made explicit).
-/// describe() gives them as one line for result files.
-struct WorldOptions {
-  double dt = 0.005;                 ///< physics step, s (IsaacLab: sim dt 0.005, policy every 4 steps)
-  double gravity = 9.81;             ///< m/s^2, along -z
-  // Solver (btContactSolverInfo).
+enum class Engine { Bullet, Mujoco };
+/// "bullet" or "mujoco".
+const char* engineName(Engine e);
+/// The engine of a name ("bullet", "mujoco"); nullopt for any other.
+std::optional<Engine> engineFromName(const std::string& name);
+/// Every engine name, in a fixed order (for messages and --help).
+const std::vector<std::string>& engineNames();
+
+/// Bullet's own settings (btContactSolverInfo, btMultiBody, colliders): its hidden defaults made
+/// explicit. Read ../shared/reference/bullet_pitfalls.md before changing one.
+struct BulletOptions {
   int solver_iterations = 10;        ///< sequential-impulse iterations; with friction anchors 10 stands still
   double contact_erp = 0.2;          ///< m_erp2: contact error reduction (0.8 breaks walking; pitfalls #3, #7)
   double joint_erp = 0.2;            ///< m_erp: joint-limit error reduction
@@ -45,14 +56,6 @@ struct WorldOptions {
   /// implicit cone friction, which SOLVER_USE_2_FRICTION_DIRECTIONS turns on).
   enum class Friction { OneDirection, Pyramid, Cone };
   Friction friction_model = Friction::Cone;
-  // Contact materials. Bullet has one friction coefficient per object and multiplies them; it has no
-  // separate static and dynamic friction. We give the robot the static coefficient, so the combined
-  // value is IsaacLab's static 0.8 x 1.0: a standing or planted foot is in the stick regime, which
-  // static friction governs. The dynamic 0.6 is recorded but Bullet cannot use it.
-  double friction_robot_static = 0.8;
-  double friction_robot_dynamic = 0.6;  ///< recorded only (see above)
-  double friction_ground = 1.0;
-  double restitution = 0.0;          ///< robot and ground (combined by product)
   bool friction_anchors = true;      ///< CF_HAS_FRICTION_ANCHOR on every robot link collider
   /// Contact compliance of every robot link collider (setContactStiffnessAndDamping), N/m and N s/m.
   /// 0: Bullet's rigid contact with ERP position correction, under which a loaded foot sphere whose
@@ -60,56 +63,105 @@ struct WorldOptions {
   /// PlantedFeetStayPutWhileTheBodyRocksOverThem). 3e5 N/m sinks a 250 N foot by under 1 mm.
   double contact_stiffness = 3e5;
   double contact_damping = 3e3;
-  // Robot (btMultiBody).
-  bool self_collision = true;        ///< parent-child pairs are always excluded (as Bullet/PhysX do)
   double link_damping = 0.0;         ///< linear and angular damping of every link (Bullet's default 0.04)
   double max_joint_velocity = 100.0; ///< m_maxCoordinateVelocity: Bullet clamps EVERY dof (joints and
                                      ///< the base's 6) to this, rad/s or m/s; 100 = far above the
                                      ///< 12.5 rad/s where the DC curve gives zero torque
-  double max_applied_impulse = 1000.0;  ///< btMultiBody::m_maxAppliedImpulse (unused by 3.24's solver)
+  double max_applied_impulse = 1000.0;  ///< btMultiBody::m_maxAppliedImpulse (unused by 3.24's solver;
+                                        ///< kept so that the results header stays as committed)
   double joint_limit_max_impulse = 1000.0;  ///< per joint-limit constraint row, N m s
-  bool joint_limits = true;          ///< URDF position limits as btMultiBodyJointLimitConstraint
   bool gyroscopic_term = true;       ///< btMultiBody::setUseGyroTerm
   double convex_hull_margin = 0.001; ///< collision margin of mesh convex hulls (Bullet's 0.04 inflates them)
+};
+
+/// MuJoCo's own settings (mjOption and the contact parameters of every geom), pinned. Defaults are
+/// MuJoCo's own but for the integrator: `implicit`, the nearest 2.2.2 has to the implicitfast that
+/// mjlab and MuJoCo Warp train with (both integrate the velocity derivatives of joint damping and
+/// of the position actuators' kv implicitly; 2.2.2's implicit also keeps the Coriolis derivatives).
+struct MujocoOptions {
+  enum class Integrator { Euler, Implicit, Rk4 };
+  enum class Cone { Pyramidal, Elliptic };
+  enum class Solver { Pgs, Cg, Newton };
+  Integrator integrator = Integrator::Implicit;
+  Cone cone = Cone::Pyramidal;
+  Solver solver = Solver::Newton;
+  int iterations = 100;              ///< mjOption.iterations
+  double tolerance = 1e-8;           ///< mjOption.tolerance
+  int ls_iterations = 50;            ///< mjOption.ls_iterations
+  double ls_tolerance = 0.01;        ///< mjOption.ls_tolerance
+  int noslip_iterations = 0;         ///< mjOption.noslip_iterations (0: no noslip pass)
+  double noslip_tolerance = 1e-6;    ///< mjOption.noslip_tolerance
+  double impratio = 1.0;             ///< frictional-to-normal impedance ratio (elliptic cones only)
+  std::array<double, 2> solref = {0.02, 1.0};               ///< every contact: time constant, damping ratio
+  std::array<double, 5> solimp = {0.9, 0.95, 0.001, 0.5, 2.0};  ///< every contact: d0, dwidth, width, mid, power
+  double margin = 0.0;               ///< contact margin of every geom, m
+  bool warmstart = true;             ///< the solver starts from the previous step's accelerations
+};
+
+/// Every physics parameter a World uses: what every engine has in common, then one block per
+/// engine (only the chosen engine's block is used and recorded). describe() gives them as one line
+/// for result files.
+struct WorldOptions {
+  Engine engine = Engine::Bullet;
+  double dt = 0.005;                 ///< physics step, s (IsaacLab: sim dt 0.005, policy every 4 steps)
+  double gravity = 9.81;             ///< m/s^2, along -z
+  /// The base welded to the world where reset() puts it (rigs and single-joint tests); false: floating.
+  bool fixed_base = false;
+  bool joint_limits = true;          ///< URDF position limits enforced
+  bool self_collision = true;        ///< robot bodies collide with each other; parent-child pairs never do
+  // Contact materials. Each engine combines the robot's and the ground's coefficient by its own
+  // rule, and describe() states the combined value: Bullet multiplies the two (it has no separate
+  // static and dynamic friction); MuJoCo takes the geom of higher priority, and the backend gives
+  // the terrain priority with the product as its coefficient, so both engines see robot x ground.
+  // The robot gets the static coefficient, so the combined value is IsaacLab's static 0.8 x 1.0: a
+  // standing or planted foot is in the stick regime, which static friction governs. The dynamic 0.6
+  // is recorded but neither engine can use it.
+  double friction_robot_static = 0.8;
+  double friction_robot_dynamic = 0.6;  ///< recorded only (see above)
+  double friction_ground = 1.0;
+  double restitution = 0.0;          ///< robot and ground (Bullet: combined by product; MuJoCo has none)
   /// Contact points on a foot's body within this distance of the contact sphere (beyond its radius)
   /// count as that foot's contact, m.
   double foot_contact_tolerance = 0.01;
 
-  /// The base welded to the world where reset() puts it (rigs and single-joint tests); false: floating.
-  bool fixed_base = false;
-
-  /// Measure the wall time spent inside Bullet's stepSimulation (physicsSeconds()); for the
+  /// Measure the wall time spent inside the engine's step (physicsSeconds()); for the
   /// harness-overhead benchmark. Off by default: it reads the clock twice per step.
   bool profile_physics = false;
 
-  /// One line with every parameter, for result files.
+  BulletOptions bullet;
+  MujocoOptions mujoco;
+
+  /// One line with every parameter of the chosen engine, for result files.
   std::string describe() const;
 };
 
 /// "one_direction", "pyramid" or "cone".
-const char* frictionName(WorldOptions::Friction f);
+const char* frictionName(BulletOptions::Friction f);
+/// The version of the chosen engine's library, e.g. "bullet 3.24" or "mujoco 2.2.2".
+std::string engineVersion(Engine e);
+
+namespace detail {
+class Backend;
+}
 
 class World {
  public:
-  /// Builds the robot in Bullet at its default pose, spawn height above z = 0, and the actuator that
-  /// robot.yaml names, or `actuator` if given (sized for the robot's joint_order; e.g. a clone of a
-  /// prototype, so that a World per trial does not re-read a network file). Throws gecco::Error if
-  /// the model cannot be simulated (e.g. a joint of the policy order missing from the model).
+  /// Builds the robot at its default pose, spawn height above z = 0, on `terrain` (none: empty
+  /// space), with the actuator that robot.yaml names, or `actuator` if given (sized for the robot's
+  /// joint_order; e.g. a clone of a prototype, so that a World per trial does not re-read a network
+  /// file). Throws gecco::Error if the model cannot be simulated (e.g. a joint of the policy order
+  /// missing from the model) or the options do not hold.
   explicit World(const robot::Robot& robot, const WorldOptions& options = {},
-                 std::unique_ptr<Actuator> actuator = nullptr);
+                 std::unique_ptr<Actuator> actuator = nullptr, const terrain::Geometry* terrain = nullptr);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Adds static terrain: boxes (btBoxShape turned by Box::orientation(): yaw, and pitch for
-  /// slopes), heightfields (btHeightfieldTerrainShape; each grid cell is split along the diagonal
-  /// from sample (ix, iy) to (ix+1, iy+1)) and triangle meshes (btBvhTriangleMeshShape; boxes are
-  /// preferred: meshes snag on internal edges). Kept across reset().
+  /// Adds static terrain (terrain/geometry.hpp says how each engine builds each primitive); kept
+  /// across reset(). Takes effect at once for ray tests and from the next reset() for the dynamics.
   void addTerrain(const terrain::Geometry& g);
-  /// Removes all terrain (takes effect at once and at every later reset()).
-  void clearTerrain();
 
-  /// Starts a trial: rebuilds the Bullet scene and puts the robot's base-link frame at (p_WB, q_WB),
+  /// Starts a trial: rebuilds the scene and puts the robot's base-link frame at (p_WB, q_WB),
   /// joints at q (policy order) with velocities qd (empty = zero), base COM velocity v_WBcom_W and
   /// angular velocity w_WB_W (world frame). Resets the actuator state, the time and the joint
   /// targets (to q).
@@ -128,10 +180,10 @@ class World {
   int actuationDelay() const { return delay_steps_; }
   const VecX& jointTargets() const { return q_des_; }
 
-  /// One physics step: actuator torques from the current state -> applied explicitly as joint
-  /// torques -> btMultiBodyDynamicsWorld::stepSimulation(dt). An implicit drive (ImplicitPdActuator)
-  /// and the robot's joint dynamics (armature, friction, damping; RobotConfig::joint_dynamics) are
-  /// solved inside stepSimulation as joint-space constraint rows, together with the contacts.
+  /// One physics step: the actuator's torques from the current state (an explicit model), applied
+  /// as joint torques for the step; an implicit drive (ImplicitPdActuator) and the robot's joint
+  /// dynamics (armature, friction, damping; RobotConfig::joint_dynamics) are the engine's to solve
+  /// inside the step, with the contacts (docs/joint_dynamics.md gives each engine's discrete law).
   void step();
 
   /// Reads every field of RobotState. Contact forces are those of the last physics step;
@@ -146,34 +198,28 @@ class World {
     return s;
   }
 
-  /// Bullet ray test against the terrain only (never the robot), straight down from (x, y, z_from)
-  /// to z_to; the height of the first hit, if any.
+  /// Ray test against the terrain only (never the robot), straight down from (x, y, z_from) to
+  /// z_to; the height of the first hit, if any.
   std::optional<double> rayTestDown(double x, double y, double z_from, double z_to) const;
 
   double time() const { return time_; }
-  /// Wall seconds spent inside Bullet's stepSimulation since construction (profile_physics only).
+  /// Wall seconds spent inside the engine's step since construction (profile_physics only).
   double physicsSeconds() const { return physics_seconds_; }
   /// Wall seconds spent in the actuator model (profile_physics only).
   double actuatorSeconds() const { return actuator_seconds_; }
   int numJoints() const { return num_joints_; }
   const robot::Robot& robot() const { return robot_; }
   const WorldOptions& options() const { return options_; }
-  /// Bullet details for diagnostics: contacts between two robot bodies in the last step.
-  int numSelfContacts() const;
-  /// Bullet details for diagnostics: contact points between the robot and the terrain held in the
-  /// contact manifolds (each one is a normal and two friction rows in the solver).
-  int numTerrainContactPoints() const;
+  Engine engine() const { return options_.engine; }
 
  private:
-  /// (Re)builds the joint-space rows of the joint dynamics and an implicit drive in the scene.
-  void installJointRows();
-  /// Whether a termination body presses on the terrain in the manifolds of the last step.
-  bool terminationContactNow() const;
-  struct Impl;
+  /// Sums the terrain's normal force on every body from the backend's contacts of the last step.
+  void sumBodyForces();
+  bool terminationContactNow();
   robot::Robot robot_;
   WorldOptions options_;
   int num_joints_ = 0;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<detail::Backend> backend_;
   std::unique_ptr<Actuator> actuator_;
   VecX q_des_, q_, qd_, tau_;
   // Actuation delay line: delay_steps_ + 1 target vectors, a ring written once per physics step.
@@ -183,6 +229,11 @@ class World {
   double time_ = 0.0;
   double physics_seconds_ = 0.0;
   double actuator_seconds_ = 0.0;
+  // A termination body touched the terrain in some physics step since the last readState: a
+  // contact that lasts less than a policy step's decimation is still a termination.
+  bool terminating_contact_latched = false;
+  std::vector<int> termination_bodies_;
+  std::vector<double> body_force_;  // scratch: per body, the terrain's normal force in the last step
 };
 
 }  // namespace gecco::sim
