@@ -62,8 +62,8 @@ terrain::Geometry boxes() {
 void standingSteps(benchmark::State& state, const std::string& actuator, const terrain::Geometry& g, int iterations,
                    bool rigid = false, double armature = 0.0) {
   sim::WorldOptions opt;
-  opt.solver_iterations = iterations;
-  if (rigid) opt.contact_stiffness = opt.contact_damping = 0.0;
+  opt.bullet.solver_iterations = iterations;
+  if (rigid) opt.bullet.contact_stiffness = opt.bullet.contact_damping = 0.0;
   sim::World w(withActuator(actuator, armature), opt);
   w.addTerrain(g);
   const auto& cfg = w.robot().config;

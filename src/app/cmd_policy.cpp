@@ -36,7 +36,15 @@ struct PolicyArgs {
   int decimation = 4;
   // contract
   std::vector<double> contract_command = {0.0, 0.0, 0.0};
+  // walk and contract
+  std::string engine = "bullet";
 };
+
+sim::Engine engineOf(const PolicyArgs& a) {
+  const auto e = sim::engineFromName(a.engine);
+  if (!e) throw Error("--engine " + a.engine + ": unknown engine (known: bullet, mujoco)");
+  return *e;
+}
 
 policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
   *robot_out = robot::loadRobot(findProjectFile(a.robot));
@@ -227,6 +235,7 @@ void contract(const PolicyArgs& a) {
   robot::Robot robot;
   const policy::LoadedPolicy lp = load(a, &robot);
   eval::ContractOptions o;
+  o.world.engine = engineOf(a);
   o.decimation = a.decimation;
   o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
   if (a.contract_command.size() != 3) throw Error("--command takes three numbers: vx vy wz");
@@ -238,6 +247,7 @@ void walk(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
   eval::FlatWalkOptions o;
+  o.world.engine = engineOf(a);
   o.seconds = a.seconds;
   o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
   o.decimation = a.decimation;
@@ -293,6 +303,7 @@ RegisterCommand reg(60, [](CLI::App& root) {
                                  "dynamics, delays, joint mapping, and the observation at reset on flat ground");
   common(k);
   k->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  k->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
   k->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();
   k->add_option("--command", args->contract_command, "Velocity command vx vy wz in the reset observation (default 0 0 0)")
       ->expected(3);
@@ -306,6 +317,7 @@ RegisterCommand reg(60, [](CLI::App& root) {
   w->add_option("--seconds", args->seconds, "Duration, s")->capture_default_str();
   w->add_option("--command", args->command, "vx vy wz")->expected(3);
   w->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  w->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
   w->callback([args] { walk(*args); });
 });
 

@@ -229,6 +229,8 @@ RegisterCommand reg(10, [](CLI::App& root) {
                               "Environments per worker stepped in lockstep (at least 1)");
   c->add_option_function<double>("--time-limit", [args](const double& v) { args->overrides.time_limit = v; },
                                  "Seconds per trial (0.1 to 3600)");
+  c->add_option_function<std::string>("--engine", [args](const std::string& v) { args->overrides.engine = v; },
+                                      "Physics engine of every trial: bullet or mujoco (default: the suite's engine:)");
   c->add_option("--debug-exit-after", args->exit_after,
                  "Testing: end the process abruptly (as kill -9) after N trials were written")
       ->group("");

@@ -27,6 +27,7 @@ struct StandArgs {
   std::string friction = "cone";
   bool no_anchors = false;
   bool rigid_contact = false;
+  std::string engine = "bullet";
 };
 
 // The ANYdrive network is data beside the project (../shared), not part of it: look for it beside the
@@ -62,12 +63,18 @@ void stand(const StandArgs& a) {
   if (!(a.seconds > 0)) throw Error("sim stand: --seconds must be positive");
 
   sim::WorldOptions opt;
-  if (a.iterations > 0) opt.solver_iterations = a.iterations;
-  opt.friction_model = a.friction == "pyramid"         ? sim::WorldOptions::Friction::Pyramid
-                       : a.friction == "one_direction" ? sim::WorldOptions::Friction::OneDirection
-                                                       : sim::WorldOptions::Friction::Cone;
-  opt.friction_anchors = !a.no_anchors;
-  if (a.rigid_contact) opt.contact_stiffness = opt.contact_damping = 0.0;
+  const auto engine = sim::engineFromName(a.engine);
+  if (!engine) throw Error("sim stand: --engine " + a.engine + ": unknown engine (known: bullet, mujoco)");
+  opt.engine = *engine;
+  if (opt.engine != sim::Engine::Bullet && (a.iterations > 0 || a.friction != "cone" || a.no_anchors || a.rigid_contact))
+    throw Error("sim stand: --iterations, --friction, --no-anchors and --rigid-contact are Bullet options; --engine " +
+                a.engine + " does not have them");
+  if (a.iterations > 0) opt.bullet.solver_iterations = a.iterations;
+  opt.bullet.friction_model = a.friction == "pyramid"         ? sim::BulletOptions::Friction::Pyramid
+                              : a.friction == "one_direction" ? sim::BulletOptions::Friction::OneDirection
+                                                              : sim::BulletOptions::Friction::Cone;
+  opt.bullet.friction_anchors = !a.no_anchors;
+  if (a.rigid_contact) opt.bullet.contact_stiffness = opt.bullet.contact_damping = 0.0;
   sim::World world(robot, opt);
   terrain::Geometry ground;
   terrain::Box floor;
@@ -116,6 +123,7 @@ RegisterCommand reg(40, [](CLI::App& root) {
   cmd->add_option("--kd", args->kd, "override the PD / DC-motor damping, N m s/rad");
   cmd->add_option("--seconds", args->seconds, "simulated seconds (default 10)");
   cmd->add_option("--rate", args->rate, "printed samples per second (default 5)");
+  cmd->add_option("--engine", args->engine, "physics engine: bullet (default) or mujoco");
   cmd->add_option("--iterations", args->iterations, "solver iterations (default: WorldOptions')");
   cmd->add_option("--friction", args->friction, "friction model: cone (default) | pyramid | one_direction")
       ->check(CLI::IsMember({"cone", "pyramid", "one_direction"}));

@@ -31,6 +31,7 @@ struct TraceArgs {
   int seed = 0, trial = 0;
   std::optional<double> time_limit;
   std::vector<std::string> checkpoints;
+  std::string engine;
 };
 
 render::RenderOptions renderOptions(const TraceArgs& a) {
@@ -72,6 +73,7 @@ int traceCommand(const TraceArgs& a) {
   o.checkpoints = a.checkpoints;
   if (a.time_limit) o.time_limit = *a.time_limit;
   o.robot = a.robot;
+  o.engine = a.engine;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
       eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial);
@@ -129,6 +131,7 @@ RegisterCommand reg(15, [](CLI::App& root) {
                                  "Seconds (default: the suite's)");
   c->add_option("--checkpoint", args->checkpoints, "NAME=model.onnx, as in `run --checkpoint`");
   c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
+  c->add_option("--engine", args->engine, "Physics engine, bullet or mujoco, as in `run --engine`");
   c->add_option("--png", args->png, "Also draw the trial from the side (terrain cut, base and feet paths) as PNG");
   c->add_option("--video", args->video, "Also render the trial in 3-D into this MP4 (H.264; needs ffmpeg)");
   c->add_option("--frames", args->frames, "Also render the trial in 3-D as PNG frames into this folder");

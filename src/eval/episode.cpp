@@ -263,7 +263,8 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite)
 
 SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const EpisodeSettings& settings)
     : suite_(suite), robot_(robot::loadRobot(suite.robot)), settings_(settings) {
-  if (suite_.solver_iterations > 0) settings_.world.solver_iterations = suite_.solver_iterations;
+  settings_.world.engine = suite_.engine;
+  if (suite_.solver_iterations > 0) settings_.world.bullet.solver_iterations = suite_.solver_iterations;
   for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
   for (const auto& p : suite_.policies) {
     try {

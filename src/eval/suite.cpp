@@ -58,6 +58,12 @@ namespace {
 
 // Empty when the run fits kMaxTrialsPerRun. The counts are each bounded (seeds <= 1000, trials <=
 // 10^6, terrains and policies by the file's length), so the product fits 64 bits.
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
 std::string runSizeProblem(const Suite& s) {
   const std::size_t n = totalTrials(s);
   if (n <= kMaxTrialsPerRun) return "";
@@ -72,7 +78,8 @@ Suite loadSuite(const fs::path& file) {
   const ConfigNode cfg = ConfigNode::loadFile(file);
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
                  "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
-                 "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command"});
+                 "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command",
+                 "engine"});
   Suite s;
   s.file = file;
   s.name = cfg.getString("name");
@@ -88,7 +95,18 @@ Suite loadSuite(const fs::path& file) {
   s.start_yaw_jitter = cfg.getDouble("start_yaw_jitter", 0.05, 0.0, 3.2);
   s.out_of_course_margin = cfg.getDouble("out_of_course_margin", 1.0, 0.0, 100.0);
   s.batch_size = static_cast<int>(cfg.getInt("batch_size", 16, 1, 4096));
+  if (cfg.has("engine")) {
+    const std::string e = cfg.getString("engine");
+    const auto engine = sim::engineFromName(e);
+    if (!engine)
+      cfg.at("engine").fail("unknown engine '" + e + "'" + didYouMean(e, sim::engineNames()) + " (known: " +
+                            joined(sim::engineNames()) + ")");
+    s.engine = *engine;
+  }
   s.solver_iterations = static_cast<int>(cfg.getInt("solver_iterations", -1, -1, 1000));
+  if (s.solver_iterations > 0 && s.engine != sim::Engine::Bullet)
+    cfg.at("solver_iterations")
+        .fail(fmt::format("solver_iterations is a Bullet option; engine {} does not have it", sim::engineName(s.engine)));
 
   if (auto p = cfg.find("planner")) {
     p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
@@ -155,12 +173,6 @@ std::vector<std::string> policyNames(const Suite& suite) {
   std::vector<std::string> names;
   for (const auto& p : suite.policies) names.push_back(p.name);
   return names;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
 }
 
 /// "name=value" of a repeatable flag; both parts must be non-empty.
@@ -242,6 +254,16 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
       suite.terrains.push_back(st);
     }
   }
+  if (!o.engine.empty()) {
+    const auto engine = sim::engineFromName(o.engine);
+    if (!engine)
+      throw Error("--engine " + o.engine + ": unknown engine" + didYouMean(o.engine, sim::engineNames()) +
+                  " (known: " + joined(sim::engineNames()) + ")");
+    if (suite.solver_iterations > 0 && *engine != sim::Engine::Bullet)
+      throw Error(fmt::format("--engine {}: the suite sets solver_iterations, a Bullet option that {} does not have",
+                              o.engine, o.engine));
+    suite.engine = *engine;
+  }
   if (!o.robot.empty()) {
     const fs::path f = findProjectFile(o.robot);
     if (!isRegularFile(f)) throw Error("--robot " + o.robot + ": robot file not found");
@@ -274,6 +296,8 @@ std::string Suite::canonicalText() const {
   s += fmt::format("velocity_command: {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", command.speed,
                    command.heading_stiffness, command.max_yaw_rate, command.lateral_gain,
                    command.max_lateral_speed);
+  // Only a second engine is written, so that every Bullet suite keeps the digest its results carry.
+  if (engine != sim::Engine::Bullet) s += fmt::format("engine: {}\n", sim::engineName(engine));
   s += "terrains:\n";
   for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
   s += "policies:\n";

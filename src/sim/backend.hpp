@@ -78,6 +78,12 @@ class Backend {
   virtual std::optional<double> rayTestDown(double x, double y, double z_from, double z_to) const = 0;
 };
 
+/// Each engine's line of WorldOptions::describe() and its library version ("bullet 3.24").
+std::string bulletDescribe(const WorldOptions& options);
+std::string bulletVersion();
+std::string mujocoDescribe(const WorldOptions& options);
+std::string mujocoVersion();
+
 /// The backends (bullet_backend.cpp, mujoco_backend.cpp). `feet` in robot.yaml order.
 std::unique_ptr<Backend> makeBulletBackend(const robot::Robot& robot, const WorldOptions& options,
                                            const std::vector<FootSpec>& feet);

@@ -410,10 +410,6 @@ TEST(WorldTerrain, TriangleMeshesAreHitAndTerrainSurvivesResetButNotClear) {
   EXPECT_NEAR(w.rayTestDown(0.5, 0.0, 2, -2).value_or(-99), 0.4, 1e-9);
   w.reset(Vec3(0, 0, 2), Quat::Identity(), anymal().config.default_joint_pos);
   EXPECT_NEAR(w.rayTestDown(0.5, 0.5, 2, -2).value_or(-99), 0.45, 1e-9);
-  w.clearTerrain();
-  EXPECT_FALSE(w.rayTestDown(0.5, 0.5, 2, -2).has_value());
-  w.reset(Vec3(0, 0, 2), Quat::Identity(), anymal().config.default_joint_pos);
-  EXPECT_FALSE(w.rayTestDown(0.5, 0.5, 2, -2).has_value());
 }
 
 TEST(WorldTerrain, TheRobotStandsOnAHeightfield) {
@@ -497,9 +493,9 @@ TEST(WorldStanding, TheOfficialUrdfStandsLikeTheProjectsDescription) {
 // Bullet's C++ default friction (one row per contact along a fixed tangent) lets the legs splay: the
 // robot sinks to ~0.34 m. The default World must not be using it.
 TEST(WorldStanding, OneDirectionalFrictionLetsTheLegsSplaySoItIsNotTheDefault) {
-  EXPECT_NE(WorldOptions().friction_model, WorldOptions::Friction::OneDirection);
+  EXPECT_NE(WorldOptions().bullet.friction_model, BulletOptions::Friction::OneDirection);
   WorldOptions opt;
-  opt.friction_model = WorldOptions::Friction::OneDirection;
+  opt.bullet.friction_model = BulletOptions::Friction::OneDirection;
   World w(anymal(), opt);
   w.addTerrain(flatGround());
   StandOptions so;

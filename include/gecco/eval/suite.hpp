@@ -13,6 +13,7 @@
 #include "gecco/eval/results_file.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/velocity_command.hpp"
+#include "gecco/sim/world.hpp"
 
 namespace gecco::eval {
 
@@ -44,7 +45,9 @@ struct Suite {
   double start_yaw_jitter = 0.05;   ///< rad, uniform, per trial
   double out_of_course_margin = 1.0;  ///< m beyond the course half-width that counts as "left the course"
   int batch_size = 16;              ///< environments stepped in lockstep per worker
-  int solver_iterations = -1;       ///< physics override (-1: the World's default)
+  /// The physics engine of every trial (`engine:`, default bullet).
+  sim::Engine engine = sim::Engine::Bullet;
+  int solver_iterations = -1;       ///< Bullet's solver iterations (-1: the World's default); Bullet only
   /// The fixed evaluation planner, the same for every trial (contact-plan policies).
   plan::EvaluationPlannerParams planner;
   /// The velocity command along the course (velocity-tracking policies).
@@ -88,10 +91,12 @@ struct SuiteOverrides {
   std::optional<int> num_seeds;
   std::optional<int> batch_size;
   std::optional<double> time_limit;   ///< s
+  std::string engine;                 ///< "bullet" or "mujoco" replacing the suite's `engine:` (`--engine`)
 
   bool any() const {
     return !policies.empty() || !checkpoints.empty() || !only.empty() || !terrains.empty() || !robot.empty() ||
-           trials_per_seed || num_seeds || batch_size || time_limit;
+           trials_per_seed || num_seeds || batch_size || time_limit ||
+           !engine.empty();
   }
 };
 /// Throws gecco::Error naming the flag (--policy, --only, --trials, ...) for a bad override: an

@@ -142,7 +142,9 @@ std::string engineVersion(Engine e);
 
 namespace detail {
 class Backend;
-}
+struct FootSpec;
+struct TerrainContact;
+}  // namespace detail
 
 class World {
  public:
@@ -231,8 +233,12 @@ class World {
   double actuator_seconds_ = 0.0;
   // A termination body touched the terrain in some physics step since the last readState: a
   // contact that lasts less than a policy step's decimation is still a termination.
-  bool terminating_contact_latched = false;
+  bool terminating_contact_latched_ = false;
   std::vector<int> termination_bodies_;
+  std::vector<detail::FootSpec> foot_specs_;    // robot.yaml feet, resolved to bodies
+  std::vector<std::vector<int>> foot_legs_;     // per foot: its body and its ancestors, the base left out
+  std::vector<std::vector<bool>> foot_on_link_; // per foot: which shapes of its body are its frame link's
+  std::vector<detail::TerrainContact> contacts_;  // scratch: the backend's contacts of the last step
   std::vector<double> body_force_;  // scratch: per body, the terrain's normal force in the last step
 };
 
