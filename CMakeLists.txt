@@ -52,6 +52,19 @@ find_package(ONNX REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Debian ships Bullet built in double precision as a separate set of libraries (bullet-float64.pc).
 pkg_check_modules(BULLET_DOUBLE REQUIRED IMPORTED_TARGET bullet-float64)
+# The second physics engine (Debian's libmujoco-dev 2.2.2), behind src/sim's MuJoCo backend.
+find_package(mujoco REQUIRED)
+# Debian's mujocoTargets.cmake lists /usr/include/libqhull_r/ (a build-time dependency whose headers
+# MuJoCo's public ones never include), which CMake refuses when libqhull-dev is absent: keep the
+# directories that exist.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing "")
+foreach(_dir ${_mujoco_includes})
+  if(EXISTS ${_dir})
+    list(APPEND _mujoco_existing ${_dir})
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing}")
 # Mesa's offscreen OpenGL (llvmpipe): videos of trials without a GPU or a display.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -84,7 +97,7 @@ endfunction()
 gecco_module(core    PUBLIC_DEPS Eigen3::Eigen fmt::fmt PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto)
 gecco_module(robot   PUBLIC_DEPS gecco::core PRIVATE_DEPS urdfdom::urdfdom_model assimp::assimp)
 gecco_module(terrain PUBLIC_DEPS gecco::core PRIVATE_DEPS assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs)
-gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE_DEPS PkgConfig::BULLET_DOUBLE onnx_proto protobuf::libprotobuf)
+gecco_module(sim     PUBLIC_DEPS gecco::core gecco::robot gecco::terrain PRIVATE_DEPS PkgConfig::BULLET_DOUBLE mujoco::mujoco onnx_proto protobuf::libprotobuf)
 gecco_module(plan    PUBLIC_DEPS gecco::core gecco::terrain gecco::robot PRIVATE_DEPS nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
 gecco_module(policy  PUBLIC_DEPS gecco::core gecco::robot gecco::plan PRIVATE_DEPS opencv_core opencv_dnn yaml-cpp onnx_proto protobuf::libprotobuf nlohmann_json::nlohmann_json)
 gecco_module(eval    PUBLIC_DEPS gecco::core gecco::robot gecco::terrain gecco::sim gecco::plan gecco::policy PRIVATE_DEPS TBB::tbb Threads::Threads nlohmann_json::nlohmann_json yaml-cpp)

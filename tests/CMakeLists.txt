@@ -46,11 +46,25 @@ foreach(m ${module_dirs})
         GECCO_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output"
         GECCO_BENCH_EXE="$<TARGET_FILE:gecco-bench>")
       target_include_directories(test_${m} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      if(m STREQUAL "sim")
+        # The MuJoCo backend's test reaches the module's private backend interface (src/sim/backend.hpp).
+        target_include_directories(test_${m} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+      endif()
       add_dependencies(test_${m} gecco-bench)
       gecco_discover_tests(test_${m} "${srcs}")
     endif()
   endif()
 endforeach()
+
+# The MuJoCo backend's tests on their own, with the backend's sources and the modules below sim:
+# they build while src/sim/world.cpp is being moved over the backend seam (branch seam). Goes once
+# test_sim builds again.
+add_executable(test_mujoco_backend ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_mujoco_backend.cpp
+  ${CMAKE_SOURCE_DIR}/src/sim/mujoco_backend.cpp ${CMAKE_SOURCE_DIR}/src/sim/mjcf.cpp)
+target_link_libraries(test_mujoco_backend PRIVATE gecco::terrain gecco::robot gecco::core mujoco::mujoco GTest::gtest_main)
+target_include_directories(test_mujoco_backend PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(test_mujoco_backend PRIVATE GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GECCO_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
 
 # The CI regression gate: the smoke suite against the committed reference summary.
 add_test(NAME SmokeSuite.NoRegressionAgainstReference

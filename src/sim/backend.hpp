@@ -83,5 +83,9 @@ std::unique_ptr<Backend> makeBulletBackend(const robot::Robot& robot, const Worl
                                            const std::vector<FootSpec>& feet);
 std::unique_ptr<Backend> makeMujocoBackend(const robot::Robot& robot, const WorldOptions& options,
                                            const std::vector<FootSpec>& feet);
+/// The MuJoCo library's version string, e.g. "2.2.2" (without the engine's name).
+std::string mujocoVersion();
+/// One line with every MuJoCo setting a World of these options uses (WorldOptions::describe()).
+std::string mujocoDescribe(const WorldOptions& options);
 
 }  // namespace gecco::sim::detail
