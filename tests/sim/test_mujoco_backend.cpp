@@ -235,9 +235,20 @@ struct Stand {
   double base_z = 0.0;
 };
 
-Stand standOnFlatBox(int settle_steps, int measure_steps) {
-  const robot::Robot& r = anymal();
+// Elliptic cones with impratio 100 (MuJoCo Menagerie's quadruped setting): under MuJoCo's default
+// pyramidal cone and impratio 1 the soft friction creeps, and the standing feet splay by ~8 cm in
+// 4 s while the base sinks.
+WorldOptions standOptions(MujocoOptions::Integrator integrator) {
   WorldOptions o;
+  o.mujoco.integrator = integrator;
+  o.mujoco.cone = MujocoOptions::Cone::Elliptic;
+  o.mujoco.impratio = 100.0;
+  return o;
+}
+
+// `implicit_drive`: the drive as MuJoCo's servo (kp 400, kd 10); else the same PD as explicit torques.
+Stand standOnFlatBox(const WorldOptions& o, bool implicit_drive, int settle_steps, int measure_steps) {
+  const robot::Robot& r = anymal();
   auto b = make(r, o);
   terrain::Geometry g;
   terrain::Box floor;
@@ -245,8 +256,9 @@ Stand standOnFlatBox(int settle_steps, int measure_steps) {
   floor.half_extents = Vec3(5, 5, 0.5);
   g.boxes.push_back(floor);
   b->addTerrain(g);
-  const ImplicitDrive drive{400.0, 10.0, 80.0};
-  b->setJointDynamics(robot::JointDynamics{}, &drive);
+  const double kp = 400.0, kd = 10.0;
+  const ImplicitDrive drive{kp, kd, 80.0};
+  b->setJointDynamics(robot::JointDynamics{}, implicit_drive ? &drive : nullptr);
   const VecX q0 = r.config.default_joint_pos;
   b->reset(pose(Vec3(0, 0, r.config.nominal_base_height + 0.01)), q0, VecX::Zero(12), Vec3::Zero(), Vec3::Zero());
   const auto feet = feetOf(r);
@@ -258,7 +270,7 @@ Stand standOnFlatBox(int settle_steps, int measure_steps) {
   Stand out;
   for (int k = 0; k < settle_steps + measure_steps; ++k) {
     b->jointState(q, qd);
-    b->step(zero, q0, q, qd);
+    b->step(implicit_drive ? zero : VecX(kp * (q0 - q) - kd * qd), q0, q, qd);
     if (k < settle_steps) continue;
     b->terrainContacts(contacts);
     b->readRaw(raw, st);
@@ -285,16 +297,26 @@ Stand standOnFlatBox(int settle_steps, int measure_steps) {
 
 }  // namespace
 
-TEST(MujocoBackend, AnymalStandingOnABoxCarriesItsWeightOnItsFeetAlone) {
-  const Stand s = standOnFlatBox(600, 200);
+void expectStandsStill(const Stand& s) {
   const double weight = anymal().model.totalMass() * 9.81;
   EXPECT_NEAR(s.force_sum / weight, 1.0, 0.01) << "normal force " << s.force_sum << " N, m g " << weight << " N";
-  EXPECT_GE(s.contacts, 4 * 200);
+  EXPECT_GE(s.contacts, 4 * 200);  // every foot, every step
   EXPECT_EQ(s.non_foot_contacts, 0);
   EXPECT_LT(s.base_speed, 1e-3);
   EXPECT_LT(s.base_omega, 1e-3);
-  // The stiff drive holds the default pose: the base near its kinematic standing height.
+  // The stiff PD holds the default pose: the base near its kinematic standing height.
   EXPECT_NEAR(s.base_z, anymal().config.nominal_base_height, 0.02);
+}
+
+TEST(MujocoBackend, AnymalStandingOnABoxUnderExplicitPdCarriesItsWeightOnItsFeetAlone) {
+  expectStandsStill(standOnFlatBox(standOptions(MujocoOptions::Integrator::Implicit), false, 600, 200));
+}
+
+TEST(MujocoBackend, AnymalStandingOnABoxOnTheServoDriveUnderEulerCarriesItsWeightOnItsFeetAlone) {
+  // Not under 2.2.2's implicit integrator: there the servo's kd, integrated implicitly, and the
+  // contact forces, solved with the plain mass matrix, disagree, and the standing robot rocks
+  // (0.3 rad/s, feet lifting; the same drive in the air, or the same PD as explicit torques, settles).
+  expectStandsStill(standOnFlatBox(standOptions(MujocoOptions::Integrator::Euler), true, 600, 200));
 }
 
 TEST(MujocoBackend, ResetReportsTheGivenStateInUrdfFrames) {
