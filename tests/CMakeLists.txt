@@ -57,14 +57,16 @@ foreach(m ${module_dirs})
 endforeach()
 
 # The MuJoCo backend's tests on their own, with the backend's sources and the modules below sim:
-# they build while src/sim/world.cpp is being moved over the backend seam (branch seam). Goes once
-# test_sim builds again.
+# they build while src/sim/world.cpp is being moved over the backend seam (branch seam). Once the
+# seam's Bullet backend is in, test_sim builds and runs them, and this target would only repeat it.
+if(NOT EXISTS ${CMAKE_SOURCE_DIR}/src/sim/bullet_backend.cpp)
 add_executable(test_mujoco_backend ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_mujoco_backend.cpp
   ${CMAKE_SOURCE_DIR}/src/sim/mujoco_backend.cpp ${CMAKE_SOURCE_DIR}/src/sim/mjcf.cpp)
 target_link_libraries(test_mujoco_backend PRIVATE gecco::terrain gecco::robot gecco::core mujoco::mujoco GTest::gtest_main)
 target_include_directories(test_mujoco_backend PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(test_mujoco_backend PRIVATE GECCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GECCO_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
+endif()
 
 # The CI regression gate: the smoke suite against the committed reference summary.
 add_test(NAME SmokeSuite.NoRegressionAgainstReference

@@ -134,7 +134,9 @@ struct Writer {
     const auto& body = model.bodies[b];
     const std::string ind(2 * depth, ' ');
     if (b == 0) {
-      // A fixed base has its pose set in the model at every reset (body_pos/body_quat).
+      // A fixed base has its pose set in the model at every reset (body_pos/body_quat). MuJoCo then
+      // counts it as part of the world body, and never collides world geoms with each other: a
+      // fixed base does not touch the terrain (its links do). Bullet's fixed base would.
       out += ind + fmt::format("<body name=\"{}\">\n", mjcfBodyName(b));
       if (!o.fixed_base) out += ind + "  <freejoint name=\"root\"/>\n";
     } else {
