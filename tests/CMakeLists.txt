@@ -46,6 +46,10 @@ foreach(m ${module_dirs})
         GECCO_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output"
         GECCO_BENCH_EXE="$<TARGET_FILE:gecco-bench>")
       target_include_directories(test_${m} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      if(m STREQUAL "sim")
+        # The MuJoCo backend's test reaches the module's private backend interface (src/sim/backend.hpp).
+        target_include_directories(test_${m} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+      endif()
       add_dependencies(test_${m} gecco-bench)
       gecco_discover_tests(test_${m} "${srcs}")
     endif()

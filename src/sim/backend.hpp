@@ -78,16 +78,18 @@ class Backend {
   virtual std::optional<double> rayTestDown(double x, double y, double z_from, double z_to) const = 0;
 };
 
-/// Each engine's line of WorldOptions::describe() and its library version ("bullet 3.24").
+/// Bullet's line of WorldOptions::describe() and its library version, e.g. "3.24".
 std::string bulletDescribe(const WorldOptions& options);
 std::string bulletVersion();
-std::string mujocoDescribe(const WorldOptions& options);
-std::string mujocoVersion();
 
 /// The backends (bullet_backend.cpp, mujoco_backend.cpp). `feet` in robot.yaml order.
 std::unique_ptr<Backend> makeBulletBackend(const robot::Robot& robot, const WorldOptions& options,
                                            const std::vector<FootSpec>& feet);
 std::unique_ptr<Backend> makeMujocoBackend(const robot::Robot& robot, const WorldOptions& options,
                                            const std::vector<FootSpec>& feet);
+/// The MuJoCo library's version string, e.g. "2.2.2" (without the engine's name).
+std::string mujocoVersion();
+/// One line with every MuJoCo setting a World of these options uses (WorldOptions::describe()).
+std::string mujocoDescribe(const WorldOptions& options);
 
 }  // namespace gecco::sim::detail

@@ -40,7 +40,7 @@ const char* frictionName(BulletOptions::Friction f) {
 
 namespace detail {
 
-std::string bulletVersion() { return fmt::format("bullet {}.{}", BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100); }
+std::string bulletVersion() { return fmt::format("{}.{}", BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100); }
 
 // The line every committed Bullet result carries in its header: its format is part of the results
 // (resume and merge compare it), so fields are added at the end, never moved.

@@ -33,7 +33,7 @@ std::optional<Engine> engineFromName(const std::string& name) {
 }
 
 std::string engineVersion(Engine e) {
-  return e == Engine::Mujoco ? detail::mujocoVersion() : detail::bulletVersion();
+  return std::string(engineName(e)) + " " + (e == Engine::Mujoco ? detail::mujocoVersion() : detail::bulletVersion());
 }
 
 std::string WorldOptions::describe() const {

@@ -74,21 +74,21 @@ struct BulletOptions {
   double convex_hull_margin = 0.001; ///< collision margin of mesh convex hulls (Bullet's 0.04 inflates them)
 };
 
-/// MuJoCo's own settings (mjOption and the contact parameters of every geom), pinned. Defaults are
-/// MuJoCo's own but for the integrator: `implicit`, the nearest 2.2.2 has to the implicitfast that
-/// mjlab and MuJoCo Warp train with (both integrate the velocity derivatives of joint damping and
-/// of the position actuators' kv implicitly; 2.2.2's implicit also keeps the Coriolis derivatives).
+/// MuJoCo's own settings (mjOption and the contact parameters of every geom), pinned, with MuJoCo's
+/// own defaults. The integrator is MuJoCo's default `euler` (joint damping implicit, actuator gains
+/// explicit), not 2.2.2's `implicit` (the nearest it has to the implicitfast mjlab and MuJoCo Warp
+/// train with): under 2.2.2's implicit a position servo's kv on a loaded leg disagrees with the
+/// contact forces and a standing ANYmal rocks at ~0.3 rad/s (tests/sim/test_mujoco_backend.cpp); it
+/// stays available as a variant. 2.2.2's line search has no settings (3.x added ls_iterations).
 struct MujocoOptions {
   enum class Integrator { Euler, Implicit, Rk4 };
   enum class Cone { Pyramidal, Elliptic };
   enum class Solver { Pgs, Cg, Newton };
-  Integrator integrator = Integrator::Implicit;
+  Integrator integrator = Integrator::Euler;
   Cone cone = Cone::Pyramidal;
   Solver solver = Solver::Newton;
   int iterations = 100;              ///< mjOption.iterations
   double tolerance = 1e-8;           ///< mjOption.tolerance
-  int ls_iterations = 50;            ///< mjOption.ls_iterations
-  double ls_tolerance = 0.01;        ///< mjOption.ls_tolerance
   int noslip_iterations = 0;         ///< mjOption.noslip_iterations (0: no noslip pass)
   double noslip_tolerance = 1e-6;    ///< mjOption.noslip_tolerance
   double impratio = 1.0;             ///< frictional-to-normal impedance ratio (elliptic cones only)
