@@ -62,18 +62,19 @@ std::vector<MetadataNumber> numbers(const std::filesystem::path& file, const std
     MetadataNumber n;
     n.value = v;
     n.text = tok;
+    // The exponent counts with or without a dot: "5e-1" and Python's "1e-05" are written to 1 and 5
+    // decimals, not to the units digit (a tolerance of +-0.5 would let contradictory metadata pass).
+    const auto e = tok.find_first_of("eE");
+    const std::size_t stop = e == std::string::npos ? tok.size() : e;
     const auto dot = tok.find('.');
-    if (dot != std::string::npos) {
-      const auto e = tok.find_first_of("eE", dot);
-      const std::size_t stop = e == std::string::npos ? tok.size() : e;
-      // "1.5e-3" has 1 written decimal of the mantissa, 4 of the number. The exponent is text of
-      // any length ("0.0e-2147483648" is a finite 0): strtol saturates where atoi overflowed, and
-      // beyond kMaxDecimals the precision means "exactly" anyway (a double has < 800 digits).
-      constexpr long kMaxDecimals = 1000;
-      long exp = 0;
-      if (e != std::string::npos) exp = std::clamp(std::strtol(tok.c_str() + e + 1, nullptr, 10), -kMaxDecimals, kMaxDecimals);
-      n.decimals = static_cast<int>(std::clamp(static_cast<long>(stop - dot - 1) - exp, 0L, kMaxDecimals));
-    }
+    const long mantissa_decimals = dot != std::string::npos && dot < stop ? static_cast<long>(stop - dot - 1) : 0L;
+    // "1.5e-3" has 1 written decimal of the mantissa, 4 of the number. The exponent is text of
+    // any length ("0.0e-2147483648" is a finite 0): strtol saturates where atoi overflowed, and
+    // beyond kMaxDecimals the precision means "exactly" anyway (a double has < 800 digits).
+    constexpr long kMaxDecimals = 1000;
+    long exp = 0;
+    if (e != std::string::npos) exp = std::clamp(std::strtol(tok.c_str() + e + 1, nullptr, 10), -kMaxDecimals, kMaxDecimals);
+    n.decimals = static_cast<int>(std::clamp(mantissa_decimals - exp, 0L, kMaxDecimals));
     out.push_back(n);
   }
   return out;

@@ -283,6 +283,25 @@ TEST(CheckpointMetadata, ANumberAgreesWithWhatRoundsToItAtThePrecisionItWasWritt
   EXPECT_FALSE(m.joint_damping[0].agrees(0.26));
 }
 
+// Python writes 0.5 as "0.5" but 1e-05 with an exponent and no dot; "5e-1" is as precise as "0.5".
+TEST(CheckpointMetadata, AnExponentWithoutADotSetsThePrecisionToo) {
+  const auto m = gp::parseCheckpointMetadata("x.onnx", {{"action_scale", "5e-1"}, {"joint_damping", "1e-05"},
+                                                        {"joint_stiffness", "3E2"}});
+  ASSERT_EQ(m.action_scale.size(), 1u);
+  EXPECT_EQ(m.action_scale[0].decimals, 1);
+  EXPECT_TRUE(m.action_scale[0].agrees(0.54));
+  EXPECT_FALSE(m.action_scale[0].agrees(0.56));
+  EXPECT_FALSE(m.action_scale[0].agrees(0.9));  // within +-0.5 of 0.5: it passed as agreeing before
+  EXPECT_EQ(m.joint_damping[0].decimals, 5);
+  EXPECT_TRUE(m.joint_damping[0].agrees(0.000014));
+  EXPECT_FALSE(m.joint_damping[0].agrees(0.000016));
+  EXPECT_FALSE(m.joint_damping[0].agrees(0.3));
+  // A positive exponent writes no decimal: the units digit is the precision, as for "300".
+  EXPECT_EQ(m.joint_stiffness[0].decimals, 0);
+  EXPECT_TRUE(m.joint_stiffness[0].agrees(300.4));
+  EXPECT_FALSE(m.joint_stiffness[0].agrees(301.0));
+}
+
 // Found while writing fuzz_onnx (tests/fuzz_regressions/onnx/exponent_int_min.onnx): the exponent
 // went through atoi and "1 - INT_MIN" overflowed (UBSan: signed integer overflow).
 TEST(CheckpointMetadata, AnExponentOfAnyLengthGivesAFinitePrecision) {
