@@ -235,12 +235,23 @@ TerrainSpec parseTerrainSpec(const std::string& yaml_text, const std::string& na
   checkSize(root, s);
 
   // At least the goal plus a margin: a robot that reaches the goal must still have ground under it.
+  // Measured on the geometry the generator builds, not on feature_length: a flight of num_steps
+  // risers, a heightfield's whole samples and a grid of whole stones or boxes end where they end.
+  // Every trial of a spec has the same extent along the course (the key moves heights and stones
+  // within their cells only), so one build with any key is the measure.
   constexpr double kGoalMargin = 0.5;
-  const double end_x = (c.start_length - c.start_behind) + c.feature_length + c.end_length;
+  Geometry built;
+  Course course;
+  generateGeometry(s, TrialKey{0, name, 0, 0}, built, course);
+  const double end_x = course.length;
   if (end_x < c.goal_distance + kGoalMargin) {
-    ConfigNode at = root.has("course") ? root.at("course") : root;
-    at.fail("the course ends " + num(end_x) + " m past the start, short of goal_distance " + num(c.goal_distance) +
-            " m + " + num(kGoalMargin) + " m margin; lengthen feature_length or end_length");
+    const bool flight = s.generator == Generator::Stairs && s.stairs.num_steps > 0;
+    const ConfigNode at = flight ? root.at("stairs").at("num_steps") : root.has("course") ? root.at("course") : root;
+    at.fail("the course ends " + num(end_x) + " m past the start (its feature section " + num(course.feature_start) +
+            " to " + num(course.feature_end) + " m as built, then end_length " + num(c.end_length) +
+            " m), short of goal_distance " + num(c.goal_distance) + " m + " + num(kGoalMargin) + " m margin; " +
+            (flight ? "more num_steps, a longer tread or a longer course.end_length"
+                    : "lengthen course.feature_length or course.end_length"));
   }
   return s;
 }

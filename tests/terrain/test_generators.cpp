@@ -354,6 +354,66 @@ TEST(TerrainBadInput, CourseTooShortForTheGoal) {
   EXPECT_NE(msg.find(p), std::string::npos) << msg;
 }
 
+// The goal check measures the course each generator builds (the default course: the feature
+// section starts 0.8 m past the start; the goal is at 5 m and needs 0.5 m of ground beyond it).
+// Each case is one a check of feature_length alone judged wrongly, or a flat one at the limit.
+TEST(TerrainBadInput, TheGoalCheckMeasuresTheCourseAsEachGeneratorBuildsIt) {
+  struct Case {
+    std::string name, yaml;
+    bool accepted;
+    std::string refused_at;  // the key named when refused
+  };
+  const std::string stairs = "generator: stairs\nstairs:\n  tread: 0.25\n  riser: 0.1\n";
+  const std::vector<Case> cases = {
+      // 10 risers end at 0.8 + 2.5 m, the end platform at 4.8 m: the goal lies over the pit.
+      {"stairs_up_10_risers", stairs + "  direction: up\n  num_steps: 10\n", false, "stairs.num_steps"},
+      {"stairs_down_10_risers", stairs + "  direction: down\n  num_steps: 10\n", false, "stairs.num_steps"},
+      // 3 up, a 0.5 m top, 2 down: 0.8 + 1.75 + 1.5 = 4.05 m.
+      {"pyramid_3", stairs + "  direction: pyramid\n  num_steps: 3\n  top_length: 0.5\n", false, "stairs.num_steps"},
+      // 18 risers: 0.8 + 4.5 + 1.5 = 6.8 m.
+      {"stairs_up_18_risers", stairs + "  direction: up\n  num_steps: 18\n", true, ""},
+      // Whole samples of 1 m: 4.4 m of field is 4 m, the course 0.8 + 4 + 0.5 = 5.3 m.
+      {"rough_rounded_down", "generator: rough\nrough:\n  spacing: 1.0\ncourse:\n  feature_length: 4.4\n  end_length: 0.5\n",
+       false, "course"},
+      // Whole rows of stones: 5 rows of 0.8 m and a last gap of 0.3 m make 4.3 m of 4.1: 5.6 m.
+      {"stones_rounded_up", "generator: stepping_stones\nstepping_stones:\n  stone_length: 0.5\n  stone_width: 0.5\n"
+       "  gap: 0.3\ncourse:\n  feature_length: 4.1\n  end_length: 0.5\n", true, ""},
+      // Whole boxes of 0.7 m: 6 make 4.2 m of 4.1: 5.5 m.
+      {"boxes_rounded_up", "generator: random_boxes\nrandom_boxes:\n  grid_width: 0.7\ncourse:\n  feature_length: 4.1\n"
+       "  end_length: 0.5\n", true, ""},
+      {"flat_at_the_limit", "generator: flat\ncourse:\n  feature_length: 4.2\n  end_length: 0.5\n", true, ""},
+      {"flat_short", "generator: flat\ncourse:\n  feature_length: 4.1\n  end_length: 0.5\n", false, "course"},
+      {"slope_at_the_limit", "generator: slope\nslope:\n  angle_deg: 10\n  direction: up\ncourse:\n"
+       "  feature_length: 4.2\n  end_length: 0.5\n", true, ""},
+      {"beam_short", "generator: beam\nbeam:\n  width: 0.3\ncourse:\n  feature_length: 4.1\n  end_length: 0.5\n",
+       false, "course"},
+  };
+  for (const auto& c : cases) {
+    const std::string file = c.name + ".yaml";
+    if (c.accepted) {
+      TerrainSpec spec;
+      ASSERT_NO_THROW(spec = parseTerrainSpec(c.yaml, c.name, file)) << c.name;
+      for (std::uint32_t trial : {0u, 7u}) {
+        const Terrain t = generate(spec, TrialKey{3, c.name, 1, trial});
+        EXPECT_GE(t.course.length, 5.5 - 1e-9) << c.name;
+        // Ground under the goal: the robot that reaches it stands on something.
+        const auto hit = t.surface.raycastDown(5.0 + 0.25, 0.0, 5.0);
+        if (spec.generator != Generator::SteppingStones && spec.generator != Generator::RandomBoxes)
+          EXPECT_TRUE(hit && hit->kind != SurfaceKind::Pit) << c.name;
+      }
+    } else {
+      std::string msg;
+      try {
+        parseTerrainSpec(c.yaml, c.name, file);
+      } catch (const Error& e) {
+        msg = e.what();
+      }
+      EXPECT_NE(msg.find("short of goal_distance"), std::string::npos) << c.name << ": " << msg;
+      EXPECT_NE(msg.find("key '" + c.refused_at + "'"), std::string::npos) << c.name << ": " << msg;
+    }
+  }
+}
+
 // Limits that protect the machine: a terrain that would allocate too much is refused when its file
 // is read, at the key that sets its resolution, before any memory is taken.
 namespace {
