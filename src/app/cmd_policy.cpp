@@ -185,7 +185,10 @@ void check(const PolicyArgs& a) {
     if (pathExists(beside)) ref = beside;
   }
   if (ref.empty()) {
-    std::printf("no reference_io.json beside the checkpoint: nothing to compare\n");
+    // Not a pass: a CI step `policy check` must not go green having compared nothing.
+    std::printf("NOT CHECKED: no reference_io.json beside the checkpoint, so nothing was compared (give one with "
+                "--reference)\n");
+    exitCode() = 1;
     return;
   }
   nlohmann::json j;

@@ -433,6 +433,14 @@ TEST(PolicyCli, CheckComparesTheShippedPolicyWithItsReferenceIo) {
   EXPECT_NE(out.find("OK: 6 reference cases"), std::string::npos) << out;
 }
 
+// A check that compared nothing is no pass: a CI step running it must not go green.
+TEST(PolicyCli, CheckWithNothingToCompareExitsNonZero) {
+  std::string out;
+  const int rc = runCli("policy check '" + std::string(GECCO_SOURCE_DIR) + "/policies/contact_ref.yaml'", &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("NOT CHECKED"), std::string::npos) << out;
+}
+
 TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {
   GECCO_REQUIRE_SHARED();
   std::string out;
