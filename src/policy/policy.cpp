@@ -198,6 +198,12 @@ PolicySpec loadPolicySpec(const std::filesystem::path& file, const LoadOptions& 
               ")");
   }
   if (options.checkpoint) {
+    // A kind that runs no network would ignore the file, while the run's identities would name it
+    // as what ran: a record saying the checkpoint was evaluated when it never was.
+    if (spec.kind != "onnx" && !root.has("checkpoint"))
+      throw Error(file.string() + ": a policy of kind '" + spec.kind + "' runs no checkpoint, so the checkpoint " +
+                  options.checkpoint->string() +
+                  " given for it would be ignored (a checkpoint replaces the one of an onnx policy file)");
     spec.checkpoint = *options.checkpoint;
   } else if (auto c = root.find("checkpoint")) {
     spec.checkpoint = existingPath(*c, "checkpoint");

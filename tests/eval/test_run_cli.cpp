@@ -192,6 +192,23 @@ TEST(RunCli, CheckpointReplacesTheOnnxAndKeepsThePolicyFile) {
   EXPECT_NE(missing.err.find("not found"), std::string::npos) << missing.err;
 }
 
+// The reference controllers run no network: a checkpoint given for one would be ignored while the
+// run's identities named it as what ran.
+TEST(RunCli, CheckpointForAPolicyThatRunsNoneIsRefused) {
+  const fs::path model = test::writeFile(kOut, "unused_model.onnx", "never opened\n");
+  const fs::path d = fresh("ckpt_refctl");
+  const Cli r = run("run " + kSmoke + " --checkpoint contact_ref=" + model.string() + kTiny + " --out " + d.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find("policy 'contact_ref'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("runs no checkpoint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unused_model.onnx"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d));
+  // policy check takes the same option and the same rule.
+  const Cli c = run("policy check " + kPolicies + "contact_ref.yaml --checkpoint " + model.string());
+  EXPECT_EQ(c.code, 2) << c.out;
+  EXPECT_NE(c.err.find("runs no checkpoint"), std::string::npos) << c.err;
+}
+
 // Ctrl-C of a run with overrides, then the printed command: the resumed run ends with the trial
 // lines of an uninterrupted run with the same overrides.
 TEST(RunCli, ResumeAfterCtrlCOfAnOverriddenRunContinuesFromTheRunFolderAlone) {

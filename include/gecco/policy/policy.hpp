@@ -136,7 +136,8 @@ bool hasPolicyKind(const std::string& kind);
 std::vector<std::string> policyKinds();
 
 struct LoadOptions {
-  /// Replaces the file's checkpoint path (command line --checkpoint).
+  /// Replaces the file's checkpoint path (command line --checkpoint). Refused (Error) for a file
+  /// whose kind is not onnx and that names no checkpoint: nothing would run it.
   std::optional<std::filesystem::path> checkpoint;
   /// How the policy will be run (the reference controllers need it; checkpoints ignore it).
   std::optional<RunSettings> run;
