@@ -137,20 +137,23 @@ TEST(Config, UnknownKeyAndEnumValueSuggestTheClosestAllowedOne) {
   }
 }
 
-TEST(Suggest, EditDistanceCountsInsertionsDeletionsAndSubstitutions) {
+TEST(Suggest, EditDistanceCountsInsertionsDeletionsSubstitutionsAndSwaps) {
   EXPECT_EQ(editDistance("", ""), 0u);
   EXPECT_EQ(editDistance("kitten", "sitting"), 3u);  // the textbook pair: k->s, e->i, +g
   EXPECT_EQ(editDistance("flat", ""), 4u);
   EXPECT_EQ(editDistance("stairs_up", "stairs_upp"), 1u);
   EXPECT_EQ(editDistance("velocity_rf", "velocity_ref"), 1u);
-  EXPECT_EQ(editDistance("ab", "ba"), 2u);  // a transposition is two edits here
+  EXPECT_EQ(editDistance("ab", "ba"), 1u);  // a swap of neighbours is one edit
+  EXPECT_EQ(editDistance("rnu", "run"), 1u);
+  EXPECT_EQ(editDistance("ca", "abc"), 3u);  // optimal string alignment: no edit of a swapped pair
 }
 
 TEST(Suggest, ClosestNameTakesTyposAndAbbreviationsButNotStrangers) {
   const std::vector<std::string> terrains = {"flat", "slope_up", "slope_down", "stairs_up", "stairs_down", "rough"};
   EXPECT_EQ(closestName("stairs_upp", terrains), "stairs_up");
   EXPECT_EQ(closestName("slope-down", terrains), "slope_down");
-  EXPECT_EQ(closestName("flta", terrains), "");      // 2 edits in 4 letters is not a typo
+  EXPECT_EQ(closestName("flta", terrains), "flat");  // two neighbours swapped: one edit
+  EXPECT_EQ(closestName("fkta", terrains), "");      // 2 edits in 4 letters is not a typo
   EXPECT_EQ(closestName("stairs", terrains), "stairs_up");  // a prefix: the first that has it
   EXPECT_EQ(closestName("lava", terrains), "");
   EXPECT_EQ(closestName("flat", terrains), "");  // an exact name needs no suggestion

@@ -6,7 +6,8 @@
 
 namespace gecco {
 
-/// Levenshtein distance (insertions, deletions, substitutions, each 1), case-sensitive.
+/// Edit distance (insertions, deletions, substitutions and swaps of two neighbouring characters,
+/// each 1: the optimal string alignment distance), case-sensitive.
 std::size_t editDistance(const std::string& a, const std::string& b);
 
 /// The known name closest to `typed` when it is close enough to be a typo: at most 1 edit for
