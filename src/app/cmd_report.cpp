@@ -76,7 +76,8 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
     }
     log::info("gallery: {} ({})", stem, eval::outcomeName(r.outcome));
   }
-  std::printf("gallery: %zu failed trials re-run and drawn into %s\n", trials.size(), dir.string().c_str());
+  if (log::level() < log::Level::Warn)
+    std::printf("gallery: %zu failed trials re-run and drawn into %s\n", trials.size(), dir.string().c_str());
 }
 
 struct MergeArgs {
@@ -117,6 +118,8 @@ gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
     ro.suite_file = args->suite;
     if (args->gallery > 0) ro.gallery_per_reason = args->gallery;
     const report::Summary s = report::writeRunReport(args->run_dir, args->out, ro);
+    // -q: the files only, as `run -q` does.
+    if (log::level() >= log::Level::Warn) return;
     std::printf("%s", report::reportMarkdown(s, "").c_str());
     std::printf("\nreport written to %s\n", out.string().c_str());
   });

@@ -36,6 +36,7 @@ struct RunArgs {
   std::string shard;
   bool resume = false;
   bool no_report = false;
+  bool check = false;
   long exit_after = -1;  // test hook: die like `kill -9` after this many trials were written
   eval::SuiteOverrides overrides;
 };
@@ -70,7 +71,7 @@ std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
 }
 
 // The command that continues this run: run.json in the folder holds the suite and every override.
-std::string resumeCommand(const std::string& out) { return "gecco-bench run --resume --out " + out; }
+std::string resumeCommand(const std::string& out) { return selfCommand() + " run --resume --out " + shellWord(out); }
 
 int runCommand(RunArgs a) {
   if (a.resume && a.out.empty()) throw Error("--resume needs --out <run dir> (the directory of the run to continue)");
@@ -106,6 +107,14 @@ int runCommand(RunArgs a) {
   for (const auto& p : suite.policies) header.policies.push_back(p.name);
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
+  if (a.check) {
+    // Everything a task would load has loaded: what it would fail on, it fails on here, once.
+    const std::size_t mine = eval::shardTrials(eval::enumerateTrials(suite), shard).size();
+    std::printf("check ok: suite %s (%s), %zu of %zu trials in %s%s, would write %s\n", suite.name.c_str(),
+                header.suite_digest.c_str(), mine, eval::totalTrials(suite),
+                shard.count > 1 ? "shard " : "the run", shard.count > 1 ? shard.str().c_str() : "", out.c_str());
+    return 0;
+  }
   eval::ResultsWriter writer(out, header, a.resume);
   if (!a.resume || !pathExists(fs::path(out) / eval::kRunRecordFile)) eval::writeRunRecord(out, {a.suite, a.shard, a.overrides});
 
@@ -157,9 +166,9 @@ int runCommand(RunArgs a) {
   if (g_stop) {
     std::fprintf(stderr,
                  "interrupted: %zu trials are kept in %s; continue with (the suite and overrides are in %s):\n"
-                 "  gecco-bench run --resume --out %s\n",
+                 "  %s\n",
                  writer.written() + (mine - todo.size()), writer.path().string().c_str(),
-                 (fs::path(out) / eval::kRunRecordFile).string().c_str(), out.c_str());
+                 (fs::path(out) / eval::kRunRecordFile).string().c_str(), resumeCommand(out).c_str());
     exitCode() = 130;
     return 130;
   }
@@ -186,9 +195,12 @@ int runCommand(RunArgs a) {
     report::RunReportOptions ro;
     ro.suite_file = a.suite;
     report::writeRunReport(out, {}, ro);
-    std::printf("report: %s/report.md, %s/report.html\n", out.c_str(), out.c_str());
+    // Joined as paths: `--out DIR/` printed "DIR//report.md".
+    std::printf("report: %s, %s\n", (fs::path(out) / "report.md").string().c_str(),
+                (fs::path(out) / "report.html").string().c_str());
   } else if (shard.count > 1) {
-    std::printf("shard %s done: merge the parts with `gecco-bench merge <dirs> --out <dir>`\n", shard.str().c_str());
+    std::printf("shard %s done: merge the parts with `%s merge <dirs> --out <dir>`\n", shard.str().c_str(),
+                selfCommand().c_str());
   }
   std::printf("results: %s\n", writer.path().string().c_str());
   return 0;
@@ -205,6 +217,9 @@ RegisterCommand reg(10, [](CLI::App& root) {
   c->add_flag("--resume", args->resume,
               "Continue an interrupted run in --out, with the suite and overrides recorded in its run.json");
   c->add_flag("--no-report", args->no_report, "Skip the report files at the end");
+  c->add_flag("--check", args->check,
+              "Load and check everything the run needs (suite, overrides, robot, terrains, policies, checkpoints), "
+              "run nothing, write nothing (scripts/slurm/submit does this before submitting)");
   auto& o = args->overrides;
   // Checked at parse time too, so that a document showing the old `--policy NAME` fails DocCommands.
   c->add_option("--policy", o.policies,

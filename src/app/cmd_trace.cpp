@@ -12,6 +12,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/run_record.hpp"
@@ -67,7 +68,20 @@ int traceCommand(const TraceArgs& a) {
   o.terrains = {a.terrain};
   // NAME=path.yaml adds (or replaces) NAME as in `run --policy`; either way the trace is NAME's.
   const auto eq = a.policy.find('=');
-  if (eq != std::string::npos) o.policies = {a.policy};
+  if (eq != std::string::npos) {
+    o.policies = {a.policy};
+  } else {
+    // Checked here: applyOverrides would name the --only it is given, a flag the user never typed.
+    std::vector<std::string> names;
+    for (const auto& p : suite.policies) names.push_back(p.name);
+    if (std::find(names.begin(), names.end(), a.policy) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw Error("--policy " + a.policy + ": the suite " + (a.run.empty() ? a.suite : "of --run " + a.run) +
+                  " has no policy named '" + a.policy + "'" + didYouMean(a.policy, names) + " (it has: " + list +
+                  "; NAME=path.yaml adds one)");
+    }
+  }
   o.only = {a.policy.substr(0, eq)};
   o.checkpoints = a.checkpoints;
   if (a.time_limit) o.time_limit = *a.time_limit;

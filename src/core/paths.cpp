@@ -40,4 +40,34 @@ std::string readTextFile(const std::filesystem::path& p) {
   return ss.str();
 }
 
+namespace {
+
+std::string& invocation() {
+  static std::string s;
+  return s;
+}
+
+}  // namespace
+
+void setInvocation(const std::string& argv0) {
+  if (argv0.find('/') == std::string::npos) {
+    invocation().clear();
+    return;
+  }
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(argv0, ec);
+  invocation() = ec ? argv0 : abs.lexically_normal().string();
+}
+
+std::string selfCommand() { return invocation().empty() ? "gecco-bench" : shellWord(invocation()); }
+
+std::string shellWord(const std::string& s) {
+  const bool plain = !s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                       "0123456789_-+=.,/:@%") == std::string::npos;
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace gecco

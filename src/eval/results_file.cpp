@@ -22,6 +22,7 @@
 #include "gecco/core/json.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/unique_fd.hpp"
+#include "gecco/eval/run_record.hpp"
 
 namespace fs = std::filesystem;
 
@@ -627,6 +628,9 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
                 "; finish the parts (--resume) before merging");
   }
 
+  // Carried, so that the merged folder resumes, traces and re-runs its gallery as its parts would.
+  const std::optional<RunRecord> record = mergedRunRecord(part_dirs);
+
   prepareDirectory(out_dir);
   const fs::path out_file = out_dir / kTrialsFileName;
   std::error_code ec;
@@ -641,6 +645,7 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
   merged.trials = std::move(all);
   sortCanonical(merged.trials, merged.header.terrains, merged.header.policies);
   writeResultsFile(out_file, merged.header, merged.trials);
+  if (record) writeRunRecord(out_dir, *record);
   merged.valid_bytes = fs::file_size(out_file, ec);
   return merged;
 }

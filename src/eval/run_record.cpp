@@ -109,6 +109,30 @@ std::optional<RunRecord> readRunRecord(const fs::path& dir) {
   return r;
 }
 
+std::optional<RunRecord> mergedRunRecord(const std::vector<fs::path>& part_dirs) {
+  std::optional<RunRecord> merged;
+  std::string merged_text, with, without;
+  for (const auto& dir : part_dirs) {
+    const fs::path where = isDirectory(dir) ? dir : dir.parent_path();
+    std::optional<RunRecord> r = readRunRecord(where);
+    if (!r) {
+      if (without.empty()) without = where.string();
+    } else {
+      r->shard.clear();  // the one field the parts of one run differ in
+      const std::string text = recordJson(*r);
+      if (merged && text != merged_text)
+        throw Error("merge: '" + (where / kRunRecordFile).string() + "' records another suite or other overrides than '" +
+                    with + "'; refusing to join them:\n" + merged_text + "versus\n" + text);
+      if (!merged) merged = r, merged_text = text, with = (where / kRunRecordFile).string();
+    }
+    // All or nothing: a merged folder with the record of some parts would claim to know how the others ran.
+    if (merged && !without.empty())
+      throw Error("merge: '" + without + "' has no " + kRunRecordFile + " while '" + with +
+                  "' exists; refusing to join them (the parts of one run all have it, or all lack it)");
+  }
+  return merged;
+}
+
 Suite suiteOf(const RunRecord& r) {
   Suite suite = loadSuite(findProjectFile(r.suite));
   applyOverrides(suite, r.overrides);

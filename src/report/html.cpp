@@ -11,6 +11,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
+#include "gecco/core/paths.hpp"
 #include "gecco/report/report.hpp"
 
 namespace fs = std::filesystem;
@@ -159,7 +160,8 @@ std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& show
         if (!o.gallery_dir.empty() && isRegularFile(png))
           h += fmt::format("<img src=\"{}\" alt=\"side view of {}\">\n", pngDataUri(png), esc(stem));
         else
-          h += "<div class=\"missing\">side view not drawn yet (<code>gecco-bench report RUN --gallery N</code>)</div>\n";
+          h += "<div class=\"missing\">side view not drawn yet (<code>" + esc(selfCommand()) +
+               " report RUN --gallery N</code>)</div>\n";
         h += fmt::format("<figcaption>seed {} trial {}: {} after {:.2f} s at {:.2f} m, {} stages reached", r.seed_index,
                          r.trial_index, esc(reason), r.time, r.distance, r.stages_reached);
         if (!o.gallery_dir.empty() && isRegularFile(mp4))
@@ -233,8 +235,8 @@ std::string galleryStem(const eval::TrialResult& r) {
 }
 
 std::string videoCommand(const std::string& source, const eval::TrialResult& r, const std::string& video) {
-  return fmt::format("gecco-bench trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", source,
-                     r.terrain, r.policy, r.seed_index, r.trial_index, video);
+  return fmt::format("{} trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", selfCommand(), source,
+                     shellWord(r.terrain), shellWord(r.policy), r.seed_index, r.trial_index, shellWord(video));
 }
 
 std::string defaultSuiteFile(const Summary& s) { return "bench/" + s.suite_name + ".yaml"; }
@@ -258,7 +260,8 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
   // What the gallery's commands re-run: the run folder's run.json, else the suite file.
   const std::string source =
-      !o.run_dir.empty() ? "--run " + o.run_dir : o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file;
+      !o.run_dir.empty() ? "--run " + shellWord(o.run_dir)
+                         : shellWord(o.suite_file.empty() ? defaultSuiteFile(s) : o.suite_file);
   const std::vector<eval::TrialResult> shown = galleryTrials(s, trials, o.per_reason);
   std::string chart;
   if (!o.chart_png.empty() && isRegularFile(o.chart_png))

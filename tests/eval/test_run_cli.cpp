@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/run_record.hpp"
 #include "support/shared_data.hpp"
 #include "test_files.hpp"
 
@@ -39,16 +40,26 @@ struct Cli {
   std::string out, err;
 };
 
-// Runs gecco-bench with `args` (a shell word list), stdout and stderr captured apart.
-Cli run(const std::string& args) {
+// Runs a shell command line, stdout and stderr captured apart.
+Cli capture(const std::string& line) {
   fs::create_directories(kOut);
   // Per process and call: ctest -j runs this binary's tests in parallel processes.
   static int calls = 0;
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++calls);
   const fs::path o = kOut / ("stdout_" + tag + ".txt"), e = kOut / ("stderr_" + tag + ".txt");
-  const int code = test::shell("GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "' " + kExe + " " + args + " >" +
+  const int code = test::shell("export GECCO_SHARED_DIR='" + std::string(GECCO_SHARED_DIR) + "'; " + line + " >" +
                                o.string() + " 2>" + e.string());
   return {code, test::readFile(o), test::readFile(e)};
+}
+
+// Runs gecco-bench with `args` (a shell word list).
+Cli run(const std::string& args) { return capture(kExe + " " + args); }
+
+// A command line exactly as the binary printed it, run from another folder by a shell with no
+// gecco-bench on PATH.
+Cli asPrinted(const std::string& line) {
+  fs::create_directories(kOut / "elsewhere");
+  return capture("cd '" + (kOut / "elsewhere").string() + "' && PATH=/usr/bin:/bin " + line);
 }
 
 fs::path fresh(const std::string& name) {
@@ -78,6 +89,7 @@ std::size_t lineCount(const fs::path& file) {
 
 // Short trials: 1 seed x 1 trial of 0.5 s per cell.
 const std::string kTiny = " --terrain flat --seeds 1 --trials 1 --time-limit 0.5 -j 1 --no-report";
+const std::string kTwoTrials = " --terrain flat --seeds 1 --trials 2 --time-limit 0.5 -j 1 --no-report";
 
 }  // namespace
 
@@ -248,12 +260,13 @@ TEST(RunCli, ResumeAfterCtrlCOfAnOverriddenRunContinuesFromTheRunFolderAlone) {
   EXPECT_GE(kept, 3u);
   EXPECT_LT(kept, expected.size()) << "the run ended before the interrupt reached it";
 
-  // The hint, run exactly as printed (gecco-bench is the binary under test).
+  // The hint, run exactly as printed, by a shell whose PATH has no gecco-bench: it names the binary
+  // that was run (a bare `gecco-bench` is "command not found" outside an installation).
   const std::string text = test::readFile(err);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("\n  gecco-bench (run [^\n]*)\n"))) << text;
-  EXPECT_EQ(m[1].str(), "run --resume --out " + part.string());
-  const Cli resumed = run(m[1].str() + " -q");
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("\n  ([^\n]* run --resume[^\n]*)\n"))) << text;
+  EXPECT_EQ(m[1].str(), kExe + " run --resume --out " + part.string());
+  const Cli resumed = asPrinted(m[1].str() + " -q");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(trialLines(part), expected);
   // The resumed folder is a whole run: it reports like the uninterrupted one.
@@ -287,4 +300,150 @@ TEST(RunCli, ResumeFromADamagedRunRecordNamesItsFileLineAndKey) {
   const Cli foreign = run("run --resume --out " + d.string());
   EXPECT_EQ(foreign.code, 2);
   EXPECT_NE(foreign.err.find("not a gecco-bench run.json"), std::string::npos) << foreign.err;
+}
+
+namespace {
+
+// The text of every <pre> of an HTML page, entities decoded: report.html's commands.
+std::vector<std::string> preBlocks(const std::string& html) {
+  std::vector<std::string> out;
+  const std::regex pre("<pre>([^<]*)</pre>");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), pre); it != std::sregex_iterator(); ++it) {
+    std::string t = (*it)[1].str();
+    for (const auto& [entity, c] : std::vector<std::pair<std::string, std::string>>{
+             {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"}, {"&amp;", "&"}})
+      for (std::size_t at = t.find(entity); at != std::string::npos; at = t.find(entity, at + 1))
+        t.replace(at, entity.size(), c);
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+// The Slurm path: shards of a run with overrides, merged. The merged folder keeps the run's record,
+// so the gallery re-runs the suite as it ran, and the page's commands run as printed.
+TEST(RunCli, MergeCarriesTheRunRecordSoTheGalleryAndItsCommandsWork) {
+  const std::string overrides = " --policy mine=" + kPolicies + "velocity_ref.yaml --only mine" + kTwoTrials;
+  const fs::path p0 = fresh("merge_p0"), p1 = fresh("merge_p1"), m = fresh("merge_all");
+  ASSERT_EQ(run("run " + kSmoke + overrides + " --shard 0/2 -q --out " + p0.string()).code, 0);
+  ASSERT_EQ(run("run " + kSmoke + overrides + " --shard 1/2 -q --out " + p1.string()).code, 0);
+  const Cli merged = run("merge " + p0.string() + " " + p1.string() + " --out " + m.string());
+  ASSERT_EQ(merged.code, 0) << merged.err;
+  const auto rec = eval::readRunRecord(m);
+  ASSERT_TRUE(rec.has_value());
+  EXPECT_EQ(rec->shard, "");
+  EXPECT_EQ(rec->overrides.only, std::vector<std::string>{"mine"});
+  EXPECT_EQ(rec->overrides.trials_per_seed, 2);
+
+  // The suite file alone is not the suite that ran (it has no 'mine'): only the record makes this work.
+  const Cli gallery = run("report " + m.string() + " --gallery 1");
+  ASSERT_EQ(gallery.code, 0) << gallery.err;
+  const auto commands = preBlocks(test::readFile(m / "report.html"));
+  ASSERT_FALSE(commands.empty()) << "no failed trial in the gallery (0.5 s trials should all time out)";
+  const std::string& cmd = commands.front();
+  EXPECT_EQ(cmd.rfind(kExe + " trace --run " + m.string() + " ", 0), 0u) << cmd;
+  const Cli video = asPrinted(cmd);
+  ASSERT_EQ(video.code, 0) << cmd << "\n" << video.err;
+  std::smatch file;
+  ASSERT_TRUE(std::regex_search(cmd, file, std::regex("--video (\\S+)$"))) << cmd;
+  EXPECT_TRUE(fs::exists(kOut / "elsewhere" / file[1].str())) << cmd;
+}
+
+TEST(RunCli, MergeRefusesPartsWhoseRunRecordsDiffer) {
+  const std::string overrides = " --only velocity_ref" + kTwoTrials;
+  const fs::path p0 = fresh("mrec_p0"), p1 = fresh("mrec_p1");
+  ASSERT_EQ(run("run " + kSmoke + overrides + " --shard 0/2 -q --out " + p0.string()).code, 0);
+  ASSERT_EQ(run("run " + kSmoke + overrides + " --shard 1/2 -q --out " + p1.string()).code, 0);
+  // Results alike, records not: the second part claims to have run with another time limit.
+  eval::RunRecord other = *eval::readRunRecord(p1);
+  other.overrides.time_limit = 0.75;
+  eval::writeRunRecord(p1, other);
+  const fs::path out = fresh("mrec_out");
+  const Cli differ = run("merge " + p0.string() + " " + p1.string() + " --out " + out.string());
+  EXPECT_EQ(differ.code, 2);
+  EXPECT_NE(differ.err.find("records another suite or other overrides"), std::string::npos) << differ.err;
+  EXPECT_FALSE(fs::exists(out / "trials.jsonl"));
+  // A part without any record is refused too, in either order.
+  fs::remove(p1 / "run.json");
+  for (const std::string& order : {p0.string() + " " + p1.string(), p1.string() + " " + p0.string()}) {
+    const Cli missing = run("merge " + order + " --out " + out.string());
+    EXPECT_EQ(missing.code, 2) << order;
+    EXPECT_NE(missing.err.find("'" + p1.string() + "' has no run.json"), std::string::npos) << missing.err;
+    EXPECT_FALSE(fs::exists(out / "trials.jsonl"));
+  }
+}
+
+// `trace` takes --policy; an unknown name is reported under that flag, not the --only it becomes.
+TEST(RunCli, TraceNamesItsOwnPolicyFlagForAnUnknownPolicy) {
+  const Cli r = run("trace " + kSmoke + " --terrain flat --policy mine --out " + (kOut / "never.csv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--policy mine: the suite"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--only"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(kOut / "never.csv"));
+}
+
+// scripts/slurm/submit loads what every task would load before it submits anything: an impossible
+// value or a missing file fails once at the prompt, not in each of N array tasks.
+TEST(RunCli, SlurmSubmitRefusesBadOverridesAndMissingFilesBeforeSubmitting) {
+  const fs::path bin = kOut / ("fake_slurm_" + std::to_string(::getpid()));
+  const fs::path calls = bin / "sbatch_calls.txt";
+  fs::remove_all(bin);
+  const fs::path sbatch = test::writeFile(bin, "sbatch", "#!/bin/sh\necho \"$*\" >> '" + calls.string() +
+                                                             "'\necho 4242\n");
+  fs::permissions(sbatch, fs::perms::owner_all);
+  const std::string submit = "PATH='" + bin.string() + "':$PATH GECCO_BENCH='" + kExe + "' " + GECCO_SOURCE_DIR +
+                             "/scripts/slurm/submit " + kSmoke + " --shards 2 --out ";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--trials 0", "--trials 0"},
+      {"--policy mine=" + (kOut / "no_such_policy.yaml").string(), "no_such_policy.yaml"},
+      {"--terrain lava", "--terrain lava"},
+  };
+  for (const auto& [options, expected] : bad) {
+    const Cli r = capture(submit + (bin / "run_bad").string() + " -- " + options);
+    EXPECT_EQ(r.code, 2) << options << ": " << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << options << ": " << r.err;
+    EXPECT_FALSE(fs::exists(calls)) << options << ": submitted anyway";
+  }
+  // The same script with good options does submit (the array and the merge job): the check above can fail.
+  const Cli ok = capture(submit + (bin / "run_ok").string() + " -- --only velocity_ref --trials 2");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("array_job=4242"), std::string::npos) << ok.out;
+  EXPECT_EQ(lineCount(calls), 2u);
+}
+
+// A typo in the command line costs one glance: the nearest subcommand or option is named, under the
+// prefix every other error has.
+TEST(RunCli, MistypedSubcommandsAndOptionsGetADidYouMean) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"rnu " + kSmoke, "unknown subcommand 'rnu' (did you mean 'run'?)"},
+      {"policy infp " + kPolicies + "contact_ref.yaml", "unknown subcommand 'infp' of 'policy' (did you mean 'info'?)"},
+      {"run " + kSmoke + " --trails 3", "unknown option '--trails' (did you mean '--trials'?)"},
+      {"-q run " + kSmoke + " -j 2 --seeds 1 --polcy x=y.yaml", "unknown option '--polcy' (did you mean '--policy'?)"},
+      {"run " + kSmoke + " --policy contact_reff", "use --only contact_reff"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Cli r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err.rfind("gecco-bench: error: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+// `report -q` writes the files and prints nothing, as `run -q` does; without -q it prints the report.
+// A folder given with a trailing slash is printed as a path, not "DIR//report.md".
+TEST(RunCli, ReportQuietPrintsNothingAndPathsHaveNoDoubleSlash) {
+  const fs::path d = fresh("report_quiet");
+  const Cli r = run("run " + kSmoke + " --only velocity_ref --terrain flat --seeds 1 --trials 1 --time-limit 0.5 -j 1 --out " +
+                    d.string() + "/");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("report: " + (d / "report.md").string()), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("//"), std::string::npos) << r.out;
+  const Cli quiet = run("report " + d.string() + " -q");
+  EXPECT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.out, "");
+  EXPECT_EQ(quiet.err, "");
+  const Cli loud = run("report " + d.string());
+  EXPECT_EQ(loud.code, 0) << loud.err;
+  EXPECT_NE(loud.out.find("# gecco-bench report"), std::string::npos) << loud.out;
 }

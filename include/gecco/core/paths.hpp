@@ -15,4 +15,13 @@ std::filesystem::path findProjectFile(const std::filesystem::path& p);
 /// Reads a whole file; throws gecco::Error naming it when it cannot be read.
 std::string readTextFile(const std::filesystem::path& p);
 
+/// Records how this process was started (main's argv[0]), for selfCommand().
+void setInvocation(const std::string& argv0);
+/// The first word of a command that starts this binary again, as the hints and reports print it:
+/// "gecco-bench" when the shell found it on PATH (argv[0] without a slash, or nothing recorded), else
+/// the binary's absolute path (a bare name would fail with "command not found" after `./build/gecco-bench`).
+std::string selfCommand();
+/// `s` as one shell word: unchanged when it needs no quoting, else in single quotes.
+std::string shellWord(const std::string& s);
+
 }  // namespace gecco

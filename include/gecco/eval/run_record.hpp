@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gecco/eval/suite.hpp"
 
@@ -24,6 +25,10 @@ void writeRunRecord(const std::filesystem::path& dir, const RunRecord& r);
 /// DIR/run.json, or nothing when the folder has none (a run from before run.json). A damaged file
 /// is a ConfigError naming its line and key.
 std::optional<RunRecord> readRunRecord(const std::filesystem::path& dir);
+/// The record of the run that shard parts (their folders, or their trials.jsonl) belong to: their
+/// common run.json without the shard, or nothing when no part has one. An Error when only some parts
+/// have one or when the parts' records differ (another suite file or other overrides).
+std::optional<RunRecord> mergedRunRecord(const std::vector<std::filesystem::path>& part_dirs);
 /// The suite as the run ran it: the recorded file with the recorded overrides applied.
 Suite suiteOf(const RunRecord& r);
 
