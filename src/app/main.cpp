@@ -71,14 +71,15 @@ std::string typoHint(CLI::App& root, int argc, char** argv) {
             for (const auto& l : opt->get_lnames()) known.push_back("--" + l);
         return "unknown option '--" + name + "'" + gecco::didYouMean("--" + name, known);
       }
-      if (w.find('=') == std::string::npos && o->get_type_size_max() > 0) ++i;  // its value
+      if (w.find('=') == std::string::npos && o->get_expected_max() > 0 && o->get_type_size_max() > 0) ++i;  // its value
       continue;
     }
     if (w.size() == 2 && w[0] == '-') {
       bool takes_value = false;
       for (const CLI::App* a : chain)
         for (const CLI::Option* o : a->get_options())
-          for (const auto& sn : o->get_snames()) takes_value |= sn == w.substr(1) && o->get_type_size_max() > 0;
+          for (const auto& sn : o->get_snames())
+            takes_value |= sn == w.substr(1) && o->get_expected_max() > 0 && o->get_type_size_max() > 0;
       if (takes_value) ++i;
       continue;
     }

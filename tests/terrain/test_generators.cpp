@@ -378,8 +378,8 @@ TEST(TerrainBadInput, TheGoalCheckMeasuresTheCourseAsEachGeneratorBuildsIt) {
       // Whole rows of stones: 5 rows of 0.8 m and a last gap of 0.3 m make 4.3 m of 4.1: 5.6 m.
       {"stones_rounded_up", "generator: stepping_stones\nstepping_stones:\n  stone_length: 0.5\n  stone_width: 0.5\n"
        "  gap: 0.3\ncourse:\n  feature_length: 4.1\n  end_length: 0.5\n", true, ""},
-      // Whole boxes of 0.7 m: 6 make 4.2 m of 4.1: 5.5 m.
-      {"boxes_rounded_up", "generator: random_boxes\nrandom_boxes:\n  grid_width: 0.7\ncourse:\n  feature_length: 4.1\n"
+      // Whole boxes of 0.75 m: 6 make 4.5 m of 4.1: 5.8 m.
+      {"boxes_rounded_up", "generator: random_boxes\nrandom_boxes:\n  grid_width: 0.75\ncourse:\n  feature_length: 4.1\n"
        "  end_length: 0.5\n", true, ""},
       {"flat_at_the_limit", "generator: flat\ncourse:\n  feature_length: 4.2\n  end_length: 0.5\n", true, ""},
       {"flat_short", "generator: flat\ncourse:\n  feature_length: 4.1\n  end_length: 0.5\n", false, "course"},
