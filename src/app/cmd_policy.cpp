@@ -260,15 +260,15 @@ void walk(const PolicyArgs& a) {
   std::printf("  distance along the heading %.3f m, forward speed over the second half %.3f m/s, lateral "
               "drift %.3f m, yaw change %+.3f rad\n", r.distance_along_heading, r.forward_speed_last_half,
               r.lateral_drift, r.yaw_change);
-  std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m%s\n",
-              r.min_origin_z, r.min_shape_z_no_feet, r.invalid_action ? ", STOPPED: invalid action" : "");
-  // Newton's acceptance applies to the (1, 0, 0) command over 10 s.
-  const double goal = 0.9 * o.command.x() * a.seconds;
-  const bool ok = !r.invalid_action && r.min_origin_z > 0.1 && r.min_shape_z_no_feet > 0.1 &&
-                  r.distance_along_heading > goal &&
-                  std::abs(r.forward_speed_last_half - o.command.x()) <= 0.1 * std::abs(o.command.x()) + 1e-9;
-  std::printf("%s: no body below 0.1 m, more than %.2f m along the heading, speed within 10%% of %.2f m/s\n",
-              ok ? "ACCEPTED" : "NOT ACCEPTED", goal, o.command.x());
+  std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m, lowest base "
+              "%.3f m%s\n", r.min_origin_z, r.min_shape_z_no_feet, r.min_base_z,
+              r.invalid_action ? ", STOPPED: invalid action" : "");
+  // Newton's acceptance relative to the robot (eval::FlatWalkAcceptance), for this command and duration.
+  const eval::FlatWalkAcceptance acc = eval::FlatWalkAcceptance::forRobot(robot.config, o);
+  const eval::FlatWalkVerdict v = eval::judge(r, acc);
+  for (const auto& f : v.failures) std::printf("  failed: %s\n", f.c_str());
+  const bool ok = v.accepted;
+  std::printf("%s: %s\n", ok ? "ACCEPTED" : "NOT ACCEPTED", acc.describe().c_str());
   if (!ok) exitCode() = 1;
 }
 
@@ -297,7 +297,7 @@ RegisterCommand reg(60, [](CLI::App& root) {
   k->add_option("--command", args->contract_command, "Velocity command vx vy wz in the reset observation (default 0 0 0)")
       ->expected(3);
   k->callback([args] { contract(*args); });
-  auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance: no body below 0.1 m, > 90% of the commanded distance, speed within 10%)");
+  auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance relative to the robot: no non-foot body below 0.1 m x nominal height / 0.549 m, the base above half its nominal height, > 90% of the commanded distance, speed within 10%)");
   common(w);
   w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm, implicit_pd)");
   w->add_option("--kp", args->kp, "Replace the actuator's kp");

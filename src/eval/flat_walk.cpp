@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "gecco/core/error.hpp"
@@ -150,11 +151,55 @@ FlatWalkResult runFlatWalk(const robot::Robot& robot_in, policy::LoadedPolicy& l
   r.yaw_change = wrapAngle(b.yaw - a.yaw);
   r.min_origin_z = std::numeric_limits<double>::infinity();
   r.min_shape_z_no_feet = std::numeric_limits<double>::infinity();
+  r.min_base_z = std::numeric_limits<double>::infinity();
   for (const auto& w : r.samples) {
     r.min_origin_z = std::min(r.min_origin_z, w.min_origin_z);
     r.min_shape_z_no_feet = std::min(r.min_shape_z_no_feet, w.min_shape_z_no_feet);
+    r.min_base_z = std::min(r.min_base_z, w.p_WB.z());
   }
   return r;
+}
+
+FlatWalkAcceptance FlatWalkAcceptance::forRobot(const robot::RobotConfig& robot, const FlatWalkOptions& o) {
+  FlatWalkAcceptance a;
+  // Written so that ANYmal C's 0.549 m gives Newton's 0.1 m exactly, not 0.1 rounded through a ratio.
+  a.min_shape_height = robot.nominal_base_height == kNewtonNominalHeight
+                           ? kNewtonClearance
+                           : kNewtonClearance * robot.nominal_base_height / kNewtonNominalHeight;
+  a.min_base_height = 0.5 * robot.nominal_base_height;
+  a.min_distance = 0.9 * o.command.x() * o.seconds;
+  a.speed = o.command.x();
+  a.speed_tolerance = 0.1 * std::abs(o.command.x());
+  return a;
+}
+
+std::string FlatWalkAcceptance::describe() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "no collision shape of a body without a foot below %.3f m, the base above %.3f m, more than "
+                "%.2f m along the heading, speed within %.2f m/s of %.2f m/s",
+                min_shape_height, min_base_height, min_distance, speed_tolerance, speed);
+  return buf;
+}
+
+FlatWalkVerdict judge(const FlatWalkResult& r, const FlatWalkAcceptance& a) {
+  FlatWalkVerdict v;
+  char buf[160];
+  auto fail = [&](const char* fmt, double x, double limit) {
+    std::snprintf(buf, sizeof buf, fmt, x, limit);
+    v.failures.emplace_back(buf);
+  };
+  if (r.invalid_action) v.failures.emplace_back("the policy returned a non-finite action");
+  if (!(r.min_shape_z_no_feet > a.min_shape_height))
+    fail("a collision shape of a body without a foot came down to %.3f m (limit %.3f m)", r.min_shape_z_no_feet,
+         a.min_shape_height);
+  if (!(r.min_base_z > a.min_base_height)) fail("the base came down to %.3f m (limit %.3f m)", r.min_base_z, a.min_base_height);
+  if (!(r.distance_along_heading > a.min_distance))
+    fail("%.3f m along the heading (at least %.3f m)", r.distance_along_heading, a.min_distance);
+  if (!(std::abs(r.forward_speed_last_half - a.speed) <= a.speed_tolerance + 1e-9))
+    fail("speed %.3f m/s over the second half (commanded %.3f m/s)", r.forward_speed_last_half, a.speed);
+  v.accepted = v.failures.empty();
+  return v;
 }
 
 }  // namespace gecco::eval

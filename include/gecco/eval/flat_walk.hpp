@@ -1,8 +1,9 @@
 #pragma once
 // A velocity policy walking on flat ground in sim::World, the acceptance of Newton's replay test for
 // IsaacLab's ANYmal C policies: command (vx, vy, wz) for a while, policy at 50 Hz with a zero-order
-// hold of the joint targets over `decimation` physics steps, and three questions: did any moving body
-// come below 0.1 m, how far did the base travel along its initial heading, how fast was it going.
+// hold of the joint targets over `decimation` physics steps, and three questions: did the robot stay
+// up (FlatWalkAcceptance: Newton's "no body below 0.1 m" made relative to the robot), how far did the
+// base travel along its initial heading, how fast was it going.
 //
 // The rollout is deliberately plain (no termination, no tracker) so that it isolates the robot,
 // the observation, the action map and the actuator; `gecco-bench policy walk` runs it. It gives the
@@ -59,7 +60,37 @@ struct FlatWalkResult {
   double yaw_change = 0.0;              ///< wrapped final yaw - initial yaw, rad
   double min_origin_z = 0.0;
   double min_shape_z_no_feet = 0.0;
+  double min_base_z = 0.0;              ///< lowest base height over the samples, m
 };
+
+/// What an accepted flat walk is. Newton's replay test asks of ANYmal C (nominal base height 0.549 m)
+/// that no body come below 0.1 m; a Go2 standing 0.32 m tall would pass that on its knees or fail it
+/// walking well, so the height is scaled by the robot's nominal base height and asked of every
+/// collision shape of a body that carries no foot (the shank of a robot whose foot is merged into it
+/// touches the ground by design). The base must also stay above half its nominal height, which a
+/// robot crawling on its hips would not. For ANYmal C the shape rule is Newton's own 0.1 m.
+struct FlatWalkAcceptance {
+  static constexpr double kNewtonClearance = 0.1;        ///< m, Newton's rule for ANYmal C ...
+  static constexpr double kNewtonNominalHeight = 0.549;  ///< ... at this nominal base height, m
+  double min_shape_height = 0.1;  ///< every non-foot body's collision shapes stay above this, m
+  double min_base_height = 0.0;   ///< the base stays above this, m
+  double min_distance = 9.0;      ///< along the initial heading, m (90% of the commanded distance)
+  double speed = 1.0;             ///< commanded forward speed, m/s
+  double speed_tolerance = 0.1;   ///< |speed over the second half - speed| at most this, m/s
+
+  /// The acceptance for `robot` under `options` (distance and speed from the command and duration).
+  static FlatWalkAcceptance forRobot(const robot::RobotConfig& robot, const FlatWalkOptions& options);
+  /// One line: the thresholds.
+  std::string describe() const;
+};
+
+struct FlatWalkVerdict {
+  bool accepted = false;
+  std::vector<std::string> failures;  ///< one line per rule broken, with the measured figure
+};
+
+/// Judges a walk (from its summaries) against `acceptance`.
+FlatWalkVerdict judge(const FlatWalkResult& result, const FlatWalkAcceptance& acceptance);
 
 /// Runs the rollout. The robot spawns at robot.yaml's spawn height in its default pose. Throws
 /// gecco::Error for a policy that does not follow a velocity command, or delays longer than
