@@ -2,7 +2,9 @@
 // through policies/isaaclab_anymal_c_flat.yaml with its default actuator, on flat ground in
 // sim::World, command (1, 0, 0) for 10 s at 50 Hz. Acceptance (Newton's replay test): no moving body
 // below 0.1 m, more than 9 m along its heading, forward speed within 0.9 - 1.1 m/s. Also from a spawn
-// yaw of 90 degrees, where a world-frame velocity bug would show.
+// yaw of 90 degrees, where a world-frame velocity bug would show. The robot-relative form of the rule
+// (eval::FlatWalkAcceptance) asks ANYmal C's base to stay above half its 0.549 m as well, and the
+// Unitree Go2 (nominal 0.319 m) for shapes above 0.1 x 0.319 / 0.549 = 0.0581 m, the base above 0.1595 m.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,7 +22,7 @@ using namespace gecco;
 namespace {
 
 struct Acceptance {
-  double distance, speed, lowest, lowest_shape, drift;
+  double distance, speed, lowest, lowest_shape, drift, lowest_base;
 };
 
 /// Recomputes the acceptance numbers from the rollout's samples (not from its own summary).
@@ -39,9 +41,11 @@ Acceptance measure(const ge::FlatWalkResult& r, double yaw0) {
   m.drift = std::abs(h.x() * d.y() - h.y() * d.x());
   m.lowest = 1e9;
   m.lowest_shape = 1e9;
+  m.lowest_base = 1e9;
   for (const auto& s : r.samples) {
     m.lowest = std::min(m.lowest, s.min_origin_z);
     m.lowest_shape = std::min(m.lowest_shape, s.min_shape_z_no_feet);
+    m.lowest_base = std::min(m.lowest_base, s.p_WB.z());
   }
   return m;
 }
@@ -71,6 +75,7 @@ Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isa
               m.lowest_shape);
   EXPECT_GT(m.lowest, 0.1) << "a body origin came below 0.1 m";
   EXPECT_GT(m.lowest_shape, 0.1) << "a collision shape of the base, a hip or a thigh came below 0.1 m";
+  EXPECT_GT(m.lowest_base, 0.549 / 2) << "the base came below half its nominal height";
   EXPECT_GT(m.distance, 9.0);
   EXPECT_GE(m.speed, 0.9);
   EXPECT_LE(m.speed, 1.1);
@@ -131,4 +136,116 @@ TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
   EXPECT_TRUE(m.lowest <= 0.1 || m.lowest_shape <= 0.1 || m.distance <= 9.0 || m.speed < 0.9 || m.speed > 1.1)
       << m.distance << " m at " << m.speed << " m/s";
   EXPECT_LT(m.distance, 2.0);
+}
+
+// --- the robot-relative acceptance ------------------------------------------------------------------
+
+TEST(RealPolicyWalks, TheAcceptanceScalesNewtonsRuleByNominalBaseHeight) {
+  const robot::RobotConfig anymal = robot::loadRobotConfig(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  const robot::RobotConfig go2 = robot::loadRobotConfig(gp::testing::sourceFile("robots/go2/robot.yaml"));
+  const ge::FlatWalkOptions o;  // (1, 0, 0) for 10 s
+  const ge::FlatWalkAcceptance a = ge::FlatWalkAcceptance::forRobot(anymal, o);
+  EXPECT_DOUBLE_EQ(a.min_shape_height, 0.1);  // Newton's own figure for ANYmal C
+  EXPECT_NEAR(a.min_base_height, 0.2745, 1e-12);
+  EXPECT_NEAR(a.min_distance, 9.0, 1e-12);
+  const ge::FlatWalkAcceptance g = ge::FlatWalkAcceptance::forRobot(go2, o);
+  EXPECT_NEAR(g.min_shape_height, 0.0581056, 1e-6);  // 0.1 * 0.319 / 0.549
+  EXPECT_NEAR(g.min_base_height, 0.1595, 1e-12);
+}
+
+TEST(RealPolicyWalks, TheVerdictNamesEachRuleAWalkBreaks) {
+  ge::FlatWalkAcceptance a;
+  a.min_shape_height = 0.058;
+  a.min_base_height = 0.16;
+  ge::FlatWalkResult r;
+  r.min_shape_z_no_feet = 0.052;
+  r.min_base_z = 0.114;
+  r.distance_along_heading = 9.2;
+  r.forward_speed_last_half = 0.93;
+  const ge::FlatWalkVerdict v = ge::judge(r, a);
+  EXPECT_FALSE(v.accepted);
+  ASSERT_EQ(v.failures.size(), 2u);
+  EXPECT_NE(v.failures[0].find("0.052 m"), std::string::npos) << v.failures[0];
+  EXPECT_NE(v.failures[1].find("base came down to 0.114 m"), std::string::npos) << v.failures[1];
+  r.min_shape_z_no_feet = 0.06;
+  r.min_base_z = 0.2;
+  EXPECT_TRUE(ge::judge(r, a).accepted);
+}
+
+// --- Unitree Go2: both checkpoints through their unchanged policy files ------------------------------
+// Neither meets the robot-relative acceptance yet in this simulator; these tests pin how each falls
+// short (docs/checkpoints.md, "Unitree Go2", has the figures and what was ruled out), so that a change
+// to the simulation that moves either shows, and the day one is accepted its test is rewritten to
+// require it.
+
+namespace {
+
+struct Go2Walk {
+  Acceptance m;
+  ge::FlatWalkResult r;
+  ge::FlatWalkVerdict v;
+};
+
+Go2Walk walkGo2(const char* policy_file, double yaw_deg) {
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/go2/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile(policy_file), robot.config);
+  ge::FlatWalkOptions o;
+  o.spawn_yaw = yaw_deg * M_PI / 180.0;
+  Go2Walk w;
+  w.r = ge::runFlatWalk(robot, lp, o);
+  EXPECT_FALSE(w.r.invalid_action);
+  EXPECT_EQ(w.r.samples.size(), 501u);
+  w.m = measure(w.r, o.spawn_yaw);
+  w.v = ge::judge(w.r, ge::FlatWalkAcceptance::forRobot(robot.config, o));
+  std::printf("%s yaw %.0f deg, %s: %.2f m, %.3f m/s, drift %.2f m, yaw change %.3f rad, lowest non-foot "
+              "shape %.3f m, lowest base %.3f m: %s\n", policy_file, yaw_deg, w.r.actuator.c_str(), w.m.distance,
+              w.m.speed, w.m.drift, w.r.yaw_change, w.m.lowest_shape, w.m.lowest_base,
+              w.v.accepted ? "ACCEPTED" : "not accepted");
+  return w;
+}
+
+// IsaacLab's stock Go2 drive (DC motor 25 / 0.5, 23.5 N m): it covers the distance at nearly the
+// speed, but crouched, its base below half the nominal 0.319 m and a thigh box below 0.0581 m.
+void expectIsaacLabGo2Crouches(const Go2Walk& w) {
+  EXPECT_FALSE(w.v.accepted);
+  EXPECT_GT(w.m.distance, 9.0);
+  EXPECT_GT(w.m.speed, 0.9);
+  EXPECT_LT(w.m.lowest_base, 0.1595);
+  EXPECT_LT(w.m.lowest_shape, 0.0581);
+  EXPECT_GT(w.m.lowest_base, 0.057);  // the base box (half height 0.057 m) never lies on the ground
+}
+
+// go2.yaml's MuJoCo Warp drive (implicit PD 50 / 1, armature 0.1) at the URDF's 23.7 N m: it stays
+// tall but turns right and falls short of the distance and speed.
+void expectMujocoWarpGo2TurnsAway(const Go2Walk& w) {
+  EXPECT_FALSE(w.v.accepted);
+  EXPECT_LT(w.m.distance, 9.0);
+  EXPECT_LT(w.m.speed, 0.9);
+  EXPECT_GT(w.m.drift, 0.5);
+  EXPECT_LT(w.r.yaw_change, -0.5);
+  EXPECT_GT(w.m.lowest_base, 0.1595);
+  EXPECT_GT(w.m.lowest_shape, 0.0581);
+}
+
+}  // namespace
+
+TEST(RealPolicyWalks, TheIsaacLabGo2PolicyWalksCrouchedBelowTheAcceptance) {
+  GECCO_REQUIRE_SHARED();
+  expectIsaacLabGo2Crouches(walkGo2("policies/isaaclab_go2_flat.yaml", 0.0));
+}
+
+TEST(RealPolicyWalks, TheIsaacLabGo2PolicyWalksCrouchedFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED();
+  expectIsaacLabGo2Crouches(walkGo2("policies/isaaclab_go2_flat.yaml", 90.0));
+}
+
+TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyTurnsAwayAtTheHipAndThighTorqueLimit) {
+  GECCO_REQUIRE_SHARED();
+  expectMujocoWarpGo2TurnsAway(walkGo2("policies/mjw_go2_flat.yaml", 0.0));
+}
+
+TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyTurnsAwayFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED();
+  expectMujocoWarpGo2TurnsAway(walkGo2("policies/mjw_go2_flat.yaml", 90.0));
 }
