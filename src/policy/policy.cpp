@@ -460,6 +460,21 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
     lp.metadata = readCheckpointMetadata(spec.checkpoint);
   mergeJointOrder(spec, lp.metadata, lp.from_metadata);
   if (!spec.joint_order.empty()) {
+    // A policy file written for another robot (a Go2 file on ANYmal C) names joints this robot does
+    // not have: say so with both files, at the first such joint, rather than as a bad joint name.
+    for (std::size_t i = 0; i < spec.joint_order.size(); ++i) {
+      if (std::find(robot.joint_order.begin(), robot.joint_order.end(), spec.joint_order[i]) != robot.joint_order.end())
+        continue;
+      const auto line = robot.key_lines.find("joint_order[0]");
+      const std::string robot_where =
+          robot.file.string() + (line != robot.key_lines.end() ? ":" + std::to_string(line->second) : "");
+      const std::string problem = "joint '" + spec.joint_order[i] + "' is not a joint of robot '" + robot.name +
+                                  "' (" + robot_where + ": joint_order starts " + robot.joint_order.front() +
+                                  "): is this policy file for another robot?";
+      if (spec.joint_order_node && spec.joint_order_node->isSequence() && i < spec.joint_order_node->size())
+        (*spec.joint_order_node)[i].fail(problem);
+      throw Error(where + ": joint_order[" + std::to_string(i) + "]: " + problem);
+    }
     lp.checkpoint_to_robot = mapByName(spec.joint_order, robot.joint_order,
                                        where + ": joint_order (robot '" + robot.name + "')");
   } else {

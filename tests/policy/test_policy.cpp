@@ -567,3 +567,49 @@ TEST(PolicyErrors, APathTooLongForTheSystemIsNotFoundAtItsKey) {
   EXPECT_NE(msg.find(f.string() + ":2: key 'checkpoint'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(huge + ".onnx: checkpoint not found"), std::string::npos) << msg;
 }
+
+namespace {
+
+/// 1-based line of the first line of `file` that starts with `prefix` (0 if none).
+int lineStarting(const std::filesystem::path& file, const std::string& prefix) {
+  std::ifstream in(file);
+  std::string l;
+  for (int n = 1; std::getline(in, l); ++n)
+    if (l.rfind(prefix, 0) == 0) return n;
+  return 0;
+}
+
+/// The message loadPolicy throws for `policy_file` on `robot_yaml` ("" if it loads).
+std::string policyOnRobotError(const std::string& policy_file, const std::string& robot_yaml) {
+  gp::testing::useSharedDir();
+  const auto robot = gecco::robot::loadRobotConfig(sourceFile(robot_yaml));
+  try {
+    gp::loadPolicy(sourceFile(policy_file), robot);
+  } catch (const gecco::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(PolicyFile, AGo2PolicyOnAnymalNamesBothFilesAndTheFirstForeignJoint) {
+  const std::string e = policyOnRobotError("policies/isaaclab_go2_flat.yaml", "robots/anymal_c/robot.yaml");
+  const int policy_line = lineStarting(sourceFile("policies/isaaclab_go2_flat.yaml"), "joint_order:");
+  const int robot_line = lineStarting(sourceFile("robots/anymal_c/robot.yaml"), "joint_order:");
+  ASSERT_GT(policy_line, 0);
+  ASSERT_GT(robot_line, 0);
+  EXPECT_NE(e.find("isaaclab_go2_flat.yaml:" + std::to_string(policy_line)), std::string::npos) << e;
+  EXPECT_NE(e.find("anymal_c/robot.yaml:" + std::to_string(robot_line)), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'FL_hip_joint'"), std::string::npos) << e;  // go2.yaml's first physx joint
+  EXPECT_EQ(e.find('\n'), std::string::npos) << "one message, one line: " << e;
+}
+
+TEST(PolicyFile, AnAnymalPolicyOnTheGo2NamesBothFilesAndTheFirstForeignJoint) {
+  const std::string e = policyOnRobotError("policies/mjw_anymal_c_flat.yaml", "robots/go2/robot.yaml");
+  const int policy_line = lineStarting(sourceFile("policies/mjw_anymal_c_flat.yaml"), "joint_order:");
+  const int robot_line = lineStarting(sourceFile("robots/go2/robot.yaml"), "joint_order:");
+  EXPECT_NE(e.find("mjw_anymal_c_flat.yaml:" + std::to_string(policy_line)), std::string::npos) << e;
+  EXPECT_NE(e.find("go2/robot.yaml:" + std::to_string(robot_line)), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'LF_HAA'"), std::string::npos) << e;
+}
