@@ -22,7 +22,8 @@ const char* jointTypeName(robot::JointType t) {
 }
 
 void printJoint(const robot::Body& b, const char* default_pos) {
-  std::printf("  %-10s %-10s axis (%+.3f %+.3f %+.3f)  limits [%+.4f, %+.4f]  effort %.1f  velocity %.2f%s\n",
+  // %g-style limits: the URDF's figures as written (-0.83776, 45.43), not rounded to a fixed width.
+  std::printf("  %-14s %-10s axis (%+.3f %+.3f %+.3f)  limits [%+.5g, %+.5g]  effort %.4g  velocity %.4g%s\n",
               b.joint_name.c_str(), jointTypeName(b.joint_type), b.axis_J.x(), b.axis_J.y(), b.axis_J.z(),
               b.lower, b.upper, b.effort_limit, b.velocity_limit, default_pos);
 }

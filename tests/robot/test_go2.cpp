@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "gecco/robot/config.hpp"
 #include "gecco/robot/model.hpp"
@@ -144,4 +148,29 @@ TEST(ProjectGo2, NominalBaseHeightIsTheMeanFootDepthInTheDefaultPose) {
   const double z_fl = 0.0955 * std::sin(h) + z_leg * std::cos(h);
   EXPECT_NEAR(footPositionInBase(r, 0, r.config.default_joint_pos).z(), z_fl, 1e-9);
   EXPECT_NEAR(-(z_fl - 0.022), 0.3235, 1e-4);
+}
+
+// `robot info` as a user reads it: Unitree's 16.087 kg and the limits as the URDF writes them.
+TEST(ProjectGo2, RobotInfoReportsThePublishedMassAndLimits) {
+  const fs::path out = fs::path(GECCO_TEST_OUTPUT_DIR) / "robot" / "go2_info.txt";
+  fs::create_directories(out.parent_path());
+  const std::string cmd = std::string("\"") + GECCO_BENCH_EXE + "\" robot info \"" + kGo2Robot.string() + "\" > \"" +
+                          out.string() + "\" 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("total mass ([0-9.]+) kg"))) << text;
+  EXPECT_NEAR(std::stod(m[1]), 16.087, 0.01);
+  const auto joint = [&](const std::string& name) {
+    std::smatch j;
+    EXPECT_TRUE(std::regex_search(text, j, std::regex(name + " +revolute .*")));
+    return j.str();
+  };
+  EXPECT_NE(joint("FL_hip_joint").find("limits [-1.0472, +1.0472]  effort 23.7  velocity 30.1"), std::string::npos) << text;
+  EXPECT_NE(joint("FR_thigh_joint").find("limits [-1.5708, +3.4907]  effort 23.7"), std::string::npos) << text;
+  EXPECT_NE(joint("RR_thigh_joint").find("limits [-0.5236, +4.5379]  effort 23.7"), std::string::npos) << text;
+  EXPECT_NE(joint("RL_calf_joint").find("limits [-2.7227, -0.83776]  effort 45.43  velocity 15.7"), std::string::npos) << text;
 }
