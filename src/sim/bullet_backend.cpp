@@ -684,8 +684,8 @@ void BulletBackend::installJointRows() {
   // Warm-start the joint rows from their previous step's impulses, as Bullet does for contacts: the
   // drive and armature impulses change little from step to step, and 10 Gauss-Seidel sweeps shared
   // with the contacts do not converge them from zero (the MuJoCo Warp ANYmal policy drifted 0.8 m
-  // sideways in 10 s without it, 0.3 m with it). Only worlds with joint rows: the others keep their
-  // solver settings bit for bit.
+  // sideways in 10 s without it, 0.43 m with it: docs/joint_dynamics.md). Only worlds with joint
+  // rows: the others keep their solver settings bit for bit.
   btContactSolverInfo& si = world_->getSolverInfo();
   si.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
   if (rows.empty()) return;

@@ -1,7 +1,7 @@
 // The module order of ../shared/DESIGN.md, checked on the sources: a module includes only modules
 // above it (core, robot, terrain, sim, plan, policy, eval, then render and report), policy never
 // includes sim or eval, only policy includes the reference controllers (eval takes kinematics
-// from robot), no file reaches into another module's private headers, Bullet stays in
+// from robot), no file reaches into another module's private headers, Bullet and MuJoCo stay in
 // sim's sources and OpenCV DNN in policy's. The checker reads files as text; it is run on the
 // project and on a small tree with one violation of each kind (so it is known to fail).
 #include <gtest/gtest.h>
@@ -63,6 +63,8 @@ std::vector<std::string> violations(const fs::path& root) {
           }
           const bool bullet = path.rfind("bt", 0) == 0 || path.rfind("Bullet", 0) == 0 || path.rfind("LinearMath/", 0) == 0;
           if (bullet && !(m == "sim" && is_src)) out.push_back(where + "Bullet outside sim's sources (" + path + ")");
+          if (path.rfind("mujoco/", 0) == 0 && !(m == "sim" && is_src))
+            out.push_back(where + "MuJoCo outside sim's sources (" + path + ")");
           if (path.rfind("opencv2/dnn", 0) == 0 && !(m == "policy" && is_src))
             out.push_back(where + "OpenCV DNN outside policy's sources (" + path + ")");
         }
@@ -96,14 +98,16 @@ TEST(ModuleBoundaries, TheCheckerFindsEachKindOfViolation) {
   write(root / "src/eval/private.hpp", "\n");
   write(root / "include/gecco/robot/c.hpp", "#include <btBulletDynamicsCommon.h>\n#include <Eigen/Dense>\n");
   write(root / "src/sim/d.cpp", "#include <btBulletDynamicsCommon.h>\n#include <opencv2/dnn.hpp>\n");
+  write(root / "src/eval/e.cpp", "#include <mujoco/mujoco.h>\n");
   const std::vector<std::string> v = violations(root);
   std::string all;
   for (const auto& s : v) all += s + "\n";
-  ASSERT_EQ(v.size(), 6u) << all;
+  ASSERT_EQ(v.size(), 7u) << all;
   EXPECT_NE(all.find("src/eval/b.cpp:3: eval includes the reference controllers' internals"), std::string::npos) << all;
   EXPECT_NE(all.find("src/policy/a.cpp:3: policy includes sim"), std::string::npos) << all;
   EXPECT_NE(all.find("src/policy/a.cpp:4: policy includes eval"), std::string::npos) << all;
   EXPECT_NE(all.find("src/eval/b.cpp:2: a header outside eval"), std::string::npos) << all;
   EXPECT_NE(all.find("include/gecco/robot/c.hpp:1: Bullet outside sim's sources"), std::string::npos) << all;
   EXPECT_NE(all.find("src/sim/d.cpp:2: OpenCV DNN outside policy's sources"), std::string::npos) << all;
+  EXPECT_NE(all.find("src/eval/e.cpp:1: MuJoCo outside sim's sources"), std::string::npos) << all;
 }

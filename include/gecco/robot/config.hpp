@@ -31,7 +31,7 @@ enum class FootContact {
 };
 
 struct ActuatorConfig {
-  /// "pd", "dc_motor", "lstm" (torques computed once per physics step and applied explicitly) or
+  /// "pd", "dc_motor", "lstm" (torques computed once per physics step and applied for that step) or
   /// "implicit_pd" (the PD law solved inside the physics step, as PhysX drives and MuJoCo position
   /// actuators under an implicit integrator are: stable at gains the explicit law cannot take).
   std::string type = "pd";

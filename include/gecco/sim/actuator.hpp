@@ -1,7 +1,8 @@
 #pragma once
 // Actuator models: joint targets -> joint torques, evaluated every physics step (200 Hz) by
-// sim::World, which applies the torques explicitly (Bullet's own joint motors are never used: they
-// are stiff velocity servos, not PD laws).
+// sim::World, which hands the torques to the engine for that step (Bullet's own joint motors are
+// never used: they are stiff velocity servos, not PD laws). The one exception is the implicit drive
+// (ImplicitPdActuator), which has no torque to compute before the step: the engine solves it.
 //
 // Every vector here is in the robot's POLICY joint order (robot.yaml `joint_order`). compute() must
 // not allocate: it runs 200 times per simulated second for every joint of every environment.
@@ -16,8 +17,11 @@
 namespace gecco::sim {
 
 /// A PD drive that the physics step solves itself rather than a torque computed beforehand: per
-/// joint, tau = kp (q_des - q_next) - kd qd_next with q_next = q + dt qd_next (implicit in both terms,
-/// as PhysX articulation drives; "stable PD"), clipped to +-effort_limit.
+/// joint tau = kp (q_des - q) - kd qd, clipped to +-effort_limit, solved with the contacts inside the
+/// engine's step. Each engine discretises it its own way, and docs/joint_dynamics.md gives each law:
+/// Bullet's joint rows reproduce the continuous law's two modes exactly over a step (deliberately not
+/// PhysX's implicit Euler, which settles 8-11 % slower at ANYmal's gains); MuJoCo's servo is explicit
+/// under its Euler integrator and damping-implicit under `implicit`.
 struct ImplicitDrive {
   double kp = 0.0;            ///< N m / rad
   double kd = 0.0;            ///< N m s / rad

@@ -1,6 +1,6 @@
 #pragma once
-// Static terrain geometry as plain data: what a generator produces and what sim::World turns into
-// Bullet collision objects. No engine types here, so a second engine needs only a second World.
+// Static terrain geometry as plain data: what a generator produces and what each engine's backend
+// in sim turns into its collision objects (Bullet and MuJoCo). No engine types here.
 //
 // A course runs along +x from a flat start platform; the course line is y = 0 unless stated.
 //
@@ -20,6 +20,9 @@
 //    setLocalScaling(spacing, spacing, 1), body origin at bulletOrigin() (Bullet centres the shape
 //    on its AABB). The surface is two-sided and has no volume.
 //  * TriMesh: the triangles as given (btBvhTriangleMeshShape); none of the shipped terrains use one.
+//    MuJoCo collides a mesh as its convex hull, so its backend refuses one.
+// MuJoCo builds boxes as box geoms at (center, orientation()) and heightfields as an hfield whose
+// cells it splits along the same diagonal (tests/sim/test_mujoco_backend.cpp).
 #include <algorithm>
 #include <array>
 #include <cstdint>
