@@ -250,7 +250,8 @@ INSTANTIATE_TEST_SUITE_P(Engines, JointDynamicsOn, ::testing::Values(Engine::Bul
 
 // ---- armature -------------------------------------------------------------------------------------
 // A small-angle pendulum swings with T = 2 pi sqrt(I / (m g l)); armature a adds to I alone, so the
-// period grows by sqrt((I + a) / I) (here 1.395). Both within 0.5 % on either engine.
+// period grows by sqrt((I + a) / I) (here 1.395). Both within 0.2 % on either engine (measured 0.012 %
+// and 0.002 %).
 TEST_P(JointDynamicsOn, APendulumsPeriodGrowsBySqrtOfTheInertiaRatio) {
   const Rig rig;
   const double a = 0.06;
@@ -264,8 +265,8 @@ TEST_P(JointDynamicsOn, APendulumsPeriodGrowsBySqrtOfTheInertiaRatio) {
             12.0),
       dt);
   const double ratio = std::sqrt((rig.pivotInertia() + a) / rig.pivotInertia());
-  EXPECT_NEAR(bare / T0, 1.0, 5e-3) << "bare period " << bare << " s, analytic " << T0 << " s";
-  EXPECT_NEAR(heavy / bare / ratio, 1.0, 5e-3) << "with armature " << heavy << " s";
+  EXPECT_NEAR(bare / T0, 1.0, 2e-3) << "bare period " << bare << " s, analytic " << T0 << " s";
+  EXPECT_NEAR(heavy / bare / ratio, 1.0, 2e-3) << "with armature " << heavy << " s";
   std::printf("[ %s ] period / closed form %.5f, armature ratio / closed form %.5f\n", engineName(GetParam()), bare / T0,
               heavy / bare / ratio);
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -62,7 +63,8 @@ void expectStandsStill(const StandReport& rep) {
   EXPECT_LE(rep.max_tilt, 2.0 * kDeg) << "base tilts " << rep.max_tilt / kDeg << " deg";
   EXPECT_LE(rep.max_other_force, 1e-6) << "something other than the feet touches the ground";
   EXPECT_GT(rep.steady_height, 0.40);
-  // Friction anchors: without them Bullet's feet creep outward ~4 mm/s at 10 iterations.
+  // Friction anchors: without them Bullet's feet creep outward ~4 mm/s at 10 iterations. MuJoCo's
+  // feet under elliptic cones with impratio 100 move 0.6-0.7 mm over the still window.
   EXPECT_LT(rep.foot_slide, 1e-3) << "feet slide";
 }
 
@@ -430,29 +432,77 @@ TEST(WorldTerrain, TheRobotStandsOnAHeightfield) {
 }
 
 // ---- standing ------------------------------------------------------------------------------------
-// Dropped from spawn height (0.6 m) in the default pose; still window [5, 10] s.
-TEST(WorldStanding, PdActuatorStandsStill) {
-  World w(withActuator(anymal(), "pd", 80.0, 2.0));
+// Dropped from spawn height (0.6 m) in the default pose; still window [5, 10] s. The same criteria on
+// both engines: base height within +-2 cm of its steady value, level within 2 degrees, nothing but
+// the feet touching the ground.
+namespace {
+// MuJoCo stands with MuJoCo Menagerie's quadruped setting, elliptic cones with impratio 100, not with
+// its defaults: under the pyramidal cone (where impratio 1 is all there is) each friction row is as
+// soft as the normal one (solref 0.02, solimp 0.9-0.95), a standing foot's tangential load makes it
+// creep, and ANYmal's feet splay 10 cm in 10 s while the base sinks onto its knees
+// (MujocoStanding.UnderMujocosDefaultConeTheFeetCreepApartAndTheBaseSinks pins that).
+WorldOptions standingOptions(Engine engine) {
+  WorldOptions o;
+  o.engine = engine;
+  if (engine == Engine::Mujoco) {
+    o.mujoco.cone = MujocoOptions::Cone::Elliptic;
+    o.mujoco.impratio = 100.0;
+  }
+  return o;
+}
+
+void expectStandsStillOn(Engine engine, const StandReport& rep) {
+  expectStandsStill(rep);
+  std::printf("[ %s ] steady height %.4f m, band %.4f m, tilt %.3f deg, foot slide %.4f m, other force %.3g N\n",
+              engineName(engine), rep.steady_height, rep.height_band, rep.max_tilt / kDeg, rep.foot_slide,
+              rep.max_other_force);
+}
+}  // namespace
+
+class StandingOn : public ::testing::TestWithParam<Engine> {};
+INSTANTIATE_TEST_SUITE_P(Engines, StandingOn, ::testing::Values(Engine::Bullet, Engine::Mujoco),
+                         [](const ::testing::TestParamInfo<Engine>& i) { return std::string(engineName(i.param)); });
+
+TEST_P(StandingOn, PdActuatorStandsStill) {
+  World w(withActuator(anymal(), "pd", 80.0, 2.0), standingOptions(GetParam()));
   w.addTerrain(flatGround());
   const auto rep = runStand(w);
-  expectStandsStill(rep);
+  expectStandsStillOn(GetParam(), rep);
   RecordProperty("steady_height", std::to_string(rep.steady_height));
 }
 
-TEST(WorldStanding, LstmActuatorStandsStill) {
+TEST_P(StandingOn, LstmActuatorStandsStill) {
   GECCO_REQUIRE_SHARED();
-  World w(withActuator(anymal(), "lstm", 0, 0));
+  World w(withActuator(anymal(), "lstm", 0, 0), standingOptions(GetParam()));
   w.addTerrain(flatGround());
   const auto rep = runStand(w);
-  expectStandsStill(rep);
+  expectStandsStillOn(GetParam(), rep);
   RecordProperty("steady_height", std::to_string(rep.steady_height));
 }
 
 // The DC-motor model itself stands: at the PD's gains its torque-speed clip never binds while standing.
-TEST(WorldStanding, DcMotorAtPdGainsStandsStill) {
-  World w(withActuator(anymal(), "dc_motor", 80.0, 2.0));
+TEST_P(StandingOn, DcMotorAtPdGainsStandsStill) {
+  World w(withActuator(anymal(), "dc_motor", 80.0, 2.0), standingOptions(GetParam()));
   w.addTerrain(flatGround());
-  expectStandsStill(runStand(w));
+  expectStandsStillOn(GetParam(), runStand(w));
+}
+
+// MuJoCo's own defaults (pyramidal cone, impratio 1): the PD robot lands and stands on its feet, then
+// its feet creep apart under their tangential load and the base sinks until its legs touch the
+// ground. Pinned as measured (MuJoCo 2.2.2: feet 10 cm apart, base at 0.31 m instead of 0.51 m), so
+// that a change of the defaults or of the contact model shows here; the fix is the setting above.
+TEST(MujocoStanding, UnderMujocosDefaultConeTheFeetCreepApartAndTheBaseSinks) {
+  WorldOptions o;
+  o.engine = Engine::Mujoco;
+  ASSERT_EQ(o.mujoco.cone, MujocoOptions::Cone::Pyramidal);
+  World w(withActuator(anymal(), "pd", 80.0, 2.0), o);
+  w.addTerrain(flatGround());
+  const auto rep = runStand(w);
+  EXPECT_GT(rep.foot_slide, 0.05) << "the feet stay put under MuJoCo's defaults now: stand on them (standingOptions)";
+  EXPECT_LT(rep.steady_height, 0.40);
+  EXPECT_GT(rep.max_other_force, 10.0) << "the legs reach the ground";
+  std::printf("[ mujoco defaults ] steady height %.4f m, foot slide %.4f m, other force %.3g N\n", rep.steady_height,
+              rep.foot_slide, rep.max_other_force);
 }
 
 // At IsaacLab's DC-motor gains (Kp 40, Kd 5) the robot holds itself up on its feet, still, but sags
