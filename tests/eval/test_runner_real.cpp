@@ -82,6 +82,37 @@ TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
   EXPECT_EQ(lines(sharded, s), ref);
 }
 
+// The same on MuJoCo (one mjModel per trial terrain, one mjData per environment): a small suite of a
+// box terrain and a heightfield, 8 trials of 1.5 s.
+TEST(RunnerReal, MujocoResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
+  GECCO_REQUIRE_SHARED();
+  useShared();
+  const Suite s = loadSuite(write("det_mujoco.yaml",
+                                  "name: det_mujoco\nseed: 5\nseeds: 2\ntrials: 2\nengine: mujoco\nrobot: " +
+                                      std::string(GECCO_SOURCE_DIR) +
+                                      "/robots/anymal_c/robot.yaml\nterrains: [flat, rough]\npolicies:\n" + flatPolicy() +
+                                      "time_limit: 1.5\nsuccess_distance: 1.0\nvelocity_command:\n  speed: 1.0\n"));
+  ASSERT_EQ(s.engine, sim::Engine::Mujoco);
+  const auto all = enumerateTrials(s);
+  const auto ref = lines(runWith(s, 1, 1, all), s);
+  ASSERT_EQ(ref.size(), 8u);
+  std::set<std::string> distinct(ref.begin(), ref.end());
+  EXPECT_EQ(distinct.size(), ref.size());
+  EXPECT_EQ(lines(runWith(s, 2, 16, all), s), ref);
+  EXPECT_EQ(lines(runWith(s, 2, 1, all), s), ref);
+  EXPECT_EQ(lines(runWith(s, 1, 16, all), s), ref);
+  std::vector<TrialResult> sharded;
+  for (int i = 0; i < 3; ++i) {
+    const auto part = runWith(s, 2, 4, shardTrials(all, Shard{static_cast<std::uint32_t>(i), 3}));
+    sharded.insert(sharded.end(), part.begin(), part.end());
+  }
+  EXPECT_EQ(lines(sharded, s), ref);
+  // The engine ran: MuJoCo's trials are not Bullet's.
+  Suite bullet = s;
+  bullet.engine = sim::Engine::Bullet;
+  EXPECT_NE(lines(runWith(bullet, 2, 16, enumerateTrials(bullet)), bullet), ref);
+}
+
 TEST(RunnerReal, TheRealPolicyWalksOnFlatAndFailsOnStairsBlind) {
   GECCO_REQUIRE_SHARED();
   useShared();

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -325,4 +326,63 @@ TEST(Suite, AFileNameTooLongForTheSystemIsNotFoundAtItsKey) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--robot " + huge + ".yaml: robot file not found"), std::string::npos) << e.what();
   }
+}
+
+// ---- engine ---------------------------------------------------------------------------------------
+TEST(SuiteEngine, EngineIsReadAndDefaultsToBullet) {
+  const std::string pol = policyFile();
+  EXPECT_EQ(loadSuite(writeSuite("e0.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n")).engine,
+            sim::Engine::Bullet);
+  EXPECT_EQ(
+      loadSuite(writeSuite("e1.yaml", "name: t\nterrains: [flat]\nengine: mujoco\npolicies:\n  a: " + pol + "\n")).engine,
+      sim::Engine::Mujoco);
+}
+
+TEST(SuiteEngine, AMisspelledEngineNamesFileLineAndKeyAndSuggestsTheEngine) {
+  const auto p = writeSuite("e_typo.yaml", "name: t\nterrains: [flat]\nengine: mujocoo\npolicies:\n  a: " + policyFile() + "\n");
+  const std::string msg = expectConfigError(p);
+  EXPECT_NE(msg.find("e_typo.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("engine"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'mujocoo'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("mujoco"), std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 0) << "one line: " << msg;
+}
+
+TEST(SuiteEngine, ABulletOptionWithMujocoNamesTheOptionsLine) {
+  const auto p = writeSuite("e_iters.yaml", "name: t\nterrains: [flat]\nengine: mujoco\npolicies:\n  a: " + policyFile() +
+                                                "\nsolver_iterations: 50\n");
+  const std::string msg = expectConfigError(p);
+  EXPECT_NE(msg.find("e_iters.yaml:6"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("solver_iterations"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("mujoco"), std::string::npos) << msg;
+}
+
+TEST(SuiteEngine, AnUnknownEngineFlagOrOneWithoutTheSuitesBulletOptionIsRefused) {
+  const std::string pol = policyFile();
+  Suite s = loadSuite(writeSuite("e_flag.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"));
+  SuiteOverrides o;
+  o.engine = "x";
+  try {
+    applyOverrides(s, o);
+    ADD_FAILURE() << "--engine x accepted";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("--engine x"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bullet"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("mujoco"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(s.engine, sim::Engine::Bullet);
+  Suite it = loadSuite(writeSuite("e_flag50.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\nsolver_iterations: 50\n"));
+  SuiteOverrides m;
+  m.engine = "mujoco";
+  try {
+    applyOverrides(it, m);
+    ADD_FAILURE() << "--engine mujoco accepted with solver_iterations";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("solver_iterations"), std::string::npos) << e.what();
+  }
+  SuiteOverrides ok;
+  ok.engine = "mujoco";
+  applyOverrides(s, ok);
+  EXPECT_EQ(s.engine, sim::Engine::Mujoco);
 }
