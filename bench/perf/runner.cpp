@@ -1,5 +1,6 @@
 // The runner's physics steps per second against bare Bullet stepping of the same robot, terrain and
-// motion, measured in the same run, and the speed-up from a second worker thread.
+// motion, measured in the same run, and the speed-up from a second worker thread; and Bullet against
+// MuJoCo on the same trials in one run (BM_Engines*).
 //
 // Every episode's World is built with profile_physics, so the time spent inside Bullet's
 // stepSimulation is known for the very trials the runner ran: harness overhead =
@@ -59,15 +60,15 @@ std::string policyFile(const fs::path& dir, bool pd) {
 }
 
 // A trial is 10 s: what a successful trial at the suites' 0.5 m/s takes for 5 m.
-Suite benchSuite(const std::string& terrain, int trials, int batch, bool pd) {
+Suite benchSuite(const std::string& terrain, int trials, int batch, bool pd, const std::string& engine = "bullet") {
   setenv("GECCO_SHARED_DIR", GECCO_SHARED_DIR, 0);
   const fs::path dir = fs::temp_directory_path() / "gecco_perf_runner";
   fs::create_directories(dir);
-  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + "_" + std::to_string(batch) + ".yaml");
+  const fs::path p = dir / ("suite_" + terrain + (pd ? "_pd" : "") + "_" + std::to_string(batch) + "_" + engine + ".yaml");
   std::ofstream(p) << "name: perf\nseed: 1\nseeds: 1\ntrials: " << trials << "\nrobot: " << GECCO_SOURCE_DIR
                    << "/robots/anymal_c/robot.yaml\nterrains: [" << terrain << "]\npolicies:\n  isaac: "
                    << policyFile(dir, pd) << "\n"
-                   << "time_limit: 10.0\nsuccess_distance: 1000\nbatch_size: " << batch
+                   << "engine: " << engine << "\ntime_limit: 10.0\nsuccess_distance: 1000\nbatch_size: " << batch
                    << "\nvelocity_command:\n  speed: 0.5\n";
   return loadSuite(p);
 }
@@ -132,10 +133,67 @@ void BM_RunnerFlatPd(benchmark::State& s) { runnerBench(s, "flat", true); }
 void BM_RunnerStairs(benchmark::State& s) { runnerBench(s, "stairs_up"); }
 void BM_RunnerStones(benchmark::State& s) { runnerBench(s, "stepping_stones"); }
 
+// Bullet and MuJoCo (its defaults: Euler, pyramidal cone, Newton) on the same trials, in one run, one
+// worker thread: each engine's physics steps per second inside its own step (profile_physics), their
+// ratio, and the harness overhead on each (1 - time in the engine's step / wall time). Both engines'
+// runs alternate within one benchmark so that a change of the shared machine's speed hits both.
+void engineRatioBench(benchmark::State& state, const std::string& terrain) {
+  const int trials = static_cast<int>(state.range(0)), batch = 8;
+  const Suite bullet = benchSuite(terrain, trials, batch, false, "bullet");
+  const Suite mujoco = benchSuite(terrain, trials, batch, false, "mujoco");
+  EpisodeSettings settings;
+  settings.world.profile_physics = true;
+  SuiteEnvironmentFactory fb(bullet, settings), fm(mujoco, settings);
+  double wall_b = 0.0, wall_m = 0.0, cpu_b = 0.0, cpu_m = 0.0;
+  double load = -1.0;
+  getloadavg(&load, 1);
+  auto timed = [](const Suite& s, SuiteEnvironmentFactory& f, double& wall, double& cpu) {
+    RunnerOptions o;
+    o.threads = 1;
+    o.batch_size = s.batch_size;
+    const Usage u0 = processUsage();
+    const auto t0 = std::chrono::steady_clock::now();
+    runTrials(enumerateTrials(s), f, o);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += processUsage().cpu_seconds - u0.cpu_seconds;
+  };
+  for (auto _ : state) {
+    timed(bullet, fb, wall_b, cpu_b);
+    timed(mujoco, fm, wall_m, cpu_m);
+  }
+  const auto tb = fb.totals(), tm = fm.totals();
+  const double b_sps = static_cast<double>(tb.physics_steps) / tb.physics_seconds;
+  const double m_sps = static_cast<double>(tm.physics_steps) / tm.physics_seconds;
+  state.SetItemsProcessed(tb.physics_steps + tm.physics_steps);
+  state.counters["bullet_steps_per_s"] = b_sps;
+  state.counters["mujoco_steps_per_s"] = m_sps;
+  state.counters["mujoco_over_bullet"] = m_sps / b_sps;
+  state.counters["bullet_harness_overhead_pct"] = 100.0 * (1.0 - tb.physics_seconds / wall_b);
+  state.counters["mujoco_harness_overhead_pct"] = 100.0 * (1.0 - tm.physics_seconds / wall_m);
+  // Runner steps per second with everything (policy, actuator, harness) on each engine.
+  state.counters["bullet_runner_steps_per_s"] = static_cast<double>(tb.physics_steps) / wall_b;
+  state.counters["mujoco_runner_steps_per_s"] = static_cast<double>(tm.physics_steps) / wall_m;
+  // Trials that fall end early, so the engines' step counts differ off flat ground; a MuJoCo trial
+  // also compiles its terrain's model, which counts as harness time and weighs more in short trials.
+  state.counters["bullet_steps"] = static_cast<double>(tb.physics_steps);
+  state.counters["mujoco_steps"] = static_cast<double>(tm.physics_steps);
+  // The run's CPU time over its wall time: well below 100 % means other processes took the core.
+  state.counters["bullet_cpu_per_wall_pct"] = 100.0 * cpu_b / wall_b;
+  state.counters["mujoco_cpu_per_wall_pct"] = 100.0 * cpu_m / wall_m;
+  state.counters["loadavg_1min"] = load;
+}
+
+void BM_EnginesFlat(benchmark::State& s) { engineRatioBench(s, "flat"); }
+void BM_EnginesRough(benchmark::State& s) { engineRatioBench(s, "rough"); }
+
 }  // namespace
 
 BENCHMARK(BM_RunnerFlat)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_RunnerFlatPd)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_RunnerStairs)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_RunnerStones)->ArgsProduct({{1, 2}, {16, 8}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+// 16 trials of up to 10 s per engine: 32,000 physics steps each on flat ground, where nothing falls;
+// rough is the heightfield case (trials that fall end early, on each engine at its own time).
+BENCHMARK(BM_EnginesFlat)->Arg(16)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_EnginesRough)->Arg(16)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
