@@ -95,6 +95,39 @@ void BM_ResetFlat(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// MuJoCo (Menagerie's elliptic cone and impratio 100, under which it stands like Bullet; under its
+// default pyramidal cone the feet creep apart and the robot ends on its knees, tests/sim/test_world.cpp).
+void BM_StandFlatPdMujoco(benchmark::State& state) {
+  sim::WorldOptions opt;
+  opt.engine = sim::Engine::Mujoco;
+  opt.mujoco.cone = sim::MujocoOptions::Cone::Elliptic;
+  opt.mujoco.impratio = 100.0;
+  sim::World w(withActuator("pd"), opt);
+  w.addTerrain(flat());
+  const auto& cfg = w.robot().config;
+  w.reset(Vec3(0, 0, cfg.spawn_height), Quat::Identity(), cfg.default_joint_pos);
+  for (int k = 0; k < 400; ++k) w.step();
+  for (auto _ : state) w.step();
+  state.SetItemsProcessed(state.iterations());
+}
+
+// What a trial's World costs before its first step (built, terrain added, reset), on each engine:
+// part of the runner's harness time. MuJoCo compiles its model (robot and terrain MJCF) here.
+void newWorld(benchmark::State& state, sim::Engine engine, const terrain::Geometry& g) {
+  sim::WorldOptions opt;
+  opt.engine = engine;
+  const robot::Robot r = withActuator("pd");
+  for (auto _ : state) {
+    sim::World w(r, opt);
+    w.addTerrain(g);
+    w.reset(Vec3(0, 0, r.config.spawn_height), Quat::Identity(), r.config.default_joint_pos);
+    benchmark::DoNotOptimize(w.state());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_NewWorldOn196BoxesBullet(benchmark::State& s) { newWorld(s, sim::Engine::Bullet, boxes()); }
+void BM_NewWorldOn196BoxesMujoco(benchmark::State& s) { newWorld(s, sim::Engine::Mujoco, boxes()); }
+
 }  // namespace
 
 BENCHMARK(BM_StandFlatPd)->Unit(benchmark::kMicrosecond);
@@ -107,4 +140,7 @@ BENCHMARK(BM_StandOn196BoxesLstm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandFlatPdArmature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StandFlatImplicitPdArmature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ResetFlat)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StandFlatPdMujoco)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NewWorldOn196BoxesBullet)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NewWorldOn196BoxesMujoco)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
