@@ -9,6 +9,7 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "gecco/eval/results_file.hpp"
@@ -146,6 +148,7 @@ TEST(RunCli, ImpossibleOverridesAreRefusedNamingTheFlag) {
       {"--terrain lava", "--terrain lava"},  {"--terrain stairs_upp", "did you mean 'stairs_up'?"},
       {"--threads 0", "--threads"},          {"--checkpoint contact_ref", "--checkpoint contact_ref"},
       {"--checkpoint nobody=x.onnx", "no policy named 'nobody'"},
+      {"--engine x", "--engine x: unknown engine"},   {"--engine mujocoo", "did you mean 'mujoco'?"},
   };
   for (const auto& [flag, expected] : cases) {
     const Cli r = run("run " + kSmoke + " " + flag + " --out " + d.string());
@@ -446,4 +449,23 @@ TEST(RunCli, ReportQuietPrintsNothingAndPathsHaveNoDoubleSlash) {
   const Cli loud = run("report " + d.string());
   EXPECT_EQ(loud.code, 0) << loud.err;
   EXPECT_NE(loud.out.find("# gecco-bench report"), std::string::npos) << loud.out;
+}
+
+// A suite's engine key: one error on stderr naming the suite file, the line and the key, exit 2.
+TEST(RunCli, AnUnknownEngineOrABulletOptionOnMujocoInASuiteNamesFileLineAndKey) {
+  const fs::path d = fresh("engine_key");
+  fs::create_directories(kOut);
+  const std::string head = "name: e\nterrains: [flat]\npolicies:\n  contact_ref: " + kPolicies + "contact_ref.yaml\n";
+  for (const auto& [file, text, where] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"engine_typo.yaml", head + "engine: mujocoo\n", "engine_typo.yaml:5"},
+           {"engine_iters.yaml", head + "engine: mujoco\nsolver_iterations: 50\n", "engine_iters.yaml:6"}}) {
+    std::ofstream(kOut / file) << text;
+    const Cli r = run("run " + (kOut / file).string() + " --out " + d.string());
+    EXPECT_EQ(r.code, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(file == "engine_typo.yaml" ? "engine" : "solver_iterations"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(d)) << file;
+  }
 }
