@@ -10,10 +10,15 @@ function(gecco_discover_tests target srcs)
   foreach(src ${srcs})
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
     file(READ ${src} text)
-    string(REGEX MATCHALL "TEST(_F)?\\([ \t\r\n]*[A-Za-z0-9_]+,[ \t\r\n]*[A-Za-z0-9_]+[ \t\r\n]*\\)[ \t\r\n]*{[ \t\r\n]*GECCO_REQUIRE_SHARED\\(\\)"
+    string(REGEX MATCHALL "TEST(_F|_P)?\\([ \t\r\n]*[A-Za-z0-9_]+,[ \t\r\n]*[A-Za-z0-9_]+[ \t\r\n]*\\)[ \t\r\n]*{[ \t\r\n]*GECCO_REQUIRE_SHARED\\(\\)"
            found "${text}")
     foreach(f ${found})
-      string(REGEX REPLACE "^TEST(_F)?\\([ \t\r\n]*([A-Za-z0-9_]+),[ \t\r\n]*([A-Za-z0-9_]+).*$" "\\2.\\3" name "${f}")
+      # A value-parameterised test runs as PREFIX/Suite.Name/PARAM: every instance is shared.
+      if(f MATCHES "^TEST_P")
+        string(REGEX REPLACE "^TEST_P\\([ \t\r\n]*([A-Za-z0-9_]+),[ \t\r\n]*([A-Za-z0-9_]+).*$" "*/\\1.\\2/*" name "${f}")
+      else()
+        string(REGEX REPLACE "^TEST(_F)?\\([ \t\r\n]*([A-Za-z0-9_]+),[ \t\r\n]*([A-Za-z0-9_]+).*$" "\\2.\\3" name "${f}")
+      endif()
       list(APPEND shared_tests ${name})
     endforeach()
   endforeach()

@@ -22,6 +22,11 @@ using namespace gecco;
 using namespace gecco::sim;
 namespace fs = std::filesystem;
 
+// gtest prints a parameter with PrintTo: the engine's name instead of its bytes.
+namespace gecco::sim {
+inline void PrintTo(Engine e, std::ostream* os) { *os << engineName(e); }
+}  // namespace gecco::sim
+
 namespace {
 
 // A base welded to the world and one arm on a revolute joint about y through the base origin: the

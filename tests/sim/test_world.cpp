@@ -18,6 +18,11 @@ using namespace gecco;
 using namespace gecco::sim;
 namespace fs = std::filesystem;
 
+// gtest prints a parameter with PrintTo: the engine's name instead of its bytes.
+namespace gecco::sim {
+inline void PrintTo(Engine e, std::ostream* os) { *os << engineName(e); }
+}  // namespace gecco::sim
+
 namespace {
 
 const fs::path kRobotYaml = fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml";
