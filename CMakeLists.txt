@@ -107,9 +107,30 @@ file(GLOB_RECURSE app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(gecco-bench ${app_srcs})
 target_link_libraries(gecco-bench PRIVATE gecco::report gecco::render gecco::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# The Python module (python/, docs/python.md): on where Debian's python3-dev and pybind11-dev are
+# found; off in the fuzz and sanitizer builds, whose runtimes a stock interpreter does not load.
+# Debian's interpreter by default: its python3-numpy, -pytest, -pandas and -torch are what the module
+# and its tests use (an interpreter of pyenv or conda earlier on PATH has none of them).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+set(GECCO_PYTHON_DEFAULT OFF)
+if(Python_FOUND AND pybind11_FOUND AND NOT GECCO_FUZZ AND NOT GECCO_SANITIZE)
+  set(GECCO_PYTHON_DEFAULT ON)
+endif()
+option(GECCO_BUILD_PYTHON "Build the gecco_bench Python module (needs python3-dev, pybind11-dev)" ${GECCO_PYTHON_DEFAULT})
+
 if(GECCO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GECCO_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "GECCO_BUILD_PYTHON=ON needs pybind11 (apt-get install pybind11-dev python3-dev)")
+  endif()
+  add_subdirectory(python)
 endif()
 if(GECCO_BUILD_BENCH)
   add_subdirectory(bench/perf)

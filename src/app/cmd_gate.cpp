@@ -12,6 +12,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/report/compare.hpp"
+#include "gecco/report/roles.hpp"
 #include "gecco/report/stats.hpp"
 #include "gecco/report/summary.hpp"
 
@@ -26,38 +27,6 @@ struct GateArgs {
   double alpha = 0.05;
   std::string markdown_out;
 };
-
-bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
-
-// The (candidate, reference) pairs: --role CAND=REF as given; without any, the roles both sides
-// have by name, or the two policies when each side has exactly one.
-std::vector<std::pair<std::string, std::string>> pairRoles(const GateArgs& a, const report::Summary& ref,
-                                                           const report::Summary& cand, std::string* note) {
-  std::vector<std::pair<std::string, std::string>> roles;
-  for (const auto& r : a.roles) {
-    const auto eq = r.find('=');
-    const std::string from = eq == std::string::npos ? r : r.substr(0, eq);
-    const std::string to = eq == std::string::npos ? r : r.substr(eq + 1);
-    if (from.empty() || to.empty()) throw Error("--role " + r + ": expected CANDIDATE=REFERENCE (policy names)");
-    if (!has(ref.policies, to))
-      throw Error("--role " + r + ": the reference has no policy '" + to + "' (it has: " +
-                  fmt::format("{}", fmt::join(ref.policies, ", ")) + ")");
-    roles.emplace_back(from, to);
-  }
-  if (!roles.empty()) return roles;
-  for (const auto& p : cand.policies)
-    if (has(ref.policies, p)) roles.emplace_back(p, p);
-  if (roles.empty() && ref.policies.size() == 1 && cand.policies.size() == 1) {
-    roles.emplace_back(cand.policies[0], ref.policies[0]);
-    *note = "The candidate's only policy `" + cand.policies[0] + "` is judged as the reference's only policy `" +
-            ref.policies[0] + "` (no role in common; map roles explicitly with --role CANDIDATE=REFERENCE).";
-  }
-  if (roles.empty())
-    throw Error("no policy of the candidate (" + fmt::format("{}", fmt::join(cand.policies, ", ")) +
-                ") is a policy of the reference (" + fmt::format("{}", fmt::join(ref.policies, ", ")) +
-                "); pair them with --role CANDIDATE=REFERENCE");
-  return roles;
-}
 
 RegisterCommand reg(73, [](CLI::App& root) {
   auto args = std::make_shared<GateArgs>();
@@ -81,7 +50,7 @@ RegisterCommand reg(73, [](CLI::App& root) {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand_run = report::loadSummary(args->candidate);
     std::string note;
-    const auto roles = pairRoles(*args, ref, cand_run, &note);
+    const auto roles = report::pairRoles(args->roles, ref, cand_run, &note);
     const report::Summary cand = report::applyRoles(cand_run, roles);
     report::GateOptions opt;
     opt.tolerance = args->tolerance;

@@ -262,13 +262,9 @@ void walk(const PolicyArgs& a) {
               r.lateral_drift, r.yaw_change);
   std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m%s\n",
               r.min_origin_z, r.min_shape_z_no_feet, r.invalid_action ? ", STOPPED: invalid action" : "");
-  // Newton's acceptance applies to the (1, 0, 0) command over 10 s.
-  const double goal = 0.9 * o.command.x() * a.seconds;
-  const bool ok = !r.invalid_action && r.min_origin_z > 0.1 && r.min_shape_z_no_feet > 0.1 &&
-                  r.distance_along_heading > goal &&
-                  std::abs(r.forward_speed_last_half - o.command.x()) <= 0.1 * std::abs(o.command.x()) + 1e-9;
-  std::printf("%s: no body below 0.1 m, more than %.2f m along the heading, speed within 10%% of %.2f m/s\n",
-              ok ? "ACCEPTED" : "NOT ACCEPTED", goal, o.command.x());
+  const eval::WalkAcceptance acc = eval::newtonAcceptance(r, o);
+  std::printf("%s\n", acc.line.c_str());
+  const bool ok = acc.accepted;
   if (!ok) exitCode() = 1;
 }
 

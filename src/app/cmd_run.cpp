@@ -17,6 +17,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/progress.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/run_header.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
@@ -88,24 +89,9 @@ int runCommand(RunArgs a) {
   // input fails before anything is written.
   eval::SuiteEnvironmentFactory factory(suite);
 
-  eval::RunHeader header;
-  header.suite_name = suite.name;
-  header.suite_digest = suite.digest();
-  header.revision = gitRevision();
-  header.sim_params = factory.simParameters();
-  for (const auto& c : eval::suiteContracts(factory)) {
-    header.contracts.push_back(c.line());
-    log::info("contract {}", header.contracts.back());
-  }
-  for (std::size_t i = 0; i < suite.policies.size(); ++i) {
-    header.identities.push_back(policy::identify(suite.policies[i].name, factory.policy(static_cast<int>(i)).spec));
-    log::info("identity {}", header.identities.back().line());
-  }
-  header.shard = shard;
-  for (const auto& t : suite.terrains) header.terrains.push_back(t.name);
-  for (const auto& p : suite.policies) header.policies.push_back(p.name);
-  header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
-  header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
+  const eval::RunHeader header = eval::runHeader(factory, shard);
+  for (const auto& c : header.contracts) log::info("contract {}", c);
+  for (const auto& id : header.identities) log::info("identity {}", id.line());
   eval::ResultsWriter writer(out, header, a.resume);
   if (!a.resume || !pathExists(fs::path(out) / eval::kRunRecordFile)) eval::writeRunRecord(out, {a.suite, a.shard, a.overrides});
 

@@ -269,6 +269,7 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     try {
       policy::LoadOptions opt;
       if (!p.checkpoint.empty()) opt.checkpoint = p.checkpoint;
+      opt.make_policy = p.make_policy;
       opt.run = policy::RunSettings{settings_.policyDt(), settings_.world.gravity};
       policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_, opt)));
     } catch (const Error& e) {

@@ -281,6 +281,7 @@ std::string Suite::canonicalText() const {
     s += fmt::format("  - {}: {}", p.name, fileDigest(p.file));
     // Only with an override, so that the digest of every run without one is unchanged.
     if (!p.checkpoint.empty()) s += fmt::format(" checkpoint {}", fileDigest(p.checkpoint));
+    if (!p.made_in_code.empty()) s += " made in code by " + p.made_in_code;
     s += "\n";
   }
   return s;

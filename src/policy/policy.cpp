@@ -97,6 +97,12 @@ Registry& registry() {
       return std::unique_ptr<Policy>(std::make_unique<ConstantPolicy>(
           spec.layout.size(), static_cast<int>(robot.joint_order.size()), value, nan_rows, inf_rows));
     };
+    // A policy file for a Python callable (gecco_bench.Policy supplies the network through
+    // LoadOptions::make_policy): without one there is nothing to run, and the CLI must say so.
+    reg->kinds["python"] = [](const robot::Robot&, const LoadedPolicy& lp) -> std::unique_ptr<Policy> {
+      throw Error(lp.spec.file.string() + ": kind 'python' is a policy for a Python callable: run it from Python, "
+                  "gecco_bench.Policy(\"" + lp.spec.file.string() + "\", act=...)");
+    };
     // Reference controllers: contact_ref, contact_ref_stairs, velocity_ref (src/policy/reference/).
     reference::addReferenceKinds(
         [reg](const std::string& kind, PolicyFactory f) { reg->kinds[kind] = std::move(f); });
@@ -501,8 +507,8 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
                           ? robot::parseJointDynamics(*spec.joint_dynamics_node, robot.joint_order, robot.joint_dynamics)
                           : robot.joint_dynamics;
 
-  PolicyFactory factory;
-  {
+  PolicyFactory factory = options.make_policy;
+  if (!factory) {
     auto& r = registry();
     std::lock_guard<std::mutex> lock(r.mutex);
     const auto it = r.kinds.find(spec.kind);

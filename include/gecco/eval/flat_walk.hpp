@@ -67,6 +67,16 @@ struct FlatWalkResult {
 FlatWalkResult runFlatWalk(const robot::Robot& robot, policy::LoadedPolicy& policy,
                            const FlatWalkOptions& options = {});
 
+/// Newton's acceptance of a walk (meant for the (1, 0, 0) command over 10 s): a finite action
+/// throughout, no body origin and no foot-less collision shape below 0.1 m, more than 90 % of the
+/// commanded distance along the heading, and a forward speed over the second half within 10 % of
+/// the command. `line`: the verdict as `policy walk` prints it.
+struct WalkAcceptance {
+  bool accepted = false;
+  std::string line;
+};
+WalkAcceptance newtonAcceptance(const FlatWalkResult& result, const FlatWalkOptions& options);
+
 /// The robot a policy runs on: robot.yaml's, with the policy's actuator (or `actuator` when given)
 /// and the policy's joint dynamics.
 robot::Robot robotForPolicy(const robot::Robot& robot, const policy::LoadedPolicy& policy,

@@ -13,6 +13,7 @@
 #include "gecco/eval/results_file.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/velocity_command.hpp"
+#include "gecco/policy/policy.hpp"
 
 namespace gecco::eval {
 
@@ -21,6 +22,12 @@ struct SuitePolicy {
   std::filesystem::path file;       ///< policies/<x>.yaml, resolved
   /// A checkpoint replacing the policy file's `checkpoint:` (`run --checkpoint`); empty: the file's.
   std::filesystem::path checkpoint;
+  /// A policy made in code (the Python module's callables) in place of the file's kind; the file
+  /// still gives everything else (policy::LoadOptions::make_policy).
+  policy::PolicyFactory make_policy;
+  /// What made it ("python"), non-empty exactly when make_policy is set: it enters the digest (a
+  /// run of the callable never resumes or merges with a run of the file's network) and the identity.
+  std::string made_in_code;
 };
 
 struct SuiteTerrain {

@@ -140,6 +140,10 @@ struct LoadOptions {
   std::optional<std::filesystem::path> checkpoint;
   /// How the policy will be run (the reference controllers need it; checkpoints ignore it).
   std::optional<RunSettings> run;
+  /// Builds the policy in place of the file's kind (the Python module's callables), so that a
+  /// policy made in code gets the file's layout, joint order, action map, actuator, delays and
+  /// checkpoint metadata by the same rules as the CLI's, and the same size checks.
+  PolicyFactory make_policy;
 };
 
 /// Reads and validates a policy file (no checkpoint is opened). Paths in it are relative to the
