@@ -695,7 +695,13 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  py::class_<PyPolicy>(m, "Policy")
+  py::class_<PyPolicy>(m, "Policy", R"doc(A policy file whose network is a Python callable.
+
+Policy(policy_file, act=callable): the file gives the observation layout, joint order, action map,
+actuator, joint dynamics and delays (and an ONNX checkpoint's metadata when it names one), validated
+here with the CLI's file:line:key errors. act(obs) gets float32 (batch, n_obs) and returns
+(batch, n_actions), float32 or float64. Worker threads call it once per policy step per batch,
+with the GIL held only for the call.)doc")
       .def(py::init([](const py::object& file, const py::object& act) {
              if (!PyCallable_Check(act.ptr())) throw py::type_error("act: expected a callable, obs -> actions");
              PyPolicy p;
@@ -713,7 +719,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("act", [](const PyPolicy& p) { return p.fn->fn; })
       .def("__repr__", [](const PyPolicy& p) { return "gecco_bench.Policy(" + p.file.string() + ", act=" + p.fn->repr + ")"; });
 
-  py::class_<PySuite>(m, "Suite")
+  py::class_<PySuite>(m, "Suite", "A suite file with the CLI's run overrides applied (gecco_bench.load_suite).")
       .def_property_readonly("file", [](const PySuite& s) { return s.file.string(); })
       .def_property_readonly("name", [](const PySuite& s) { return s.resolved.name; })
       .def_property_readonly("terrains", [](const PySuite& s) {
@@ -781,7 +787,10 @@ PYBIND11_MODULE(_core, m) {
 
   // The project's own ONNX network (OpenCV DNN inside the policy module): the exact actions the CLI
   // computes, for a callable that must match it.
-  py::class_<policy::OnnxPolicy, std::unique_ptr<policy::OnnxPolicy>>(m, "OnnxNetwork")
+  py::class_<policy::OnnxPolicy, std::unique_ptr<policy::OnnxPolicy>>(m, "OnnxNetwork", R"doc(The project's ONNX network (OpenCV DNN), as the CLI evaluates it.
+
+OnnxNetwork(checkpoint)(obs: float32 (batch, n_obs)) -> float32 (batch, n_actions): as act= of a
+Policy it gives trial records identical to the CLI's run of the policy file.)doc")
       .def(py::init([](const py::object& file) { return policy::OnnxPolicy::load(pathString(file), -1, -1); }),
            py::arg("checkpoint"))
       .def_property_readonly("n_obs", &policy::OnnxPolicy::inputSize)

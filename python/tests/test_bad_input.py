@@ -23,7 +23,7 @@ def run_with(act, **kw):
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
         r = gb.run(small(), policies={"bad": gb.Policy(ISAAC_FILE, act=act)}, only=["bad", "velocity_ref"],
-                   threads=2, **kw)
+                   threads=1, **kw)  # one worker: both trials of a policy in one batch
     return r, [str(x.message) for x in w]
 
 
@@ -47,7 +47,7 @@ def test_a_failing_callable_ends_its_policy_s_trials_and_no_other(act, message):
     # Failed at the first policy step: the trial's clock never moved.
     assert list(bad["time"]) == [0.0, 0.0]
     # velocity_ref ran as it runs alone.
-    assert r.trials[r.trials["policy"] == "velocity_ref"].tobytes() == reference_records().tobytes()
+    assert r.trials[r.trials["policy"] == "velocity_ref"].tolist() == reference_records().tolist()
 
 
 def test_nan_in_one_row_ends_that_trial_as_invalid_action_as_in_the_cli():

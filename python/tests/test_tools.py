@@ -62,7 +62,7 @@ def test_compare_and_gate_give_the_cli_s_verdict(tmp_path):
     p = cli("gate", "--reference", tmp_path / "ref" / "summary.json", "--candidate", tmp_path / "cand",
             "--role", "vr2=velocity_ref", "--alpha", "0.5", check=False)
     # velocity_ref walks flat ground (3/3); NaN actions pass none: a drop of 100 points.
-    assert [c["verdict"] for c in g["cells"]] == ["regression"]
+    assert [c["verdict"] for c in g["cells"]] == ["REGRESSION"]
     assert g["cells"][0]["b"] == 3 and g["cells"][0]["c"] == 0
     assert p.returncode == 1 == g["exit_code"]
     c = gb.compare(ref, tmp_path / "ref")
