@@ -1,7 +1,8 @@
 # gecco_bench: the Python extension over the same static libraries as the CLI. The package folder
 # is assembled in the build tree (build/python/gecco_bench), so PYTHONPATH=build/python imports it
 # without installing; python/setup.py packages the same folder for pip.
-pybind11_add_module(gecco_bench_core MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation (minutes of serial LTRANS on 2 cores for a thin wrapper).
+pybind11_add_module(gecco_bench_core MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(gecco_bench_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gecco_bench)
