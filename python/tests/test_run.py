@@ -104,3 +104,18 @@ def test_results_as_numpy_and_pandas():
         assert c["n"] == 4
         assert c["successes"] == int(r.trials["success"][r.trials["terrain"] == t].sum())
     assert r.success_table().startswith("| terrain | zero |")
+
+
+def test_progress_counts_every_finished_trial_and_its_successes():
+    seen = []
+    s = gb.load_suite("bench/smoke.yaml", terrains=["flat", "rough"], trials=2, seeds=1)
+    assert s.total_trials == 2 * 2 * 1 * 2  # terrains x the suite's two policies x seeds x trials
+    r = gb.run(s, threads=2, progress=lambda done, total, ok: seen.append((done, total, ok)))
+    assert seen[-1] == (8, 8, int(r.trials["success"].sum()))
+    assert [d for d, _, _ in seen] == sorted(d for d, _, _ in seen)
+
+
+def test_a_raising_progress_callback_is_reported_after_the_run():
+    s = gb.load_suite("bench/smoke.yaml", terrains=["flat"], trials=1, seeds=1, only=["velocity_ref"])
+    with pytest.raises(gb.Error, match="progress callback raised ValueError: stop"):
+        gb.run(s, threads=1, progress=lambda *a: (_ for _ in ()).throw(ValueError("stop")))
