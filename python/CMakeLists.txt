@@ -24,12 +24,14 @@ add_custom_target(gecco_bench_python ALL
 
 if(GECCO_BUILD_TESTS)
   # pytest exits 5 when it collects no tests (a filter that matches nothing): that is a failure here,
-  # as a test that cannot fail is a defect; every other non-zero code fails too.
+  # as a test that cannot fail is a defect; every other non-zero code fails too, except 77, which
+  # conftest.py returns when ../shared is absent and every test skipped (ctest: "skipped").
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GECCO_SHARED_DIR=${GECCO_SHARED_DIR};GECCO_BENCH_EXE=$<TARGET_FILE:gecco-bench>;GECCO_TEST_OUTPUT_DIR=${CMAKE_BINARY_DIR}/test_output/python"
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     TIMEOUT 1800
+    SKIP_RETURN_CODE 77
     LABELS "python;shared")
 endif()

@@ -12,6 +12,24 @@ CHECKPOINT = SHARED / "checkpoints" / "isaaclab_anymal_c_flat" / "physx_anymal.o
 ISAAC_FILE = "policies/isaaclab_anymal_c_flat.yaml"
 
 
+# Without the shared folder (the IsaacLab checkpoint every policy file here names) every test skips
+# with the reason, and the session exits 77, which ctest reports as skipped (docs/testing.md).
+SKIP_NO_SHARED = 77
+
+
+def pytest_collection_modifyitems(config, items):
+    if CHECKPOINT.exists():
+        return
+    mark = pytest.mark.skip(reason=f"needs the shared reference data, absent at {SHARED}")
+    for item in items:
+        item.add_marker(mark)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if not CHECKPOINT.exists() and exitstatus == 0:
+        session.exitstatus = SKIP_NO_SHARED
+
+
 def exe() -> str:
     e = os.environ.get("GECCO_BENCH_EXE", str(ROOT / "build" / "gecco-bench"))
     if not os.path.exists(e):
@@ -49,8 +67,6 @@ def tmp_out():
 
 @pytest.fixture
 def shared():
-    if not CHECKPOINT.exists():
-        pytest.fail(f"the shared checkpoint is missing: {CHECKPOINT} (set GECCO_SHARED_DIR)")
     return SHARED
 
 
