@@ -227,18 +227,14 @@ def policy_walk(policy: Union[PathLike, Policy], *, seconds: float = 10.0,
                              decimation=decimation, robot=_os.fspath(robot))
 
 
-def policy_check(policy_file: PathLike, *, reference: Optional[PathLike] = None, tolerance: float = 1e-5,
-                 checkpoint: Optional[PathLike] = None) -> Dict[str, Any]:
-    """``gecco-bench policy check``: runs the CLI's check and returns ``ok``, ``exit_code`` and its
-    text (``output``). The check's rules live in the CLI command; this calls the binary."""
-    import subprocess
-    exe = _os.environ.get("GECCO_BENCH_EXE") or _os.path.join(_core.project_root(), "build", "gecco-bench")
-    cmd = [exe, "policy", "check", _os.fspath(policy_file), "--tolerance", repr(tolerance)]
-    if reference is not None:
-        cmd += ["--reference", _os.fspath(reference)]
-    if checkpoint is not None:
-        cmd += ["--checkpoint", _os.fspath(checkpoint)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode == 2 or (p.returncode != 0 and not p.stdout):
-        raise Error(p.stderr.strip().removeprefix("gecco-bench: error: "))
-    return {"ok": p.returncode == 0, "exit_code": p.returncode, "output": p.stdout}
+def policy_check(policy: Union[PathLike, Policy], *, reference: Optional[PathLike] = None,
+                 tolerance: float = 1e-5, robot: PathLike = "robots/anymal_c/robot.yaml") -> Dict[str, Any]:
+    """``gecco-bench policy check``: one observation (standing in the default pose, zero command)
+    through the policy (file or :class:`Policy`), and the observation / action pairs of
+    ``reference`` (default: the reference_io.json beside the file's checkpoint) compared with the
+    actions recorded there. Returns ``observation``, ``action``, ``q_des``, ``cases`` (name,
+    max_abs_diff), ``worst``, ``ok`` (finite, and every case within ``tolerance``) and ``errors``
+    (a callable that failed). A callable is checked against the trainer's pairs this way too."""
+    p = policy if isinstance(policy, Policy) else _os.fspath(policy)
+    return _core.policy_check(p, reference=None if reference is None else _os.fspath(reference),
+                              tolerance=tolerance, robot=_os.fspath(robot))

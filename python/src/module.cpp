@@ -26,6 +26,7 @@
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
+#include "gecco/policy/check.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/report/compare.hpp"
@@ -678,6 +679,46 @@ py::dict policyWalk(const py::object& policy_obj, double seconds, std::vector<do
   return d;
 }
 
+py::array_t<double> vecArray(const VecX& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_at(i) = v[i];
+  return a;
+}
+
+py::dict policyCheck(const py::object& policy_obj, const py::object& reference, double tolerance,
+                     const py::object& robot_file) {
+  auto failures = std::make_shared<Failures>();
+  LoadedFor l = loadForRobot(policy_obj, robot_file, 4, failures);
+  policy::PolicyCheck c;
+  {
+    py::gil_scoped_release release;
+    c = policy::checkPolicy(l.robot, l.lp, reference.is_none() ? fs::path() : fs::path(pathString(reference)),
+                            tolerance);
+  }
+  l.lp.policy.reset();
+  py::dict d;
+  d["observation"] = vecArray(c.observation);
+  d["action"] = vecArray(c.action);
+  d["q_des"] = vecArray(c.q_des);
+  d["action_finite"] = c.action_finite;
+  d["reference"] = c.reference.empty() ? py::object(py::none()) : py::object(py::str(c.reference.string()));
+  py::list cases;
+  for (const auto& rc : c.cases) {
+    py::dict x;
+    x["name"] = rc.name;
+    x["max_abs_diff"] = rc.max_abs_diff;
+    cases.append(x);
+  }
+  d["cases"] = cases;
+  d["worst"] = c.worst;
+  d["tolerance"] = c.tolerance;
+  d["ok"] = c.ok();
+  py::dict errors;
+  for (const auto& kv : failures->messages) errors[py::str(kv.first)] = kv.second;
+  d["errors"] = errors;
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -784,6 +825,9 @@ with the GIL held only for the call.)doc")
   m.def("policy_walk", &policyWalk, py::arg("policy"), py::kw_only(), py::arg("seconds") = 10.0,
         py::arg("command") = std::vector<double>{1.0, 0.0, 0.0}, py::arg("yaw_deg") = 0.0, py::arg("decimation") = 4,
         py::arg("robot") = py::str("robots/anymal_c/robot.yaml"));
+
+  m.def("policy_check", &policyCheck, py::arg("policy"), py::kw_only(), py::arg("reference") = py::none(),
+        py::arg("tolerance") = 1e-5, py::arg("robot") = py::str("robots/anymal_c/robot.yaml"));
 
   // The project's own ONNX network (OpenCV DNN inside the policy module): the exact actions the CLI
   // computes, for a callable that must match it.

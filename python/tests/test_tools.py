@@ -47,9 +47,20 @@ def test_policy_walk_is_the_cli_s_walk(shared):
     assert np.array_equal(wp["p_WB"], w["p_WB"])
 
 
-def test_policy_check_reports_the_cli_s_verdict(shared):
+def test_policy_check_is_the_cli_s_check_for_a_file_and_for_a_callable(shared):
+    out = cli("policy", "check", ISAAC_FILE).stdout
+    worst = float(re.search(r"max \|diff\| ([0-9.e+-]+) \(tolerance", out).group(1))
+    cases = re.findall(r"reference case (\S+)\s+max \|diff\| ([0-9.e+-]+)", out)
     c = gb.policy_check(ISAAC_FILE)
-    assert c["ok"] and c["output"].splitlines()[-1].startswith("OK: 6 reference cases")
+    assert c["ok"] and len(c["cases"]) == len(cases) == 6
+    assert [x["name"] for x in c["cases"]] == [n for n, _ in cases]
+    assert float(f"{c['worst']:.3g}") == worst
+    # The project's network from Python is the file's network: the same answers to the trainer's pairs.
+    cp = gb.policy_check(gb.Policy(ISAAC_FILE, act=gb.OnnxNetwork(CHECKPOINT)))
+    assert cp["worst"] == c["worst"] and np.array_equal(cp["action"], c["action"])
+    # A callable that is not the trained network fails the check (zeros are not its actions).
+    z = gb.policy_check(gb.Policy(ISAAC_FILE, act=lambda o: np.zeros((o.shape[0], 12), np.float32)))
+    assert not z["ok"] and z["worst"] > 1e-3
 
 
 def test_compare_and_gate_give_the_cli_s_verdict(tmp_path):

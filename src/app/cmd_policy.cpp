@@ -16,6 +16,7 @@
 #include "gecco/eval/contract.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/flat_walk.hpp"
+#include "gecco/policy/check.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 
@@ -133,93 +134,29 @@ void info(const PolicyArgs& a) {
 void check(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
-  const auto& cfg = robot.config;
-  // The robot standing still in its default pose, on flat ground, with a zero command, and every
-  // contact target satisfied where the feet are.
-  robot::RobotState st;
-  st.p_WB = Vec3(0, 0, cfg.nominal_base_height);
-  st.q = cfg.default_joint_pos;
-  st.qd = VecX::Zero(st.q.size());
-  plan::TrackerOutput tr;
-  for (std::size_t f = 0; f < cfg.feet.size(); ++f) {
-    robot::FootState fs;
-    fs.p_B = robot::footPositionInBase(robot, f, st.q);
-    fs.p_W = st.p_WB + fs.p_B;
-    fs.contact = true;
-    st.feet.push_back(fs);
-    tr.error_B.push_back(Vec3::Zero());
-    tr.satisfied.push_back(true);
-    tr.in_contact.push_back(true);
-  }
-  plan::VelocityCommand cmd;
-  policy::FlatGroundScanner ground(0.0);
-  policy::ObservationContext ctx;
-  ctx.state = &st;
-  ctx.tracker = &tr;
-  ctx.velocity_command = &cmd;
-  ctx.height_scanner = &ground;
-  ctx.robot = &cfg;
-  MatX obs(1, lp.observation.size()), act;
-  lp.observation.build(ctx, obs, 0);
-  lp.policy->act(obs, act);
+  const policy::PolicyCheck c = policy::checkPolicy(robot, lp, a.reference, a.tolerance);
   std::printf("policy %s: one observation (standing in the default pose, zero command)\n",
               lp.spec.name.c_str());
-  std::printf("  observation (%d):", static_cast<int>(obs.cols()));
-  for (Eigen::Index j = 0; j < obs.cols(); ++j) std::printf("%s%.4g", j % 12 ? " " : "\n    ", obs(0, j));
-  std::printf("\n  action (%d):", static_cast<int>(act.cols()));
-  for (Eigen::Index j = 0; j < act.cols(); ++j) std::printf(" %+.5f", act(0, j));
-  VecX q_des(lp.action_map.size());
-  lp.action_map.apply(act.row(0).transpose(), q_des);
+  std::printf("  observation (%d):", static_cast<int>(c.observation.size()));
+  for (Eigen::Index j = 0; j < c.observation.size(); ++j) std::printf("%s%.4g", j % 12 ? " " : "\n    ", c.observation[j]);
+  std::printf("\n  action (%d):", static_cast<int>(c.action.size()));
+  for (Eigen::Index j = 0; j < c.action.size(); ++j) std::printf(" %+.5f", c.action[j]);
   std::printf("\n  joint targets (robot order):");
-  for (Eigen::Index j = 0; j < q_des.size(); ++j) std::printf(" %+.4f", q_des[j]);
+  for (Eigen::Index j = 0; j < c.q_des.size(); ++j) std::printf(" %+.4f", c.q_des[j]);
   std::printf("\n");
-  if (!policy::allFinite(act.row(0))) {
+  if (!c.action_finite) {
     std::printf("FAIL: the action is not finite\n");
     exitCode() = 1;
     return;
   }
-
-  std::filesystem::path ref = a.reference;
-  if (ref.empty() && !lp.spec.checkpoint.empty()) {
-    const auto beside = lp.spec.checkpoint.parent_path() / "reference_io.json";
-    if (pathExists(beside)) ref = beside;
-  }
-  if (ref.empty()) {
+  if (c.reference.empty()) {
     std::printf("no reference_io.json beside the checkpoint: nothing to compare\n");
     return;
   }
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readTextFile(ref));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ref.string() + ": not valid JSON: " + e.what());
-  }
-  if (!j.contains("cases") || !j["cases"].is_array())
-    throw Error(ref.string() + ": expected a 'cases' list of {name, obs, actions}");
-  double worst = 0.0;
-  int n = 0;
-  for (const auto& c : j["cases"]) {
-    const auto o = c.at("obs").get<std::vector<double>>();
-    const auto want = c.at("actions").get<std::vector<double>>();
-    if (static_cast<int>(o.size()) != lp.policy->inputSize() ||
-        static_cast<int>(want.size()) != lp.policy->outputSize())
-      throw Error(ref.string() + ": case '" + c.value("name", "?") + "' has " +
-                  std::to_string(o.size()) + " -> " + std::to_string(want.size()) +
-                  " values, the policy " + std::to_string(lp.policy->inputSize()) + " -> " +
-                  std::to_string(lp.policy->outputSize()));
-    MatX x(1, o.size()), y;
-    for (std::size_t k = 0; k < o.size(); ++k) x(0, k) = o[k];
-    lp.policy->act(x, y);
-    double d = 0.0;
-    for (std::size_t k = 0; k < want.size(); ++k) d = std::max(d, std::abs(y(0, k) - want[k]));
-    std::printf("  reference case %-36s max |diff| %.3g\n", c.value("name", "?").c_str(), d);
-    worst = std::max(worst, d);
-    ++n;
-  }
-  const bool ok = worst <= a.tolerance;
-  std::printf("%s: %d reference cases from %s, max |diff| %.3g (tolerance %g)\n", ok ? "OK" : "FAIL", n,
-              ref.string().c_str(), worst, a.tolerance);
-  if (!ok) exitCode() = 1;
+  for (const auto& rc : c.cases) std::printf("  reference case %-36s max |diff| %.3g\n", rc.name.c_str(), rc.max_abs_diff);
+  std::printf("%s: %d reference cases from %s, max |diff| %.3g (tolerance %g)\n", c.ok() ? "OK" : "FAIL",
+              static_cast<int>(c.cases.size()), c.reference.string().c_str(), c.worst, a.tolerance);
+  if (!c.ok()) exitCode() = 1;
 }
 
 

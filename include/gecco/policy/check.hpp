@@ -1,0 +1,40 @@
+#pragma once
+// `policy check`: one observation through a loaded policy (the robot standing still in its default
+// pose on flat ground, a zero command, every contact target satisfied where the feet are), and the
+// observation / action pairs of a reference_io.json (written by the trainer) through the network,
+// compared with the actions the trainer recorded. The CLI and the Python module print or return it.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gecco/core/types.hpp"
+#include "gecco/policy/policy.hpp"
+#include "gecco/robot/model.hpp"
+
+namespace gecco::policy {
+
+struct ReferenceCase {
+  std::string name;
+  double max_abs_diff = 0.0;  ///< max over the actions of |network - recorded|
+};
+
+struct PolicyCheck {
+  VecX observation;       ///< the standing observation, layout order
+  VecX action;            ///< the policy's answer to it (checkpoint order)
+  VecX q_des;             ///< its joint targets (robot order)
+  bool action_finite = true;
+  std::filesystem::path reference;  ///< the reference_io.json compared (empty: none found or given)
+  std::vector<ReferenceCase> cases;
+  double worst = 0.0;     ///< the largest max_abs_diff
+  double tolerance = 0.0;
+  /// A finite action, and every case within the tolerance (no reference: the action alone).
+  bool ok() const { return action_finite && worst <= tolerance; }
+};
+
+/// Runs the check. `reference` empty: the reference_io.json beside the checkpoint, when there is
+/// one. Throws gecco::Error naming the file for a reference that does not parse or whose sizes
+/// are not the policy's. The policy must be freshly loaded (a recurrent one keeps its state).
+PolicyCheck checkPolicy(const robot::Robot& robot, LoadedPolicy& policy, const std::filesystem::path& reference,
+                        double tolerance);
+
+}  // namespace gecco::policy
