@@ -648,7 +648,9 @@ py::dict policyWalk(const py::object& policy_obj, double seconds, std::vector<do
     r = eval::runFlatWalk(l.robot, l.lp, o);
   }
   l.lp.policy.reset();
-  const eval::WalkAcceptance acc = eval::newtonAcceptance(r, o);
+  // The CLI's acceptance and its verdict line (policy walk): one rule, eval::judge.
+  const eval::FlatWalkAcceptance acc = eval::FlatWalkAcceptance::forRobot(l.robot.config, o);
+  const eval::FlatWalkVerdict verdict = eval::judge(r, acc);
   py::dict d;
   py::array_t<double> t(r.samples.size()), yaw(r.samples.size()), mz(r.samples.size());
   std::vector<Vec3> p;
@@ -671,8 +673,10 @@ py::dict policyWalk(const py::object& policy_obj, double seconds, std::vector<do
   d["invalid_action"] = r.invalid_action;
   d["actuator"] = r.actuator;
   d["world"] = r.world;
-  d["accepted"] = acc.accepted;
-  d["verdict"] = acc.line;
+  d["accepted"] = verdict.accepted;
+  d["verdict"] = std::string(verdict.accepted ? "ACCEPTED" : "NOT ACCEPTED") + ": " + acc.describe();
+  d["failures"] = verdict.failures;
+  d["min_base_z"] = r.min_base_z;
   py::dict errors;
   for (const auto& kv : failures->messages) errors[py::str(kv.first)] = kv.second;
   d["errors"] = errors;

@@ -37,7 +37,15 @@ struct PolicyArgs {
   int decimation = 4;
   // contract
   std::vector<double> contract_command = {0.0, 0.0, 0.0};
+  // walk and contract
+  std::string engine = "bullet";
 };
+
+sim::Engine engineOf(const PolicyArgs& a) {
+  const auto e = sim::engineFromName(a.engine);
+  if (!e) throw Error("--engine " + a.engine + ": unknown engine (known: bullet, mujoco)");
+  return *e;
+}
 
 policy::LoadedPolicy load(const PolicyArgs& a, robot::Robot* robot_out) {
   *robot_out = robot::loadRobot(findProjectFile(a.robot));
@@ -150,7 +158,10 @@ void check(const PolicyArgs& a) {
     return;
   }
   if (c.reference.empty()) {
-    std::printf("no reference_io.json beside the checkpoint: nothing to compare\n");
+    // Not a pass: a CI step `policy check` must not go green having compared nothing.
+    std::printf("NOT CHECKED: no reference_io.json beside the checkpoint, so nothing was compared (give one with "
+                "--reference)\n");
+    exitCode() = 1;
     return;
   }
   for (const auto& rc : c.cases) std::printf("  reference case %-36s max |diff| %.3g\n", rc.name.c_str(), rc.max_abs_diff);
@@ -164,6 +175,7 @@ void contract(const PolicyArgs& a) {
   robot::Robot robot;
   const policy::LoadedPolicy lp = load(a, &robot);
   eval::ContractOptions o;
+  o.world.engine = engineOf(a);
   o.decimation = a.decimation;
   o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
   if (a.contract_command.size() != 3) throw Error("--command takes three numbers: vx vy wz");
@@ -175,6 +187,7 @@ void walk(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
   eval::FlatWalkOptions o;
+  o.world.engine = engineOf(a);
   o.seconds = a.seconds;
   o.spawn_yaw = a.yaw_deg * M_PI / 180.0;
   o.decimation = a.decimation;
@@ -197,11 +210,15 @@ void walk(const PolicyArgs& a) {
   std::printf("  distance along the heading %.3f m, forward speed over the second half %.3f m/s, lateral "
               "drift %.3f m, yaw change %+.3f rad\n", r.distance_along_heading, r.forward_speed_last_half,
               r.lateral_drift, r.yaw_change);
-  std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m%s\n",
-              r.min_origin_z, r.min_shape_z_no_feet, r.invalid_action ? ", STOPPED: invalid action" : "");
-  const eval::WalkAcceptance acc = eval::newtonAcceptance(r, o);
-  std::printf("%s\n", acc.line.c_str());
-  const bool ok = acc.accepted;
+  std::printf("  lowest body origin %.3f m, lowest collision shape of a body without a foot %.3f m, lowest base "
+              "%.3f m%s\n", r.min_origin_z, r.min_shape_z_no_feet, r.min_base_z,
+              r.invalid_action ? ", STOPPED: invalid action" : "");
+  // Newton's acceptance relative to the robot (eval::FlatWalkAcceptance), for this command and duration.
+  const eval::FlatWalkAcceptance acc = eval::FlatWalkAcceptance::forRobot(robot.config, o);
+  const eval::FlatWalkVerdict v = eval::judge(r, acc);
+  for (const auto& f : v.failures) std::printf("  failed: %s\n", f.c_str());
+  const bool ok = v.accepted;
+  std::printf("%s: %s\n", ok ? "ACCEPTED" : "NOT ACCEPTED", acc.describe().c_str());
   if (!ok) exitCode() = 1;
 }
 
@@ -226,11 +243,12 @@ RegisterCommand reg(60, [](CLI::App& root) {
                                  "dynamics, delays, joint mapping, and the observation at reset on flat ground");
   common(k);
   k->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  k->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
   k->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();
   k->add_option("--command", args->contract_command, "Velocity command vx vy wz in the reset observation (default 0 0 0)")
       ->expected(3);
   k->callback([args] { contract(*args); });
-  auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance: no body below 0.1 m, > 90% of the commanded distance, speed within 10%)");
+  auto* w = cmd->add_subcommand("walk", "Walk a velocity policy on flat ground (Newton's acceptance relative to the robot: no non-foot body below 0.1 m x nominal height / 0.549 m, the base above half its nominal height, > 90% of the commanded distance, speed within 10%)");
   common(w);
   w->add_option("--actuator", args->actuator, "Replace the actuator type (pd, dc_motor, lstm, implicit_pd)");
   w->add_option("--kp", args->kp, "Replace the actuator's kp");
@@ -239,6 +257,7 @@ RegisterCommand reg(60, [](CLI::App& root) {
   w->add_option("--seconds", args->seconds, "Duration, s")->capture_default_str();
   w->add_option("--command", args->command, "vx vy wz")->expected(3);
   w->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
+  w->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
   w->callback([args] { walk(*args); });
 });
 

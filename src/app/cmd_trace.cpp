@@ -12,6 +12,7 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/core/suggest.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/run_record.hpp"
@@ -31,6 +32,7 @@ struct TraceArgs {
   int seed = 0, trial = 0;
   std::optional<double> time_limit;
   std::vector<std::string> checkpoints;
+  std::string engine;
 };
 
 render::RenderOptions renderOptions(const TraceArgs& a) {
@@ -67,11 +69,25 @@ int traceCommand(const TraceArgs& a) {
   o.terrains = {a.terrain};
   // NAME=path.yaml adds (or replaces) NAME as in `run --policy`; either way the trace is NAME's.
   const auto eq = a.policy.find('=');
-  if (eq != std::string::npos) o.policies = {a.policy};
+  if (eq != std::string::npos) {
+    o.policies = {a.policy};
+  } else {
+    // Checked here: applyOverrides would name the --only it is given, a flag the user never typed.
+    std::vector<std::string> names;
+    for (const auto& p : suite.policies) names.push_back(p.name);
+    if (std::find(names.begin(), names.end(), a.policy) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw Error("--policy " + a.policy + ": the suite " + (a.run.empty() ? a.suite : "of --run " + a.run) +
+                  " has no policy named '" + a.policy + "'" + didYouMean(a.policy, names) + " (it has: " + list +
+                  "; NAME=path.yaml adds one)");
+    }
+  }
   o.only = {a.policy.substr(0, eq)};
   o.checkpoints = a.checkpoints;
   if (a.time_limit) o.time_limit = *a.time_limit;
   o.robot = a.robot;
+  o.engine = a.engine;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
       eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial);
@@ -129,6 +145,7 @@ RegisterCommand reg(15, [](CLI::App& root) {
                                  "Seconds (default: the suite's)");
   c->add_option("--checkpoint", args->checkpoints, "NAME=model.onnx, as in `run --checkpoint`");
   c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
+  c->add_option("--engine", args->engine, "Physics engine, bullet or mujoco, as in `run --engine`");
   c->add_option("--png", args->png, "Also draw the trial from the side (terrain cut, base and feet paths) as PNG");
   c->add_option("--video", args->video, "Also render the trial in 3-D into this MP4 (H.264; needs ffmpeg)");
   c->add_option("--frames", args->frames, "Also render the trial in 3-D as PNG frames into this folder");
