@@ -130,24 +130,27 @@ class GateResult(dict):
 
 
 _Overrides = dict(policies=None, only=None, checkpoints=None, terrains=None, trials=None, seeds=None,
-                  batch=None, time_limit=None, robot=None)
+                  batch=None, time_limit=None, robot=None, engine=None)
 
 
 def load_suite(path: PathLike, *, policies: Optional[Mapping[str, Union[PathLike, Policy]]] = None,
                only: Optional[Sequence[str]] = None, checkpoints: Optional[Mapping[str, PathLike]] = None,
                terrains: Optional[Sequence[str]] = None, trials: Optional[int] = None,
                seeds: Optional[int] = None, batch: Optional[int] = None,
-               time_limit: Optional[float] = None, robot: Optional[PathLike] = None) -> Suite:
+               time_limit: Optional[float] = None, robot: Optional[PathLike] = None,
+               engine: Optional[str] = None) -> Suite:
     """Reads a suite file (bench/smoke.yaml, bench/paper.yaml) with the CLI's ``run`` overrides.
 
     ``policies`` is ``--policy NAME=FILE`` (a :class:`Policy` value runs a Python callable under
     that name), ``only`` is ``--only``, ``checkpoints`` is ``--checkpoint``, ``terrains``
-    ``--terrain``, ``trials``/``seeds``/``batch``/``time_limit``/``robot`` as their flags. Paths
+    ``--terrain``, ``trials``/``seeds``/``batch``/``time_limit``/``robot``/``engine`` (``"bullet"``
+    or ``"mujoco"``) as their flags. Paths
     are taken as given, else relative to the project checkout. Raises :class:`Error` with the
     CLI's message for an unknown name, a missing file or a count out of range.
     """
     return _core.load_suite(path, policies=policies, only=only, checkpoints=checkpoints, terrains=terrains,
-                            trials=trials, seeds=seeds, batch=batch, time_limit=time_limit, robot=robot)
+                            trials=trials, seeds=seeds, batch=batch, time_limit=time_limit, robot=robot,
+                            engine=engine)
 
 
 def run(suite: Suite, *, threads: int = 0, out: Optional[PathLike] = None,
@@ -156,7 +159,7 @@ def run(suite: Suite, *, threads: int = 0, out: Optional[PathLike] = None,
         only: Optional[Sequence[str]] = None, checkpoints: Optional[Mapping[str, PathLike]] = None,
         terrains: Optional[Sequence[str]] = None, trials: Optional[int] = None, seeds: Optional[int] = None,
         batch: Optional[int] = None, time_limit: Optional[float] = None,
-        robot: Optional[PathLike] = None) -> Results:
+        robot: Optional[PathLike] = None, engine: Optional[str] = None) -> Results:
     """Runs the suite's trials on ``threads`` worker threads (0: every core) and returns :class:`Results`.
 
     The overrides are load_suite's, added to the suite's: ``policies`` and ``checkpoints`` add to
@@ -169,7 +172,7 @@ def run(suite: Suite, *, threads: int = 0, out: Optional[PathLike] = None,
     """
     raw = _core.run(suite, threads=threads, out=None if out is None else _os.fspath(out), progress=progress,
                     policies=policies, only=only, checkpoints=checkpoints, terrains=terrains, trials=trials,
-                    seeds=seeds, batch=batch, time_limit=time_limit, robot=robot)
+                    seeds=seeds, batch=batch, time_limit=time_limit, robot=robot, engine=engine)
     results = Results(raw)
     if results.errors:
         import warnings
@@ -219,12 +222,13 @@ def trace(suite: Suite, *, terrain: str, policy: str, seed: int = 0, trial: int 
 
 def policy_walk(policy: Union[PathLike, Policy], *, seconds: float = 10.0,
                 command: Sequence[float] = (1.0, 0.0, 0.0), yaw_deg: float = 0.0, decimation: int = 4,
-                robot: PathLike = "robots/anymal_c/robot.yaml") -> Dict[str, Any]:
+                robot: PathLike = "robots/anymal_c/robot.yaml", engine: str = "bullet") -> Dict[str, Any]:
     """``gecco-bench policy walk``: a velocity policy (file or :class:`Policy`) on flat ground and
-    Newton's acceptance (``accepted``, ``verdict``: the CLI's line), with the per-step samples."""
+    Newton's acceptance (``accepted``, ``verdict``: the CLI's line; ``failures``: each rule broken),
+    with the per-step samples, on ``engine`` (``"bullet"`` or ``"mujoco"``)."""
     p = policy if isinstance(policy, Policy) else _os.fspath(policy)
     return _core.policy_walk(p, seconds=seconds, command=list(command), yaw_deg=yaw_deg,
-                             decimation=decimation, robot=_os.fspath(robot))
+                             decimation=decimation, robot=_os.fspath(robot), engine=engine)
 
 
 def policy_check(policy: Union[PathLike, Policy], *, reference: Optional[PathLike] = None,

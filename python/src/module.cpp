@@ -184,6 +184,7 @@ struct PySuite {
 struct OverrideArgs {
   py::object policies = py::none(), only = py::none(), checkpoints = py::none(), terrains = py::none();
   py::object trials = py::none(), seeds = py::none(), batch = py::none(), time_limit = py::none(), robot = py::none();
+  py::object engine = py::none();  ///< "bullet" or "mujoco", as `run --engine`
 };
 
 std::vector<std::string> stringList(const py::object& o, const char* what) {
@@ -227,6 +228,7 @@ void mergeOverrides(PySuite& s, const OverrideArgs& a) {
   if (!a.batch.is_none()) o.batch_size = a.batch.cast<int>();
   if (!a.time_limit.is_none()) o.time_limit = a.time_limit.cast<double>();
   if (!a.robot.is_none()) o.robot = pathString(a.robot);
+  if (!a.engine.is_none()) o.engine = a.engine.cast<std::string>();
 }
 
 // The suite as it will run: the file's, the overrides applied by the library, the Python policies
@@ -633,11 +635,14 @@ LoadedFor loadForRobot(const py::object& policy_obj, const py::object& robot_fil
 }
 
 py::dict policyWalk(const py::object& policy_obj, double seconds, std::vector<double> command, double yaw_deg,
-                    int decimation, const py::object& robot_file) {
+                    int decimation, const py::object& robot_file, const std::string& engine) {
   if (command.size() != 3) throw Error("command takes three numbers: vx vy wz");
   auto failures = std::make_shared<Failures>();
   LoadedFor l = loadForRobot(policy_obj, robot_file, decimation, failures);
   eval::FlatWalkOptions o;
+  const auto e = sim::engineFromName(engine);
+  if (!e) throw Error("engine '" + engine + "': unknown engine (known: bullet, mujoco)");
+  o.world.engine = *e;
   o.seconds = seconds;
   o.spawn_yaw = yaw_deg * M_PI / 180.0;
   o.decimation = decimation;
@@ -792,34 +797,34 @@ with the GIL held only for the call.)doc")
 
   m.def("load_suite",
         [](const py::object& path, py::object policies, py::object only, py::object checkpoints, py::object terrains,
-           py::object trials, py::object seeds, py::object batch, py::object time_limit, py::object robot) {
-          return loadSuite(path, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot});
+           py::object trials, py::object seeds, py::object batch, py::object time_limit, py::object robot, py::object engine) {
+          return loadSuite(path, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot, engine});
         },
         py::arg("path"), py::kw_only(), py::arg("policies") = py::none(), py::arg("only") = py::none(),
         py::arg("checkpoints") = py::none(), py::arg("terrains") = py::none(), py::arg("trials") = py::none(),
         py::arg("seeds") = py::none(), py::arg("batch") = py::none(), py::arg("time_limit") = py::none(),
-        py::arg("robot") = py::none());
+        py::arg("robot") = py::none(), py::arg("engine") = py::none());
   m.def("with_overrides",
         [](const PySuite& s, py::object policies, py::object only, py::object checkpoints, py::object terrains,
-           py::object trials, py::object seeds, py::object batch, py::object time_limit, py::object robot) {
-          return withOverrides(s, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot});
+           py::object trials, py::object seeds, py::object batch, py::object time_limit, py::object robot, py::object engine) {
+          return withOverrides(s, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot, engine});
         },
         py::arg("suite"), py::kw_only(), py::arg("policies") = py::none(), py::arg("only") = py::none(),
         py::arg("checkpoints") = py::none(), py::arg("terrains") = py::none(), py::arg("trials") = py::none(),
         py::arg("seeds") = py::none(), py::arg("batch") = py::none(), py::arg("time_limit") = py::none(),
-        py::arg("robot") = py::none());
+        py::arg("robot") = py::none(), py::arg("engine") = py::none());
   m.def("run",
         [](const PySuite& s, int threads, py::object out, py::object progress, py::object policies, py::object only,
            py::object checkpoints, py::object terrains, py::object trials, py::object seeds, py::object batch,
-           py::object time_limit, py::object robot) {
-          return runSuite(s, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot},
+           py::object time_limit, py::object robot, py::object engine) {
+          return runSuite(s, OverrideArgs{policies, only, checkpoints, terrains, trials, seeds, batch, time_limit, robot, engine},
                           threads, out, progress);
         },
         py::arg("suite"), py::kw_only(), py::arg("threads") = 0, py::arg("out") = py::none(),
         py::arg("progress") = py::none(), py::arg("policies") = py::none(), py::arg("only") = py::none(),
         py::arg("checkpoints") = py::none(), py::arg("terrains") = py::none(), py::arg("trials") = py::none(),
         py::arg("seeds") = py::none(), py::arg("batch") = py::none(), py::arg("time_limit") = py::none(),
-        py::arg("robot") = py::none());
+        py::arg("robot") = py::none(), py::arg("engine") = py::none());
   m.def("compare", &compare, py::arg("reference"), py::arg("candidate"), py::kw_only(), py::arg("tolerance") = 0.05,
         py::arg("alpha") = 0.05, py::arg("policies") = std::vector<std::string>{});
   m.def("gate", &gate, py::arg("reference"), py::arg("candidate"), py::kw_only(),
@@ -828,7 +833,7 @@ with the GIL held only for the call.)doc")
         py::arg("trial") = 0, py::arg("time_limit") = py::none());
   m.def("policy_walk", &policyWalk, py::arg("policy"), py::kw_only(), py::arg("seconds") = 10.0,
         py::arg("command") = std::vector<double>{1.0, 0.0, 0.0}, py::arg("yaw_deg") = 0.0, py::arg("decimation") = 4,
-        py::arg("robot") = py::str("robots/anymal_c/robot.yaml"));
+        py::arg("robot") = py::str("robots/anymal_c/robot.yaml"), py::arg("engine") = "bullet");
 
   m.def("policy_check", &policyCheck, py::arg("policy"), py::kw_only(), py::arg("reference") = py::none(),
         py::arg("tolerance") = 1e-5, py::arg("robot") = py::str("robots/anymal_c/robot.yaml"));

@@ -80,6 +80,14 @@ def test_an_unknown_terrain_raises_the_cli_s_message():
     assert "did you mean 'flat'" in want
 
 
+def test_an_unknown_engine_raises_the_cli_s_message():
+    want = cli_error("run", "bench/smoke.yaml", "--engine", "mujocoo")
+    with pytest.raises(gb.Error) as e:
+        gb.load_suite("bench/smoke.yaml", engine="mujocoo")
+    assert str(e.value) == want
+    assert "did you mean 'mujoco'" in want
+
+
 def test_an_unknown_policy_name_in_only_raises_the_cli_s_message():
     want = cli_error("run", "bench/smoke.yaml", "--only", "contact_rf")
     with pytest.raises(gb.Error) as e:

@@ -119,3 +119,15 @@ def test_a_raising_progress_callback_is_reported_after_the_run():
     s = gb.load_suite("bench/smoke.yaml", terrains=["flat"], trials=1, seeds=1, only=["velocity_ref"])
     with pytest.raises(gb.Error, match="progress callback raised ValueError: stop"):
         gb.run(s, threads=1, progress=lambda *a: (_ for _ in ()).throw(ValueError("stop")))
+
+
+def test_the_engine_override_runs_the_same_trials_on_mujoco():
+    """engine= is `run --engine`: the same trial keys, another engine (a suite digest of its own)."""
+    bullet = gb.load_suite("bench/smoke.yaml", terrains=["flat"], trials=2, seeds=1, only=["velocity_ref"])
+    mujoco = gb.load_suite("bench/smoke.yaml", terrains=["flat"], trials=2, seeds=1, only=["velocity_ref"],
+                           engine="mujoco")
+    assert bullet.digest != mujoco.digest
+    rb, rm = gb.run(bullet, threads=2), gb.run(mujoco, threads=2)
+    assert list(rb.trials["key"]) == list(rm.trials["key"])
+    assert "mujoco 2.2.2" in rm.header["sim_params"] and "bullet" in rb.header["sim_params"]
+    assert not np.array_equal(rb.trials["distance"], rm.trials["distance"])

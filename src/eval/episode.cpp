@@ -57,9 +57,10 @@ class Episode final : public Environment {
     const Vec3 ground = start.p_W;
     const double yaw = start.yaw;
 
+    // The terrain at construction: a MuJoCo model is compiled once per trial, with it (added later,
+    // the robot alone was compiled first, then robot and terrain again at the reset).
     world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world,
-                                          f.actuatorPrototype(trial.policy_index).clone());
-    world_->addTerrain(terrain_.geometry);
+                                          f.actuatorPrototype(trial.policy_index).clone(), &terrain_.geometry);
     world_->setActuationDelay(lp_.spec.delays.actuation);
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
