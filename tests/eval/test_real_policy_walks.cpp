@@ -12,6 +12,7 @@
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
+#include "gecco/sim/world.hpp"
 #include "../policy/policy_test_support.hpp"
 #include "support/shared_data.hpp"
 
@@ -50,7 +51,8 @@ Acceptance measure(const ge::FlatWalkResult& r, double yaw0) {
   return m;
 }
 
-Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isaaclab_anymal_c_flat.yaml") {
+Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isaaclab_anymal_c_flat.yaml",
+                         sim::Engine engine = sim::Engine::Bullet) {
   gp::testing::useSharedDir();
   const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
   gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile(policy_file), robot.config);
@@ -59,6 +61,7 @@ Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isa
   o.command = Vec3(1.0, 0.0, 0.0);
   o.spawn_yaw = yaw_deg * M_PI / 180.0;
   o.decimation = 4;
+  o.world.engine = engine;
   EXPECT_DOUBLE_EQ(o.world.dt, 0.005);
   const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, o);
   EXPECT_FALSE(r.invalid_action);
@@ -69,9 +72,9 @@ Acceptance walkAndAccept(double yaw_deg, const char* policy_file = "policies/isa
   const Acceptance m = measure(r, o.spawn_yaw);
   ::testing::Test::RecordProperty("distance_m", std::to_string(m.distance));
   ::testing::Test::RecordProperty("speed_mps", std::to_string(m.speed));
-  std::printf("yaw %.0f deg, %s: %.2f m along the heading, %.3f m/s over the last 5 s, drift %.2f m, "
+  std::printf("%s, yaw %.0f deg, %s: %.2f m along the heading, %.3f m/s over the last 5 s, drift %.2f m, "
               "yaw change %.3f rad, lowest body origin %.3f m, lowest non-foot shape %.3f m\n",
-              yaw_deg, r.actuator.c_str(), m.distance, m.speed, m.drift, r.yaw_change, m.lowest,
+              sim::engineName(engine), yaw_deg, r.actuator.c_str(), m.distance, m.speed, m.drift, r.yaw_change, m.lowest,
               m.lowest_shape);
   EXPECT_GT(m.lowest, 0.1) << "a body origin came below 0.1 m";
   EXPECT_GT(m.lowest_shape, 0.1) << "a collision shape of the base, a hip or a thigh came below 0.1 m";
@@ -118,6 +121,39 @@ TEST(RealPolicyWalks, TheMujocoWarpPolicyFailsAsExplicitPdWithoutArmature) {
   const Acceptance m = measure(ge::runFlatWalk(robot, lp, {}), 0.0);
   std::printf("explicit PD 300/10 without armature: %.2f m, %.3f m/s, drift %.2f m\n", m.distance, m.speed, m.drift);
   EXPECT_TRUE(m.distance <= 9.0 || m.speed < 0.9 || m.drift > 0.5) << m.distance << " m at " << m.speed << " m/s";
+}
+
+// --- the same two checkpoints on MuJoCo, with MuJoCo's own defaults -----------------------------------
+// Euler, pyramidal cone, impratio 1, Newton solver, 100 iterations (sim::MujocoOptions): nothing tuned,
+// the policy files unchanged. Newton's acceptance and a lateral drift of at most 0.5 m, from spawn yaw
+// 0 and 90 degrees. docs/results.md ("Both learned ANYmal C checkpoints on MuJoCo") has the figures,
+// Bullet's beside them, and the documented alternatives measured.
+
+// The IsaacLab (PhysX-trained) policy on its LSTM actuator: 9.71 m at 0.991 m/s, 0.36 m of drift.
+TEST(RealPolicyWalks, TheIsaacLabPolicyWalksOnMujocoWithItsDefaults) {
+  GECCO_REQUIRE_SHARED();
+  EXPECT_LE(walkAndAccept(0.0, "policies/isaaclab_anymal_c_flat.yaml", sim::Engine::Mujoco).drift, 0.5);
+}
+
+TEST(RealPolicyWalks, TheIsaacLabPolicyWalksOnMujocoFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED();
+  EXPECT_LE(walkAndAccept(90.0, "policies/isaaclab_anymal_c_flat.yaml", sim::Engine::Mujoco).drift, 0.5);
+}
+
+// The MuJoCo Warp policy on MuJoCo's own servo (the implicit drive 300 / 10, armature 0.06) passes,
+// but with the thinnest margins of the four: 9.002 m (limit 9.0) at 0.909 m/s (limit 0.9), 0.43 m of
+// drift. Its speed is 0.91 - 0.93 m/s under every documented MuJoCo setting measured (implicit
+// integrator, the elliptic cone with impratio 100, both, Newton's replay solver settings) and 0.98
+// m/s on Bullet: a finding about this checkpoint on MuJoCo 2.2.2, not a setting to change. A change
+// to the MuJoCo backend that moves it by a few millimetres flips this test; that is its purpose.
+TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksOnMujocoWithItsDefaults) {
+  GECCO_REQUIRE_SHARED();
+  EXPECT_LE(walkAndAccept(0.0, "policies/mjw_anymal_c_flat.yaml", sim::Engine::Mujoco).drift, 0.5);
+}
+
+TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksOnMujocoFromSpawnYawNinetyDegrees) {
+  GECCO_REQUIRE_SHARED();
+  EXPECT_LE(walkAndAccept(90.0, "policies/mjw_anymal_c_flat.yaml", sim::Engine::Mujoco).drift, 0.5);
 }
 
 TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
