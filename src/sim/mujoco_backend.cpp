@@ -9,7 +9,10 @@
 //  * contacts: d->contact of the step's forward pass (the state at the start of the step, whose
 //    constraint forces the step applied), normal force from mj_contactForce.
 //  * after mj_step, qpos/qvel are the new state but xpos, cvel, ... still belong to the old one:
-//    readRaw recomputes kinematics and velocities when a step has run since the last read.
+//    readRaw recomputes kinematics and velocities when a step has run since the last read, in a
+//    second mjData (kin_) given the new qpos/qvel: run in the stepping mjData, they change the next
+//    step's result at the 1e-17 level (measured on 2.2.2), so how often a World is read would change
+//    its trial.
 #include "backend.hpp"
 
 #include <mujoco/mujoco.h>
@@ -213,7 +216,7 @@ class MujocoBackend final : public Backend {
       d->ctrl[i] = q[i];
     }
     mj_forward(m, d);
-    kinematics_stale_ = false;
+    kinematics_stale_ = true;  // readRaw computes the reset state's kinematics in kin_
     blown_up_ = false;
   }
 
@@ -264,13 +267,17 @@ class MujocoBackend final : public Backend {
 
   void readRaw(RawState& raw, robot::RobotState& out) override {
     const mjModel* m = m_.get();
-    mjData* d = d_.get();
     if (kinematics_stale_) {
-      mj_kinematics(m, d);
-      mj_comPos(m, d);
-      mj_comVel(m, d);
+      mjData* k = kin_.get();
+      k->time = d_->time;
+      mju_copy(k->qpos, d_->qpos, m->nq);
+      mju_copy(k->qvel, d_->qvel, m->nv);
+      mj_kinematics(m, k);
+      mj_comPos(m, k);
+      mj_comVel(m, k);
       kinematics_stale_ = false;
     }
+    const mjData* d = kin_.get();
     const auto& model = robot_.model;
     const int nb = static_cast<int>(model.bodies.size());
     const int b0 = body_id_[0];
@@ -443,11 +450,13 @@ class MujocoBackend final : public Backend {
     scene.drive = has_drive_ ? &drive_ : nullptr;
     const std::string xml = writeMjcf(scene);
     d_.reset();
+    kin_.reset();
     m_.reset(compile(xml));
     mjModel* m = m_.get();
     writeHeightfields(m, heightfields_);
     d_.reset(mj_makeData(m));
-    if (!d_) throw Error("mujoco: cannot allocate the model's data");
+    kin_.reset(mj_makeData(m));
+    if (!d_ || !kin_) throw Error("mujoco: cannot allocate the model's data");
     compiled_jd_ = jd_;
     compiled_has_drive_ = has_drive_;
     compiled_drive_ = drive_;
@@ -538,10 +547,11 @@ class MujocoBackend final : public Backend {
   bool has_drive_ = false, compiled_has_drive_ = false;
   bool stale_model_ = true;        // terrain or joint dynamics changed since the last compile
   bool terrain_changed_ = false;   // terrain added since the last compile (rays need another model)
-  bool kinematics_stale_ = false;  // a step ran since xpos, cvel, ... were computed
+  bool kinematics_stale_ = true;   // kin_ does not hold the current qpos/qvel's kinematics
   bool blown_up_ = false;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   std::unique_ptr<mjData, DataDeleter> d_;
+  std::unique_ptr<mjData, DataDeleter> kin_;  // readRaw's kinematics, never stepped
   mutable std::unique_ptr<RayScene> ray_model_;
   int num_joints_ = 0;
   int base_id_ = -1, root_qpos_ = 0, root_dof_ = 0;

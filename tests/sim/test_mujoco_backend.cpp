@@ -549,6 +549,55 @@ TEST(MujocoBackend, TwoBackendsGivenTheSameInputsGiveTheSameBits) {
   EXPECT_GT(ta.size(), 300u * 22u);
 }
 
+// A read must not be part of the physics: a World is read at every policy step, more often with an
+// observation delay line, and at every step by `trace`, and each must see the same trial. Two backends
+// given the same inputs, one read after every step and one after every fourth, must stay bit-identical.
+// (2.2.2's mj_step, fed the same qpos/qvel/ctrl, is not independent of mj_kinematics/mj_comPos/
+// mj_comVel having been run in its mjData on the new state: before reads were computed in a second
+// mjData, this test's trajectories parted by 1e-17 within the first four steps.)
+TEST(MujocoBackend, ReadingTheStateBetweenStepsLeavesTheTrajectoryUnchanged) {
+  const robot::Robot& r = anymal();
+  const terrain::Terrain t = terrain::generate(terrain::loadTerrainSpec("rough"), TrialKey{3, "rough", 0, 2});
+  auto run = [&](Backend& b, int read_every, std::vector<double>& trace) {
+    b.reset(pose(Vec3(0, 0, 0.7)), r.config.default_joint_pos, VecX::Zero(12), Vec3(0.3, 0, 0), Vec3::Zero());
+    VecX q(12), qd(12), tau(12);
+    RawState raw;
+    robot::RobotState st;
+    std::vector<TerrainContact> contacts;
+    for (int k = 1; k <= 400; ++k) {
+      b.jointState(q, qd);
+      VecX target = r.config.default_joint_pos;
+      for (int i = 0; i < 12; ++i) target[i] += 0.2 * std::sin(0.05 * k + i);
+      tau = 80.0 * (target - q) - 2.0 * qd;
+      b.step(tau, target, q, qd);
+      if (k % read_every == 0) {
+        b.readRaw(raw, st);
+        b.terrainContacts(contacts);
+      }
+      if (k % 4 == 0) {
+        b.jointState(q, qd);
+        for (int i = 0; i < 12; ++i) trace.push_back(q[i]);
+        for (int i = 0; i < 12; ++i) trace.push_back(qd[i]);
+        for (int i = 0; i < 3; ++i) trace.push_back(raw.T_WB.translation()[i]);
+        for (int i = 0; i < 3; ++i) trace.push_back(raw.v_WBcom_W[i]);
+      }
+    }
+  };
+  WorldOptions o;
+  auto a = make(r, o), b = make(r, o);
+  a->addTerrain(t.geometry);
+  b->addTerrain(t.geometry);
+  std::vector<double> ta, tb;
+  run(*a, 1, ta);
+  run(*b, 4, tb);
+  ASSERT_EQ(ta.size(), tb.size());
+  std::size_t first = ta.size();
+  for (std::size_t i = 0; i < ta.size() && first == ta.size(); ++i)
+    if (std::memcmp(&ta[i], &tb[i], sizeof(double)) != 0) first = i;
+  EXPECT_EQ(first, ta.size()) << "the trajectories part at value " << first << " (step " << 4 * (first / 30 + 1)
+                              << "): " << ta[first] - tb[first];
+}
+
 TEST(MujocoBackend, ATriangleMeshTerrainIsRefusedWithAClearError) {
   auto b = make(anymal(), WorldOptions{});
   terrain::Geometry g;
