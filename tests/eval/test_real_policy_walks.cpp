@@ -156,6 +156,62 @@ TEST(RealPolicyWalks, TheMujocoWarpPolicyWalksOnMujocoFromSpawnYawNinetyDegrees)
   EXPECT_LE(walkAndAccept(90.0, "policies/mjw_anymal_c_flat.yaml", sim::Engine::Mujoco).drift, 0.5);
 }
 
+namespace {
+
+// A 10 s walk at (1, 0, 0) from yaw 0 with the given world, no acceptance asked.
+Acceptance walkOn(const char* policy_file, const sim::WorldOptions& world) {
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile(policy_file), robot.config);
+  ge::FlatWalkOptions o;
+  o.world = world;
+  const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, o);
+  EXPECT_FALSE(r.invalid_action);
+  return measure(r, 0.0);
+}
+
+}  // namespace
+
+// Why the MuJoCo Warp checkpoint passes on MuJoCo by millimetres: MuJoCo's soft contact (solref time
+// constant 0.02 s, four physics steps) lets loaded feet creep, and the walk is slower than on Bullet;
+// a contact twice as stiff (0.01 s, MuJoCo's 2 dt minimum; no trainer documents it) gives part of the
+// speed back. Neither world is shipped as a setting; this pins the finding docs/results.md reports.
+TEST(RealPolicyWalks, TheMujocoWarpPolicyIsSlowerOnMujocosSoftContactThanOnBullet) {
+  GECCO_REQUIRE_SHARED();
+  sim::WorldOptions bullet, mujoco, stiff;
+  mujoco.engine = sim::Engine::Mujoco;
+  stiff.engine = sim::Engine::Mujoco;
+  stiff.mujoco.solref[0] = 0.01;
+  const Acceptance b = walkOn("policies/mjw_anymal_c_flat.yaml", bullet);
+  const Acceptance m = walkOn("policies/mjw_anymal_c_flat.yaml", mujoco);
+  const Acceptance s = walkOn("policies/mjw_anymal_c_flat.yaml", stiff);
+  std::printf("MuJoCo Warp policy: bullet %.3f m/s, mujoco %.3f m/s, mujoco with solref 0.01 %.3f m/s\n", b.speed,
+              m.speed, s.speed);
+  EXPECT_LT(m.speed, b.speed - 0.05);
+  EXPECT_GT(s.speed, m.speed + 0.02);
+  EXPECT_LT(s.speed, b.speed);
+}
+
+// The Bullet test above on MuJoCo: without the armature the policy was trained on, explicit PD 300 /
+// 10 walks 5.62 m at 0.47 m/s with 4.4 m of drift: the armature, not the engine, is what the
+// checkpoint needs. (With armature, explicit PD and MuJoCo's servo are the same walk under Euler,
+// which integrates both explicitly: 9.002 m.)
+TEST(RealPolicyWalks, TheMujocoWarpPolicyFailsOnMujocoAsExplicitPdWithoutArmature) {
+  GECCO_REQUIRE_SHARED();
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/anymal_c/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/mjw_anymal_c_flat.yaml"), robot.config);
+  lp.actuator.type = "pd";
+  lp.joint_dynamics.armature.setZero();
+  ge::FlatWalkOptions o;
+  o.world.engine = sim::Engine::Mujoco;
+  const Acceptance m = measure(ge::runFlatWalk(robot, lp, o), 0.0);
+  std::printf("mujoco, explicit PD 300/10 without armature: %.2f m, %.3f m/s, drift %.2f m\n", m.distance, m.speed,
+              m.drift);
+  EXPECT_LT(m.distance, 9.0);
+  EXPECT_LT(m.speed, 0.9);
+}
+
 TEST(RealPolicyWalks, TheAcceptanceCatchesAJointOrderBug) {
   GECCO_REQUIRE_SHARED();
   // The same policy told its joints come in URDF (leg-by-leg) order: it must fail the acceptance,

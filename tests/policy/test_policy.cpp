@@ -471,6 +471,27 @@ TEST(PolicyCli, WalkReportsAcceptanceAndExitsNonZeroWhenNotAccepted) {
   EXPECT_NE(out.find("NOT ACCEPTED"), std::string::npos) << out;
 }
 
+// The --mujoco-* flags measure documented alternatives to MuJoCo's defaults (docs/results.md): they
+// must reach the world (its recorded parameter line says so) and be refused where they mean nothing.
+TEST(PolicyCli, WalkTakesMujocoOptionsOnlyWithTheMujocoEngine) {
+  GECCO_REQUIRE_SHARED();
+  std::string out;
+  EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 0.1 --mujoco-cone elliptic", &out), 2) << out;
+  EXPECT_NE(out.find("--mujoco-* options need --engine mujoco"), std::string::npos) << out;
+  EXPECT_EQ(runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 0.1 --engine mujoco --mujoco-cone round", &out),
+            2) << out;
+  EXPECT_NE(out.find("--mujoco-cone round: unknown"), std::string::npos) << out;
+  runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 0.1 --engine mujoco --mujoco-integrator implicit "
+         "--mujoco-cone elliptic --mujoco-impratio 100 --mujoco-iterations 20 --mujoco-tolerance 1e-06 "
+         "--mujoco-solref-timeconst 0.01 --mujoco-noslip 3", &out);
+  for (const char* part : {"integrator=implicit", "cone=elliptic", "iterations=20 tolerance=1e-06",
+                           "noslip_iterations=3", "impratio=100", "solref=0.01,1"})
+    EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
+  runCli("policy walk '" + kFlatPolicy.string() + "' --seconds 0.1 --engine mujoco", &out);
+  for (const char* part : {"integrator=euler", "cone=pyramidal", "iterations=100", "impratio=1 ", "solref=0.02,1"})
+    EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
+}
+
 TEST(PolicyCli, ContractPrintsRatesJointMapAndTheResetObservation) {
   GECCO_REQUIRE_SHARED();
   std::string out;
