@@ -550,7 +550,7 @@ TEST(MujocoBackend, TwoBackendsGivenTheSameInputsGiveTheSameBits) {
 }
 
 // A read must not be part of the physics: a World is read at every policy step, more often with an
-// observation delay line, and at every step by `trace`, and each must see the same trial. Two backends
+// observation delay line or by a diagnostic, and each must see the same trial. Two backends
 // given the same inputs, one read after every step and one after every fourth, must stay bit-identical.
 // (2.2.2's mj_step, fed the same qpos/qvel/ctrl, is not independent of mj_kinematics/mj_comPos/
 // mj_comVel having been run in its mjData on the new state: before reads were computed in a second
