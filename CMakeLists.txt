@@ -120,6 +120,39 @@ file(GLOB_RECURSE app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(gecco-bench ${app_srcs})
 target_link_libraries(gecco-bench PRIVATE gecco::report gecco::render gecco::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# `cmake --install build --prefix P`: the binary in P/bin, the files it ships (robots, policies and
+# their layouts, the bench suites, terrains) in P/share/gecco-bench, where core/paths finds them from the
+# binary's own location (the marker file says "installed": such a binary never reads its checkout).
+include(GNUInstallDirs)
+# The install is the binary and data only: `make install` and cpack need gecco-bench built, not every
+# test and benchmark target (the default "preinstall: all" rebuilds those, one job at a time).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+set(GECCO_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/gecco-bench)
+file(RELATIVE_PATH GECCO_INSTALL_DATA_REL /${CMAKE_INSTALL_BINDIR} /${GECCO_INSTALL_DATADIR})
+target_compile_definitions(gecco_core PRIVATE GECCO_INSTALL_DATA_REL="${GECCO_INSTALL_DATA_REL}")
+install(TARGETS gecco-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY robots policies terrains DESTINATION ${GECCO_INSTALL_DATADIR})
+file(GLOB GECCO_SUITES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.yaml)
+install(FILES ${GECCO_SUITES} DESTINATION ${GECCO_INSTALL_DATADIR}/bench)
+file(WRITE ${CMAKE_BINARY_DIR}/generated/gecco-bench-install
+  "gecco-bench ${PROJECT_VERSION}: the data folder of an installed gecco-bench (see core/paths.cpp)\n")
+install(FILES ${CMAKE_BINARY_DIR}/generated/gecco-bench-install DESTINATION ${GECCO_INSTALL_DATADIR}
+  RENAME .gecco-bench-install)
+install(FILES LICENSE NOTICE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# `cpack -G DEB` in the build folder: a .deb of the same install, its Depends computed by
+# dpkg-shlibdeps from the libraries the binary links (Debian's names, whatever the build machine's set).
+set(CPACK_PACKAGE_NAME gecco-bench)
+set(CPACK_PACKAGE_VENDOR "gecco-bench")
+set(CPACK_PACKAGE_CONTACT "gecco-bench maintainers <gecco-bench@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Benchmark harness for legged-robot locomotion policies (GeCCo's evaluation)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
+include(CPack)
+
 if(GECCO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -62,3 +62,8 @@ add_test(NAME SmokeSuite.NoRegressionAgainstReference
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(SmokeSuite.NoRegressionAgainstReference PROPERTIES TIMEOUT 1800
   ENVIRONMENT "GECCO_SHARED_DIR=${GECCO_SHARED_DIR}")
+
+# The installed tool (cmake --install): the quick start from PATH in a folder outside the checkout.
+add_test(NAME Install.QuickStartRunsOutsideTheCheckout
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_quickstart ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.QuickStartRunsOutsideTheCheckout PROPERTIES TIMEOUT 900)

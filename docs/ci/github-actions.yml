@@ -14,6 +14,17 @@
 # Files to commit: policies/my_policy.yaml (name: my_policy,
 # checkpoint: ${GECCO_SHARED_DIR}/checkpoints/my_policy/policy.onnx) and
 # ci/reference/my_policy_smoke.json (the accepted checkpoint's summary.json, docs/ci.md).
+#
+# Built or installed: as written, the job runs in a clone of gecco-bench and builds it (build/gecco-bench).
+# In a repository of your own (your training code) the job needs no build: install the .deb instead
+# of "Set up and build" (a release's gecco-bench_<version>_amd64.deb, made in a gecco-bench build
+# folder by `cpack -G DEB`; apt-get fetches its Debian dependencies):
+#     apt-get install -y ./gecco-bench_0.1.0_amd64.deb
+# or `cmake --install build --prefix /usr/local` after building a clone, and write `gecco-bench`
+# (on PATH) for `build/gecco-bench` in the steps below. The installed binary finds the suites,
+# robots, terrains and policies it ships in /usr/share/gecco-bench (bench/smoke.yaml needs no copy);
+# your policy file names the shipped layout as ${GECCO_HOME}/policies/layouts/<layout>.yaml; runs
+# without --out go to ./results/runs. docs/ci.md, "Built or installed".
 name: checkpoint-gate
 on:
   pull_request:

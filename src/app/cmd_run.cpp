@@ -67,7 +67,7 @@ std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
       if (c == '/') c = '-';
     name += "_shard" + sh;
   }
-  return (projectRoot() / "results" / "runs" / name).string();
+  return (runsRoot() / name).string();
 }
 
 // The command that continues this run: run.json in the folder holds the suite and every override.
@@ -143,6 +143,8 @@ int runCommand(RunArgs a) {
   long appended = 0;
   ro.on_result = [&](const eval::TrialResult& r) {
     writer.append(r);
+    log::debug("trial {} {} s{} t{}: {} at {:.2f} s, {:.2f} m", r.terrain, r.policy, r.seed_index, r.trial_index,
+               eval::outcomeName(r.outcome), r.time, r.distance);
     if (progress) progress->add(r.success);
     if (a.exit_after >= 0 && ++appended >= a.exit_after) std::_Exit(137);
   };

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <future>
+#include <regex>
+#include <yaml-cpp/yaml.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -389,4 +391,101 @@ TEST(DocCommands, ResultsReadmeNamesEachFoldersSummaryRevision) {
     ++checked;
   }
   EXPECT_GE(checked, 5);
+}
+
+namespace {
+
+/// A suite file's counts, read straight from its YAML (not through gecco's loader).
+struct SuiteCounts {
+  long terrains = 0, policies = 0, seeds = 0, trials = 0;
+  long perCell() const { return seeds * trials; }
+  long total(long with_policies = 0) const { return terrains * (with_policies ? with_policies : policies) * perCell(); }
+};
+
+SuiteCounts suiteCounts(const std::string& rel) {
+  const YAML::Node y = YAML::LoadFile(std::string(GECCO_SOURCE_DIR) + "/" + rel);
+  return {static_cast<long>(y["terrains"].size()), static_cast<long>(y["policies"].size()), y["seeds"].as<long>(),
+          y["trials"].as<long>()};
+}
+
+long number(std::string s) {
+  s.erase(std::remove(s.begin(), s.end(), ','), s.end());
+  return std::stol(s);
+}
+
+/// Every count a document states about a shipped suite, checked against the suite file: the rows of
+/// docs/running.md's suites table (`| \`bench/x.yaml\` | ... 3 seeds x 16 ... | 864 |`, "for N policies"
+/// when the figure counts added ones) and sentences of the form "(`bench/x.yaml`, 9 terrains x 3 seeds
+/// x 16 trials = 48 per cell, 2 reference controllers, 864 trials)". Returns one line per disagreement;
+/// `checked` counts the statements found.
+std::vector<std::string> suiteCountErrors(const std::string& rel, const std::string& text, int* checked) {
+  std::vector<std::string> errors;
+  auto where = [&](std::size_t pos) {
+    return rel + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+  };
+  auto expect = [&](std::size_t pos, const std::string& suite, const std::string& what, long said, long is) {
+    if (said != is)
+      errors.push_back(where(pos) + ": " + suite + " " + what + " " + std::to_string(said) + ", the file gives " +
+                       std::to_string(is));
+  };
+  const std::regex row(R"(\n\| `(bench/[a-z_]+\.yaml)` \| ([^|\n]*) \| ([0-9,]+)(?: for (\d+) policies)? \|)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), row); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t pos = static_cast<std::size_t>(m.position(0)) + 1;
+    const SuiteCounts c = suiteCounts(m[1].str());
+    const std::string what = m[2].str();
+    std::smatch n;
+    if (std::regex_search(what, n, std::regex(R"((\d+) terrains x (\d+) policies x)"))) {
+      expect(pos, m[1].str(), "terrains", number(n[1].str()), c.terrains);
+      expect(pos, m[1].str(), "policies", number(n[2].str()), c.policies);
+    }
+    if (std::regex_search(what, n, std::regex(R"((\d+) seeds x (\d+))"))) {
+      expect(pos, m[1].str(), "seeds", number(n[1].str()), c.seeds);
+      expect(pos, m[1].str(), "trials per seed", number(n[2].str()), c.trials);
+    }
+    expect(pos, m[1].str(), "trials in all", number(m[3].str()), c.total(m[4].matched ? number(m[4].str()) : 0));
+    ++*checked;
+  }
+  const std::regex sentence(
+      R"(`(bench/[a-z_]+\.yaml)`, (\d+) terrains x (\d+) seeds x (\d+) trials = (\d+) per cell,\s+(\d+) [a-z ]+, ([0-9,]+) trials)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), sentence); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t pos = static_cast<std::size_t>(m.position(0));
+    const SuiteCounts c = suiteCounts(m[1].str());
+    expect(pos, m[1].str(), "terrains", number(m[2].str()), c.terrains);
+    expect(pos, m[1].str(), "seeds", number(m[3].str()), c.seeds);
+    expect(pos, m[1].str(), "trials per seed", number(m[4].str()), c.trials);
+    expect(pos, m[1].str(), "trials per cell", number(m[5].str()), c.perCell());
+    expect(pos, m[1].str(), "policies", number(m[6].str()), c.policies);
+    expect(pos, m[1].str(), "trials in all", number(m[7].str()), c.total());
+    ++*checked;
+  }
+  return errors;
+}
+
+}  // namespace
+
+TEST(DocCounts, TheSuiteFiguresInRunningAndCiAreTheSuiteFilesCounts) {
+  // README.md's quick start is checked the same way once its figures are the smoke suite's again.
+  int checked = 0;
+  std::vector<std::string> errors;
+  for (const char* rel : {"docs/running.md", "docs/ci.md"}) {
+    const auto e = suiteCountErrors(rel, readFile(fs::path(GECCO_SOURCE_DIR) / rel), &checked);
+    errors.insert(errors.end(), e.begin(), e.end());
+  }
+  EXPECT_GE(checked, 4) << "the suites table of docs/running.md (3 rows) and ci.md's smoke-suite sentence";
+  for (const auto& e : errors) ADD_FAILURE() << e;
+}
+
+TEST(DocCounts, AFigureThatDisagreesWithItsSuiteFileIsNamedWithItsLine) {
+  // The smoke suite as docs/running.md described it before its trials per seed doubled (3 x 8, 432).
+  int checked = 0;
+  const std::string doc =
+      "intro\n\n| suite | what | trials | time |\n|---|---|---:|---|\n"
+      "| `bench/smoke.yaml` | the same terrains, 3 seeds x 8: CI's gate | 432 | about 45 s |\n"
+      "The gate (`bench/smoke.yaml`, 9 terrains x 3 seeds x 16 trials = 48 per cell,\n2 reference controllers, 864 trials).\n";
+  const auto errors = suiteCountErrors("doc.md", doc, &checked);
+  EXPECT_EQ(checked, 2);
+  EXPECT_EQ(errors, (std::vector<std::string>{"doc.md:5: bench/smoke.yaml trials per seed 8, the file gives 16",
+                                              "doc.md:5: bench/smoke.yaml trials in all 432, the file gives 864"}));
 }

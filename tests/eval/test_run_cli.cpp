@@ -175,6 +175,25 @@ TEST(RunCli, QuietPrintsNothingButErrors) {
   EXPECT_NE(e.err.find("--trials 0"), std::string::npos) << e.err;
 }
 
+TEST(RunCli, VerboseAddsDebugLinesForFoundFilesAndEachFinishedTrial) {
+  // From another folder, the suite named relative to the project: -v says where it was found and
+  // what each trial did; the same run without -v prints no debug line.
+  fs::create_directories(kOut / "elsewhere");
+  const std::string args = " run bench/smoke.yaml --only velocity_ref --terrain flat --seeds 1 --trials 2 --time-limit 0.5 -j 1 --no-report --out ";
+  const fs::path d = fresh("verbose"), q = fresh("not_verbose");
+  const Cli v = capture("cd '" + (kOut / "elsewhere").string() + "' && " + kExe + " -v" + args + d.string());
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.err.find("[debug] bench/smoke.yaml is " + fs::path(kSmoke).lexically_normal().string() + "\n"),
+            std::string::npos) << v.err;
+  for (int t : {0, 1})
+    EXPECT_TRUE(std::regex_search(v.err, std::regex("\\[debug\\] trial flat velocity_ref s0 t" + std::to_string(t) +
+                                                     ": [a-z_]+ at 0\\.50 s, -?[0-9.]+ m\n")))
+        << v.err;
+  const Cli n = capture("cd '" + (kOut / "elsewhere").string() + "' && " + kExe + args + q.string());
+  ASSERT_EQ(n.code, 0) << n.err;
+  EXPECT_EQ(n.err.find("[debug]"), std::string::npos) << n.err;
+}
+
 TEST(RunCli, CheckpointReplacesTheOnnxAndKeepsThePolicyFile) {
   GECCO_REQUIRE_SHARED();
   const fs::path ckpt = fs::path(GECCO_SHARED_DIR) / "checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx";

@@ -8,8 +8,15 @@ namespace gecco {
 
 /// The git revision the binary was built from (stamped into every result file).
 const std::string& gitRevision();
-/// The project's source directory as configured at build time; overridable with $GECCO_HOME.
+/// Where the shipped files (robots, policies, bench, terrains) are: $GECCO_HOME when set, else for an
+/// installed binary (`cmake --install`, the .deb) its data folder <prefix>/share/gecco-bench, else the
+/// source directory the binary was configured from.
 std::filesystem::path projectRoot();
+/// True when this binary runs from an installed prefix (a data folder with the install marker beside it).
+bool isInstalledBinary();
+/// The folder a run writes into when given no --out: projectRoot()/results/runs, except for an installed
+/// binary without $GECCO_HOME, whose runs go to ./results/runs of the working directory.
+std::filesystem::path runsRoot();
 /// Resolves a project file: an existing path as given, else relative to projectRoot().
 std::filesystem::path findProjectFile(const std::filesystem::path& p);
 /// Reads a whole file; throws gecco::Error naming it when it cannot be read.
