@@ -496,10 +496,11 @@ void overlay(cv::Mat& img, const eval::TrialTrace& tr, const eval::TraceStep& st
   std::string line = fmt::format("t {:5.2f} s   distance {:5.2f} m", t, st.progress);
   if (st.stage >= 0) line += fmt::format("   stage {}", st.stage);
   cv::putText(img, line, cv::Point(8, 2 * lh), font, scale, white, th, cv::LINE_AA);
-  const std::string out = fmt::format("{}{} at {:.2f} s, {:.2f} m", ended ? "" : "ends: ",
-                                      eval::outcomeName(tr.result.outcome), tr.result.time, tr.result.distance);
-  cv::putText(img, out, cv::Point(8, 3 * lh), font, scale, ended ? outcome_col : cv::Scalar(200, 200, 200),
-              ended ? 2 : th, cv::LINE_AA);
+  // The outcome appears when it happens (the trial's last step), not as a spoiler from the first frame.
+  if (!ended) return;
+  const std::string out = fmt::format("{} at {:.2f} s, {:.2f} m", eval::outcomeName(tr.result.outcome),
+                                      tr.result.time, tr.result.distance);
+  cv::putText(img, out, cv::Point(8, 3 * lh), font, scale, outcome_col, 2, cv::LINE_AA);
 }
 
 }  // namespace

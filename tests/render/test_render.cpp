@@ -203,6 +203,39 @@ TEST(RenderFrames, AFrameWithoutTheRobotHasNoneOfItsOrange) {
   EXPECT_EQ(orangeBlob(bgr).count, 0);
 }
 
+// The rows of a frame where the overlay drew text: pixels that are neither the scene as drawn without
+// the overlay nor that scene under the band's darkening (x 0.45); one run of such rows per line of text.
+int overlayTextLines(const terrain::RgbImage& with, const terrain::RgbImage& without) {
+  const cv::Mat on(with.height, with.width, CV_8UC3, const_cast<std::uint8_t*>(with.pixels.data()));
+  const cv::Mat off(without.height, without.width, CV_8UC3, const_cast<std::uint8_t*>(without.pixels.data()));
+  const cv::Mat dark = off * 0.45;
+  int lines = 0;
+  bool in_line = false;
+  for (int y = 0; y < on.rows; ++y) {
+    bool text = false;
+    for (int x = 0; x < on.cols && !text; ++x)
+      text = on.at<cv::Vec3b>(y, x) != off.at<cv::Vec3b>(y, x) && on.at<cv::Vec3b>(y, x) != dark.at<cv::Vec3b>(y, x);
+    lines += text && !in_line;
+    in_line = text;
+  }
+  return lines;
+}
+
+TEST(RenderFrames, TheOverlayShowsTheOutcomeFromTheFrameWhereTheTrialEnds) {
+  // Two lines (suite/trial/policy; time/distance) until the end, a third (the outcome) from the last step.
+  const Traced t = traced("velocity");
+  render::RenderOptions o = small();
+  render::RenderOptions bare = o;
+  bare.overlay = false;
+  const robot::Robot& robot = t.factory->policyRobot(t.spec.policy_index);
+  render::SceneRenderer with(robot, t.terrain, o), without(robot, t.terrain, bare);
+  const double end = t.trace.steps.back().time;
+  ASSERT_GT(end, 1.0);
+  for (double at : {0.0, 0.5 * end, end - 0.1})
+    EXPECT_EQ(overlayTextLines(with.renderAt(t.trace, at), without.renderAt(t.trace, at)), 2) << "at " << at << " s";
+  EXPECT_EQ(overlayTextLines(with.renderAt(t.trace, end), without.renderAt(t.trace, end)), 3);
+}
+
 TEST(RenderFrames, TheOfficialDescriptionsVisualMeshesAreDrawnInsteadOfPrimitives) {
   GECCO_REQUIRE_SHARED();
   // ANYmal's published URDF (../shared) has Collada visuals; the project's repeats its primitives.
@@ -237,7 +270,26 @@ TEST(RenderFrames, TheOfficialDescriptionsVisualMeshesAreDrawnInsteadOfPrimitive
   const Blob primitives = orange(t.factory->policyRobot(t.spec.policy_index));
   EXPECT_GT(with_meshes.count, 60);
   EXPECT_NEAR(with_meshes.cx, primitives.cx, 192 * 0.05);  // the same pose: the same place
-  EXPECT_NE(with_meshes.count, primitives.count);          // other shapes: another outline
+  // The same official robot without its visuals (what a renderer that ignored them draws: the collision
+  // primitives): the meshes must change a good share of the base's outline, not a pixel or two.
+  robot::Robot no_visuals = meshes;
+  for (auto& b : no_visuals.model.bodies) b.visuals.clear();
+  auto orangeMask = [&](const robot::Robot& r) {
+    render::SceneRenderer sr(r, t.terrain, o);
+    const terrain::RgbImage img = sr.renderFrame(t.trace, 0);
+    cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.pixels.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    cv::Mat mask(bgr.rows, bgr.cols, CV_8U);
+    for (int y = 0; y < bgr.rows; ++y)
+      for (int x = 0; x < bgr.cols; ++x) mask.at<std::uint8_t>(y, x) = robotOrange(bgr.at<cv::Vec3b>(y, x)) ? 255 : 0;
+    return mask;
+  };
+  const cv::Mat drawn = orangeMask(meshes), fallback = orangeMask(no_visuals);
+  cv::Mat changed, either;
+  cv::bitwise_xor(drawn, fallback, changed);
+  cv::bitwise_or(drawn, fallback, either);
+  EXPECT_GT(cv::countNonZero(changed), 0.2 * cv::countNonZero(either))
+      << cv::countNonZero(changed) << " of " << cv::countNonZero(either) << " orange pixels differ";
 }
 
 TEST(RenderTrace, TheRenderedTrialsRecordIsTheRunnersRecord) {
