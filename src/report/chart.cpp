@@ -39,7 +39,7 @@ std::vector<std::string> wrap(const std::string& name, int width, double scale, 
   std::string w;
   for (char ch : name) {
     w += ch;
-    if (ch == '-') {
+    if (ch == '-' || ch == '_') {
       words.push_back(w);
       w.clear();
     }
@@ -161,8 +161,9 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png) {
       while (vs > 0.3 && textSize(val, vs, 1).width > bar_w + 4) vs -= 0.03;
       textCentered(img, val, cx, label_y - 7, vs, 1, kText);
     }
-    // Terrain label, wrapped at '-' to fit its slot.
-    const auto lines = wrap(displayName(s.terrains[g]), slot_w - 10, 0.6, 1);
+    // The terrain's name as the suite writes it (the name a user types after --terrain), wrapped after
+    // '_' or '-' to fit its slot.
+    const auto lines = wrap(s.terrains[g], slot_w - 10, 0.6, 1);
     int ly = y0 + 30;
     for (const auto& l : lines) {
       textCentered(img, l, x0 + g * slot_w + slot_w / 2, ly, 0.6, 1, kText);

@@ -188,6 +188,22 @@ TEST(ReportFiles, ChartIsAPngOfTheExpectedShape) {
   EXPECT_GE(be32(20), 600u);
 }
 
+TEST(ReportFiles, TheChartLabelsEachTerrainByItsNameAsWritten) {
+  // The same cells under `stairs_up` and under `Stairs-Up`: a chart that showed the name as written
+  // differs between the two; one that prettified names drew "Stairs-Up" twice, pixel for pixel.
+  const Summary written = summarize(test::fixtureHeader(), test::fixtureTrials());
+  Summary prettified = written;
+  for (auto& t : prettified.terrains)
+    if (t == "stairs_up") t = "Stairs-Up";
+  for (auto& c : prettified.cells)
+    if (c.terrain == "stairs_up") c.terrain = "Stairs-Up";
+  ASSERT_NE(prettified.find("Stairs-Up", written.policies.front()), nullptr);
+  const fs::path d = test::outputDir("chart_names");
+  writeBarChart(written, d / "written.png");
+  writeBarChart(prettified, d / "prettified.png");
+  EXPECT_NE(slurp(d / "written.png"), slurp(d / "prettified.png"));
+}
+
 TEST(ReportFiles, UnwritableReportFolderIsAClearError) {
   const fs::path d = test::outputDir("unwritable");
   std::ofstream(d / "file") << "x";
