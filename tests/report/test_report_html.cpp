@@ -17,6 +17,9 @@
 #include <set>
 #include <sstream>
 
+#include "gecco/report/html.hpp"
+#include "gecco/report/summary.hpp"
+
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
@@ -229,7 +232,18 @@ TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideVi
   EXPECT_EQ(slurp(run_dir_ / "report.html").find("<link"), std::string::npos);
 }
 
-TEST_F(ReportHtml, ChromiumLogsNoConsoleMessageForThePageAndWouldForABrokenOne) {
+TEST_F(ReportHtml, ThePageRunsNoScriptLoadsNothingAndChromiumLogsNoConsoleMessageForIt) {
+  // The page is static and self-contained: no script (so none can fail), every image embedded as a
+  // data: URI (so none can be missing when the folder is copied or opened offline).
+  const std::string page = slurp(run_dir_ / "report.html");
+  EXPECT_EQ(page.find("<script"), std::string::npos);
+  // (std::string searches: std::regex recurses per character, and a data: URI is 100 kB long.)
+  for (const char* handler : {" onload=", " onclick=", " onerror=", " onmouseover=", "javascript:"})
+    EXPECT_EQ(page.find(handler), std::string::npos) << handler;
+  int images = 0;
+  for (auto at = page.find(" src=\""); at != std::string::npos; at = page.find(" src=\"", at + 1), ++images)
+    EXPECT_EQ(page.compare(at + 6, 5, "data:"), 0) << page.substr(at, 80);
+  EXPECT_GE(images, 2) << "the chart and at least one side view";
   const Browser& b = dom();
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto lines = consoleLines(b.err);
@@ -264,6 +278,67 @@ TEST_F(ReportHtml, AScreenshotOfThePageIsNotBlank) {
     }
   EXPECT_GT(double(ink) / (img.cols * img.rows), 0.02);
   EXPECT_GT(colours.size(), 50u);
+}
+
+/// How a page lays out in Chromium's 1400 x 900 window, measured by a script added to a copy of it
+/// (the page itself runs none): the document's scrollWidth and clientWidth (it scrolls sideways when
+/// the first is larger) and every table, pre, figure or image that ends right of the window, named by
+/// the heading before it.
+struct Layout {
+  int scroll = -1, client = -1;
+  std::string wide, raw;
+};
+
+Layout layoutAt1400(std::string page, const std::string& name) {
+  const std::string measure =
+      "<script>(function(){const w=document.documentElement.clientWidth;const wide=[];"
+      "document.querySelectorAll('table,pre,figure,img').forEach(function(e){const r=e.getBoundingClientRect();"
+      "if(r.right>w+0.5){let h=e.previousElementSibling;while(h&&!/^H[1-4]$/.test(h.tagName))h=h.previousElementSibling;"
+      "wide.push(e.tagName+' after \"'+(h?h.textContent:'')+'\" ends at '+Math.round(r.right));}});"
+      "const p=document.createElement('pre');p.id='measured';p.textContent='scroll '+document.documentElement.scrollWidth+"
+      "' client '+w+' wide ['+wide.join('; ')+']';document.body.appendChild(p);})();</script>";
+  Layout l;
+  const auto at = page.rfind("</body>");
+  if (at == std::string::npos) return l;
+  page.insert(at, measure);
+  const fs::path copy = kOut / (name + ".html");
+  std::ofstream(copy) << page;
+  const Browser b = openInChromium(copy, "--window-size=1400,900 --dump-dom", name);
+  const auto from = b.out.find("<pre id=\"measured\">");
+  if (from == std::string::npos) {
+    l.raw = b.err;
+    return l;
+  }
+  l.raw = b.out.substr(from, 4000);
+  std::smatch m;
+  if (std::regex_search(l.raw, m, std::regex(R"(scroll (\d+) client (\d+) wide \[([^\]]*)\])"))) {
+    l.scroll = std::stoi(m[1].str());
+    l.client = std::stoi(m[2].str());
+    l.wide = m[3].str();
+  }
+  return l;
+}
+
+TEST_F(ReportHtml, NothingOnThePageIsWiderThanA1400PixelWindow) {
+  // This run's page (reference controllers, gallery) and the page of a run with checkpoints: the
+  // committed paper_learned summary, whose policies table has checkpoint paths, two digests and
+  // the ONNX metadata keys per row.
+  const std::string learned = std::string(GECCO_SOURCE_DIR) + "/results/paper_learned/summary.json";
+  const gecco::report::Summary with_checkpoints = gecco::report::readSummaryJson(learned);
+  int checkpoints = 0;
+  for (const auto& id : with_checkpoints.identities) checkpoints += id.has_checkpoint;
+  ASSERT_GE(checkpoints, 1) << learned;
+  const std::vector<std::pair<std::string, std::string>> pages = {
+      {"run", slurp(run_dir_ / "report.html")},
+      {"learned", gecco::report::reportHtml(with_checkpoints, {}, gecco::report::HtmlOptions{})}};
+  for (const auto& [name, page] : pages) {
+    SCOPED_TRACE(name);
+    const Layout l = layoutAt1400(page, "layout_" + name);
+    ASSERT_GT(l.client, 0) << l.raw;
+    EXPECT_GE(l.client, 1380);  // the window's width, less a scrollbar at most
+    EXPECT_LE(l.scroll, l.client) << l.wide;
+    EXPECT_EQ(l.wide, "");
+  }
 }
 
 TEST_F(ReportHtml, AGalleryReRunWithAnotherSuiteIsOneErrorAndLeavesTheReportAsItWas) {
@@ -310,8 +385,10 @@ TEST_F(ReportHtml, TheGalleryOfAnOverriddenRunReRunsTheSuiteAsRunJsonRecordedIt)
   // re-runs that very trial: its record is the run's.
   const std::string page = slurp(dir / "report.html");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(page, m, std::regex("<pre>gecco-bench (trace --run [^<]*)</pre>"))) << page;
-  const std::string cmd = m[1].str();
+  // The command starts with the binary as it was run (an absolute path here: no gecco-bench on PATH).
+  ASSERT_TRUE(std::regex_search(page, m, std::regex("<pre>([^<\\s]*gecco-bench) (trace --run [^<]*)</pre>"))) << page;
+  EXPECT_EQ(m[1].str(), std::string(GECCO_BENCH_EXE));
+  const std::string cmd = m[2].str();
   EXPECT_NE(cmd.find("--run " + dir.string() + " --terrain stepping_stones --policy velocity --seed "), std::string::npos)
       << cmd;
   const fs::path traced = kOut / "traced.out";
