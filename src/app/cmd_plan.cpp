@@ -15,6 +15,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/plan_reach.hpp"
+#include "gecco/core/log.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/robot/config.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
@@ -39,8 +40,11 @@ struct ShowArgs {
 // The plan of one trial of a suite, made as the trial's episode makes it (eval::trialPlan): the
 // suite's planner, seed, start jitter and robot feet. Any terrain can be drawn with the suite's
 // planner; a terrain of the suite is that suite's trial.
+void notePlannerDefaults(const eval::Suite& suite);
+
 void show(const ShowArgs& a) {
   eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
+  if (a.gait.empty() && a.plan_file.empty()) notePlannerDefaults(suite);
   eval::SuiteOverrides ov;
   ov.terrains = {a.terrain};
   eval::applyOverrides(suite, ov);
@@ -100,10 +104,20 @@ void show(const ShowArgs& a) {
   std::printf("-> %s\n", a.png.c_str());
 }
 
+// A suite without `planner:` gets the default evaluation planner (docs/terrains_and_plans.md: the
+// single-step gait, not the trot every shipped suite sets): said once, so it is a choice, not a surprise.
+void notePlannerDefaults(const eval::Suite& suite) {
+  if (suite.planner_given) return;
+  log::info("suite {} has no planner: block: its plans are the default evaluation planner's ({} gait, step {:.2f}-{:.2f} m; "
+            "docs/terrains_and_plans.md)",
+            suite.name, plan::gaitName(suite.planner.gait), suite.planner.step_length_min, suite.planner.step_length_max);
+}
+
 // The suite with the command line's terrain, seed and trial overrides.
 eval::Suite suiteWithOverrides(const std::string& file, const std::vector<std::string>& terrains, int seeds,
                                int trials) {
   eval::Suite suite = eval::loadSuite(findProjectFile(file));
+  notePlannerDefaults(suite);
   eval::SuiteOverrides o;
   o.terrains = terrains;
   if (seeds > 0) o.num_seeds = seeds;

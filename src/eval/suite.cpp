@@ -109,6 +109,7 @@ Suite loadSuite(const fs::path& file) {
         .fail(fmt::format("solver_iterations is a Bullet option; engine {} does not have it", sim::engineName(s.engine)));
 
   if (auto p = cfg.find("planner")) {
+    s.planner_given = true;
     p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
                   "initial_duration", "edge_margin", "base_height", "radius", "stance_length"});
     auto& pl = s.planner;

@@ -106,6 +106,32 @@ TEST(PlanShowCli, DefaultsAreThePaperSuitesPlannerAndSeed) {
   EXPECT_NE(old.find(" m: 133 stages"), std::string::npos) << old;
 }
 
+TEST(PlanShowCli, ASuiteWithoutAPlannerBlockIsToldItGetsTheDefaultSingleStepPlanner) {
+  // The same suite with and without `planner:`: only the one without hears of the default, and its plan
+  // is the single-step gait's (docs/terrains_and_plans.md), not the trot every shipped suite sets.
+  fs::create_directories(kOut);
+  const std::string src = GECCO_SOURCE_DIR;
+  const std::string body = "name: noplanner\nseed: 3\nseeds: 1\ntrials: 1\nrobot: " + src +
+                           "/robots/anymal_c/robot.yaml\nterrains: [flat]\npolicies:\n  contact: " + src +
+                           "/policies/contact_ref.yaml\n";
+  const fs::path without = kOut / ("noplanner_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path with = kOut / ("trotplanner_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(without) << body;
+  std::ofstream(with) << body << "planner:\n  gait: trot\n";
+  int code = 0;
+  const std::string told = cli("plan show flat --suite " + without.string(), &code);
+  ASSERT_EQ(code, 0) << told;
+  EXPECT_NE(told.find("[info] suite noplanner has no planner: block: its plans are the default evaluation planner's "
+                      "(single_step gait, step 0.15-0.20 m"),
+            std::string::npos)
+      << told;
+  EXPECT_NE(told.find("evaluation plan, single_step, step"), std::string::npos) << told;
+  const std::string quiet = cli("plan show flat --suite " + with.string(), &code);
+  ASSERT_EQ(code, 0) << quiet;
+  EXPECT_EQ(quiet.find("has no planner"), std::string::npos) << quiet;
+  EXPECT_NE(quiet.find("evaluation plan, trot, step"), std::string::npos) << quiet;
+}
+
 TEST(TerrainCli, SeedIsTheSeedIndexAndTheSuiteSeedIsTheSuites) {
   // One file name for all: the OBJ names its material file after itself.
   auto exportObj = [](const std::string& flags, const std::string& name) {

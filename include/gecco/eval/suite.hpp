@@ -50,6 +50,9 @@ struct Suite {
   int solver_iterations = -1;       ///< Bullet's solver iterations (-1: the World's default); Bullet only
   /// The fixed evaluation planner, the same for every trial (contact-plan policies).
   plan::EvaluationPlannerParams planner;
+  /// The suite file has a `planner:` block; without one, `planner` is the defaults (the single-step gait),
+  /// which the plan commands say.
+  bool planner_given = false;
   /// The velocity command along the course (velocity-tracking policies).
   plan::CourseCommandParams command;
 
