@@ -351,8 +351,12 @@ std::string SuiteEnvironmentFactory::simParameters() const {
                               robot_.config.foot_contact == robot::FootContact::Link ? "link" : "sphere");
   for (std::size_t i = 0; i < policies_.size(); ++i) {
     const auto& a = policies_[i]->actuator;
-    s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,
-                     a.effort_limit);
+    // The LSTM network has no gains: printing the config's unused kp/kd defaults said it ran a PD law.
+    if (a.type == "lstm")
+      s += fmt::format(" | {}: actuator={} effort={}", suite_.policies[i].name, a.type, a.effort_limit);
+    else
+      s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,
+                       a.effort_limit);
     // Only what differs from the plain robot, so that the line of a run without them is unchanged.
     const auto& jd = policies_[i]->joint_dynamics;
     if (jd.any()) s += " joint_dynamics=" + jd.describe(robot_.config.joint_order);

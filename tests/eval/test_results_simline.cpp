@@ -8,7 +8,13 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
+#include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/suite.hpp"
+#include "support/shared_data.hpp"
+
+#include <fstream>
+#include <unistd.h>
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -93,4 +99,19 @@ TEST(ResultsSimLine, MergeOfPartsUnderDifferentSimulatorLinesIsRefusedNamingBoth
   EXPECT_NE(msg.find("is from a different simulator setup ('dt=0.004')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("('dt=0.005'); refusing to join them"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out / kTrialsFileName));
+}
+
+TEST(SimLine, TheLstmActuatorIsDescribedWithoutTheGainsItDoesNotUse) {
+  GECCO_REQUIRE_SHARED();
+  // The IsaacLab policy's ANYdrive LSTM beside the velocity reference's PD: gains on the PD's part
+  // only (robot.yaml's kp 80 / kd 2 defaults are no part of the network's law).
+  const std::string src = GECCO_SOURCE_DIR;
+  const fs::path suite = freshDir("lstm_" + std::to_string(::getpid())).string() + ".yaml";
+  std::ofstream(suite) << "name: lstm\nseed: 1\nseeds: 1\ntrials: 1\nrobot: " << src
+                       << "/robots/anymal_c/robot.yaml\nterrains: [flat]\npolicies:\n  learned: " << src
+                       << "/policies/isaaclab_anymal_c_flat.yaml\n  velocity: " << src << "/policies/velocity_ref.yaml\n";
+  const std::string line = SuiteEnvironmentFactory(loadSuite(suite)).simParameters();
+  EXPECT_NE(line.find(" | learned: actuator=lstm effort=80 | velocity: actuator="), std::string::npos) << line;
+  const std::string velocity = line.substr(line.find(" | velocity: "));
+  EXPECT_NE(velocity.find(" kp="), std::string::npos) << line;
 }
