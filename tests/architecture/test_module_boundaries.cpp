@@ -2,8 +2,12 @@
 // above it (core, robot, terrain, sim, plan, policy, eval, then render and report), policy never
 // includes sim or eval, only policy includes the reference controllers (eval takes kinematics
 // from robot), no file reaches into another module's private headers, Bullet stays in
-// sim's sources and OpenCV DNN in policy's. The checker reads files as text; it is run on the
-// project and on a small tree with one violation of each kind (so it is known to fail).
+// sim's sources and OpenCV DNN in policy's. The command line (src/app) may include every module's
+// public headers and no library of theirs. Beside the includes, the code itself (comments and string
+// literals left out) may name Bullet's (bt...), MuJoCo's (mj...) and OpenCV DNN's (cv::dnn) types only
+// where their headers may be included, so one reached through another header is seen too. The
+// checker reads files as text; it is run on the project and on a small tree with one violation of each
+// kind (so it is known to fail).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,16 +29,55 @@ const std::set<std::pair<std::string, std::string>> kRefused = {{"policy", "sim"
 
 bool allowed(const std::string& from, const std::string& to) {
   if (from == to) return true;
+  if (from == "app") return std::find(kOrder.begin(), kOrder.end(), to) != kOrder.end();
   const auto a = std::find(kOrder.begin(), kOrder.end(), from), b = std::find(kOrder.begin(), kOrder.end(), to);
   if (a == kOrder.end() || b == kOrder.end()) return false;
   return b < a && !kRefused.count({from, to});
+}
+
+// A source's lines with comments and the contents of string and character literals blanked (an
+// include line is kept whole: its "path" is what the include check reads).
+std::vector<std::string> codeLines(std::istream& in) {
+  std::vector<std::string> lines;
+  std::string line;
+  bool block = false;
+  while (std::getline(in, line)) {
+    if (!block && std::regex_search(line, std::regex(R"(^\s*#\s*include)"))) {
+      lines.push_back(line);
+      continue;
+    }
+    std::string code;
+    char quote = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i], next = i + 1 < line.size() ? line[i + 1] : '\0';
+      if (block) {
+        if (c == '*' && next == '/') block = false, ++i;
+      } else if (quote) {
+        if (c == '\\') ++i;
+        else if (c == quote) quote = 0, code += c;
+      } else if (c == '/' && next == '/') {
+        break;
+      } else if (c == '/' && next == '*') {
+        block = true, ++i;
+      } else {
+        if (c == '"' || c == '\'') quote = c;
+        code += c;
+      }
+    }
+    lines.push_back(code);
+  }
+  return lines;
 }
 
 // Every violation under `root` (its src/ and include/gecco/), one line each: "file:line: what".
 std::vector<std::string> violations(const fs::path& root) {
   std::vector<std::string> out;
   const std::regex include_re(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
-  for (const std::string& m : kOrder) {
+  const std::regex bullet_name(R"(\bbt[A-Z][A-Za-z0-9_]*)"), mujoco_name(R"(\bmj(?:[A-Z][A-Za-z0-9_]*|t[A-Z]\w*|_\w+))"),
+      dnn_name(R"(\bcv::dnn\b)");
+  std::vector<std::string> modules = kOrder;
+  modules.push_back("app");
+  for (const std::string& m : modules) {
     for (const fs::path& dir : {root / "src" / m, root / "include" / "gecco" / m}) {
       if (!fs::is_directory(dir)) continue;
       const bool is_src = dir.parent_path().filename() == "src";
@@ -43,11 +86,22 @@ std::vector<std::string> violations(const fs::path& root) {
         const std::string ext = entry.path().extension().string();
         if (ext != ".cpp" && ext != ".hpp" && ext != ".h") continue;
         std::ifstream in(entry.path());
-        std::string line;
-        for (int n = 1; std::getline(in, line); ++n) {
+        const std::vector<std::string> lines = codeLines(in);
+        for (int n = 1; n <= static_cast<int>(lines.size()); ++n) {
+          const std::string& line = lines[static_cast<std::size_t>(n - 1)];
+          const std::string where = fs::relative(entry.path(), root).string() + ":" + std::to_string(n) + ": ";
           std::smatch mt;
-          if (!std::regex_search(line, mt, include_re)) continue;
-          const std::string path = mt[2], where = fs::relative(entry.path(), root).string() + ":" + std::to_string(n) + ": ";
+          if (!std::regex_search(line, mt, include_re)) {
+            std::smatch name;
+            if (!(m == "sim" && is_src) && std::regex_search(line, name, bullet_name))
+              out.push_back(where + "Bullet's " + name[0].str() + " outside sim's sources");
+            if (!(m == "sim" && is_src) && std::regex_search(line, name, mujoco_name))
+              out.push_back(where + "MuJoCo's " + name[0].str() + " outside sim's sources");
+            if (!(m == "policy" && is_src) && std::regex_search(line, name, dnn_name))
+              out.push_back(where + "OpenCV DNN's " + name[0].str() + " outside policy's sources");
+            continue;
+          }
+          const std::string path = mt[2];
           if (path.rfind("gecco/", 0) == 0) {
             const std::string to = path.substr(6, path.find('/', 6) - 6);
             if (!allowed(m, to)) out.push_back(where + m + " includes " + to + " (" + path + ")");
@@ -63,6 +117,8 @@ std::vector<std::string> violations(const fs::path& root) {
           }
           const bool bullet = path.rfind("bt", 0) == 0 || path.rfind("Bullet", 0) == 0 || path.rfind("LinearMath/", 0) == 0;
           if (bullet && !(m == "sim" && is_src)) out.push_back(where + "Bullet outside sim's sources (" + path + ")");
+          if (path.rfind("mujoco/", 0) == 0 && !(m == "sim" && is_src))
+            out.push_back(where + "MuJoCo outside sim's sources (" + path + ")");
           if (path.rfind("opencv2/dnn", 0) == 0 && !(m == "policy" && is_src))
             out.push_back(where + "OpenCV DNN outside policy's sources (" + path + ")");
         }
@@ -96,10 +152,22 @@ TEST(ModuleBoundaries, TheCheckerFindsEachKindOfViolation) {
   write(root / "src/eval/private.hpp", "\n");
   write(root / "include/gecco/robot/c.hpp", "#include <btBulletDynamicsCommon.h>\n#include <Eigen/Dense>\n");
   write(root / "src/sim/d.cpp", "#include <btBulletDynamicsCommon.h>\n#include <opencv2/dnn.hpp>\n");
+  // The command line: any module's public header, none's private one or library.
+  write(root / "src/app/e.cpp", "#include \"gecco/report/report.hpp\"\n#include \"../sim/backend.hpp\"\n"
+                                "#include <mujoco/mujoco.h>\n");
+  // Names used without their include (reached through another header); comments and strings may name them.
+  write(root / "src/eval/f.cpp", "// btVector3 in a comment, mjModel too\nconst char* s = \"btVector3 cv::dnn mj_step\";\n"
+                                 "btVector3 v;\n/* mjData\n   btTransform */ int x;\nmjModel* m = nullptr;\n");
+  write(root / "src/report/g.cpp", "void f() { cv::dnn::Net n; }\n");
   const std::vector<std::string> v = violations(root);
   std::string all;
   for (const auto& s : v) all += s + "\n";
-  ASSERT_EQ(v.size(), 6u) << all;
+  ASSERT_EQ(v.size(), 11u) << all;
+  EXPECT_NE(all.find("src/app/e.cpp:2: a header outside app"), std::string::npos) << all;
+  EXPECT_NE(all.find("src/app/e.cpp:3: MuJoCo outside sim's sources"), std::string::npos) << all;
+  EXPECT_NE(all.find("src/eval/f.cpp:3: Bullet's btVector3 outside sim's sources"), std::string::npos) << all;
+  EXPECT_NE(all.find("src/eval/f.cpp:6: MuJoCo's mjModel outside sim's sources"), std::string::npos) << all;
+  EXPECT_NE(all.find("src/report/g.cpp:1: OpenCV DNN's cv::dnn outside policy's sources"), std::string::npos) << all;
   EXPECT_NE(all.find("src/eval/b.cpp:3: eval includes the reference controllers' internals"), std::string::npos) << all;
   EXPECT_NE(all.find("src/policy/a.cpp:3: policy includes sim"), std::string::npos) << all;
   EXPECT_NE(all.find("src/policy/a.cpp:4: policy includes eval"), std::string::npos) << all;

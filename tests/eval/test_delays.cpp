@@ -87,28 +87,74 @@ TEST(ObservationDelay, TheObservedStateIsTheOneNPhysicsStepsEarlier) {
   }
 }
 
-// An actuation delay in the policy file reaches the World: the joint targets of the first action
-// act 3 physics steps late, so the first policy step's torques (the robot is at its reset targets
-// until then) are those of standing, and the trial differs from the undelayed one.
-TEST(ActuationDelay, APolicyFilesDelayChangesTheTrialAndNothingElse) {
-  auto run = [](const std::string& delay_yaml, const std::string& name) {
-    const Suite s = oneFlatTrial(policyWithDelay(name, delay_yaml));
+// An actuation delay in the policy file reaches the World's targets and nothing else: the episode's
+// state (what the undelayed observation shows) is, bit for bit, that of an independent World without
+// a delay line whose targets stay at the reset pose for 3 physics steps and are the action's after.
+// Wired as an observation delay instead, the episode's states would be undelayed physics seen late.
+TEST(ActuationDelay, APolicyFilesDelayActsOnTheTargetsAndTheObservationShowsTheStateNow) {
+  for (int delay : {0, 3, 6}) {
+    SCOPED_TRACE("actuation delay " + std::to_string(delay));
+    const Suite s = oneFlatTrial(policyWithDelay("act_delay_" + std::to_string(delay),
+                                                 "delay: {actuation: " + std::to_string(delay) + "}\n"));
+    SuiteEnvironmentFactory f(s);
+    const TrialSpec trial = enumerateTrials(s).at(0);
+    auto env = f.makeEnvironment(trial);
+
+    const terrain::Terrain ter = terrain::generate(f.terrainSpec(0), trial.key);
+    const plan::StartPose start = trialStart(s, ter.course, trial.key);
+    const auto& rc = f.robot().config;
+    sim::World w(f.policyRobot(0), f.settings().world, f.actuatorPrototype(0).clone());
+    ASSERT_EQ(w.actuationDelay(), 0);
+    w.addTerrain(ter.geometry);
+    w.reset(start.p_W + Vec3(0, 0, rc.spawn_height), quatFromYaw(start.yaw), rc.default_joint_pos);
+
+    const VecX action = VecX::Constant(12, 0.3);
+    VecX q_des(12);
+    f.policy(0).action_map.apply(action, q_des);
+    const int dec = f.settings().decimation;
+    int physics_step = 0;
+    for (int k = 0; k < 12 && !env->done(); ++k) {
+      const robot::RobotState& seen = *env->context()->state;
+      const robot::RobotState now = w.state();
+      EXPECT_EQ(seen.q, now.q) << "policy step " << k;
+      EXPECT_EQ(seen.qd, now.qd) << "policy step " << k;
+      EXPECT_EQ(seen.p_WB, now.p_WB) << "policy step " << k;
+      env->act(action);
+      for (int p = 0; p < dec; ++p, ++physics_step) {
+        w.setJointTargets(physics_step < delay ? rc.default_joint_pos : q_des);
+        w.step();
+      }
+    }
+  }
+}
+
+// What the termination check remembers survives a delayed observation's snapshots: a robot made to
+// fold its knees lands on its base, and the trial ends with body_contact at the same time with an
+// observation delay of one or two policy steps (the snapshot then is taken at the last physics step
+// of each policy step, just before the check) as without one.
+TEST(ObservationDelay, ASnapshotLeavesTheBaseContactForTheTerminationCheck) {
+  auto fall = [](int delay) {
+    const Suite s = oneFlatTrial(policyWithDelay("fall_obs_" + std::to_string(delay),
+                                                 "delay: {observation: " + std::to_string(delay) + "}\n"));
     SuiteEnvironmentFactory f(s);
     auto env = f.makeEnvironment(enumerateTrials(s).at(0));
-    VecX action = VecX::Constant(12, 0.3);
-    std::vector<VecX> q;
-    for (int k = 0; k < 20 && !env->done(); ++k) {
+    // Knees (LF, LH, RF, RH_KFE) driven 2 rad further into flexion, hips 1 rad forward / back: a crouch
+    // deeper than the legs are long.
+    VecX action = VecX::Zero(12);
+    for (int j : {4, 6}) action[j] = 2.0;
+    for (int j : {5, 7}) action[j] = -2.0;
+    for (int j : {8, 10}) action[j] = -4.0;
+    for (int j : {9, 11}) action[j] = 4.0;
+    int steps = 0;
+    while (!env->done() && steps < 150) {
       env->act(action);
-      q.push_back(env->context()->state->q);
+      ++steps;
     }
-    return q;
+    return std::make_pair(env->done() ? std::string(outcomeName(env->result().outcome)) : std::string("not done"), steps);
   };
-  const auto none = run("", "act_delay_none");
-  const auto zero = run("delay: {actuation: 0}\n", "act_delay_zero");
-  const auto three = run("delay: {actuation: 3}\n", "act_delay_three");
-  ASSERT_EQ(none.size(), zero.size());
-  for (std::size_t k = 0; k < none.size(); ++k) EXPECT_EQ(none[k], zero[k]) << "a zero delay changed step " << k;
-  EXPECT_NE(none.front(), three.front());
+  const auto undelayed = fall(0);
+  ASSERT_EQ(undelayed.first, "body_contact") << "the crouch must put the base on the ground";
+  for (int delay : {4, 8}) EXPECT_EQ(fall(delay), undelayed) << "observation delay " << delay;
 }
 
 TEST(BadInput, ADelayLongerThanTenPolicyStepsNamesThePolicyFileAndKey) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/run_record.hpp"
@@ -54,6 +55,30 @@ TEST(RunRecord, EveryOverrideComesBackAndPathsBecomeAbsolute) {
   EXPECT_EQ(s.policies[0].name, "mine");
   EXPECT_EQ(s.trials_per_seed, 7);
   EXPECT_EQ(s.time_limit, 2.5);
+}
+
+TEST(RunRecord, RelativePathsAreRecordedAbsoluteAsTheRunFoundThem) {
+  // As a user types them: a suite named relative to the project (found under GECCO_SOURCE_DIR from
+  // this test's working folder, which has no bench/), a policy file relative to the working folder,
+  // a terrain file with "..". The record must name the same files from any folder.
+  const fs::path d = fresh("relative_" + std::to_string(::getpid()));
+  const std::string src = GECCO_SOURCE_DIR;
+  ASSERT_FALSE(fs::exists("bench/smoke.yaml")) << "run this test from a folder other than the checkout";
+  std::ofstream(d / "mine.yaml") << "placeholder: the record does not read it\n";
+  const std::string mine_rel = fs::relative(d / "mine.yaml", fs::current_path()).string();
+  ASSERT_TRUE(fs::path(mine_rel).is_relative());
+  eval::RunRecord r;
+  r.suite = "bench/smoke.yaml";
+  r.overrides.policies = {"mine=" + mine_rel};
+  r.overrides.terrains = {"flat", fs::relative(fs::path(src) / "terrains" / "rough.yaml", fs::current_path()).string()};
+  eval::writeRunRecord(d, r);
+  const auto back = eval::readRunRecord(d);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->suite, src + "/bench/smoke.yaml");
+  EXPECT_EQ(back->overrides.policies,
+            std::vector<std::string>{"mine=" + fs::weakly_canonical(d / "mine.yaml").string()});
+  EXPECT_EQ(back->overrides.terrains,
+            (std::vector<std::string>{"flat", fs::weakly_canonical(fs::path(src) / "terrains" / "rough.yaml").string()}));
 }
 
 TEST(RunRecord, AFolderWithoutOneHasNoneAndAForeignFileIsAnErrorNamingIt) {

@@ -286,7 +286,11 @@ TEST(TraceCommand, RunTakesTheSuiteAndOverridesFromTheRunFolderAndNeedsItsRecord
   EXPECT_EQ(record, run_record);
   // It walks slower than 1 m in 1.5 s: the trial ends at run.json's limit, not the suite's 4 s.
   EXPECT_NE(record.find("\"outcome\":\"time_limit\""), std::string::npos) << record;
-  EXPECT_NE(record.find("\"time\":1.49999"), std::string::npos) << record;
+  // The record's time is the sum of 75 policy steps of 0.02 s (1.4999999999999...; the sum, not the
+  // product, so compared to within 1e-9 s): run.json's 1.5 s, not the suite's 4 s.
+  const auto at = record.find("\"time\":");
+  ASSERT_NE(at, std::string::npos) << record;
+  EXPECT_NEAR(std::stod(record.substr(at + 7)), 1.5, 1e-9) << record;
 
   EXPECT_EQ(test::shell(exe + " trace " + suite.string() + " --run " + dir.string() +
                         " --terrain flat --policy velocity 2> " + log.string()),
