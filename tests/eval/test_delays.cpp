@@ -128,11 +128,12 @@ TEST(ActuationDelay, APolicyFilesDelayActsOnTheTargetsAndTheObservationShowsTheS
   }
 }
 
-// What the termination check remembers survives a delayed observation's snapshots: a robot made to
-// fold its knees lands on its base, and the trial ends with body_contact at the same time with an
-// observation delay of one or two policy steps (the snapshot then is taken at the last physics step
-// of each policy step, just before the check) as without one.
-TEST(ObservationDelay, ASnapshotLeavesTheBaseContactForTheTerminationCheck) {
+// A delayed observation changes what the policy sees and nothing of the trial: a robot made to fold
+// its knees lands on its base, and the trial ends with body_contact at the same policy step with an
+// observation delay of one or two policy steps as without one. (This does not test the contact
+// latch: World::readState also reports a termination contact present at the read, and this one
+// persists; only a contact that begins and ends inside one policy step would show a stolen latch.)
+TEST(ObservationDelay, ADelayedObservationLeavesAFallingTrialsEndAsItWas) {
   auto fall = [](int delay) {
     const Suite s = oneFlatTrial(policyWithDelay("fall_obs_" + std::to_string(delay),
                                                  "delay: {observation: " + std::to_string(delay) + "}\n"));
