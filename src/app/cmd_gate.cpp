@@ -25,6 +25,7 @@ struct GateArgs {
   double tolerance = 0.05;
   double alpha = 0.05;
   std::string markdown_out;
+  bool strict_physics = false;
 };
 
 bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
@@ -77,6 +78,9 @@ RegisterCommand reg(73, [](CLI::App& root) {
   cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
   cmd->add_option("--markdown", args->markdown_out,
                   "Also write the verdict to this file (append it to $GITHUB_STEP_SUMMARY in a CI job)");
+  cmd->add_flag("--strict-physics", args->strict_physics,
+                "A regression within the reference's physics sensitivity (its outcome flips between physics "
+                "variants) fails too; without it such a cell is reported but passes (docs/ci.md)");
   cmd->callback([args] {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand_run = report::loadSummary(args->candidate);
@@ -86,6 +90,7 @@ RegisterCommand reg(73, [](CLI::App& root) {
     report::GateOptions opt;
     opt.tolerance = args->tolerance;
     opt.alpha = args->alpha;
+    opt.strict_physics = args->strict_physics;
     for (const auto& r : roles) opt.policies.push_back(r.second);
     report::GateResult r = report::compareSummaries(ref, cand, opt);
     if (!note.empty()) r.notes.insert(r.notes.begin(), note);

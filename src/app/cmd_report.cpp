@@ -92,6 +92,7 @@ struct CompareArgs {
   double tolerance = 0.05;
   double alpha = 0.05;
   std::string markdown_out;
+  bool strict_physics = false;
   std::vector<std::string> policies;
 };
 
@@ -156,10 +157,14 @@ gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
   cmd->add_option("--policy", args->policies,
                   "Judge only this policy's cells (repeatable; default: every cell of the reference)");
   cmd->add_option("--markdown", args->markdown_out, "Also write the verdict to this file (e.g. for a CI comment)");
+  cmd->add_flag("--strict-physics", args->strict_physics,
+                "A regression within the reference's physics sensitivity fails too (docs/ci.md)");
   cmd->callback([args] {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand = report::loadSummary(args->candidate);
-    const report::GateResult r = report::compareSummaries(ref, cand, {args->tolerance, args->alpha, args->policies});
+    report::GateOptions opt{args->tolerance, args->alpha, args->policies};
+    opt.strict_physics = args->strict_physics;
+    const report::GateResult r = report::compareSummaries(ref, cand, opt);
     const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
     std::printf("%s", md.c_str());
     if (!args->markdown_out.empty()) {

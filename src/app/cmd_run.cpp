@@ -107,6 +107,11 @@ int runCommand(RunArgs a) {
   for (const auto& p : suite.policies) header.policies.push_back(p.name);
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
+  for (const auto& v : suite.variants) header.variants.push_back(v.name);
+  if (!suite.variants.empty())
+    header.reference_variant = suite.variants[static_cast<std::size_t>(suite.reference_variant)].name;
+  header.variant_params = factory.variantParameters();
+  for (const auto& line : header.variant_params) log::info("physics variant {}", line);
   if (a.check) {
     // Everything a task would load has loaded: what it would fail on, it fails on here, once.
     const std::size_t mine = eval::shardTrials(eval::enumerateTrials(suite), shard).size();
@@ -124,7 +129,8 @@ int runCommand(RunArgs a) {
   for (const auto& t : eval::shardTrials(all, shard)) {
     ++mine;
     const eval::TrialId id{t.key.terrain, suite.policies[static_cast<std::size_t>(t.policy_index)].name,
-                           t.key.seed_index, t.key.trial_index};
+                           t.key.seed_index, t.key.trial_index,
+                           t.variant_index < 0 ? "" : suite.variants[static_cast<std::size_t>(t.variant_index)].name};
     if (!writer.isDone(id)) todo.push_back(t);
   }
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

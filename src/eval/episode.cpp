@@ -57,7 +57,7 @@ class Episode final : public Environment {
     const Vec3 ground = start.p_W;
     const double yaw = start.yaw;
 
-    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), settings_.world,
+    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), f.worldOptions(trial.variant_index),
                                           f.actuatorPrototype(trial.policy_index).clone());
     world_->addTerrain(terrain_.geometry);
     world_->setActuationDelay(lp_.spec.delays.actuation);
@@ -166,6 +166,7 @@ class Episode final : public Environment {
     done_ = true;
     result_.terrain = trial_.key.terrain;
     result_.policy = suite_.policies[static_cast<std::size_t>(trial_.policy_index)].name;
+    if (trial_.variant_index >= 0) result_.variant = suite_.variants[static_cast<std::size_t>(trial_.variant_index)].name;
     result_.seed_index = trial_.key.seed_index;
     result_.trial_index = trial_.key.trial_index;
     result_.key = trial_.key.hash();
@@ -265,6 +266,13 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     : suite_(suite), robot_(robot::loadRobot(suite.robot)), settings_(settings) {
   settings_.world.engine = suite_.engine;
   if (suite_.solver_iterations > 0) settings_.world.bullet.solver_iterations = suite_.solver_iterations;
+  // Each variant on the given settings (a benchmark's profiling stays); settings_.world becomes the
+  // reference variant's, the physics the results header's sim_params line states.
+  for (const auto& v : suite_.variants) {
+    variant_worlds_.push_back(settings_.world);
+    applyPhysicsVariant(v, variant_worlds_.back());
+  }
+  if (!variant_worlds_.empty()) settings_.world = variant_worlds_[static_cast<std::size_t>(suite_.reference_variant)];
   for (const auto& t : suite_.terrains) terrains_.push_back(terrain::loadTerrainSpec(t.spec));
   for (const auto& p : suite_.policies) {
     try {
@@ -340,6 +348,18 @@ TrialTrace traceTrial(SuiteEnvironmentFactory& factory, const TrialSpec& trial) 
 std::unique_ptr<BatchPolicy> SuiteEnvironmentFactory::makePolicy(int policy_index) {
   return std::make_unique<PolicyAdapter>(policies_[static_cast<std::size_t>(policy_index)]->policy->clone(),
                                          suite_.batch_size);
+}
+
+const sim::WorldOptions& SuiteEnvironmentFactory::worldOptions(int variant_index) const {
+  return variant_index < 0 ? settings_.world : variant_worlds_.at(static_cast<std::size_t>(variant_index));
+}
+
+std::vector<std::string> SuiteEnvironmentFactory::variantParameters() const {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < variant_worlds_.size(); ++i)
+    out.push_back(fmt::format("{}: {} | {}", suite_.variants[i].name, sim::engineVersion(variant_worlds_[i].engine),
+                              variant_worlds_[i].describe()));
+  return out;
 }
 
 std::string SuiteEnvironmentFactory::simParameters() const {

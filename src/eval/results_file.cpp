@@ -124,6 +124,17 @@ RunHeader headerFromJson(const JsonValue& j) {
         (*ids)[i].fail("identity " + std::to_string(i) + " is of policy '" + h.identities[i].role +
                        "', the header's policy " + std::to_string(i) + " is '" + h.policies[i] + "'");
   }
+  if (const auto v = j.find("variants")) {
+    h.variants = v->asStringVector();
+    if (h.variants.empty()) v->fail("expected at least one physics variant");
+    h.reference_variant = j.at("reference_variant").asString();
+    if (std::find(h.variants.begin(), h.variants.end(), h.reference_variant) == h.variants.end())
+      j.at("reference_variant").fail("reference variant '" + h.reference_variant + "' is not one of the variants");
+    h.variant_params = j.at("variant_params").asStringVector();
+    if (h.variant_params.size() != h.variants.size())
+      j.at("variant_params").fail("expected one parameter line per variant (" + std::to_string(h.variants.size()) +
+                                  "), got " + std::to_string(h.variant_params.size()));
+  }
   return h;
 }
 
@@ -132,6 +143,7 @@ TrialResult trialFromJson(const JsonValue& j) {
   TrialResult t;
   t.terrain = j.at("terrain").asString();
   t.policy = j.at("policy").asString();
+  if (const auto v = j.find("variant")) t.variant = v->asString();
   t.seed_index = u32(j, "seed");
   t.trial_index = u32(j, "trial");
   if (!parseHex16(j.at("key").asString(), &t.key)) j.at("key").fail("expected 16 hex digits");
@@ -205,7 +217,8 @@ Shard Shard::parse(const std::string& s, const std::string& what) {
 std::string Shard::str() const { return std::to_string(index) + "/" + std::to_string(count); }
 
 std::string TrialId::str() const {
-  return terrain + "/" + policy + "/s" + std::to_string(seed_index) + "/t" + std::to_string(trial_index);
+  return terrain + "/" + policy + "/s" + std::to_string(seed_index) + "/t" + std::to_string(trial_index) +
+         (variant.empty() ? "" : "/" + variant);
 }
 
 std::string utcNowIso8601() {
@@ -222,6 +235,8 @@ std::string trialToJson(const TrialResult& r) {
   nlohmann::ordered_json j;
   j["terrain"] = r.terrain;
   j["policy"] = r.policy;
+  // Only with variants, so that the line of a run without them is byte for byte as before.
+  if (!r.variant.empty()) j["variant"] = r.variant;
   j["seed"] = r.seed_index;
   j["trial"] = r.trial_index;
   j["key"] = hex16(r.key);
@@ -253,6 +268,11 @@ std::string headerToJson(const RunHeader& h) {
   // Written only when known, so that a header without contracts reads and writes as it always did.
   if (!h.contracts.empty()) j["contracts"] = h.contracts;
   if (!h.identities.empty()) j["identities"] = nlohmann::ordered_json::parse(policy::identitiesToJson(h.identities));
+  if (!h.variants.empty()) {
+    j["variants"] = h.variants;
+    j["reference_variant"] = h.reference_variant;
+    j["variant_params"] = h.variant_params;
+  }
   return j.dump();
 }
 
@@ -274,7 +294,7 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
   if (text.empty()) throw Error(name + ":1: empty file: not a gecco-bench results file (no header)");
 
   std::set<TrialId> seen;
-  std::map<std::string, std::size_t> terrains, policies;
+  std::map<std::string, std::size_t> terrains, policies, variants;
   std::size_t pos = 0, line = 0;
   while (pos < text.size()) {
     ++line;
@@ -299,6 +319,7 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
       out.header = headerFromJson(*j);
       terrains = orderMap(out.header.terrains);
       policies = orderMap(out.header.policies);
+      variants = orderMap(out.header.variants);
     } else if (!j) {
       // A record cut short by a kill can only be the last one, and only without its newline.
       if (last_without_newline) {
@@ -314,6 +335,12 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
         j->at("terrain").fail("terrain '" + t.terrain + "' is not one of the header's terrains");
       if (!policies.count(t.policy))
         j->at("policy").fail("policy '" + t.policy + "' is not one of the header's policies");
+      if (variants.empty() && !t.variant.empty())
+        j->at("variant").fail("trial of variant '" + t.variant + "' in a run without physics variants");
+      if (!variants.empty() && !variants.count(t.variant))
+        (t.variant.empty() ? *j : j->at("variant"))
+            .fail(t.variant.empty() ? std::string("trial without a variant in a run of physics variants")
+                                    : "variant '" + t.variant + "' is not one of the header's variants");
       if (!seen.insert(TrialId::of(t)).second)
         throw Error(where(file, line) + ": trial " + TrialId::of(t).str() + " appears twice");
       out.trials.push_back(std::move(t));
@@ -325,17 +352,19 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
 }
 
 void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
-                   const std::vector<std::string>& policy_order) {
-  const auto t_ord = orderMap(terrain_order), p_ord = orderMap(policy_order);
+                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order) {
+  const auto t_ord = orderMap(terrain_order), p_ord = orderMap(policy_order), v_ord = orderMap(variant_order);
   auto rank = [](const std::map<std::string, std::size_t>& m, const std::string& name) {
     auto it = m.find(name);
     return it == m.end() ? m.size() : it->second;
   };
   std::stable_sort(trials.begin(), trials.end(), [&](const TrialResult& a, const TrialResult& b) {
     return std::make_tuple(rank(t_ord, a.terrain), std::cref(a.terrain), rank(p_ord, a.policy),
-                           std::cref(a.policy), a.seed_index, a.trial_index) <
+                           std::cref(a.policy), rank(v_ord, a.variant), std::cref(a.variant), a.seed_index,
+                           a.trial_index) <
            std::make_tuple(rank(t_ord, b.terrain), std::cref(b.terrain), rank(p_ord, b.policy),
-                           std::cref(b.policy), b.seed_index, b.trial_index);
+                           std::cref(b.policy), rank(v_ord, b.variant), std::cref(b.variant), b.seed_index,
+                           b.trial_index);
   });
 }
 
@@ -364,7 +393,7 @@ void writeResultsFile(const fs::path& file, const RunHeader& header, const std::
 
 void sortResultsFile(const fs::path& run_dir_or_file) {
   ResultsFile rf = readResults(run_dir_or_file);
-  sortCanonical(rf.trials, rf.header.terrains, rf.header.policies);
+  sortCanonical(rf.trials, rf.header.terrains, rf.header.policies, rf.header.variants);
   // A cut-short tail is dropped here, as the reader does.
   writeResultsFile(rf.path, rf.header, rf.trials);
 }
@@ -436,6 +465,10 @@ ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume,
     if (old.revision != header_.revision) refuse("binary revision", old.revision, header_.revision);
     if (old.sim_params != header_.sim_params) refuse("simulator parameters", old.sim_params, header_.sim_params);
     if (old.shard != header_.shard) refuse("shard", old.shard.str(), header_.shard.str());
+    if (old.variant_params != header_.variant_params) {
+      const auto d = firstDifference(old.variant_params, header_.variant_params);
+      refuse("physics variant", d.first, d.second);
+    }
     if (!old.contracts.empty() && !header_.contracts.empty() && old.contracts != header_.contracts) {
       const auto d = firstDifference(old.contracts, header_.contracts);
       refuse("policy contract", d.first, d.second);
@@ -585,6 +618,11 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
         throw Error("merge: '" + part.path.string() + "' ran other policy files or checkpoints than '" + first_name +
                     "': " + d + "; refusing to join them");
     }
+    if (h.variant_params != first.variant_params || h.reference_variant != first.reference_variant) {
+      const auto d = firstDifference(first.variant_params, h.variant_params);
+      mismatch(part, "physics variant", d.first.empty() ? first.reference_variant : d.first,
+               d.second.empty() ? h.reference_variant : d.second);
+    }
     if (h.shard.count != first.shard.count)
       mismatch(part, "shard split", first.shard.str(), h.shard.str());
     if (h.terrains != first.terrains || h.policies != first.policies || h.seeds != first.seeds ||
@@ -618,11 +656,14 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
   if (const std::size_t expected = first.expectedTrials(); expected > 0 && all.size() != expected) {
     // Name one missing trial so the user can tell which part is short.
     std::string example;
+    const std::vector<std::string> variants = first.variants.empty() ? std::vector<std::string>{""} : first.variants;
     for (const auto& terrain : first.terrains)
       for (const auto& policy : first.policies)
-        for (std::uint32_t s = 0; s < first.seeds && example.empty(); ++s)
-          for (std::uint32_t t = 0; t < first.trials && example.empty(); ++t)
-            if (!owner.count(TrialId{terrain, policy, s, t})) example = TrialId{terrain, policy, s, t}.str();
+        for (const auto& variant : variants)
+          for (std::uint32_t s = 0; s < first.seeds && example.empty(); ++s)
+            for (std::uint32_t t = 0; t < first.trials && example.empty(); ++t)
+              if (!owner.count(TrialId{terrain, policy, s, t, variant}))
+                example = TrialId{terrain, policy, s, t, variant}.str();
     throw Error("merge: the parts hold " + std::to_string(all.size()) + " of the run's " + std::to_string(expected) +
                 " trials" + (example.empty() ? std::string() : " (e.g. " + example + " is missing)") +
                 "; finish the parts (--resume) before merging");
@@ -643,7 +684,7 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
   merged.header.shard = Shard{0, 1};
   merged.header.created = utcNowIso8601();
   merged.trials = std::move(all);
-  sortCanonical(merged.trials, merged.header.terrains, merged.header.policies);
+  sortCanonical(merged.trials, merged.header.terrains, merged.header.policies, merged.header.variants);
   writeResultsFile(out_file, merged.header, merged.trials);
   if (record) writeRunRecord(out_dir, *record);
   merged.valid_bytes = fs::file_size(out_file, ec);

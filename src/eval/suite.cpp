@@ -50,7 +50,8 @@ std::string fileDigest(const fs::path& p) {
 }  // namespace
 
 std::size_t totalTrials(const Suite& s) {
-  return s.terrains.size() * s.policies.size() * std::size_t(std::max(0, s.num_seeds)) *
+  return s.terrains.size() * s.policies.size() * std::max<std::size_t>(1, s.variants.size()) *
+         std::size_t(std::max(0, s.num_seeds)) *
          std::size_t(std::max(0, s.trials_per_seed));
 }
 
@@ -67,9 +68,11 @@ std::string joined(const std::vector<std::string>& v) {
 std::string runSizeProblem(const Suite& s) {
   const std::size_t n = totalTrials(s);
   if (n <= kMaxTrialsPerRun) return "";
-  return fmt::format("the suite asks for {} terrains x {} policies x {} seeds x {} trials = {} trials; the limit is "
+  const std::string variants = s.variants.empty() ? "" : fmt::format(" x {} physics variants", s.variants.size());
+  return fmt::format("the suite asks for {} terrains x {} policies{} x {} seeds x {} trials = {} trials; the limit is "
                      "{} per run (about 1 KB of memory each; see eval/suite.hpp): split it into several suites",
-                     s.terrains.size(), s.policies.size(), s.num_seeds, s.trials_per_seed, n, kMaxTrialsPerRun);
+                     s.terrains.size(), s.policies.size(), variants, s.num_seeds, s.trials_per_seed, n,
+                     kMaxTrialsPerRun);
 }
 
 }  // namespace
@@ -79,7 +82,7 @@ Suite loadSuite(const fs::path& file) {
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
                  "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
                  "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command",
-                 "engine"});
+                 "engine", "physics_variants", "physics_reference"});
   Suite s;
   s.file = file;
   s.name = cfg.getString("name");
@@ -107,6 +110,28 @@ Suite loadSuite(const fs::path& file) {
   if (s.solver_iterations > 0 && s.engine != sim::Engine::Bullet)
     cfg.at("solver_iterations")
         .fail(fmt::format("solver_iterations is a Bullet option; engine {} does not have it", sim::engineName(s.engine)));
+
+  if (auto pv = cfg.find("physics_variants")) {
+    // One physics per variant: a suite-wide engine or solver setting would be a second place to say it.
+    for (const char* k : {"engine", "solver_iterations"})
+      if (cfg.has(k))
+        cfg.at(k).fail(std::string(k) + " cannot be given with physics_variants: set it in each variant");
+    if (!pv->isMap() || pv->size() == 0) pv->fail("expected a map of variant name: {engine: ..., options}");
+    for (const std::string& name : pv->keys()) s.variants.push_back(readPhysicsVariant(name, pv->at(name)));
+    if (cfg.has("physics_reference")) {
+      const std::string ref = cfg.getString("physics_reference");
+      std::vector<std::string> names;
+      for (const auto& v : s.variants) names.push_back(v.name);
+      const auto it = std::find(names.begin(), names.end(), ref);
+      if (it == names.end())
+        cfg.at("physics_reference")
+            .fail("the reference variant '" + ref + "' is not in physics_variants" + didYouMean(ref, names) +
+                  " (listed: " + joined(names) + ")");
+      s.reference_variant = static_cast<int>(it - names.begin());
+    }
+  } else if (cfg.has("physics_reference")) {
+    cfg.at("physics_reference").fail("physics_reference needs a physics_variants: list");
+  }
 
   if (auto p = cfg.find("planner")) {
     p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
@@ -255,6 +280,9 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     }
   }
   if (!o.engine.empty()) {
+    if (!suite.variants.empty())
+      throw Error("--engine " + o.engine + ": the suite " + suite.file.string() +
+                  " lists physics_variants, each with its engine");
     const auto engine = sim::engineFromName(o.engine);
     if (!engine)
       throw Error("--engine " + o.engine + ": unknown engine" + didYouMean(o.engine, sim::engineNames()) +
@@ -298,6 +326,12 @@ std::string Suite::canonicalText() const {
                    command.max_lateral_speed);
   // Only a second engine is written, so that every Bullet suite keeps the digest its results carry.
   if (engine != sim::Engine::Bullet) s += fmt::format("engine: {}\n", sim::engineName(engine));
+  // Only with variants, so that every suite without them keeps its digest. Each variant's full
+  // parameter line, so that a changed default (not only a changed override) changes the digest.
+  if (!variants.empty()) {
+    s += fmt::format("physics_variants: reference {}\n", variants[static_cast<std::size_t>(reference_variant)].name);
+    for (const auto& v : variants) s += fmt::format("  - {}: {}\n", v.name, v.options.describe());
+  }
   s += "terrains:\n";
   for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
   s += "policies:\n";
@@ -314,9 +348,12 @@ std::string Suite::digest() const { return fmt::format("{:016x}", hashString(can
 
 std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
   std::vector<TrialSpec> out;
-  out.reserve(suite.terrains.size() * suite.policies.size() * suite.num_seeds * suite.trials_per_seed);
+  out.reserve(totalTrials(suite));
+  // Without variants one pass with variant -1, so that ordinals (and so shards) are as before.
+  const int n_variants = std::max<int>(1, static_cast<int>(suite.variants.size()));
   for (std::size_t t = 0; t < suite.terrains.size(); ++t) {
     for (std::size_t p = 0; p < suite.policies.size(); ++p) {
+      for (int v = 0; v < n_variants; ++v) {
       for (int s = 0; s < suite.num_seeds; ++s) {
         for (int i = 0; i < suite.trials_per_seed; ++i) {
           TrialSpec spec;
@@ -324,9 +361,11 @@ std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
                               static_cast<std::uint32_t>(i)};
           spec.terrain_index = static_cast<int>(t);
           spec.policy_index = static_cast<int>(p);
+          spec.variant_index = suite.variants.empty() ? -1 : v;
           spec.ordinal = out.size();
           out.push_back(std::move(spec));
         }
+      }
       }
     }
   }

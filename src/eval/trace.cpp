@@ -40,7 +40,8 @@ TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::s
                             suite.trials_per_seed - 1));
   for (const TrialSpec& t : enumerateTrials(suite))
     if (t.terrain_index == ti && t.policy_index == pi && t.key.seed_index == static_cast<std::uint32_t>(seed_index) &&
-        t.key.trial_index == static_cast<std::uint32_t>(trial_index))
+        t.key.trial_index == static_cast<std::uint32_t>(trial_index) &&
+        (t.variant_index < 0 || t.variant_index == suite.reference_variant))  // a variant suite: its reference
       return t;
   throw Error("internal: trial not enumerated");  // every in-range index is
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -59,9 +60,48 @@ std::vector<std::string> wrap(const std::string& name, int width, double scale, 
 
 cv::Scalar darker(const cv::Scalar& c) { return {c[0] * 0.6, c[1] * 0.6, c[2] * 0.6}; }
 
+struct ChartText {
+  std::string title;     ///< empty: the success-rate title
+  std::string y_label = "Success rate [%]";
+  std::string x_label = "Terrain";
+};
+
+void drawBars(const Summary& s, const std::filesystem::path& png, const ChartText& text);
+
 }  // namespace
 
-void writeBarChart(const Summary& s, const std::filesystem::path& png) {
+void writeBarChart(const Summary& s, const std::filesystem::path& png) { drawBars(s, png, {}); }
+
+void writeFlipChart(const Summary& s, const std::filesystem::path& png) {
+  // The bar chart's own drawing, fed a summary whose groups are the cells and whose bars are the
+  // non-reference variants, each bar the flip rate (so the same axes, legend and labels).
+  Summary f;
+  f.suite_name = s.suite_name;
+  f.revision = s.revision;
+  for (const auto& v : s.variants)
+    if (v != s.reference_variant) f.policies.push_back(v);
+  for (const auto& c : s.sensitivity) {
+    const std::string group = c.terrain + "-/ " + c.policy;
+    f.terrains.push_back(group);
+    for (const auto& v : c.variants) {
+      if (v.variant == s.reference_variant) continue;
+      CellSummary cs;
+      cs.terrain = group;
+      cs.policy = v.variant;
+      cs.mean_rate = std::isfinite(v.flip_rate) ? v.flip_rate : 0.0;
+      cs.std_rate = std::numeric_limits<double>::quiet_NaN();
+      cs.n = v.paired;
+      f.cells.push_back(cs);
+    }
+  }
+  if (f.policies.empty() || f.terrains.empty()) return;
+  drawBars(f, png, {"Outcome flips against the reference physics (" + s.reference_variant + "), per cell",
+                    "Flip rate [%]", "Terrain / policy"});
+}
+
+namespace {
+
+void drawBars(const Summary& s, const std::filesystem::path& png, const ChartText& text) {
   const int n_groups = std::max<int>(1, int(s.terrains.size()));
   const int n_bars = std::max<int>(1, int(s.policies.size()));
   const int bar_w = std::clamp(260 / n_bars, 26, 60);
@@ -75,8 +115,9 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png) {
   auto yOf = [&](double rate) { return int(std::lround(y0 - std::clamp(rate, 0.0, 1.0) * plot_h)); };
 
   // Title.
-  std::string title = "Success rate per terrain";
-  if (s.seeds > 0 && s.trials_per_seed > 0)
+  std::string title = text.title.empty() ? "Success rate per terrain" : text.title;
+  if (!text.title.empty()) {
+  } else if (s.seeds > 0 && s.trials_per_seed > 0)
     title += fmt::format(" ({} x {} trials, mean +/- std over seeds)", s.seeds, s.trials_per_seed);
   else
     title += " (mean +/- std over seeds)";
@@ -119,7 +160,7 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png) {
 
   // Y label, rotated: drawn on its own canvas and turned a quarter.
   {
-    const std::string lab = "Success rate [%]";
+    const std::string lab = text.y_label;
     const cv::Size sz = textSize(lab, 0.7, 2);
     cv::Mat t(sz.height + 14, sz.width + 8, CV_8UC3, kWhite);
     cv::putText(t, lab, {4, sz.height + 5}, kFont, 0.7, kText, 2, cv::LINE_AA);
@@ -169,7 +210,7 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png) {
       ly += 24;
     }
   }
-  textCentered(img, "Terrain", x0 + plot_w / 2, H - 22, 0.7, 2, kText);
+  textCentered(img, text.x_label, x0 + plot_w / 2, H - 22, 0.7, 2, kText);
 
   bool ok = false;
   try {
@@ -180,4 +221,5 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png) {
   if (!ok) throw Error("cannot write chart '" + png.string() + "'");
 }
 
+}  // namespace
 }  // namespace gecco::report

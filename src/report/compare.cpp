@@ -25,7 +25,13 @@ bool GateResult::regression() const { return regressions() > 0; }
 
 int GateResult::regressions() const {
   int n = 0;
-  for (const auto& c : cells) n += c.verdict == Verdict::Regression;
+  for (const auto& c : cells) n += c.verdict == Verdict::Regression && (!c.within_physics || options.strict_physics);
+  return n;
+}
+
+int GateResult::withinPhysics() const {
+  int n = 0;
+  for (const auto& c : cells) n += c.verdict == Verdict::Regression && c.within_physics;
   return n;
 }
 
@@ -125,6 +131,15 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
     else if (x.delta > opt.tolerance + eps && x.p < opt.alpha) x.verdict = Verdict::Improvement;
     x.min_detectable = x.paired ? minDetectableDrop(x.shared, x.k_ref, opt.alpha, opt.tolerance)
                                 : std::numeric_limits<double>::quiet_NaN();
+    if (const CellSensitivity* ps = ref.findSensitivity(rc.terrain, rc.policy))
+      if (const VariantOutcome* v = ps->mostLost()) {
+        x.physics_variant = v->variant;
+        x.physics_lost = v->lost;
+        x.physics_paired = v->paired;
+        const std::int64_t net = x.b - x.c;
+        // net / shared <= lost / paired, cross-multiplied: exact.
+        x.within_physics = x.paired && net >= 1 && net * v->paired <= v->lost * x.shared;
+      }
     if (x.paired && (x.shared < rc.n || x.shared < cc.n))
       r.notes.push_back(fmt::format("{}/{}: paired on the {} trials both runs share (reference {}, candidate {}).",
                                     x.terrain, x.policy, x.shared, rc.n, cc.n));
@@ -190,10 +205,17 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
   auto p_str = [](double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); };
   std::string md;
   const int n_reg = r.regressions();
+  const int n_phys = r.withinPhysics();
+  const std::string phys_note =
+      n_phys == 0 || r.options.strict_physics
+          ? std::string()
+          : fmt::format("; {} regression{} within physics sensitivity, not failing", n_phys, n_phys == 1 ? "" : "s");
   if (n_reg == 0)
-    md += fmt::format("### gecco-bench regression gate: PASS (no regression in {} cells)\n\n", r.cells.size());
+    md += fmt::format("### gecco-bench regression gate: PASS (no regression in {} cells{})\n\n", r.cells.size(),
+                      phys_note);
   else
-    md += fmt::format("### gecco-bench regression gate: FAIL ({} of {} cells regressed)\n\n", n_reg, r.cells.size());
+    md += fmt::format("### gecco-bench regression gate: FAIL ({} of {} cells regressed{})\n\n", n_reg,
+                      r.cells.size(), phys_note);
   md += fmt::format("- reference: `{}` (suite `{}`, revision `{}`, {} trials)\n", ref_label, ref.suite_name,
                     ref.revision, ref.total_trials);
   md += fmt::format("- candidate: `{}` (suite `{}`, revision `{}`, {} trials)\n\n", cand_label, cand.suite_name,
@@ -201,8 +223,14 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
   md += identityMarkdown(r);
   md += "| terrain | policy | reference | candidate | delta | trials | lost | gained | p | smallest detectable drop | verdict |\n"
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  bool any_physics = false;
+  for (const auto& c : r.cells) any_physics = any_physics || c.physics_lost >= 0;
   for (const auto& c : r.cells) {
-    const std::string verdict = c.verdict == Verdict::Regression ? "**REGRESSION**" : verdictName(c.verdict);
+    std::string verdict = c.verdict == Verdict::Regression ? "**REGRESSION**" : verdictName(c.verdict);
+    if (c.within_physics)
+      verdict += fmt::format(" (within physics sensitivity: {} lost net of {}; {} lost {} of {}{})", c.b - c.c,
+                             c.shared, c.physics_variant, c.physics_lost, c.physics_paired,
+                             c.verdict == Verdict::Regression && !r.options.strict_physics ? ", not failing" : "");
     const std::string detectable =
         !c.paired ? std::string("-")
         : std::isfinite(c.min_detectable)
@@ -222,6 +250,27 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
       "had every change been a loss (at least {} lost with none gained for p < {}, and more than the tolerance); "
       "a smaller true drop passes unseen. To detect smaller drops, run more trials per cell (docs/ci.md).\n",
       100.0 * r.options.tolerance, r.options.alpha, mcnemarMinLost(r.options.alpha), r.options.alpha);
+  if (any_physics)
+    md += fmt::format(
+        "\nPhysics sensitivity: the reference ran physics variants; per cell, the variant that lost the most paired "
+        "trials against the reference physics sets the cell's physics sensitivity. A cell whose net loss (lost - "
+        "gained) is at least 1 and at most that many trials (scaled to the compared trials) is marked *within "
+        "physics sensitivity*; such a regression {} (docs/ci.md).\n",
+        r.options.strict_physics ? "fails the gate (--strict-physics)" : "does not fail the gate unless --strict-physics");
+  if (ref.sim_params != cand.sim_params) {
+    // Two runs of other physics (another engine, another variant): the gate's paired counts are outcome
+    // flips between the physics, the same table a run of physics variants reports.
+    md += "\n#### Physics sensitivity: the two runs differ in simulator parameters\n\n";
+    md += "- reference: `" + ref.sim_params + "`\n- candidate: `" + cand.sim_params + "`\n\n";
+    md += "| terrain | policy | reference | candidate | paired | lost | gained | p | flip rate |\n"
+          "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& c : r.cells) {
+      if (!c.paired) continue;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.terrain, c.policy, pct(c.ref_rate),
+                        pct(c.cand_rate), c.shared, c.b, c.c, p_str(c.p),
+                        c.shared > 0 ? pct(double(c.b + c.c) / double(c.shared)) : std::string("-"));
+    }
+  }
   if (!r.untested.empty()) {
     md += "\nNot gated (no reference):";
     for (const auto& u : r.untested) md += " `" + u + "`";

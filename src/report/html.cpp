@@ -257,6 +257,36 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
   return out;
 }
 
+// The physics-sensitivity section (a run of physics variants; empty otherwise), the same numbers as
+// report.md's (report::sensitivityMarkdown).
+std::string sensitivitySection(const Summary& s, const HtmlOptions& o) {
+  if (s.variants.empty()) return "";
+  std::string h = "<h2 id=\"physics\">Physics sensitivity: outcome flips against <code>" + esc(s.reference_variant) +
+                  "</code></h2>\n<ul>\n";
+  for (const auto& line : s.variant_params) h += "  <li><code>" + esc(line) + "</code></li>\n";
+  h += "</ul>\n<table id=\"sensitivity-table\">\n<thead><tr><th>terrain</th><th>policy</th><th>variant</th>"
+       "<th>success (%)</th><th>paired</th><th>lost</th><th>gained</th><th>McNemar p</th><th>flip rate (%)</th>"
+       "</tr></thead>\n<tbody>\n";
+  for (const auto& c : s.sensitivity)
+    for (const auto& v : c.variants) {
+      const bool ref = v.variant == s.reference_variant;
+      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{} ({}/{})</td><td class=\"num\">{}"
+                       "</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                       "<td class=\"num\">{}</td></tr>\n",
+                       esc(c.terrain), esc(c.policy), esc(v.variant), ref ? " (reference)" : "", pct(v.rate),
+                       v.successes, v.n, v.paired, ref ? "-" : std::to_string(v.lost),
+                       ref ? "-" : std::to_string(v.gained), ref ? "-" : fmt::format("{:.4g}", v.p),
+                       ref ? "-" : pct(v.flip_rate));
+    }
+  h += "</tbody>\n</table>\n<p class=\"note\">Every trial ran under every variant on the same trial key; lost: the "
+       "reference passed and the variant failed, gained: the reverse; flip rate = (lost + gained) / paired. The "
+       "tables above are the reference variant's.</p>\n";
+  if (!o.flips_png.empty() && isRegularFile(o.flips_png))
+    h += "<p><img class=\"chart\" alt=\"outcome flips per cell and variant\" src=\"" + pngDataUri(o.flips_png) +
+         "\"></p>\n";
+  return h;
+}
+
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
   // What the gallery's commands re-run: the run folder's run.json, else the suite file.
   const std::string source =
@@ -281,6 +311,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"success_table", successTable(s)},
                {"chart", chart},
                {"cell_table", cellTable(s)},
+               {"sensitivity", sensitivitySection(s, o)},
                {"identity_table", identityTable(s)},
                {"gallery_note", esc(note)},
                {"gallery", gallery(s, shown, o, source)}});

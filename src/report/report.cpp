@@ -188,6 +188,7 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
                       pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
                       pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
   }
+  md += sensitivityMarkdown(s);
   md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
         "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
@@ -195,6 +196,54 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
         "terrain other than with its foot (a shank on a stair's nosing, a knee on the ground); "
         "not a termination, but a policy that gets there on its knees shows here.\n";
   return md;
+}
+
+std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file) {
+  if (s.variants.empty()) return "";
+  std::string md = "\n## Physics sensitivity: outcome flips against `" + mdEscape(s.reference_variant) + "`\n\n";
+  md += "Every trial ran under every physics variant on the same trial key (same terrain, start and plan); the "
+        "tables above are the reference variant's. *lost*: paired trials the reference passed and the variant "
+        "failed; *gained*: the reverse; *p*: exact two-sided McNemar; *flip rate*: (lost + gained) / paired.\n\n";
+  md += "Variants:\n\n";
+  for (const auto& line : s.variant_params) md += "- `" + mdEscape(line) + "`\n";
+  md += "\n| terrain | policy | variant | success | paired | lost | gained | p | flip rate |\n"
+        "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+  auto p_str = [](double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); };
+  std::vector<std::string> stable, unstable;
+  for (const auto& c : s.sensitivity) {
+    double worst = 0.0;
+    for (const auto& v : c.variants) {
+      const bool ref = v.variant == s.reference_variant;
+      md += fmt::format("| {} | {} | {}{} | {} % ({}/{}) | {} | {} | {} | {} | {} |\n", mdEscape(c.terrain),
+                        mdEscape(c.policy), mdEscape(v.variant), ref ? " (reference)" : "", pct(v.rate), v.successes,
+                        v.n, v.paired, ref ? "-" : std::to_string(v.lost), ref ? "-" : std::to_string(v.gained),
+                        ref ? "-" : p_str(v.p), ref ? "-" : pct(v.flip_rate) + " %");
+      if (!ref && std::isfinite(v.flip_rate)) worst = std::max(worst, v.flip_rate);
+    }
+    (worst <= kPhysicsStableFlipRate + 1e-12 ? stable : unstable)
+        .push_back(fmt::format("{}/{} ({} %)", c.terrain, c.policy, pct(worst)));
+  }
+  auto list = [](const std::vector<std::string>& v) {
+    std::string o;
+    for (const auto& x : v) o += (o.empty() ? "" : ", ") + x;
+    return o.empty() ? std::string("none") : o;
+  };
+  md += fmt::format("\nPhysics-stable (every variant's flip rate <= {:.0f} %): {}.\n\nNot physics-stable (largest "
+                    "flip rate): {}.\n",
+                    100.0 * kPhysicsStableFlipRate, list(stable), list(unstable));
+  if (!chart_file.empty()) md += "\n![outcome flips](" + chart_file + ")\n";
+  return md;
+}
+
+std::string sensitivityCsv(const Summary& s) {
+  std::string csv = "terrain,policy,variant,reference,n,successes,rate,paired,lost,gained,mcnemar_p,flip_rate\n";
+  for (const auto& c : s.sensitivity)
+    for (const auto& v : c.variants)
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.terrain), csvField(c.policy),
+                         csvField(v.variant), v.variant == s.reference_variant ? 1 : 0, v.n, v.successes,
+                         csvNumber(v.rate, 6), v.paired, v.lost, v.gained, csvNumber(v.p, 6),
+                         csvNumber(v.flip_rate, 6));
+  return csv;
 }
 
 std::string summaryCsv(const Summary& s) {
@@ -272,12 +321,18 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   if (ec || !isDirectory(out_dir))
     throw Error("cannot create report folder '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   ReportFiles f{out_dir / "report.md", out_dir / "summary.csv", out_dir / "summary.json", out_dir / "table.tex",
-                out_dir / "success_rates.png", out_dir / "report.html"};
+                out_dir / "success_rates.png", out_dir / "report.html", {}, {}};
   writeText(f.json, summaryToJson(s));
   writeText(f.csv, summaryCsv(s));
   writeText(f.tex, tableTex(s));
   writeText(f.markdown, reportMarkdown(s, f.png.filename().string()));
   writeBarChart(s, f.png);
+  if (!s.variants.empty()) {
+    f.sensitivity_csv = out_dir / "sensitivity.csv";
+    f.flips_png = out_dir / "physics_flips.png";
+    writeText(f.sensitivity_csv, sensitivityCsv(s));
+    writeFlipChart(s, f.flips_png);
+  }
   return f;
 }
 
@@ -310,8 +365,13 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   if (isRegularFile(rf.path.parent_path() / eval::kRunRecordFile)) h.run_dir = rf.path.parent_path().string();
   h.per_reason = options.gallery_per_reason;
   h.chart_png = files.png;
+  h.flips_png = files.flips_png;
   h.gallery_dir = out / "gallery";
-  writeText(files.html, reportHtml(s, rf.trials, h));
+  // The gallery's trials are the reference physics', as the cells are (`trace` replays those).
+  std::vector<eval::TrialResult> gallery_trials;
+  for (const auto& t : rf.trials)
+    if (t.variant == rf.header.reference_variant) gallery_trials.push_back(t);
+  writeText(files.html, reportHtml(s, gallery_trials, h));
   log::info("report of {} trials written to {}", s.total_trials, out.string());
   return s;
 }

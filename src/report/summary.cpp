@@ -43,6 +43,66 @@ const CellSummary* Summary::find(const std::string& terrain, const std::string& 
   return nullptr;
 }
 
+const CellSensitivity* Summary::findSensitivity(const std::string& terrain, const std::string& policy) const {
+  for (const auto& c : sensitivity)
+    if (c.terrain == terrain && c.policy == policy) return &c;
+  return nullptr;
+}
+
+const VariantOutcome* CellSensitivity::mostLost() const {
+  const VariantOutcome* best = nullptr;
+  for (const auto& v : variants) {
+    if (v.paired == 0) continue;
+    // Compared as rates (lost / paired) by cross-multiplication: exact in integers.
+    if (!best || v.lost * best->paired > best->lost * v.paired) best = &v;
+  }
+  return best;
+}
+
+namespace {
+
+/// Per cell and variant: the outcome, paired with the reference variant by trial key.
+std::vector<CellSensitivity> sensitivityOf(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials) {
+  // (terrain, policy) -> variant -> key -> success
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<std::uint64_t, bool>>> by_cell;
+  for (const auto& t : trials) by_cell[{t.terrain, t.policy}][t.variant][t.key] = t.success;
+  std::vector<CellSensitivity> out;
+  for (const auto& terrain : header.terrains)
+    for (const auto& policy : header.policies) {
+      const auto it = by_cell.find({terrain, policy});
+      if (it == by_cell.end()) continue;
+      CellSensitivity c;
+      c.terrain = terrain;
+      c.policy = policy;
+      static const std::map<std::uint64_t, bool> kNone;
+      const auto ref_it = it->second.find(header.reference_variant);
+      const auto& ref = ref_it == it->second.end() ? kNone : ref_it->second;
+      for (const auto& name : header.variants) {
+        VariantOutcome v;
+        v.variant = name;
+        const auto vit = it->second.find(name);
+        if (vit != it->second.end())
+          for (const auto& [key, ok] : vit->second) {
+            ++v.n;
+            v.successes += ok;
+            const auto r = ref.find(key);
+            if (r == ref.end()) continue;
+            ++v.paired;
+            v.lost += r->second && !ok;
+            v.gained += !r->second && ok;
+          }
+        v.rate = v.n > 0 ? double(v.successes) / double(v.n) : kNaN;
+        v.p = mcnemarExactP(v.lost, v.gained);
+        v.flip_rate = v.paired > 0 ? double(v.lost + v.gained) / double(v.paired) : kNaN;
+        c.variants.push_back(v);
+      }
+      out.push_back(std::move(c));
+    }
+  return out;
+}
+
+}  // namespace
+
 const policy::PolicyIdentity* Summary::identity(const std::string& policy) const {
   for (const auto& id : identities)
     if (id.role == policy) return &id;
@@ -63,7 +123,19 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
   s.expected_trials = static_cast<std::int64_t>(header.expectedTrials());
   s.total_trials = static_cast<std::int64_t>(trials_in.size());
 
-  std::vector<eval::TrialResult> trials = trials_in;
+  std::vector<eval::TrialResult> trials;
+  if (header.variants.empty()) {
+    trials = trials_in;
+  } else {
+    // The cells (and so every table, the chart and the gate) are the reference physics'; the other
+    // variants enter through the sensitivity table.
+    s.variants = header.variants;
+    s.reference_variant = header.reference_variant;
+    s.variant_params = header.variant_params;
+    s.sensitivity = sensitivityOf(header, trials_in);
+    for (const auto& t : trials_in)
+      if (t.variant == header.reference_variant) trials.push_back(t);
+  }
   eval::sortCanonical(trials, header.terrains, header.policies);
   for (std::size_t i = 0; i < trials.size();) {
     std::size_t j = i;
@@ -185,6 +257,31 @@ std::string summaryToJson(const Summary& s) {
     tk[terrain] = joined;
   }
   j["trial_keys"] = tk;
+  // Only with variants, so that every other summary is byte for byte as before.
+  if (!s.variants.empty()) {
+    oj pv;
+    pv["reference"] = s.reference_variant;
+    pv["variants"] = s.variants;
+    pv["params"] = s.variant_params;
+    pv["notes"] = "cells above are the reference variant's; per cell and variant: lost = paired trials the reference "
+                  "passed and the variant failed, gained = the reverse, p = exact two-sided McNemar, flip_rate = "
+                  "(lost + gained) / paired";
+    oj sc = oj::array();
+    for (const auto& c : s.sensitivity) {
+      oj cj;
+      cj["terrain"] = c.terrain;
+      cj["policy"] = c.policy;
+      oj vs = oj::array();
+      for (const auto& v : c.variants)
+        vs.push_back({{"variant", v.variant}, {"n", v.n}, {"successes", v.successes}, {"rate", number(v.rate)},
+                      {"paired", v.paired}, {"lost", v.lost}, {"gained", v.gained}, {"p", number(v.p)},
+                      {"flip_rate", number(v.flip_rate)}});
+      cj["variants"] = vs;
+      sc.push_back(cj);
+    }
+    pv["cells"] = sc;
+    j["physics_variants"] = pv;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -288,6 +385,40 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
       bits_at.fail("holds " + std::to_string(ok) + " of " + std::to_string(present) + " trials, but n = " +
                    std::to_string(c.n) + " and successes = " + std::to_string(c.successes));
     s.cells.push_back(std::move(c));
+  }
+  if (const auto pv = root.find("physics_variants")) {
+    s.reference_variant = pv->at("reference").asString();
+    s.variants = pv->at("variants").asStringVector();
+    s.variant_params = pv->at("params").asStringVector();
+    if (std::find(s.variants.begin(), s.variants.end(), s.reference_variant) == s.variants.end())
+      pv->at("reference").fail("reference variant '" + s.reference_variant + "' is not one of the variants");
+    const JsonValue sc = pv->at("cells");
+    if (!sc.isArray()) sc.fail("expected a list");
+    for (std::size_t i = 0; i < sc.size(); ++i) {
+      const JsonValue cj = sc[i];
+      CellSensitivity c;
+      c.terrain = cj.at("terrain").asString();
+      c.policy = cj.at("policy").asString();
+      const JsonValue vs = cj.at("variants");
+      if (!vs.isArray()) vs.fail("expected a list");
+      for (std::size_t k = 0; k < vs.size(); ++k) {
+        const JsonValue vj = vs[k];
+        VariantOutcome v;
+        v.variant = vj.at("variant").asString();
+        v.n = count(vj.at("n"));
+        v.successes = count(vj.at("successes"));
+        v.rate = vj.at("rate").asNumberOrNaN();
+        v.paired = count(vj.at("paired"));
+        v.lost = count(vj.at("lost"));
+        v.gained = count(vj.at("gained"));
+        v.p = vj.at("p").asNumberOrNaN();
+        v.flip_rate = vj.at("flip_rate").asNumberOrNaN();
+        if (v.lost + v.gained > v.paired || v.paired > v.n || v.successes > v.n)
+          vj.fail("inconsistent counts: lost + gained <= paired <= n and successes <= n must hold");
+        c.variants.push_back(v);
+      }
+      s.sensitivity.push_back(std::move(c));
+    }
   }
   return s;
 }

@@ -50,8 +50,14 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   /// Policy i's actuator, built once (an LSTM network is read from its file here); every episode's
   /// World gets a clone.
   const sim::Actuator& actuatorPrototype(int i) const { return *actuators_[static_cast<std::size_t>(i)]; }
-  /// The simulator parameters line stored in result files.
+  /// The physics of a trial of variant `variant_index` (TrialSpec::variant_index; -1: the suite's
+  /// one physics, settings().world).
+  const sim::WorldOptions& worldOptions(int variant_index) const;
+  /// The simulator parameters line stored in result files (with variants: the reference variant's).
   std::string simParameters() const;
+  /// Per variant, in Suite::variants order: "name: <engine version> | <WorldOptions::describe()>"
+  /// (empty without variants).
+  std::vector<std::string> variantParameters() const;
 
   /// Totals over every finished or abandoned episode (thread-safe).
   struct Totals {
@@ -67,6 +73,7 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   Suite suite_;
   robot::Robot robot_;
   EpisodeSettings settings_;
+  std::vector<sim::WorldOptions> variant_worlds_;  // per Suite::variants
   std::vector<terrain::TerrainSpec> terrains_;
   std::vector<std::unique_ptr<policy::LoadedPolicy>> policies_;
   std::vector<robot::Robot> policy_robots_;  // robot with the policy's actuator, per policy

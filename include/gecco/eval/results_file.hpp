@@ -5,7 +5,10 @@
 //            "revision":...,"sim_params":...,"shard":"i/N","created":...,"terrains":[...],
 //            "policies":[...],"seeds":S,"trials":T,"contracts":[...one line per policy...]}
 //            ("contracts" is optional: headers from before it are read as having none),
-//            "identities":[...one object per policy: policy::identitiesToJson...] (optional likewise)
+//            "identities":[...one object per policy: policy::identitiesToJson...] (optional likewise),
+//            "variants":[...physics variant names, the reference first...] and "variant_params":[...one
+//            "name: <engine version> | <parameters>" line per variant...] (only in a run of a suite with
+//            physics_variants; then every trial line carries "variant" after "policy")
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
@@ -14,8 +17,8 @@
 // parse is an error naming the file and line: finished work is never silently dropped.
 //
 // Canonical order of trials (used when sorting and merging): terrain in the suite's order (header
-// "terrains"), then policy in the suite's order (header "policies"), then seed index, then trial
-// index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
+// "terrains"), then policy in the suite's order (header "policies"), then physics variant in the
+// suite's order (header "variants"; none without), then seed index, then trial index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
 // split that produced them, apart from the header's "created" time.
 #include <cstdint>
 #include <filesystem>
@@ -76,10 +79,17 @@ struct RunHeader {
   std::vector<std::string> policies;  ///< suite order: the canonical order of policies
   std::uint32_t seeds = 0;            ///< seeds per terrain x policy cell (0: not known)
   std::uint32_t trials = 0;           ///< trials per seed (0: not known)
+  /// Physics variants in the suite's order (eval::Suite::variants); `reference_variant` names the
+  /// one flips are counted against. Empty: a run without variants (its trials carry no variant).
+  std::vector<std::string> variants;
+  std::string reference_variant;      ///< one of `variants` (empty without)
+  /// Per variant, `variants` order: "name: <engine version> | <WorldOptions::describe()>".
+  std::vector<std::string> variant_params;
 
   /// Total trials of the whole run (all shards), 0 when seeds or trials are not known.
   std::size_t expectedTrials() const {
-    return terrains.size() * policies.size() * std::size_t(seeds) * std::size_t(trials);
+    return terrains.size() * policies.size() * std::max<std::size_t>(1, variants.size()) * std::size_t(seeds) *
+           std::size_t(trials);
   }
 };
 
@@ -89,15 +99,16 @@ struct TrialId {
   std::string policy;
   std::uint32_t seed_index = 0;
   std::uint32_t trial_index = 0;
+  std::string variant;  ///< physics variant; empty in a run without variants
 
-  static TrialId of(const TrialResult& r) { return {r.terrain, r.policy, r.seed_index, r.trial_index}; }
-  std::string str() const;  ///< "terrain/policy/s<seed>/t<trial>"
+  static TrialId of(const TrialResult& r) { return {r.terrain, r.policy, r.seed_index, r.trial_index, r.variant}; }
+  std::string str() const;  ///< "terrain/policy/s<seed>/t<trial>", then "/<variant>" when it has one
   bool operator<(const TrialId& o) const {
-    return std::tie(terrain, policy, seed_index, trial_index) <
-           std::tie(o.terrain, o.policy, o.seed_index, o.trial_index);
+    return std::tie(terrain, policy, variant, seed_index, trial_index) <
+           std::tie(o.terrain, o.policy, o.variant, o.seed_index, o.trial_index);
   }
   bool operator==(const TrialId& o) const {
-    return terrain == o.terrain && policy == o.policy && seed_index == o.seed_index &&
+    return terrain == o.terrain && policy == o.policy && variant == o.variant && seed_index == o.seed_index &&
            trial_index == o.trial_index;
   }
 };
@@ -124,10 +135,10 @@ ResultsFile readResults(const std::filesystem::path& path);
 /// and becomes ResultsFile::path; nothing is read from disk.
 ResultsFile parseResults(const std::string& text, const std::filesystem::path& file);
 
-/// Sorts in the canonical order (see the top of this file) given the suite's terrain and policy
-/// order; names missing from the lists sort after the listed ones, by name.
+/// Sorts in the canonical order (see the top of this file) given the suite's terrain, policy and
+/// variant order; names missing from the lists sort after the listed ones, by name.
 void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
-                   const std::vector<std::string>& policy_order);
+                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order = {});
 
 /// Writes a whole trials.jsonl (header + `trials` in the given order) atomically: a temporary file
 /// beside it is renamed over `file`, so a failure never leaves half a file.

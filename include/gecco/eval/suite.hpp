@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gecco/core/rng.hpp"
+#include "gecco/eval/physics_variant.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/velocity_command.hpp"
@@ -48,6 +49,13 @@ struct Suite {
   /// The physics engine of every trial (`engine:`, default bullet).
   sim::Engine engine = sim::Engine::Bullet;
   int solver_iterations = -1;       ///< Bullet's solver iterations (-1: the World's default); Bullet only
+  /// `physics_variants:` (docs/physics_variants.md): every trial runs once per variant, the variant
+  /// part of its record's identity. Empty: one physics, from `engine:` / `solver_iterations:`, and
+  /// records, header and digest exactly as without the feature.
+  std::vector<PhysicsVariant> variants;
+  /// Index into `variants` of the one flips are counted against (`physics_reference:`, default the
+  /// first listed).
+  int reference_variant = 0;
   /// The fixed evaluation planner, the same for every trial (contact-plan policies).
   plan::EvaluationPlannerParams planner;
   /// The velocity command along the course (velocity-tracking policies).
@@ -67,7 +75,7 @@ struct Suite {
 /// for it (13 trials/s). 37 times the paper suite (27,000); a larger study is several suites.
 inline constexpr std::size_t kMaxTrialsPerRun = 1'000'000;
 
-/// terrains x policies x seeds x trials per seed.
+/// terrains x policies x variants (1 without) x seeds x trials per seed.
 std::size_t totalTrials(const Suite& s);
 
 /// Reads and validates a suite file. Paths inside are resolved relative to the suite file, then to
@@ -109,10 +117,11 @@ struct TrialSpec {
   TrialKey key;            ///< (suite seed, terrain name, seed index, trial index)
   int terrain_index = 0;   ///< into Suite::terrains
   int policy_index = 0;    ///< into Suite::policies
-  std::size_t ordinal = 0; ///< position in the canonical enumeration (terrain, policy, seed, trial)
+  int variant_index = -1;  ///< into Suite::variants; -1: the suite has none
+  std::size_t ordinal = 0; ///< position in the canonical enumeration (terrain, policy, variant, seed, trial)
 };
 
-/// Every trial of the suite in canonical order: terrain, policy, seed, trial.
+/// Every trial of the suite in canonical order: terrain, policy, variant, seed, trial.
 std::vector<TrialSpec> enumerateTrials(const Suite& suite);
 
 /// The trials a shard owns (eval::Shard::owns on the canonical ordinal, so shards interleave

@@ -23,6 +23,9 @@ bool parseOutcome(const std::string& s, Outcome* out);
 struct TrialResult {
   std::string terrain;
   std::string policy;
+  /// The physics variant (Suite::variants) it ran under; empty in a suite without variants (and then
+  /// not written, so such records are as they always were).
+  std::string variant;
   std::uint32_t seed_index = 0;
   std::uint32_t trial_index = 0;
   std::uint64_t key = 0;        ///< TrialKey::hash(): the same for every policy on this trial

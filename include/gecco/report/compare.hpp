@@ -11,6 +11,12 @@
 //    sides, delta = candidate - reference, and the two-sided two-proportion z test for p.
 //  - A cell REGRESSES when -delta > tolerance AND p < alpha: the drop must be both larger than the
 //    tolerance and statistically significant. It IMPROVES on the mirror condition; otherwise OK.
+//  - Physics sensitivity (docs/ci.md): when the reference summary comes from a run of physics
+//    variants, each cell carries how many paired trials the physics alone flipped from pass to fail
+//    (the variant that lost the most: lost_v of paired_v). A paired cell whose net loss b - c is at
+//    least 1 and at most lost_v scaled to its shared trials (lost_v * shared / paired_v) is "within
+//    physics sensitivity", both numbers stated. Such a REGRESSION does not fail the gate unless
+//    strict_physics is set (`--strict-physics`).
 // Bad input (gecco::Error; the CLI exits 2): different suite names, reference cells the candidate
 // lacks, a --policy the reference lacks, tolerance or alpha out of range.
 #include <string>
@@ -27,6 +33,8 @@ struct GateOptions {
   /// checkpoint run under a reference policy's name against a reference summary of several.
   /// (The gate command judges only the paired roles this way, after applyRoles.)
   std::vector<std::string> policies;
+  /// A regression within the reference's physics sensitivity fails too (`--strict-physics`).
+  bool strict_physics = false;
 };
 
 enum class Verdict { Ok, Regression, Improvement };
@@ -47,6 +55,13 @@ struct CellComparison {
   /// The smallest drop (fraction) this cell could have flagged at its n and the reference's
   /// successes (report::minDetectableDrop, paired cells); NaN: no drop detectable.
   double min_detectable = 0.0;
+  /// From the reference's physics variants (when it has them): the variant that lost the most of
+  /// this cell's paired trials against its reference physics, and those counts; -1: not known.
+  std::string physics_variant;
+  std::int64_t physics_lost = -1;
+  std::int64_t physics_paired = 0;
+  /// The net loss b - c is >= 1 and <= physics_lost scaled to `shared` (see the rule above).
+  bool within_physics = false;
 };
 
 struct GateResult {
@@ -64,8 +79,12 @@ struct GateResult {
     bool identical_files = false;                       ///< checkpoint and policy file
   };
   std::vector<RoleIdentity> identities;
+  /// Regressions that fail the gate (exit 1): every REGRESSION cell, except one within physics
+  /// sensitivity unless options.strict_physics.
   bool regression() const;
   int regressions() const;
+  /// REGRESSION cells within physics sensitivity (failing only with strict_physics).
+  int withinPhysics() const;
 };
 
 /// Pairing by role: `candidate` with each (candidate policy name, reference policy name) of `roles`

@@ -23,6 +23,8 @@ struct HtmlOptions {
   int per_reason = 3;
   /// success_rates.png, embedded when it exists.
   std::filesystem::path chart_png;
+  /// physics_flips.png (a run of physics variants), embedded when it exists.
+  std::filesystem::path flips_png;
   /// Where side views (<stem>.png, embedded) and videos (<stem>.mp4, linked) of gallery trials are
   /// looked for; see galleryStem.
   std::filesystem::path gallery_dir;

@@ -16,6 +16,9 @@ struct ReportFiles {
   std::filesystem::path tex;       ///< table.tex
   std::filesystem::path png;       ///< success_rates.png
   std::filesystem::path html;      ///< report.html (writeRunReport only: its gallery needs the trials)
+  /// Only for a run of physics variants (empty paths otherwise): sensitivity.csv, physics_flips.png.
+  std::filesystem::path sensitivity_csv;
+  std::filesystem::path flips_png;
 };
 
 struct RunReportOptions {
@@ -41,6 +44,18 @@ std::string tableTex(const Summary& s);
 /// Throws gecco::Error when the PNG cannot be written.
 void writeBarChart(const Summary& s, const std::filesystem::path& png);
 
+/// The physics-sensitivity section of report.md (empty for a run without variants): per cell and
+/// variant the success rate, lost and gained against the reference variant, McNemar's exact p and
+/// the flip rate, and which cells are physics-stable (every variant's flip rate <= 5 %).
+std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file = "physics_flips.png");
+/// One row per cell and variant: terrain, policy, variant, reference (0/1), n, successes, rate,
+/// paired, lost, gained, mcnemar_p, flip_rate (fractions; empty when undefined).
+std::string sensitivityCsv(const Summary& s);
+/// Grouped bars: cells on x, one bar per non-reference variant, its flip rate in percent. Writes
+/// nothing for a summary without variants.
+void writeFlipChart(const Summary& s, const std::filesystem::path& png);
+/// A flip rate at or below this is "physics-stable" in reports (docs/physics_variants.md).
+inline constexpr double kPhysicsStableFlipRate = 0.05;
 /// Writes every report file into `out_dir` (created when needed). Throws gecco::Error naming the
 /// folder or file that cannot be written.
 ReportFiles writeReport(const Summary& s, const std::filesystem::path& out_dir);

@@ -47,6 +47,31 @@ struct CellSummary {
   std::map<std::uint64_t, bool> trials;          ///< TrialKey hash -> success
 };
 
+/// One physics variant of one cell against the reference variant, paired on the trial keys both ran
+/// (docs/physics_variants.md).
+struct VariantOutcome {
+  std::string variant;
+  std::int64_t n = 0;           ///< trials of this variant in the cell
+  std::int64_t successes = 0;
+  double rate = 0.0;            ///< successes / n
+  std::int64_t paired = 0;      ///< trial keys this variant and the reference both ran
+  std::int64_t lost = 0;        ///< paired trials the reference passed and this variant failed
+  std::int64_t gained = 0;      ///< paired trials the reference failed and this variant passed
+  double p = 1.0;               ///< exact McNemar p of (lost, gained) (report::mcnemarExactP)
+  double flip_rate = 0.0;       ///< (lost + gained) / paired; NaN with no paired trial
+};
+
+/// A cell's physics sensitivity: every variant's outcome in the run's variant order, the reference's
+/// own row included (0 flips by construction).
+struct CellSensitivity {
+  std::string terrain;
+  std::string policy;
+  std::vector<VariantOutcome> variants;
+  /// The variant that lost the most paired trials against the reference (the largest lost /
+  /// paired; ties: the first), what the gate calls the cell's physics sensitivity; null without one.
+  const VariantOutcome* mostLost() const;
+};
+
 struct Summary {
   std::string suite_name;
   std::string suite_digest;
@@ -64,7 +89,14 @@ struct Summary {
   std::vector<policy::PolicyIdentity> identities;
   /// Why `identities` is empty or computed later (e.g. the suite file changed since the run).
   std::string identities_note;
-  std::vector<CellSummary> cells;     ///< cells with at least one trial, canonical order
+  std::vector<CellSummary> cells;     ///< cells with at least one trial, canonical order; with physics
+                                      ///< variants, the REFERENCE variant's trials only
+  /// Physics variants of the run (RunHeader::variants; empty without), the reference among them.
+  std::vector<std::string> variants;
+  std::string reference_variant;
+  std::vector<std::string> variant_params;  ///< per variant: "name: <engine version> | <parameters>"
+  std::vector<CellSensitivity> sensitivity; ///< per cell with trials, canonical order (empty without variants)
+  const CellSensitivity* findSensitivity(const std::string& terrain, const std::string& policy) const;
 
   const CellSummary* find(const std::string& terrain, const std::string& policy) const;
   /// The identity of `policy`, or nullptr when not known.
