@@ -134,9 +134,11 @@ int runCommand(RunArgs a) {
     if (!writer.isDone(id)) todo.push_back(t);
   }
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  log::info("suite {} ({}): {} terrains x {} policies x {} seeds x {} trials; this run: {} trials ({} done before), "
+  log::info("suite {} ({}): {} terrains x {} policies{} x {} seeds x {} trials; this run: {} trials ({} done before), "
             "{} threads, batch {}, writing {}",
-            suite.name, suite.digest(), suite.terrains.size(), suite.policies.size(), suite.num_seeds,
+            suite.name, suite.digest(), suite.terrains.size(), suite.policies.size(),
+            suite.variants.empty() ? std::string() : fmt::format(" x {} physics variants", suite.variants.size()),
+            suite.num_seeds,
             suite.trials_per_seed, todo.size(), mine - todo.size(), threads, suite.batch_size, writer.path().string());
 
   // -q: no progress lines (errors and the interruption notice still go to stderr).
