@@ -72,7 +72,7 @@ TEST(PhysicsVariants, AnUnknownOptionGetsTheClosestNameOfItsEngine) {
 
 TEST(PhysicsVariants, ValuesAreTypedAndRangeChecked) {
   EXPECT_NE(loadError("range.yaml", head("x") + "physics_variants:\n  b: {engine: bullet, contact_erp: 2.0}\n")
-                .find("range.yaml:10"),
+                .find("range.yaml:9"),
             std::string::npos);
   EXPECT_NE(loadError("type.yaml", head("x") + "physics_variants:\n  b: {engine: bullet, self_collision: maybe}\n")
                 .find("physics_variants.b.self_collision"),
@@ -91,12 +91,12 @@ TEST(PhysicsVariants, AReferenceThatIsNotListedNamesItsLine) {
   const std::string e = loadError("noref.yaml", head("x") + "physics_variants:\n  bullet_50it: {engine: bullet, "
                                                             "solver_iterations: 50}\n  mujoco: {engine: mujoco}\n"
                                                             "physics_reference: bullet\n");
-  EXPECT_NE(e.find("noref.yaml:12"), std::string::npos) << e;
+  EXPECT_NE(e.find("noref.yaml:11"), std::string::npos) << e;
   EXPECT_NE(e.find("physics_reference"), std::string::npos) << e;
   EXPECT_NE(e.find("'bullet' is not in physics_variants"), std::string::npos) << e;
   // A suite-wide engine beside the variants would be a second place to say the physics.
   EXPECT_NE(loadError("both.yaml", head("x") + "engine: mujoco\nphysics_variants:\n  b: {engine: bullet}\n")
-                .find("both.yaml:9"),
+                .find("both.yaml:8"),
             std::string::npos);
 }
 
@@ -154,7 +154,8 @@ TEST(PhysicsVariants, EveryVariantMeetsTheSameTrialKeys) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The run: velocity_ref on two terrains, Bullet and MuJoCo, short trials.
+// The run: velocity_ref on two terrains, Bullet and MuJoCo, short trials. 0.8 m takes it 2.2-2.4 s,
+// so a 2.3 s limit puts outcomes on the edge, where the engines disagree (flips both ways).
 
 namespace {
 
@@ -163,7 +164,7 @@ const std::string kExe = GECCO_BENCH_EXE;
 std::string runSuite(const std::string& name, bool variants) {
   std::string s = "name: " + name + "\nseed: 7\nseeds: 2\ntrials: 3\nrobot: " + kSrc +
                   "/robots/anymal_c/robot.yaml\nterrains: [flat, slope_up]\npolicies:\n  velocity_ref: " + kSrc +
-                  "/policies/velocity_ref.yaml\ntime_limit: 3.0\nsuccess_distance: 0.8\nvelocity_command:\n"
+                  "/policies/velocity_ref.yaml\ntime_limit: 2.3\nsuccess_distance: 0.8\nvelocity_command:\n"
                   "  speed: 0.5\n";
   if (variants) s += "physics_variants:\n  bullet: {engine: bullet}\n  mujoco: {engine: mujoco}\n";
   return s;
@@ -255,6 +256,9 @@ TEST(PhysicsVariantsRun, SummaryFlipsEqualACountFromTrialsJsonl) {
     f.first += ok && !alt.at(id);
     f.second += !ok && alt.at(id);
   }
+  int total_flips = 0;
+  for (const auto& [t, f] : flips) total_flips += f.first + f.second;
+  ASSERT_GT(total_flips, 0) << "no outcome differs between the engines: the counts below would be vacuous";
   const auto s = nlohmann::json::parse(test::readFile(r.dir / "summary.json"));
   const auto& cells = s.at("physics_variants").at("cells");
   ASSERT_EQ(cells.size(), 2u);
