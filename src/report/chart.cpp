@@ -66,42 +66,66 @@ struct ChartText {
   std::string x_label = "Terrain";
 };
 
-void drawBars(const Summary& s, const std::filesystem::path& png, const ChartText& text);
+cv::Mat drawBars(const Summary& s, const ChartText& text);
+
+void writePng(const cv::Mat& img, const std::filesystem::path& png) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(png.string(), img);
+  } catch (const cv::Exception& e) {
+    throw Error("cannot write chart '" + png.string() + "': " + e.what());
+  }
+  if (!ok) throw Error("cannot write chart '" + png.string() + "'");
+}
 
 }  // namespace
 
-void writeBarChart(const Summary& s, const std::filesystem::path& png) { drawBars(s, png, {}); }
+void writeBarChart(const Summary& s, const std::filesystem::path& png) { writePng(drawBars(s, {}), png); }
 
 void writeFlipChart(const Summary& s, const std::filesystem::path& png) {
-  // The bar chart's own drawing, fed a summary whose groups are the cells and whose bars are the
-  // non-reference variants, each bar the flip rate (so the same axes, legend and labels).
-  Summary f;
-  f.suite_name = s.suite_name;
-  f.revision = s.revision;
+  // One panel per policy, stacked: the bar chart's own drawing fed a summary whose groups are the
+  // terrains and whose bars are the non-reference variants, each bar a flip rate.
+  std::vector<std::string> variants;
   for (const auto& v : s.variants)
-    if (v != s.reference_variant) f.policies.push_back(v);
-  for (const auto& c : s.sensitivity) {
-    const std::string group = c.terrain + "-/ " + c.policy;
-    f.terrains.push_back(group);
-    for (const auto& v : c.variants) {
-      if (v.variant == s.reference_variant) continue;
-      CellSummary cs;
-      cs.terrain = group;
-      cs.policy = v.variant;
-      cs.mean_rate = std::isfinite(v.flip_rate) ? v.flip_rate : 0.0;
-      cs.std_rate = std::numeric_limits<double>::quiet_NaN();
-      cs.n = v.paired;
-      f.cells.push_back(cs);
+    if (v != s.reference_variant) variants.push_back(v);
+  if (variants.empty() || s.sensitivity.empty()) return;
+  std::vector<cv::Mat> panels;
+  for (const auto& policy : s.policies) {
+    Summary f;
+    f.suite_name = s.suite_name;
+    f.revision = s.revision;
+    f.policies = variants;
+    for (const auto& c : s.sensitivity) {
+      if (c.policy != policy) continue;
+      f.terrains.push_back(c.terrain);
+      for (const auto& v : c.variants) {
+        if (v.variant == s.reference_variant) continue;
+        CellSummary cs;
+        cs.terrain = c.terrain;
+        cs.policy = v.variant;
+        cs.mean_rate = std::isfinite(v.flip_rate) ? v.flip_rate : 0.0;
+        cs.std_rate = std::numeric_limits<double>::quiet_NaN();
+        cs.n = v.paired;
+        f.cells.push_back(cs);
+      }
     }
+    if (f.terrains.empty()) continue;
+    panels.push_back(drawBars(f, {policy + ": outcome flips against " + s.reference_variant + " (lost + gained) / paired",
+                                  "Flip rate [%]", "Terrain"}));
   }
-  if (f.policies.empty() || f.terrains.empty()) return;
-  drawBars(f, png, {"Outcome flips against the reference physics (" + s.reference_variant + "), per cell",
-                    "Flip rate [%]", "Terrain / policy"});
+  if (panels.empty()) return;
+  int width = 0;
+  for (const auto& p : panels) width = std::max(width, p.cols);
+  for (auto& p : panels)
+    if (p.cols < width) cv::copyMakeBorder(p, p, 0, 0, 0, width - p.cols, cv::BORDER_CONSTANT, kWhite);
+  cv::Mat img;
+  cv::vconcat(panels, img);
+  writePng(img, png);
 }
 
 namespace {
 
-void drawBars(const Summary& s, const std::filesystem::path& png, const ChartText& text) {
+cv::Mat drawBars(const Summary& s, const ChartText& text) {
   const int n_groups = std::max<int>(1, int(s.terrains.size()));
   const int n_bars = std::max<int>(1, int(s.policies.size()));
   const int bar_w = std::clamp(260 / n_bars, 26, 60);
@@ -211,14 +235,7 @@ void drawBars(const Summary& s, const std::filesystem::path& png, const ChartTex
     }
   }
   textCentered(img, text.x_label, x0 + plot_w / 2, H - 22, 0.7, 2, kText);
-
-  bool ok = false;
-  try {
-    ok = cv::imwrite(png.string(), img);
-  } catch (const cv::Exception& e) {
-    throw Error("cannot write chart '" + png.string() + "': " + e.what());
-  }
-  if (!ok) throw Error("cannot write chart '" + png.string() + "'");
+  return img;
 }
 
 }  // namespace

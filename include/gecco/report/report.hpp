@@ -51,8 +51,8 @@ std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file 
 /// One row per cell and variant: terrain, policy, variant, reference (0/1), n, successes, rate,
 /// paired, lost, gained, mcnemar_p, flip_rate (fractions; empty when undefined).
 std::string sensitivityCsv(const Summary& s);
-/// Grouped bars: cells on x, one bar per non-reference variant, its flip rate in percent. Writes
-/// nothing for a summary without variants.
+/// Grouped bars, one panel per policy: terrains on x, one bar per non-reference variant, its flip
+/// rate in percent. Writes nothing for a summary without variants.
 void writeFlipChart(const Summary& s, const std::filesystem::path& png);
 /// A flip rate at or below this is "physics-stable" in reports (docs/physics_variants.md).
 inline constexpr double kPhysicsStableFlipRate = 0.05;
