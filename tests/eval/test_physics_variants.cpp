@@ -319,3 +319,43 @@ TEST(PhysicsVariantsRun, ShardsMergeAndResumeGiveTheWholeRunsLines) {
   ASSERT_EQ(run("run " + other_suite.string() + " --shard 1/2 --trials 1 --terrain flat --out " + other.string()), 0);
   EXPECT_NE(run("merge " + a.string() + " " + other.string() + " --out " + (kOut / "never").string()), 0);
 }
+
+TEST(PhysicsVariantsRun, AnEngineOverrideRunsTheVariantsTrialsAndCompareReportsTheirFlips) {
+  const VariantRun& r = theRun();
+  const fs::path mj = kOut / "run_plain_mujoco";
+  fs::remove_all(mj);
+  ASSERT_EQ(run("run " + r.plain_suite.string() + " --engine mujoco --threads 2 --out " + mj.string()), 0);
+  // The mujoco variant's lines are the --engine mujoco run's, apart from the variant field.
+  std::vector<std::string> variant_mj;
+  for (const auto& l : trialLines(r.dir)) {
+    const std::string field = "\"variant\":\"mujoco\",";
+    const auto at = l.find(field);
+    if (at != std::string::npos) variant_mj.push_back(l.substr(0, at) + l.substr(at + field.size()));
+  }
+  EXPECT_EQ(variant_mj, trialLines(mj));
+  // compare of the two single-engine runs prints the physics table with the variant run's counts.
+  const fs::path out = kOut / "compare_engines.md";
+  test::shell(kExe + " compare --reference " + r.plain_dir.string() + " --candidate " + mj.string() + " --markdown " +
+              out.string() + " > /dev/null 2>&1");
+  const std::string md = test::readFile(out);
+  EXPECT_NE(md.find("Physics sensitivity: the two runs differ in simulator parameters"), std::string::npos) << md;
+  const auto s = nlohmann::json::parse(test::readFile(r.dir / "summary.json"));
+  for (const auto& c : s.at("physics_variants").at("cells")) {
+    const auto& v = c.at("variants")[1];
+    // "| terrain | policy | ref | cand | paired | lost | gained |"
+    const std::string row_start = "| " + c.at("terrain").get<std::string>() + " | velocity_ref | ";
+    std::size_t at = md.rfind(row_start);  // the physics table is the last one
+    ASSERT_NE(at, std::string::npos) << md;
+    std::vector<std::string> fields;
+    std::istringstream row(md.substr(at, md.find('\n', at) - at));
+    for (std::string f; std::getline(row, f, '|');) {
+      f.erase(0, f.find_first_not_of(' '));
+      f.erase(f.find_last_not_of(' ') + 1);
+      if (!f.empty()) fields.push_back(f);
+    }
+    ASSERT_GE(fields.size(), 7u) << md;
+    EXPECT_EQ(fields[4], std::to_string(v.at("paired").get<int>())) << md;
+    EXPECT_EQ(fields[5], std::to_string(v.at("lost").get<int>())) << md;
+    EXPECT_EQ(fields[6], std::to_string(v.at("gained").get<int>())) << md;
+  }
+}

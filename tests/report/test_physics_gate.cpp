@@ -11,6 +11,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/report/compare.hpp"
+#include "gecco/report/report.hpp"
 #include "gecco/report/summary.hpp"
 
 using namespace gecco;
@@ -98,6 +99,17 @@ TEST(PhysicsSensitivity, ASummaryWithoutVariantsHasNoSensitivityAndItsJsonIsUnch
   const Summary s = candidate(0);
   EXPECT_TRUE(s.sensitivity.empty());
   EXPECT_EQ(summaryToJson(s).find("physics_variants"), std::string::npos);
+  EXPECT_EQ(reportMarkdown(s).find("Physics sensitivity"), std::string::npos);
+  EXPECT_EQ(sensitivityMarkdown(s), "");
+}
+
+TEST(PhysicsSensitivity, ReportMarkdownListsStableAndUnstableCells) {
+  const std::string md = reportMarkdown(reference());
+  EXPECT_NE(md.find("## Physics sensitivity: outcome flips against `bullet`"), std::string::npos) << md;
+  EXPECT_NE(md.find("| stairs_up | contact_ref | soft | 74.0 % (74/100) | 100 | 8 | 2 |"), std::string::npos) << md;
+  // Flip rate 10 % > 5 %: not physics-stable.
+  EXPECT_NE(md.find("Physics-stable (every variant's flip rate <= 5 %): none."), std::string::npos) << md;
+  EXPECT_NE(md.find("Not physics-stable (largest flip rate): stairs_up/contact_ref (10.0 %)."), std::string::npos) << md;
 }
 
 TEST(PhysicsSensitivity, ALossWithinThePhysicsFlipsDoesNotFailUnlessStrict) {
