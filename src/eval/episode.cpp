@@ -57,9 +57,10 @@ class Episode final : public Environment {
     const Vec3 ground = start.p_W;
     const double yaw = start.yaw;
 
+    // The terrain at construction: a MuJoCo model is compiled once per trial, with it (added later,
+    // the robot alone was compiled first, then robot and terrain again at the reset).
     world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), f.worldOptions(trial.variant_index),
-                                          f.actuatorPrototype(trial.policy_index).clone());
-    world_->addTerrain(terrain_.geometry);
+                                          f.actuatorPrototype(trial.policy_index).clone(), &terrain_.geometry);
     world_->setActuationDelay(lp_.spec.delays.actuation);
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
@@ -278,6 +279,7 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     try {
       policy::LoadOptions opt;
       if (!p.checkpoint.empty()) opt.checkpoint = p.checkpoint;
+      opt.make_policy = p.make_policy;
       opt.run = policy::RunSettings{settings_.policyDt(), settings_.world.gravity};
       policies_.push_back(std::make_unique<policy::LoadedPolicy>(policy::loadPolicy(p.file, robot_, opt)));
     } catch (const Error& e) {
