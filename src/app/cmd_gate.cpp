@@ -26,6 +26,7 @@ struct GateArgs {
   double tolerance = 0.05;
   double alpha = 0.05;
   std::string markdown_out;
+  bool strict_physics = false;
 };
 
 RegisterCommand reg(73, [](CLI::App& root) {
@@ -46,6 +47,9 @@ RegisterCommand reg(73, [](CLI::App& root) {
   cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
   cmd->add_option("--markdown", args->markdown_out,
                   "Also write the verdict to this file (append it to $GITHUB_STEP_SUMMARY in a CI job)");
+  cmd->add_flag("--strict-physics", args->strict_physics,
+                "A regression within the reference's physics sensitivity (its outcome flips between physics "
+                "variants) fails too; without it such a cell is reported but passes (docs/ci.md)");
   cmd->callback([args] {
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand_run = report::loadSummary(args->candidate);
@@ -55,6 +59,7 @@ RegisterCommand reg(73, [](CLI::App& root) {
     report::GateOptions opt;
     opt.tolerance = args->tolerance;
     opt.alpha = args->alpha;
+    opt.strict_physics = args->strict_physics;
     for (const auto& r : roles) opt.policies.push_back(r.second);
     report::GateResult r = report::compareSummaries(ref, cand, opt);
     if (!note.empty()) r.notes.insert(r.notes.begin(), note);

@@ -35,6 +35,11 @@ RunHeader runHeader(const SuiteEnvironmentFactory& factory, const Shard& shard) 
   for (const auto& p : suite.policies) header.policies.push_back(p.name);
   header.seeds = static_cast<std::uint32_t>(suite.num_seeds);
   header.trials = static_cast<std::uint32_t>(suite.trials_per_seed);
+  // Only with physics variants, so that every other header is as before.
+  for (const auto& v : suite.variants) header.variants.push_back(v.name);
+  if (!suite.variants.empty())
+    header.reference_variant = suite.variants[static_cast<std::size_t>(suite.reference_variant)].name;
+  header.variant_params = factory.variantParameters();
   return header;
 }
 
