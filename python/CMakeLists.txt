@@ -38,6 +38,7 @@ if(GECCO_BUILD_TESTS)
   add_test(NAME python.example_eval_during_training
     COMMAND sh -c "${Python_EXECUTABLE} -c 'import torch' 2>/dev/null || exit 77; exec ${Python_EXECUTABLE} examples/eval_during_training.py --iterations 2 --every 1 --trials 1 --seeds 1 --threads 2")
   set_tests_properties(python.example_eval_during_training PROPERTIES
+    PASS_REGULAR_EXPRESSION "iteration 2: 2 trials in [0-9.]+ s.*[|] slope_down [|]"
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GECCO_SHARED_DIR=${GECCO_SHARED_DIR}"
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     TIMEOUT 600

@@ -40,32 +40,32 @@ struct PolicyArgs {
   // walk and contract
   std::string engine = "bullet";
   // walk on mujoco: documented alternatives to MuJoCo's defaults, measured, never shipped silently
-  std::string mj_integrator, mj_cone;
-  double mj_impratio = -1, mj_tolerance = -1, mj_solref_timeconst = -1;
-  int mj_iterations = -1, mj_noslip = -1;
+  std::string mujoco_integrator, mujoco_cone;
+  double mujoco_impratio = -1, mujoco_tolerance = -1, mujoco_solref_timeconst = -1;
+  int mujoco_iterations = -1, mujoco_noslip = -1;
 };
 
 // The --mujoco-* flags of `policy walk`: empty/negative = MuJoCo's default (sim::MujocoOptions).
 void applyMujocoFlags(const PolicyArgs& a, sim::WorldOptions& w) {
-  const bool any = !a.mj_integrator.empty() || !a.mj_cone.empty() || a.mj_impratio >= 0 || a.mj_tolerance >= 0 ||
-                   a.mj_iterations >= 0 || a.mj_solref_timeconst >= 0 || a.mj_noslip >= 0;
+  const bool any = !a.mujoco_integrator.empty() || !a.mujoco_cone.empty() || a.mujoco_impratio >= 0 || a.mujoco_tolerance >= 0 ||
+                   a.mujoco_iterations >= 0 || a.mujoco_solref_timeconst >= 0 || a.mujoco_noslip >= 0;
   if (!any) return;
   if (w.engine != sim::Engine::Mujoco)
     throw Error("--mujoco-* options need --engine mujoco (engine " + a.engine + " does not have them)");
   sim::MujocoOptions& m = w.mujoco;
-  if (a.mj_integrator == "euler") m.integrator = sim::MujocoOptions::Integrator::Euler;
-  else if (a.mj_integrator == "implicit") m.integrator = sim::MujocoOptions::Integrator::Implicit;
-  else if (a.mj_integrator == "rk4") m.integrator = sim::MujocoOptions::Integrator::Rk4;
-  else if (!a.mj_integrator.empty())
-    throw Error("--mujoco-integrator " + a.mj_integrator + ": unknown (known: euler, implicit, rk4)");
-  if (a.mj_cone == "pyramidal") m.cone = sim::MujocoOptions::Cone::Pyramidal;
-  else if (a.mj_cone == "elliptic") m.cone = sim::MujocoOptions::Cone::Elliptic;
-  else if (!a.mj_cone.empty()) throw Error("--mujoco-cone " + a.mj_cone + ": unknown (known: pyramidal, elliptic)");
-  if (a.mj_impratio >= 0) m.impratio = a.mj_impratio;
-  if (a.mj_tolerance >= 0) m.tolerance = a.mj_tolerance;
-  if (a.mj_iterations >= 0) m.iterations = a.mj_iterations;
-  if (a.mj_solref_timeconst >= 0) m.solref[0] = a.mj_solref_timeconst;
-  if (a.mj_noslip >= 0) m.noslip_iterations = a.mj_noslip;
+  if (a.mujoco_integrator == "euler") m.integrator = sim::MujocoOptions::Integrator::Euler;
+  else if (a.mujoco_integrator == "implicit") m.integrator = sim::MujocoOptions::Integrator::Implicit;
+  else if (a.mujoco_integrator == "rk4") m.integrator = sim::MujocoOptions::Integrator::Rk4;
+  else if (!a.mujoco_integrator.empty())
+    throw Error("--mujoco-integrator " + a.mujoco_integrator + ": unknown (known: euler, implicit, rk4)");
+  if (a.mujoco_cone == "pyramidal") m.cone = sim::MujocoOptions::Cone::Pyramidal;
+  else if (a.mujoco_cone == "elliptic") m.cone = sim::MujocoOptions::Cone::Elliptic;
+  else if (!a.mujoco_cone.empty()) throw Error("--mujoco-cone " + a.mujoco_cone + ": unknown (known: pyramidal, elliptic)");
+  if (a.mujoco_impratio >= 0) m.impratio = a.mujoco_impratio;
+  if (a.mujoco_tolerance >= 0) m.tolerance = a.mujoco_tolerance;
+  if (a.mujoco_iterations >= 0) m.iterations = a.mujoco_iterations;
+  if (a.mujoco_solref_timeconst >= 0) m.solref[0] = a.mujoco_solref_timeconst;
+  if (a.mujoco_noslip >= 0) m.noslip_iterations = a.mujoco_noslip;
 }
 
 sim::Engine engineOf(const PolicyArgs& a) {
@@ -286,14 +286,14 @@ RegisterCommand reg(60, [](CLI::App& root) {
   w->add_option("--command", args->command, "vx vy wz")->expected(3);
   w->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
   w->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
-  w->add_option("--mujoco-integrator", args->mj_integrator, "MuJoCo integrator: euler (default), implicit, rk4");
-  w->add_option("--mujoco-cone", args->mj_cone, "MuJoCo friction cone: pyramidal (default) or elliptic");
-  w->add_option("--mujoco-impratio", args->mj_impratio, "MuJoCo impratio (default 1; elliptic cones only)");
-  w->add_option("--mujoco-iterations", args->mj_iterations, "MuJoCo solver iterations (default 100)");
-  w->add_option("--mujoco-tolerance", args->mj_tolerance, "MuJoCo solver tolerance (default 1e-8)");
-  w->add_option("--mujoco-solref-timeconst", args->mj_solref_timeconst,
+  w->add_option("--mujoco-integrator", args->mujoco_integrator, "MuJoCo integrator: euler (default), implicit, rk4");
+  w->add_option("--mujoco-cone", args->mujoco_cone, "MuJoCo friction cone: pyramidal (default) or elliptic");
+  w->add_option("--mujoco-impratio", args->mujoco_impratio, "MuJoCo impratio (default 1; elliptic cones only)");
+  w->add_option("--mujoco-iterations", args->mujoco_iterations, "MuJoCo solver iterations (default 100)");
+  w->add_option("--mujoco-tolerance", args->mujoco_tolerance, "MuJoCo solver tolerance (default 1e-8)");
+  w->add_option("--mujoco-solref-timeconst", args->mujoco_solref_timeconst,
                 "MuJoCo contact solref time constant, s (default 0.02; MuJoCo asks for at least 2 dt)");
-  w->add_option("--mujoco-noslip", args->mj_noslip, "MuJoCo noslip iterations (default 0: no noslip pass)");
+  w->add_option("--mujoco-noslip", args->mujoco_noslip, "MuJoCo noslip iterations (default 0: no noslip pass)");
   w->callback([args] { walk(*args); });
 });
 
