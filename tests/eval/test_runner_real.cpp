@@ -59,16 +59,12 @@ std::vector<TrialResult> runWith(const Suite& s, int threads, int batch, const s
   return runTrials(trials, f, o);
 }
 
-}  // namespace
-
-TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
-  GECCO_REQUIRE_SHARED();
-  useShared();
-  const Suite s = loadSuite(write("det.yaml", suiteText("det", flatPolicy())));
+// A run of `s` on one thread, batch 1, gives `n` distinct trial lines (so the equality below is not
+// vacuous), and every other thread count, batch size and a 3-way sharding gives the same lines.
+std::vector<std::string> expectBitIdenticalForThreadsBatchSizesAndShards(const Suite& s, std::size_t n) {
   const auto all = enumerateTrials(s);
   const auto ref = lines(runWith(s, 1, 1, all), s);
-  ASSERT_EQ(ref.size(), 18u);
-  // The trials really differ (terrains and start jitter), so equality below is not vacuous.
+  EXPECT_EQ(ref.size(), n);
   std::set<std::string> distinct(ref.begin(), ref.end());
   EXPECT_EQ(distinct.size(), ref.size());
   EXPECT_EQ(lines(runWith(s, 2, 16, all), s), ref);
@@ -80,6 +76,16 @@ TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
     sharded.insert(sharded.end(), part.begin(), part.end());
   }
   EXPECT_EQ(lines(sharded, s), ref);
+  return ref;
+}
+
+}  // namespace
+
+TEST(RunnerReal, ResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
+  GECCO_REQUIRE_SHARED();
+  useShared();
+  const Suite s = loadSuite(write("det.yaml", suiteText("det", flatPolicy())));
+  expectBitIdenticalForThreadsBatchSizesAndShards(s, 18);
 }
 
 // The same on MuJoCo (one mjModel per trial terrain, one mjData per environment): a small suite of a
@@ -93,20 +99,7 @@ TEST(RunnerReal, MujocoResultsAreBitIdenticalForThreadsBatchSizesAndShards) {
                                       "/robots/anymal_c/robot.yaml\nterrains: [flat, rough]\npolicies:\n" + flatPolicy() +
                                       "time_limit: 1.5\nsuccess_distance: 1.0\nvelocity_command:\n  speed: 1.0\n"));
   ASSERT_EQ(s.engine, sim::Engine::Mujoco);
-  const auto all = enumerateTrials(s);
-  const auto ref = lines(runWith(s, 1, 1, all), s);
-  ASSERT_EQ(ref.size(), 8u);
-  std::set<std::string> distinct(ref.begin(), ref.end());
-  EXPECT_EQ(distinct.size(), ref.size());
-  EXPECT_EQ(lines(runWith(s, 2, 16, all), s), ref);
-  EXPECT_EQ(lines(runWith(s, 2, 1, all), s), ref);
-  EXPECT_EQ(lines(runWith(s, 1, 16, all), s), ref);
-  std::vector<TrialResult> sharded;
-  for (int i = 0; i < 3; ++i) {
-    const auto part = runWith(s, 2, 4, shardTrials(all, Shard{static_cast<std::uint32_t>(i), 3}));
-    sharded.insert(sharded.end(), part.begin(), part.end());
-  }
-  EXPECT_EQ(lines(sharded, s), ref);
+  const auto ref = expectBitIdenticalForThreadsBatchSizesAndShards(s, 8);
   // The engine ran: MuJoCo's trials are not Bullet's.
   Suite bullet = s;
   bullet.engine = sim::Engine::Bullet;
