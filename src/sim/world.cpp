@@ -37,8 +37,39 @@ std::string engineVersion(Engine e) {
 }
 
 std::string WorldOptions::describe() const {
-  return engine == Engine::Mujoco ? detail::mujocoDescribe(*this) : detail::bulletDescribe(*this);
+  std::string line = engine == Engine::Mujoco ? detail::mujocoDescribe(*this) : detail::bulletDescribe(*this);
+  // Only what differs from the defaults: the line of a World without them stays the committed one.
+  if (payload.mass != 0.0)
+    line += fmt::format(" payload={} kg at p_B={},{},{}", payload.mass, payload.p_B.x(), payload.p_B.y(),
+                        payload.p_B.z());
+  if (motor_strength != 1.0) line += fmt::format(" motor_strength={}", motor_strength);
+  return line;
 }
+
+namespace {
+
+void validateCommon(const WorldOptions& o) {
+  if (!(std::isfinite(o.payload.mass) && o.payload.mass >= 0))
+    throw Error(fmt::format("sim::WorldOptions: payload.mass must be finite and >= 0 kg, got {}", o.payload.mass));
+  if (!o.payload.p_B.allFinite())
+    throw Error(fmt::format("sim::WorldOptions: payload.p_B must be finite, got {},{},{}", o.payload.p_B.x(),
+                            o.payload.p_B.y(), o.payload.p_B.z()));
+  if (!(std::isfinite(o.motor_strength) && o.motor_strength > 0))
+    throw Error(fmt::format("sim::WorldOptions: motor_strength must be finite and > 0, got {}", o.motor_strength));
+}
+
+// The base and a point mass m at p_B as one rigid body: mass summed, COM the mass-weighted mean,
+// inertia about the new COM by the parallel-axis theorem (the point mass has none about itself).
+void mergePointMass(robot::Inertial& in, double m, const Vec3& p_B) {
+  const double m0 = in.mass, M = m0 + m;
+  const Vec3 c = (m0 * in.p_BCom + m * p_B) / M;
+  auto shift = [](double mass, const Vec3& d) { return mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
+  in.I_Com_B = in.I_Com_B + shift(m0, in.p_BCom - c) + shift(m, p_B - c);
+  in.p_BCom = c;
+  in.mass = M;
+}
+
+}  // namespace
 
 World::World(const robot::Robot& robot, const WorldOptions& options, std::unique_ptr<Actuator> actuator,
              const terrain::Geometry* terrain)
@@ -47,6 +78,10 @@ World::World(const robot::Robot& robot, const WorldOptions& options, std::unique
   const auto& cfg = robot_.config;
   if (model.bodies.empty()) throw Error(fmt::format("{}: robot model has no bodies", model.source.string()));
   if (!(options_.dt > 0)) throw Error("sim::WorldOptions: dt must be positive");
+  validateCommon(options_);
+  // Before anything reads the model: both backends build their base from this inertial (Bullet
+  // through its principal axes, MuJoCo's MJCF as a full inertia), so they see the same rigid base.
+  if (options_.payload.mass > 0) mergePointMass(robot_.model.bodies[0].inertial, options_.payload.mass, options_.payload.p_B);
   for (std::size_t b = 0; b < model.bodies.size(); ++b) {
     const auto& body = model.bodies[b];
     if (b > 0 && (body.parent < 0 || body.parent >= static_cast<int>(b)))
@@ -96,7 +131,7 @@ World::World(const robot::Robot& robot, const WorldOptions& options, std::unique
     setActuator(std::move(actuator));
   } else {
     actuator_ = makeActuator(cfg.actuator, num_joints_);
-    backend_->setJointDynamics(robot_.config.joint_dynamics, actuator_->implicitDrive());
+    backend_->setJointDynamics(robot_.config.joint_dynamics, scaledDrive());
   }
   reset(Vec3(0, 0, cfg.spawn_height), Quat::Identity(), q_des_);
 }
@@ -135,7 +170,15 @@ void World::setActuator(std::unique_ptr<Actuator> actuator) {
   actuator_ = std::move(actuator);
   actuator_->reset();
   // An implicit drive is the engine's to solve, with the joint dynamics.
-  backend_->setJointDynamics(robot_.config.joint_dynamics, actuator_->implicitDrive());
+  backend_->setJointDynamics(robot_.config.joint_dynamics, scaledDrive());
+}
+
+const ImplicitDrive* World::scaledDrive() {
+  const ImplicitDrive* drive = actuator_->implicitDrive();
+  if (!drive) return nullptr;
+  const double k = options_.motor_strength;
+  scaled_drive_ = {k * drive->kp, k * drive->kd, k * drive->effort_limit};
+  return &scaled_drive_;
 }
 
 void World::setJointTargets(const VecX& q_des) {
@@ -163,6 +206,8 @@ void World::step() {
   } else {
     actuator_->compute(*target, q_, qd_, tau_);
   }
+  // Skipped at 1 so that a nominal World does not even touch the torques.
+  if (!implicit_drive && options_.motor_strength != 1.0) tau_ *= options_.motor_strength;
   if (options_.profile_physics) {
     // steady_clock reads the vDSO (tens of ns); a thread CPU clock is a system call costing ~5 % of
     // a step, which would be measured as harness overhead. So: wall time, on a quiet machine.

@@ -124,6 +124,21 @@ struct WorldOptions {
   /// count as that foot's contact, m.
   double foot_contact_tolerance = 0.01;
 
+  /// A point mass rigidly attached to the robot's base (a payload), at p_B in the URDF base-link
+  /// frame. 0 kg: none. The base body's mass, centre of mass and inertia (about the new COM, parallel
+  /// axis theorem) are combined before the engine's scene is built, so every engine sees one rigid
+  /// base, and World::robot() is that combined model. The point mass has no inertia of its own.
+  struct Payload {
+    double mass = 0.0;         ///< kg, >= 0
+    Vec3 p_B = Vec3::Zero();   ///< m, URDF base-link frame
+  };
+  Payload payload;
+  /// Factor on the actuator's torque (motor strength): an explicit model's torque times this factor
+  /// after its own limits (the PD's and the DC curve's clip, the network's output); an implicit
+  /// drive's kp, kd and effort limit times it, so the drive's law gives k times the torque for the
+  /// same state. 1: nominal. Must be finite and > 0.
+  double motor_strength = 1.0;
+
   /// Measure the wall time spent inside the engine's step (physicsSeconds()); for the
   /// harness-overhead benchmark. Off by default: it reads the clock twice per step.
   bool profile_physics = false;
@@ -131,7 +146,9 @@ struct WorldOptions {
   BulletOptions bullet;
   MujocoOptions mujoco;
 
-  /// One line with every parameter of the chosen engine, for result files.
+  /// One line with every parameter of the chosen engine, for result files. The payload and the
+  /// motor strength are written only when they differ from their defaults, so the line of a World
+  /// without them is the one committed results carry.
   std::string describe() const;
 };
 
@@ -210,6 +227,8 @@ class World {
   /// Wall seconds spent in the actuator model (profile_physics only).
   double actuatorSeconds() const { return actuator_seconds_; }
   int numJoints() const { return num_joints_; }
+  /// The robot as simulated: the model given to the constructor with WorldOptions::payload merged
+  /// into its base body.
   const robot::Robot& robot() const { return robot_; }
   const WorldOptions& options() const { return options_; }
   Engine engine() const { return options_.engine; }
@@ -218,11 +237,14 @@ class World {
   /// Sums the terrain's normal force on every body from the backend's contacts of the last step.
   void sumBodyForces();
   bool terminationContactNow();
+  /// The actuator's implicit drive with motor_strength applied (null: none), as the backend gets it.
+  const ImplicitDrive* scaledDrive();
   robot::Robot robot_;
   WorldOptions options_;
   int num_joints_ = 0;
   std::unique_ptr<detail::Backend> backend_;
   std::unique_ptr<Actuator> actuator_;
+  ImplicitDrive scaled_drive_;  // scaledDrive()'s storage
   VecX q_des_, q_, qd_, tau_;
   // Actuation delay line: delay_steps_ + 1 target vectors, a ring written once per physics step.
   int delay_steps_ = 0;
