@@ -65,6 +65,9 @@ class Backend {
   /// `q_target`: an implicit drive's targets; `q0`, `qd0`: the joint state at the start of the step
   /// (what jointState gave just before). All policy order.
   virtual void step(const VecX& tau, const VecX& q_target, const VecX& q0, const VecX& qd0) = 0;
+  /// Adds dv_W to the floating base's linear velocity, angular and joint velocities unchanged
+  /// (World::applyBaseVelocityChange states the law). Never called for a fixed base.
+  virtual void addBaseVelocity(const Vec3& dv_W) = 0;
   /// The torque an implicit drive applied in the last step (policy order); left alone without one.
   virtual void driveTorques(VecX& tau) const = 0;
 

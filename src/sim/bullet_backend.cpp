@@ -302,6 +302,7 @@ class BulletBackend final : public Backend {
   void jointState(VecX& q, VecX& qd) const override;
   void step(const VecX& tau, const VecX& q_target, const VecX& q0, const VecX& qd0) override;
   void driveTorques(VecX& tau) const override;
+  void addBaseVelocity(const Vec3& dv_W) override;
   void readRaw(RawState& raw, robot::RobotState& out) override;
   void terrainContacts(std::vector<TerrainContact>& out) const override;
   std::optional<double> rayTestDown(double x, double y, double z_from, double z_to) const override;
@@ -728,6 +729,12 @@ void BulletBackend::driveTorques(VecX& tau) const {
   const auto& rows = joint_rows_->rows();
   for (int r = 0; r < static_cast<int>(rows.size()); ++r)
     if (rows[r].kind == JointRows::Kind::Drive) tau[rows[r].joint] = joint_rows_->getAppliedImpulse(r) / options_.dt;
+}
+
+void BulletBackend::addBaseVelocity(const Vec3& dv_W) {
+  // The base's velocity state is its COM frame's, in world axes; the links' velocities are derived
+  // from it and the joint rates, so every link gains the same dv.
+  mb_->setBaseVel(mb_->getBaseVel() + bt(dv_W));
 }
 
 void BulletBackend::readRaw(RawState& raw, robot::RobotState& out) {

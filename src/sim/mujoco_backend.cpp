@@ -260,6 +260,14 @@ class MujocoBackend final : public Backend {
       blown_up_ = true;
   }
 
+  void addBaseVelocity(const Vec3& dv_W) override {
+    // The free joint's linear qvel is the base origin's velocity in world axes (2.2.2); its angular
+    // part stays, so every point of the base, and through the joints every body, gains dv.
+    mjtNum* qv = d_->qvel + root_dof_;
+    for (int k = 0; k < 3; ++k) qv[k] += dv_W[k];
+    kinematics_stale_ = true;
+  }
+
   void driveTorques(VecX& tau) const override {
     if (!has_drive_) return;
     for (int i = 0; i < num_joints_; ++i) tau[i] = d_->actuator_force[i];

@@ -181,6 +181,14 @@ const ImplicitDrive* World::scaledDrive() {
   return &scaled_drive_;
 }
 
+void World::applyBaseVelocityChange(const Vec3& dv_W) {
+  if (options_.fixed_base) throw Error("sim::World::applyBaseVelocityChange: the base is fixed (fixed_base)");
+  if (!dv_W.allFinite())
+    throw Error(fmt::format("sim::World::applyBaseVelocityChange: dv_W {},{},{} is not finite", dv_W.x(), dv_W.y(),
+                            dv_W.z()));
+  backend_->addBaseVelocity(dv_W);
+}
+
 void World::setJointTargets(const VecX& q_des) {
   if (q_des.size() != num_joints_)
     throw Error(fmt::format("sim::World::setJointTargets: {} targets for {} joints", q_des.size(), num_joints_));

@@ -199,6 +199,17 @@ class World {
   int actuationDelay() const { return delay_steps_; }
   const VecX& jointTargets() const { return q_des_; }
 
+  /// A push: adds dv_W (world frame, m/s) to the linear velocity of the base, now, between physics
+  /// steps. Only the base's velocity state changes: its angular velocity and every joint velocity
+  /// stay, and since joint velocities are relative to the parent, every point of every body gains
+  /// exactly dv_W. So the whole robot's linear momentum changes by robot total mass * dv_W (payload
+  /// included) and its centre of mass velocity by dv_W; its angular momentum about the moving COM
+  /// does not change. (IsaacLab's push_by_setting_velocity sets the root velocity the same way.)
+  /// Bullet: the multibody's base (COM) velocity; MuJoCo: the free joint's linear qvel (the base
+  /// origin's velocity in world axes; a rigid base's points all move by the same dv). Throws
+  /// gecco::Error for a fixed base or a non-finite dv_W.
+  void applyBaseVelocityChange(const Vec3& dv_W);
+
   /// One physics step: the actuator's torques from the current state (an explicit model), applied
   /// as joint torques for the step; an implicit drive (ImplicitPdActuator) and the robot's joint
   /// dynamics (armature, friction, damping; RobotConfig::joint_dynamics) are the engine's to solve
