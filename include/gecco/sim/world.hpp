@@ -135,8 +135,10 @@ struct WorldOptions {
   Payload payload;
   /// Factor on the actuator's torque (motor strength): an explicit model's torque times this factor
   /// after its own limits (the PD's and the DC curve's clip, the network's output); an implicit
-  /// drive's kp, kd and effort limit times it, so the drive's law gives k times the torque for the
-  /// same state. 1: nominal. Must be finite and > 0.
+  /// drive's kp, kd and effort limit times it, so its continuous law's torque at a state is k times.
+  /// (MuJoCo's Euler step applies that torque of the start state; Bullet's step reproduces the law's
+  /// two modes over dt, which are not linear in the gains: at k = 0.5 a step's torque can be 0.6 of
+  /// the nominal one.) 1: nominal. Must be finite and > 0.
   double motor_strength = 1.0;
 
   /// Measure the wall time spent inside the engine's step (physicsSeconds()); for the
