@@ -292,4 +292,28 @@ std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& 
   return out;
 }
 
+bool PlanLengths::followsPlan(const std::string& policy) const {
+  return std::find(plan_policies.begin(), plan_policies.end(), policy) != plan_policies.end();
+}
+
+PlanLengths planLengths(const Suite& suite, const robot::Robot& robot, int threads) {
+  PlanLengths out;
+  for (const auto& p : suite.policies)
+    if (policy::loadPolicySpec(p.file).command == policy::CommandKind::ContactPlan) out.plan_policies.push_back(p.name);
+  if (out.plan_policies.empty()) return out;
+  const std::vector<SuiteTrialPlan> trials = suiteTrials(suite);
+  std::vector<int> counts(trials.size(), 0);
+  forEachTrialPlan(suite, robot, threads,
+                   [&](std::size_t k, SuiteTrialPlan, const terrain::Terrain&, const plan::ContactPlan& p) {
+                     counts[k] = static_cast<int>(p.stages.size());
+                   });
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const auto& t = trials[k];
+    const std::string& name = suite.terrains[static_cast<std::size_t>(t.terrain_index)].name;
+    const TrialKey key{suite.seed, name, static_cast<std::uint32_t>(t.seed), static_cast<std::uint32_t>(t.trial)};
+    out.stages[{name, key.hash()}] = counts[k];
+  }
+  return out;
+}
+
 }  // namespace gecco::eval

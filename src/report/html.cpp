@@ -257,6 +257,26 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
   return out;
 }
 
+// The contact-stage table (plan-following cells; empty without), the numbers of report.md's
+// (report::stagesMarkdown).
+std::string stagesSection(const Summary& s) {
+  std::string rows;
+  for (const auto& c : s.cells)
+    if (std::isfinite(c.mean_stages))
+      rows += fmt::format("<tr data-terrain=\"{}\" data-policy=\"{}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
+                          "<td class=\"num\">{:.1f}</td><td class=\"num\">{:.1f}</td><td class=\"num\">{}</td></tr>\n",
+                          esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), c.n, c.mean_stages,
+                          c.mean_plan_stages, pct(c.stage_share));
+  if (rows.empty()) return "";
+  return "<h2 id=\"stages\">Contact stages reached (plan-following policies)</h2>\n<table id=\"stages-table\">\n"
+         "<thead><tr><th>terrain</th><th>policy</th><th>n</th><th>mean stages reached</th><th>mean plan stages</th>"
+         "<th>share of the plan (%)</th></tr></thead>\n<tbody>\n" +
+         rows +
+         "</tbody>\n</table>\n<p class=\"note\">The paper's ablation metric: the highest contact stage a trial "
+         "reached, averaged over the cell's trials. Plans end 0.5 m past the goal, so a cell whose every trial "
+         "succeeds has a share a little below 100 %.</p>\n";
+}
+
 // The physics-sensitivity section (a run of physics variants; empty otherwise), the same numbers as
 // report.md's (report::sensitivityMarkdown).
 std::string sensitivitySection(const Summary& s, const HtmlOptions& o) {
@@ -311,6 +331,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"success_table", successTable(s)},
                {"chart", chart},
                {"cell_table", cellTable(s)},
+               {"stages", stagesSection(s)},
                {"sensitivity", sensitivitySection(s, o)},
                {"identity_table", identityTable(s)},
                {"gallery_note", esc(note)},

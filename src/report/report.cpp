@@ -7,14 +7,19 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <thread>
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/identity.hpp"
+#include "gecco/eval/plan_reach.hpp"
 #include "gecco/eval/run_record.hpp"
+#include "gecco/eval/suite.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/report/html.hpp"
 
 namespace fs = std::filesystem;
@@ -188,6 +193,7 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
                       pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
                       pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
   }
+  md += stagesMarkdown(s);
   md += sensitivityMarkdown(s);
   md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
@@ -196,6 +202,23 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
         "terrain other than with its foot (a shank on a stair's nosing, a knee on the ground); "
         "not a termination, but a policy that gets there on its knees shows here.\n";
   return md;
+}
+
+std::string stagesMarkdown(const Summary& s) {
+  std::string rows;
+  for (const auto& c : s.cells)
+    if (std::isfinite(c.mean_stages))
+      rows += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {} % |\n", mdEscape(c.terrain), mdEscape(c.policy), c.n,
+                          c.mean_stages, c.mean_plan_stages, pct(c.stage_share));
+  if (rows.empty()) return "";
+  return "\n## Contact stages reached (plan-following policies)\n\n"
+         "The paper's ablation metric: the highest contact stage a trial reached, averaged over the cell's trials, "
+         "beside the mean length of the plans they were given and the mean share of its plan a trial "
+         "completed. Plans end 0.5 m past the goal, so a cell whose every trial succeeds has a share a little "
+         "below 100 %.\n\n"
+         "| terrain | policy | n | mean stages reached | mean plan stages | share of the plan |\n"
+         "|---|---|---:|---:|---:|---:|\n" +
+         rows;
 }
 
 std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file) {
@@ -249,16 +272,17 @@ std::string sensitivityCsv(const Summary& s) {
 std::string summaryCsv(const Summary& s) {
   const auto fails = failureNames(s);
   std::string csv = "terrain,policy,n,successes,seeds,mean_rate,std_rate,pooled_rate,wilson_lo,wilson_hi,"
-                    "mean_distance,mean_time,mean_leg_contact,seed_rates";
+                    "mean_distance,mean_time,mean_leg_contact,mean_stages,mean_plan_stages,stage_share,seed_rates";
   for (const auto& f : fails) csv += ",fail_" + f;
   csv += "\n";
   for (const auto& c : s.cells) {
     std::string seeds;
     for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : ";") + csvNumber(sr.rate, 6);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}", csvField(c.terrain), csvField(c.policy), c.n,
-                       c.successes, c.seeds.size(), csvNumber(c.mean_rate, 6), csvNumber(c.std_rate, 6),
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", csvField(c.terrain), csvField(c.policy),
+                       c.n, c.successes, c.seeds.size(), csvNumber(c.mean_rate, 6), csvNumber(c.std_rate, 6),
                        csvNumber(c.pooled_rate, 6), csvNumber(c.wilson95.lo, 6), csvNumber(c.wilson95.hi, 6),
                        csvNumber(c.mean_distance, 4), csvNumber(c.mean_time, 4), csvNumber(c.mean_leg_contact, 4),
+                       csvNumber(c.mean_stages, 4), csvNumber(c.mean_plan_stages, 4), csvNumber(c.stage_share, 6),
                        seeds);
     for (const auto& f : fails) {
       auto it = c.failures.find(f);
@@ -336,11 +360,35 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   return f;
 }
 
+std::optional<eval::PlanLengths> planLengthsOfRun(const eval::ResultsFile& rf) {
+  // The plans are rebuilt from the suite as it ran (run.json, its overrides included); a suite
+  // whose digest is not the run's could give other plans, so then the metric is left out.
+  const std::optional<eval::RunRecord> rec = eval::readRunRecord(rf.path.parent_path());
+  if (!rec) {
+    log::info("{}: no {} beside it, so no contact-stage metric (it needs the run's plans)", rf.path.string(),
+              eval::kRunRecordFile);
+    return std::nullopt;
+  }
+  try {
+    const eval::Suite suite = eval::suiteOf(*rec);
+    if (suite.digest() != rf.header.suite_digest) {
+      log::warn("{}: the suite of its {} has digest {}, the run {}: no contact-stage metric", rf.path.string(),
+                eval::kRunRecordFile, suite.digest(), rf.header.suite_digest);
+      return std::nullopt;
+    }
+    return eval::planLengths(suite, robot::loadRobot(suite.robot), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  } catch (const Error& e) {
+    log::warn("{}: no contact-stage metric: {}", rf.path.string(), e.what());
+    return std::nullopt;
+  }
+}
+
 Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const RunReportOptions& options) {
   const eval::ResultsFile rf = eval::readResults(run_dir);
   if (rf.truncated_tail)
     log::warn("{}: the run was interrupted; reporting the {} finished trials", rf.path.string(), rf.trials.size());
-  Summary s = summarize(rf);
+  const std::optional<eval::PlanLengths> plans = planLengthsOfRun(rf);
+  Summary s = summarize(rf, plans ? &*plans : nullptr);
   if (s.identities.empty()) {
     // A header from before identities: hash the files now, if they provably are the ones run.
     const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);

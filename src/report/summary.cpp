@@ -101,6 +101,24 @@ std::vector<CellSensitivity> sensitivityOf(const eval::RunHeader& header, const 
   return out;
 }
 
+/// The cell's stage metric from trials [i, j); a trial whose plan length is unknown (a terrain or
+/// key the plans do not have) leaves the metric NaN rather than a mean over part of the cell.
+void stageMetric(const eval::PlanLengths& plans, const std::vector<eval::TrialResult>& trials, std::size_t i,
+                 std::size_t j, CellSummary& c) {
+  double reached = 0.0, length = 0.0, share = 0.0;
+  for (std::size_t k = i; k < j; ++k) {
+    const int n = plans.of(trials[k].terrain, trials[k].key);
+    if (n <= 0) return;
+    reached += trials[k].stages_reached;
+    length += n;
+    share += double(trials[k].stages_reached) / double(n);
+  }
+  const double m = double(j - i);
+  c.mean_stages = reached / m;
+  c.mean_plan_stages = length / m;
+  c.stage_share = share / m;
+}
+
 }  // namespace
 
 const policy::PolicyIdentity* Summary::identity(const std::string& policy) const {
@@ -109,7 +127,8 @@ const policy::PolicyIdentity* Summary::identity(const std::string& policy) const
   return nullptr;
 }
 
-Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in) {
+Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in,
+                  const eval::PlanLengths* plans) {
   Summary s;
   s.identities = header.identities;
   s.suite_name = header.suite_name;
@@ -176,6 +195,7 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
     c.mean_distance = dist / double(c.n);
     c.mean_time = time / double(c.n);
     c.mean_leg_contact = with_legs > 0 ? legs / double(with_legs) : kNaN;
+    if (plans && plans->followsPlan(c.policy)) stageMetric(*plans, trials, i, j, c);
     s.cells.push_back(std::move(c));
     i = j;
   }
@@ -232,6 +252,11 @@ std::string summaryToJson(const Summary& s) {
     cj["mean_distance"] = number(c.mean_distance);
     cj["mean_time"] = number(c.mean_time);
     cj["mean_leg_contact"] = number(c.mean_leg_contact);
+    // Plan-following cells only, so that other cells (and summaries of older runs) read as before.
+    if (std::isfinite(c.mean_stages))
+      cj["stages"] = {{"mean_reached", number(c.mean_stages)},
+                      {"mean_plan", number(c.mean_plan_stages)},
+                      {"share", number(c.stage_share)}};
     oj seeds = oj::array();
     for (const auto& sr : c.seeds)
       seeds.push_back({{"seed", sr.seed}, {"n", sr.n}, {"successes", sr.successes}, {"rate", number(sr.rate)}});
@@ -358,6 +383,11 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
     // Summaries written before the field existed do not have it.
     const auto legs = cj.find("mean_leg_contact");
     c.mean_leg_contact = legs ? legs->asNumberOrNaN() : kNaN;
+    if (const auto st = cj.find("stages")) {
+      c.mean_stages = st->at("mean_reached").asNumberOrNaN();
+      c.mean_plan_stages = st->at("mean_plan").asNumberOrNaN();
+      c.stage_share = st->at("share").asNumberOrNaN();
+    }
     const JsonValue seeds = cj.at("seeds");
     if (!seeds.isArray()) seeds.fail("expected a list");
     for (std::size_t k = 0; k < seeds.size(); ++k) {

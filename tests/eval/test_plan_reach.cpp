@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/episode.hpp"
@@ -238,4 +239,34 @@ TEST(PlanReachCommand, SummarisesEachTerrainWritesOneRowPerStageAndRefusesBadInp
             0);
   EXPECT_NE(test::readFile(log).find("no_such_terrain"), std::string::npos) << test::readFile(log);
   EXPECT_FALSE(fs::exists(never));
+}
+
+// The stage metric's plan lengths: each trial's entry is the stage count of the plan that trial's
+// episode gets (its terrain from the key, its start and step length), found under its own terrain
+// name and key hash whatever the thread count; the velocity policy follows no plan.
+TEST(PlanLengths, EachTrialsEntryIsTheLengthOfThePlanItsEpisodeGets) {
+  Suite suite = loadSuite(kSrc + "/bench/smoke.yaml");
+  suite.terrains = {suite.terrains[0], suite.terrains[4]};  // flat, stairs_up
+  suite.num_seeds = 2;
+  suite.trials_per_seed = 3;
+  const PlanLengths one = planLengths(suite, anymal(), 1);
+  const PlanLengths two = planLengths(suite, anymal(), 2);
+  EXPECT_EQ(one.plan_policies, (std::vector<std::string>{"contact_ref"}));
+  EXPECT_FALSE(one.followsPlan("velocity_ref"));
+  ASSERT_EQ(one.stages.size(), 12u);
+  EXPECT_EQ(one.stages, two.stages);
+  std::set<int> lengths;
+  for (const auto& t : suite.terrains) {
+    const terrain::TerrainSpec spec = terrain::loadTerrainSpec(t.spec);
+    for (std::uint32_t s = 0; s < 2; ++s)
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const TrialKey key{suite.seed, t.name, s, i};
+        const terrain::Terrain tr = terrain::generate(spec, key);
+        const int n = static_cast<int>(trialPlan(suite, key, tr, footNames()).stages.size());
+        EXPECT_EQ(one.of(t.name, key.hash()), n) << t.name << " " << s << " " << i;
+        lengths.insert(n);
+      }
+  }
+  EXPECT_GT(lengths.size(), 1u);  // the step length (and the stairs) make plans of different lengths
+  EXPECT_EQ(one.of("flat", 12345), -1);
 }

@@ -76,7 +76,7 @@ TEST(ReportFiles, CsvHasTheDocumentedColumnsAndValues) {
   const std::vector<std::string> expected_head = {
       "terrain",   "policy",        "n",         "successes",  "seeds",           "mean_rate",
       "std_rate",  "pooled_rate",   "wilson_lo", "wilson_hi",  "mean_distance",   "mean_time",
-      "mean_leg_contact", "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit",
+      "mean_leg_contact", "mean_stages", "mean_plan_stages", "stage_share", "seed_rates", "fail_body_contact", "fail_stage_stall", "fail_time_limit",
       "fail_invalid_state", "fail_invalid_action", "fail_plan_exhausted"};
   EXPECT_EQ(rows[0], expected_head);
   auto col = [&](const std::string& name) {
@@ -98,6 +98,34 @@ TEST(ReportFiles, CsvHasTheDocumentedColumnsAndValues) {
   EXPECT_EQ(r[col("fail_body_contact")], "3");
   EXPECT_EQ(r[col("fail_time_limit")], "3");
   EXPECT_EQ(r[col("fail_stage_stall")], "0");
+  EXPECT_EQ(r[col("mean_stages")], "");  // summarised without the run's plans: unknown
+}
+
+TEST(ReportFiles, TheStageMetricHasItsSectionAndColumnsForPlanCellsOnly) {
+  auto trials = test::fixtureTrials();
+  eval::PlanLengths plans;
+  plans.plan_policies = {"gecco"};
+  for (auto& t : trials) {
+    t.stages_reached = t.policy == "gecco" ? 45 : 0;
+    plans.stages[{t.terrain, t.key}] = 50;
+  }
+  const fs::path d = test::outputDir("stages");
+  writeReport(summarize(test::fixtureHeader(), trials, &plans), d);
+  const std::string md = slurp(d / "report.md");
+  EXPECT_NE(md.find("| stairs_up | gecco | 30 | 45.0 | 50.0 | 90.0 % |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| stairs_up | baseline | 30 | 0.0"), std::string::npos) << md;
+  const auto rows = readCsv(d / "summary.csv");
+  auto col = [&](const std::string& name) {
+    return std::size_t(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const bool plan = rows[i][col("policy")] == "gecco";
+    EXPECT_EQ(rows[i][col("mean_stages")], plan ? "45.0000" : "") << i;
+    EXPECT_EQ(rows[i][col("stage_share")], plan ? "0.900000" : "") << i;
+  }
+  // Without a plan-following cell the section is not there at all.
+  writeReport(summarize(test::fixtureHeader(), test::fixtureTrials()), d);
+  EXPECT_EQ(slurp(d / "report.md").find("Contact stages reached"), std::string::npos);
 }
 
 TEST(ReportFiles, OneSeedLeavesStdEmptyInCsvAndNullInJson) {

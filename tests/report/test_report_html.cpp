@@ -1,6 +1,7 @@
 // report.html in a real browser: headless Chromium (Debian's, installed by scripts/setup) opens the
 // page of a small run from the file system, logs no console message, paints a page that is not
 // blank, and its DOM carries summary.json's numbers and a gallery of the run's first failures.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -182,6 +183,40 @@ TEST_F(ReportHtml, TheSuccessTableInChromiumsDomHasSummaryJsonsMeanStdAndWilsonN
     EXPECT_NE(page.substr(row, page.find("</tr>", row) - row).find(id["policy_sha256"].get<std::string>()),
               std::string::npos);
   }
+}
+
+// The run has run.json, so the report rebuilt its plans: the contact policy's cells carry the stage
+// metric (page and summary.json agree), the velocity policy's do not.
+TEST_F(ReportHtml, TheStagesTableShowsSummaryJsonsStageMetricForThePlanFollowingCellsOnly) {
+  const Browser& b = dom();
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const std::string& page = b.out;
+  ASSERT_NE(page.find("id=\"stages-table\""), std::string::npos);
+  const std::string table = page.substr(page.find("id=\"stages-table\""));
+  const std::regex row_re(
+      R"re(<tr data-terrain="([^"]+)" data-policy="([^"]+)"><td>[^<]*</td><td>[^<]*</td><td class="num">(\d+)</td><td class="num">([^<]*)</td><td class="num">([^<]*)</td><td class="num">([^<]*)</td></tr>)re");
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> shown;
+  for (auto it = std::sregex_iterator(table.begin(), table.begin() + static_cast<long>(table.find("</table>")), row_re);
+       it != std::sregex_iterator(); ++it)
+    shown[{(*it)[1], (*it)[2]}] = {(*it)[4], (*it)[5], (*it)[6]};
+  int with_stages = 0;
+  const json s = summary();
+  for (const auto& c : s["cells"]) {
+    const std::pair<std::string, std::string> key{c["terrain"], c["policy"]};
+    ASSERT_EQ(c.contains("stages"), c["policy"] == "contact") << key.first << " / " << key.second;
+    if (!c.contains("stages")) {
+      EXPECT_EQ(shown.count(key), 0u);
+      continue;
+    }
+    ++with_stages;
+    const auto& st = c["stages"];
+    EXPECT_GE(st["mean_plan"].get<double>(), st["mean_reached"].get<double>());
+    EXPECT_EQ(shown[key], (std::vector<std::string>{fmt::format("{:.1f}", st["mean_reached"].get<double>()),
+                                                     fmt::format("{:.1f}", st["mean_plan"].get<double>()),
+                                                     pct(st["share"].get<double>())}))
+        << key.first;
+  }
+  EXPECT_EQ(with_stages, 2);
 }
 
 TEST_F(ReportHtml, TheGalleryShowsEachCellsFirstFailureOfEachReasonWithItsSideViewAndVideoCommand) {

@@ -196,3 +196,44 @@ TEST(SummaryJson, ATrialKeyWithASignOrPrefixIsRefusedNamingTheKey) {
     }
   }
 }
+
+// The paper's ablation metric, against hand counts: gecco follows the plan, baseline does not.
+// Stairs: trial t of every seed reached 3 t stages of a plan of 40 + t stages (t = 0..9);
+// flat: every trial 50 of 60.
+TEST(Summary, TheStageMetricIsTheMeanOverTrialsOfStagesReachedAndOfTheirShareOfThePlan) {
+  auto trials = test::fixtureTrials();
+  eval::PlanLengths plans;
+  plans.plan_policies = {"gecco"};
+  for (auto& t : trials) {
+    const int i = static_cast<int>(t.trial_index);
+    const bool stairs = t.terrain == "stairs_up";
+    t.stages_reached = t.policy == "gecco" ? (stairs ? 3 * i : 50) : 0;
+    plans.stages[{t.terrain, t.key}] = stairs ? 40 + i : 60;
+  }
+  const Summary s = summarize(test::fixtureHeader(), trials, &plans);
+  const CellSummary* c = s.find("stairs_up", "gecco");
+  EXPECT_NEAR(c->mean_stages, 13.5, 1e-12);        // 3 x mean(0..9)
+  EXPECT_NEAR(c->mean_plan_stages, 44.5, 1e-12);   // 40 + 4.5
+  double share = 0.0;
+  for (int i = 0; i < 10; ++i) share += 3.0 * i / (40.0 + i);
+  EXPECT_NEAR(c->stage_share, share / 10.0, 1e-12);
+  EXPECT_NEAR(s.find("flat", "gecco")->stage_share, 50.0 / 60.0, 1e-12);
+  EXPECT_TRUE(std::isnan(s.find("stairs_up", "baseline")->mean_stages));
+  EXPECT_TRUE(std::isnan(s.find("flat", "baseline")->stage_share));
+
+  // summary.json carries it for the plan cells only, and reads it back.
+  const nlohmann::json j = nlohmann::json::parse(summaryToJson(s));
+  for (const auto& cj : j["cells"]) EXPECT_EQ(cj.contains("stages"), cj["policy"] == "gecco") << cj["policy"];
+  const auto file = test::outputDir("summary_stages") / "summary.json";
+  std::ofstream(file) << summaryToJson(s);
+  const Summary back = readSummaryJson(file);
+  EXPECT_NEAR(back.find("stairs_up", "gecco")->mean_stages, 13.5, 1e-12);
+  EXPECT_TRUE(std::isnan(back.find("flat", "baseline")->mean_stages));
+
+  // A trial whose plan length is unknown leaves the cell's metric unknown, not a partial mean.
+  plans.stages.erase({trials.front().terrain, trials.front().key});
+  const Summary partial = summarize(test::fixtureHeader(), trials, &plans);
+  EXPECT_TRUE(std::isnan(partial.find(trials.front().terrain, trials.front().policy)->mean_stages));
+  // Without plan lengths (a run folder without run.json) no cell has it.
+  for (const auto& cell : summarize(test::fixtureHeader(), trials).cells) EXPECT_TRUE(std::isnan(cell.mean_stages));
+}

@@ -12,7 +12,11 @@
 // at once, as a stage asks), not a sufficient one: it does not check balance, joint torques or the
 // motion from one stage to the next.
 #include <array>
+#include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "gecco/core/types.hpp"
@@ -160,6 +164,24 @@ struct TrialReach : SuiteTrialPlan {
 /// Trials come back in the suite's order.
 std::vector<TrialReach> checkSuitePlans(const Suite& suite, const robot::Robot& robot, int threads,
                                         const ReachSearch& search = {});
+
+/// How long each trial's evaluation plan is, for the paper's ablation metric (the mean maximum
+/// contact stage reached, and that as a share of the plan): per terrain name and trial key hash, the
+/// number of stages of the plan a plan-following policy was given in that trial.
+struct PlanLengths {
+  std::vector<std::string> plan_policies;  ///< the suite's policies whose command is the contact plan
+  std::map<std::pair<std::string, std::uint64_t>, int> stages;
+  /// The plan's stage count of a trial; -1 when not known.
+  int of(const std::string& terrain, std::uint64_t key) const {
+    const auto it = stages.find({terrain, key});
+    return it == stages.end() ? -1 : it->second;
+  }
+  bool followsPlan(const std::string& policy) const;
+};
+
+/// Every trial's plan length of the suite, on `threads` threads (no plan is built when no policy of
+/// the suite follows one). Policy files are read for their command only; nothing is simulated.
+PlanLengths planLengths(const Suite& suite, const robot::Robot& robot, int threads);
 
 /// One trial's evaluation plan, its trot stages' statics.
 struct TrialSupport : SuiteTrialPlan {

@@ -47,6 +47,8 @@ void writeBarChart(const Summary& s, const std::filesystem::path& png);
 /// The physics-sensitivity section of report.md (empty for a run without variants): per cell and
 /// variant the success rate, lost and gained against the reference variant, McNemar's exact p and
 /// the flip rate, and which cells are physics-stable (every variant's flip rate <= 5 %).
+/// report.md's contact-stage section (plan-following cells with the stage metric; "" without any).
+std::string stagesMarkdown(const Summary& s);
 std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file = "physics_flips.png");
 /// One row per cell and variant: terrain, policy, variant, reference (0/1), n, successes, rate,
 /// paired, lost, gained, mcnemar_p, flip_rate (fractions; empty when undefined).

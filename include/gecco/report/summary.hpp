@@ -11,10 +11,12 @@
 //  - rates are fractions in [0, 1] in data files (json, csv) and percent in tables and the chart.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "gecco/eval/plan_reach.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/report/stats.hpp"
 
@@ -43,6 +45,14 @@ struct CellSummary {
   double mean_time = 0.0;       ///< s, over all trials of the cell
   /// Mean over the cell's trials of TrialResult::leg_contact (the trials that have it; NaN if none).
   double mean_leg_contact = 0.0;
+  /// The paper's ablation metric, for a policy that follows the contact plan (summarize with
+  /// eval::PlanLengths; NaN otherwise): the mean over the cell's trials of the highest contact stage
+  /// reached (TrialResult::stages_reached), the mean length of the plans they were given, and the
+  /// mean over trials of reached / plan length. Plans run `beyond_goal` (0.5 m) past the goal, so a
+  /// trial that succeeds has a share a little below 1.
+  double mean_stages = std::numeric_limits<double>::quiet_NaN();
+  double mean_plan_stages = std::numeric_limits<double>::quiet_NaN();
+  double stage_share = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, std::int64_t> failures;  ///< outcome name -> count, failed trials only
   std::map<std::uint64_t, bool> trials;          ///< TrialKey hash -> success
 };
@@ -103,9 +113,13 @@ struct Summary {
   const policy::PolicyIdentity* identity(const std::string& policy) const;
 };
 
-/// Summarises a run's trials (any order; a partial run gives the cells it has).
-Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials);
-inline Summary summarize(const eval::ResultsFile& rf) { return summarize(rf.header, rf.trials); }
+/// Summarises a run's trials (any order; a partial run gives the cells it has). With `plans` (the
+/// run's suite's plan lengths), cells of plan-following policies get the stage metric.
+Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials,
+                  const eval::PlanLengths* plans = nullptr);
+inline Summary summarize(const eval::ResultsFile& rf, const eval::PlanLengths* plans = nullptr) {
+  return summarize(rf.header, rf.trials, plans);
+}
 
 /// summary.json text (stable key order; the file the regression gate reads).
 std::string summaryToJson(const Summary& s);
