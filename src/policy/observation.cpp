@@ -1,6 +1,8 @@
 #include "gecco/policy/observation.hpp"
 
 #include <algorithm>
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "gecco/core/config.hpp"
@@ -277,6 +279,9 @@ void ObservationBuilder::build(const ObservationContext& ctx,
     const TermSpec& t = layout_.terms[ti];
     auto raw = scratch_.head(t.size);
     rawTerm(ctx, ti, raw);
+    // IsaacLab's order: compute -> noise -> clip -> scale (the offset is part of "compute").
+    if (!noise_.empty() && noise_[ti].kind != NoiseSpec::Kind::None)
+      for (int k = 0; k < t.size; ++k) raw[k] += noise_[ti].draw(noise_rng_[ti]);
     for (int k = 0; k < t.size; ++k) {
       double v = raw[k] - t.offset[k];
       if (v < t.clip_lo) v = t.clip_lo;
@@ -284,6 +289,24 @@ void ObservationBuilder::build(const ObservationContext& ctx,
       out[off + k] = t.scale[k] * v;
     }
     off += t.size;
+  }
+}
+
+void ObservationBuilder::setNoise(std::vector<NoiseSpec> per_term, std::vector<Rng> streams) {
+  if (per_term.size() != layout_.terms.size() || streams.size() != layout_.terms.size())
+    throw Error("observation noise: " + std::to_string(per_term.size()) + " specs and " +
+                std::to_string(streams.size()) + " streams for a layout of " + std::to_string(layout_.terms.size()) +
+                " terms (" + layout_.file.string() + ")");
+  noise_ = std::move(per_term);
+  noise_rng_ = std::move(streams);
+}
+
+std::string NoiseSpec::describe() const {
+  // Shortest text that reads back as the same double (0.1, not 0.10000000000000001).
+  switch (kind) {
+    case Kind::Uniform: return fmt::format("uniform [{}, {}]", a, b);
+    case Kind::Gaussian: return fmt::format("gaussian [{}, {}]", a, b);
+    default: return "none";
   }
 }
 

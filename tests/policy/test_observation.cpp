@@ -1,7 +1,10 @@
 // Observation layouts and terms against values computed here by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/observation.hpp"
@@ -255,4 +258,100 @@ TEST(ObservationTerms, HeightScanThroughTheTerrainSurfaceMapSeesABoxStep) {
       EXPECT_NEAR(obs(0, 48 + iy * 17 + ix), 0.55 - hit - 0.5, 1e-9) << ix << "," << iy;
     }
   }
+}
+
+namespace {
+
+struct Moments {
+  double mean = 0.0, std = 0.0;
+};
+
+// Sample mean and standard deviation (ddof 1) of what `draw` returns n times.
+template <typename F>
+Moments momentsOf(int n, F draw) {
+  double sum = 0.0, sq = 0.0;
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (auto& x : v) sum += (x = draw());
+  const double mean = sum / n;
+  for (double x : v) sq += (x - mean) * (x - mean);
+  return {mean, std::sqrt(sq / (n - 1))};
+}
+
+}  // namespace
+
+// Through the builder (noise added to the raw value, then offset, clip and scale): 10^5 values of
+// a 3-value term, compared with the distributions' own moments. Tolerances: 5 standard errors of
+// the mean, 1.5 % of the standard deviation (its standard error is 0.2-0.3 % at n = 10^5).
+TEST(ObservationNoise, UniformAndGaussianNoiseHaveTheStatedMeanAndStdOver1e5Draws) {
+  const auto layout_file = gp::testing::outDir() / "noisy.yaml";
+  gp::testing::writeText(layout_file,
+                         "terms:\n"
+                         "  - {name: base_lin_vel, size: 3, scale: 2.0}\n"
+                         "  - {name: base_ang_vel, size: 3, scale: 0.25}\n");
+  const auto s = sampleState();
+  gp::ObservationContext ctx;
+  ctx.state = &s;
+  const int builds = 33334;  // x 3 values = 100,002 draws per term
+  // Uniform on [-0.1, 0.3]: mean 0.1, std 0.4 / sqrt(12); Gaussian (0.5, 1.5).
+  gp::ObservationBuilder b(gp::loadObservationLayout(layout_file), anymalConfig());
+  b.setNoise({{gp::NoiseSpec::Kind::Uniform, -0.1, 0.3}, {gp::NoiseSpec::Kind::Gaussian, 0.5, 1.5}},
+             {Rng(11), Rng(12)});
+  ASSERT_TRUE(b.hasNoise());
+  std::vector<double> uni, gau;
+  MatX obs(1, 6);
+  for (int i = 0; i < builds; ++i) {
+    b.build(ctx, obs, 0);
+    for (int k = 0; k < 3; ++k) {
+      uni.push_back(obs(0, k) / 2.0 - s.v_WBcom_B[k]);
+      gau.push_back(obs(0, 3 + k) / 0.25 - s.w_WB_B[k]);
+    }
+  }
+  std::size_t iu = 0, ig = 0;
+  const Moments mu = momentsOf(static_cast<int>(uni.size()), [&] { return uni[iu++]; });
+  const Moments mg = momentsOf(static_cast<int>(gau.size()), [&] { return gau[ig++]; });
+  const double su = 0.4 / std::sqrt(12.0);
+  EXPECT_NEAR(mu.mean, 0.1, 5.0 * su / std::sqrt(double(uni.size())));
+  EXPECT_NEAR(mu.std, su, 0.015 * su);
+  EXPECT_NEAR(mg.mean, 0.5, 5.0 * 1.5 / std::sqrt(double(gau.size())));
+  EXPECT_NEAR(mg.std, 1.5, 0.015 * 1.5);
+  // Uniform noise stays inside its bounds.
+  EXPECT_GE(*std::min_element(uni.begin(), uni.end()), -0.1 - 1e-12);
+  EXPECT_LE(*std::max_element(uni.begin(), uni.end()), 0.3 + 1e-12);
+  std::printf("uniform [-0.1, 0.3]: mean %.5f std %.5f (stated 0.1, %.5f); gaussian (0.5, 1.5): mean %.4f std %.4f\n",
+              mu.mean, mu.std, su, mg.mean, mg.std);
+}
+
+TEST(ObservationNoise, NoiseIsAddedBeforeTheClipAndTheScale) {
+  // IsaacLab's order (compute -> noise -> clip -> scale): a raw value inside the clip pushed out of it
+  // by the noise is clipped, and the result is scaled.
+  const auto layout_file = gp::testing::outDir() / "noisy_clip.yaml";
+  gp::testing::writeText(layout_file, "terms:\n  - {name: base_ang_vel, size: 3, scale: 0.25, clip: [-0.35, 0.35]}\n");
+  const auto s = sampleState();  // w_B = (0.01, -0.3, 0.25)
+  gp::ObservationContext ctx;
+  ctx.state = &s;
+  gp::ObservationBuilder b(gp::loadObservationLayout(layout_file), anymalConfig());
+  b.setNoise({{gp::NoiseSpec::Kind::Uniform, 0.2, 0.2}}, {Rng(1)});  // a constant +0.2
+  MatX obs(1, 3);
+  b.build(ctx, obs, 0);
+  EXPECT_DOUBLE_EQ(obs(0, 0), 0.25 * (0.01 + 0.2));
+  EXPECT_DOUBLE_EQ(obs(0, 1), 0.25 * (-0.3 + 0.2));
+  EXPECT_DOUBLE_EQ(obs(0, 2), 0.25 * 0.35);  // 0.45 clipped
+}
+
+TEST(ObservationNoise, ABuilderWithoutNoiseOrWithNoneNoiseGivesTheRowsItAlwaysGave) {
+  const auto s = sampleState();
+  plan::VelocityCommand cmd{0.8, -0.1, 0.3};
+  gp::ObservationContext ctx;
+  ctx.state = &s;
+  ctx.velocity_command = &cmd;
+  gp::ObservationBuilder plain(shipped("isaaclab_velocity_flat_48"), anymalConfig());
+  gp::ObservationBuilder none = plain;
+  const std::size_t n = plain.layout().terms.size();
+  none.setNoise(std::vector<gp::NoiseSpec>(n), std::vector<Rng>(n, Rng(3)));
+  MatX a(1, 48), b(1, 48);
+  plain.build(ctx, a, 0);
+  none.build(ctx, b, 0);
+  EXPECT_FALSE(plain.hasNoise());
+  for (int i = 0; i < 48; ++i) EXPECT_EQ(a(0, i), b(0, i)) << i;
+  EXPECT_THROW(none.setNoise(std::vector<gp::NoiseSpec>(n - 1), std::vector<Rng>(n - 1, Rng(3))), Error);
 }

@@ -7,7 +7,8 @@
 // Per-term processing (fixed order): y = scale * clip(raw - offset, clip_lo, clip_hi).
 // Clip-then-scale is IsaacLab's order (ObservationManager: compute -> noise -> clip -> scale); the
 // offset is ours and exists so that e.g. the height scan's "- 0.5" is data in the layout.
-// Evaluation adds no noise.
+// Noise is added only when a suite's `perturbations: observation_noise:` asks for it (setNoise):
+// y = scale * clip(raw + noise - offset, clip_lo, clip_hi); a builder without noise is as before.
 //
 // Joint terms are written in the CHECKPOINT joint order (the policy file's joint_order, which
 // defaults to the robot's policy order); feet in robot.yaml feet order, xyz interleaved per foot.
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gecco/core/rng.hpp"
 #include "gecco/core/types.hpp"
 #include "gecco/plan/contact_plan.hpp"
 #include "gecco/plan/velocity_command.hpp"
@@ -112,6 +114,25 @@ ObservationLayout loadObservationLayout(const std::filesystem::path& file);
 /// Size a term has for a robot with `num_joints` joints, `num_actions` actions and `num_feet` feet.
 int naturalTermSize(const TermSpec& term, int num_joints, int num_actions, int num_feet);
 
+/// Additive noise on a term's raw values (IsaacLab's UniformNoiseCfg / GaussianNoiseCfg with
+/// operation "add"), one independent draw per value.
+struct NoiseSpec {
+  enum class Kind { None, Uniform, Gaussian };
+  Kind kind = Kind::None;
+  double a = 0.0;  ///< uniform: low; gaussian: mean
+  double b = 0.0;  ///< uniform: high; gaussian: standard deviation
+  /// One value (0 for None, which draws nothing).
+  double draw(Rng& rng) const {
+    switch (kind) {
+      case Kind::Uniform: return rng.uniform(a, b);
+      case Kind::Gaussian: return rng.normal(a, b);
+      default: return 0.0;
+    }
+  }
+  /// "uniform [a, b]", "gaussian [mean, std]" or "none".
+  std::string describe() const;
+};
+
 /// Fills observation rows from contexts. Construction validates the layout against the robot
 /// (term sizes; ConfigError naming the layout's line). build() does not allocate; it uses the
 /// builder's scratch space, so each worker thread uses its own builder (they are cheap to copy).
@@ -134,6 +155,13 @@ class ObservationBuilder {
   /// Raw (unprocessed) value of one term, for tests and `policy check`.
   void rawTerm(const ObservationContext& ctx, std::size_t term, Eigen::Ref<VecX> out);
 
+  /// Noise per term (layout order, one spec per term) and the streams it is drawn from, one per
+  /// term (the caller's: an episode seeds them from its trial key). Every later build() draws one
+  /// value per element of each noisy term, in element order, from that term's stream, and adds it
+  /// to the raw value before offset, clip and scale. Throws gecco::Error for a size mismatch.
+  void setNoise(std::vector<NoiseSpec> per_term, std::vector<Rng> streams);
+  bool hasNoise() const { return !noise_.empty(); }
+
  private:
   ObservationLayout layout_;
   std::vector<int> kinds_;
@@ -145,6 +173,8 @@ class ObservationBuilder {
   VecX scratch_;
   std::vector<Vec2> scan_points_;  // per height_scan term: the grid offsets, concatenated
   std::vector<int> scan_first_;    // per term: first index into scan_points_ (or -1)
+  std::vector<NoiseSpec> noise_;   // per term; empty: no noise
+  std::vector<Rng> noise_rng_;     // per term
 };
 
 }  // namespace gecco::policy
