@@ -60,7 +60,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   if (ec || !isDirectory(dir)) throw Error("cannot create gallery folder '" + dir.string() + "'");
   for (const auto& r : trials) {
     const eval::TrialSpec spec = eval::findTrial(suite, r.terrain, r.policy, static_cast<int>(r.seed_index),
-                                                 static_cast<int>(r.trial_index));
+                                                 static_cast<int>(r.trial_index), r.level);
     const eval::TrialTrace tr = eval::traceTrial(factory, spec);
     // A picture of another trial would mislead: the re-run must give the run's record.
     if (eval::trialToJson(tr.result) != eval::trialToJson(r))

@@ -94,6 +94,7 @@ int runCommand(RunArgs a) {
   for (const auto& c : header.contracts) log::info("contract {}", c);
   for (const auto& id : header.identities) log::info("identity {}", id.line());
   for (const auto& line : header.variant_params) log::info("physics variant {}", line);
+  for (const auto& line : header.perturbations) log::info("perturbation {}", line);
   if (a.check) {
     // Everything a task would load has loaded: what it would fail on, it fails on here, once.
     const std::size_t mine = eval::shardTrials(eval::enumerateTrials(suite), shard).size();
@@ -112,14 +113,16 @@ int runCommand(RunArgs a) {
     ++mine;
     const eval::TrialId id{t.key.terrain, suite.policies[static_cast<std::size_t>(t.policy_index)].name,
                            t.key.seed_index, t.key.trial_index,
-                           t.variant_index < 0 ? "" : suite.variants[static_cast<std::size_t>(t.variant_index)].name};
+                           t.variant_index < 0 ? "" : suite.variants[static_cast<std::size_t>(t.variant_index)].name,
+                           t.level_index < 0 ? "" : suite.levels[static_cast<std::size_t>(t.level_index)]};
     if (!writer.isDone(id)) todo.push_back(t);
   }
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  log::info("suite {} ({}): {} terrains x {} policies{} x {} seeds x {} trials; this run: {} trials ({} done before), "
+  log::info("suite {} ({}): {} terrains x {} policies{}{} x {} seeds x {} trials; this run: {} trials ({} done before), "
             "{} threads, batch {}, writing {}",
             suite.name, suite.digest(), suite.terrains.size(), suite.policies.size(),
             suite.variants.empty() ? std::string() : fmt::format(" x {} physics variants", suite.variants.size()),
+            suite.levels.empty() ? std::string() : fmt::format(" x {} perturbation levels", suite.levels.size()),
             suite.num_seeds,
             suite.trials_per_seed, todo.size(), mine - todo.size(), threads, suite.batch_size, writer.path().string());
 

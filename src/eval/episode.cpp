@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/flat_walk.hpp"
+#include "gecco/eval/perturbation.hpp"
 #include "gecco/eval/termination.hpp"
 #include "gecco/plan/tracker.hpp"
 
@@ -44,9 +46,10 @@ class Episode final : public Environment {
         lp_(f.policy(trial.policy_index)),
         settings_(f.settings()),
         terrain_(terrain::generate(f.terrainSpec(trial.terrain_index), trial.key)),
+        pert_(drawPerturbation(f.suite().perturbations, trial.key, trial.level_index, f.suite().time_limit)),
         builder_(lp_.observation),
         scanner_(terrain_.surface),
-        delay_line_(lp_.spec.delays.observation, f.settings().decimation) {
+        delay_line_(lp_.spec.delays.observation + pert_.observation_latency, f.settings().decimation) {
     const robot::Robot& robot = f.robot();
     const robot::RobotConfig& rc = robot.config;
     uses_plan_ = lp_.spec.command == policy::CommandKind::ContactPlan;
@@ -59,9 +62,16 @@ class Episode final : public Environment {
 
     // The terrain at construction: a MuJoCo model is compiled once per trial, with it (added later,
     // the robot alone was compiled first, then robot and terrain again at the reset).
-    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), f.worldOptions(trial.variant_index),
+    world_ = std::make_unique<sim::World>(f.policyRobot(trial.policy_index), f.trialWorldOptions(trial, pert_),
                                           f.actuatorPrototype(trial.policy_index).clone(), &terrain_.geometry);
-    world_->setActuationDelay(lp_.spec.delays.actuation);
+    world_->setActuationDelay(lp_.spec.delays.actuation + pert_.actuation_latency);
+    if (pert_.noise_scale) {
+      // One stream per term, so that a term's noise does not depend on which other terms are noisy.
+      const policy::ObservationLayout& layout = lp_.observation.layout();
+      std::vector<Rng> streams;
+      for (std::size_t i = 0; i < layout.terms.size(); ++i) streams.push_back(Rng::forKey(trial.key, noiseStreamName(layout, i)));
+      builder_.setNoise(layoutNoise(suite_.perturbations, layout, *pert_.noise_scale), std::move(streams));
+    }
     world_->reset(ground + Vec3(0.0, 0.0, rc.spawn_height), quatFromYaw(yaw), rc.default_joint_pos);
     world_->readState(state_);
     delay_line_.reset(state_);
@@ -120,6 +130,7 @@ class Episode final : public Environment {
       lp_.action_map.clip(last_action_);
       lp_.action_map.apply(action, q_des_);
       world_->setJointTargets(q_des_);
+      applyDuePushes();
       const int dec = settings_.decimation;
       for (int k = 0; k < dec; ++k) {
         world_->step();
@@ -180,6 +191,19 @@ class Episode final : public Environment {
     if (!std::isfinite(result_.mean_tracking_error)) result_.mean_tracking_error = 0.0;
     result_.step_length = step_length_;
     result_.leg_contact = steps_ > 0 ? double(leg_steps_) / double(steps_) : 0.0;
+    if (trial_.level_index >= 0) result_.level = suite_.levels[static_cast<std::size_t>(trial_.level_index)];
+    if (suite_.perturbations.any()) result_.perturbation = perturbationRecord(pert_, pushes_applied_, first_push_time_);
+  }
+
+  /// Pushes act at policy step boundaries: each at the first boundary at or after its drawn time
+  /// (the policy step is the finest time the trial's other events have).
+  void applyDuePushes() {
+    while (next_push_ < pert_.pushes.size() && pert_.pushes[next_push_].time <= state_.time + 1e-9) {
+      // PART-A: world_->applyBaseVelocityChange(pert_.pushes[next_push_].dv_W);
+      if (pushes_applied_ == 0) first_push_time_ = state_.time;
+      ++pushes_applied_;
+      ++next_push_;
+    }
   }
 
   void record() {
@@ -223,6 +247,10 @@ class Episode final : public Environment {
   const policy::LoadedPolicy& lp_;
   const EpisodeSettings& settings_;
   terrain::Terrain terrain_;
+  TrialPerturbation pert_;  // before the delay line, which it lengthens
+  std::size_t next_push_ = 0;
+  int pushes_applied_ = 0;
+  double first_push_time_ = 0.0;
   policy::ObservationBuilder builder_;
   policy::SurfaceMapScanner scanner_;
   std::unique_ptr<sim::World> world_;
@@ -300,6 +328,52 @@ SuiteEnvironmentFactory::SuiteEnvironmentFactory(const Suite& suite, const Episo
     }
     policy_robots_.push_back(std::move(r));
   }
+  checkPerturbations();
+}
+
+namespace {
+double largest(const AxisValue& a) {
+  if (a.kind == AxisValue::Kind::Range) return a.hi;
+  if (a.kind == AxisValue::Kind::Levels) return *std::max_element(a.levels.begin(), a.levels.end());
+  return a.value;
+}
+}  // namespace
+
+void SuiteEnvironmentFactory::checkPerturbations() const {
+  const Perturbations& pb = suite_.perturbations;
+  const int max_steps = policy::Delays::kMaxPolicySteps * settings_.decimation;
+  for (std::size_t i = 0; i < policies_.size(); ++i) {
+    const policy::Delays& d = policies_[i]->spec.delays;
+    // The same limit as a policy file's own delay (policy::checkDelays), on the sum a trial may draw.
+    auto check = [&](const std::optional<AxisValue>& axis, int own, const char* key, const char* what) {
+      if (!axis) return;
+      const int total = own + static_cast<int>(largest(*axis));
+      if (total > max_steps)
+        throw Error(fmt::format("suite {}: perturbations.{}: policy '{}' has {} physics steps of {} delay of its own; "
+                                "with up to {} added, {} is longer than {} policy steps ({} physics steps of {} per "
+                                "policy step)",
+                                suite_.file.string(), key, suite_.policies[i].name, own, what,
+                                static_cast<int>(largest(*axis)), total, policy::Delays::kMaxPolicySteps, max_steps,
+                                settings_.decimation));
+    };
+    check(pb.actuation_latency, d.actuation, "actuation_latency", "actuation");
+    check(pb.observation_latency, d.observation, "observation_latency", "observation");
+  }
+  if (!pb.observation_noise) return;
+  // A term written by hand that no policy observes would add nothing, silently.
+  for (const auto& t : pb.observation_noise->terms) {
+    if (t.from_default) continue;
+    bool observed = false;
+    std::string layouts;
+    for (std::size_t i = 0; i < policies_.size(); ++i) {
+      const auto& layout = policies_[i]->observation.layout();
+      layouts += (layouts.empty() ? "" : ", ") + suite_.policies[i].name + ": " + layout.name;
+      for (const auto& term : layout.terms) observed = observed || term.name == t.term;
+    }
+    if (!observed)
+      throw ConfigError(t.file, t.line, t.key,
+                        "no policy of the suite observes '" + t.term + "' (their layouts: " + layouts + ")");
+  }
 }
 
 SuiteEnvironmentFactory::~SuiteEnvironmentFactory() = default;
@@ -354,6 +428,14 @@ std::unique_ptr<BatchPolicy> SuiteEnvironmentFactory::makePolicy(int policy_inde
 
 const sim::WorldOptions& SuiteEnvironmentFactory::worldOptions(int variant_index) const {
   return variant_index < 0 ? settings_.world : variant_worlds_.at(static_cast<std::size_t>(variant_index));
+}
+
+sim::WorldOptions SuiteEnvironmentFactory::trialWorldOptions(const TrialSpec& trial,
+                                                             const TrialPerturbation& drawn) const {
+  sim::WorldOptions o = worldOptions(trial.variant_index);
+  if (drawn.friction_ground) o.friction_ground = *drawn.friction_ground;
+  // PART-A: payload, motor_strength
+  return o;
 }
 
 std::vector<std::string> SuiteEnvironmentFactory::variantParameters() const {

@@ -135,6 +135,17 @@ RunHeader headerFromJson(const JsonValue& j) {
       j.at("variant_params").fail("expected one parameter line per variant (" + std::to_string(h.variants.size()) +
                                   "), got " + std::to_string(h.variant_params.size()));
   }
+  if (const auto p = j.find("perturbations")) {
+    h.perturbations = p->asStringVector();
+    if (h.perturbations.empty()) p->fail("expected at least one perturbation axis");
+  }
+  if (const auto l = j.find("levels")) {
+    h.levels = l->asStringVector();
+    if (h.levels.empty()) l->fail("expected at least one perturbation level");
+    if (h.perturbations.empty()) l->fail("perturbation levels in a header without perturbations");
+    if (std::set<std::string>(h.levels.begin(), h.levels.end()).size() != h.levels.size())
+      l->fail("a perturbation level is listed twice");
+  }
   return h;
 }
 
@@ -144,6 +155,7 @@ TrialResult trialFromJson(const JsonValue& j) {
   t.terrain = j.at("terrain").asString();
   t.policy = j.at("policy").asString();
   if (const auto v = j.find("variant")) t.variant = v->asString();
+  if (const auto l = j.find("level")) t.level = l->asString();
   t.seed_index = u32(j, "seed");
   t.trial_index = u32(j, "trial");
   if (!parseHex16(j.at("key").asString(), &t.key)) j.at("key").fail("expected 16 hex digits");
@@ -160,6 +172,28 @@ TrialResult trialFromJson(const JsonValue& j) {
   // Absent from records written before it existed: unknown, not zero.
   const auto legs = j.find("leg_contact");
   t.leg_contact = legs ? legs->asNumberOrNaN() : std::numeric_limits<double>::quiet_NaN();
+  if (const auto p = j.find("perturbation")) {
+    if (!p->isObject()) p->fail("expected an object of axis: value");
+    for (const std::string& name : p->keys()) {
+      const JsonValue v = p->at(name);
+      PerturbationValue pv;
+      pv.name = name;
+      auto isInt = [](const JsonValue& x) { return x.kind() == JsonValue::Kind::Int || x.kind() == JsonValue::Kind::UInt; };
+      if (v.isArray()) {
+        pv.integer = v.size() > 0;
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          if (!v[i].isNumber() && !v[i].isNull()) v[i].fail("expected a number");
+          pv.values.push_back(v[i].asNumberOrNaN());
+          pv.integer = pv.integer && isInt(v[i]);
+        }
+      } else {
+        if (!v.isNumber() && !v.isNull()) v.fail("expected a number or a list of numbers");
+        pv.values.push_back(v.asNumberOrNaN());
+        pv.integer = isInt(v);
+      }
+      t.perturbation.push_back(std::move(pv));
+    }
+  }
   return t;
 }
 
@@ -218,7 +252,7 @@ std::string Shard::str() const { return std::to_string(index) + "/" + std::to_st
 
 std::string TrialId::str() const {
   return terrain + "/" + policy + "/s" + std::to_string(seed_index) + "/t" + std::to_string(trial_index) +
-         (variant.empty() ? "" : "/" + variant);
+         (variant.empty() ? "" : "/" + variant) + (level.empty() ? "" : "@" + level);
 }
 
 std::string utcNowIso8601() {
@@ -237,6 +271,7 @@ std::string trialToJson(const TrialResult& r) {
   j["policy"] = r.policy;
   // Only with variants, so that the line of a run without them is byte for byte as before.
   if (!r.variant.empty()) j["variant"] = r.variant;
+  if (!r.level.empty()) j["level"] = r.level;
   j["seed"] = r.seed_index;
   j["trial"] = r.trial_index;
   j["key"] = hex16(r.key);
@@ -248,6 +283,23 @@ std::string trialToJson(const TrialResult& r) {
   j["tracking_error"] = number(r.mean_tracking_error);
   j["step_length"] = number(r.step_length);
   j["leg_contact"] = number(r.leg_contact);
+  // Only with perturbations, so that the line of a run without them is byte for byte as before.
+  if (!r.perturbation.empty()) {
+    nlohmann::ordered_json p = nlohmann::ordered_json::object();
+    auto one = [](double v, bool integer) {
+      return integer && std::isfinite(v) ? nlohmann::ordered_json(static_cast<long long>(v)) : nlohmann::ordered_json(number(v));
+    };
+    for (const auto& v : r.perturbation) {
+      if (v.values.size() == 1) {
+        p[v.name] = one(v.values[0], v.integer);
+      } else {
+        nlohmann::ordered_json a = nlohmann::ordered_json::array();
+        for (double x : v.values) a.push_back(one(x, v.integer));
+        p[v.name] = a;
+      }
+    }
+    j["perturbation"] = p;
+  }
   return j.dump();
 }
 
@@ -273,6 +325,8 @@ std::string headerToJson(const RunHeader& h) {
     j["reference_variant"] = h.reference_variant;
     j["variant_params"] = h.variant_params;
   }
+  if (!h.perturbations.empty()) j["perturbations"] = h.perturbations;
+  if (!h.levels.empty()) j["levels"] = h.levels;
   return j.dump();
 }
 
@@ -294,7 +348,7 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
   if (text.empty()) throw Error(name + ":1: empty file: not a gecco-bench results file (no header)");
 
   std::set<TrialId> seen;
-  std::map<std::string, std::size_t> terrains, policies, variants;
+  std::map<std::string, std::size_t> terrains, policies, variants, levels;
   std::size_t pos = 0, line = 0;
   while (pos < text.size()) {
     ++line;
@@ -320,6 +374,7 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
       terrains = orderMap(out.header.terrains);
       policies = orderMap(out.header.policies);
       variants = orderMap(out.header.variants);
+      levels = orderMap(out.header.levels);
     } else if (!j) {
       // A record cut short by a kill can only be the last one, and only without its newline.
       if (last_without_newline) {
@@ -341,6 +396,12 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
         (t.variant.empty() ? *j : j->at("variant"))
             .fail(t.variant.empty() ? std::string("trial without a variant in a run of physics variants")
                                     : "variant '" + t.variant + "' is not one of the header's variants");
+      if (levels.empty() && !t.level.empty())
+        j->at("level").fail("trial of level '" + t.level + "' in a run without perturbation levels");
+      if (!levels.empty() && !levels.count(t.level))
+        (t.level.empty() ? *j : j->at("level"))
+            .fail(t.level.empty() ? std::string("trial without a level in a run of perturbation levels")
+                                  : "level '" + t.level + "' is not one of the header's levels");
       if (!seen.insert(TrialId::of(t)).second)
         throw Error(where(file, line) + ": trial " + TrialId::of(t).str() + " appears twice");
       out.trials.push_back(std::move(t));
@@ -352,19 +413,21 @@ ResultsFile parseResults(const std::string& text, const fs::path& file) {
 }
 
 void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
-                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order) {
-  const auto t_ord = orderMap(terrain_order), p_ord = orderMap(policy_order), v_ord = orderMap(variant_order);
+                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order,
+                   const std::vector<std::string>& level_order) {
+  const auto t_ord = orderMap(terrain_order), p_ord = orderMap(policy_order), v_ord = orderMap(variant_order),
+             l_ord = orderMap(level_order);
   auto rank = [](const std::map<std::string, std::size_t>& m, const std::string& name) {
     auto it = m.find(name);
     return it == m.end() ? m.size() : it->second;
   };
   std::stable_sort(trials.begin(), trials.end(), [&](const TrialResult& a, const TrialResult& b) {
     return std::make_tuple(rank(t_ord, a.terrain), std::cref(a.terrain), rank(p_ord, a.policy),
-                           std::cref(a.policy), rank(v_ord, a.variant), std::cref(a.variant), a.seed_index,
-                           a.trial_index) <
+                           std::cref(a.policy), rank(v_ord, a.variant), std::cref(a.variant), rank(l_ord, a.level),
+                           std::cref(a.level), a.seed_index, a.trial_index) <
            std::make_tuple(rank(t_ord, b.terrain), std::cref(b.terrain), rank(p_ord, b.policy),
-                           std::cref(b.policy), rank(v_ord, b.variant), std::cref(b.variant), b.seed_index,
-                           b.trial_index);
+                           std::cref(b.policy), rank(v_ord, b.variant), std::cref(b.variant), rank(l_ord, b.level),
+                           std::cref(b.level), b.seed_index, b.trial_index);
   });
 }
 
@@ -393,7 +456,7 @@ void writeResultsFile(const fs::path& file, const RunHeader& header, const std::
 
 void sortResultsFile(const fs::path& run_dir_or_file) {
   ResultsFile rf = readResults(run_dir_or_file);
-  sortCanonical(rf.trials, rf.header.terrains, rf.header.policies, rf.header.variants);
+  sortCanonical(rf.trials, rf.header.terrains, rf.header.policies, rf.header.variants, rf.header.levels);
   // A cut-short tail is dropped here, as the reader does.
   writeResultsFile(rf.path, rf.header, rf.trials);
 }
@@ -468,6 +531,11 @@ ResultsWriter::ResultsWriter(const fs::path& dir, RunHeader header, bool resume,
     if (old.variant_params != header_.variant_params) {
       const auto d = firstDifference(old.variant_params, header_.variant_params);
       refuse("physics variant", d.first, d.second);
+    }
+    // The digest covers them too; this says which axis differs.
+    if (old.perturbations != header_.perturbations) {
+      const auto d = firstDifference(old.perturbations, header_.perturbations);
+      refuse("perturbation", d.first, d.second);
     }
     if (!old.contracts.empty() && !header_.contracts.empty() && old.contracts != header_.contracts) {
       const auto d = firstDifference(old.contracts, header_.contracts);
@@ -625,8 +693,12 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
     }
     if (h.shard.count != first.shard.count)
       mismatch(part, "shard split", first.shard.str(), h.shard.str());
-    if (h.terrains != first.terrains || h.policies != first.policies || h.seeds != first.seeds ||
-        h.trials != first.trials)
+    if (h.perturbations != first.perturbations) {
+      const auto d = firstDifference(first.perturbations, h.perturbations);
+      mismatch(part, "perturbation", d.first, d.second);
+    }
+    if (h.terrains != first.terrains || h.policies != first.policies || h.levels != first.levels ||
+        h.seeds != first.seeds || h.trials != first.trials)
       throw Error("merge: '" + part.path.string() + "' lists other terrains, policies or counts than '" +
                   first_name + "'; refusing to join them");
     if (part.truncated_tail)
@@ -657,13 +729,15 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
     // Name one missing trial so the user can tell which part is short.
     std::string example;
     const std::vector<std::string> variants = first.variants.empty() ? std::vector<std::string>{""} : first.variants;
+    const std::vector<std::string> levels = first.levels.empty() ? std::vector<std::string>{""} : first.levels;
     for (const auto& terrain : first.terrains)
       for (const auto& policy : first.policies)
         for (const auto& variant : variants)
-          for (std::uint32_t s = 0; s < first.seeds && example.empty(); ++s)
-            for (std::uint32_t t = 0; t < first.trials && example.empty(); ++t)
-              if (!owner.count(TrialId{terrain, policy, s, t, variant}))
-                example = TrialId{terrain, policy, s, t, variant}.str();
+          for (const auto& level : levels)
+            for (std::uint32_t s = 0; s < first.seeds && example.empty(); ++s)
+              for (std::uint32_t t = 0; t < first.trials && example.empty(); ++t)
+                if (!owner.count(TrialId{terrain, policy, s, t, variant, level}))
+                  example = TrialId{terrain, policy, s, t, variant, level}.str();
     throw Error("merge: the parts hold " + std::to_string(all.size()) + " of the run's " + std::to_string(expected) +
                 " trials" + (example.empty() ? std::string() : " (e.g. " + example + " is missing)") +
                 "; finish the parts (--resume) before merging");
@@ -684,7 +758,8 @@ ResultsFile merge(const std::vector<fs::path>& part_dirs, const fs::path& out_di
   merged.header.shard = Shard{0, 1};
   merged.header.created = utcNowIso8601();
   merged.trials = std::move(all);
-  sortCanonical(merged.trials, merged.header.terrains, merged.header.policies, merged.header.variants);
+  sortCanonical(merged.trials, merged.header.terrains, merged.header.policies, merged.header.variants,
+                merged.header.levels);
   writeResultsFile(out_file, merged.header, merged.trials);
   if (record) writeRunRecord(out_dir, *record);
   merged.valid_bytes = fs::file_size(out_file, ec);

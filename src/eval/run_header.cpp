@@ -40,6 +40,9 @@ RunHeader runHeader(const SuiteEnvironmentFactory& factory, const Shard& shard) 
   if (!suite.variants.empty())
     header.reference_variant = suite.variants[static_cast<std::size_t>(suite.reference_variant)].name;
   header.variant_params = factory.variantParameters();
+  // Only with perturbations (levels), so that every other header is as before.
+  if (suite.perturbations.any()) header.perturbations = suite.perturbations.describe();
+  header.levels = suite.levels;
   return header;
 }
 

@@ -51,7 +51,7 @@ std::string fileDigest(const fs::path& p) {
 
 std::size_t totalTrials(const Suite& s) {
   return s.terrains.size() * s.policies.size() * std::max<std::size_t>(1, s.variants.size()) *
-         std::size_t(std::max(0, s.num_seeds)) *
+         std::max<std::size_t>(1, s.levels.size()) * std::size_t(std::max(0, s.num_seeds)) *
          std::size_t(std::max(0, s.trials_per_seed));
 }
 
@@ -69,9 +69,10 @@ std::string runSizeProblem(const Suite& s) {
   const std::size_t n = totalTrials(s);
   if (n <= kMaxTrialsPerRun) return "";
   const std::string variants = s.variants.empty() ? "" : fmt::format(" x {} physics variants", s.variants.size());
-  return fmt::format("the suite asks for {} terrains x {} policies{} x {} seeds x {} trials = {} trials; the limit is "
+  const std::string levels = s.levels.empty() ? "" : fmt::format(" x {} perturbation levels", s.levels.size());
+  return fmt::format("the suite asks for {} terrains x {} policies{}{} x {} seeds x {} trials = {} trials; the limit is "
                      "{} per run (about 1 KB of memory each; see eval/suite.hpp): split it into several suites",
-                     s.terrains.size(), s.policies.size(), variants, s.num_seeds, s.trials_per_seed, n,
+                     s.terrains.size(), s.policies.size(), variants, levels, s.num_seeds, s.trials_per_seed, n,
                      kMaxTrialsPerRun);
 }
 
@@ -82,7 +83,7 @@ Suite loadSuite(const fs::path& file) {
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
                  "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
                  "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command",
-                 "engine", "physics_variants", "physics_reference"});
+                 "engine", "physics_variants", "physics_reference", "perturbations"});
   Suite s;
   s.file = file;
   s.name = cfg.getString("name");
@@ -131,6 +132,14 @@ Suite loadSuite(const fs::path& file) {
     }
   } else if (cfg.has("physics_reference")) {
     cfg.at("physics_reference").fail("physics_reference needs a physics_variants: list");
+  }
+
+  if (auto pb = cfg.find("perturbations")) {
+    s.perturbations = readPerturbations(*pb);
+    s.levels = s.perturbations.levelLabels();
+    // Levels multiply the run; a cross product of long lists can pass the trial limit on its own.
+    if (s.perturbations.levelCount() > 10000) pb->fail(fmt::format("{} levels (the cross product of every axis with "
+                                                                    "levels:); at most 10000", s.perturbations.levelCount()));
   }
 
   if (auto p = cfg.find("planner")) {
@@ -333,6 +342,11 @@ std::string Suite::canonicalText() const {
     s += fmt::format("physics_variants: reference {}\n", variants[static_cast<std::size_t>(reference_variant)].name);
     for (const auto& v : variants) s += fmt::format("  - {}: {}\n", v.name, v.options.describe());
   }
+  // Only with perturbations, so that every suite without them keeps its digest.
+  if (perturbations.any()) {
+    s += "perturbations:\n";
+    for (const auto& line : perturbations.describe()) s += "  - " + line + "\n";
+  }
   s += "terrains:\n";
   for (const auto& t : terrains) s += fmt::format("  - {}: {}\n", t.name, fileDigest(t.spec));
   s += "policies:\n";
@@ -351,11 +365,13 @@ std::string Suite::digest() const { return fmt::format("{:016x}", hashString(can
 std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
   std::vector<TrialSpec> out;
   out.reserve(totalTrials(suite));
-  // Without variants one pass with variant -1, so that ordinals (and so shards) are as before.
+  // Without variants (levels) one pass with index -1, so that ordinals (and so shards) are as before.
   const int n_variants = std::max<int>(1, static_cast<int>(suite.variants.size()));
+  const int n_levels = std::max<int>(1, static_cast<int>(suite.levels.size()));
   for (std::size_t t = 0; t < suite.terrains.size(); ++t) {
     for (std::size_t p = 0; p < suite.policies.size(); ++p) {
       for (int v = 0; v < n_variants; ++v) {
+      for (int l = 0; l < n_levels; ++l) {
       for (int s = 0; s < suite.num_seeds; ++s) {
         for (int i = 0; i < suite.trials_per_seed; ++i) {
           TrialSpec spec;
@@ -364,9 +380,11 @@ std::vector<TrialSpec> enumerateTrials(const Suite& suite) {
           spec.terrain_index = static_cast<int>(t);
           spec.policy_index = static_cast<int>(p);
           spec.variant_index = suite.variants.empty() ? -1 : v;
+          spec.level_index = suite.levels.empty() ? -1 : l;
           spec.ordinal = out.size();
           out.push_back(std::move(spec));
         }
+      }
       }
       }
     }

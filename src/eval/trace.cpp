@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 
@@ -11,7 +12,7 @@
 namespace gecco::eval {
 
 TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::string& policy, int seed_index,
-                    int trial_index) {
+                    int trial_index, const std::string& level) {
   auto names = [](const auto& list) {
     std::string s;
     for (const auto& x : list) s += (s.empty() ? "" : ", ") + x.name;
@@ -38,9 +39,22 @@ TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::s
   if (trial_index < 0 || trial_index >= suite.trials_per_seed)
     throw Error(fmt::format("suite {}: trial {} is outside 0..{}", suite.file.string(), trial_index,
                             suite.trials_per_seed - 1));
+  int li = suite.levels.empty() ? -1 : 0;
+  if (!level.empty()) {
+    const auto it = std::find(suite.levels.begin(), suite.levels.end(), level);
+    if (it == suite.levels.end())
+      throw Error(fmt::format("suite {}: no perturbation level '{}'{}{}", suite.file.string(), level,
+                              didYouMean(level, suite.levels),
+                              suite.levels.empty() ? " (it has none)" : " (it has: " + [&] {
+                                std::string s;
+                                for (const auto& l : suite.levels) s += (s.empty() ? "" : ", ") + l;
+                                return s;
+                              }() + ")"));
+    li = static_cast<int>(it - suite.levels.begin());
+  }
   for (const TrialSpec& t : enumerateTrials(suite))
     if (t.terrain_index == ti && t.policy_index == pi && t.key.seed_index == static_cast<std::uint32_t>(seed_index) &&
-        t.key.trial_index == static_cast<std::uint32_t>(trial_index) &&
+        t.key.trial_index == static_cast<std::uint32_t>(trial_index) && t.level_index == li &&
         (t.variant_index < 0 || t.variant_index == suite.reference_variant))  // a variant suite: its reference
       return t;
   throw Error("internal: trial not enumerated");  // every in-range index is

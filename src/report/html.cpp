@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -12,6 +13,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/perturbation.hpp"
 #include "gecco/report/report.hpp"
 
 namespace fs = std::filesystem;
@@ -231,7 +233,13 @@ std::string base64(const std::string& in) {
 }
 
 std::string galleryStem(const eval::TrialResult& r) {
-  return fmt::format("{}_{}_s{}_t{}", r.terrain, r.policy, r.seed_index, r.trial_index);
+  std::string stem = fmt::format("{}_{}_s{}_t{}", r.terrain, r.policy, r.seed_index, r.trial_index);
+  // Every level runs the same trial: the level tells the pictures apart ('=' and ',' kept out of file names).
+  if (!r.level.empty()) {
+    stem += "_";
+    for (char c : r.level) stem += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  }
+  return stem;
 }
 
 std::string videoCommand(const std::string& source, const eval::TrialResult& r, const std::string& video) {
@@ -249,7 +257,8 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
   for (const auto& c : s.cells) {
     std::map<eval::Outcome, int> taken;
     for (const auto& r : trials)
-      if (!r.success && r.terrain == c.terrain && r.policy == c.policy && taken[r.outcome] < per_reason) {
+      if (!r.success && eval::cellTerrain(r.terrain, r.level) == c.terrain && r.policy == c.policy &&
+          taken[r.outcome] < per_reason) {
         ++taken[r.outcome];
         out.push_back(r);
       }

@@ -13,6 +13,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/perturbation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -110,6 +111,21 @@ const policy::PolicyIdentity* Summary::identity(const std::string& policy) const
 }
 
 Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in) {
+  if (!header.levels.empty()) {
+    // A level is part of the cell: its trials are a terrain of their own, "<terrain> @ <level>",
+    // so every table, chart and the gate treat a perturbed cell like any other.
+    eval::RunHeader cells = header;
+    cells.terrains.clear();
+    for (const auto& t : header.terrains)
+      for (const auto& l : header.levels) cells.terrains.push_back(eval::cellTerrain(t, l));
+    cells.levels.clear();
+    std::vector<eval::TrialResult> trials = trials_in;
+    for (auto& t : trials) {
+      t.terrain = eval::cellTerrain(t.terrain, t.level);
+      t.level.clear();
+    }
+    return summarize(cells, trials);
+  }
   Summary s;
   s.identities = header.identities;
   s.suite_name = header.suite_name;

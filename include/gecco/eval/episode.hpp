@@ -53,6 +53,10 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   /// The physics of a trial of variant `variant_index` (TrialSpec::variant_index; -1: the suite's
   /// one physics, settings().world).
   const sim::WorldOptions& worldOptions(int variant_index) const;
+  /// The physics a trial's World is built with: its variant's, with the axes of the suite's
+  /// perturbations that act on the physics (friction_ground, payload, motor_strength) as drawn for
+  /// the trial (eval::drawPerturbation).
+  sim::WorldOptions trialWorldOptions(const TrialSpec& trial, const TrialPerturbation& drawn) const;
   /// The simulator parameters line stored in result files (with variants: the reference variant's).
   std::string simParameters() const;
   /// Per variant, in Suite::variants order: "name: <engine version> | <WorldOptions::describe()>"
@@ -70,6 +74,10 @@ class SuiteEnvironmentFactory : public EnvironmentFactory {
   void addTotals(long long steps, double physics_seconds, double actuator_seconds);
 
  private:
+  /// Refuses perturbations no trial could run: a latency whose sum with a policy's own delay
+  /// exceeds policy::Delays::kMaxPolicySteps, a noise term written by hand that no policy observes.
+  void checkPerturbations() const;
+
   Suite suite_;
   robot::Robot robot_;
   EpisodeSettings settings_;

@@ -8,7 +8,11 @@
 //            "identities":[...one object per policy: policy::identitiesToJson...] (optional likewise),
 //            "variants":[...physics variant names, the reference first...] and "variant_params":[...one
 //            "name: <engine version> | <parameters>" line per variant...] (only in a run of a suite with
-//            physics_variants; then every trial line carries "variant" after "policy")
+//            physics_variants; then every trial line carries "variant" after "policy"),
+//            "perturbations":[...one line per axis: Perturbations::describe()...] (only in a run of a suite
+//            with perturbations; then every trial line ends with "perturbation":{axis: value, ...}) and
+//            "levels":[...level labels...] (only with levels; then every trial line carries "level" after
+//            "policy" and "variant")
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
@@ -18,7 +22,8 @@
 //
 // Canonical order of trials (used when sorting and merging): terrain in the suite's order (header
 // "terrains"), then policy in the suite's order (header "policies"), then physics variant in the
-// suite's order (header "variants"; none without), then seed index, then trial index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
+// suite's order (header "variants"; none without), then perturbation level (header "levels"; none
+// without), then seed index, then trial index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
 // split that produced them, apart from the header's "created" time.
 #include <cstdint>
 #include <filesystem>
@@ -85,11 +90,16 @@ struct RunHeader {
   std::string reference_variant;      ///< one of `variants` (empty without)
   /// Per variant, `variants` order: "name: <engine version> | <WorldOptions::describe()>".
   std::vector<std::string> variant_params;
+  /// The suite's perturbation axes, one line each (eval::Perturbations::describe()); empty without.
+  std::vector<std::string> perturbations;
+  /// Perturbation levels in the suite's order (eval::Perturbations::levelLabels()); empty without
+  /// (then its trials carry no level).
+  std::vector<std::string> levels;
 
   /// Total trials of the whole run (all shards), 0 when seeds or trials are not known.
   std::size_t expectedTrials() const {
-    return terrains.size() * policies.size() * std::max<std::size_t>(1, variants.size()) * std::size_t(seeds) *
-           std::size_t(trials);
+    return terrains.size() * policies.size() * std::max<std::size_t>(1, variants.size()) *
+           std::max<std::size_t>(1, levels.size()) * std::size_t(seeds) * std::size_t(trials);
   }
 };
 
@@ -100,16 +110,20 @@ struct TrialId {
   std::uint32_t seed_index = 0;
   std::uint32_t trial_index = 0;
   std::string variant;  ///< physics variant; empty in a run without variants
+  std::string level;    ///< perturbation level; empty in a run without levels
 
-  static TrialId of(const TrialResult& r) { return {r.terrain, r.policy, r.seed_index, r.trial_index, r.variant}; }
-  std::string str() const;  ///< "terrain/policy/s<seed>/t<trial>", then "/<variant>" when it has one
+  static TrialId of(const TrialResult& r) {
+    return {r.terrain, r.policy, r.seed_index, r.trial_index, r.variant, r.level};
+  }
+  /// "terrain/policy/s<seed>/t<trial>", then "/<variant>" and "@<level>" when it has them
+  std::string str() const;
   bool operator<(const TrialId& o) const {
-    return std::tie(terrain, policy, variant, seed_index, trial_index) <
-           std::tie(o.terrain, o.policy, o.variant, o.seed_index, o.trial_index);
+    return std::tie(terrain, policy, variant, level, seed_index, trial_index) <
+           std::tie(o.terrain, o.policy, o.variant, o.level, o.seed_index, o.trial_index);
   }
   bool operator==(const TrialId& o) const {
-    return terrain == o.terrain && policy == o.policy && variant == o.variant && seed_index == o.seed_index &&
-           trial_index == o.trial_index;
+    return terrain == o.terrain && policy == o.policy && variant == o.variant && level == o.level &&
+           seed_index == o.seed_index && trial_index == o.trial_index;
   }
 };
 
@@ -135,10 +149,11 @@ ResultsFile readResults(const std::filesystem::path& path);
 /// and becomes ResultsFile::path; nothing is read from disk.
 ResultsFile parseResults(const std::string& text, const std::filesystem::path& file);
 
-/// Sorts in the canonical order (see the top of this file) given the suite's terrain, policy and
-/// variant order; names missing from the lists sort after the listed ones, by name.
+/// Sorts in the canonical order (see the top of this file) given the suite's terrain, policy,
+/// variant and level order; names missing from the lists sort after the listed ones, by name.
 void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::string>& terrain_order,
-                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order = {});
+                   const std::vector<std::string>& policy_order, const std::vector<std::string>& variant_order = {},
+                   const std::vector<std::string>& level_order = {});
 
 /// Writes a whole trials.jsonl (header + `trials` in the given order) atomically: a temporary file
 /// beside it is renamed over `file`, so a failure never leaves half a file.

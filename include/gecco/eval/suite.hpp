@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gecco/core/rng.hpp"
+#include "gecco/eval/perturbation.hpp"
 #include "gecco/eval/physics_variant.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
@@ -63,6 +64,11 @@ struct Suite {
   /// Index into `variants` of the one flips are counted against (`physics_reference:`, default the
   /// first listed).
   int reference_variant = 0;
+  /// `perturbations:` (docs/robustness.md): what every trial meets, drawn from its key. None given:
+  /// records, header and digest exactly as without the feature.
+  Perturbations perturbations;
+  /// Perturbations::levelLabels(), cached: each trial runs once per level (empty without levels).
+  std::vector<std::string> levels;
   /// The fixed evaluation planner, the same for every trial (contact-plan policies).
   plan::EvaluationPlannerParams planner;
   /// The suite file has a `planner:` block; without one, `planner` is the defaults (the single-step gait),
@@ -85,7 +91,7 @@ struct Suite {
 /// for it (13 trials/s). 37 times the paper suite (27,000); a larger study is several suites.
 inline constexpr std::size_t kMaxTrialsPerRun = 1'000'000;
 
-/// terrains x policies x variants (1 without) x seeds x trials per seed.
+/// terrains x policies x variants (1 without) x levels (1 without) x seeds x trials per seed.
 std::size_t totalTrials(const Suite& s);
 
 /// Reads and validates a suite file. Paths inside are resolved relative to the suite file, then to
@@ -128,10 +134,11 @@ struct TrialSpec {
   int terrain_index = 0;   ///< into Suite::terrains
   int policy_index = 0;    ///< into Suite::policies
   int variant_index = -1;  ///< into Suite::variants; -1: the suite has none
-  std::size_t ordinal = 0; ///< position in the canonical enumeration (terrain, policy, variant, seed, trial)
+  int level_index = -1;    ///< into Suite::levels; -1: the suite has none
+  std::size_t ordinal = 0; ///< position in the canonical enumeration (terrain, policy, variant, level, seed, trial)
 };
 
-/// Every trial of the suite in canonical order: terrain, policy, variant, seed, trial.
+/// Every trial of the suite in canonical order: terrain, policy, variant, level, seed, trial.
 std::vector<TrialSpec> enumerateTrials(const Suite& suite);
 
 /// The trials a shard owns (eval::Shard::owns on the canonical ordinal, so shards interleave

@@ -53,10 +53,11 @@ struct TrialTrace {
   TrialResult result;
 };
 
-/// The trial of `suite` with these names and indices; a message naming what is wrong (unknown
-/// terrain or policy, index out of the suite's range) otherwise.
+/// The trial of `suite` with these names and indices (and perturbation level: empty is the suite's
+/// first); a message naming what is wrong (unknown terrain, policy or level, index out of the
+/// suite's range) otherwise.
 TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::string& policy, int seed_index,
-                    int trial_index);
+                    int trial_index, const std::string& level = "");
 
 /// One header line, then one row per step; units in the column names' comments of the README.
 void writeTraceCsv(const TrialTrace& trace, std::ostream& out);

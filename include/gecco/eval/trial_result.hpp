@@ -2,6 +2,7 @@
 // TrialResult: the record one trial leaves, written as a JSON line as soon as the trial ends.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace gecco::eval {
 
@@ -20,12 +21,26 @@ const char* outcomeName(Outcome o);
 /// Parses outcomeName() output; returns false on an unknown name.
 bool parseOutcome(const std::string& s, Outcome* out);
 
+/// One value a trial's perturbation had (eval::Perturbations): an axis or a count, with one number
+/// (friction_ground) or several (payload_offset: x, y, z).
+struct PerturbationValue {
+  std::string name;
+  std::vector<double> values;
+  bool integer = false;  ///< written as integers (latencies, push counts)
+  bool operator==(const PerturbationValue& o) const {
+    return name == o.name && values == o.values && integer == o.integer;
+  }
+};
+
 struct TrialResult {
   std::string terrain;
   std::string policy;
   /// The physics variant (Suite::variants) it ran under; empty in a suite without variants (and then
   /// not written, so such records are as they always were).
   std::string variant;
+  /// The perturbation level (Perturbations::levelLabels(), e.g. "friction_ground=0.4"); empty in a
+  /// suite without levels (and then not written).
+  std::string level;
   std::uint32_t seed_index = 0;
   std::uint32_t trial_index = 0;
   std::uint64_t key = 0;        ///< TrialKey::hash(): the same for every policy on this trial
@@ -40,6 +55,9 @@ struct TrialResult {
   /// foot (RobotConfig::foot_contact; a shank on a nosing, a knee on the ground) by more than the
   /// robot's foot-contact threshold; NaN in records written before the field existed.
   double leg_contact = 0.0;
+  /// What the trial met, axis by axis (drawn or fixed), then the pushes it received; empty in a
+  /// suite without perturbations (and then not written).
+  std::vector<PerturbationValue> perturbation;
 };
 
 }  // namespace gecco::eval
