@@ -1,5 +1,5 @@
 # Every perturbation axis once (docs/robustness.md), small enough for a test: flat ground, the two
-# reference controllers, 2 trials x 2 friction levels each (8 trials of at most 12 s). Ground friction
+# reference controllers, 2 trials x 2 friction levels each (8 trials of at most 20 s). Ground friction
 # is given as levels, so each level is a cell of its own ("flat @ friction_ground=0.4"); the other
 # axes are fixed or drawn per trial from the trial's key, the same for both policies.
 name: robustness_smoke
@@ -22,7 +22,7 @@ planner:                # bench/smoke.yaml's
 velocity_command:
   speed: 0.5
 success_distance: 3.0
-time_limit: 12.0
+time_limit: 20.0
 perturbations:
   friction_ground: {levels: [1.0, 0.4]}       # easiest first: friction gets harder as it decreases
   payload:

@@ -26,7 +26,7 @@ namespace gecco::app {
 namespace {
 
 struct TraceArgs {
-  std::string suite, run, terrain, policy, out, robot, png, video, frames;
+  std::string suite, run, terrain, policy, out, robot, png, video, frames, level;
   std::string camera = "side", size = "640x360";
   double fps = 30.0;
   int seed = 0, trial = 0;
@@ -90,7 +90,7 @@ int traceCommand(const TraceArgs& a) {
   o.engine = a.engine;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
-      eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial);
+      eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial, a.level);
   const std::string out = a.out.empty() ? fmt::format("trace_{}_{}_s{}_t{}.csv", suite.terrains.front().name,
                                                       suite.policies.front().name, a.seed, a.trial)
                                         : a.out;
@@ -140,6 +140,8 @@ RegisterCommand reg(15, [](CLI::App& root) {
   c->add_option("--policy", args->policy, "Policy name of the suite, or name=path.yaml, as in `run --policy`")->required();
   c->add_option("--seed", args->seed, "Seed index (0-based), the record's \"seed\"")->check(CLI::NonNegativeNumber);
   c->add_option("--trial", args->trial, "Trial index (0-based), the record's \"trial\"")->check(CLI::NonNegativeNumber);
+  c->add_option("--level", args->level,
+                "Perturbation level, the record's \"level\" (a suite with perturbation levels; default its first)");
   c->add_option("--out", args->out, "CSV file (default: trace_<terrain>_<policy>_s<seed>_t<trial>.csv)");
   c->add_option_function<double>("--time-limit", [args](const double& v) { args->time_limit = v; },
                                  "Seconds (default: the suite's)");

@@ -243,8 +243,9 @@ std::string galleryStem(const eval::TrialResult& r) {
 }
 
 std::string videoCommand(const std::string& source, const eval::TrialResult& r, const std::string& video) {
-  return fmt::format("{} trace {} --terrain {} --policy {} --seed {} --trial {} --video {}", selfCommand(), source,
-                     shellWord(r.terrain), shellWord(r.policy), r.seed_index, r.trial_index, shellWord(video));
+  return fmt::format("{} trace {} --terrain {} --policy {} --seed {} --trial {}{} --video {}", selfCommand(), source,
+                     shellWord(r.terrain), shellWord(r.policy), r.seed_index, r.trial_index,
+                     r.level.empty() ? std::string() : " --level " + shellWord(r.level), shellWord(video));
 }
 
 std::string defaultSuiteFile(const Summary& s) { return "bench/" + s.suite_name + ".yaml"; }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -317,7 +318,7 @@ TEST(Perturbations, RecordsAndHeaderRoundTripAndLevelsAreCellsOfTheSummary) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Real runs of bench/robustness_smoke.yaml (8 trials of at most 12 s).
+// Real runs of bench/robustness_smoke.yaml (8 trials of at most 20 s).
 
 namespace {
 
@@ -445,4 +446,28 @@ TEST(PerturbationsRun, ATrialsRecordIsTheSameForAnyThreadsBatchAndSetOfPolicies)
   Suite alone = s;
   alone.policies.erase(alone.policies.begin());
   EXPECT_EQ(linesOf(alone, 2, 3), std::vector<std::string>(ref.begin() + 4, ref.end()));
+}
+
+TEST(PerturbationsEpisode, TheDrawnGroundFrictionIsTheTrialWorldsAndDecidesWhetherItCanWalk) {
+  // velocity_ref for 2 s at 0.5 m/s: on ground of friction 0 (robot x ground = 0) no foot can push,
+  // so the base cannot progress; at 1 it walks. Same key, same start, same policy: only the level differs.
+  const Suite s = load("mu.yaml", "name: mu\nseed: 3\nseeds: 1\ntrials: 1\nterrains: [flat]\npolicies:\n"
+                                  "  velocity_ref: " + kSrc + "/policies/velocity_ref.yaml\ntime_limit: 2.0\n"
+                                  "success_distance: 5.0\nvelocity_command:\n  speed: 0.5\n"
+                                  "perturbations:\n  friction_ground: {levels: [1.0, 0.0]}\n");
+  SuiteEnvironmentFactory f(s);
+  const auto all = enumerateTrials(s);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(f.trialWorldOptions(all[0], drawPerturbation(s.perturbations, all[0].key, 0, 2.0)).friction_ground, 1.0);
+  EXPECT_EQ(f.trialWorldOptions(all[1], drawPerturbation(s.perturbations, all[1].key, 1, 2.0)).friction_ground, 0.0);
+  // The robot's own coefficient stays.
+  EXPECT_EQ(f.trialWorldOptions(all[1], drawPerturbation(s.perturbations, all[1].key, 1, 2.0)).friction_robot_static,
+            sim::WorldOptions{}.friction_robot_static);
+  const TrialTrace grip = traceTrial(f, all[0]), ice = traceTrial(f, all[1]);
+  EXPECT_EQ(grip.result.level, "friction_ground=1");
+  EXPECT_EQ(ice.result.level, "friction_ground=0");
+  EXPECT_GT(grip.result.distance, 0.5);
+  EXPECT_LT(std::abs(ice.result.distance), 0.1);
+  std::printf("2 s of velocity_ref: %.3f m at friction 1, %.3f m at friction 0 (%s)\n", grip.result.distance,
+              ice.result.distance, outcomeName(ice.result.outcome));
 }
