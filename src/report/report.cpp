@@ -157,6 +157,11 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
   md += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
   md += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
                     s.suite_digest, s.revision, s.sim_params.empty() ? "-" : s.sim_params, countsLine(s));
+  // Only with perturbations, so that every other report is as before.
+  if (!s.perturbations.empty()) {
+    md.insert(md.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
+    for (const auto& line : s.perturbations) md.insert(md.size() - 1, "  - `" + mdEscape(line) + "`\n");
+  }
 
   md += "## Success rate (%), mean ± std over seeds\n\n| terrain |";
   for (const auto& p : s.policies) md += " " + mdEscape(p) + " |";

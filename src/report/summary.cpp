@@ -132,6 +132,7 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
   s.suite_digest = header.suite_digest;
   s.revision = header.revision;
   s.sim_params = header.sim_params;
+  s.perturbations = header.perturbations;
   s.terrains = header.terrains;
   s.policies = header.policies;
   s.seeds = header.seeds;
@@ -216,6 +217,8 @@ std::string summaryToJson(const Summary& s) {
   // Only when known, so that a summary of an old run reads and writes as it did.
   if (!s.identities.empty()) j["identities"] = oj::parse(policy::identitiesToJson(s.identities));
   if (!s.identities_note.empty()) j["identities_note"] = s.identities_note;
+  // Only with perturbations, so that every other summary is byte for byte as before.
+  if (!s.perturbations.empty()) j["perturbations"] = s.perturbations;
   j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
                "wilson95 is the 95% Wilson interval of pooled_rate; success_bits[i] is the success ('1'), "
                "failure ('0') or absence ('-') of the trial trial_keys[terrain][i]";
@@ -336,6 +339,7 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
         (*ids)[i].fail("identity of policy '" + s.identities[i].role + "', which 'policies' does not list");
   }
   if (const auto note = root.find("identities_note")) s.identities_note = note->asString();
+  if (const auto p = root.find("perturbations")) s.perturbations = p->asStringVector();
 
   std::map<std::string, std::vector<std::uint64_t>> keys;
   const JsonValue tk = root.at("trial_keys");

@@ -395,7 +395,10 @@ TEST(PerturbationsRun, RecordsCarryTheValuesDrawnFromTheirKeyAndLevelsAreCellsOf
   EXPECT_EQ(s.at("terrains"), nlohmann::json::array({"flat @ friction_ground=1", "flat @ friction_ground=0.4"}));
   ASSERT_EQ(s.at("cells").size(), 4u);
   for (const auto& c : s.at("cells")) EXPECT_EQ(c.at("n").get<int>(), 2);
-  EXPECT_TRUE(has(test::readFile(dir / "report.md"), "flat @ friction_ground=0.4"));
+  EXPECT_EQ(s.at("perturbations"), header.at("perturbations"));
+  const std::string md = test::readFile(dir / "report.md");
+  EXPECT_TRUE(has(md, "| flat @ friction_ground=0.4 |"));
+  EXPECT_TRUE(has(md, "  - `friction_ground: levels [1, 0.4] (harder: lower)`\n"));
 }
 
 TEST(PerturbationsRun, ShardsMergeAndResumeGiveTheWholeRunsLinesPerLevel) {

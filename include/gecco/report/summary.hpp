@@ -96,6 +96,9 @@ struct Summary {
   std::string reference_variant;
   std::vector<std::string> variant_params;  ///< per variant: "name: <engine version> | <parameters>"
   std::vector<CellSensitivity> sensitivity; ///< per cell with trials, canonical order (empty without variants)
+  /// The run's perturbation axes (RunHeader::perturbations; empty without): a cell whose terrain is
+  /// "<terrain> @ <level>" ran that level (eval::cellTerrain).
+  std::vector<std::string> perturbations;
   const CellSensitivity* findSensitivity(const std::string& terrain, const std::string& policy) const;
 
   const CellSummary* find(const std::string& terrain, const std::string& policy) const;
