@@ -199,7 +199,7 @@ class Episode final : public Environment {
   /// (the policy step is the finest time the trial's other events have).
   void applyDuePushes() {
     while (next_push_ < pert_.pushes.size() && pert_.pushes[next_push_].time <= state_.time + 1e-9) {
-      // PART-A: world_->applyBaseVelocityChange(pert_.pushes[next_push_].dv_W);
+      world_->applyBaseVelocityChange(pert_.pushes[next_push_].dv_W);
       if (pushes_applied_ == 0) first_push_time_ = state_.time;
       ++pushes_applied_;
       ++next_push_;
@@ -434,7 +434,11 @@ sim::WorldOptions SuiteEnvironmentFactory::trialWorldOptions(const TrialSpec& tr
                                                              const TrialPerturbation& drawn) const {
   sim::WorldOptions o = worldOptions(trial.variant_index);
   if (drawn.friction_ground) o.friction_ground = *drawn.friction_ground;
-  // PART-A: payload, motor_strength
+  if (drawn.payload_mass) {
+    o.payload.mass = *drawn.payload_mass;
+    o.payload.p_B = drawn.payload_offset_B;
+  }
+  if (drawn.motor_strength) o.motor_strength = *drawn.motor_strength;
   return o;
 }
 

@@ -21,6 +21,8 @@
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
 #include "gecco/report/summary.hpp"
+#include "gecco/robot/config.hpp"
+#include "gecco/sim/world.hpp"
 #include "test_files.hpp"
 
 using namespace gecco;
@@ -473,4 +475,61 @@ TEST(PerturbationsEpisode, TheDrawnGroundFrictionIsTheTrialWorldsAndDecidesWheth
   EXPECT_LT(std::abs(ice.result.distance), 0.1);
   std::printf("2 s of velocity_ref: %.3f m at friction 1, %.3f m at friction 0 (%s)\n", grip.result.distance,
               ice.result.distance, outcomeName(ice.result.outcome));
+}
+
+TEST(PerturbationsEpisode, ThePayloadAndMotorStrengthDrawnAreTheTrialWorlds) {
+  const Suite s = load("pm.yaml", head("pm") + "perturbations:\n  payload: {mass: {levels: [0, 5]}, offset: [0.1, 0, 0.05]}\n"
+                                               "  motor_strength: {range: [0.6, 0.9]}\n");
+  SuiteEnvironmentFactory f(s);
+  const auto all = enumerateTrials(s);
+  // The model's total mass, by hand: the robot file's bodies, plus the payload.
+  const robot::Robot plain = robot::loadRobot(kSrc + "/robots/anymal_c/robot.yaml");
+  double m0 = 0.0;
+  for (const auto& b : plain.model.bodies) m0 += b.inertial.mass;
+  for (const TrialSpec& t : {all[0], all[6]}) {  // level 0 (0 kg) and level 1 (5 kg), seed 0 trial 0
+    const TrialPerturbation d = drawPerturbation(s.perturbations, t.key, t.level_index, s.time_limit);
+    const sim::WorldOptions o = f.trialWorldOptions(t, d);
+    EXPECT_EQ(o.motor_strength, Rng::forKey(t.key, "perturb/motor_strength").uniform(0.6, 0.9));
+    EXPECT_EQ(o.payload.p_B, Vec3(0.1, 0.0, 0.05));
+    sim::World w(f.policyRobot(0), o);
+    EXPECT_NEAR(w.robot().model.totalMass(), m0 + (t.level_index == 1 ? 5.0 : 0.0), 1e-9);
+  }
+}
+
+TEST(PerturbationsEpisode, APushChangesTheBaseVelocityByItsDrawnDvAtItsTimeAndNothingBefore) {
+  // velocity_ref walking on flat; one push of 1 m/s at t = 1 s, direction drawn from the push stream.
+  // The same suite without it runs the same trial key (perturbations never enter the key).
+  const std::string base = "name: push\nseed: 9\nseeds: 1\ntrials: 1\nterrains: [flat]\npolicies:\n  velocity_ref: " +
+                           kSrc + "/policies/velocity_ref.yaml\ntime_limit: 1.5\nvelocity_command:\n  speed: 0.5\n";
+  const Suite pushed = load("push.yaml", base + "perturbations:\n  push: {speed: 1.0, times: [1.0]}\n");
+  const Suite calm = load("calm.yaml", base);
+  SuiteEnvironmentFactory fp(pushed), fc(calm);
+  const TrialSpec trial = enumerateTrials(pushed)[0];
+  ASSERT_EQ(trial.key.hash(), enumerateTrials(calm)[0].key.hash());
+  const TrialTrace a = traceTrial(fp, trial), b = traceTrial(fc, trial);
+  Rng r = Rng::forKey(trial.key, "perturb/push");
+  const double phi = r.uniform(0.0, 2.0 * M_PI);
+  const Vec3 dv(std::cos(phi), std::sin(phi), 0.0);
+  std::size_t after = 0;
+  for (std::size_t i = 0; i < std::min(a.steps.size(), b.steps.size()); ++i) {
+    if (a.steps[i].time <= 1.0 + 1e-9) {
+      EXPECT_EQ(a.steps[i].p_WB, b.steps[i].p_WB) << a.steps[i].time;  // bit for bit until the push
+      EXPECT_EQ(a.steps[i].v_B, b.steps[i].v_B) << a.steps[i].time;
+    } else if (after == 0) {
+      after = i;
+    }
+  }
+  ASSERT_GT(after, 0u);
+  // One policy step (20 ms) after it: the difference of the two COM velocities in the world is the
+  // push's dv, less what the contacts took back in those 20 ms (measured: 0.02 m/s of 1 m/s); 0.1
+  // leaves room for that, not for a push of another size, direction or time.
+  const auto vW = [](const TraceStep& s) -> Vec3 { return s.q_WB * s.v_B; };
+  const Vec3 diff = vW(a.steps[after]) - vW(b.steps[after]);
+  std::printf("push dv (%.3f, %.3f, 0) m/s; 20 ms later the COM velocity differs by (%.3f, %.3f, %.3f) m/s\n", dv.x(),
+              dv.y(), diff.x(), diff.y(), diff.z());
+  EXPECT_LT((diff - dv).norm(), 0.1);
+  EXPECT_EQ(a.result.perturbation.at(1).name, "pushes");
+  EXPECT_EQ(a.result.perturbation.at(1).values, std::vector<double>{1.0});
+  EXPECT_EQ(a.result.perturbation.at(2).name, "first_push");
+  EXPECT_NEAR(a.result.perturbation.at(2).values.at(0), 1.0, 1e-9);
 }
