@@ -20,6 +20,7 @@
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
+#include "gecco/report/compare.hpp"
 #include "gecco/report/summary.hpp"
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/world.hpp"
@@ -532,4 +533,41 @@ TEST(PerturbationsEpisode, APushChangesTheBaseVelocityByItsDrawnDvAtItsTimeAndNo
   EXPECT_EQ(a.result.perturbation.at(1).values, std::vector<double>{1.0});
   EXPECT_EQ(a.result.perturbation.at(2).name, "first_push");
   EXPECT_NEAR(a.result.perturbation.at(2).values.at(0), 1.0, 1e-9);
+}
+
+TEST(PerturbationsGate, TheGatePairsALevelCellWithTheReferencesCellOfTheSameLevel) {
+  // 20 paired trials per level; the candidate loses every trial at friction 0.4 and none at 1.
+  RunHeader h;
+  h.suite_name = "gate";
+  h.terrains = {"flat"};
+  h.policies = {"p"};
+  h.seeds = 1;
+  h.trials = 20;
+  h.perturbations = {"friction_ground: levels [1, 0.4] (harder: lower)"};
+  h.levels = {"friction_ground=1", "friction_ground=0.4"};
+  auto trials = [&](bool weak) {
+    std::vector<TrialResult> out;
+    for (const auto& level : h.levels)
+      for (std::uint32_t i = 0; i < 20; ++i) {
+        TrialResult r;
+        r.terrain = "flat";
+        r.policy = "p";
+        r.level = level;
+        r.trial_index = i;
+        r.key = TrialKey{1, "flat", 0, i}.hash();
+        r.success = !(weak && level == "friction_ground=0.4");
+        r.outcome = r.success ? Outcome::Success : Outcome::BodyContact;
+        out.push_back(r);
+      }
+    return out;
+  };
+  const report::GateResult g =
+      report::compareSummaries(report::summarize(h, trials(false)), report::summarize(h, trials(true)), {});
+  ASSERT_EQ(g.cells.size(), 2u);
+  for (const auto& c : g.cells) {
+    EXPECT_EQ(c.shared, 20) << c.terrain;
+    const bool hard = c.terrain == "flat @ friction_ground=0.4";
+    EXPECT_EQ(c.verdict, hard ? report::Verdict::Regression : report::Verdict::Ok) << c.terrain;
+    EXPECT_EQ(c.b, hard ? 20 : 0) << c.terrain;
+  }
 }
