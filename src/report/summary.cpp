@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -13,6 +14,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/perturbation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -129,12 +131,36 @@ const policy::PolicyIdentity* Summary::identity(const std::string& policy) const
 
 Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialResult>& trials_in,
                   const eval::PlanLengths* plans) {
+  if (!header.levels.empty()) {
+    // A level is part of the cell: its trials are a terrain of their own, "<terrain> @ <level>",
+    // so every table, chart and the gate treat a perturbed cell like any other.
+    eval::RunHeader cells = header;
+    cells.terrains.clear();
+    for (const auto& t : header.terrains)
+      for (const auto& l : header.levels) cells.terrains.push_back(eval::cellTerrain(t, l));
+    cells.levels.clear();
+    std::vector<eval::TrialResult> trials = trials_in;
+    for (auto& t : trials) {
+      t.terrain = eval::cellTerrain(t.terrain, t.level);
+      t.level.clear();
+    }
+    // A level changes the physics, not the plan: every level's cell has its terrain's plans.
+    std::optional<eval::PlanLengths> level_plans;
+    if (plans) {
+      level_plans.emplace();
+      level_plans->plan_policies = plans->plan_policies;
+      for (const auto& [tk, n] : plans->stages)
+        for (const auto& l : header.levels) level_plans->stages[{eval::cellTerrain(tk.first, l), tk.second}] = n;
+    }
+    return summarize(cells, trials, level_plans ? &*level_plans : nullptr);
+  }
   Summary s;
   s.identities = header.identities;
   s.suite_name = header.suite_name;
   s.suite_digest = header.suite_digest;
   s.revision = header.revision;
   s.sim_params = header.sim_params;
+  s.perturbations = header.perturbations;
   s.terrains = header.terrains;
   s.policies = header.policies;
   s.seeds = header.seeds;
@@ -220,6 +246,8 @@ std::string summaryToJson(const Summary& s) {
   // Only when known, so that a summary of an old run reads and writes as it did.
   if (!s.identities.empty()) j["identities"] = oj::parse(policy::identitiesToJson(s.identities));
   if (!s.identities_note.empty()) j["identities_note"] = s.identities_note;
+  // Only with perturbations, so that every other summary is byte for byte as before.
+  if (!s.perturbations.empty()) j["perturbations"] = s.perturbations;
   j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
                "wilson95 is the 95% Wilson interval of pooled_rate; success_bits[i] is the success ('1'), "
                "failure ('0') or absence ('-') of the trial trial_keys[terrain][i]";
@@ -345,6 +373,7 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
         (*ids)[i].fail("identity of policy '" + s.identities[i].role + "', which 'policies' does not list");
   }
   if (const auto note = root.find("identities_note")) s.identities_note = note->asString();
+  if (const auto p = root.find("perturbations")) s.perturbations = p->asStringVector();
 
   std::map<std::string, std::vector<std::uint64_t>> keys;
   const JsonValue tk = root.at("trial_keys");
