@@ -26,7 +26,7 @@ namespace gecco::app {
 namespace {
 
 struct TraceArgs {
-  std::string suite, run, terrain, policy, out, robot, png, video, frames, level;
+  std::string suite, run, terrain, policy, out, robot, png, video, frames, level, variant;
   std::string camera = "side", size = "640x360";
   double fps = 30.0;
   int seed = 0, trial = 0;
@@ -90,7 +90,7 @@ int traceCommand(const TraceArgs& a) {
   o.engine = a.engine;
   eval::applyOverrides(suite, o);
   const eval::TrialSpec spec =
-      eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial, a.level);
+      eval::findTrial(suite, suite.terrains.front().name, suite.policies.front().name, a.seed, a.trial, a.level, a.variant);
   const std::string out = a.out.empty() ? fmt::format("trace_{}_{}_s{}_t{}.csv", suite.terrains.front().name,
                                                       suite.policies.front().name, a.seed, a.trial)
                                         : a.out;
@@ -147,6 +147,8 @@ RegisterCommand reg(15, [](CLI::App& root) {
                                  "Seconds (default: the suite's)");
   c->add_option("--checkpoint", args->checkpoints, "NAME=model.onnx, as in `run --checkpoint`");
   c->add_option("--robot", args->robot, "robot.yaml replacing the suite's, as in `run --robot`");
+  c->add_option("--variant", args->variant,
+                "Physics variant, the record's \"variant\" (a suite with physics_variants; default its reference)");
   c->add_option("--engine", args->engine, "Physics engine, bullet or mujoco, as in `run --engine`");
   c->add_option("--png", args->png, "Also draw the trial from the side (terrain cut, base and feet paths) as PNG");
   c->add_option("--video", args->video, "Also render the trial in 3-D into this MP4 (H.264; needs ffmpeg)");

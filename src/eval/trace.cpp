@@ -12,7 +12,7 @@
 namespace gecco::eval {
 
 TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::string& policy, int seed_index,
-                    int trial_index, const std::string& level) {
+                    int trial_index, const std::string& level, const std::string& variant) {
   auto names = [](const auto& list) {
     std::string s;
     for (const auto& x : list) s += (s.empty() ? "" : ", ") + x.name;
@@ -52,10 +52,21 @@ TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::s
                               }() + ")"));
     li = static_cast<int>(it - suite.levels.begin());
   }
+  int vi = suite.variants.empty() ? -1 : suite.reference_variant;
+  if (!variant.empty()) {
+    std::vector<std::string> known;
+    for (const auto& v : suite.variants) known.push_back(v.name);
+    const auto it = std::find(known.begin(), known.end(), variant);
+    if (it == known.end())
+      throw Error(fmt::format("suite {}: no physics variant '{}'{}{}", suite.file.string(), variant,
+                              didYouMean(variant, known),
+                              known.empty() ? " (it has none: --engine chooses the engine)"
+                                            : " (it has: " + names(suite.variants) + ")"));
+    vi = static_cast<int>(it - known.begin());
+  }
   for (const TrialSpec& t : enumerateTrials(suite))
     if (t.terrain_index == ti && t.policy_index == pi && t.key.seed_index == static_cast<std::uint32_t>(seed_index) &&
-        t.key.trial_index == static_cast<std::uint32_t>(trial_index) && t.level_index == li &&
-        (t.variant_index < 0 || t.variant_index == suite.reference_variant))  // a variant suite: its reference
+        t.key.trial_index == static_cast<std::uint32_t>(trial_index) && t.level_index == li && t.variant_index == vi)
       return t;
   throw Error("internal: trial not enumerated");  // every in-range index is
 }

@@ -359,3 +359,38 @@ TEST(PhysicsVariantsRun, AnEngineOverrideRunsTheVariantsTrialsAndCompareReportsT
     EXPECT_EQ(fields[6], std::to_string(v.at("gained").get<int>())) << md;
   }
 }
+
+// `trace --variant` replays a trial under that variant's physics: its record is the run's line of
+// that variant (the run is the independent computation); without --variant, the reference's.
+TEST(PhysicsVariantsRun, TraceOfAVariantReplaysThatVariantsRecord) {
+  const VariantRun& r = theRun();
+  std::map<std::string, std::string> run_line;  // variant -> line of slope_up seed 1 trial 2
+  for (const auto& l : trialLines(r.dir)) {
+    const auto j = nlohmann::json::parse(l);
+    if (j.at("terrain") == "slope_up" && j.at("seed") == 1 && j.at("trial") == 2)
+      run_line[j.at("variant").get<std::string>()] = l;
+  }
+  ASSERT_EQ(run_line.size(), 2u);
+  auto traced = [&](const std::string& variant_flag) {
+    const fs::path out = kOut / "trace_variant.out";
+    EXPECT_EQ(test::shell(kExe + " trace --run " + r.dir.string() + " --terrain slope_up --policy velocity_ref --seed 1 "
+                          "--trial 2 --out " + (kOut / "trace_variant.csv").string() + variant_flag + " > " +
+                          out.string() + " 2>&1"),
+              0)
+        << test::readFile(out);
+    std::istringstream in(test::readFile(out));
+    std::string first;
+    std::getline(in, first);
+    return first;
+  };
+  EXPECT_EQ(traced(" --variant mujoco"), run_line["mujoco"]);
+  EXPECT_EQ(traced(""), run_line["bullet"]);
+  EXPECT_NE(run_line["mujoco"], run_line["bullet"]);
+  // A variant the suite does not have is one error naming it and the closest one.
+  const fs::path bad = kOut / "trace_bad_variant.out";
+  EXPECT_NE(test::shell(kExe + " trace --run " + r.dir.string() + " --terrain slope_up --policy velocity_ref "
+                        "--variant mujoko --out " + (kOut / "trace_bad.csv").string() + " > " + bad.string() + " 2>&1"),
+            0);
+  EXPECT_NE(test::readFile(bad).find("no physics variant 'mujoko' (did you mean 'mujoco'?)"), std::string::npos)
+      << test::readFile(bad);
+}

@@ -54,10 +54,10 @@ struct TrialTrace {
 };
 
 /// The trial of `suite` with these names and indices (and perturbation level: empty is the suite's
-/// first); a message naming what is wrong (unknown terrain, policy or level, index out of the
-/// suite's range) otherwise.
+/// first; physics variant: empty is the suite's reference); a message naming what is wrong (unknown
+/// terrain, policy, level or variant, index out of the suite's range) otherwise.
 TrialSpec findTrial(const Suite& suite, const std::string& terrain, const std::string& policy, int seed_index,
-                    int trial_index, const std::string& level = "");
+                    int trial_index, const std::string& level = "", const std::string& variant = "");
 
 /// One header line, then one row per step; units in the column names' comments of the README.
 void writeTraceCsv(const TrialTrace& trace, std::ostream& out);
