@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gecco/core/error.hpp"
 #include "gecco/core/suggest.hpp"
 
 namespace gecco::eval {
@@ -292,6 +293,76 @@ std::vector<std::string> Perturbations::describe() const {
     out.push_back("observation_latency: " + observation_latency->describe() + " physics steps added " +
                   harder(kObsLatency));
   return out;
+}
+
+namespace {
+
+const Rule& ruleOfAxis(const std::string& axis) {
+  static const std::vector<std::pair<std::string, const Rule*>> rules = {
+      {"friction_ground", &kFriction},    {"payload", &kMass},          {"push", &kSpeed},
+      {"observation_noise", &kScale},     {"motor_strength", &kMotor},  {"actuation_latency", &kActLatency},
+      {"observation_latency", &kObsLatency}};
+  for (const auto& [name, rule] : rules)
+    if (name == axis) return *rule;
+  std::string known;
+  for (const auto& n : perturbationAxisNames()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown perturbation axis '" + axis + "'" + didYouMean(axis, perturbationAxisNames()) + " (known: " +
+              known + ")");
+}
+
+}  // namespace
+
+bool axisHarderUp(const std::string& axis) { return ruleOfAxis(axis).harder_up; }
+
+std::vector<std::string> levelAxisNames(const Perturbations& p) {
+  std::vector<std::string> out;
+  for (const auto& a : levelAxes(p)) out.push_back(a.name);
+  return out;
+}
+
+void setAxisLevels(Perturbations& p, const std::string& axis, const std::vector<double>& levels) {
+  const Rule& r = ruleOfAxis(axis);
+  if (levels.empty()) throw Error("no levels given for " + axis);
+  AxisValue a;
+  a.kind = AxisValue::Kind::Levels;
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const double v = levels[i];
+    if (!std::isfinite(v)) throw Error(fmt::format("{} must be finite", r.name));
+    if (r.integer && v != std::floor(v))
+      throw Error(fmt::format("{} is a whole number of {}, found {}", r.name, r.what, num(v)));
+    if (v < r.lo || (r.lo_open && v == r.lo) || v > r.hi)
+      throw Error(fmt::format("{} must be {} {} and <= {}{}, found {}", r.name, r.lo_open ? ">" : ">=", num(r.lo),
+                              num(r.hi), *r.what ? std::string(" (") + r.what + ")" : std::string(), num(v)));
+    if (i > 0 && (r.harder_up ? !(v > levels[i - 1]) : !(v < levels[i - 1])))
+      throw Error(fmt::format("levels must be strictly ordered easiest first: {} gets harder as it {}, so each level "
+                              "must be {} than the one before ({} after {})",
+                              r.name, r.harder_up ? "increases" : "decreases", r.harder_up ? "higher" : "lower",
+                              num(v), num(levels[i - 1])));
+    a.levels.push_back(v);
+  }
+  if (axis == "friction_ground") {
+    p.friction_ground = a;
+  } else if (axis == "payload") {
+    if (!p.payload) p.payload = Perturbations::Payload{};
+    p.payload->mass = a;
+  } else if (axis == "push") {
+    if (!p.push) p.push = Perturbations::Push{};
+    p.push->speed = a;
+  } else if (axis == "observation_noise") {
+    if (!p.observation_noise) {
+      Perturbations::Noise no;
+      no.use_default = true;
+      for (const auto& term : defaultNoiseTerms()) no.terms.push_back({term, *defaultObservationNoise(term), true, "", "", 0});
+      p.observation_noise = no;
+    }
+    p.observation_noise->scale = a;
+  } else if (axis == "motor_strength") {
+    p.motor_strength = a;
+  } else if (axis == "actuation_latency") {
+    p.actuation_latency = a;
+  } else {
+    p.observation_latency = a;
+  }
 }
 
 std::size_t Perturbations::levelCount() const {

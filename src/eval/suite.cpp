@@ -83,7 +83,7 @@ Suite loadSuite(const fs::path& file) {
   cfg.allowKeys({"name", "seed", "seeds", "trials", "robot", "terrains", "policies", "success_distance",
                  "time_limit", "stall_time", "start_xy_jitter", "start_yaw_jitter",
                  "out_of_course_margin", "batch_size", "solver_iterations", "planner", "velocity_command",
-                 "engine", "physics_variants", "physics_reference", "perturbations"});
+                 "engine", "physics_variants", "physics_reference", "perturbations", "search"});
   Suite s;
   s.file = file;
   s.name = cfg.getString("name");
@@ -141,6 +141,7 @@ Suite loadSuite(const fs::path& file) {
     if (s.perturbations.levelCount() > 10000) pb->fail(fmt::format("{} levels (the cross product of every axis with "
                                                                     "levels:); at most 10000", s.perturbations.levelCount()));
   }
+  if (auto sb = cfg.find("search")) s.search = readLevelSearch(*sb, s);
 
   if (auto p = cfg.find("planner")) {
     s.planner_given = true;

@@ -241,3 +241,100 @@ cv::Mat drawBars(const Summary& s, const ChartText& text) {
 
 }  // namespace
 }  // namespace gecco::report
+
+namespace gecco::report {
+
+namespace {
+
+// One terrain's panel: levels on x (categorical, easiest first), success on y, a line per policy
+// through the levels it ran, Wilson bars at each, the threshold dashed, the passing level ringed.
+cv::Mat drawLevelPanel(const LevelSearchSummary& s, const std::string& terrain, const std::vector<std::string>& policies) {
+  const int left = 110, right = 40, top = 120, bottom = 90, plot_w = 900, plot_h = 380;
+  const int W = left + plot_w + right, H = top + plot_h + bottom;
+  cv::Mat img(H, W, CV_8UC3, kWhite);
+  const int x0 = left, y0 = top + plot_h;
+  auto yOf = [&](double rate) { return int(std::lround(y0 - std::clamp(rate, 0.0, 1.0) * plot_h)); };
+  const PairSearch* any = nullptr;
+  for (const auto& p : s.pairs)
+    if (p.terrain == terrain) any = &p;
+  const int n = any ? int(any->levels.size()) : 1;
+  auto xOf = [&](int i) { return x0 + int(std::lround((i + 0.5) * plot_w / double(std::max(1, n)))); };
+
+  const std::string title = fmt::format("{}: success vs {} (pass: >= {:.0f} %, 95 % Wilson bars)", terrain, s.axis,
+                                        100.0 * s.threshold);
+  double ts = 0.8;
+  while (ts > 0.5 && textSize(title, ts, 2).width > W - 40) ts -= 0.05;
+  textCentered(img, title, W / 2, 40, ts, 2, kText);
+
+  // Legend.
+  {
+    int x = x0;
+    const int y = 84;
+    for (std::size_t i = 0; i < policies.size(); ++i) {
+      const cv::Scalar col = kPalette[i % std::size(kPalette)];
+      cv::line(img, {x, y - 6}, {x + 26, y - 6}, col, 3, cv::LINE_AA);
+      x += 34;
+      cv::putText(img, policies[i], {x, y}, kFont, 0.55, kText, 1, cv::LINE_AA);
+      x += textSize(policies[i], 0.55, 1).width + 30;
+    }
+  }
+  for (int pctv = 0; pctv <= 100; pctv += 20) {
+    const int y = yOf(pctv / 100.0);
+    if (pctv > 0) cv::line(img, {x0, y}, {x0 + plot_w, y}, kGrid, 1, cv::LINE_AA);
+    const std::string lab = std::to_string(pctv);
+    const cv::Size sz = textSize(lab, 0.55, 1);
+    cv::putText(img, lab, {x0 - 12 - sz.width, y + sz.height / 2}, kFont, 0.55, kText, 1, cv::LINE_AA);
+  }
+  // The threshold, dashed.
+  for (int x = x0; x < x0 + plot_w; x += 16)
+    cv::line(img, {x, yOf(s.threshold)}, {std::min(x + 8, x0 + plot_w), yOf(s.threshold)}, kAxis, 1, cv::LINE_AA);
+  cv::line(img, {x0, yOf(1.0) - 8}, {x0, y0}, kAxis, 2, cv::LINE_AA);
+  cv::line(img, {x0, y0}, {x0 + plot_w, y0}, kAxis, 2, cv::LINE_AA);
+  cv::putText(img, "Success rate [%]", {10, top - 14}, kFont, 0.55, kText, 1, cv::LINE_AA);
+  if (any)
+    for (int i = 0; i < n; ++i) textCentered(img, fmt::format("{}", any->levels[std::size_t(i)].value), xOf(i), y0 + 28, 0.6, 1, kText);
+  textCentered(img, s.axis + (s.harder_up ? " (harder to the right: higher)" : " (harder to the right: lower)"),
+               x0 + plot_w / 2, H - 24, 0.65, 2, kText);
+
+  for (std::size_t pi = 0; pi < policies.size(); ++pi) {
+    const PairSearch* p = nullptr;
+    for (const auto& q : s.pairs)
+      if (q.terrain == terrain && q.policy == policies[pi]) p = &q;
+    if (!p) continue;
+    const cv::Scalar col = kPalette[pi % std::size(kPalette)];
+    const int dx = int(pi) * 6 - int(policies.size() - 1) * 3;  // policies side by side, bars apart
+    cv::Point prev(-1, -1);
+    for (int i = 0; i < int(p->levels.size()); ++i) {
+      const SearchLevel& l = p->levels[std::size_t(i)];
+      if (l.n == 0) continue;
+      const cv::Point pt(xOf(i) + dx, yOf(l.rate));
+      if (prev.x >= 0) cv::line(img, prev, pt, col, 2, cv::LINE_AA);
+      prev = pt;
+      const int ylo = yOf(l.wilson95.lo), yhi = yOf(l.wilson95.hi);
+      cv::line(img, {pt.x, ylo}, {pt.x, yhi}, col, 1, cv::LINE_AA);
+      cv::line(img, {pt.x - 4, ylo}, {pt.x + 4, ylo}, col, 1, cv::LINE_AA);
+      cv::line(img, {pt.x - 4, yhi}, {pt.x + 4, yhi}, col, 1, cv::LINE_AA);
+      cv::circle(img, pt, 5, col, cv::FILLED, cv::LINE_AA);
+      if (i == p->passing) cv::circle(img, pt, 10, darker(col), 2, cv::LINE_AA);
+    }
+  }
+  return img;
+}
+
+}  // namespace
+
+void writeLevelCurves(const LevelSearchSummary& s, const std::filesystem::path& png) {
+  std::vector<std::string> terrains, policies;
+  for (const auto& p : s.pairs) {
+    if (std::find(terrains.begin(), terrains.end(), p.terrain) == terrains.end()) terrains.push_back(p.terrain);
+    if (std::find(policies.begin(), policies.end(), p.policy) == policies.end()) policies.push_back(p.policy);
+  }
+  if (terrains.empty()) return;
+  std::vector<cv::Mat> panels;
+  for (const auto& t : terrains) panels.push_back(drawLevelPanel(s, t, policies));
+  cv::Mat img;
+  cv::vconcat(panels, img);
+  writePng(img, png);
+}
+
+}  // namespace gecco::report

@@ -82,7 +82,9 @@ std::string countsLine(const Summary& s) {
   if (s.seeds > 0 && s.trials_per_seed > 0)
     line += fmt::format(" ({} terrains × {} policies × {} seeds × {} trials)", s.terrains.size(), s.policies.size(),
                         s.seeds, s.trials_per_seed);
-  if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
+  if (s.level_search)
+    line += fmt::format(" — a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
+  else if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
     line += fmt::format(" — <span class=\"incomplete\">incomplete: {} of {} trials</span>", s.total_trials,
                         s.expected_trials);
   return line;
@@ -297,6 +299,45 @@ std::string sensitivitySection(const Summary& s, const HtmlOptions& o) {
   return h;
 }
 
+// The level search's section (a run folder with search.json): the passing level per policy and
+// terrain, every level run with its Wilson interval, and the curves.
+std::string levelSearchSection(const Summary& s, const HtmlOptions& o) {
+  if (!s.level_search) return "";
+  const LevelSearchSummary& ls = *s.level_search;
+  std::string h = fmt::format(
+      "<h2 id=\"level-search\">Level search: {}</h2>\n<p class=\"note\">The hardest level of <code>{}</code> "
+      "(harder as it {}) whose success rate, pooled over seeds, is at least {} %, by bisection over the ordered "
+      "levels; it assumes success falls monotonically with difficulty. {} of a full grid's {} trials ran.</p>\n"
+      "<table id=\"level-search-table\">\n<thead><tr><th>policy</th><th>terrain</th><th>passing level</th>"
+      "<th>its success (%)</th><th>next harder level</th><th>its success (%)</th><th>levels run: success (%)</th>"
+      "</tr></thead>\n<tbody>\n",
+      esc(ls.axis), esc(ls.axis), ls.harder_up ? "increases" : "decreases", pct(ls.threshold), ls.trials, ls.full_grid);
+  auto rate = [](const SearchLevel& l) {
+    return l.n == 0 ? std::string("-")
+                    : fmt::format("{} [{}, {}] ({}/{})", pct(l.rate), pct(l.wilson95.lo), pct(l.wilson95.hi),
+                                  l.successes, l.n);
+  };
+  for (const auto& p : ls.pairs) {
+    std::string run;
+    for (const auto& l : p.levels)
+      if (l.n > 0) run += (run.empty() ? "" : "; ") + levelValueText(l.value) + ": " + pct(l.rate);
+    const std::size_t next = std::size_t(p.passing + 1);
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}"
+                     "</td><td>{}</td></tr>\n",
+                     esc(p.policy), esc(p.terrain),
+                     !p.done ? std::string("(not finished)")
+                             : p.passing < 0 ? std::string("none") : levelValueText(p.levels[std::size_t(p.passing)].value),
+                     p.done && p.passing >= 0 ? rate(p.levels[std::size_t(p.passing)]) : std::string("-"),
+                     p.done && next < p.levels.size() ? levelValueText(p.levels[next].value) : std::string("-"),
+                     p.done && next < p.levels.size() ? rate(p.levels[next]) : std::string("-"), esc(run));
+  }
+  h += "</tbody>\n</table>\n";
+  if (!o.curves_png.empty() && isRegularFile(o.curves_png))
+    h += "<p><img class=\"chart\" alt=\"success vs level per terrain and policy\" src=\"" + pngDataUri(o.curves_png) +
+         "\"></p>\n";
+  return h;
+}
+
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
   // What the gallery's commands re-run: the run folder's run.json, else the suite file.
   const std::string source =
@@ -321,7 +362,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"success_table", successTable(s)},
                {"chart", chart},
                {"cell_table", cellTable(s)},
-               {"sensitivity", sensitivitySection(s, o)},
+               {"sensitivity", sensitivitySection(s, o) + levelSearchSection(s, o)},
                {"identity_table", identityTable(s)},
                {"gallery_note", esc(note)},
                {"gallery", gallery(s, shown, o, source)}});

@@ -16,6 +16,8 @@
 #include "gecco/eval/identity.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/report/html.hpp"
+#include "gecco/report/level_search.hpp"
+#include "text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -87,7 +89,9 @@ std::string countsLine(const Summary& s) {
   if (s.seeds > 0 && s.trials_per_seed > 0)
     line += fmt::format(" ({} terrains x {} policies x {} seeds x {} trials)", s.terrains.size(), s.policies.size(),
                         s.seeds, s.trials_per_seed);
-  if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
+  if (s.level_search)
+    line += fmt::format(" — a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
+  else if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
     line += fmt::format(" — **incomplete: {} of {} trials**", s.total_trials, s.expected_trials);
   return line;
 }
@@ -103,6 +107,9 @@ void writeText(const fs::path& file, const std::string& text) {
 std::string displayPathOf(const fs::path& p) { return policy::displayPath(p); }
 
 }  // namespace
+
+std::string percentText(double v, int decimals) { return pct(v, decimals); }
+std::string markdownEscape(const std::string& s) { return mdEscape(s); }
 
 std::string displayName(const std::string& name) {
   std::string o;
@@ -194,6 +201,7 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
                       pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
   }
   md += sensitivityMarkdown(s);
+  if (s.level_search) md += levelSearchMarkdown(*s.level_search, chart_file.empty() ? "" : "level_curves.png");
   md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
         "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
@@ -326,7 +334,7 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
   if (ec || !isDirectory(out_dir))
     throw Error("cannot create report folder '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   ReportFiles f{out_dir / "report.md", out_dir / "summary.csv", out_dir / "summary.json", out_dir / "table.tex",
-                out_dir / "success_rates.png", out_dir / "report.html", {}, {}};
+                out_dir / "success_rates.png", out_dir / "report.html", {}, {}, {}};
   writeText(f.json, summaryToJson(s));
   writeText(f.csv, summaryCsv(s));
   writeText(f.tex, tableTex(s));
@@ -338,6 +346,10 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
     writeText(f.sensitivity_csv, sensitivityCsv(s));
     writeFlipChart(s, f.flips_png);
   }
+  if (s.level_search) {
+    f.curves_png = out_dir / "level_curves.png";
+    writeLevelCurves(*s.level_search, f.curves_png);
+  }
   return f;
 }
 
@@ -346,6 +358,9 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   if (rf.truncated_tail)
     log::warn("{}: the run was interrupted; reporting the {} finished trials", rf.path.string(), rf.trials.size());
   Summary s = summarize(rf);
+  // A level search's folder says so in search.json: its report adds the search's section.
+  if (const auto search = eval::readLevelSearchFile(rf.path.parent_path()))
+    s.level_search = summarizeLevelSearch(rf.header, s, search->spec, search->levels);
   if (s.identities.empty()) {
     // A header from before identities: hash the files now, if they provably are the ones run.
     const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);
@@ -371,6 +386,7 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
   h.per_reason = options.gallery_per_reason;
   h.chart_png = files.png;
   h.flips_png = files.flips_png;
+  h.curves_png = files.curves_png;
   h.gallery_dir = out / "gallery";
   // The gallery's trials are the reference physics', as the cells are (`trace` replays those).
   std::vector<eval::TrialResult> gallery_trials;

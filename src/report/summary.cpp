@@ -301,6 +301,8 @@ std::string summaryToJson(const Summary& s) {
     pv["cells"] = sc;
     j["physics_variants"] = pv;
   }
+  // Only for a level search, so that every other summary is byte for byte as before.
+  if (s.level_search) j["level_search"] = oj::parse(levelSearchJson(*s.level_search));
   return j.dump(2) + "\n";
 }
 

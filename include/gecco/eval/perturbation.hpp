@@ -86,6 +86,20 @@ struct Perturbations {
 /// The axis names of the block, in the order levels and records list them.
 const std::vector<std::string>& perturbationAxisNames();
 
+/// True when `axis` (one of perturbationAxisNames()) gets harder as its value increases (payload,
+/// push, observation_noise, latencies); false for friction_ground and motor_strength.
+bool axisHarderUp(const std::string& axis);
+
+/// Makes `axis` take `levels` (the level search's `--levels`), replacing what the suite gave it; an
+/// axis the suite did not give is added with its defaults (payload at the base origin, pushes every
+/// 10-15 s, IsaacLab's default noise). Throws gecco::Error (no file: the caller names its flag) for
+/// an unknown axis (with the closest name), no levels, a value out of the axis's range, a fractional
+/// latency, or levels not strictly ordered easiest first.
+void setAxisLevels(Perturbations& p, const std::string& axis, const std::vector<double>& levels);
+
+/// The axes given with levels, by name (perturbationAxisNames() order).
+std::vector<std::string> levelAxisNames(const Perturbations& p);
+
 /// Reads the `perturbations:` map. Throws ConfigError naming file, line and key for an unknown
 /// axis or term (with the closest name), a negative friction or mass, a range with lo > hi, levels
 /// not strictly ordered easiest first, or a value out of range.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gecco/core/rng.hpp"
+#include "gecco/eval/level_search.hpp"
 #include "gecco/eval/perturbation.hpp"
 #include "gecco/eval/physics_variant.hpp"
 #include "gecco/eval/results_file.hpp"
@@ -69,6 +70,10 @@ struct Suite {
   Perturbations perturbations;
   /// Perturbations::levelLabels(), cached: each trial runs once per level (empty without levels).
   std::vector<std::string> levels;
+  /// `search:` (`gecco-bench robustness`): the axis whose levels a level search bisects and its
+  /// threshold. Not part of the digest: it chooses which trials run, not what any trial does, so
+  /// a search's records are those of a full grid run of the same suite.
+  std::optional<LevelSearchSpec> search;
   /// The fixed evaluation planner, the same for every trial (contact-plan policies).
   plan::EvaluationPlannerParams planner;
   /// The suite file has a `planner:` block; without one, `planner` is the defaults (the single-step gait),

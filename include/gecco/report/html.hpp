@@ -25,6 +25,8 @@ struct HtmlOptions {
   std::filesystem::path chart_png;
   /// physics_flips.png (a run of physics variants), embedded when it exists.
   std::filesystem::path flips_png;
+  /// level_curves.png (a level search), embedded when it exists.
+  std::filesystem::path curves_png;
   /// Where side views (<stem>.png, embedded) and videos (<stem>.mp4, linked) of gallery trials are
   /// looked for; see galleryStem.
   std::filesystem::path gallery_dir;

@@ -19,6 +19,8 @@ struct ReportFiles {
   /// Only for a run of physics variants (empty paths otherwise): sensitivity.csv, physics_flips.png.
   std::filesystem::path sensitivity_csv;
   std::filesystem::path flips_png;
+  /// Only for a level search (empty otherwise): level_curves.png.
+  std::filesystem::path curves_png;
 };
 
 struct RunReportOptions {

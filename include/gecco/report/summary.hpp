@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "gecco/eval/results_file.hpp"
+#include "gecco/report/level_search.hpp"
 #include "gecco/report/stats.hpp"
 
 namespace gecco::report {
@@ -99,6 +102,8 @@ struct Summary {
   /// The run's perturbation axes (RunHeader::perturbations; empty without): a cell whose terrain is
   /// "<terrain> @ <level>" ran that level (eval::cellTerrain).
   std::vector<std::string> perturbations;
+  /// A level search's outcome (writeRunReport, from the run folder's search.json); none otherwise.
+  std::optional<LevelSearchSummary> level_search;
   const CellSensitivity* findSensitivity(const std::string& terrain, const std::string& policy) const;
 
   const CellSummary* find(const std::string& terrain, const std::string& policy) const;
