@@ -2,6 +2,7 @@
 // every variant on the same trial keys, records that pair, resume / shards / merge per variant, and
 // the sensitivity numbers of the report against a count made here from trials.jsonl.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -190,12 +191,15 @@ struct VariantRun {
 const VariantRun& theRun() {
   static const VariantRun r = [] {
     VariantRun v;
-    v.dir = kOut / "run_variants";
-    v.plain_dir = kOut / "run_plain";
+    // Per process: ctest runs each of these tests in a process of its own, in parallel, and
+    // two processes writing one folder would race.
+    const fs::path own = kOut / ("run_" + std::to_string(::getpid()));
+    v.dir = own / "run_variants";
+    v.plain_dir = own / "run_plain";
     fs::remove_all(v.dir);
     fs::remove_all(v.plain_dir);
-    v.suite = test::writeFile(kOut, "run_variants.yaml", runSuite("pv", true));
-    v.plain_suite = test::writeFile(kOut, "run_plain.yaml", runSuite("pv", false));
+    v.suite = test::writeFile(own, "run_variants.yaml", runSuite("pv", true));
+    v.plain_suite = test::writeFile(own, "run_plain.yaml", runSuite("pv", false));
     EXPECT_EQ(run("run " + v.suite.string() + " --threads 2 --out " + v.dir.string()), 0);
     EXPECT_EQ(run("run " + v.plain_suite.string() + " --threads 2 --out " + v.plain_dir.string()), 0);
     return v;

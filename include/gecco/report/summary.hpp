@@ -13,11 +13,13 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gecco/eval/plan_reach.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/report/level_search.hpp"
 #include "gecco/report/stats.hpp"
 
 namespace gecco::report {
@@ -109,6 +111,8 @@ struct Summary {
   /// The run's perturbation axes (RunHeader::perturbations; empty without): a cell whose terrain is
   /// "<terrain> @ <level>" ran that level (eval::cellTerrain).
   std::vector<std::string> perturbations;
+  /// A level search's outcome (writeRunReport, from the run folder's search.json); none otherwise.
+  std::optional<LevelSearchSummary> level_search;
   const CellSensitivity* findSensitivity(const std::string& terrain, const std::string& policy) const;
 
   const CellSummary* find(const std::string& terrain, const std::string& policy) const;
