@@ -11,6 +11,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/stand.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/sim_rig.hpp"
 #include "support/shared_data.hpp"
 #include "support/threads.hpp"
 
@@ -18,10 +19,6 @@ using namespace gecco;
 using namespace gecco::sim;
 namespace fs = std::filesystem;
 
-// gtest prints a parameter with PrintTo: the engine's name instead of its bytes.
-namespace gecco::sim {
-inline void PrintTo(Engine e, std::ostream* os) { *os << engineName(e); }
-}  // namespace gecco::sim
 
 namespace {
 
