@@ -9,6 +9,9 @@
 #include <iterator>
 #include <string>
 
+#include "gecco/core/error.hpp"
+#include "gecco/eval/suite.hpp"
+
 namespace gecco::test {
 
 /// Writes `text` to dir/name (creating dir) and returns the path. Through a file of this process
@@ -33,6 +36,17 @@ inline std::string readFile(const std::filesystem::path& p) {
 inline int shell(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+/// The message of the ConfigError that loading the suite `text` (written to dir/name) raises; ""
+/// when it loads.
+inline std::string suiteLoadError(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  try {
+    eval::loadSuite(writeFile(dir, name, text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace gecco::test

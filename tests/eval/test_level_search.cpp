@@ -171,12 +171,7 @@ std::string tinySuite(const std::string& name, const std::string& extra) {
 
 // tinySuite is 13 lines: `extra` starts at line 14.
 std::string loadError(const std::string& extra) {
-  try {
-    loadSuite(test::writeFile(kOut, "bad_search.yaml", tinySuite("bad", extra)));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::suiteLoadError(kOut, "bad_search.yaml", tinySuite("bad", extra));
 }
 
 std::string flagError(const std::string& extra, const std::string& axis, const std::vector<double>& levels,

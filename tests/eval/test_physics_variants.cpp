@@ -31,15 +31,7 @@ std::string head(const std::string& name) {
          "/policies/velocity_ref.yaml\n";
 }
 
-// The message of the ConfigError that loading `text` raises ("" when it loads).
-std::string loadError(const std::string& name, const std::string& text) {
-  try {
-    loadSuite(test::writeFile(kOut, name, text));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string loadError(const std::string& name, const std::string& text) { return test::suiteLoadError(kOut, name, text); }
 
 }  // namespace
 
