@@ -2,6 +2,7 @@
 // depend only on the trial key (recomputed here from the key's named streams), levels as cells on
 // the same trial keys, records and header, and real runs of bench/robustness_smoke.yaml.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -331,7 +332,8 @@ int run(const std::string& args) { return test::shell(kExe + " " + args + " > /d
 
 const fs::path& smokeRun() {
   static const fs::path dir = [] {
-    const fs::path d = kOut / "robustness_smoke";
+    // Per process: ctest runs each test that uses it in a process of its own, in parallel.
+    const fs::path d = kOut / ("robustness_smoke_" + std::to_string(::getpid()));
     fs::remove_all(d);
     EXPECT_EQ(run("run " + kSrc + "/bench/robustness_smoke.yaml --threads 2 --out " + d.string()), 0);
     return d;
