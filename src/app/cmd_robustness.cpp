@@ -184,7 +184,7 @@ RegisterCommand reg(11, [](CLI::App& root) {
   CLI::App* c = root.add_subcommand(
       "robustness", "Level search: per policy and terrain, the hardest level of one perturbation axis that still "
                     "passes (docs/robustness.md)");
-  c->add_option("suite", args->suite, "Suite file (bench/robustness.yaml); with --resume, default: --out's run.json");
+  c->add_option("suite", args->suite, "Suite file (bench/robustness_friction.yaml, ...); with --resume, default: --out's run.json");
   c->add_option("--axis", args->axis,
                 "The perturbation axis to search: friction_ground, payload, push, observation_noise, motor_strength, "
                 "actuation_latency, observation_latency (default: the suite's search: block)");
