@@ -258,6 +258,12 @@ JsonValue JsonValue::at(const std::string& key) const {
   return *v;
 }
 
+bool JsonValue::hasFormat(const std::string& name) const {
+  if (!isObject()) return false;
+  const auto f = find("format");
+  return f && f->isString() && f->asString() == name;
+}
+
 std::vector<std::string> JsonValue::keys() const {
   if (node_->kind != Kind::Object) fail("expected an object, found " + kindName(node_->kind));
   return node_->keys;
@@ -319,5 +325,78 @@ std::vector<std::string> JsonValue::asStringVector() const {
   }
   return out;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+struct JsonOut::Impl {
+  nlohmann::ordered_json j;
+};
+
+JsonOut::JsonOut() : impl_(std::make_unique<Impl>()) {}
+JsonOut::JsonOut(std::nullptr_t) : JsonOut() {}
+JsonOut::JsonOut(bool v) : JsonOut() { impl_->j = v; }
+JsonOut::JsonOut(double v) : JsonOut() {
+  if (std::isfinite(v)) impl_->j = v;
+}
+JsonOut::JsonOut(const char* v) : JsonOut() { impl_->j = v; }
+JsonOut::JsonOut(const std::string& v) : JsonOut() { impl_->j = v; }
+JsonOut::JsonOut(const std::vector<std::string>& v) : JsonOut() { impl_->j = v; }
+JsonOut::JsonOut(const std::vector<double>& v) : JsonOut(array()) {
+  for (double x : v) push(x);
+}
+JsonOut::JsonOut(const JsonOut& o) : impl_(std::make_unique<Impl>(*o.impl_)) {}
+JsonOut::JsonOut(JsonOut&& o) noexcept = default;
+JsonOut& JsonOut::operator=(JsonOut o) noexcept {
+  impl_ = std::move(o.impl_);
+  return *this;
+}
+JsonOut::~JsonOut() = default;
+
+JsonOut JsonOut::fromInt(std::int64_t v) {
+  JsonOut out;
+  out.impl_->j = v;
+  return out;
+}
+
+JsonOut JsonOut::fromUInt(std::uint64_t v) {
+  JsonOut out;
+  out.impl_->j = v;
+  return out;
+}
+
+JsonOut JsonOut::object() {
+  JsonOut out;
+  out.impl_->j = nlohmann::ordered_json::object();
+  return out;
+}
+
+JsonOut JsonOut::array() {
+  JsonOut out;
+  out.impl_->j = nlohmann::ordered_json::array();
+  return out;
+}
+
+JsonOut JsonOut::parsed(const std::string& json_text) {
+  JsonOut out;
+  try {
+    out.impl_->j = nlohmann::ordered_json::parse(json_text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("JsonOut::parsed: not JSON: ") + e.what());
+  }
+  return out;
+}
+
+JsonOut& JsonOut::set(const std::string& key, const JsonOut& value) {
+  impl_->j[key] = value.impl_->j;
+  return *this;
+}
+
+JsonOut& JsonOut::push(const JsonOut& value) {
+  impl_->j.push_back(value.impl_->j);
+  return *this;
+}
+
+std::string JsonOut::dump(int indent) const { return impl_->j.dump(indent); }
 
 }  // namespace gecco

@@ -348,8 +348,7 @@ Summary readSummaryJson(const fs::path& path) {
 
 Summary parseSummaryJson(const std::string& text, const std::string& file) {
   const JsonValue root = JsonValue::parse(text, file);
-  if (!root.isObject() || !root.has("format") || !root.at("format").isString() ||
-      root.at("format").asString() != kFormatName)
+  if (!root.hasFormat(kFormatName))
     throw Error(file + ": not a gecco-bench summary (no \"format\": \"" + kFormatName + "\")");
   const JsonValue version = root.at("version");
   if (count(version) != kSummaryFormatVersion)

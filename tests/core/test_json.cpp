@@ -1,5 +1,6 @@
 // core's strict JSON reader: every error names the file, the line and the key path; duplicate keys
-// and runaway nesting are refused; numbers keep their kinds.
+// and runaway nesting are refused; numbers keep their kinds. And its writer, JsonOut, whose text
+// the reader takes back value for value.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -98,4 +99,30 @@ TEST(Json, NumbersKeepTheirKindsAndNullReadsAsNaN) {
   EXPECT_EQ(messageOf([&] { v.at("u").asUInt(4294967295u); }), "n.json:1: key 'u': expected a non-negative integer");
   EXPECT_EQ(messageOf([&] { v.at("s").asNumberOrNaN(); }), "n.json:1: key 's': expected a number");
   EXPECT_EQ(v.keys(), (std::vector<std::string>{"u", "i", "f", "z", "s"}));  // file order
+}
+
+// JsonOut writes what JsonValue reads: members in the order set, integers as integers, doubles as
+// the shortest text that reads back to the same bits, non-finite ones as null.
+TEST(JsonOut, WritesInOrderAndEveryValueReadsBackAsWritten) {
+  const double third = 1.0 / 3.0;
+  JsonOut j = JsonOut::object();
+  j.set("z", "last key first").set("n", 42u).set("neg", -7).set("zero", 0.0).set("third", third);
+  j.set("nan", std::nan("")).set("yes", true).set("none", nullptr);
+  j.set("names", std::vector<std::string>{"a", "b"}).set("levels", std::vector<double>{0.5, INFINITY});
+  j.set("raw", JsonOut::parsed("[1,{\"k\":\"v\"}]"));
+  j.set("n", 43u);  // set again: keeps its place
+  const std::string text = j.dump();
+  EXPECT_EQ(text,
+            "{\"z\":\"last key first\",\"n\":43,\"neg\":-7,\"zero\":0.0,\"third\":0.3333333333333333,\"nan\":null,"
+            "\"yes\":true,\"none\":null,\"names\":[\"a\",\"b\"],\"levels\":[0.5,null],\"raw\":[1,{\"k\":\"v\"}]}");
+  const JsonValue back = JsonValue::parse(text, "written.json");
+  EXPECT_EQ(back.keys().front(), "z");
+  EXPECT_EQ(back.at("n").asUInt(100), 43u);
+  EXPECT_EQ(back.at("neg").asInt(-10, 10), -7);
+  EXPECT_EQ(back.at("third").asNumberOrNaN(), third);  // bit for bit
+  EXPECT_TRUE(std::isnan(back.at("nan").asNumberOrNaN()));
+  EXPECT_FALSE(back.hasFormat("z"));
+  EXPECT_TRUE(JsonValue::parse("{\"format\": \"x\"}", "f.json").hasFormat("x"));
+  EXPECT_EQ(JsonOut::object().set("a", JsonOut::array().push(1).push("two")).dump(2), "{\n  \"a\": [\n    1,\n    \"two\"\n  ]\n}");
+  EXPECT_THROW(JsonOut::parsed("{not json"), Error);
 }

@@ -1,8 +1,11 @@
 #pragma once
-// Strict JSON reading with file:line:key errors: the JSON counterpart of ConfigNode, for the files
-// the harness writes itself and reads back (trials.jsonl, summary.json). nlohmann_json stays behind
-// this header; its SAX parser builds a small tree that remembers the line of every value, so an
-// error names the file, the line and the key path ("cells[3].seeds[0].n"), as ConfigNode's do.
+// JSON for the files the harness writes itself and reads back (trials.jsonl, run.json, search.json,
+// summary.json): JsonValue reads, JsonOut writes, both over one library (nlohmann_json, which stays
+// behind this header), so that a record written is a record the reader takes.
+//
+// Reading is strict, with file:line:key errors: the JSON counterpart of ConfigNode. nlohmann's SAX
+// parser builds a small tree that remembers the line of every value, so an error names the file,
+// the line and the key path ("cells[3].seeds[0].n"), as ConfigNode's do.
 //
 // Stricter than nlohmann's DOM parser: a key given twice in one object is an error (nlohmann keeps
 // the last silently), and nesting deeper than kMaxJsonDepth is refused (the tree is freed
@@ -17,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "gecco/core/error.hpp"
@@ -50,6 +54,8 @@ class JsonValue {
   JsonValue at(const std::string& key) const;
   std::optional<JsonValue> find(const std::string& key) const;
   std::vector<std::string> keys() const;  ///< in file order
+  /// An object whose "format" is the string `name`: a file of that kind (its other keys unchecked).
+  bool hasFormat(const std::string& name) const;
 
   // --- arrays --------------------------------------------------------------------------------
   JsonValue operator[](std::size_t i) const;  ///< out of range is an error
@@ -80,6 +86,55 @@ class JsonValue {
   const Node* node_ = nullptr;
   std::string path_;
   JsonValue(std::shared_ptr<const Doc> doc, const Node* node, std::string path);
+};
+
+/// A JSON value being written. Members keep the order they were set in, so the same record is the
+/// same bytes (results are compared line by line). Numbers print as the library always printed
+/// them: an integer as an integer, a double as the shortest text that reads back to the same bits
+/// ("0.0", "0.1", "3.0016585369365405", "1e+21"); a non-finite double as null (JSON has no NaN;
+/// JsonValue::asNumberOrNaN reads null back as NaN).
+///
+/// Idiom:
+///   JsonOut j = JsonOut::object();
+///   j.set("terrain", "flat").set("seed", 2u).set("distance", 3.25);
+///   std::string line = j.dump();
+class JsonOut {
+ public:
+  static JsonOut object();
+  static JsonOut array();
+  /// JSON text another module encoded (e.g. policy::identitiesToJson), embedded as its value; text
+  /// that is not JSON is a gecco::Error (a bug in that encoder, not bad input).
+  static JsonOut parsed(const std::string& json_text);
+
+  JsonOut();  ///< null
+  JsonOut(std::nullptr_t);
+  JsonOut(bool v);
+  JsonOut(double v);
+  JsonOut(const char* v);
+  JsonOut(const std::string& v);
+  JsonOut(const std::vector<std::string>& v);
+  JsonOut(const std::vector<double>& v);
+  template <typename T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
+  JsonOut(T v) : JsonOut(std::is_signed_v<T> ? fromInt(static_cast<std::int64_t>(v))
+                                             : fromUInt(static_cast<std::uint64_t>(v))) {}
+  JsonOut(const JsonOut& o);
+  JsonOut(JsonOut&& o) noexcept;
+  JsonOut& operator=(JsonOut o) noexcept;
+  ~JsonOut();
+
+  /// Sets an object's member `key` (a new key goes last; a key set again keeps its place).
+  JsonOut& set(const std::string& key, const JsonOut& value);
+  /// Appends an array's element.
+  JsonOut& push(const JsonOut& value);
+  /// Compact (indent < 0: one line, no spaces) or pretty-printed with `indent` spaces.
+  std::string dump(int indent = -1) const;
+
+  struct Impl;  // the library's value (json.cpp)
+
+ private:
+  static JsonOut fromInt(std::int64_t v);
+  static JsonOut fromUInt(std::uint64_t v);
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace gecco
