@@ -4,6 +4,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/terrain/terrain.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,8 +32,9 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
   // The run may have narrowed the suite (--terrain, --policy NAME, --trials, --seeds): narrow the
   // file the same way before comparing digests.
   // Each name of the run from the suite file, or else the shipped file of that name (added with
-  // --terrain NAME or --policy NAME=policies/NAME.yaml; the digest below checks it).
-  auto narrow = [&](auto& entries, const std::vector<std::string>& names, const char* what, const char* folder) {
+  // --terrain NAME or --policy NAME=policies/NAME.yaml; the digest below checks it). A terrain name
+  // is looked up as every terrain name is (terrain::findTerrainFile).
+  auto narrow = [&](auto& entries, const std::vector<std::string>& names, const char* what, auto shipped) {
     std::remove_reference_t<decltype(entries)> out;
     for (const auto& name : names) {
       auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.name == name; });
@@ -40,10 +42,10 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
         out.push_back(*it);
         continue;
       }
-      const fs::path f = findProjectFile(std::string(folder) + "/" + name + ".yaml");
-      if (!fs::is_regular_file(f, ec)) {
-        *problem = suite_file.string() + " has no " + what + " '" + name + "' the run has, nor " + folder + "/" +
-                   name + ".yaml";
+      std::string missing;
+      const fs::path f = shipped(name, &missing);
+      if (f.empty()) {
+        *problem = suite_file.string() + " has no " + what + " '" + name + "' the run has, and " + missing;
         return false;
       }
       out.push_back({name, f});
@@ -51,7 +53,21 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
     entries = std::move(out);
     return true;
   };
-  if (!narrow(s.terrains, h.terrains, "terrain", "terrains") || !narrow(s.policies, h.policies, "policy", "policies"))
+  auto shippedTerrain = [](const std::string& name, std::string* missing) {
+    try {
+      return terrain::findTerrainFile(name);
+    } catch (const Error& e) {
+      *missing = e.what();
+      return fs::path();
+    }
+  };
+  auto shippedPolicy = [&](const std::string& name, std::string* missing) {
+    const fs::path f = findProjectFile("policies/" + name + ".yaml");
+    if (fs::is_regular_file(f, ec)) return f;
+    *missing = "there is no policies/" + name + ".yaml";
+    return fs::path();
+  };
+  if (!narrow(s.terrains, h.terrains, "terrain", shippedTerrain) || !narrow(s.policies, h.policies, "policy", shippedPolicy))
     return {};
   if (h.seeds > 0) s.num_seeds = static_cast<int>(h.seeds);
   if (h.trials > 0) s.trials_per_seed = static_cast<int>(h.trials);

@@ -27,19 +27,16 @@ fs::path resolveSuitePath(const ConfigNode& at, const std::string& p) {
           projectRoot().string() + ")");
 }
 
-/// A terrain named in a suite is a terrains/<name>.yaml of the project, or a path to a terrain file.
+/// A suite's terrain, by terrain::findTerrainFile's rule (a file beside the suite file first), its
+/// miss named at the key that gave it.
 std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
-  if (spec.find('/') != std::string::npos || (spec.size() > 5 && spec.substr(spec.size() - 5) == ".yaml")) {
-    return resolveSuitePath(at, spec).string();
+  try {
+    return terrain::findTerrainFile(spec, fs::path(at.file()).parent_path()).string();
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const Error& e) {
+    at.fail(e.what());
   }
-  const fs::path named = findProjectFile(fs::path("terrains") / (spec + ".yaml"));
-  if (!pathExists(named)) {
-    std::string known;
-    for (const auto& n : terrain::terrainNames()) known += (known.empty() ? "" : ", ") + n;
-    at.fail("unknown terrain '" + spec + "'" + didYouMean(spec, terrain::terrainNames()) + " (no terrains/" + spec +
-            ".yaml; known: " + known + ")");
-  }
-  return named.string();
 }
 
 std::string fileDigest(const fs::path& p) {
@@ -186,8 +183,8 @@ Suite loadSuite(const fs::path& file) {
       st.name = t.getString("name");
       st.spec = resolveTerrainSpec(t.at("spec"), t.getString("spec"));
     } else {
-      st.name = t.asString();
-      st.spec = resolveTerrainSpec(t, st.name);
+      st.name = terrain::terrainName(t.asString());
+      st.spec = resolveTerrainSpec(t, t.asString());
     }
     if (!seen.insert(st.name).second) t.fail("terrain '" + st.name + "' is listed twice");
     s.terrains.push_back(st);
@@ -274,17 +271,15 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     suite.policies = out;
   }
   if (!o.terrains.empty()) {
-    const ConfigNode cli = ConfigNode::loadString("terrains: []", "--terrain");
     suite.terrains.clear();
     std::set<std::string> seen;
     for (const std::string& t : o.terrains) {
       SuiteTerrain st;
-      st.name = fs::path(t).stem().string();
+      st.name = terrain::terrainName(t);
       try {
-        st.spec = resolveTerrainSpec(cli, t);
-      } catch (const ConfigError&) {
-        throw Error("--terrain " + t + ": unknown terrain" + didYouMean(t, terrain::terrainNames()) + " (no terrains/" +
-                    t + ".yaml and no such file; known: " + joined(terrain::terrainNames()) + ")");
+        st.spec = terrain::findTerrainFile(t).string();
+      } catch (const Error& e) {
+        throw Error("--terrain " + t + ": " + e.what());
       }
       if (!seen.insert(st.name).second) throw Error("--terrain " + t + ": terrain '" + st.name + "' is given twice");
       suite.terrains.push_back(st);

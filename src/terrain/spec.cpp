@@ -268,24 +268,39 @@ std::vector<std::string> terrainNames() {
   return out;
 }
 
-TerrainSpec loadTerrainSpec(const std::string& name_or_path) {
+bool isTerrainFile(const std::string& name_or_path) {
+  return name_or_path.find('/') != std::string::npos || std::filesystem::path(name_or_path).has_extension();
+}
+
+std::string terrainName(const std::string& name_or_path) {
+  return isTerrainFile(name_or_path) ? std::filesystem::path(name_or_path).stem().string() : name_or_path;
+}
+
+std::filesystem::path findTerrainFile(const std::string& name_or_path, const std::filesystem::path& relative_to) {
   namespace fs = std::filesystem;
-  const fs::path as_path(name_or_path);
-  fs::path file;
-  const bool looks_like_path = as_path.has_extension() || name_or_path.find('/') != std::string::npos;
-  if (looks_like_path) {
-    file = findProjectFile(as_path);
-    if (!pathExists(file)) throw Error(name_or_path + ": terrain file not found");
-  } else {
-    file = findProjectFile(fs::path("terrains") / (name_or_path + ".yaml"));
-    if (!pathExists(file)) {
-      std::string known;
-      for (const auto& n : terrainNames()) known += (known.empty() ? "" : ", ") + n;
-      throw Error("unknown terrain '" + name_or_path + "'" + didYouMean(name_or_path, terrainNames()) +
-                  " (no terrains/" + name_or_path + ".yaml; known: " + (known.empty() ? "none" : known) + ")");
-    }
+  if (isTerrainFile(name_or_path)) {
+    const fs::path p(name_or_path);
+    if (!relative_to.empty() && p.is_relative() && pathExists(relative_to / p)) return relative_to / p;
+    const fs::path found = findProjectFile(p);
+    if (pathExists(found)) return found;
+    const std::string first = relative_to.empty() ? std::string("the working folder") : relative_to.string();
+    throw Error("terrain file '" + name_or_path + "' not found (looked in " + first + " and " + projectRoot().string() +
+                ")");
   }
-  return parseTerrainSpec(readTextFile(file), file.stem().string(), file.string());
+  const fs::path named = findProjectFile(fs::path("terrains") / (name_or_path + ".yaml"));
+  if (!pathExists(named)) {
+    const std::vector<std::string> names = terrainNames();
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw Error("unknown terrain '" + name_or_path + "'" + didYouMean(name_or_path, names) + " (no terrains/" +
+                name_or_path + ".yaml; known: " + (known.empty() ? "none" : known) + ")");
+  }
+  return named;
+}
+
+TerrainSpec loadTerrainSpec(const std::string& name_or_path) {
+  const std::filesystem::path file = findTerrainFile(name_or_path);
+  return parseTerrainSpec(readTextFile(file), terrainName(name_or_path), file.string());
 }
 
 }  // namespace gecco::terrain

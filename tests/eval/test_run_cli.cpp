@@ -488,3 +488,31 @@ TEST(RunCli, AnUnknownEngineOrABulletOptionOnMujocoInASuiteNamesFileLineAndKey) 
     EXPECT_FALSE(fs::exists(d)) << file;
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// One home for each rule (issue 39)
+
+// `--terrain x.yml` is a file wherever it is given: in a run (from the folder that holds it) and in
+// the resume of that run (from run.json, from any folder), one rule for a name and a path.
+TEST(RunCli, ATerrainFileGivenWithoutASlashIsAFileInTheRunAndInItsResume) {
+  const fs::path cwd = fresh("terrain_cwd"), d = fresh("terrain_file_run"), whole = fresh("terrain_file_whole");
+  fs::create_directories(cwd);
+  fs::copy_file(std::string(GECCO_SOURCE_DIR) + "/terrains/flat.yaml", cwd / "x.yml");
+  const std::string args = " --only velocity_ref --seeds 1 --trials 3 --time-limit 0.5 -j 1 --no-report -q --terrain x.yml";
+  const Cli first = capture("cd '" + cwd.string() + "' && " + kExe + " run " + kSmoke + args + " --out " + d.string());
+  ASSERT_EQ(first.code, 0) << first.err;
+  ASSERT_EQ(capture("cd '" + cwd.string() + "' && " + kExe + " run " + kSmoke + args + " --out " + whole.string()).code, 0);
+  const auto expected = trialLines(whole);
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_NE(expected[0].find("\"terrain\":\"x\""), std::string::npos) << expected[0];
+  // Keep the header and one trial, as a killed run would, then resume from elsewhere.
+  std::ifstream in(d / "trials.jsonl");
+  std::string header, one;
+  std::getline(in, header);
+  std::getline(in, one);
+  in.close();
+  std::ofstream(d / "trials.jsonl", std::ios::trunc) << header << "\n" << one << "\n";
+  const Cli resumed = asPrinted(kExe + " run --resume --out " + d.string() + " -q");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(trialLines(d), expected);
+}

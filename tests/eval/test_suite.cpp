@@ -9,6 +9,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/terrain/terrain.hpp"
+#include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -385,4 +386,44 @@ TEST(SuiteEngine, AnUnknownEngineFlagOrOneWithoutTheSuitesBulletOptionIsRefused)
   ok.engine = "mujoco";
   applyOverrides(s, ok);
   EXPECT_EQ(s.engine, sim::Engine::Mujoco);
+}
+
+// ---- terrain name or file: one rule ---------------------------------------------------------------
+namespace {
+// From "unknown terrain" to the end: the part of the message every place that takes a terrain shares.
+std::string problem(const std::string& msg) {
+  const auto at = msg.find("unknown terrain");
+  return at == std::string::npos ? msg : msg.substr(at);
+}
+}  // namespace
+
+TEST(SuiteTerrains, AnUnknownTerrainReadsTheSameInASuiteAFlagAndTheTerrainCommands) {
+  const std::string pol = policyFile();
+  const std::string in_suite =
+      test::errorOf([&] { loadSuite(writeSuite("lava.yaml", "name: t\nterrains: [flat, lava_field]\npolicies:\n  a: " + pol + "\n")); });
+  Suite s = loadSuite(writeSuite("short.yaml", "name: t\nterrains: [flat]\npolicies:\n  a: " + pol + "\n"));
+  SuiteOverrides o;
+  o.terrains = {"lava_field"};
+  const std::string as_flag = test::errorOf([&] { applyOverrides(s, o); });
+  const std::string as_command = test::errorOf([&] { terrain::loadTerrainSpec("lava_field"); });
+  EXPECT_NE(in_suite.find(":2: key 'terrains[1]': unknown terrain 'lava_field'"), std::string::npos) << in_suite;
+  EXPECT_EQ(as_flag.rfind("--terrain lava_field: unknown terrain 'lava_field'", 0), 0u) << as_flag;
+  EXPECT_NE(problem(in_suite).find("(no terrains/lava_field.yaml; known: flat, "), std::string::npos) << in_suite;
+  EXPECT_EQ(problem(as_flag), problem(in_suite));
+  EXPECT_EQ(problem(as_command), problem(in_suite));
+}
+
+TEST(SuiteTerrains, ATerrainWithAnExtensionIsAFileBesideTheSuiteWhateverItsExtension) {
+  const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "suites";
+  fs::create_directories(dir);
+  fs::copy_file(std::string(GECCO_SOURCE_DIR) + "/terrains/flat.yaml", dir / "beside.yml",
+                fs::copy_options::overwrite_existing);
+  const Suite s = loadSuite(writeSuite("beside.yaml", "name: t\nterrains: [beside.yml]\npolicies:\n  a: " + policyFile() + "\n"));
+  ASSERT_EQ(s.terrains.size(), 1u);
+  EXPECT_EQ(fs::path(s.terrains[0].spec), dir / "beside.yml");
+  EXPECT_EQ(s.terrains[0].name, "beside");  // a file's terrain is named by its stem, as with --terrain
+  // A file that is not there is named as a file, not as an unknown shipped terrain.
+  const std::string missing =
+      test::errorOf([&] { loadSuite(writeSuite("gone.yaml", "name: t\nterrains: [gone.yml]\npolicies:\n  a: " + policyFile() + "\n")); });
+  EXPECT_NE(missing.find(":2: key 'terrains[0]': terrain file 'gone.yml' not found"), std::string::npos) << missing;
 }

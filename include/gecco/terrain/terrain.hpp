@@ -107,8 +107,25 @@ struct Terrain {
 
 /// Names of the shipped terrains (terrains/*.yaml stems), sorted.
 std::vector<std::string> terrainNames();
-/// A name ("stairs_up": terrains/stairs_up.yaml found through findProjectFile) or a path to a
-/// .yaml file. Unknown names and invalid files throw gecco::Error / ConfigError naming file and key.
+
+// A terrain given as text, wherever it is given (a suite's `terrains:`, `--terrain` of run, trace
+// and robustness, the terrain commands, run.json, report-time identities), is read by one rule:
+//  - text with a '/' or an extension ("my.yml", "../t/x.yaml") is a FILE, found beside
+//    `relative_to` (a suite's folder) when given, then as given (the working folder), then in the
+//    project root; its terrain is named by the file's stem ("my");
+//  - anything else is the NAME of a shipped terrain, terrains/<name>.yaml (through findProjectFile).
+
+/// Whether `name_or_path` is a file by the rule above.
+bool isTerrainFile(const std::string& name_or_path);
+/// The terrain's name: the text itself for a name, the file's stem for a file.
+std::string terrainName(const std::string& name_or_path);
+/// The file `name_or_path` stands for. Throws gecco::Error with the one message for each miss: a
+/// name, "unknown terrain 'x' (did you mean 'y'?) (no terrains/x.yaml; known: ...)"; a file,
+/// "terrain file 'x' not found (looked in ...)". Callers prefix where it was given.
+std::filesystem::path findTerrainFile(const std::string& name_or_path, const std::filesystem::path& relative_to = {});
+
+/// The spec of a terrain named or found by findTerrainFile (no `relative_to`). Unknown names and
+/// invalid files throw gecco::Error / ConfigError naming file and key.
 TerrainSpec loadTerrainSpec(const std::string& name_or_path);
 /// Parses and validates terrain YAML text; `name` is the terrain name and `file` the file named
 /// in errors.
