@@ -21,6 +21,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/run_header.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/runner.hpp"

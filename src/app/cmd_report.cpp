@@ -11,6 +11,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"

@@ -19,6 +19,7 @@
 #include "gecco/eval/level_search.hpp"
 #include "gecco/eval/progress.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/run_header.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/runner.hpp"

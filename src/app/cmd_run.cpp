@@ -17,6 +17,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/progress.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/run_header.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/runner.hpp"

@@ -2,17 +2,15 @@
 
 #include <fmt/format.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/json.hpp"
 #include "gecco/core/suggest.hpp"
 #include "gecco/eval/suite.hpp"
+#include "run_folder.hpp"
 
 namespace gecco::eval {
 namespace fs = std::filesystem;
@@ -142,31 +140,17 @@ std::vector<double> axisLevels(const Suite& suite, const std::string& axis) {
 }
 
 void writeLevelSearchFile(const fs::path& dir, const LevelSearchSpec& spec, const std::vector<double>& levels) {
-  nlohmann::ordered_json j;
-  j["format"] = kFormat;
-  j["version"] = 1;
-  j["axis"] = spec.axis;
-  j["threshold"] = spec.threshold;
-  j["levels"] = levels;
-  const fs::path file = dir / kLevelSearchFile, tmp = dir / (std::string(kLevelSearchFile) + ".tmp");
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error("cannot write " + file.string() + " (the search's axis, levels and threshold, for --resume and report)");
-    }
-  }
-  fs::rename(tmp, file);
+  JsonOut j = JsonOut::object();
+  j.set("format", kFormat).set("version", 1).set("axis", spec.axis).set("threshold", spec.threshold).set("levels", levels);
+  writeFileAtomically(dir / kLevelSearchFile, j.dump(2) + "\n",
+                      "the search's axis, levels and threshold, for --resume and report");
 }
 
 std::optional<LevelSearchFile> readLevelSearchFile(const fs::path& dir) {
   const fs::path file = dir / kLevelSearchFile;
   if (!pathExists(file)) return std::nullopt;
   const JsonValue j = JsonValue::loadFile(file);
-  if (!j.isObject() || !j.has("format") || !j.at("format").isString() || j.at("format").asString() != kFormat)
+  if (!j.hasFormat(kFormat))
     throw Error(file.string() + ": not a gecco-bench search.json (no \"format\": \"" + kFormat + "\")");
   LevelSearchFile out;
   out.spec.axis = j.at("axis").asString();

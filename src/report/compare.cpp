@@ -23,6 +23,10 @@ const char* verdictName(Verdict v) {
 
 bool GateResult::regression() const { return regressions() > 0; }
 
+bool GateResult::differs(const std::string& key) const {
+  return std::any_of(differences.begin(), differences.end(), [&](const eval::HeaderDifference& d) { return d.key == key; });
+}
+
 int GateResult::regressions() const {
   int n = 0;
   for (const auto& c : cells) n += c.verdict == Verdict::Regression && (!c.within_physics || options.strict_physics);
@@ -58,13 +62,41 @@ Summary applyRoles(const Summary& cand, const std::vector<std::pair<std::string,
   return out;
 }
 
-GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt) {
+void checkGateOptions(const GateOptions& opt) {
   if (!(opt.tolerance >= 0.0 && opt.tolerance < 1.0))
     throw Error(fmt::format("--tolerance {}: expected a fraction in [0, 1) (0.05 = 5 percentage points)", opt.tolerance));
   if (!(opt.alpha > 0.0 && opt.alpha < 1.0)) throw Error(fmt::format("--alpha {}: expected a value in (0, 1)", opt.alpha));
-  if (ref.suite_name != cand.suite_name)
-    throw Error("the reference is a summary of suite '" + ref.suite_name + "' but the candidate ran suite '" +
-                cand.suite_name + "'; compare runs of the same suite");
+}
+
+namespace {
+
+// What the header check needs of a summary: the run header's keys that summary.json keeps.
+eval::RunHeader headerOf(const Summary& s) {
+  eval::RunHeader h;
+  h.suite_name = s.suite_name;
+  h.suite_digest = s.suite_digest;
+  h.revision = s.revision;
+  h.sim_params = s.sim_params;
+  h.terrains = s.terrains;
+  h.policies = s.policies;
+  h.seeds = s.seeds;
+  h.trials = s.trials_per_seed;
+  h.identities = s.identities;
+  h.variants = s.variants;
+  h.reference_variant = s.reference_variant;
+  h.variant_params = s.variant_params;
+  h.perturbations = s.perturbations;
+  return h;
+}
+
+}  // namespace
+
+GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateOptions& opt) {
+  checkGateOptions(opt);
+  const auto differences = eval::headerDifferences(headerOf(ref), headerOf(cand), eval::HeaderUse::Gate);
+  if (const auto d = eval::refusal(differences))
+    throw Error("the reference is a summary of " + d->what + " '" + d->first + "' but the candidate ran " + d->what +
+                " '" + d->second + "'; compare runs of the same " + d->what);
   for (const auto& p : opt.policies)
     if (std::find(ref.policies.begin(), ref.policies.end(), p) == ref.policies.end())
       throw Error("--policy '" + p + "': the reference has no policy of that name");
@@ -82,10 +114,10 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
 
   GateResult r;
   r.options = opt;
-  if (ref.suite_digest != cand.suite_digest)
-    r.notes.push_back("The suite digests differ (reference `" + ref.suite_digest + "`, candidate `" +
-                      cand.suite_digest + "`): expected when the candidate swaps a policy checkpoint; trials are "
-                      "still paired by trial key.");
+  r.differences = differences;
+  for (const auto& d : differences)
+    r.notes.push_back("The runs differ in their " + d.what + " (reference `" + d.first + "`, candidate `" + d.second +
+                      "`): " + d.why + ".");
   if (cand.expected_trials > 0 && cand.total_trials < cand.expected_trials)
     r.notes.push_back(fmt::format("The candidate run is incomplete ({} of {} trials): it is judged on the trials it "
                                   "has.", cand.total_trials, cand.expected_trials));
@@ -257,7 +289,7 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
         "gained) is at least 1 and at most that many trials (scaled to the compared trials) is marked *within "
         "physics sensitivity*; such a regression {} (docs/ci.md).\n",
         r.options.strict_physics ? "fails the gate (--strict-physics)" : "does not fail the gate unless --strict-physics");
-  if (ref.sim_params != cand.sim_params) {
+  if (r.differs("sim_params")) {
     // Two runs of other physics (another engine, another variant): the gate's paired counts are outcome
     // flips between the physics, the same table a run of physics variants reports.
     md += "\n#### Physics sensitivity: the two runs differ in simulator parameters\n\n";

@@ -14,12 +14,15 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/identity.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
 namespace fs = std::filesystem;
+using gecco::test::errorOf;
 
 namespace {
 
@@ -78,15 +81,6 @@ TrialResult trial(const std::string& policy, std::uint32_t t) {
   r.success = true;
   r.outcome = Outcome::Success;
   return r;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace
@@ -154,7 +148,7 @@ TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
   h.identities[1].policy_sha256 = std::string(64, 'e');
   writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
   const std::string msg = errorOf([&] { merge({p0, p1}, fresh("m_out")); });
-  EXPECT_NE(msg.find("other policy files or checkpoints"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("different policy identity"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
 }

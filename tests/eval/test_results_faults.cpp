@@ -19,6 +19,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "test_files.hpp"
 
 using namespace gecco;

@@ -12,11 +12,15 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "support/threads.hpp"
+#include "test_files.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
 namespace fs = std::filesystem;
+using gecco::test::errorOf;
 
 namespace {
 
@@ -79,15 +83,6 @@ std::vector<std::string> lines(const fs::path& file) {
 void writeText(const fs::path& file, const std::string& text) {
   fs::create_directories(file.parent_path());
   std::ofstream(file, std::ios::binary) << text;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 void expectSame(const TrialResult& a, const TrialResult& b) {
@@ -470,8 +465,8 @@ TEST(Merge, RefusesMismatchedOrIncompleteParts) {
     EXPECT_NE(msg.find(needle), std::string::npos) << msg;
     EXPECT_FALSE(fs::exists(out / kTrialsFileName)) << "nothing may be written on refusal";
   };
-  expectRefused({p1, p2, other_suite}, "different suite (digest)");
-  expectRefused({p1, p2, other_bin}, "different binary (revision)");
+  expectRefused({p1, p2, other_suite}, "different suite digest");
+  expectRefused({p1, p2, other_bin}, "different binary revision");
   expectRefused({p1, p2}, "shard 2/3 is missing");
   expectRefused({p1, p2, p2}, "shard 1/3 is given twice");
   expectRefused({p1, p2, p3, writeShard("mm_whole", {0, 1})}, "different shard split");
@@ -577,4 +572,120 @@ TEST(Merge, RefusesPartsWithAnotherPolicyContractButJoinsPartsWithoutAny) {
   const fs::path o1 = writeShard("mc_o1", {0, 2}), o2 = writeShard("mc_o2", {1, 2});
   EXPECT_EQ(merge({o1, o2}, freshDir("mc_out_old")).trials.size(), header().expectedTrials());
   EXPECT_EQ(merge({p1, o2}, freshDir("mc_out_mixed")).trials.size(), header().expectedTrials());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The bytes of a record: committed results are compared line by line, so the encoding is pinned to
+// the text the writer has always produced (shortest round-trip doubles, "0.0" for zero, null for a
+// non-finite value, integers as integers, fields in this order).
+
+TEST(ResultsFile, ATrialRecordIsWrittenByteForByteAsItAlwaysWas) {
+  TrialResult r;
+  r.terrain = "stepping_stones_easy";
+  r.policy = "contact_ref";
+  r.seed_index = 2;
+  r.trial_index = 15;
+  r.key = 0x0f8a205dfed2c9dbULL;
+  r.success = false;
+  r.outcome = Outcome::BodyContact;
+  r.distance = 3.0016585369365405;
+  r.time = 16.320000000001038;
+  r.stages_reached = 38;
+  r.mean_tracking_error = std::nan("");
+  r.step_length = 0.1;
+  r.leg_contact = 0.0;
+  EXPECT_EQ(trialToJson(r),
+            "{\"terrain\":\"stepping_stones_easy\",\"policy\":\"contact_ref\",\"seed\":2,\"trial\":15,"
+            "\"key\":\"0f8a205dfed2c9db\",\"success\":false,\"outcome\":\"body_contact\",\"distance\":3.0016585369365405,"
+            "\"time\":16.320000000001038,\"stages\":38,\"tracking_error\":null,\"step_length\":0.1,\"leg_contact\":0.0}");
+  r.variant = "soft";
+  r.level = "push=0.5";
+  r.distance = -0.0;
+  r.time = 1e21;
+  r.step_length = 5e-324;
+  r.leg_contact = 1.0 / 3.0;
+  r.perturbation = {{"push_speed", {0.5}, false},
+                    {"pushes", {5}, true},
+                    {"latency", {1, 2}, true},
+                    {"payload", {0.25, std::nan("")}, false}};
+  EXPECT_EQ(trialToJson(r),
+            "{\"terrain\":\"stepping_stones_easy\",\"policy\":\"contact_ref\",\"variant\":\"soft\",\"level\":\"push=0.5\","
+            "\"seed\":2,\"trial\":15,\"key\":\"0f8a205dfed2c9db\",\"success\":false,\"outcome\":\"body_contact\","
+            "\"distance\":-0.0,\"time\":1e+21,\"stages\":38,\"tracking_error\":null,\"step_length\":5e-324,"
+            "\"leg_contact\":0.3333333333333333,\"perturbation\":{\"push_speed\":0.5,\"pushes\":5,\"latency\":[1,2],"
+            "\"payload\":[0.25,null]}}");
+}
+
+TEST(ResultsFile, AHeaderIsWrittenByteForByteAsItAlwaysWas) {
+  RunHeader h = header();
+  h.created = "2024-05-01T12:00:00Z";
+  EXPECT_EQ(headerToJson(h),
+            "{\"format\":\"gecco-bench-trials\",\"version\":1,\"suite\":\"unit\",\"suite_digest\":\"digest-A\","
+            "\"revision\":\"rev-1\",\"sim_params\":\"dt=0.005 substeps=4\",\"shard\":\"0/1\","
+            "\"created\":\"2024-05-01T12:00:00Z\",\"terrains\":[\"stairs_up\",\"flat\"],"
+            "\"policies\":[\"gecco\",\"baseline\"],\"seeds\":2,\"trials\":3}");
+  h.contracts = {"gecco: kp=150", "baseline: kp=150"};
+  // Aggregate order: role, kind, policy file and digest, has a checkpoint, its path, bytes and digest,
+  // producer and version, metadata, recorded.
+  const policy::PolicyIdentity a{"gecco", "onnx", "policies/g.yaml", std::string(64, 'a'), true,
+                                 "${GECCO_SHARED_DIR}/g.onnx", 1234, std::string(64, 'b'), "pytorch", "2.1",
+                                 {{"task", "flat \"v0\""}}, "run"};
+  const policy::PolicyIdentity b{"baseline", "velocity_ref", "policies/b.yaml", std::string(64, 'c'), false, "", 0, "",
+                                 "", "", {}, "run"};
+  h.identities = {a, b};
+  h.variants = {"stiff", "soft"};
+  h.reference_variant = "stiff";
+  h.variant_params = {"stiff: bullet | k=3e5", "soft: bullet | k=9e4"};
+  h.perturbations = {"push_speed: levels 0 0.5"};
+  h.levels = {"push=0", "push=0.5"};
+  EXPECT_EQ(headerToJson(h),
+            "{\"format\":\"gecco-bench-trials\",\"version\":1,\"suite\":\"unit\",\"suite_digest\":\"digest-A\","
+            "\"revision\":\"rev-1\",\"sim_params\":\"dt=0.005 substeps=4\",\"shard\":\"0/1\","
+            "\"created\":\"2024-05-01T12:00:00Z\",\"terrains\":[\"stairs_up\",\"flat\"],"
+            "\"policies\":[\"gecco\",\"baseline\"],\"seeds\":2,\"trials\":3,"
+            "\"contracts\":[\"gecco: kp=150\",\"baseline: kp=150\"],\"identities\":[{\"role\":\"gecco\","
+            "\"kind\":\"onnx\",\"policy_file\":\"policies/g.yaml\",\"policy_sha256\":\"" + std::string(64, 'a') +
+                "\",\"checkpoint\":\"${GECCO_SHARED_DIR}/g.onnx\",\"checkpoint_bytes\":1234,\"checkpoint_sha256\":\"" +
+                std::string(64, 'b') +
+                "\",\"producer\":\"pytorch\",\"producer_version\":\"2.1\",\"metadata\":[[\"task\",\"flat \\\"v0\\\"\"]],"
+                "\"recorded\":\"run\"},{\"role\":\"baseline\",\"kind\":\"velocity_ref\",\"policy_file\":\"policies/b.yaml\","
+                "\"policy_sha256\":\"" + std::string(64, 'c') + "\",\"checkpoint\":null,\"recorded\":\"run\"}]"
+                ",\"variants\":[\"stiff\",\"soft\"],\"reference_variant\":\"stiff\","
+                "\"variant_params\":[\"stiff: bullet | k=3e5\",\"soft: bullet | k=9e4\"],"
+                "\"perturbations\":[\"push_speed: levels 0 0.5\"],\"levels\":[\"push=0\",\"push=0.5\"]}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Header compatibility: resume and merge name the key in which two headers differ.
+
+TEST(ResultsWriter, ResumeRefusesOtherTerrainsPoliciesOrCountsNamingTheKey) {
+  const fs::path d = writeRun("resume_lists", 3);
+  // Same digest, as a header written by hand (or by a binary whose digest missed them) would have.
+  RunHeader fewer = header();
+  fewer.terrains = {"flat"};
+  std::string msg = errorOf([&] { ResultsWriter w(d, fewer, true); });
+  EXPECT_NE(msg.find("cannot resume"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("terrain list 'stairs_up, flat', this run has 'flat'"), std::string::npos) << msg;
+  RunHeader more_seeds = header();
+  more_seeds.seeds = 5;
+  msg = errorOf([&] { ResultsWriter w(d, more_seeds, true); });
+  EXPECT_NE(msg.find("seeds '2', this run has '5'"), std::string::npos) << msg;
+  RunHeader other_policies = header();
+  other_policies.policies = {"gecco"};
+  msg = errorOf([&] { ResultsWriter w(d, other_policies, true); });
+  EXPECT_NE(msg.find("policy list 'gecco, baseline', this run has 'gecco'"), std::string::npos) << msg;
+  EXPECT_EQ(readResults(d).trials.size(), 3u);  // untouched
+}
+
+TEST(Merge, RefusesPartsOfOtherTerrainsOrCountsNamingTheKey) {
+  const fs::path p0 = freshDir("mk_p0"), p1 = freshDir("mk_p1");
+  RunHeader h0 = header("digest-A", {0, 2}), h1 = header("digest-A", {1, 2});
+  h1.trials = 4;
+  { ResultsWriter w(p0, h0, false); }
+  { ResultsWriter w(p1, h1, false); }
+  const std::string msg = errorOf([&] { merge({p0, p1}, freshDir("mk_out")); });
+  EXPECT_NE(msg.find("merge: '" + (p1 / kTrialsFileName).string() + "'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("trials"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("('4')"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("('3')"), std::string::npos) << msg;
 }

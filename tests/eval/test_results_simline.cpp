@@ -10,8 +10,11 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/suite.hpp"
 #include "support/shared_data.hpp"
+#include "test_files.hpp"
 
 #include <fstream>
 #include <unistd.h>
@@ -19,6 +22,7 @@
 using namespace gecco;
 using namespace gecco::eval;
 namespace fs = std::filesystem;
+using gecco::test::errorOf;
 
 namespace {
 
@@ -56,15 +60,6 @@ TrialResult trial(std::uint32_t t) {
   return r;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 }  // namespace
 
 TEST(ResultsSimLine, ResumeUnderAnotherSimulatorLineIsRefusedNamingBoth) {
@@ -96,7 +91,7 @@ TEST(ResultsSimLine, MergeOfPartsUnderDifferentSimulatorLinesIsRefusedNamingBoth
     w.append(trial(1));
   }
   const std::string msg = errorOf([&] { merge({a, b}, out); });
-  EXPECT_NE(msg.find("is from a different simulator setup ('dt=0.004')"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("is from a different simulator parameters ('dt=0.004')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("('dt=0.005'); refusing to join them"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out / kTrialsFileName));
 }

@@ -10,6 +10,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/report/summary.hpp"
 #include "test_files.hpp"

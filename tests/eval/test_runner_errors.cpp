@@ -11,6 +11,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/runner.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/policy/policy.hpp"

@@ -12,6 +12,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/report/compare.hpp"
 #include "gecco/report/report.hpp"
 #include "report_fixture.hpp"

@@ -87,7 +87,7 @@ TEST(GatePaths, DifferingSuiteDigestsAreNotedAndTheCellsStillPairByTrialKey) {
   const Summary cand = summary("bbbb", {cell("flat", "p", 40, 20)});
   const GateResult r = compareSummaries(ref, cand, {});
   ASSERT_EQ(r.notes.size(), 1u);
-  EXPECT_NE(r.notes[0].find("The suite digests differ (reference `aaaa`, candidate `bbbb`)"), std::string::npos)
+  EXPECT_NE(r.notes[0].find("The runs differ in their suite digest (reference `aaaa`, candidate `bbbb`)"), std::string::npos)
       << r.notes[0];
   ASSERT_EQ(r.cells.size(), 1u);
   EXPECT_TRUE(r.cells[0].paired);
@@ -96,4 +96,25 @@ TEST(GatePaths, DifferingSuiteDigestsAreNotedAndTheCellsStillPairByTrialKey) {
   EXPECT_EQ(r.cells[0].verdict, Verdict::Regression);
   // The same digest gives no note.
   EXPECT_TRUE(compareSummaries(ref, summary("aaaa", {cell("flat", "p", 40, 20)}), {}).notes.empty());
+}
+
+// The gate pairs trials across binaries (a committed reference against a new revision) and across
+// physics (another engine): neither fails it, and the verdict says both, with both values.
+TEST(GatePaths, AnotherRevisionOrSimulatorLineIsReportedNotRefused) {
+  Summary ref = summary("d", {cell("flat", "p", 20, 20)});
+  Summary cand = summary("d", {cell("flat", "p", 20, 20)});
+  ref.sim_params = "bullet 324; dt=0.005";
+  cand.revision = "r2";
+  cand.sim_params = "mujoco 2.2.2; dt=0.005";
+  const GateResult r = compareSummaries(ref, cand, GateOptions{});
+  EXPECT_FALSE(r.regression());
+  auto note = [&](const std::string& needle) {
+    return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.find(needle) != std::string::npos; });
+  };
+  EXPECT_TRUE(note("revision")) << ::testing::PrintToString(r.notes);
+  EXPECT_TRUE(note("`r`") && note("`r2`")) << ::testing::PrintToString(r.notes);
+  EXPECT_TRUE(note("simulator parameters")) << ::testing::PrintToString(r.notes);
+  EXPECT_TRUE(note("`mujoco 2.2.2; dt=0.005`")) << ::testing::PrintToString(r.notes);
+  // The same run's summary against itself: no note at all.
+  EXPECT_TRUE(compareSummaries(ref, ref, GateOptions{}).notes.empty());
 }

@@ -8,6 +8,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/report/report.hpp"
 #include "report_fixture.hpp"
 

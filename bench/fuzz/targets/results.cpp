@@ -3,6 +3,7 @@
 // and keep every trial the reader found.
 #include "fuzz_common.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gecco;

@@ -25,21 +25,20 @@
 // suite's order (header "variants"; none without), then perturbation level (header "levels"; none
 // without), then seed index, then trial index. Files sorted this way are byte-identical whatever the thread count, batch size or shard
 // split that produced them, apart from the header's "created" time.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
-#include <memory>
-#include <mutex>
-#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
 
-#include "gecco/core/unique_fd.hpp"
 #include "gecco/eval/trial_result.hpp"
 #include "gecco/policy/identity.hpp"
 
 namespace gecco::eval {
 
+/// The header's "format": what makes a file a results file.
+inline constexpr const char* kResultsFormatName = "gecco-bench-trials";
 /// Format version of trials.jsonl this binary writes and reads.
 inline constexpr int kResultsFormatVersion = 1;
 /// The file name inside a run directory.
@@ -136,7 +135,8 @@ struct ResultsFile {
   std::size_t valid_bytes = 0;      ///< length of the file up to the end of its last complete record
 };
 
-/// One trial as its JSON line (no newline). Non-finite doubles are written as null.
+/// One trial as its JSON line (no newline), through core's JsonOut: shortest round-trip doubles,
+/// non-finite ones as null, the fields in a fixed order (files are compared line by line).
 std::string trialToJson(const TrialResult& r);
 std::string headerToJson(const RunHeader& h);
 
@@ -145,6 +145,9 @@ std::string headerToJson(const RunHeader& h);
 /// line that is not the last one, a trial of a terrain or policy the header does not list, and a
 /// trial that appears twice. A last line cut short is skipped (truncated_tail).
 ResultsFile readResults(const std::filesystem::path& path);
+/// The header alone (the first line), with readResults' errors: for a question about the run (its
+/// digest, its lists) that does not need its trials.
+RunHeader readResultsHeader(const std::filesystem::path& path);
 /// readResults on text in memory (what the fuzz target and tests feed): `file` names it in messages
 /// and becomes ResultsFile::path; nothing is read from disk.
 ResultsFile parseResults(const std::string& text, const std::filesystem::path& file);
@@ -156,82 +159,13 @@ void sortCanonical(std::vector<TrialResult>& trials, const std::vector<std::stri
                    const std::vector<std::string>& level_order = {});
 
 /// Writes a whole trials.jsonl (header + `trials` in the given order) atomically: a temporary file
-/// beside it is renamed over `file`, so a failure never leaves half a file.
+/// beside it is renamed over `file`, so a failure never leaves half a file. (The writer of a run
+/// that is going is ResultsWriter, results_writer.hpp; the join of shard parts, results_merge.hpp.)
 void writeResultsFile(const std::filesystem::path& file, const RunHeader& header,
                       const std::vector<TrialResult>& trials);
 
 /// Rewrites a run's trials.jsonl in canonical order (e.g. at the end of a run), atomically.
 void sortResultsFile(const std::filesystem::path& run_dir_or_file);
-
-/// Appends trials to `<dir>/trials.jsonl` as they finish. Thread-safe: append() may be called from
-/// any worker thread; each record is one write(2) of one line followed by a flush to the kernel
-/// (and fsync when asked), so a kill keeps every record append() returned from.
-///
-/// One writer per folder: the constructor takes an exclusive flock on `<dir>/run.lock` and keeps it
-/// until the writer is destroyed (not at close(), so the sort and report after a run stay covered);
-/// a second writer of the folder, in this process or another, is refused naming the holder's pid.
-///
-/// A failed write (a full disk: ENOSPC) takes back the part of the record it wrote, so the file still
-/// ends with a whole record, and leaves the writer failed: that append and every later one throw the
-/// same message, naming the file, the count of records it keeps and --resume. Test seam: the
-/// environment variable GECCO_FAULT_DISK_BYTES=N makes the file act as if the disk filled at N bytes.
-class ResultsWriter {
- public:
-  /// Creates `dir` when needed, locks it, and opens the file before any work starts, so an
-  /// unwritable or busy folder fails here with a message naming it.
-  /// - resume = false: refuses a directory that already holds a non-empty trials.jsonl (nothing
-  ///   written is ever overwritten); writes `header` as the first line.
-  /// - resume = true: when the file exists, reads it, refuses it when its suite digest, revision,
-  ///   simulator parameters or shard differ from `header`, cuts a truncated last line, and appends
-  ///   after the existing records (the file keeps its original header). When it does not exist,
-  ///   starts a new file as without resume.
-  ResultsWriter(const std::filesystem::path& dir, RunHeader header, bool resume, bool fsync = false);
-  ~ResultsWriter();
-  ResultsWriter(const ResultsWriter&) = delete;
-  ResultsWriter& operator=(const ResultsWriter&) = delete;
-
-  /// Trials already in the file when it was opened (resume), and every trial appended since.
-  bool isDone(const TrialId& id) const;
-  /// The trials found in the file when it was opened with resume (file order).
-  const std::vector<TrialResult>& resumed() const { return resumed_; }
-  /// Their ids (what a resumed runner skips).
-  const std::set<TrialId>& doneAtOpen() const { return done_at_open_; }
-  const RunHeader& header() const { return header_; }
-  const std::filesystem::path& path() const { return path_; }
-  std::size_t written() const;  ///< records appended by this writer
-  bool failed() const;          ///< a write failed; appends throw from then on
-
-  /// Appends one record. Throws gecco::Error on a write failure (disk full, ...) or when the trial
-  /// is already in the file (a runner bug that would double-count it).
-  void append(const TrialResult& r);
-  /// Flushes and closes the file; further appends throw. The lock stays until destruction.
-  void close();
-
- private:
-  void writeRecord(const std::string& data);  // caller holds mutex_ (or is the constructor)
-
-  std::filesystem::path path_;
-  RunHeader header_;
-  bool fsync_ = false;
-  std::uint64_t disk_limit_;  // GECCO_FAULT_DISK_BYTES, or no limit
-  std::uint64_t size_ = 0;    // bytes of the file, all whole records
-  UniqueFd lock_;
-  UniqueFd fd_;
-  std::string failure_;       // the first write failure's message
-  mutable std::mutex mutex_;
-  std::vector<TrialResult> resumed_;
-  std::set<TrialId> done_at_open_;
-  std::set<TrialId> done_;
-  std::size_t written_ = 0;
-};
-
-/// Joins shard parts into `out_dir`/trials.jsonl, sorted canonically, with a "0/1" header: the
-/// trial lines are identical to those of one unsharded run of the same suite and binary (sorted).
-/// Refuses (gecco::Error, nothing written) parts of different suites (name or digest), binaries
-/// (revision) or simulator parameters, shard counts that differ, a shard given twice or missing, a
-/// trial present in two parts, a run that is incomplete (when the header knows its counts), and an
-/// output folder that already holds a trials.jsonl. Returns the merged file.
-ResultsFile merge(const std::vector<std::filesystem::path>& part_dirs, const std::filesystem::path& out_dir);
 
 /// Current UTC time as ISO 8601 ("2024-05-01T12:00:00Z").
 std::string utcNowIso8601();

@@ -17,11 +17,16 @@
 //    least 1 and at most lost_v scaled to its shared trials (lost_v * shared / paired_v) is "within
 //    physics sensitivity", both numbers stated. Such a REGRESSION does not fail the gate unless
 //    strict_physics is set (`--strict-physics`).
+//  - The two runs' headers: what the gate requires of them and what it only states is
+//    eval::headerDifferences' table (HeaderUse::Gate, header_check.hpp): the same suite; another
+//    simulator line, binary revision or suite digest is a note of the verdict, never a failure (a
+//    committed reference is of an older revision; comparing engines is one of the gate's uses).
 // Bad input (gecco::Error; the CLI exits 2): different suite names, reference cells the candidate
-// lacks, a --policy the reference lacks, tolerance or alpha out of range.
+// lacks, a --policy the reference lacks, tolerance or alpha out of range (checkGateOptions).
 #include <string>
 #include <vector>
 
+#include "gecco/eval/header_check.hpp"
 #include "gecco/report/summary.hpp"
 
 namespace gecco::report {
@@ -69,6 +74,9 @@ struct GateResult {
   std::vector<CellComparison> cells;     ///< reference order
   std::vector<std::string> untested;     ///< candidate cells the reference lacks ("terrain/policy")
   std::vector<std::string> notes;        ///< e.g. differing suite digests
+  /// The header keys in which the runs differ that the gate states (eval::headerDifferences).
+  std::vector<eval::HeaderDifference> differences;
+  bool differs(const std::string& key) const;
   /// Per judged role: the two sides' identities (when known) and whether the checkpoints are the
   /// same bytes.
   struct RoleIdentity {
@@ -91,6 +99,10 @@ struct GateResult {
 /// applied, its cells, policies and identities renamed to the reference's role, so a checkpoint run
 /// under another name still pairs. Throws gecco::Error naming a role the candidate does not have.
 Summary applyRoles(const Summary& candidate, const std::vector<std::pair<std::string, std::string>>& roles);
+
+/// Throws gecco::Error naming the option (--tolerance, --alpha) for a value outside its range: what
+/// compare, gate and power check before they read anything.
+void checkGateOptions(const GateOptions& options);
 
 /// Compares `candidate` (roles already applied: see applyRoles) with `reference`. The
 /// GateResult's identities point into both summaries: keep them alive while it is used.
