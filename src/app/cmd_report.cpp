@@ -41,17 +41,14 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   const report::Summary s = report::summarize(rf);
   // The suite as it ran: run.json's file and overrides (a run with --policy, --terrain or --trials
   // is not the suite file's); --suite, or bench/<name>.yaml for a folder from before run.json.
-  const std::optional<eval::RunRecord> rec = a.suite.empty() ? eval::readRunRecord(rf.path.parent_path()) : std::nullopt;
-  const std::string suite_file = rec ? rec->suite : a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
-  const fs::path suite_path = findProjectFile(suite_file);
-  if (!isRegularFile(suite_path))
+  const fs::path run = rf.path.parent_path();
+  const bool recorded = a.suite.empty() && isRegularFile(run / eval::kRunRecordFile);
+  const std::string suite_file = recorded ? "" : a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
+  if (!recorded && !isRegularFile(findProjectFile(suite_file)))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
-  const eval::Suite suite = rec ? eval::suiteOf(*rec) : eval::loadSuite(suite_path);
-  if (suite.digest() != rf.header.suite_digest)
-    throw Error("--gallery re-runs trials of the run's suite, but " + suite_path.string() +
-                (rec ? " with run.json's overrides" : "") + " has digest " + suite.digest() + " and the run " +
-                rf.header.suite_digest + " (the suite file changed since the run" +
-                (rec ? "" : ", or the run had overrides: name its suite with --suite") + ")");
+  const eval::Suite suite = eval::suiteOfRun(run, suite_file);
+  const std::string suite_label =
+      recorded ? "the suite of " + (run / eval::kRunRecordFile).string() : "suite " + suite.file.string();
   const auto trials = report::galleryTrials(s, rf.trials, a.gallery);
   if (trials.empty()) return;
   eval::SuiteEnvironmentFactory factory(suite);
@@ -65,7 +62,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
     const eval::TrialTrace tr = eval::traceTrial(factory, spec);
     // A picture of another trial would mislead: the re-run must give the run's record.
     if (eval::trialToJson(tr.result) != eval::trialToJson(r))
-      throw Error("re-running " + eval::TrialId::of(r).str() + " with suite " + suite_path.string() +
+      throw Error("re-running " + eval::TrialId::of(r).str() + " with " + suite_label +
                   " gives another record than the run's (is it the run's suite, binary and robot?)\n  run:    " +
                   eval::trialToJson(r) + "\n  re-run: " + eval::trialToJson(tr.result));
     const terrain::Terrain terrain = terrain::generate(factory.terrainSpec(spec.terrain_index), spec.key);

@@ -45,31 +45,33 @@ struct RobustnessArgs {
   eval::SuiteOverrides overrides;
 };
 
-// Fills what the command line left out from DIR/run.json (suite, overrides) and DIR/search.json
-// (axis, levels, threshold): a resumed search is the search that was started.
-void readResumeArgs(RobustnessArgs& a) {
-  if (const auto rec = eval::readRunRecord(a.out)) {
-    if (a.suite.empty()) a.suite = rec->suite;
-    if (!a.overrides.any()) a.overrides = rec->overrides;
-  }
+// Fills the search's flags the command line left out from DIR/search.json (axis, levels,
+// threshold): a resumed search is the search that was started.
+void readSearchArgs(RobustnessArgs& a) {
   if (const auto sf = eval::readLevelSearchFile(a.out)) {
     if (a.axis.empty()) a.axis = sf->spec.axis;
     if (a.levels.empty() && a.axis == sf->spec.axis) a.levels = sf->levels;
     if (!a.threshold) a.threshold = sf->spec.threshold;
   }
-  if (a.suite.empty())
-    throw Error("--resume --out " + a.out + ": no run.json there; give the suite file and the flags the search started with");
 }
 
 using PairLevel = std::tuple<std::string, std::string, std::string>;  // terrain, policy, level label
 
 int robustnessCommand(RobustnessArgs a) {
   if (a.resume && a.out.empty()) throw Error("--resume needs --out <dir> (the folder of the search to continue)");
-  if (a.resume) readResumeArgs(a);
-  if (a.suite.empty()) throw Error("robustness: give a suite file (bench/robustness.yaml)");
+  if (!a.resume && a.suite.empty()) throw Error("robustness: give a suite file (bench/robustness.yaml)");
   if (a.out.empty()) throw Error("robustness: give --out <dir> (the search's folder; --resume continues it)");
-  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
-  eval::applyOverrides(suite, a.overrides);
+  eval::Suite suite;
+  if (a.resume) {
+    eval::ResumeArgs r{a.suite, a.overrides, ""};
+    suite = eval::resumedSuite(a.out, r, "the suite file and the flags the search started with");
+    a.suite = r.suite_file;
+    a.overrides = r.overrides;
+    readSearchArgs(a);
+  } else {
+    suite = eval::loadSuite(findProjectFile(a.suite));
+    eval::applyOverrides(suite, a.overrides);
+  }
   const eval::LevelSearchSpec spec = eval::applySearchFlags(suite, a.axis, a.levels, a.threshold);
   if (!suite.variants.empty())
     throw Error("robustness: the suite has physics_variants; a level search runs one physics (give its engine and "

@@ -43,21 +43,6 @@ struct RunArgs {
   eval::SuiteOverrides overrides;
 };
 
-// Fills `a` from DIR/run.json: the suite when not given, the overrides when none are given.
-void readRunArgs(RunArgs& a) {
-  const auto rec = eval::readRunRecord(a.out);
-  if (!rec) {
-    if (a.suite.empty())
-      throw Error("--resume --out " + a.out + ": " + (fs::path(a.out) / eval::kRunRecordFile).string() +
-                  " not found (a run folder from before run.json, or not a run folder): give the suite file and "
-                  "the overrides the run was started with");
-    return;
-  }
-  if (a.suite.empty()) a.suite = rec->suite;
-  if (a.shard.empty()) a.shard = rec->shard;
-  if (!a.overrides.any()) a.overrides = rec->overrides;  // the command line's win; the digest check guards them
-}
-
 std::string defaultRunDir(const eval::Suite& s, const std::string& shard) {
   std::time_t t = std::time(nullptr);
   char buf[32];
@@ -77,11 +62,19 @@ std::string resumeCommand(const std::string& out) { return selfCommand() + " run
 
 int runCommand(RunArgs a) {
   if (a.resume && a.out.empty()) throw Error("--resume needs --out <run dir> (the directory of the run to continue)");
-  if (a.resume) readRunArgs(a);
-  if (a.suite.empty()) throw Error("run: give a suite file (bench/paper.yaml, bench/smoke.yaml)");
+  if (!a.resume && a.suite.empty()) throw Error("run: give a suite file (bench/paper.yaml, bench/smoke.yaml)");
   const bool quiet = log::level() >= log::Level::Warn;
-  eval::Suite suite = eval::loadSuite(findProjectFile(a.suite));
-  eval::applyOverrides(suite, a.overrides);
+  eval::Suite suite;
+  if (a.resume) {
+    eval::ResumeArgs r{a.suite, a.overrides, a.shard};
+    suite = eval::resumedSuite(a.out, r, "the suite file and the overrides the run was started with");
+    a.suite = r.suite_file;
+    a.overrides = r.overrides;
+    a.shard = r.shard;
+  } else {
+    suite = eval::loadSuite(findProjectFile(a.suite));
+    eval::applyOverrides(suite, a.overrides);
+  }
 
   eval::Shard shard;
   if (!a.shard.empty()) shard = eval::Shard::parse(a.shard, "--shard");

@@ -56,11 +56,7 @@ int traceCommand(const TraceArgs& a) {
     throw Error("trace: give either a suite file or --run DIR (a run folder, whose run.json has the suite as it ran)");
   eval::Suite suite;
   if (!a.run.empty()) {
-    const auto rec = eval::readRunRecord(a.run);
-    if (!rec)
-      throw Error("--run " + a.run + ": no " + eval::kRunRecordFile +
-                  " (a run folder from before run.json, or not a run folder): give the suite file instead");
-    suite = eval::suiteOf(*rec);
+    suite = eval::suiteOfRun(a.run);
   } else {
     suite = eval::loadSuite(findProjectFile(a.suite));
   }

@@ -1,14 +1,14 @@
 #include "gecco/eval/run_record.hpp"
 
-#include <nlohmann/json.hpp>
-
-#include <fstream>
 #include <limits>
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/json.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/results_file.hpp"
+#include "gecco/terrain/terrain.hpp"
+#include "run_folder.hpp"
 
 namespace gecco::eval {
 namespace fs = std::filesystem;
@@ -26,54 +26,39 @@ std::string absoluteAssignment(const std::string& arg) {
   return arg.substr(0, eq + 1) + absolutePath(arg.substr(eq + 1));
 }
 
+// Keys in the order nlohmann's sorted object wrote them before JsonOut, so run.json reads as it did.
 std::string recordJson(const RunRecord& r) {
   const SuiteOverrides& o = r.overrides;
-  nlohmann::json j;
-  j["format"] = kFormat;
-  j["version"] = 1;
-  j["suite"] = absolutePath(r.suite);
-  if (!r.shard.empty()) j["shard"] = r.shard;
-  nlohmann::json ov = nlohmann::json::object();
-  auto list = [&](const char* key, const std::vector<std::string>& v, bool paths) {
-    if (v.empty()) return;
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& x : v) a.push_back(paths ? absoluteAssignment(x) : x);
-    ov[key] = a;
+  JsonOut ov = JsonOut::object();
+  auto list = [&](const char* key, const std::vector<std::string>& v) {
+    if (!v.empty()) ov.set(key, v);
   };
-  list("policy", o.policies, true);
-  list("checkpoint", o.checkpoints, true);
-  list("only", o.only, false);
-  // A terrain is a name of the project's or a file; only files become absolute.
-  std::vector<std::string> terrains;
-  for (const auto& t : o.terrains)
-    terrains.push_back(t.find('/') != std::string::npos || fs::path(t).has_extension() ? absolutePath(t) : t);
-  list("terrain", terrains, false);
-  if (!o.robot.empty()) ov["robot"] = absolutePath(o.robot);
-  if (o.trials_per_seed) ov["trials"] = *o.trials_per_seed;
-  if (o.num_seeds) ov["seeds"] = *o.num_seeds;
-  if (o.batch_size) ov["batch"] = *o.batch_size;
-  if (o.time_limit) ov["time_limit"] = *o.time_limit;
-  j["overrides"] = ov;
+  std::vector<std::string> checkpoints, policies, terrains;
+  for (const auto& x : o.checkpoints) checkpoints.push_back(absoluteAssignment(x));
+  for (const auto& x : o.policies) policies.push_back(absoluteAssignment(x));
+  // A terrain is a name of the project's or a file (terrain::isTerrainFile); only files become absolute.
+  for (const auto& t : o.terrains) terrains.push_back(terrain::isTerrainFile(t) ? absolutePath(t) : t);
+  if (o.batch_size) ov.set("batch", *o.batch_size);
+  list("checkpoint", checkpoints);
+  if (!o.engine.empty()) ov.set("engine", o.engine);
+  list("only", o.only);
+  list("policy", policies);
+  if (!o.robot.empty()) ov.set("robot", absolutePath(o.robot));
+  if (o.num_seeds) ov.set("seeds", *o.num_seeds);
+  list("terrain", terrains);
+  if (o.time_limit) ov.set("time_limit", *o.time_limit);
+  if (o.trials_per_seed) ov.set("trials", *o.trials_per_seed);
+  JsonOut j = JsonOut::object();
+  j.set("format", kFormat).set("overrides", ov);
+  if (!r.shard.empty()) j.set("shard", r.shard);
+  j.set("suite", absolutePath(r.suite)).set("version", 1);
   return j.dump(2) + "\n";
 }
 
 }  // namespace
 
 void writeRunRecord(const fs::path& dir, const RunRecord& r) {
-  const fs::path file = dir / kRunRecordFile, tmp = dir / (std::string(kRunRecordFile) + ".tmp");
-  {
-    std::ofstream f(tmp);
-    f << recordJson(r);
-    // The data reaches the disk at close: a full disk shows only there (an empty run.json would
-    // make the folder impossible to resume by itself).
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error("cannot write " + file.string() + " (the run's suite and overrides, for --resume)");
-    }
-  }
-  fs::rename(tmp, file);
+  writeFileAtomically(dir / kRunRecordFile, recordJson(r), "the run's suite and overrides, for --resume");
 }
 
 std::optional<RunRecord> readRunRecord(const fs::path& dir) {
@@ -81,7 +66,7 @@ std::optional<RunRecord> readRunRecord(const fs::path& dir) {
   if (!pathExists(file)) return std::nullopt;
   // core JsonValue, like every file the harness reads back: a hand-edited run.json gets file:line:key.
   const JsonValue j = JsonValue::loadFile(file);
-  if (!j.isObject() || !j.has("format") || !j.at("format").isString() || j.at("format").asString() != kFormat)
+  if (!j.hasFormat(kFormat))
     throw Error(file.string() + ": not a gecco-bench run.json (no \"format\": \"" + kFormat + "\")");
   RunRecord r;
   r.suite = j.at("suite").asString();
@@ -106,6 +91,7 @@ std::optional<RunRecord> readRunRecord(const fs::path& dir) {
   count("seeds", o.num_seeds);
   count("batch", o.batch_size);
   if (const auto t = ov.find("time_limit")) o.time_limit = t->asNumberOrNaN();
+  if (const auto e = ov.find("engine")) o.engine = e->asString();
   return r;
 }
 
@@ -133,9 +119,56 @@ std::optional<RunRecord> mergedRunRecord(const std::vector<fs::path>& part_dirs)
   return merged;
 }
 
-Suite suiteOf(const RunRecord& r) {
+namespace {
+
+Suite recordedSuite(const RunRecord& r) {
   Suite suite = loadSuite(findProjectFile(r.suite));
   applyOverrides(suite, r.overrides);
+  return suite;
+}
+
+}  // namespace
+
+Suite resumedSuite(const fs::path& dir, ResumeArgs& a, const std::string& to_give) {
+  const std::optional<RunRecord> rec = readRunRecord(dir);
+  if (!rec) {
+    if (a.suite_file.empty())
+      throw Error("--resume --out " + dir.string() + ": " + (dir / kRunRecordFile).string() +
+                  " not found (a run folder from before run.json, or not a run folder): give " + to_give);
+    return recordedSuite({a.suite_file, a.shard, a.overrides});
+  }
+  const bool as_recorded = a.suite_file.empty() && !a.overrides.any();
+  if (a.suite_file.empty()) a.suite_file = rec->suite;
+  if (a.shard.empty()) a.shard = rec->shard;
+  if (!a.overrides.any()) a.overrides = rec->overrides;  // the command line's win; the header check guards them
+  // A folder whose run died before its first line has no results to prove the suite by.
+  if (as_recorded && pathExists(dir / kTrialsFileName)) return suiteOfRun(dir);
+  return recordedSuite({a.suite_file, a.shard, a.overrides});
+}
+
+Suite suiteOfRun(const fs::path& dir, const std::string& suite_file) {
+  const RunHeader header = readResultsHeader(dir);
+  std::string source;
+  Suite suite;
+  if (suite_file.empty()) {
+    const std::optional<RunRecord> rec = readRunRecord(dir);
+    if (!rec)
+      throw Error(dir.string() + ": no " + kRunRecordFile +
+                  " (a run folder from before run.json, or not a run folder): give the run's suite file");
+    source = rec->suite + " with the overrides of " + (dir / kRunRecordFile).string();
+    suite = recordedSuite(*rec);
+  } else {
+    const fs::path file = findProjectFile(suite_file);
+    if (!isRegularFile(file)) throw Error(dir.string() + ": no suite file '" + suite_file + "'");
+    source = file.string();
+    suite = loadSuite(file);
+  }
+  if (suite.digest() != header.suite_digest)
+    throw Error(dir.string() + ": the run's suite, " + source + ", has digest " + suite.digest() +
+                " and the run has " + header.suite_digest +
+                ": the suite file, or a robot, terrain or policy file it names, changed since the run" +
+                (suite_file.empty() ? "" : " (or the run had overrides)") +
+                "; its trials would not be the run's");
   return suite;
 }
 

@@ -380,19 +380,13 @@ ReportFiles writeReport(const Summary& s, const fs::path& out_dir) {
 std::optional<eval::PlanLengths> planLengthsOfRun(const eval::ResultsFile& rf) {
   // The plans are rebuilt from the suite as it ran (run.json, its overrides included); a suite
   // whose digest is not the run's could give other plans, so then the metric is left out.
-  const std::optional<eval::RunRecord> rec = eval::readRunRecord(rf.path.parent_path());
-  if (!rec) {
+  if (!pathExists(rf.path.parent_path() / eval::kRunRecordFile)) {
     log::info("{}: no {} beside it, so no contact-stage metric (it needs the run's plans)", rf.path.string(),
               eval::kRunRecordFile);
     return std::nullopt;
   }
   try {
-    const eval::Suite suite = eval::suiteOf(*rec);
-    if (suite.digest() != rf.header.suite_digest) {
-      log::warn("{}: the suite of its {} has digest {}, the run {}: no contact-stage metric", rf.path.string(),
-                eval::kRunRecordFile, suite.digest(), rf.header.suite_digest);
-      return std::nullopt;
-    }
+    const eval::Suite suite = eval::suiteOfRun(rf.path.parent_path());
     return eval::planLengths(suite, robot::loadRobot(suite.robot), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   } catch (const Error& e) {
     log::warn("{}: no contact-stage metric: {}", rf.path.string(), e.what());

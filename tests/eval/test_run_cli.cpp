@@ -492,6 +492,37 @@ TEST(RunCli, AnUnknownEngineOrABulletOptionOnMujocoInASuiteNamesFileLineAndKey) 
 // ---------------------------------------------------------------------------------------------
 // One home for each rule (issue 39)
 
+namespace {
+
+// bench/smoke.yaml with its relative paths made absolute, so that a copy anywhere loads.
+std::string smokeSuiteText() {
+  std::string text = test::readFile(kSmoke);
+  for (std::size_t at = text.find("../"); at != std::string::npos; at = text.find("../", at))
+    text.replace(at, 3, std::string(GECCO_SOURCE_DIR) + "/");
+  return text;
+}
+
+}  // namespace
+
+// trace --run re-runs a trial of the suite as the run ran it; a suite file edited since would trace
+// another trial than the run's, so it is refused naming both digests, as report --gallery refuses it.
+TEST(RunCli, TraceOfARunWhoseSuiteFileChangedIsRefusedNamingBothDigests) {
+  const fs::path d = fresh("trace_changed"), suite = kOut / "trace_changed.yaml";
+  std::string text = smokeSuiteText();
+  std::ofstream(suite) << text;
+  ASSERT_EQ(run("run " + suite.string() + " --only velocity_ref" + kTiny + " -q --out " + d.string()).code, 0);
+  const std::string digest = eval::readResults(d).header.suite_digest;
+  text.replace(text.find("seed: 2026"), 10, "seed: 2027");
+  std::ofstream(suite) << text;
+  const fs::path csv = kOut / "trace_changed.csv";
+  fs::remove(csv);
+  const Cli r = run("trace --run " + d.string() + " --terrain flat --policy velocity_ref --out " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find(digest), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("changed since the run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+}
+
 // `--terrain x.yml` is a file wherever it is given: in a run (from the folder that holds it) and in
 // the resume of that run (from run.json, from any folder), one rule for a name and a path.
 TEST(RunCli, ATerrainFileGivenWithoutASlashIsAFileInTheRunAndInItsResume) {

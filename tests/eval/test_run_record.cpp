@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "gecco/core/error.hpp"
+#include "gecco/eval/results_file.hpp"
 #include "gecco/eval/run_record.hpp"
 
 namespace fs = std::filesystem;
@@ -34,6 +35,7 @@ TEST(RunRecord, EveryOverrideComesBackAndPathsBecomeAbsolute) {
   r.overrides.num_seeds = 2;
   r.overrides.batch_size = 4;
   r.overrides.time_limit = 2.5;
+  r.overrides.engine = "mujoco";
   eval::writeRunRecord(d, r);
   EXPECT_FALSE(fs::exists(d / "run.json.tmp"));
   const auto back = eval::readRunRecord(d);
@@ -48,13 +50,35 @@ TEST(RunRecord, EveryOverrideComesBackAndPathsBecomeAbsolute) {
   EXPECT_EQ(back->overrides.num_seeds, 2);
   EXPECT_EQ(back->overrides.batch_size, 4);
   EXPECT_EQ(back->overrides.time_limit, 2.5);
+  EXPECT_EQ(back->overrides.engine, "mujoco");  // `run --engine`: without it a resume ran the suite's engine
   EXPECT_FALSE(back->overrides.robot.size());
-  // The suite as it ran: the overrides are applied.
-  const eval::Suite s = eval::suiteOf(*back);
+  // The suite as it ran: the overrides are applied, and the run's digest proves it.
+  eval::Suite ran = eval::loadSuite(r.suite);
+  eval::applyOverrides(ran, r.overrides);
+  eval::RunHeader h;
+  h.suite_name = ran.name;
+  h.suite_digest = ran.digest();
+  h.terrains = {"flat", "rough"};
+  h.policies = {"mine"};
+  eval::writeResultsFile(d / eval::kTrialsFileName, h, {});
+  const eval::Suite s = eval::suiteOfRun(d);
   ASSERT_EQ(s.policies.size(), 1u);
   EXPECT_EQ(s.policies[0].name, "mine");
   EXPECT_EQ(s.trials_per_seed, 7);
   EXPECT_EQ(s.time_limit, 2.5);
+  EXPECT_EQ(s.engine, sim::Engine::Mujoco);
+  EXPECT_EQ(s.digest(), h.suite_digest);
+  // A run of another suite (here: its digest) is not this record's suite: refused, naming both.
+  h.suite_digest = "0123456789abcdef";
+  eval::writeResultsFile(d / eval::kTrialsFileName, h, {});
+  try {
+    eval::suiteOfRun(d);
+    ADD_FAILURE() << "a suite of another digest was taken for the run's";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("has digest " + ran.digest() + " and the run has 0123456789abcdef"), std::string::npos) << msg;
+    EXPECT_NE(msg.find((d / "run.json").string()), std::string::npos) << msg;
+  }
 }
 
 TEST(RunRecord, RelativePathsAreRecordedAbsoluteAsTheRunFoundThem) {

@@ -298,5 +298,5 @@ TEST(TraceCommand, RunTakesTheSuiteAndOverridesFromTheRunFolderAndNeedsItsRecord
   EXPECT_NE(test::readFile(log).find("give either a suite file or --run DIR"), std::string::npos) << test::readFile(log);
   fs::remove(dir / "run.json");
   EXPECT_EQ(test::shell(exe + " trace --run " + dir.string() + " --terrain flat --policy velocity 2> " + log.string()), 2);
-  EXPECT_NE(test::readFile(log).find("--run " + dir.string() + ": no run.json"), std::string::npos) << test::readFile(log);
+  EXPECT_NE(test::readFile(log).find(dir.string() + ": no run.json"), std::string::npos) << test::readFile(log);
 }

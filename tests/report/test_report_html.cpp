@@ -388,7 +388,7 @@ TEST_F(ReportHtml, AGalleryReRunWithAnotherSuiteIsOneErrorAndLeavesTheReportAsIt
                        quote(other) + " > '" + out + "' 2>&1");
   EXPECT_EQ(rc, 2);
   const std::string msg = slurp(out);
-  EXPECT_NE(msg.find("--gallery re-runs trials of the run's suite, but " + other.string() + " has digest "),
+  EXPECT_NE(msg.find("the run's suite, " + other.string() + ", has digest "),
             std::string::npos)
       << msg;
   EXPECT_EQ(slurp(run_dir_ / "report.html"), before);
