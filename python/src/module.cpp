@@ -32,7 +32,6 @@
 #include "gecco/policy/policy.hpp"
 #include "gecco/report/compare.hpp"
 #include "gecco/report/report.hpp"
-#include "gecco/report/roles.hpp"
 #include "gecco/report/summary.hpp"
 #include "gecco/robot/config.hpp"
 
@@ -485,15 +484,11 @@ py::dict compare(const py::object& reference, const py::object& candidate, doubl
 py::dict gate(const py::object& reference, const py::object& candidate, const std::vector<std::string>& roles,
               double tolerance, double alpha) {
   const report::Summary ref = summaryOf(reference), cand_run = summaryOf(candidate);
-  std::string note;
-  const auto pairs = report::pairRoles(roles, ref, cand_run, &note);
-  const report::Summary cand = report::applyRoles(cand_run, pairs);
   report::GateOptions opt;
   opt.tolerance = tolerance;
   opt.alpha = alpha;
-  for (const auto& p : pairs) opt.policies.push_back(p.second);
-  report::GateResult r = report::compareSummaries(ref, cand, opt);
-  if (!note.empty()) r.notes.insert(r.notes.begin(), note);
+  report::Summary cand;
+  const report::GateResult r = report::gateByRole(ref, cand_run, roles, opt, &cand);
   return gateResult(r, report::gateMarkdown(r, label(reference), ref, label(candidate), cand));
 }
 

@@ -12,9 +12,9 @@
 #include "command.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/report/compare.hpp"
-#include "gecco/report/roles.hpp"
 #include "gecco/report/stats.hpp"
 #include "gecco/report/summary.hpp"
+#include "verdict_options.hpp"
 
 namespace gecco::app {
 namespace {
@@ -23,10 +23,7 @@ struct GateArgs {
   std::string reference;
   std::string candidate;
   std::vector<std::string> roles;
-  double tolerance = 0.05;
-  double alpha = 0.05;
-  std::string markdown_out;
-  bool strict_physics = false;
+  VerdictArgs verdict;
 };
 
 RegisterCommand reg(73, [](CLI::App& root) {
@@ -41,36 +38,14 @@ RegisterCommand reg(73, [](CLI::App& root) {
   cmd->add_option("--role", args->roles,
                   "CANDIDATE=REFERENCE: judge the candidate's policy CANDIDATE as the reference's REFERENCE "
                   "(repeatable; default: the policy names both have)");
-  cmd->add_option("--tolerance", args->tolerance,
-                  "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
-      ->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
-  cmd->add_option("--markdown", args->markdown_out,
-                  "Also write the verdict to this file (append it to $GITHUB_STEP_SUMMARY in a CI job)");
-  cmd->add_flag("--strict-physics", args->strict_physics,
-                "A regression within the reference's physics sensitivity (its outcome flips between physics "
-                "variants) fails too; without it such a cell is reported but passes (docs/ci.md)");
+  addVerdictOptions(cmd, args->verdict);
   cmd->callback([args] {
+    const report::GateOptions opt = args->verdict.options();
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand_run = report::loadSummary(args->candidate);
-    std::string note;
-    const auto roles = report::pairRoles(args->roles, ref, cand_run, &note);
-    const report::Summary cand = report::applyRoles(cand_run, roles);
-    report::GateOptions opt;
-    opt.tolerance = args->tolerance;
-    opt.alpha = args->alpha;
-    opt.strict_physics = args->strict_physics;
-    for (const auto& r : roles) opt.policies.push_back(r.second);
-    report::GateResult r = report::compareSummaries(ref, cand, opt);
-    if (!note.empty()) r.notes.insert(r.notes.begin(), note);
-    const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
-    std::printf("%s", md.c_str());
-    if (!args->markdown_out.empty()) {
-      std::ofstream out(args->markdown_out, std::ios::binary | std::ios::trunc);
-      out << md;
-      if (!out) throw Error("cannot write '" + args->markdown_out + "'");
-    }
-    exitCode() = r.regression() ? 1 : 0;
+    report::Summary cand;
+    const report::GateResult r = report::gateByRole(ref, cand_run, args->roles, opt, &cand);
+    exitCode() = reportVerdict(r, report::gateMarkdown(r, args->reference, ref, args->candidate, cand), args->verdict);
   });
 });
 
@@ -104,9 +79,10 @@ RegisterCommand reg_power(74, [](CLI::App& root) {
                                          "for each --drop (repeatable)")
       ->check(CLI::PositiveNumber);
   cmd->callback([a] {
-    if (!(a->alpha > 0.0 && a->alpha < 1.0)) throw Error(fmt::format("--alpha {}: expected a value in (0, 1)", a->alpha));
-    if (!(a->tolerance >= 0.0 && a->tolerance < 1.0))
-      throw Error(fmt::format("--tolerance {}: expected a fraction in [0, 1)", a->tolerance));
+    report::GateOptions gate;
+    gate.tolerance = a->tolerance;
+    gate.alpha = a->alpha;
+    report::checkGateOptions(gate);
     if (!(a->power > 0.0 && a->power < 1.0)) throw Error(fmt::format("--power {}: expected a value in (0, 1)", a->power));
     if (a->drops.empty()) a->drops = {0.05, 0.10};
     for (double d : a->drops)

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "command.hpp"
+#include "verdict_options.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
@@ -87,11 +88,8 @@ struct MergeArgs {
 struct CompareArgs {
   std::string reference;
   std::string candidate;
-  double tolerance = 0.05;
-  double alpha = 0.05;
-  std::string markdown_out;
-  bool strict_physics = false;
   std::vector<std::string> policies;
+  gecco::app::VerdictArgs verdict;
 };
 
 gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
@@ -148,29 +146,17 @@ gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
       "Exit 0: no regression, 1: regression, 2: bad input");
   cmd->add_option("--reference", args->reference, "Reference summary.json (or run folder)")->required();
   cmd->add_option("--candidate", args->candidate, "Candidate run folder (or its summary.json)")->required();
-  cmd->add_option("--tolerance", args->tolerance,
-                  "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
-      ->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
   cmd->add_option("--policy", args->policies,
                   "Judge only this policy's cells (repeatable; default: every cell of the reference)");
-  cmd->add_option("--markdown", args->markdown_out, "Also write the verdict to this file (e.g. for a CI comment)");
-  cmd->add_flag("--strict-physics", args->strict_physics,
-                "A regression within the reference's physics sensitivity fails too (docs/ci.md)");
+  gecco::app::addVerdictOptions(cmd, args->verdict);
   cmd->callback([args] {
+    report::GateOptions opt = args->verdict.options();
+    opt.policies = args->policies;
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand = report::loadSummary(args->candidate);
-    report::GateOptions opt{args->tolerance, args->alpha, args->policies};
-    opt.strict_physics = args->strict_physics;
     const report::GateResult r = report::compareSummaries(ref, cand, opt);
-    const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
-    std::printf("%s", md.c_str());
-    if (!args->markdown_out.empty()) {
-      std::ofstream out(args->markdown_out, std::ios::binary | std::ios::trunc);
-      out << md;
-      if (!out) throw Error("cannot write '" + args->markdown_out + "'");
-    }
-    gecco::app::exitCode() = r.regression() ? 1 : 0;
+    gecco::app::exitCode() = gecco::app::reportVerdict(
+        r, report::gateMarkdown(r, args->reference, ref, args->candidate, cand), args->verdict);
   });
 });
 

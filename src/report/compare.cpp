@@ -8,6 +8,7 @@
 #include <fmt/ranges.h>
 
 #include "gecco/core/error.hpp"
+#include "gecco/report/roles.hpp"
 #include "gecco/report/stats.hpp"
 
 namespace gecco::report {
@@ -194,6 +195,18 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
   if (any_unpaired)
     r.notes.push_back("Cells marked *unpaired* share no trial keys with the reference (another suite seed?): "
                       "they are judged with a two-proportion z test on the pooled rates instead of McNemar.");
+  return r;
+}
+
+GateResult gateByRole(const Summary& ref, const Summary& cand_run, const std::vector<std::string>& role_args,
+                      GateOptions opt, Summary* cand) {
+  std::string note;
+  const auto roles = pairRoles(role_args, ref, cand_run, &note);
+  *cand = applyRoles(cand_run, roles);
+  opt.policies.clear();
+  for (const auto& r : roles) opt.policies.push_back(r.second);
+  GateResult r = compareSummaries(ref, *cand, opt);
+  if (!note.empty()) r.notes.insert(r.notes.begin(), note);
   return r;
 }
 

@@ -547,3 +547,30 @@ TEST(RunCli, ATerrainFileGivenWithoutASlashIsAFileInTheRunAndInItsResume) {
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(trialLines(d), expected);
 }
+
+// compare and gate are one judgement: their shared options read the same, and a bad value is
+// refused before either reads a file, with the message `power` gives for it too.
+TEST(RunCli, CompareAndGateShareTheirOptionsAndTheirValidation) {
+  const Cli compare_help = run("compare --help"), gate_help = run("gate --help");
+  for (const std::string option : {"--tolerance", "--alpha", "--markdown", "--strict-physics"}) {
+    auto line = [&](const std::string& help) {
+      const auto at = help.find("  " + option);
+      return at == std::string::npos ? std::string("(none)") : help.substr(at, help.find('\n', at) - at);
+    };
+    EXPECT_EQ(line(compare_help.out), line(gate_help.out)) << option;
+  }
+  const std::string missing = (kOut / "no_such_summary.json").string();
+  std::vector<std::string> messages;
+  for (const std::string cmd : {"compare", "gate"}) {
+    const Cli r = run(cmd + " --reference " + missing + " --candidate " + missing + " --tolerance 1.5");
+    EXPECT_EQ(r.code, 2) << cmd;
+    messages.push_back(r.err);
+  }
+  messages.push_back(run("power --tolerance 1.5").err);
+  for (const auto& m : messages) {
+    EXPECT_NE(m.find("--tolerance 1.5: expected a fraction in [0, 1)"), std::string::npos) << m;
+    EXPECT_EQ(m, messages.front());
+  }
+  const Cli alpha = run("gate --reference " + missing + " --candidate " + missing + " --alpha 0");
+  EXPECT_EQ(alpha.err, run("power --alpha 0").err);
+}

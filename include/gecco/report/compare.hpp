@@ -108,6 +108,13 @@ void checkGateOptions(const GateOptions& options);
 /// GateResult's identities point into both summaries: keep them alive while it is used.
 GateResult compareSummaries(const Summary& reference, const Summary& candidate, const GateOptions& options);
 
+/// `gate` (the command and the Python module's gate()): checkpoint B's run against A's summary,
+/// its policies paired with the reference's by role (pairRoles with `role_args`, then applyRoles)
+/// and only the paired roles judged (`options.policies` is replaced by them). `*candidate` receives
+/// the candidate as judged (roles renamed): the result's identities point into it.
+GateResult gateByRole(const Summary& reference, const Summary& candidate_run, const std::vector<std::string>& role_args,
+                      GateOptions options, Summary* candidate);
+
 /// The verdict as markdown for a CI comment: headline, a table of every cell, the rule.
 std::string gateMarkdown(const GateResult& r, const std::string& reference_label, const Summary& reference,
                          const std::string& candidate_label, const Summary& candidate);
