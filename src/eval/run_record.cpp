@@ -141,8 +141,9 @@ Suite resumedSuite(const fs::path& dir, ResumeArgs& a, const std::string& to_giv
   if (a.suite_file.empty()) a.suite_file = rec->suite;
   if (a.shard.empty()) a.shard = rec->shard;
   if (!a.overrides.any()) a.overrides = rec->overrides;  // the command line's win; the header check guards them
-  // A folder whose run died before its first line has no results to prove the suite by.
-  if (as_recorded && pathExists(dir / kTrialsFileName)) return suiteOfRun(dir);
+  // A folder whose run died before its header was written has no results to prove the suite by
+  // (the writer then starts the file anew, as for a fresh run).
+  if (as_recorded && fileSize(dir / kTrialsFileName) > 0) return suiteOfRun(dir);
   return recordedSuite({a.suite_file, a.shard, a.overrides});
 }
 
