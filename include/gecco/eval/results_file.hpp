@@ -1,5 +1,8 @@
 #pragma once
-// Results files: a run directory holds `trials.jsonl`, written while the run goes.
+// Results files: a run directory holds `trials.jsonl`, written while the run goes. This header: the
+// file's types, reading, sorting and whole-file writing; appending while a run goes is
+// results_writer.hpp, joining shard parts results_merge.hpp, and whether two headers may meet (resume,
+// merge, the gate) header_check.hpp.
 //
 //   line 1   the header: {"format":"gecco-bench-trials","version":1,"suite":...,"suite_digest":...,
 //            "revision":...,"sim_params":...,"shard":"i/N","created":...,"terrains":[...],
