@@ -3,22 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 
 #include "gecco/core/json.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 
 namespace {
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // Lines of this text, counted by hand: 1 '{', 2 "suite", 3 "cells", 4 first cell, 5 second cell's
 // '{', 6 its "n", 7 its "name", 8 ']', 9 '}'.
@@ -45,46 +36,46 @@ TEST(Json, EveryValueKnowsItsLineAndKeyPath) {
   EXPECT_EQ(n.keyPath(), "cells[1].n");
   EXPECT_EQ(root.at("cells")[1].at("name").line(), 7);
   EXPECT_EQ(n.asInt(0, 100), 24);
-  EXPECT_EQ(messageOf([&] { n.asString(); }), "f.json:6: key 'cells[1].n': expected a string");
+  EXPECT_EQ(test::errorOf([&] { n.asString(); }), "f.json:6: key 'cells[1].n': expected a string");
 }
 
 TEST(Json, AMissingKeyNamesTheObjectsLineAndTheFullPath) {
   const JsonValue root = JsonValue::parse(kDoc, "f.json");
-  EXPECT_EQ(messageOf([&] { root.at("cells")[1].at("successes"); }), "f.json:5: key 'cells[1].successes': missing");
-  EXPECT_EQ(messageOf([&] { root.at("cells")[2]; }),
+  EXPECT_EQ(test::errorOf([&] { root.at("cells")[1].at("successes"); }), "f.json:5: key 'cells[1].successes': missing");
+  EXPECT_EQ(test::errorOf([&] { root.at("cells")[2]; }),
             "f.json:3: key 'cells': has 2 elements, element 2 asked for");
 }
 
 TEST(Json, ALineOfAJsonLinesFileCountsFromItsFirstLine) {
   const JsonValue rec = JsonValue::parse(R"({"seed": -1})", "run/trials.jsonl", 7);
-  EXPECT_EQ(messageOf([&] { rec.at("seed").asUInt(10); }), "run/trials.jsonl:7: key 'seed': expected a non-negative integer");
+  EXPECT_EQ(test::errorOf([&] { rec.at("seed").asUInt(10); }), "run/trials.jsonl:7: key 'seed': expected a non-negative integer");
 }
 
 TEST(Json, ASyntaxErrorNamesItsLineAndColumn) {
-  EXPECT_EQ(messageOf([] { JsonValue::parse("{\n  \"a\": [1, 2 x]\n}", "bad.json"); }).substr(0, 42),
+  EXPECT_EQ(test::errorOf([] { JsonValue::parse("{\n  \"a\": [1, 2 x]\n}", "bad.json"); }).substr(0, 42),
             "bad.json:2: JSON syntax error at column 14");
-  EXPECT_EQ(messageOf([] { JsonValue::parse("{\"a\": 1}", "t.jsonl", 12); }), "(no error)");
-  EXPECT_NE(messageOf([] { JsonValue::parse("{\"a\": 1", "t.jsonl", 12); }).find("t.jsonl:12: JSON syntax error"),
+  EXPECT_EQ(test::errorOf([] { JsonValue::parse("{\"a\": 1}", "t.jsonl", 12); }), "(no error)");
+  EXPECT_NE(test::errorOf([] { JsonValue::parse("{\"a\": 1", "t.jsonl", 12); }).find("t.jsonl:12: JSON syntax error"),
             std::string::npos);
-  EXPECT_NE(messageOf([] { JsonValue::parse("", "empty.json"); }).find("empty.json:1: JSON syntax error"),
+  EXPECT_NE(test::errorOf([] { JsonValue::parse("", "empty.json"); }).find("empty.json:1: JSON syntax error"),
             std::string::npos);
   // Text after the document is an error, not ignored.
-  EXPECT_NE(messageOf([] { JsonValue::parse("{} {}", "two.json"); }).find("two.json:1: JSON syntax error"),
+  EXPECT_NE(test::errorOf([] { JsonValue::parse("{} {}", "two.json"); }).find("two.json:1: JSON syntax error"),
             std::string::npos);
 }
 
 TEST(Json, AKeyGivenTwiceIsRefusedWhereverItIs) {
-  EXPECT_EQ(messageOf([] { JsonValue::parse(R"({"a": 1, "a": 2})", "d.json"); }),
+  EXPECT_EQ(test::errorOf([] { JsonValue::parse(R"({"a": 1, "a": 2})", "d.json"); }),
             "d.json:1: key 'a': key given twice in one object");
-  EXPECT_EQ(messageOf([] { JsonValue::parse("{\"c\": [0, {\"x\": 1,\n \"x\": 2}]}", "d.json"); }),
+  EXPECT_EQ(test::errorOf([] { JsonValue::parse("{\"c\": [0, {\"x\": 1,\n \"x\": 2}]}", "d.json"); }),
             "d.json:2: key 'c[1].x': key given twice in one object");
 }
 
 TEST(Json, NestingDeeperThanTheLimitIsRefused) {
   const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
-  EXPECT_EQ(messageOf([&] { JsonValue::parse(ok, "deep.json"); }), "(no error)");
+  EXPECT_EQ(test::errorOf([&] { JsonValue::parse(ok, "deep.json"); }), "(no error)");
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
-  EXPECT_EQ(messageOf([&] { JsonValue::parse(deep, "deep.json"); }), "deep.json:1: JSON nested deeper than 64 levels");
+  EXPECT_EQ(test::errorOf([&] { JsonValue::parse(deep, "deep.json"); }), "deep.json:1: JSON nested deeper than 64 levels");
 }
 
 TEST(Json, NumbersKeepTheirKindsAndNullReadsAsNaN) {
@@ -93,9 +84,9 @@ TEST(Json, NumbersKeepTheirKindsAndNullReadsAsNaN) {
   EXPECT_EQ(v.at("i").asInt(-10, 10), -3);
   EXPECT_EQ(v.at("f").asNumberOrNaN(), 2.5);
   EXPECT_TRUE(std::isnan(v.at("z").asNumberOrNaN()));
-  EXPECT_EQ(messageOf([&] { v.at("f").asInt(0, 10); }), "n.json:1: key 'f': expected an integer in [0, 10]");
-  EXPECT_EQ(messageOf([&] { v.at("i").asInt(0, 10); }), "n.json:1: key 'i': expected an integer in [0, 10]");
-  EXPECT_EQ(messageOf([&] { v.at("u").asUInt(4294967295u); }), "n.json:1: key 'u': expected a non-negative integer");
-  EXPECT_EQ(messageOf([&] { v.at("s").asNumberOrNaN(); }), "n.json:1: key 's': expected a number");
+  EXPECT_EQ(test::errorOf([&] { v.at("f").asInt(0, 10); }), "n.json:1: key 'f': expected an integer in [0, 10]");
+  EXPECT_EQ(test::errorOf([&] { v.at("i").asInt(0, 10); }), "n.json:1: key 'i': expected an integer in [0, 10]");
+  EXPECT_EQ(test::errorOf([&] { v.at("u").asUInt(4294967295u); }), "n.json:1: key 'u': expected a non-negative integer");
+  EXPECT_EQ(test::errorOf([&] { v.at("s").asNumberOrNaN(); }), "n.json:1: key 's': expected a number");
   EXPECT_EQ(v.keys(), (std::vector<std::string>{"u", "i", "f", "z", "s"}));  // file order
 }

@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include <unistd.h>
 
@@ -16,6 +15,7 @@
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -80,15 +80,6 @@ TrialResult trial(const std::string& policy, std::uint32_t t) {
   return r;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 }  // namespace
 
 TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
@@ -135,7 +126,7 @@ TEST(PolicyIdentity, ResumeWithAnotherCheckpointIsRefusedNamingBoth) {
   { ResultsWriter w(d, header(), false); }
   RunHeader now = header();
   now.identities[0].checkpoint_sha256 = std::string(64, 'd');
-  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, now, true); });
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'c')), std::string::npos) << msg;
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'd')), std::string::npos) << msg;
   EXPECT_NE(msg.find("new output folder"), std::string::npos) << msg;
@@ -153,7 +144,7 @@ TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
   h.shard = {1, 2};
   h.identities[1].policy_sha256 = std::string(64, 'e');
   writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
-  const std::string msg = errorOf([&] { merge({p0, p1}, fresh("m_out")); });
+  const std::string msg = test::errorOf([&] { merge({p0, p1}, fresh("m_out")); });
   EXPECT_NE(msg.find("other policy files or checkpoints"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
@@ -164,7 +155,7 @@ TEST(PolicyIdentity, HeaderWithAnIdentityOfAnotherPolicyIsRefusedNamingTheKey) {
   RunHeader h = header();
   std::swap(h.identities[0], h.identities[1]);
   writeResultsFile(d / kTrialsFileName, h, {});
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("identities"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'contact_ref'"), std::string::npos) << msg;

@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <regex>
 #include <set>
@@ -20,6 +19,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "test_files.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -80,15 +80,6 @@ std::set<std::string> ids(const std::vector<TrialResult>& v) {
   return s;
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 // Sets an environment variable for one scope.
 struct ScopedEnv {
   std::string name;
@@ -109,13 +100,13 @@ TEST(ResultsFaults, AFullDiskMidRecordLeavesWholeLinesNamesTheCountAndResumeComp
     ScopedEnv full("GECCO_FAULT_DISK_BYTES", std::to_string(header_bytes + three + 10));
     ResultsWriter w(dir, header(), false);
     for (int i = 0; i < 3; ++i) w.append(trials[i]);
-    const std::string msg = messageOf([&] { w.append(trials[3]); });
+    const std::string msg = test::errorOf([&] { w.append(trials[3]); });
     EXPECT_NE(msg.find("trials.jsonl: write failed: No space left on device"), std::string::npos) << msg;
     EXPECT_NE(msg.find("keeps its 3 complete trial records"), std::string::npos) << msg;
     EXPECT_NE(msg.find("--resume"), std::string::npos) << msg;
     EXPECT_TRUE(w.failed());
     // Later appends (other workers still finishing) write nothing and repeat the first failure.
-    EXPECT_EQ(messageOf([&] { w.append(trials[4]); }), msg);
+    EXPECT_EQ(test::errorOf([&] { w.append(trials[4]); }), msg);
     EXPECT_EQ(w.written(), 3u);
   }
   // The 10 bytes that did fit were taken back: the file ends with its third whole record.
@@ -140,7 +131,7 @@ TEST(ResultsFaults, AFullDiskMidRecordLeavesWholeLinesNamesTheCountAndResumeComp
 TEST(ResultsFaults, AHeaderThatDoesNotFitLeavesNoFileBehind) {
   const fs::path dir = freshDir("disk_full_header");
   ScopedEnv full("GECCO_FAULT_DISK_BYTES", "40");
-  const std::string msg = messageOf([&] { ResultsWriter w(dir, header(), false); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(dir, header(), false); });
   EXPECT_NE(msg.find("No space left on device"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / kTrialsFileName));
 }
@@ -191,7 +182,7 @@ TEST(ResultsFaults, ASecondWriterOfALiveFolderIsRefusedAndTouchesNothing) {
   first->append(trials[1]);
   const std::string before = test::readFile(dir / kTrialsFileName);
   for (bool resume : {false, true}) {
-    const std::string msg = messageOf([&] { ResultsWriter second(dir, header(), resume); });
+    const std::string msg = test::errorOf([&] { ResultsWriter second(dir, header(), resume); });
     EXPECT_NE(msg.find("is in use by another gecco-bench run (pid " + std::to_string(::getpid()) + ")"),
               std::string::npos)
         << msg;
@@ -200,7 +191,7 @@ TEST(ResultsFaults, ASecondWriterOfALiveFolderIsRefusedAndTouchesNothing) {
   EXPECT_EQ(test::readFile(dir / kTrialsFileName), before);
   // close() ends the writing but not the ownership: the run still sorts and reports.
   first->close();
-  EXPECT_NE(messageOf([&] { ResultsWriter second(dir, header(), true); }).find("in use"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { ResultsWriter second(dir, header(), true); }).find("in use"), std::string::npos);
   first.reset();
   ResultsWriter second(dir, header(), true);
   EXPECT_EQ(second.doneAtOpen().size(), 2u);
@@ -227,7 +218,7 @@ TEST(ResultsFaults, TheLockDiesWithAKilledProcess) {
   char c = 0;
   ASSERT_EQ(::read(ready[0], &c, 1), 1);
   ::close(ready[0]);
-  const std::string msg = messageOf([&] { ResultsWriter w(dir, header(), true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(dir, header(), true); });
   EXPECT_NE(msg.find("(pid " + std::to_string(child) + ")"), std::string::npos) << msg;
   ::kill(child, SIGKILL);
   int status = 0;

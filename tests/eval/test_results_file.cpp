@@ -12,6 +12,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "support/errors.hpp"
 #include "support/threads.hpp"
 
 using namespace gecco;
@@ -81,15 +82,6 @@ void writeText(const fs::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 void expectSame(const TrialResult& a, const TrialResult& b) {
   EXPECT_EQ(a.terrain, b.terrain);
   EXPECT_EQ(a.policy, b.policy);
@@ -123,7 +115,7 @@ TEST(Shard, ParsesZeroBasedPartsAndRejectsNonsense) {
   EXPECT_EQ(Shard::parse("0/1").str(), "0/1");
   for (const char* bad : {"3/3", "4/3", "3", "a/b", "/3", "1/", "0/0", "-1/3", "1/3/4", " 1/3"})
     EXPECT_THROW(Shard::parse(bad, "--shard"), gecco::Error) << bad;
-  EXPECT_NE(errorOf([] { Shard::parse("3/3", "--shard"); }).find("--shard '3/3'"), std::string::npos);
+  EXPECT_NE(test::errorOf([] { Shard::parse("3/3", "--shard"); }).find("--shard '3/3'"), std::string::npos);
 }
 
 TEST(Shard, RoundRobinGivesEveryOrdinalToExactlyOneShard) {
@@ -219,7 +211,7 @@ TEST(ResultsFile, CorruptMiddleLineIsAnErrorNamingFileAndLine) {
   std::string text;
   for (const auto& s : l) text += s + "\n";
   writeText(d / kTrialsFileName, text);
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find((d / kTrialsFileName).string() + ":4:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
 }
@@ -235,7 +227,7 @@ TEST(ResultsFile, ANumberBeyondDoubleIsACorruptRecordNamingItsLine) {
   std::string text;
   for (const auto& s : l) text += s + "\n";
   writeText(d / kTrialsFileName, text);
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find((d / kTrialsFileName).string() + ":3: corrupt trial record"), std::string::npos) << msg;
   // The same record as the last line without its newline is a torn tail, as a cut-short one is.
   l.resize(3);
@@ -256,7 +248,7 @@ TEST(ResultsFile, RecordWithABadFieldNamesLineAndKey) {
   std::string text;
   for (const auto& s : l) text += s + "\n";
   writeText(d / kTrialsFileName, text);
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(":3: key 'outcome'"), std::string::npos) << msg;
 }
 
@@ -284,25 +276,25 @@ TEST(ResultsFile, ARecordWithoutTheLegsContactShareReadsAsUnknown) {
   text.clear();
   for (const auto& s : l) text += s + "\n";
   writeText(d / kTrialsFileName, text);
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(":3: key 'leg_contact'"), std::string::npos) << msg;
 }
 
 TEST(ResultsFile, ForeignFileIsRefusedAtLineOne) {
   const fs::path d = freshDir("foreign");
   writeText(d / kTrialsFileName, "terrain,policy,success\nflat,gecco,1\n");
-  std::string msg = errorOf([&] { readResults(d); });
+  std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(kTrialsFileName + std::string(":1:")), std::string::npos) << msg;
   EXPECT_NE(msg.find("not a gecco-bench results file"), std::string::npos) << msg;
 
   // Valid JSON lines, but no header: the first line is a trial.
   writeText(d / kTrialsFileName, trialToJson(allTrials(header())[0]) + "\n");
-  msg = errorOf([&] { readResults(d); });
+  msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find("not a gecco-bench results file"), std::string::npos) << msg;
 
   writeText(d / kTrialsFileName, "");
-  EXPECT_NE(errorOf([&] { readResults(d); }).find("empty file"), std::string::npos);
-  EXPECT_NE(errorOf([&] { readResults(d / "missing"); }).find("no such results file"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { readResults(d); }).find("empty file"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { readResults(d / "missing"); }).find("no such results file"), std::string::npos);
 }
 
 TEST(ResultsFile, WrongFormatVersionOrIncompleteHeaderIsRefused) {
@@ -311,13 +303,13 @@ TEST(ResultsFile, WrongFormatVersionOrIncompleteHeaderIsRefused) {
   std::string v2 = h;
   v2.replace(v2.find("\"version\":1"), 11, "\"version\":2");
   writeText(d / kTrialsFileName, v2 + "\n");
-  std::string msg = errorOf([&] { readResults(d); });
+  std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(":1: key 'version': results format version 2"), std::string::npos) << msg;
 
   std::string no_digest = h;
   no_digest.replace(no_digest.find("\"suite_digest\""), 14, "\"suite_digestX\"");
   writeText(d / kTrialsFileName, no_digest + "\n");
-  msg = errorOf([&] { readResults(d); });
+  msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find(":1: key 'suite_digest': missing"), std::string::npos) << msg;
 }
 
@@ -327,17 +319,17 @@ TEST(ResultsFile, TrialOutsideTheHeaderOrTwiceIsRefused) {
   TrialResult stranger = t[0];
   stranger.terrain = "lava";
   writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(stranger) + "\n");
-  EXPECT_NE(errorOf([&] { readResults(d); }).find(":3: key 'terrain': terrain 'lava' is not one of the header's terrains"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { readResults(d); }).find(":3: key 'terrain': terrain 'lava' is not one of the header's terrains"), std::string::npos);
   writeText(d / kTrialsFileName, headerToJson(header()) + "\n" + trialToJson(t[0]) + "\n" + trialToJson(t[1]) +
                                      "\n" + trialToJson(t[0]) + "\n");
-  EXPECT_NE(errorOf([&] { readResults(d); }).find(":4: trial stairs_up/gecco/s0/t0 appears twice"),
+  EXPECT_NE(test::errorOf([&] { readResults(d); }).find(":4: trial stairs_up/gecco/s0/t0 appears twice"),
             std::string::npos);
 }
 
 TEST(ResultsWriter, RefusesToOverwriteAnExistingRunWithoutResume) {
   const fs::path d = writeRun("no_overwrite", 4);
   const std::string before = lines(d / kTrialsFileName).back();
-  const std::string msg = errorOf([&] { ResultsWriter w(d, header(), false); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, header(), false); });
   EXPECT_NE(msg.find("--resume"), std::string::npos) << msg;
   EXPECT_EQ(readResults(d).trials.size(), 4u);  // nothing lost
   EXPECT_EQ(lines(d / kTrialsFileName).back(), before);
@@ -383,14 +375,14 @@ TEST(ResultsWriter, ResumeOfAMissingFileStartsANewRun) {
 
 TEST(ResultsWriter, ResumeRefusesADifferentSuiteBinaryOrShard) {
   const fs::path d = writeRun("resume_refuse", 3);
-  std::string msg = errorOf([&] { ResultsWriter w(d, header("digest-B"), true); });
+  std::string msg = test::errorOf([&] { ResultsWriter w(d, header("digest-B"), true); });
   EXPECT_NE(msg.find("suite digest 'digest-A'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'digest-B'"), std::string::npos) << msg;
   RunHeader other_bin = header();
   other_bin.revision = "rev-2";
-  msg = errorOf([&] { ResultsWriter w(d, other_bin, true); });
+  msg = test::errorOf([&] { ResultsWriter w(d, other_bin, true); });
   EXPECT_NE(msg.find("binary revision 'rev-1'"), std::string::npos) << msg;
-  msg = errorOf([&] { ResultsWriter w(d, header("digest-A", {2, 3}), true); });
+  msg = test::errorOf([&] { ResultsWriter w(d, header("digest-A", {2, 3}), true); });
   EXPECT_NE(msg.find("shard '0/1'"), std::string::npos) << msg;
   EXPECT_EQ(readResults(d).trials.size(), 3u);  // untouched
 }
@@ -399,12 +391,12 @@ TEST(ResultsWriter, UnwritableOutputFolderFailsBeforeAnyWork) {
   // chmod does not stop root, so use paths no one can create: below a regular file, and in /proc.
   const fs::path d = freshDir("unwritable");
   writeText(d / "a_file", "x");
-  std::string msg = errorOf([&] { ResultsWriter w(d / "a_file" / "sub", header(), false); });
+  std::string msg = test::errorOf([&] { ResultsWriter w(d / "a_file" / "sub", header(), false); });
   EXPECT_NE(msg.find("cannot create output folder '" + (d / "a_file" / "sub").string() + "'"), std::string::npos)
       << msg;
-  msg = errorOf([&] { ResultsWriter w(d / "a_file", header(), false); });
+  msg = test::errorOf([&] { ResultsWriter w(d / "a_file", header(), false); });
   EXPECT_NE(msg.find("is not a folder"), std::string::npos) << msg;
-  msg = errorOf([&] { ResultsWriter w("/proc/gecco_bench_no_such_dir", header(), false); });
+  msg = test::errorOf([&] { ResultsWriter w("/proc/gecco_bench_no_such_dir", header(), false); });
   EXPECT_NE(msg.find("/proc/gecco_bench_no_such_dir"), std::string::npos) << msg;
 }
 
@@ -466,7 +458,7 @@ TEST(Merge, RefusesMismatchedOrIncompleteParts) {
   const fs::path other_bin = writeShard("mm_bin", {2, 3}, "digest-A", "rev-2");
   const fs::path out = freshDir("mm_out");
   auto expectRefused = [&](const std::vector<fs::path>& parts, const std::string& needle) {
-    const std::string msg = errorOf([&] { merge(parts, out); });
+    const std::string msg = test::errorOf([&] { merge(parts, out); });
     EXPECT_NE(msg.find(needle), std::string::npos) << msg;
     EXPECT_FALSE(fs::exists(out / kTrialsFileName)) << "nothing may be written on refusal";
   };
@@ -505,7 +497,7 @@ TEST(Merge, RefusesMismatchedOrIncompleteParts) {
 
   // Existing output is never overwritten.
   merge({p1, p2, p3}, out);
-  const std::string msg = errorOf([&] { merge({p1, p2, p3}, out); });
+  const std::string msg = test::errorOf([&] { merge({p1, p2, p3}, out); });
   EXPECT_NE(msg.find("already exists"), std::string::npos) << msg;
 }
 
@@ -543,7 +535,7 @@ TEST(ResultsFile, ContractsRoundTripOnePerPolicy) {
             "{\"format\":\"gecco-bench-trials\",\"version\":1,\"suite\":\"unit\",\"suite_digest\":\"digest-A\","
             "\"revision\":\"rev-1\",\"sim_params\":\"\",\"shard\":\"0/1\",\"created\":\"x\",\"terrains\":[\"flat\"],"
             "\"policies\":[\"gecco\",\"baseline\"],\"seeds\":1,\"trials\":1,\"contracts\":[\"gecco: c\"]}\n");
-  const std::string msg = errorOf([&] { readResults(bad); });
+  const std::string msg = test::errorOf([&] { readResults(bad); });
   EXPECT_NE(msg.find("contracts"), std::string::npos) << msg;
   EXPECT_NE(msg.find("one contract per policy (2), got 1"), std::string::npos) << msg;
 }
@@ -555,7 +547,7 @@ TEST(ResultsWriter, ResumeRefusesAnotherPolicyContractNamingBoth) {
   { ResultsWriter w(d, h, false); }
   RunHeader now = h;
   now.contracts[0] = "gecco: kp=150";
-  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, now, true); });
   EXPECT_NE(msg.find("policy contract 'gecco: kp=300'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'gecco: kp=150'"), std::string::npos) << msg;
 }
@@ -570,7 +562,7 @@ TEST(Merge, RefusesPartsWithAnotherPolicyContractButJoinsPartsWithoutAny) {
   withContracts(p1, {"gecco: a", "baseline: b"});
   withContracts(p2, {"gecco: a", "baseline: other"});
   const fs::path out = freshDir("mc_out");
-  const std::string msg = errorOf([&] { merge({p1, p2}, out); });
+  const std::string msg = test::errorOf([&] { merge({p1, p2}, out); });
   EXPECT_NE(msg.find("policy contract ('baseline: other')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("('baseline: b')"), std::string::npos) << msg;
   // Old parts (no contracts) still merge, with each other and with a part that has them.

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <string>
 
 #include "gecco/core/error.hpp"
@@ -11,6 +10,7 @@
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/suite.hpp"
+#include "support/errors.hpp"
 #include "support/shared_data.hpp"
 
 #include <fstream>
@@ -56,15 +56,6 @@ TrialResult trial(std::uint32_t t) {
   return r;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 }  // namespace
 
 TEST(ResultsSimLine, ResumeUnderAnotherSimulatorLineIsRefusedNamingBoth) {
@@ -73,7 +64,7 @@ TEST(ResultsSimLine, ResumeUnderAnotherSimulatorLineIsRefusedNamingBoth) {
     ResultsWriter w(d, header("dt=0.005 iterations=10"), false);
     w.append(trial(0));
   }
-  const std::string msg = errorOf([&] { ResultsWriter(d, header("dt=0.0025 iterations=10"), true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter(d, header("dt=0.0025 iterations=10"), true); });
   EXPECT_NE(msg.find("cannot resume"), std::string::npos) << msg;
   EXPECT_NE(msg.find("simulator parameters 'dt=0.005 iterations=10', this run has 'dt=0.0025 iterations=10'"),
             std::string::npos)
@@ -95,7 +86,7 @@ TEST(ResultsSimLine, MergeOfPartsUnderDifferentSimulatorLinesIsRefusedNamingBoth
     ResultsWriter w(b, header("dt=0.004", {1, 2}), false);
     w.append(trial(1));
   }
-  const std::string msg = errorOf([&] { merge({a, b}, out); });
+  const std::string msg = test::errorOf([&] { merge({a, b}, out); });
   EXPECT_NE(msg.find("is from a different simulator setup ('dt=0.004')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("('dt=0.005'); refusing to join them"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out / kTrialsFileName));

@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -24,6 +23,7 @@
 #include "gecco/policy/policy.hpp"
 #include "gecco/robot/config.hpp"
 #include "policy_test_support.hpp"
+#include "support/errors.hpp"
 #include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
@@ -114,15 +114,6 @@ robot::RobotConfig projectRobot() {
   return robot::loadRobotConfig(sourceFile("robots/anymal_c/robot.yaml"));
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 bool has(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
 
 }  // namespace
@@ -187,7 +178,7 @@ TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMes
   const auto ckpt = checkpointWith("mjlab_contra", mjlabProps());
   const robot::RobotConfig rc = projectRobot();
 
-  std::string msg = errorOf([&] { gp::loadPolicy(policyFile("contra_scale", ckpt, "action: {scale: 0.25}\n"), rc); });
+  std::string msg = test::errorOf([&] { gp::loadPolicy(policyFile("contra_scale", ckpt, "action: {scale: 0.25}\n"), rc); });
   EXPECT_TRUE(has(msg, "contra_scale.yaml")) << msg;
   EXPECT_TRUE(has(msg, "action.scale")) << msg;
   EXPECT_TRUE(has(msg, "says 0.25")) << msg;
@@ -196,7 +187,7 @@ TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMes
   EXPECT_TRUE(has(msg, "0.500,0.500")) << msg;
 
   // IsaacLab's breadth-first order against the checkpoint's leg-by-leg order.
-  msg = errorOf([&] {
+  msg = test::errorOf([&] {
     gp::loadPolicy(policyFile("contra_order", ckpt, "joint_order: [" + joined(rc.joint_order) + "]\n"), rc);
   });
   EXPECT_TRUE(has(msg, "contra_order.yaml")) << msg;
@@ -205,7 +196,7 @@ TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMes
   EXPECT_TRUE(has(msg, "'joint_names'")) << msg;
   EXPECT_TRUE(has(msg, "LF_HAA,LF_HFE,LF_KFE")) << msg;
 
-  msg = errorOf([&] { gp::loadPolicy(policyFile("contra_kp", ckpt, "actuator: {type: implicit_pd, kp: 150}\n"), rc); });
+  msg = test::errorOf([&] { gp::loadPolicy(policyFile("contra_kp", ckpt, "actuator: {type: implicit_pd, kp: 150}\n"), rc); });
   EXPECT_TRUE(has(msg, "contra_kp.yaml")) << msg;
   EXPECT_TRUE(has(msg, "actuator.kp")) << msg;
   EXPECT_TRUE(has(msg, "says 150")) << msg;
@@ -216,7 +207,7 @@ TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMes
   std::vector<double> pose;
   for (const auto& j : kLegByLeg) pose.push_back(j == "LF_HFE" ? 0.5 : kDefaultPose.at(j));
   const auto other_pose = checkpointWith("mjlab_pose", with(mjlabProps(), "default_joint_pos", csv3(pose)));
-  msg = errorOf([&] { gp::loadPolicy(policyFile("contra_pose", other_pose), rc); });
+  msg = test::errorOf([&] { gp::loadPolicy(policyFile("contra_pose", other_pose), rc); });
   EXPECT_TRUE(has(msg, "robot.yaml")) << msg;
   EXPECT_TRUE(has(msg, "default_joint_pos")) << msg;
   EXPECT_TRUE(has(msg, "mjlab_pose.onnx")) << msg;
@@ -244,7 +235,7 @@ TEST(CheckpointMetadata, MetadataThatDoesNotParseIsRefusedNamingFileAndKey) {
   };
   for (const auto& c : cases) {
     const auto ckpt = checkpointWith(c.name, with(mjlabProps(), c.key, c.value));
-    const std::string msg = errorOf([&] { gp::loadPolicy(policyFile(c.name, ckpt), rc); });
+    const std::string msg = test::errorOf([&] { gp::loadPolicy(policyFile(c.name, ckpt), rc); });
     EXPECT_TRUE(has(msg, c.name + ".onnx")) << c.name << ": " << msg;
     EXPECT_TRUE(has(msg, "ONNX metadata '" + c.key + "'")) << c.name << ": " << msg;
     EXPECT_TRUE(has(msg, c.problem)) << c.name << ": " << msg;
@@ -252,7 +243,7 @@ TEST(CheckpointMetadata, MetadataThatDoesNotParseIsRefusedNamingFileAndKey) {
   Props twice = mjlabProps();
   twice.emplace_back("action_scale", "0.25");
   const std::string msg =
-      errorOf([&] { gp::loadPolicy(policyFile("bad_twice", checkpointWith("bad_twice", twice)), rc); });
+      test::errorOf([&] { gp::loadPolicy(policyFile("bad_twice", checkpointWith("bad_twice", twice)), rc); });
   EXPECT_TRUE(has(msg, "bad_twice.onnx: ONNX metadata 'action_scale': the key is given twice")) << msg;
 }
 
@@ -262,7 +253,7 @@ TEST(CheckpointMetadata, PerJointGainsThatDifferAreRefusedRatherThanAveraged) {
   std::vector<double> kp(12, 300.0);
   kp[5] = 150.0;
   const auto ckpt = checkpointWith("mjlab_kp_per_joint", with(mjlabProps(), "joint_stiffness", csv3(kp)));
-  const std::string msg = errorOf([&] { gp::loadPolicy(policyFile("kp_per_joint", ckpt), projectRobot()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(policyFile("kp_per_joint", ckpt), projectRobot()); });
   EXPECT_TRUE(has(msg, "mjlab_kp_per_joint.onnx: ONNX metadata 'joint_stiffness': per-joint gains differ")) << msg;
   EXPECT_TRUE(has(msg, "150.000")) << msg;
 }

@@ -6,13 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "policy_test_support.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 namespace gp = gecco::policy;
@@ -76,16 +76,6 @@ onnx::ModelProto rowMixingModel(int n, bool fixed_rows = false) {
   return model;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no gecco::Error thrown";
-  return {};
-}
-
 }  // namespace
 
 TEST(OnnxProbe, ADynamicBatchThatMixesRowsFallsBackToRowByRowAndStaysCorrect) {
@@ -140,7 +130,7 @@ TEST(OnnxProbe, AGraphWithASecondInputIsRefusedAsRecurrent) {
   n->add_output("actions");
   const auto file = gp::testing::outDir() / "two_inputs.onnx";
   save(model, file);
-  const std::string msg = errorOf([&] { gp::OnnxPolicy::load(file, 4, 4); });
+  const std::string msg = test::errorOf([&] { gp::OnnxPolicy::load(file, 4, 4); });
   EXPECT_NE(msg.find("two_inputs.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("further inputs (h_in)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("recurrent ONNX policies are not supported"), std::string::npos) << msg;
@@ -151,7 +141,7 @@ TEST(OnnxProbe, ActGivenAWrongColumnCountSaysBothNumbers) {
   gp::testing::writeOnnx(gp::testing::randomMlp({10, 8, 3}, false, 9), file, 11, 0);
   auto p = gp::OnnxPolicy::load(file, 10, 3);
   MatX obs = MatX::Zero(2, 7), act;
-  const std::string msg = errorOf([&] { p->act(obs, act); });
+  const std::string msg = test::errorOf([&] { p->act(obs, act); });
   EXPECT_NE(msg.find("ten_in.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("act() given 7 observation values per row, the network takes 10"), std::string::npos)
       << msg;

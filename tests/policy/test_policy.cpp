@@ -8,6 +8,7 @@
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "policy_test_support.hpp"
+#include "support/errors.hpp"
 #include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
@@ -24,16 +25,6 @@ nlohmann::json referenceIo() {
   std::ifstream in(std::filesystem::path(GECCO_SHARED_DIR) /
                    "checkpoints/isaaclab_anymal_c_flat/reference_io.json");
   return nlohmann::json::parse(in);
-}
-
-std::string expectError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no gecco::Error thrown";
-  return {};
 }
 
 /// A policy file next to the test outputs, with the layouts of the source tree.
@@ -131,7 +122,7 @@ TEST(PolicyFile, CheckpointOverrideReplacesThePath) {
   gp::testing::useSharedDir();
   gp::LoadOptions opt;
   opt.checkpoint = outDir() / "does_not_exist.onnx";
-  const std::string msg = expectError([&] { gp::loadPolicy(kFlatPolicy, anymalConfig(), opt); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(kFlatPolicy, anymalConfig(), opt); });
   EXPECT_NE(msg.find("does_not_exist.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("checkpoint not found"), std::string::npos) << msg;
 }
@@ -190,7 +181,7 @@ TEST(OnnxPolicy, LibraryWriterProducesNetworksOpenCvEvaluatesLikeEigen) {
 TEST(PolicyErrors, MissingCheckpointNamesTheFile) {
   const auto f = writePolicyFile("missing_ckpt", "kind: onnx\ncheckpoint: nowhere/missing.onnx\nlayout: " +
                                                      layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("missing.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
 }
@@ -203,7 +194,7 @@ TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
   std::ofstream(ckpt) << "not read";
   const auto f = writePolicyFile("copied_out", "kind: onnx\ncheckpoint: " + ckpt.string() +
                                                    "\nlayout: layouts/isaaclab_velocity_flat_48.yaml\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find(f.string() + ":3: key 'layout'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("observation layout not found"), std::string::npos) << msg;
   EXPECT_NE(msg.find("relative to the folder of " + f.string()), std::string::npos) << msg;
@@ -211,7 +202,7 @@ TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
 
 TEST(PolicyErrors, AnUnknownKindSuggestsTheClosestKnownOne) {
   const auto f = writePolicyFile("typo_kind", "kind: onxx\nlayout: " + layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find("did you mean 'onnx'?"), std::string::npos) << msg;
 }
 
@@ -220,7 +211,7 @@ TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
   gp::testing::writeText(bogus, "this is a text file, not a protobuf\n");
   const auto f = writePolicyFile("not_onnx", "kind: onnx\ncheckpoint: not_a_model.onnx\nlayout: " +
                                                  layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("not an ONNX model"), std::string::npos) << msg;
   EXPECT_NE(msg.find("not_a_model.onnx"), std::string::npos) << msg;
 }
@@ -244,12 +235,12 @@ TEST(PolicyErrors, ADimensionBeyondIntIsRefusedNamingTheFileAndTheTensor) {
   auto dims = [](onnx::ValueInfoProto* v) { return v->mutable_type()->mutable_tensor_type()->mutable_shape(); };
 
   rewrite([&](onnx::GraphProto& g) { dims(g.mutable_input(0))->mutable_dim(1)->set_dim_value(99999999999LL); });
-  std::string msg = expectError([&] { gp::inspectOnnx(file); });
+  std::string msg = test::errorOf([&] { gp::inspectOnnx(file); });
   EXPECT_NE(msg.find("huge_dim.onnx: the ONNX graph's input 'obs' declares 99999999999 values"), std::string::npos)
       << msg;
 
   rewrite([&](onnx::GraphProto& g) { dims(g.mutable_output(0))->mutable_dim(1)->set_dim_param("4294967296"); });
-  msg = expectError([&] { gp::inspectOnnx(file); });
+  msg = test::errorOf([&] { gp::inspectOnnx(file); });
   EXPECT_NE(msg.find("output 'actions' declares 4294967296 values"), std::string::npos) << msg;
 
   // A batch beyond int64 is still a fixed batch (not dynamic), and the sizes still read.
@@ -267,7 +258,7 @@ TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
       "wrong_inputs", "kind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
                           "/checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx\nlayout: " +
                           layoutPath("gecco_actor_77") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("48"), std::string::npos) << msg;
   EXPECT_NE(msg.find("77"), std::string::npos) << msg;
 }
@@ -277,7 +268,7 @@ TEST(PolicyErrors, WrongOutputSizeSaysBothNumbers) {
   gp::testing::writeOnnx(gp::testing::randomMlp({48, 8, 10}, false, 5), net);
   const auto f = writePolicyFile("wrong_outputs", "kind: onnx\ncheckpoint: ten_outputs.onnx\nlayout: " +
                                                       layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("returns 10"), std::string::npos) << msg;
   EXPECT_NE(msg.find("12"), std::string::npos) << msg;
 }
@@ -304,17 +295,17 @@ TEST(PolicyErrors, JointOrderNamingAnUnknownJointIsRefused) {
   const auto f = writePolicyFile("bad_joints", "kind: test_constant\nlayout: " +
                                                    layoutPath("isaaclab_velocity_flat_48") +
                                                    "\njoint_order: " + order + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, robot); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, robot); });
   EXPECT_NE(msg.find("XX_KNEE"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad_joints.yaml"), std::string::npos) << msg;
 }
 
 TEST(PolicyErrors, UnknownKeysAndKindsAreConfigErrors) {
   const auto f1 = writePolicyFile("bad_key", "kind: onnx\nchekpoint: x.onnx\nlayout: x.yaml\n");
-  const std::string m1 = expectError([&] { gp::loadPolicySpec(f1); });
+  const std::string m1 = test::errorOf([&] { gp::loadPolicySpec(f1); });
   EXPECT_NE(m1.find("chekpoint"), std::string::npos) << m1;
   const auto f2 = writePolicyFile("bad_kind", "kind: tensorflow\nlayout: x.yaml\n");
-  const std::string m2 = expectError([&] { gp::loadPolicySpec(f2); });
+  const std::string m2 = test::errorOf([&] { gp::loadPolicySpec(f2); });
   EXPECT_NE(m2.find("tensorflow"), std::string::npos) << m2;
 }
 
@@ -574,14 +565,14 @@ TEST(PolicyErrors, ACheckpointBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
   std::filesystem::resize_file(big, bytes);
   for (const auto& load : std::vector<std::function<void()>>{[&] { gp::inspectOnnx(big); },
                                                               [&] { gp::OnnxPolicy::load(big, 48, 12); }}) {
-    const std::string msg = expectError(load);
+    const std::string msg = test::errorOf(load);
     EXPECT_NE(msg.find(big.string() + ": the checkpoint is 268435457 bytes, more than the 256 MiB an ONNX policy may have"),
               std::string::npos)
         << msg;
   }
   // At the limit itself the size is no reason: the bytes are read and refused for what they are.
   std::filesystem::resize_file(big, bytes - 1);
-  const std::string at = expectError([&] { gp::inspectOnnx(big); });
+  const std::string at = test::errorOf([&] { gp::inspectOnnx(big); });
   EXPECT_EQ(at.find("MiB an ONNX policy may have"), std::string::npos) << at;
   std::filesystem::remove(big);
 }
@@ -592,7 +583,7 @@ TEST(PolicyErrors, APathTooLongForTheSystemIsNotFoundAtItsKey) {
   const std::string huge(300, 'y');
   const auto f = writePolicyFile("long_checkpoint", "kind: onnx\ncheckpoint: " + huge + ".onnx\nlayout: " +
                                                         layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find(f.string() + ":2: key 'checkpoint'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(huge + ".onnx: checkpoint not found"), std::string::npos) << msg;
 }

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -15,6 +14,7 @@
 #include "gecco/report/compare.hpp"
 #include "gecco/report/report.hpp"
 #include "report_fixture.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::report;
@@ -90,15 +90,6 @@ std::pair<Summary, Summary> pairTable(int both, int ref_only, int cand_only, int
   add(neither, false, false);
   h.trials = k;
   return {summarize(h, ref), summarize(h, cand)};
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace
@@ -198,15 +189,15 @@ TEST(Gate, BadInputIsRefused) {
   no_beam.erase(std::remove_if(no_beam.begin(), no_beam.end(),
                                [](const eval::TrialResult& t) { return t.terrain == "narrow_beam"; }),
                 no_beam.end());
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, summarize(h, no_beam), {}); })
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, summarize(h, no_beam), {}); })
                 .find("no trials for reference cell(s) narrow_beam/gecco, narrow_beam/baseline"),
             std::string::npos);
   auto h2 = h;
   h2.suite_name = "other";
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, summarize(h2, gateTrials(h2, noFail)), {}); }).find("suite 'other'"),
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, summarize(h2, gateTrials(h2, noFail)), {}); }).find("suite 'other'"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05, {}}); }).find("--tolerance"), std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0, {}}); }).find("--alpha"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05, {}}); }).find("--tolerance"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0, {}}); }).find("--alpha"), std::string::npos);
 }
 
 TEST(Gate, MarkdownVerdictListsEveryCell) {
@@ -381,5 +372,5 @@ TEST(Gate, PolicyOptionGatesOneCheckpointAgainstAReferenceOfSeveral) {
   EXPECT_EQ(r.cells[0].policy, "gecco");
   EXPECT_FALSE(r.regression());
   opt.policies = {"nonexistent"};
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, cand, opt); }).find("--policy 'nonexistent'"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, cand, opt); }).find("--policy 'nonexistent'"), std::string::npos);
 }

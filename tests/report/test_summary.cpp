@@ -10,6 +10,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/report/summary.hpp"
 #include "report_fixture.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::report;
@@ -138,14 +139,7 @@ TEST(Summary, TheLegsContactShareIsAveragedOverTheTrialsThatHaveItAndUnknownWith
 
 TEST(SummaryJson, BadFilesNameTheFileAndKey) {
   const auto d = test::outputDir("summary_json_bad");
-  auto errorOf = [](const std::filesystem::path& p) {
-    try {
-      readSummaryJson(p);
-    } catch (const gecco::Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(no error)");
-  };
+  auto errorOf = [](const std::filesystem::path& p) { return test::errorOf([&] { readSummaryJson(p); }); };
   // "n" may begin null; the "o" after it cannot: the error is at column 4.
   std::ofstream(d / "garbage.json") << "{ not json";
   EXPECT_NE(errorOf(d / "garbage.json").find("garbage.json:1: JSON syntax error at column 4"), std::string::npos)

@@ -10,6 +10,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/robot/config.hpp"
 #include "gecco/robot/model.hpp"
+#include "support/errors.hpp"
 #include "support/shared_data.hpp"
 
 using namespace gecco;
@@ -40,17 +41,6 @@ RobotModel loadOfficial() {
   UrdfOptions opt;
   opt.package_paths = {kShared / "robots"};
   return loadUrdf(kOfficialUrdf, opt);
-}
-
-/// The message of the gecco::Error `f` throws ("" if it throws nothing).
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
@@ -380,20 +370,20 @@ TEST(UrdfLoader, RelativeMeshUriResolvesAgainstTheUrdfDirectory) {
 TEST(BadInput, UrdfThatDoesNotParseNamesTheFile) {
   const fs::path p = outDir("bad") / "broken.urdf";
   writeFile(p, "<robot name=\"x\"><link name=\"base\"><inertial></link>\n");
-  const std::string e = errorOf([&] { loadUrdf(p); });
+  const std::string e = test::errorOf([&] { loadUrdf(p); });
   EXPECT_TRUE(contains(e, p.string())) << e;
   EXPECT_TRUE(contains(e, "does not parse")) << e;
 }
 
 TEST(BadInput, MissingUrdfFileNamesIt) {
-  const std::string e = errorOf([] { loadUrdf("/nonexistent/robot.urdf"); });
+  const std::string e = test::errorOf([] { loadUrdf("/nonexistent/robot.urdf"); });
   EXPECT_TRUE(contains(e, "/nonexistent/robot.urdf")) << e;
 }
 
 TEST(BadInput, MissingMeshNamesTheUrdfAndTheUri) {
   const fs::path p = outDir("bad") / "missing_mesh.urdf";
   writeFile(p, meshUrdf("package://nopkg/meshes/gone.stl"));
-  const std::string e = errorOf([&] { loadUrdf(p); });
+  const std::string e = test::errorOf([&] { loadUrdf(p); });
   EXPECT_TRUE(contains(e, p.string())) << e;
   EXPECT_TRUE(contains(e, "package://nopkg/meshes/gone.stl")) << e;
   EXPECT_TRUE(contains(e, "not found")) << e;
@@ -657,11 +647,11 @@ TEST(BadInput, AUrdfOrAMeshBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
   const fs::path urdf = dir / "huge.urdf";
   writeFile(urdf, "<robot name=\"x\">");
   fs::resize_file(urdf, (16u << 20) + 1);
-  std::string e = errorOf([&] { loadUrdf(urdf); });
+  std::string e = test::errorOf([&] { loadUrdf(urdf); });
   EXPECT_TRUE(contains(e, urdf.string() + ": the URDF is 16777217 bytes, more than the 16 MiB a robot description may have"))
       << e;
   fs::resize_file(urdf, 16u << 20);
-  e = errorOf([&] { loadUrdf(urdf); });
+  e = test::errorOf([&] { loadUrdf(urdf); });
   EXPECT_FALSE(contains(e, "MiB a robot description may have")) << e;
   fs::remove(urdf);
 
@@ -669,7 +659,7 @@ TEST(BadInput, AUrdfOrAMeshBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
   writeFile(mesh, kTetObj);
   fs::resize_file(mesh, (64u << 20) + 1);
   writeFile(dir / "meshy.urdf", meshUrdf("meshes/huge.obj"));
-  e = errorOf([&] { loadUrdf(dir / "meshy.urdf"); });
+  e = test::errorOf([&] { loadUrdf(dir / "meshy.urdf"); });
   EXPECT_TRUE(contains(e, "mesh '" + mesh.string() + "' is 67108865 bytes, more than the 64 MiB a mesh file may have")) << e;
   EXPECT_TRUE(contains(e, (dir / "meshy.urdf").string())) << e;
   fs::remove(mesh);

@@ -10,6 +10,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/terrain/terrain.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::terrain;
@@ -292,14 +293,7 @@ std::string writeTemp(const std::string& stem, const std::string& text) {
   return p.string();
 }
 
-std::string errorOf(const std::string& name_or_path) {
-  try {
-    loadTerrainSpec(name_or_path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::string& name_or_path) { return test::errorOf([&] { loadTerrainSpec(name_or_path); }); }
 
 }  // namespace
 
@@ -418,12 +412,7 @@ TEST(TerrainBadInput, TheGoalCheckMeasuresTheCourseAsEachGeneratorBuildsIt) {
 // is read, at the key that sets its resolution, before any memory is taken.
 namespace {
 std::string terrainError(const std::string& yaml) {
-  try {
-    parseTerrainSpec(yaml, "big", "terrains/big.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return test::errorOf([&] { parseTerrainSpec(yaml, "big", "terrains/big.yaml"); });
 }
 }  // namespace
 
