@@ -16,6 +16,7 @@
 #include "gecco/sim/world.hpp"
 #include "gecco/terrain/terrain.hpp"
 #include "test_files.hpp"
+#include "support/flat_world.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -25,10 +26,7 @@ namespace {
 
 const std::string kSrc = GECCO_SOURCE_DIR;
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(kSrc + "/robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
 
 std::vector<std::string> footNames() {
   std::vector<std::string> n;

@@ -14,6 +14,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/terrain/terrain.hpp"
 #include "test_files.hpp"
+#include "support/flat_world.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -24,12 +25,9 @@ namespace {
 const std::string kSrc = GECCO_SOURCE_DIR;
 constexpr int LF = 0, LH = 1, RF = 2, RH = 3;  // robot.yaml's feet order
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(kSrc + "/robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
 
-terrain::SurfaceMap flatGround() {
+terrain::SurfaceMap flatSurface() {
   terrain::Geometry g;
   terrain::Box floor;
   floor.center = Vec3(0, 0, -0.5);
@@ -70,7 +68,7 @@ VecX legsUnder(const robot::QuadrupedKinematics& kin, const plan::Stage& stance,
 TEST(PlanSupport, ATrotStepOnFlatGroundIsHeldByTheOtherDiagonalWellInsideTheTorqueLimit) {
   const PlanReachChecker checker(anymal());
   const plan::Stage before = standingStage();
-  const StageSupport s = checker.checkSupport(before, moved(before, {LF, RH}, 0.15), flatGround(), {});
+  const StageSupport s = checker.checkSupport(before, moved(before, {LF, RH}, 0.15), flatSurface(), {});
   ASSERT_TRUE(s.applicable);
   EXPECT_EQ(s.stance[0], RF);  // front first
   EXPECT_EQ(s.stance[1], LH);
@@ -91,7 +89,7 @@ TEST(PlanSupport, ATrotStepOnFlatGroundIsHeldByTheOtherDiagonalWellInsideTheTorq
 TEST(PlanSupport, OnlyStagesWhereExactlyOneDiagonalStepsAreChecked) {
   const PlanReachChecker checker(anymal());
   const plan::Stage before = standingStage();
-  const terrain::SurfaceMap map = flatGround();
+  const terrain::SurfaceMap map = flatSurface();
   EXPECT_FALSE(checker.checkSupport(before, moved(before, {LF}, 0.15), map, {}).applicable);           // a crawl step
   EXPECT_FALSE(checker.checkSupport(before, moved(before, {LF, LH}, 0.15), map, {}).applicable);       // a pace step
   EXPECT_FALSE(checker.checkSupport(before, moved(before, {LF, RF}, 0.15), map, {}).applicable);       // a bound step
@@ -105,8 +103,8 @@ TEST(PlanSupport, ATorqueLimitBelowWhatTheLegsNeedMakesTheStageNotHoldable) {
   const plan::Stage before = standingStage(), after = moved(before, {LF, RH}, 0.15);
   SupportLimits weak;
   weak.effort_limit = 5.0;
-  const StageSupport strong = checker.checkSupport(before, after, flatGround(), {});
-  const StageSupport s = checker.checkSupport(before, after, flatGround(), weak);
+  const StageSupport strong = checker.checkSupport(before, after, flatSurface(), {});
+  const StageSupport s = checker.checkSupport(before, after, flatSurface(), weak);
   EXPECT_TRUE(s.balanced);
   EXPECT_FALSE(s.feasible());
   EXPECT_GT(s.torque_ratio, 1.0);

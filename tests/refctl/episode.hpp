@@ -18,24 +18,13 @@
 #include "gecco/sim/actuator.hpp"
 #include "gecco/sim/world.hpp"
 #include "gecco/terrain/geometry.hpp"
+#include "support/flat_world.hpp"
 
 namespace refctl_test {
 
 using namespace gecco;
 
-inline const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(GECCO_SOURCE_DIR "/robots/anymal_c/robot.yaml");
-  return r;
-}
-
-inline terrain::Geometry flatGround() {
-  terrain::Geometry g;
-  terrain::Box b;
-  b.center = Vec3(0, 0, -0.5);
-  b.half_extents = Vec3(50, 50, 0.5);
-  g.boxes.push_back(b);
-  return g;
-}
+using test::anymal;
 
 struct EpisodeResult {
   int steps = 0;
@@ -66,7 +55,7 @@ inline void mixDigest(std::uint64_t* h, const VecX& v) {
 
 struct EpisodeSetup {
   std::string policy_file;
-  terrain::Geometry terrain = flatGround();
+  terrain::Geometry terrain = test::flatGround(50.0);
   std::optional<plan::ContactPlan> plan;
   plan::VelocityCommand command;  ///< used when there is no plan
   double max_time = 30.0;

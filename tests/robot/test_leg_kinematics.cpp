@@ -8,16 +8,14 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/robot/leg_kinematics.hpp"
 #include "gecco/robot/config.hpp"
+#include "support/flat_world.hpp"
 
 using namespace gecco;
 using gecco::robot::QuadrupedKinematics;
 
 namespace {
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(GECCO_SOURCE_DIR "/robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
 
 const QuadrupedKinematics& kin() {
   static const QuadrupedKinematics k(anymal());

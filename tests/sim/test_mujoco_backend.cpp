@@ -15,6 +15,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/terrain/terrain.hpp"
 #include "sim/backend.hpp"
+#include "support/flat_world.hpp"
 
 using namespace gecco;
 using namespace gecco::sim;
@@ -47,10 +48,7 @@ Iso3 pose(const Vec3& p, const Quat& q = Quat::Identity()) {
   return T;
 }
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
 
 // A base and one arm on a revolute joint about y through the base origin: the arm's centre of
 // mass `com_below` under the joint, its principal moment `i_com`. `base_sphere`: the base carries a

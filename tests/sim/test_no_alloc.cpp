@@ -8,6 +8,7 @@
 #include "gecco/sim/actuator.hpp"
 #include "gecco/sim/world.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/flat_world.hpp"
 #include "support/shared_data.hpp"
 
 using namespace gecco;
@@ -47,12 +48,7 @@ TEST(NoAllocation, SteadyStateStepAndReadStateDoNotAllocate) {
   GECCO_REQUIRE_ALLOCATION_COUNTING();
   auto r = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
   sim::World w(r);
-  terrain::Geometry g;
-  terrain::Box b;
-  b.center = Vec3(0, 0, -0.5);
-  b.half_extents = Vec3(10, 10, 0.5);
-  g.boxes.push_back(b);
-  w.addTerrain(g);
+  w.addTerrain(test::flatGround(10.0));
   w.reset(Vec3(0, 0, r.config.spawn_height), Quat::Identity(), r.config.default_joint_pos);
   robot::RobotState s;
   for (int k = 0; k < 600; ++k) w.step();  // landed and standing: Bullet's arrays have grown

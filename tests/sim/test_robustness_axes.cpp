@@ -15,6 +15,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/stand.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/flat_world.hpp"
 #include "support/sim_rig.hpp"
 
 using namespace gecco;
@@ -26,10 +27,9 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
+using test::flatGround;
+using test::standingOptions;
 
 std::string engineLabel(const ::testing::TestParamInfo<Engine>& info) { return engineName(info.param); }
 
@@ -81,26 +81,6 @@ Momentum momentum(const robot::Robot& r, const robot::RobotState& s, const World
   out.mass += payload.mass;
   out.p_com /= out.mass;
   return out;
-}
-
-terrain::Geometry flatGround() {
-  terrain::Geometry g;
-  terrain::Box b;
-  b.center = Vec3(0, 0, -0.5);
-  b.half_extents = Vec3(20, 20, 0.5);
-  g.boxes.push_back(b);
-  return g;
-}
-
-// MuJoCo stands with elliptic cones and impratio 100 (test_world.cpp says why).
-WorldOptions standingOptions(Engine engine) {
-  WorldOptions o;
-  o.engine = engine;
-  if (engine == Engine::Mujoco) {
-    o.mujoco.cone = MujocoOptions::Cone::Elliptic;
-    o.mujoco.impratio = 100.0;
-  }
-  return o;
 }
 
 // A one-body robot: a box of `mass` and full sizes `size`, centred on its frame, with a light

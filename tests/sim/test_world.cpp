@@ -11,6 +11,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/stand.hpp"
 #include "gecco/sim/world.hpp"
+#include "support/flat_world.hpp"
 #include "support/sim_rig.hpp"
 #include "support/shared_data.hpp"
 #include "support/threads.hpp"
@@ -22,15 +23,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kRobotYaml = fs::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml";
 const fs::path kLstm = fs::path(GECCO_SHARED_DIR) / "actuators/anydrive_v3_lstm/anydrive_v3_lstm.onnx";
 const fs::path kSharedUrdf = fs::path(GECCO_SHARED_DIR) / "robots/anymal_c_simple_description/urdf/anymal.urdf";
 constexpr double kDeg = M_PI / 180.0;
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(kRobotYaml);
-  return r;
-}
+using test::anymal;
+using test::flatGround;
+using test::standingOptions;
 
 int policyIndex(const robot::Robot& r, const std::string& joint) {
   for (std::size_t i = 0; i < r.config.joint_order.size(); ++i)
@@ -41,15 +40,6 @@ int footIndex(const robot::Robot& r, const std::string& foot) {
   for (std::size_t i = 0; i < r.config.feet.size(); ++i)
     if (r.config.feet[i].name == foot) return static_cast<int>(i);
   return -1;
-}
-
-terrain::Geometry flatGround() {
-  terrain::Geometry g;
-  terrain::Box b;
-  b.center = Vec3(0, 0, -0.5);
-  b.half_extents = Vec3(20, 20, 0.5);
-  g.boxes.push_back(b);
-  return g;
 }
 
 robot::Robot withActuator(robot::Robot r, const std::string& type, double kp, double kd) {
@@ -438,21 +428,6 @@ TEST(WorldTerrain, TheRobotStandsOnAHeightfield) {
 // both engines: base height within +-2 cm of its steady value, level within 2 degrees, nothing but
 // the feet touching the ground.
 namespace {
-// MuJoCo stands with MuJoCo Menagerie's quadruped setting, elliptic cones with impratio 100, not with
-// its defaults: under the pyramidal cone (where impratio 1 is all there is) each friction row is as
-// soft as the normal one (solref 0.02, solimp 0.9-0.95), a standing foot's tangential load makes it
-// creep, and ANYmal's feet splay 10 cm in 10 s while the base sinks onto its knees
-// (MujocoStanding.UnderMujocosDefaultConeTheFeetCreepApartAndTheBaseSinks pins that).
-WorldOptions standingOptions(Engine engine) {
-  WorldOptions o;
-  o.engine = engine;
-  if (engine == Engine::Mujoco) {
-    o.mujoco.cone = MujocoOptions::Cone::Elliptic;
-    o.mujoco.impratio = 100.0;
-  }
-  return o;
-}
-
 void expectStandsStillOn(Engine engine, const StandReport& rep) {
   expectStandsStill(rep);
   std::printf("[ %s ] steady height %.4f m, band %.4f m, tilt %.3f deg, foot slide %.4f m, other force %.3g N\n",

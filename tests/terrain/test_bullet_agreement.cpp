@@ -9,16 +9,14 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/sim/world.hpp"
 #include "gecco/terrain/terrain.hpp"
+#include "support/flat_world.hpp"
 
 using namespace gecco;
 using namespace gecco::terrain;
 
 namespace {
 
-const robot::Robot& anymal() {
-  static const robot::Robot r = robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/anymal_c/robot.yaml");
-  return r;
-}
+using test::anymal;
 
 }  // namespace
 
