@@ -1,5 +1,9 @@
 #pragma once
-// Synthetic runs with hand-countable numbers, shared by the report tests.
+// Synthetic runs with hand-countable numbers, shared by the report tests, and the folders they are
+// written to.
+#include <unistd.h>
+
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -10,18 +14,23 @@
 
 namespace gecco::test {
 
-inline eval::RunHeader fixtureHeader() {
+/// A run of suite `name` (digest `digest`) over stairs_up and `second_terrain`, policies gecco and
+/// baseline, 3 seeds of `trials` trials.
+inline eval::RunHeader runHeader(const std::string& name, const std::string& digest, const std::string& second_terrain,
+                                 std::uint32_t trials) {
   eval::RunHeader h;
-  h.suite_name = "fixture";
-  h.suite_digest = "d1";
+  h.suite_name = name;
+  h.suite_digest = digest;
   h.revision = "r1";
   h.sim_params = "dt=0.005";
-  h.terrains = {"stairs_up", "flat"};
+  h.terrains = {"stairs_up", second_terrain};
   h.policies = {"gecco", "baseline"};
   h.seeds = 3;
-  h.trials = 10;
+  h.trials = trials;
   return h;
 }
+
+inline eval::RunHeader fixtureHeader() { return runHeader("fixture", "d1", "flat", 10); }
 
 /// Successes per seed of each cell; in seed s, trials t < k[s] succeed. A failure at t == 9 is a
 /// time limit, any other a body contact. Successful trials go 5 m in 10 s, failures 1 m in 4 s.
@@ -58,11 +67,21 @@ inline std::vector<eval::TrialResult> fixtureTrials() {
   return v;
 }
 
+/// An empty folder of this process (ctest runs the tests of one binary in parallel processes).
 inline std::filesystem::path outputDir(const std::string& name) {
-  const auto d = std::filesystem::path(GECCO_TEST_OUTPUT_DIR) / "report" / name;
+  const auto d = std::filesystem::path(GECCO_TEST_OUTPUT_DIR) / "report" / ("p" + std::to_string(::getpid())) / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+/// `trials` written to the run folder `dir` (replacing what was there) as the runner writes them.
+inline std::filesystem::path writeRun(const std::filesystem::path& dir, const eval::RunHeader& h,
+                                      const std::vector<eval::TrialResult>& trials) {
+  std::filesystem::remove_all(dir);
+  eval::ResultsWriter w(dir, h, false);
+  for (const auto& t : trials) w.append(t);
+  return dir;
 }
 
 }  // namespace gecco::test

@@ -22,18 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-eval::RunHeader gateHeader(std::uint32_t trials) {
-  eval::RunHeader h;
-  h.suite_name = "gate";
-  h.suite_digest = "g1";
-  h.revision = "r1";
-  h.sim_params = "dt=0.005";
-  h.terrains = {"stairs_up", "narrow_beam"};
-  h.policies = {"gecco", "baseline"};
-  h.seeds = 3;
-  h.trials = trials;
-  return h;
-}
+eval::RunHeader gateHeader(std::uint32_t trials) { return test::runHeader("gate", "g1", "narrow_beam", trials); }
 
 // Every cell succeeds on trials where (seed * 7 + trial) % 10 < 8 (80 %); `fail(terrain, policy,
 // seed, trial)` can force extra failures (a weakened policy). `suite_seed` changes every key.
@@ -215,12 +204,7 @@ TEST(Gate, MarkdownVerdictListsEveryCell) {
 
 namespace {
 
-fs::path writeRunDir(const fs::path& d, const eval::RunHeader& h, const std::vector<eval::TrialResult>& trials) {
-  fs::remove_all(d);
-  eval::ResultsWriter w(d, h, false);
-  for (const auto& t : trials) w.append(t);
-  return d;
-}
+using test::writeRun;
 
 struct CliRun {
   int code;
@@ -243,9 +227,9 @@ CliRun cli(const std::string& args) {
 TEST(GateCli, ExitCodesZeroOneTwo) {
   const fs::path base = test::outputDir("gate_cli");
   const auto h = gateHeader(50);
-  const fs::path ref = writeRunDir(base / "ref", h, gateTrials(h, noFail));
-  const fs::path same = writeRunDir(base / "same", h, gateTrials(h, noFail));
-  const fs::path weak = writeRunDir(base / "weak", h, gateTrials(h, [](const std::string& t, const std::string& p,
+  const fs::path ref = writeRun(base / "ref", h, gateTrials(h, noFail));
+  const fs::path same = writeRun(base / "same", h, gateTrials(h, noFail));
+  const fs::path weak = writeRun(base / "weak", h, gateTrials(h, [](const std::string& t, const std::string& p,
                                                                        std::uint32_t s, std::uint32_t k) {
                                       return t == "stairs_up" && p == "baseline" && (s * 7 + k) % 10 < 3;
                                     }));
@@ -295,14 +279,14 @@ TEST(GateCli, ExitCodesZeroOneTwo) {
   partial.erase(std::remove_if(partial.begin(), partial.end(),
                                [](const eval::TrialResult& t) { return t.policy == "baseline"; }),
                 partial.end());
-  const fs::path part = writeRunDir(base / "partial", h, partial);
+  const fs::path part = writeRun(base / "partial", h, partial);
   r = cli("compare --reference " + (ref / "summary.json").string() + " --candidate " + part.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("stairs_up/baseline"), std::string::npos) << r.out;
 
   auto h_other = h;
   h_other.suite_name = "smoke";
-  const fs::path other = writeRunDir(base / "other", h_other, gateTrials(h_other, noFail));
+  const fs::path other = writeRun(base / "other", h_other, gateTrials(h_other, noFail));
   r = cli("compare --reference " + (ref / "summary.json").string() + " --candidate " + other.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("suite 'smoke'"), std::string::npos) << r.out;
@@ -319,7 +303,7 @@ TEST(MergeCli, JoinsShardsAndRefusesMismatchedOnes) {
     std::vector<eval::TrialResult> mine;
     for (std::size_t k = 0; k < all.size(); ++k)
       if (hs.shard.owns(k)) mine.push_back(all[k]);
-    parts.push_back(writeRunDir(base / ("part" + std::to_string(i)), hs, mine).string());
+    parts.push_back(writeRun(base / ("part" + std::to_string(i)), hs, mine).string());
   }
   CliRun r = cli("merge " + parts[0] + " " + parts[1] + " " + parts[2] + " --out " + (base / "merged").string());
   ASSERT_EQ(r.code, 0) << r.out;

@@ -37,12 +37,8 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-// The fixture written as a run folder, as the runner would leave it.
 fs::path fixtureRun(const std::string& name) {
-  const fs::path d = test::outputDir(name);
-  eval::ResultsWriter w(d, test::fixtureHeader(), false);
-  for (const auto& t : test::fixtureTrials()) w.append(t);
-  return d;
+  return test::writeRun(test::outputDir(name), test::fixtureHeader(), test::fixtureTrials());
 }
 
 }  // namespace
