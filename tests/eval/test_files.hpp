@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "gecco/core/error.hpp"
 #include "gecco/eval/suite.hpp"
@@ -36,6 +38,27 @@ inline std::string readFile(const std::filesystem::path& p) {
 inline int shell(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+/// gecco-bench with `args`, its output dropped: its exit code.
+inline int runBench(const std::string& args) { return shell(std::string(GECCO_BENCH_EXE) + " " + args + " > /dev/null 2>&1"); }
+
+/// The trial lines of a run folder's trials.jsonl (no header), in file order.
+inline std::vector<std::string> trialLines(const std::filesystem::path& dir) {
+  std::istringstream in(readFile(dir / "trials.jsonl"));
+  std::vector<std::string> out;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+/// The first 7 lines of a suite: the shipped velocity reference on flat ground, `seeds` x `trials`
+/// (an error test's line numbers count from them).
+inline std::string velocityRefSuite(const std::string& name, int seeds, int trials) {
+  return "name: " + name + "\nseed: 11\nseeds: " + std::to_string(seeds) + "\ntrials: " + std::to_string(trials) +
+         "\nterrains: [flat]\npolicies:\n  velocity_ref: " + std::string(GECCO_SOURCE_DIR) + "/policies/velocity_ref.yaml\n";
 }
 
 /// The message of the ConfigError that loading the suite `text` (written to dir/name) raises; ""

@@ -35,12 +35,8 @@ namespace {
 
 const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "perturbations";
 const std::string kSrc = GECCO_SOURCE_DIR;
-const std::string kExe = GECCO_BENCH_EXE;
 
-std::string head(const std::string& name) {
-  return "name: " + name + "\nseed: 11\nseeds: 2\ntrials: 3\nterrains: [flat]\npolicies:\n  velocity_ref: " + kSrc +
-         "/policies/velocity_ref.yaml\n";
-}
+std::string head(const std::string& name) { return test::velocityRefSuite(name, 2, 3); }
 
 std::string loadError(const std::string& name, const std::string& text) { return test::suiteLoadError(kOut, name, text); }
 
@@ -318,17 +314,8 @@ TEST(Perturbations, RecordsAndHeaderRoundTripAndLevelsAreCellsOfTheSummary) {
 
 namespace {
 
-std::vector<std::string> trialLines(const fs::path& dir) {
-  std::istringstream in(test::readFile(dir / "trials.jsonl"));
-  std::vector<std::string> out;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line))
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
-
-int run(const std::string& args) { return test::shell(kExe + " " + args + " > /dev/null 2>&1"); }
+using test::trialLines;
+int run(const std::string& args) { return test::runBench(args); }
 
 const fs::path& smokeRun() {
   static const fs::path dir = [] {

@@ -26,10 +26,7 @@ namespace {
 const fs::path kOut = fs::path(GECCO_TEST_OUTPUT_DIR) / "physics_variants";
 const std::string kSrc = GECCO_SOURCE_DIR;
 
-std::string head(const std::string& name) {
-  return "name: " + name + "\nseed: 11\nseeds: 1\ntrials: 2\nterrains: [flat]\npolicies:\n  velocity_ref: " + kSrc +
-         "/policies/velocity_ref.yaml\n";
-}
+std::string head(const std::string& name) { return test::velocityRefSuite(name, 1, 2); }
 
 std::string loadError(const std::string& name, const std::string& text) { return test::suiteLoadError(kOut, name, text); }
 
@@ -163,17 +160,8 @@ std::string runSuite(const std::string& name, bool variants) {
   return s;
 }
 
-std::vector<std::string> trialLines(const fs::path& dir) {
-  std::istringstream in(test::readFile(dir / "trials.jsonl"));
-  std::vector<std::string> out;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line))
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
-
-int run(const std::string& args) { return test::shell(kExe + " " + args + " > /dev/null 2>&1"); }
+using test::trialLines;
+int run(const std::string& args) { return test::runBench(args); }
 
 struct VariantRun {
   fs::path dir, plain_dir, suite, plain_suite;

@@ -70,16 +70,7 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
-// The trial lines of a run folder (no header), in file order.
-std::vector<std::string> trialLines(const fs::path& dir) {
-  std::ifstream in(dir / "trials.jsonl");
-  std::vector<std::string> out;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line))
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
+using test::trialLines;
 
 std::size_t lineCount(const fs::path& file) {
   std::ifstream in(file);
