@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,29 @@ Suite oneFlatTrial(const fs::path& policy) {
   return loadSuite(suite);
 }
 
+// A World built, given its terrain and reset as the trial's episode does its own, but without the
+// episode's delay lines and read whenever the test likes: the independent reference.
+std::unique_ptr<sim::World> referenceWorld(const Suite& s, SuiteEnvironmentFactory& f, const TrialSpec& trial) {
+  const terrain::Terrain ter = terrain::generate(f.terrainSpec(0), trial.key);
+  const plan::StartPose start = trialStart(s, ter.course, trial.key);
+  const auto& rc = f.robot().config;
+  auto w = std::make_unique<sim::World>(f.policyRobot(0), f.settings().world, f.actuatorPrototype(0).clone());
+  w->addTerrain(ter.geometry);
+  w->reset(start.p_W + Vec3(0, 0, rc.spawn_height), quatFromYaw(start.yaw), rc.default_joint_pos);
+  return w;
+}
+
+// Knees (LF, LH, RF, RH_KFE) driven 2 rad further into flexion, hips 1 rad forward / back, times
+// `depth`: at depth 1 a crouch deeper than the legs are long.
+VecX crouch(double depth) {
+  VecX action = VecX::Zero(12);
+  for (int j : {4, 6}) action[j] = 2.0;
+  for (int j : {5, 7}) action[j] = -2.0;
+  for (int j : {8, 10}) action[j] = -4.0;
+  for (int j : {9, 11}) action[j] = 4.0;
+  return depth * action;
+}
+
 }  // namespace
 
 // The observed state at policy step k is the robot's state after physics step max(0, 4k - N): the
@@ -52,13 +78,8 @@ TEST(ObservationDelay, TheObservedStateIsTheOneNPhysicsStepsEarlier) {
     SuiteEnvironmentFactory f(s);
     const TrialSpec trial = enumerateTrials(s).at(0);
     auto env = f.makeEnvironment(trial);
-
-    const terrain::Terrain ter = terrain::generate(f.terrainSpec(0), trial.key);
-    const plan::StartPose start = trialStart(s, ter.course, trial.key);
-    const auto& rc = f.robot().config;
-    sim::World w(f.policyRobot(0), f.settings().world, f.actuatorPrototype(0).clone());
-    w.addTerrain(ter.geometry);
-    w.reset(start.p_W + Vec3(0, 0, rc.spawn_height), quatFromYaw(start.yaw), rc.default_joint_pos);
+    const auto ref = referenceWorld(s, f, trial);
+    sim::World& w = *ref;
     std::vector<robot::RobotState> states{w.state()};
 
     // A fixed action that moves every joint, so that the states differ from step to step.
@@ -99,14 +120,10 @@ TEST(ActuationDelay, APolicyFilesDelayActsOnTheTargetsAndTheObservationShowsTheS
     SuiteEnvironmentFactory f(s);
     const TrialSpec trial = enumerateTrials(s).at(0);
     auto env = f.makeEnvironment(trial);
-
-    const terrain::Terrain ter = terrain::generate(f.terrainSpec(0), trial.key);
-    const plan::StartPose start = trialStart(s, ter.course, trial.key);
-    const auto& rc = f.robot().config;
-    sim::World w(f.policyRobot(0), f.settings().world, f.actuatorPrototype(0).clone());
+    const auto ref = referenceWorld(s, f, trial);
+    sim::World& w = *ref;
     ASSERT_EQ(w.actuationDelay(), 0);
-    w.addTerrain(ter.geometry);
-    w.reset(start.p_W + Vec3(0, 0, rc.spawn_height), quatFromYaw(start.yaw), rc.default_joint_pos);
+    const auto& rc = f.robot().config;
 
     const VecX action = VecX::Constant(12, 0.3);
     VecX q_des(12);
@@ -128,34 +145,60 @@ TEST(ActuationDelay, APolicyFilesDelayActsOnTheTargetsAndTheObservationShowsTheS
   }
 }
 
-// A delayed observation changes what the policy sees and nothing of the trial: a robot made to fold
-// its knees lands on its base, and the trial ends with body_contact at the same policy step with an
-// observation delay of one or two policy steps as without one. (This does not test the contact
-// latch: World::readState also reports a termination contact present at the read, and this one
-// persists; only a contact that begins and ends inside one policy step would show a stolen latch.)
-TEST(ObservationDelay, ADelayedObservationLeavesAFallingTrialsEndAsItWas) {
-  auto fall = [](int delay) {
-    const Suite s = oneFlatTrial(policyWithDelay("fall_obs_" + std::to_string(delay),
+// A termination contact shorter than a policy step still ends the trial, delayed observation or
+// not: the World latches it between readings, and the delay line's snapshots, taken inside the
+// policy step, must not consume that memory. A crouch of depth 0.8 drops ANYmal onto its base, which
+// bounces off the ground inside one policy step and comes to rest on its knees, clear of it. The
+// step it ends at is read off an independent World stepped with the same targets and read after
+// every physics step (checked: the touch is over before the policy step's last physics step, and
+// no later policy step boundary shows one, so only the latch can end the trial there). Delays of
+// 1 to 4 physics steps put the snapshot at each of the policy step's four physics steps.
+TEST(ObservationDelay, ABaseContactShorterThanAPolicyStepEndsTheTrialAtThatStepWithOrWithoutADelay) {
+  const VecX action = crouch(0.8);
+  const Suite s0 = oneFlatTrial(policyWithDelay("bounce_ref", ""));
+  SuiteEnvironmentFactory f0(s0);
+  const int dec = f0.settings().decimation;
+  const auto& rc = f0.robot().config;
+  std::vector<int> bodies;
+  for (const auto& name : rc.termination_bodies) bodies.push_back(f0.policyRobot(0).model.bodyIndex(name));
+  const auto ref = referenceWorld(s0, f0, enumerateTrials(s0).at(0));
+  VecX q_des(12);
+  f0.policy(0).action_map.apply(action, q_des);
+  ref->setJointTargets(q_des);
+  std::vector<bool> touching{false};  // per physics step, [0] the reset
+  const int steps = static_cast<int>(std::lround(s0.time_limit / f0.settings().world.dt));
+  for (int n = 1; n <= steps; ++n) {
+    ref->step();
+    const robot::RobotState st = ref->state();
+    bool on = false;
+    for (int b : bodies) on = on || st.body_contact_force[static_cast<std::size_t>(b)] > rc.foot_contact_threshold;
+    touching.push_back(on);
+  }
+  const auto first = std::find(touching.begin(), touching.end(), true) - touching.begin();
+  ASSERT_LT(first, static_cast<long>(touching.size())) << "the crouch must put the base on the ground";
+  const int end_step = static_cast<int>((first + dec - 1) / dec);  // the policy step holding that physics step
+  for (int k = end_step; k * dec <= steps; ++k)
+    ASSERT_FALSE(touching[static_cast<std::size_t>(k * dec)]) << "the base touches at the end of policy step " << k
+                                                              << ": a reading there sees it without the latch";
+  std::printf("the base touches at physics step %ld; the trial must end after policy step %d (%.2f s)\n", first,
+              end_step, end_step * f0.settings().policyDt());
+
+  for (int delay : {0, 1, 2, 3, 4}) {
+    SCOPED_TRACE("observation delay " + std::to_string(delay));
+    const Suite s = oneFlatTrial(policyWithDelay("bounce_obs_" + std::to_string(delay),
                                                  "delay: {observation: " + std::to_string(delay) + "}\n"));
     SuiteEnvironmentFactory f(s);
     auto env = f.makeEnvironment(enumerateTrials(s).at(0));
-    // Knees (LF, LH, RF, RH_KFE) driven 2 rad further into flexion, hips 1 rad forward / back: a crouch
-    // deeper than the legs are long.
-    VecX action = VecX::Zero(12);
-    for (int j : {4, 6}) action[j] = 2.0;
-    for (int j : {5, 7}) action[j] = -2.0;
-    for (int j : {8, 10}) action[j] = -4.0;
-    for (int j : {9, 11}) action[j] = 4.0;
-    int steps = 0;
-    while (!env->done() && steps < 150) {
+    int k = 0;
+    while (!env->done() && k < 200) {
       env->act(action);
-      ++steps;
+      ++k;
     }
-    return std::make_pair(env->done() ? std::string(outcomeName(env->result().outcome)) : std::string("not done"), steps);
-  };
-  const auto undelayed = fall(0);
-  ASSERT_EQ(undelayed.first, "body_contact") << "the crouch must put the base on the ground";
-  for (int delay : {4, 8}) EXPECT_EQ(fall(delay), undelayed) << "observation delay " << delay;
+    ASSERT_TRUE(env->done());
+    EXPECT_EQ(outcomeName(env->result().outcome), std::string("body_contact"));
+    EXPECT_EQ(k, end_step);
+    EXPECT_NEAR(env->result().time, end_step * f.settings().policyDt(), 1e-9);
+  }
 }
 
 TEST(BadInput, ADelayLongerThanTenPolicyStepsNamesThePolicyFileAndKey) {
