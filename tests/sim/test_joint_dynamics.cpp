@@ -1,5 +1,5 @@
-// Joint dynamics the URDF does not carry (armature, Coulomb friction), the implicit PD drive and the
-// actuation delay, each on a one-joint rig whose answer is known in closed form.
+// Joint dynamics the URDF does not carry (armature, Coulomb friction, viscous damping), the implicit PD
+// drive and the actuation delay, each on a one-joint rig whose answer is known in closed form.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -378,6 +378,33 @@ TEST(JointFriction, OnMujocoATorqueBelowTheFrictionCreepsAtTheSoftConstraintsRat
   const double creep = (1.0 - d) / d * 0.8 / (M * b);
   EXPECT_NEAR(w.state().q[0] / q, 1.0, 0.02) << "after 1 s: " << w.state().q[0] << " rad, the soft law's " << q;
   EXPECT_NEAR(w.state().qd[0] / creep, 1.0, 0.02) << "creep " << w.state().qd[0] << " rad/s, fixed point " << creep;
+}
+
+// ---- viscous damping ------------------------------------------------------------------------------
+// An arm spinning freely (its centre of mass on the axis, no gravity, an actuator without gains)
+// with damping b slows as I q'' = -b q': q'(t) = q'0 exp(-b t / I), q(t) = (I q'0 / b)(1 - exp(-b t / I)).
+// Both engines integrate the damping implicitly, q'_{k+1} = q'_k I / (I + dt b), whose rate
+// ln(1 + dt b / I) / dt is the continuous b / I less 0.5 % at dt b / I = 0.01: after 1 s (two time
+// constants) within 1.5 % of the closed form, and within 1e-6 of that recursion.
+TEST_P(JointDynamicsOn, ViscousDampingSlowsASpinningJointAsTheClosedFormDecay) {
+  Rig rig;
+  rig.com_below = 0.0;
+  rig.i_com = 0.05;
+  const double b = 0.1, qd0 = 2.0, I = rig.pivotInertia();
+  const fs::path yaml =
+      writeRig("damping", rig, "actuator: {type: pd, kp: 0, kd: 0}\njoint_dynamics: {damping: 0.1}");
+  World w(robot::loadRobot(yaml), rigOptions(GetParam(), 0.0));
+  const double dt = w.options().dt;
+  w.reset(Vec3(0, 0, 1), Quat::Identity(), VecX::Zero(1), VecX::Constant(1, qd0));
+  const int steps = 200;
+  for (int k = 0; k < steps; ++k) w.step();
+  const double t = dt * steps, decay = std::exp(-b * t / I);
+  const auto s = w.state();
+  EXPECT_NEAR(s.qd[0] / (qd0 * decay), 1.0, 0.015) << "q' " << s.qd[0] << " rad/s after " << t << " s";
+  EXPECT_NEAR(s.q[0] / (I * qd0 / b * (1.0 - decay)), 1.0, 0.015) << "q " << s.q[0] << " rad";
+  EXPECT_NEAR(s.qd[0], qd0 * std::pow(I / (I + dt * b), steps), 1e-6 * qd0);
+  std::printf("[ %s ] damped q' / closed form %.5f, q / closed form %.5f\n", engineName(GetParam()),
+              s.qd[0] / (qd0 * decay), s.q[0] / (I * qd0 / b * (1.0 - decay)));
 }
 
 // ---- actuation delay ------------------------------------------------------------------------------
