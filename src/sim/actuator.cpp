@@ -362,8 +362,10 @@ std::string LstmActuator::describe() const {
 ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit)
     : n_(num_joints), drive_{kp, kd, effort_limit} {
   if (num_joints <= 0) throw Error("implicit_pd actuator: needs at least one joint");
-  if (!(kp >= 0) || !(kd >= 0) || !(effort_limit >= 0))
-    throw Error(fmt::format("implicit_pd actuator: kp {}, kd {}, effort_limit {} must be >= 0", kp, kd, effort_limit));
+  // A zero limit would be a drive that never pushes (MuJoCo's backend leaves it out): refused, as pd does.
+  if (!(kp >= 0) || !(kd >= 0) || !(effort_limit > 0))
+    throw Error(fmt::format("implicit_pd actuator: need kp >= 0, kd >= 0, effort_limit > 0 (got {}, {}, {})", kp, kd,
+                            effort_limit));
 }
 
 void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& tau) {

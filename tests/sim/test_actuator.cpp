@@ -351,6 +351,23 @@ TEST(MakeActuator, RejectsUnknownTypesAndMissingNetworks) {
   }
 }
 
+// An effort limit of 0 is a drive that can push nothing: every model with a limit refuses it.
+TEST(MakeActuator, EveryModelRefusesAZeroEffortLimitNamingIt) {
+  for (const char* type : {"pd", "dc_motor", "implicit_pd"}) {
+    robot::ActuatorConfig cfg;
+    cfg.type = type;
+    cfg.effort_limit = 0.0;
+    try {
+      makeActuator(cfg, 12);
+      ADD_FAILURE() << type << " accepted effort_limit 0";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(std::string(type) + " actuator"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("effort_limit"), std::string::npos) << msg;
+    }
+  }
+}
+
 TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
   GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
