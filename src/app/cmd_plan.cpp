@@ -10,7 +10,6 @@
 #include <string>
 
 #include "command.hpp"
-#include "foot_color.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
@@ -20,6 +19,7 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/plan_io.hpp"
+#include "gecco/render/side_view.hpp"
 #include "gecco/terrain/preview.hpp"
 #include "gecco/terrain/terrain.hpp"
 
@@ -88,7 +88,8 @@ void show(const ShowArgs& a) {
       const auto& t = p.stages[s].feet[i];
       if (s > 0 && t.center_W == p.stages[s - 1].feet[i].center_W) continue;
       const Vec2 c(t.center_W.x(), t.center_W.y());
-      const auto col = footColor(p.foot_names[i]);
+      // The render module's colours: a foot looks the same here, in a trial's side view and its video.
+      const auto col = render::footColor(p.foot_names[i]);
       canvas.drawCircle(c, 0.022, col, true);
       if (t.mode == plan::ContactMode::Manipulation) canvas.drawCircle(c, t.radius, col, false);
       if (a.labels) canvas.drawText(c + Vec2(0.02, (i % 2 ? -0.05 : 0.03)), std::to_string(s), col, 0.3);
@@ -96,8 +97,8 @@ void show(const ShowArgs& a) {
   // Legend.
   Vec2 at(tr.course.start.x() - 0.9, tr.course.start.y() - 0.75);
   for (const auto& n : p.foot_names) {
-    canvas.drawCircle(at, 0.03, footColor(n), true);
-    canvas.drawText(at + Vec2(0.05, -0.02), n, footColor(n), 0.35);
+    canvas.drawCircle(at, 0.03, render::footColor(n), true);
+    canvas.drawText(at + Vec2(0.05, -0.02), n, render::footColor(n), 0.35);
     at.y() -= 0.12;
   }
   canvas.writePng(a.png);
