@@ -233,10 +233,10 @@ def policy_walk(policy: Union[PathLike, Policy], *, seconds: float = 10.0,
 
 def policy_check(policy: Union[PathLike, Policy], *, reference: Optional[PathLike] = None,
                  tolerance: float = 1e-5, robot: PathLike = "robots/anymal_c/robot.yaml") -> Dict[str, Any]:
-    """``gecco-bench policy check``: one observation (standing in the default pose, zero command)
-    through the policy (file or :class:`Policy`), and the observation / action pairs of
-    ``reference`` (default: the reference_io.json beside the file's checkpoint) compared with the
-    actions recorded there. Returns ``observation``, ``action``, ``q_des``, ``cases`` (name,
+    """``gecco-bench policy check``: the observation at reset on flat ground (spawn pose, at rest,
+    zero command: the one ``policy contract`` lists) through the policy (file or :class:`Policy`),
+    and the observation / action pairs of ``reference`` (default: the reference_io.json beside the
+    file's checkpoint) compared with the actions recorded there. Returns ``observation``, ``action``, ``q_des``, ``cases`` (name,
     max_abs_diff), ``worst``, ``ok`` (finite, and every case within ``tolerance``) and ``errors``
     (a callable that failed). A callable is checked against the trainer's pairs this way too."""
     p = policy if isinstance(policy, Policy) else _os.fspath(policy)

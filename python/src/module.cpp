@@ -18,6 +18,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/eval/contract.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/eval/results_file.hpp"
@@ -701,8 +702,8 @@ py::dict policyCheck(const py::object& policy_obj, const py::object& reference, 
   policy::PolicyCheck c;
   {
     py::gil_scoped_release release;
-    c = policy::checkPolicy(l.robot, l.lp, reference.is_none() ? fs::path() : fs::path(pathString(reference)),
-                            tolerance);
+    c = policy::checkPolicy(l.lp, eval::resetObservation(l.robot, l.lp),
+                            reference.is_none() ? fs::path() : fs::path(pathString(reference)), tolerance);
   }
   l.lp.policy.reset();
   py::dict d;

@@ -169,8 +169,9 @@ void info(const PolicyArgs& a) {
 void check(const PolicyArgs& a) {
   robot::Robot robot;
   policy::LoadedPolicy lp = load(a, &robot);
-  const policy::PolicyCheck c = policy::checkPolicy(robot, lp, a.reference, a.tolerance);
-  std::printf("policy %s: one observation (standing in the default pose, zero command)\n",
+  const policy::PolicyCheck c = policy::checkPolicy(lp, eval::resetObservation(robot, lp), a.reference, a.tolerance);
+  std::printf("policy %s: the observation at reset on flat ground (spawn pose, at rest, zero command; policy contract "
+              "lists it)\n",
               lp.spec.name.c_str());
   std::printf("  observation (%d):", static_cast<int>(c.observation.size()));
   for (Eigen::Index j = 0; j < c.observation.size(); ++j) std::printf("%s%.4g", j % 12 ? " " : "\n    ", c.observation[j]);

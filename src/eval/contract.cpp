@@ -57,7 +57,52 @@ std::string withoutDirectories(const std::string& d) {
   return out;
 }
 
+/// The policy's robot (`robot`, robotForPolicy's) on a flat box, reset at robot.yaml's spawn pose, at
+/// rest: its actuator's describe() and the observation the first policy step of a trial there builds.
+struct ResetScene {
+  std::string actuator;
+  VecX observation;
+};
+
+ResetScene resetScene(const robot::Robot& robot, const policy::LoadedPolicy& lp, const ContractOptions& o) {
+  const robot::RobotConfig& rc = robot.config;
+  const int nj = static_cast<int>(rc.joint_order.size());
+  sim::World world(robot, o.world, sim::makeActuator(rc.actuator, nj));
+  const terrain::Geometry ground = flatGround();
+  world.addTerrain(ground);
+  world.setActuationDelay(lp.spec.delays.actuation);
+  world.reset(Vec3(0, 0, rc.spawn_height), quatFromYaw(o.spawn_yaw), rc.default_joint_pos);
+  robot::RobotState s;
+  world.readState(s);
+
+  const terrain::SurfaceMap surface(ground);
+  const policy::SurfaceMapScanner scanner(surface);
+  plan::VelocityCommand cmd{o.command.x(), o.command.y(), o.command.z()};
+  plan::TrackerOutput tracker;
+  for (const auto& f : s.feet) {
+    tracker.error_B.push_back(Vec3::Zero());
+    tracker.satisfied.push_back(true);
+    tracker.in_contact.push_back(f.contact);
+  }
+  const VecX last_action = VecX::Zero(lp.action_map.size());
+  policy::ObservationContext ctx;
+  ctx.state = &s;
+  ctx.velocity_command = &cmd;
+  ctx.tracker = &tracker;
+  ctx.last_action = &last_action;
+  ctx.height_scanner = &scanner;
+  ctx.robot = &rc;
+  policy::ObservationBuilder builder = lp.observation;
+  MatX obs(1, builder.size());
+  builder.build(ctx, obs, 0);
+  return {world.actuator().describe(), obs.row(0).transpose()};
+}
+
 }  // namespace
+
+VecX resetObservation(const robot::Robot& robot, const policy::LoadedPolicy& lp, const ContractOptions& o) {
+  return resetScene(robotForPolicy(robot, lp), lp, o).observation;
+}
 
 PolicyContract policyContract(const robot::Robot& robot_in, const policy::LoadedPolicy& lp,
                               const ContractOptions& o) {
@@ -65,6 +110,7 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   const robot::Robot robot = robotForPolicy(robot_in, lp);
   const robot::RobotConfig& rc = robot.config;
   const int nj = static_cast<int>(rc.joint_order.size());
+  const ResetScene scene = resetScene(robot, lp, o);
 
   PolicyContract c;
   c.policy = lp.spec.name;
@@ -88,15 +134,7 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
     c.actuator_source += lp.spec.actuator_node ? "the policy file over robot.yaml" : "robot.yaml";
   }
 
-  sim::World world(robot, o.world, sim::makeActuator(rc.actuator, nj));
-  const terrain::Geometry ground = flatGround();
-  world.addTerrain(ground);
-  world.setActuationDelay(lp.spec.delays.actuation);
-  const Vec3 spawn(0, 0, rc.spawn_height);
-  world.reset(spawn, quatFromYaw(o.spawn_yaw), rc.default_joint_pos);
-  c.actuator = world.actuator().describe();
-  robot::RobotState s;
-  world.readState(s);
+  c.actuator = scene.actuator;
 
   const auto& am = lp.action_map;
   for (int i = 0; i < am.size(); ++i) {
@@ -116,41 +154,20 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   }
   c.action_clip = am.hasClip() ? fmt::format("[{}, {}]", am.clipLo(), am.clipHi()) : "none";
 
-  // The reset observation, as the first policy step of a trial on flat ground computes it.
-  const terrain::SurfaceMap surface(ground);
-  const policy::SurfaceMapScanner scanner(surface);
-  plan::VelocityCommand cmd{o.command.x(), o.command.y(), o.command.z()};
-  plan::TrackerOutput tracker;
-  for (const auto& f : s.feet) {
-    tracker.error_B.push_back(Vec3::Zero());
-    tracker.satisfied.push_back(true);
-    tracker.in_contact.push_back(f.contact);
-  }
-  const VecX last_action = VecX::Zero(am.size());
-  policy::ObservationContext ctx;
-  ctx.state = &s;
-  ctx.velocity_command = &cmd;
-  ctx.tracker = &tracker;
-  ctx.last_action = &last_action;
-  ctx.height_scanner = &scanner;
-  ctx.robot = &rc;
-  policy::ObservationBuilder builder = lp.observation;
-  MatX obs(1, builder.size());
-  builder.build(ctx, obs, 0);
-  const auto& layout = builder.layout();
-  c.observation_size = builder.size();
+  const auto& layout = lp.observation.layout();
+  c.observation_size = static_cast<int>(scene.observation.size());
   for (std::size_t t = 0; t < layout.terms.size(); ++t) {
     PolicyContract::Term term;
     term.name = layout.terms[t].name;
     term.begin = layout.offsetOf(t);
     term.size = layout.terms[t].size;
-    term.values = obs.row(0).segment(term.begin, term.size).transpose();
+    term.values = scene.observation.segment(term.begin, term.size);
     c.observation.push_back(term);
   }
   c.reset_note = fmt::format(
       "layout {} ({}), at reset on flat ground: base at ({}, {}, {}) m, yaw {} rad, robot.yaml's default pose, at "
       "rest; command ({}, {}, {}); last action 0{}",
-      layout.name, layout.file.filename().string(), num(spawn.x()), num(spawn.y()), num(spawn.z()), num(o.spawn_yaw),
+      layout.name, layout.file.filename().string(), num(0.0), num(0.0), num(rc.spawn_height), num(o.spawn_yaw),
       num(o.command.x()), num(o.command.y()), num(o.command.z()),
       lp.spec.command == policy::CommandKind::ContactPlan ? "; every foot on its first contact target (zero error)"
                                                            : "");

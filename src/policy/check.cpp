@@ -1,5 +1,6 @@
 #include "gecco/policy/check.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -7,45 +8,18 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
-#include "gecco/plan/tracker.hpp"
-#include "gecco/plan/velocity_command.hpp"
 #include "gecco/core/paths.hpp"
-#include "gecco/robot/config.hpp"
 
 namespace gecco::policy {
 
-PolicyCheck checkPolicy(const robot::Robot& robot, LoadedPolicy& lp, const std::filesystem::path& reference,
+PolicyCheck checkPolicy(LoadedPolicy& lp, const VecX& observation, const std::filesystem::path& reference,
                         double tolerance) {
   PolicyCheck out;
   out.tolerance = tolerance;
-  const auto& cfg = robot.config;
-  // The robot standing still in its default pose, on flat ground, with a zero command, and every
-  // contact target satisfied where the feet are.
-  robot::RobotState st;
-  st.p_WB = Vec3(0, 0, cfg.nominal_base_height);
-  st.q = cfg.default_joint_pos;
-  st.qd = VecX::Zero(st.q.size());
-  plan::TrackerOutput tr;
-  for (std::size_t f = 0; f < cfg.feet.size(); ++f) {
-    robot::FootState fs;
-    fs.p_B = robot::footPositionInBase(robot, f, st.q);
-    fs.p_W = st.p_WB + fs.p_B;
-    fs.contact = true;
-    st.feet.push_back(fs);
-    tr.error_B.push_back(Vec3::Zero());
-    tr.satisfied.push_back(true);
-    tr.in_contact.push_back(true);
-  }
-  plan::VelocityCommand cmd;
-  FlatGroundScanner ground(0.0);
-  ObservationContext ctx;
-  ctx.state = &st;
-  ctx.tracker = &tr;
-  ctx.velocity_command = &cmd;
-  ctx.height_scanner = &ground;
-  ctx.robot = &cfg;
-  MatX obs(1, lp.observation.size()), act;
-  lp.observation.build(ctx, obs, 0);
+  if (observation.size() != lp.observation.size())
+    throw Error(fmt::format("policy check: {} observation values for a layout of {}", observation.size(),
+                            lp.observation.size()));
+  MatX obs = observation.transpose(), act;
   lp.policy->act(obs, act);
   out.observation = obs.row(0).transpose();
   out.action = act.row(0).transpose();

@@ -3,6 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/onnx_policy.hpp"
@@ -430,6 +433,25 @@ TEST(PolicyCli, CheckWithNothingToCompareExitsNonZero) {
   const int rc = runCli("policy check '" + std::string(GECCO_SOURCE_DIR) + "/policies/contact_ref.yaml'", &out);
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("NOT CHECKED"), std::string::npos) << out;
+}
+
+// The observation `policy check` runs is the reset observation `policy contract` lists: with
+// IsaacLab's rough layout every height-scan ray reads the base's spawn height over flat ground less
+// the layout's 0.5 m offset, 0.6 - 0.5 = 0.1 (robot.yaml's 0.6 m; a robot standing at its nominal
+// 0.549 m would read 0.049), and the gravity term is straight down.
+TEST(PolicyCli, CheckRunsTheObservationAtResetOnFlatGround) {
+  const auto f = writePolicyFile("check_rough", "kind: test_constant\nlayout: " + layoutPath("isaaclab_velocity_rough_235") + "\n");
+  std::string out;
+  EXPECT_EQ(runCli("policy check '" + f.string() + "'", &out), 1) << out;  // no reference: NOT CHECKED
+  const auto at = out.find("observation (235):");
+  ASSERT_NE(at, std::string::npos) << out;
+  std::istringstream in(out.substr(at + std::string("observation (235):").size()));
+  std::vector<double> v(235);
+  for (double& x : v) ASSERT_TRUE(in >> x) << out;
+  EXPECT_NEAR(v[6], 0.0, 1e-9);
+  EXPECT_NEAR(v[7], 0.0, 1e-9);
+  EXPECT_NEAR(v[8], -1.0, 1e-9);
+  for (int k = 48; k < 235; ++k) EXPECT_NEAR(v[static_cast<std::size_t>(k)], 0.1, 1e-4) << "ray " << k - 48;
 }
 
 TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {

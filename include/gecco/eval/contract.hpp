@@ -82,6 +82,12 @@ struct PolicyContract {
 PolicyContract policyContract(const robot::Robot& robot, const policy::LoadedPolicy& policy,
                               const ContractOptions& options = {});
 
+/// The observation a trial of `policy` on flat ground builds at its first policy step, as
+/// policyContract lists it term by term: the World reset at robot.yaml's spawn pose (yaw
+/// options.spawn_yaw), at rest, the command options.command, the last action 0, and for a
+/// contact-plan layout every foot on its first target. What `policy check` runs through the network.
+VecX resetObservation(const robot::Robot& robot, const policy::LoadedPolicy& policy, const ContractOptions& options = {});
+
 class SuiteEnvironmentFactory;
 /// Every policy's contract in a suite's order, with the suite's world settings and decimation.
 std::vector<PolicyContract> suiteContracts(const SuiteEnvironmentFactory& factory);

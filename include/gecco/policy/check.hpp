@@ -1,15 +1,14 @@
 #pragma once
-// `policy check`: one observation through a loaded policy (the robot standing still in its default
-// pose on flat ground, a zero command, every contact target satisfied where the feet are), and the
-// observation / action pairs of a reference_io.json (written by the trainer) through the network,
-// compared with the actions the trainer recorded. The CLI and the Python module print or return it.
+// `policy check`: one observation through a loaded policy (its callers give the reset observation
+// that `policy contract` lists, eval::resetObservation), and the observation / action pairs of a
+// reference_io.json (written by the trainer) through the network, compared with the actions the
+// trainer recorded. The CLI and the Python module print or return it.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "gecco/core/types.hpp"
 #include "gecco/policy/policy.hpp"
-#include "gecco/robot/model.hpp"
 
 namespace gecco::policy {
 
@@ -19,7 +18,7 @@ struct ReferenceCase {
 };
 
 struct PolicyCheck {
-  VecX observation;       ///< the standing observation, layout order
+  VecX observation;       ///< the observation given to checkPolicy, layout order
   VecX action;            ///< the policy's answer to it (checkpoint order)
   VecX q_des;             ///< its joint targets (robot order)
   bool action_finite = true;
@@ -31,10 +30,11 @@ struct PolicyCheck {
   bool ok() const { return action_finite && worst <= tolerance; }
 };
 
-/// Runs the check. `reference` empty: the reference_io.json beside the checkpoint, when there is
-/// one. Throws gecco::Error naming the file for a reference that does not parse or whose sizes
-/// are not the policy's. The policy must be freshly loaded (a recurrent one keeps its state).
-PolicyCheck checkPolicy(const robot::Robot& robot, LoadedPolicy& policy, const std::filesystem::path& reference,
+/// Runs the check on `observation` (layout order). `reference` empty: the reference_io.json beside
+/// the checkpoint, when there is one. Throws gecco::Error naming the file for a reference that does
+/// not parse or whose sizes are not the policy's. The policy must be freshly loaded (a recurrent
+/// one keeps its state).
+PolicyCheck checkPolicy(LoadedPolicy& policy, const VecX& observation, const std::filesystem::path& reference,
                         double tolerance);
 
 }  // namespace gecco::policy
