@@ -15,6 +15,7 @@
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/perturbation.hpp"
 #include "gecco/report/report.hpp"
+#include "gecco/report/tables.hpp"
 
 namespace fs = std::filesystem;
 
@@ -40,13 +41,6 @@ std::string esc(const std::string& s) {
     }
   }
   return o;
-}
-
-// As report.md prints them, so the two reports read the same.
-std::string pct(double v) { return std::isfinite(v) ? fmt::format("{:.1f}", 100.0 * v) : std::string("-"); }
-
-std::string meanStd(const CellSummary& c) {
-  return std::isfinite(c.std_rate) ? pct(c.mean_rate) + " ± " + pct(c.std_rate) : pct(c.mean_rate);
 }
 
 std::string readBytes(const fs::path& p) {
@@ -77,59 +71,40 @@ std::string fill(std::string_view tpl, const std::map<std::string, std::string>&
   return out;
 }
 
-std::string countsLine(const Summary& s) {
-  std::string line = fmt::format("{} trials", s.total_trials);
-  if (s.seeds > 0 && s.trials_per_seed > 0)
-    line += fmt::format(" ({} terrains × {} policies × {} seeds × {} trials)", s.terrains.size(), s.policies.size(),
-                        s.seeds, s.trials_per_seed);
-  if (s.level_search)
-    line += fmt::format(" — a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
-  else if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
-    line += fmt::format(" — <span class=\"incomplete\">incomplete: {} of {} trials</span>", s.total_trials,
-                        s.expected_trials);
-  return line;
-}
-
-std::string successTable(const Summary& s) {
+std::string successTable(const ReportTables& t) {
   std::string h = "<table id=\"success-table\">\n<thead><tr><th>terrain</th>";
-  for (const auto& p : s.policies) h += "<th>" + esc(p) + "</th>";
+  for (const auto& p : t.policies) h += "<th>" + esc(p) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
-  for (const auto& t : s.terrains) {
-    h += "<tr><th>" + esc(t) + "</th>";
-    for (const auto& p : s.policies) {
-      const CellSummary* c = s.find(t, p);
+  for (const auto& terrain : t.terrains) {
+    h += "<tr><th>" + esc(terrain) + "</th>";
+    for (const auto& p : t.policies) {
+      const CellRow* c = t.find(terrain, p);
       if (!c) {
         h += "<td class=\"rate\">n/a</td>";
         continue;
       }
-      h += fmt::format("<td class=\"rate\" data-terrain=\"{}\" data-policy=\"{}\" title=\"95 % Wilson [{}, {}] %, "
-                       "{}/{} pooled\">{}</td>",
-                       esc(t), esc(p), pct(c->wilson95.lo), pct(c->wilson95.hi), c->successes, c->n, meanStd(*c));
+      h += fmt::format("<td class=\"rate\" data-terrain=\"{}\" data-policy=\"{}\" title=\"95 % Wilson {} %, "
+                       "{} pooled\">{}</td>",
+                       esc(terrain), esc(p), esc(c->wilson), esc(c->pooled.counts), esc(c->mean_std));
     }
     h += "</tr>\n";
   }
   return h + "</tbody>\n</table>";
 }
 
-std::string cellTable(const Summary& s) {
+std::string cellTable(const ReportTables& t) {
   std::string h =
       "<table id=\"cell-table\">\n<thead><tr><th>terrain</th><th>policy</th><th>n</th><th>mean ± std (%)</th>"
       "<th>pooled (%)</th><th>95 % Wilson (%)</th><th>per seed (%)</th><th>mean distance (m)</th>"
       "<th>mean time (s)</th><th>legs on the terrain (% of steps)</th><th>failures</th></tr></thead>\n<tbody>\n";
-  for (const auto& c : s.cells) {
-    std::string seeds, fails;
-    for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
-    for (const auto& [name, n] : c.failures)
-      fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", esc(name), n);
+  for (const auto& c : t.cells)
     h += fmt::format(
         "<tr data-terrain=\"{}\" data-policy=\"{}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
-        "<td class=\"num\">{}</td><td class=\"num\">{} ({}/{})</td><td class=\"num wilson\">[{}, {}]</td>"
-        "<td class=\"num\">{}</td><td class=\"num\">{:.2f}</td><td class=\"num\">{:.2f}</td><td class=\"num\">{}</td>"
+        "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num wilson\">{}</td>"
+        "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
         "<td>{}</td></tr>\n",
-        esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), c.n, meanStd(c), pct(c.pooled_rate),
-        c.successes, c.n, pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
-        pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
-  }
+        esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), esc(c.n), esc(c.mean_std), esc(c.pooled.text("")),
+        esc(c.wilson), esc(c.per_seed), esc(c.distance), esc(c.time), esc(c.leg_contact), esc(c.failures));
   return h + "</tbody>\n</table>";
 }
 
@@ -182,33 +157,23 @@ std::string gallery(const Summary& s, const std::vector<eval::TrialResult>& show
 
 // The files that ran, as report.md's "Policies" section: a reader of the page alone can tell which
 // checkpoint produced these numbers.
-std::string identityTable(const Summary& s) {
-  const std::string why = s.identities_note.empty() ? std::string("the run's header predates policy identities.")
-                                                    : s.identities_note;
-  if (s.identities.empty()) return "<p class=\"note\">Not recorded: " + esc(why) + "</p>\n";
+std::string identityTable(const IdentityTable& t) {
+  if (t.rows.empty()) return "<p class=\"note\">" + esc(t.note) + "</p>\n";
   std::string h =
       "<table id=\"identity-table\">\n<thead><tr><th>policy</th><th>kind</th><th>policy file</th><th>its sha256</th>"
       "<th>checkpoint</th><th>bytes</th><th>checkpoint sha256</th><th>ONNX producer</th><th>metadata</th></tr></thead>\n"
       "<tbody>\n";
-  bool later = false;
-  for (const auto& id : s.identities) {
-    later |= id.recorded != "run";
+  for (const auto& r : t.rows) {
     h += fmt::format("<tr data-policy=\"{}\"><td>{}</td><td>{}</td><td><code>{}</code></td><td class=\"sha\"><code>{}</code></td>",
-                     esc(id.role), esc(id.role), esc(id.kind), esc(id.policy_file), esc(id.policy_sha256));
-    if (!id.has_checkpoint) {
-      h += "<td colspan=\"5\">none (reference controller)</td></tr>\n";
-      continue;
-    }
-    std::string meta;
-    for (const auto& [k, v] : id.metadata) meta += (meta.empty() ? "" : ", ") + k;
-    const std::string producer = id.producer + (id.producer_version.empty() ? "" : " " + id.producer_version);
-    h += fmt::format(
-        "<td><code>{}</code></td><td class=\"num\">{}</td><td class=\"sha\"><code>{}</code></td><td>{}</td><td>{}</td></tr>\n",
-        esc(id.checkpoint), id.checkpoint_bytes, esc(id.checkpoint_sha256), producer.empty() ? "-" : esc(producer),
-        meta.empty() ? "none" : esc(meta));
+                     esc(r.role), esc(r.role), esc(r.kind), esc(r.policy_file), esc(r.policy_sha256));
+    h += r.has_checkpoint
+             ? fmt::format("<td><code>{}</code></td><td class=\"num\">{}</td><td class=\"sha\"><code>{}</code></td>"
+                           "<td>{}</td><td>{}</td></tr>\n",
+                           esc(r.checkpoint), esc(r.bytes), esc(r.checkpoint_sha256), esc(r.producer), esc(r.metadata))
+             : std::string("<td colspan=\"5\">none (reference controller)</td></tr>\n");
   }
   h += "</tbody>\n</table>\n";
-  if (later) h += "<p class=\"note\">Computed at report time, not by the run: " + esc(why) + "</p>\n";
+  if (!t.note.empty()) h += "<p class=\"note\">" + esc(t.note) + "</p>\n";
   return h;
 }
 
@@ -269,47 +234,40 @@ std::vector<eval::TrialResult> galleryTrials(const Summary& s, std::vector<eval:
   return out;
 }
 
-// The contact-stage table (plan-following cells; empty without), the numbers of report.md's
-// (report::stagesMarkdown).
-std::string stagesSection(const Summary& s) {
-  std::string rows;
-  for (const auto& c : s.cells)
-    if (std::isfinite(c.mean_stages))
-      rows += fmt::format("<tr data-terrain=\"{}\" data-policy=\"{}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
-                          "<td class=\"num\">{:.1f}</td><td class=\"num\">{:.1f}</td><td class=\"num\">{}</td></tr>\n",
-                          esc(c.terrain), esc(c.policy), esc(c.terrain), esc(c.policy), c.n, c.mean_stages,
-                          c.mean_plan_stages, pct(c.stage_share));
+namespace {
+
+// The contact-stage table (plan-following cells; empty without).
+std::string stagesSection(const std::vector<StageRow>& rows) {
   if (rows.empty()) return "";
-  return "<h2 id=\"stages\">Contact stages reached (plan-following policies)</h2>\n<table id=\"stages-table\">\n"
-         "<thead><tr><th>terrain</th><th>policy</th><th>n</th><th>mean stages reached</th><th>mean plan stages</th>"
-         "<th>share of the plan (%)</th></tr></thead>\n<tbody>\n" +
-         rows +
+  std::string h =
+      "<h2 id=\"stages\">Contact stages reached (plan-following policies)</h2>\n<table id=\"stages-table\">\n"
+      "<thead><tr><th>terrain</th><th>policy</th><th>n</th><th>mean stages reached</th><th>mean plan stages</th>"
+      "<th>share of the plan (%)</th></tr></thead>\n<tbody>\n";
+  for (const auto& r : rows)
+    h += fmt::format("<tr data-terrain=\"{}\" data-policy=\"{}\"><td>{}</td><td>{}</td><td class=\"num\">{}</td>"
+                     "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                     esc(r.terrain), esc(r.policy), esc(r.terrain), esc(r.policy), esc(r.n), esc(r.stages),
+                     esc(r.plan_stages), esc(r.share));
+  return h +
          "</tbody>\n</table>\n<p class=\"note\">The paper's ablation metric: the highest contact stage a trial "
          "reached, averaged over the cell's trials. Plans end 0.5 m past the goal, so a cell whose every trial "
          "succeeds has a share a little below 100 %.</p>\n";
 }
 
-// The physics-sensitivity section (a run of physics variants; empty otherwise), the same numbers as
-// report.md's (report::sensitivityMarkdown).
-std::string sensitivitySection(const Summary& s, const HtmlOptions& o) {
-  if (s.variants.empty()) return "";
-  std::string h = "<h2 id=\"physics\">Physics sensitivity: outcome flips against <code>" + esc(s.reference_variant) +
+// The physics-sensitivity section of a run of physics variants.
+std::string sensitivitySection(const SensitivityTable& t, const HtmlOptions& o) {
+  std::string h = "<h2 id=\"physics\">Physics sensitivity: outcome flips against <code>" + esc(t.reference) +
                   "</code></h2>\n<ul>\n";
-  for (const auto& line : s.variant_params) h += "  <li><code>" + esc(line) + "</code></li>\n";
+  for (const auto& line : t.variants) h += "  <li><code>" + esc(line) + "</code></li>\n";
   h += "</ul>\n<table id=\"sensitivity-table\">\n<thead><tr><th>terrain</th><th>policy</th><th>variant</th>"
        "<th>success (%)</th><th>paired</th><th>lost</th><th>gained</th><th>McNemar p</th><th>flip rate (%)</th>"
        "</tr></thead>\n<tbody>\n";
-  for (const auto& c : s.sensitivity)
-    for (const auto& v : c.variants) {
-      const bool ref = v.variant == s.reference_variant;
-      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{} ({}/{})</td><td class=\"num\">{}"
-                       "</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
-                       "<td class=\"num\">{}</td></tr>\n",
-                       esc(c.terrain), esc(c.policy), esc(v.variant), ref ? " (reference)" : "", pct(v.rate),
-                       v.successes, v.n, v.paired, ref ? "-" : std::to_string(v.lost),
-                       ref ? "-" : std::to_string(v.gained), ref ? "-" : fmt::format("{:.4g}", v.p),
-                       ref ? "-" : pct(v.flip_rate));
-    }
+  for (const auto& r : t.rows)
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{}</td><td class=\"num\">{}"
+                     "</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
+                     "<td class=\"num\">{}</td></tr>\n",
+                     esc(r.terrain), esc(r.policy), esc(r.variant), r.reference ? " (reference)" : "",
+                     esc(r.success.text("")), esc(r.paired), esc(r.lost), esc(r.gained), esc(r.p), esc(r.flip_rate));
   h += "</tbody>\n</table>\n<p class=\"note\">Every trial ran under every variant on the same trial key; lost: the "
        "reference passed and the variant failed, gained: the reverse; flip rate = (lost + gained) / paired. The "
        "tables above are the reference variant's.</p>\n";
@@ -320,10 +278,8 @@ std::string sensitivitySection(const Summary& s, const HtmlOptions& o) {
 }
 
 // The level search's section (a run folder with search.json): the passing level per policy and
-// terrain, every level run with its Wilson interval, and the curves.
-std::string levelSearchSection(const Summary& s, const HtmlOptions& o) {
-  if (!s.level_search) return "";
-  const LevelSearchSummary& ls = *s.level_search;
+// terrain, every level run, and the curves.
+std::string levelSearchSection(const LevelSearchTable& t, const HtmlOptions& o) {
   std::string h = fmt::format(
       "<h2 id=\"level-search\">Level search: {}</h2>\n<p class=\"note\">The hardest level of <code>{}</code> "
       "(harder as it {}) whose success rate, pooled over seeds, is at least {} %, by bisection over the ordered "
@@ -331,32 +287,20 @@ std::string levelSearchSection(const Summary& s, const HtmlOptions& o) {
       "<table id=\"level-search-table\">\n<thead><tr><th>policy</th><th>terrain</th><th>passing level</th>"
       "<th>its success (%)</th><th>next harder level</th><th>its success (%)</th><th>levels run: success (%)</th>"
       "</tr></thead>\n<tbody>\n",
-      esc(ls.axis), esc(ls.axis), ls.harder_up ? "increases" : "decreases", pct(ls.threshold), ls.trials, ls.full_grid);
-  auto rate = [](const SearchLevel& l) {
-    return l.n == 0 ? std::string("-")
-                    : fmt::format("{} [{}, {}] ({}/{})", pct(l.rate), pct(l.wilson95.lo), pct(l.wilson95.hi),
-                                  l.successes, l.n);
-  };
-  for (const auto& p : ls.pairs) {
-    std::string run;
-    for (const auto& l : p.levels)
-      if (l.n > 0) run += (run.empty() ? "" : "; ") + levelValueText(l.value) + ": " + pct(l.rate);
-    const std::size_t next = std::size_t(p.passing + 1);
+      esc(t.axis), esc(t.axis), esc(t.harder), esc(t.threshold), esc(t.trials), esc(t.full_grid));
+  for (const auto& r : t.rows)
     h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}"
                      "</td><td>{}</td></tr>\n",
-                     esc(p.policy), esc(p.terrain),
-                     !p.done ? std::string("(not finished)")
-                             : p.passing < 0 ? std::string("none") : levelValueText(p.levels[std::size_t(p.passing)].value),
-                     p.done && p.passing >= 0 ? rate(p.levels[std::size_t(p.passing)]) : std::string("-"),
-                     p.done && next < p.levels.size() ? levelValueText(p.levels[next].value) : std::string("-"),
-                     p.done && next < p.levels.size() ? rate(p.levels[next]) : std::string("-"), esc(run));
-  }
+                     esc(r.policy), esc(r.terrain), esc(r.passing), esc(r.passing_rate.text("")), esc(r.next),
+                     esc(r.next_rate.text("")), esc(r.levels_run));
   h += "</tbody>\n</table>\n";
   if (!o.curves_png.empty() && isRegularFile(o.curves_png))
     h += "<p><img class=\"chart\" alt=\"success vs level per terrain and policy\" src=\"" + pngDataUri(o.curves_png) +
          "\"></p>\n";
   return h;
 }
+
+}  // namespace
 
 std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& trials, const HtmlOptions& o) {
   // What the gallery's commands re-run: the run folder's run.json, else the suite file.
@@ -373,18 +317,20 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
       "shows the terrain cut along the course, the base's and the feet's paths, touchdowns (dots), the targets (rings) "
       "and where a leg other than its foot touched (black dots). The command under each renders its video.",
       o.per_reason == 1 ? std::string("failed trial") : fmt::format("{} failed trials", o.per_reason));
+  const ReportTables t = reportTables(s);
   return fill(templates::report_html,
               {{"suite", esc(s.suite_name)},
                {"digest", esc(s.suite_digest)},
                {"revision", esc(s.revision)},
-               {"sim_params", esc(s.sim_params.empty() ? "-" : s.sim_params)},
-               {"counts", countsLine(s)},
-               {"success_table", successTable(s)},
+               {"sim_params", esc(t.simulator)},
+               {"counts", t.counts.text(" × ", "<span class=\"incomplete\">", "</span>")},
+               {"success_table", successTable(t)},
                {"chart", chart},
-               {"cell_table", cellTable(s)},
-               {"stages", stagesSection(s)},
-               {"sensitivity", sensitivitySection(s, o) + levelSearchSection(s, o)},
-               {"identity_table", identityTable(s)},
+               {"cell_table", cellTable(t)},
+               {"stages", stagesSection(t.stages)},
+               {"sensitivity", (t.sensitivity ? sensitivitySection(*t.sensitivity, o) : "") +
+                                   (t.level_search ? levelSearchSection(*t.level_search, o) : "")},
+               {"identity_table", identityTable(t.identities)},
                {"gallery_note", esc(note)},
                {"gallery", gallery(s, shown, o, source)}});
 }

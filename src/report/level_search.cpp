@@ -10,7 +10,6 @@
 #include "gecco/core/error.hpp"
 #include "gecco/eval/perturbation.hpp"
 #include "gecco/report/summary.hpp"
-#include "text.hpp"
 
 namespace gecco::report {
 
@@ -19,11 +18,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::ordered_json number(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
-
-std::string rateWithInterval(const SearchLevel& l) {
-  return fmt::format("{} % [{}, {}] ({}/{})", percentText(l.rate), percentText(l.wilson95.lo),
-                     percentText(l.wilson95.hi), l.successes, l.n);
-}
 
 }  // namespace
 
@@ -77,64 +71,6 @@ LevelSearchSummary summarizeLevelSearch(const eval::RunHeader& header, const Sum
       out.pairs.push_back(std::move(p));
     }
   return out;
-}
-
-std::string levelSearchMarkdown(const LevelSearchSummary& s, const std::string& chart_file) {
-  std::string md = fmt::format(
-      "\n## Level search: {} (a level passes at success >= {} %)\n\n"
-      "The hardest level of `{}` (harder as it {}) whose success rate, pooled over seeds, is at least the "
-      "threshold, by bisection over the ordered levels; it assumes success falls monotonically with difficulty "
-      "(docs/robustness.md). Each visited level ran every seed x trial on the same trial keys.\n\n"
-      "| policy | terrain | passing level | its success | next harder level | its success |\n"
-      "|---|---|---|---:|---|---:|\n",
-      s.axis, percentText(s.threshold, 0), s.axis, s.harder_up ? "increases" : "decreases");
-  for (const auto& p : s.pairs) {
-    if (!p.done) {
-      md += fmt::format("| {} | {} | (search not finished) | | | |\n", markdownEscape(p.policy), markdownEscape(p.terrain));
-      continue;
-    }
-    const std::string pass = p.passing < 0 ? "none" : "`" + levelValueText(p.levels[std::size_t(p.passing)].value) + "`";
-    const std::string pass_rate = p.passing < 0 ? "-" : rateWithInterval(p.levels[std::size_t(p.passing)]);
-    const std::size_t next = std::size_t(p.passing + 1);
-    const std::string next_level = next < p.levels.size() ? "`" + levelValueText(p.levels[next].value) + "`" : "(hardest passed)";
-    const std::string next_rate = next < p.levels.size() && p.levels[next].n > 0 ? rateWithInterval(p.levels[next]) : "-";
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", markdownEscape(p.policy), markdownEscape(p.terrain), pass,
-                      pass_rate, next_level, next_rate);
-  }
-  md += "\nSuccess (%) per level, easiest first (`·`: not run; the search skipped it):\n\n| policy | terrain |";
-  const auto& first = s.pairs.empty() ? PairSearch{} : s.pairs.front();
-  for (const auto& l : first.levels) md += " " + levelValueText(l.value) + " |";
-  md += "\n|---|---|";
-  for (std::size_t i = 0; i < first.levels.size(); ++i) md += "---:|";
-  md += "\n";
-  for (const auto& p : s.pairs) {
-    md += "| " + markdownEscape(p.policy) + " | " + markdownEscape(p.terrain) + " |";
-    for (std::size_t i = 0; i < p.levels.size(); ++i) {
-      const auto& l = p.levels[i];
-      std::string cell = l.n == 0 ? "·" : percentText(l.rate) + (l.complete ? "" : " (partial)");
-      if (int(i) == p.passing) cell = "**" + cell + "**";
-      md += " " + cell + " |";
-    }
-    md += "\n";
-  }
-  std::string breaks;
-  for (const auto& p : s.pairs)
-    for (const auto& [easier, harder] : p.breaks) {
-      const auto& a = p.levels[std::size_t(easier)];
-      const auto& b = p.levels[std::size_t(harder)];
-      const bool overlap = b.wilson95.lo <= a.wilson95.hi;
-      breaks += fmt::format("- {} on {}: {} % at `{}` above {} % at the easier `{}`{}\n", markdownEscape(p.policy),
-                            markdownEscape(p.terrain), percentText(b.rate), levelValueText(b.value), percentText(a.rate),
-                            levelValueText(a.value),
-                            overlap ? " (the 95 % intervals overlap: within sampling noise)" : " (the 95 % intervals do not overlap)");
-    }
-  md += "\nNot monotone (a harder level's rate above an easier one's, among the levels run):" +
-        std::string(breaks.empty() ? " none.\n" : "\n\n" + breaks);
-  md += fmt::format("\nTrials: {} of a full grid's {} (levels x policies x terrains x seeds x trials){}.\n", s.trials,
-                    s.full_grid,
-                    s.full_grid > 0 ? fmt::format(", {} %", percentText(double(s.trials) / double(s.full_grid), 0)) : "");
-  if (!chart_file.empty()) md += "\n![success vs level](" + chart_file + ")\n";
-  return md;
 }
 
 std::string levelSearchJson(const LevelSearchSummary& s) {

@@ -22,21 +22,13 @@
 #include "gecco/robot/config.hpp"
 #include "gecco/report/html.hpp"
 #include "gecco/report/level_search.hpp"
-#include "text.hpp"
+#include "gecco/report/tables.hpp"
 
 namespace fs = std::filesystem;
 
 namespace gecco::report {
 
 namespace {
-
-std::string pct(double v, int decimals = 1) {
-  return std::isfinite(v) ? fmt::format("{:.{}f}", 100.0 * v, decimals) : std::string("-");
-}
-
-std::string meanStdPct(const CellSummary& c) {
-  return std::isfinite(c.std_rate) ? pct(c.mean_rate) + " ± " + pct(c.std_rate) : pct(c.mean_rate);
-}
 
 std::string csvNumber(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string();
@@ -63,7 +55,8 @@ std::string texEscape(const std::string& s) {
   return o;
 }
 
-std::string mdEscape(const std::string& s) {
+// Text safe inside a Markdown table cell (GitHub's tables end a cell at any unescaped '|', code spans included).
+std::string md(const std::string& s) {
   std::string o;
   for (char c : s) {
     if (c == '|') o += "\\|";
@@ -71,6 +64,21 @@ std::string mdEscape(const std::string& s) {
   }
   return o;
 }
+
+std::string code(const std::string& s) { return "`" + md(s) + "`"; }
+
+// A percentage in a Markdown cell carries its unit; "-" (no value) has none.
+std::string withPercent(const std::string& p) { return p == "-" ? p : p + " %"; }
+
+// A table's head: the text columns `lead`, then one right-aligned column per name of `columns`.
+std::string matrixHead(const std::vector<std::string>& lead, const std::vector<std::string>& columns) {
+  std::string head = "|", rule = "|";
+  for (const auto& l : lead) head += " " + md(l) + " |", rule += "---|";
+  for (const auto& c : columns) head += " " + md(c) + " |", rule += "---:|";
+  return head + "\n" + rule + "\n";
+}
+
+std::string mdCounts(const CountsLine& c) { return c.text(" x ", "**", "**"); }
 
 // Every outcome a trial can fail with, in the enum's order, plus any other name found in the data
 // (a newer binary's outcome), so no failure is dropped from a table.
@@ -89,18 +97,6 @@ std::vector<std::string> failureNames(const Summary& s) {
   return names;
 }
 
-std::string countsLine(const Summary& s) {
-  std::string line = fmt::format("{} trials", s.total_trials);
-  if (s.seeds > 0 && s.trials_per_seed > 0)
-    line += fmt::format(" ({} terrains x {} policies x {} seeds x {} trials)", s.terrains.size(), s.policies.size(),
-                        s.seeds, s.trials_per_seed);
-  if (s.level_search)
-    line += fmt::format(" — a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
-  else if (s.expected_trials > 0 && s.total_trials < s.expected_trials)
-    line += fmt::format(" — **incomplete: {} of {} trials**", s.total_trials, s.expected_trials);
-  return line;
-}
-
 void writeText(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out) throw Error("cannot write '" + file.string() + "'");
@@ -111,10 +107,98 @@ void writeText(const fs::path& file, const std::string& text) {
 
 std::string displayPathOf(const fs::path& p) { return policy::displayPath(p); }
 
-}  // namespace
+std::string identitiesSection(const IdentityTable& t) {
+  std::string out = "## Policies: the files that ran\n\n";
+  if (t.rows.empty()) return out + md(t.note) + "\n";
+  out += "| policy | kind | policy file | its sha256 | checkpoint | bytes | checkpoint sha256 | ONNX producer | metadata |\n"
+         "|---|---|---|---|---|---:|---|---|---|\n";
+  for (const auto& r : t.rows) {
+    out += fmt::format("| {} | {} | {} | {} | ", md(r.role), md(r.kind), code(r.policy_file), code(r.policy_sha256));
+    out += r.has_checkpoint ? fmt::format("{} | {} | {} | {} | {} |\n", code(r.checkpoint), r.bytes,
+                                          code(r.checkpoint_sha256), md(r.producer), md(r.metadata))
+                            : std::string("none (reference controller) | | | | |\n");
+  }
+  if (!t.note.empty()) out += "\n" + md(t.note) + "\n";
+  return out;
+}
 
-std::string percentText(double v, int decimals) { return pct(v, decimals); }
-std::string markdownEscape(const std::string& s) { return mdEscape(s); }
+std::string stagesSection(const std::vector<StageRow>& rows) {
+  if (rows.empty()) return "";
+  std::string out =
+      "\n## Contact stages reached (plan-following policies)\n\n"
+      "The paper's ablation metric: the highest contact stage a trial reached, averaged over the cell's trials, "
+      "beside the mean length of the plans they were given and the mean share of its plan a trial "
+      "completed. Plans end 0.5 m past the goal, so a cell whose every trial succeeds has a share a little "
+      "below 100 %.\n\n"
+      "| terrain | policy | n | mean stages reached | mean plan stages | share of the plan |\n"
+      "|---|---|---:|---:|---:|---:|\n";
+  for (const auto& r : rows)
+    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", md(r.terrain), md(r.policy), r.n, r.stages, r.plan_stages,
+                       withPercent(r.share));
+  return out;
+}
+
+std::string sensitivitySection(const SensitivityTable& t, const std::string& chart_file) {
+  std::string out = "\n## Physics sensitivity: outcome flips against " + code(t.reference) + "\n\n";
+  out += "Every trial ran under every physics variant on the same trial key (same terrain, start and plan); the "
+         "tables above are the reference variant's. *lost*: paired trials the reference passed and the variant "
+         "failed; *gained*: the reverse; *p*: exact two-sided McNemar; *flip rate*: (lost + gained) / paired.\n\n";
+  out += "Variants:\n\n";
+  for (const auto& line : t.variants) out += "- " + code(line) + "\n";
+  out += "\n| terrain | policy | variant | success | paired | lost | gained | p | flip rate |\n"
+         "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : t.rows)
+    out += fmt::format("| {} | {} | {}{} | {} | {} | {} | {} | {} | {} |\n", md(r.terrain), md(r.policy), md(r.variant),
+                       r.reference ? " (reference)" : "", r.success.text(" %"), r.paired, r.lost, r.gained, r.p,
+                       withPercent(r.flip_rate));
+  auto list = [](const std::vector<std::string>& v) {
+    std::string o;
+    for (const auto& x : v) o += (o.empty() ? "" : ", ") + md(x);
+    return o.empty() ? std::string("none") : o;
+  };
+  out += fmt::format("\nPhysics-stable (every variant's flip rate <= {} %): {}.\n\nNot physics-stable (largest "
+                     "flip rate): {}.\n",
+                     percentText(kPhysicsStableFlipRate, 0), list(t.stable), list(t.unstable));
+  if (!chart_file.empty()) out += "\n![outcome flips](" + chart_file + ")\n";
+  return out;
+}
+
+std::string levelSearchSection(const LevelSearchTable& t, const std::string& chart_file) {
+  std::string out = fmt::format(
+      "\n## Level search: {} (a level passes at success >= {} %)\n\n"
+      "The hardest level of {} (harder as it {}) whose success rate, pooled over seeds, is at least the "
+      "threshold, by bisection over the ordered levels; it assumes success falls monotonically with difficulty "
+      "(docs/robustness.md). Each visited level ran every seed x trial on the same trial keys.\n\n"
+      "| policy | terrain | passing level | its success | next harder level | its success |\n"
+      "|---|---|---|---:|---|---:|\n",
+      md(t.axis), t.threshold, code(t.axis), t.harder);
+  for (const auto& r : t.rows)
+    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", md(r.policy), md(r.terrain),
+                       r.passing_is_level ? code(r.passing) : md(r.passing), r.passing_rate.text(" %"),
+                       r.next_is_level ? code(r.next) : md(r.next), r.next_rate.text(" %"));
+  out += "\nSuccess (%) per level, easiest first (`·`: not run; the search skipped it):\n\n" +
+         matrixHead({"policy", "terrain"}, t.level_values);
+  for (const auto& r : t.rows) {
+    out += "| " + md(r.policy) + " | " + md(r.terrain) + " |";
+    for (std::size_t i = 0; i < r.levels.size(); ++i)
+      out += " " + (int(i) == r.passing_index ? "**" + md(r.levels[i]) + "**" : md(r.levels[i])) + " |";
+    out += "\n";
+  }
+  std::string breaks;
+  for (const auto& b : t.breaks)
+    breaks += fmt::format("- {} on {}: {} % at {} above {} % at the easier {}{}\n", md(b.policy), md(b.terrain),
+                          b.harder_rate, code(b.harder_level), b.easier_rate, code(b.easier_level),
+                          b.intervals_overlap ? " (the 95 % intervals overlap: within sampling noise)"
+                                              : " (the 95 % intervals do not overlap)");
+  out += "\nNot monotone (a harder level's rate above an easier one's, among the levels run):" +
+         std::string(breaks.empty() ? " none.\n" : "\n\n" + breaks);
+  out += fmt::format("\nTrials: {} of a full grid's {} (levels x policies x terrains x seeds x trials){}.\n", t.trials,
+                     t.full_grid, t.share.empty() ? "" : ", " + t.share + " %");
+  if (!chart_file.empty()) out += "\n![success vs level](" + chart_file + ")\n";
+  return out;
+}
+
+}  // namespace
 
 std::string displayName(const std::string& name) {
   std::string o;
@@ -131,144 +215,61 @@ std::string displayName(const std::string& name) {
   return o;
 }
 
-std::string identitiesMarkdown(const Summary& s) {
-  std::string md = "## Policies: the files that ran\n\n";
-  if (s.identities.empty()) {
-    md += "Not recorded: " + (s.identities_note.empty() ? std::string("the run's header predates policy identities.")
-                                                       : s.identities_note) + "\n";
-    return md;
-  }
-  md += "| policy | kind | policy file | its sha256 | checkpoint | bytes | checkpoint sha256 | ONNX producer | metadata |\n"
-        "|---|---|---|---|---|---:|---|---|---|\n";
-  bool later = false;
-  for (const auto& id : s.identities) {
-    later |= id.recorded != "run";
-    std::string meta;
-    for (const auto& [k, v] : id.metadata) meta += (meta.empty() ? "" : ", ") + k;
-    if (!id.has_checkpoint) {
-      md += fmt::format("| {} | {} | `{}` | `{}` | none (reference controller) | | | | |\n", mdEscape(id.role), id.kind,
-                        id.policy_file, id.policy_sha256);
-      continue;
-    }
-    const std::string producer = id.producer.empty() && id.producer_version.empty()
-                                     ? std::string("-")
-                                     : mdEscape(id.producer + (id.producer_version.empty() ? "" : " " + id.producer_version));
-    md += fmt::format("| {} | {} | `{}` | `{}` | `{}` | {} | `{}` | {} | {} |\n", mdEscape(id.role), id.kind,
-                      id.policy_file, id.policy_sha256, id.checkpoint, id.checkpoint_bytes, id.checkpoint_sha256,
-                      producer, meta.empty() ? std::string("none") : mdEscape(meta));
-  }
-  if (later)
-    md += "\nComputed at report time, not by the run: " +
-          (s.identities_note.empty() ? std::string("the run's header predates policy identities.") : s.identities_note) +
-          "\n";
-  return md;
-}
+std::string identitiesMarkdown(const Summary& s) { return identitiesSection(reportTables(s).identities); }
 
 std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
-  std::string md;
-  md += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
-  md += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
-                    s.suite_digest, s.revision, s.sim_params.empty() ? "-" : s.sim_params, countsLine(s));
+  const ReportTables t = reportTables(s);
+  std::string out;
+  out += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
+  out += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
+                     s.suite_digest, s.revision, t.simulator, mdCounts(t.counts));
   // Only with perturbations, so that every other report is as before.
   if (!s.perturbations.empty()) {
-    md.insert(md.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
-    for (const auto& line : s.perturbations) md.insert(md.size() - 1, "  - `" + mdEscape(line) + "`\n");
+    out.insert(out.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
+    for (const auto& line : s.perturbations) out.insert(out.size() - 1, "  - " + code(line) + "\n");
   }
 
-  md += "## Success rate (%), mean ± std over seeds\n\n| terrain |";
-  for (const auto& p : s.policies) md += " " + mdEscape(p) + " |";
-  md += "\n|---|";
-  for (std::size_t i = 0; i < s.policies.size(); ++i) md += "---:|";
-  md += "\n";
-  for (const auto& t : s.terrains) {
-    md += "| " + mdEscape(t) + " |";
-    for (const auto& p : s.policies) {
-      const CellSummary* c = s.find(t, p);
-      md += " " + (c ? meanStdPct(*c) : std::string("n/a")) + " |";
+  out += "## Success rate (%), mean ± std over seeds\n\n" + matrixHead({"terrain"}, t.policies);
+  for (const auto& terrain : t.terrains) {
+    out += "| " + md(terrain) + " |";
+    for (const auto& p : t.policies) {
+      const CellRow* c = t.find(terrain, p);
+      out += " " + (c ? c->mean_std : std::string("n/a")) + " |";
     }
-    md += "\n";
+    out += "\n";
   }
-  if (!chart_file.empty()) md += "\n![success rates](" + chart_file + ")\n";
+  if (!chart_file.empty()) out += "\n![success rates](" + chart_file + ")\n";
 
-  md += "\n" + identitiesMarkdown(s);
+  out += "\n" + identitiesSection(t.identities);
 
-  md += "\n## Per terrain and policy\n\n"
-        "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
-        "mean time (s) | legs on the terrain (% of steps) | failures |\n"
-        "|---|---|---:|---:|---|---|---:|---:|---:|---|\n";
-  for (const auto& c : s.cells) {
-    std::string seeds, fails;
-    for (const auto& sr : c.seeds) seeds += (seeds.empty() ? "" : " / ") + pct(sr.rate);
-    for (const auto& [name, n] : c.failures) fails += (fails.empty() ? "" : ", ") + fmt::format("{} {}", name, n);
-    md += fmt::format("| {} | {} | {} | {} % ({}/{}) | [{}, {}] | {} | {:.2f} | {:.2f} | {} | {} |\n",
-                      mdEscape(c.terrain), mdEscape(c.policy), c.n, pct(c.pooled_rate), c.successes, c.n,
-                      pct(c.wilson95.lo), pct(c.wilson95.hi), seeds, c.mean_distance, c.mean_time,
-                      pct(c.mean_leg_contact), fails.empty() ? "-" : fails);
-  }
-  md += stagesMarkdown(s);
-  md += sensitivityMarkdown(s);
-  if (s.level_search) md += levelSearchMarkdown(*s.level_search, chart_file.empty() ? "" : "level_curves.png");
-  md += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
-        "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
-        "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
-        "Legs on the terrain: the mean share of a trial's policy steps after which some leg touched the "
-        "terrain other than with its foot (a shank on a stair's nosing, a knee on the ground); "
-        "not a termination, but a policy that gets there on its knees shows here.\n";
-  return md;
+  out += "\n## Per terrain and policy\n\n"
+         "| terrain | policy | n | pooled success | 95 % Wilson | per seed (%) | mean distance (m) | "
+         "mean time (s) | legs on the terrain (% of steps) | failures |\n"
+         "|---|---|---:|---:|---|---|---:|---:|---:|---|\n";
+  for (const auto& c : t.cells)
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", md(c.terrain), md(c.policy), c.n,
+                       c.pooled.text(" %"), c.wilson, c.per_seed, c.distance, c.time, c.leg_contact, md(c.failures));
+  out += stagesSection(t.stages);
+  if (t.sensitivity) out += sensitivitySection(*t.sensitivity, "physics_flips.png");
+  if (t.level_search) out += levelSearchSection(*t.level_search, chart_file.empty() ? "" : "level_curves.png");
+  out += "\nA trial succeeds when the robot progresses the suite's goal distance without a termination. "
+         "Mean ± std is over the per-seed success rates with the sample standard deviation (ddof = 1), "
+         "as the paper reports its 3 seeds; the Wilson interval is that of the rate pooled over all seeds. "
+         "Legs on the terrain: the mean share of a trial's policy steps after which some leg touched the "
+         "terrain other than with its foot (a shank on a stair's nosing, a knee on the ground); "
+         "not a termination, but a policy that gets there on its knees shows here.\n";
+  return out;
 }
 
-std::string stagesMarkdown(const Summary& s) {
-  std::string rows;
-  for (const auto& c : s.cells)
-    if (std::isfinite(c.mean_stages))
-      rows += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {} % |\n", mdEscape(c.terrain), mdEscape(c.policy), c.n,
-                          c.mean_stages, c.mean_plan_stages, pct(c.stage_share));
-  if (rows.empty()) return "";
-  return "\n## Contact stages reached (plan-following policies)\n\n"
-         "The paper's ablation metric: the highest contact stage a trial reached, averaged over the cell's trials, "
-         "beside the mean length of the plans they were given and the mean share of its plan a trial "
-         "completed. Plans end 0.5 m past the goal, so a cell whose every trial succeeds has a share a little "
-         "below 100 %.\n\n"
-         "| terrain | policy | n | mean stages reached | mean plan stages | share of the plan |\n"
-         "|---|---|---:|---:|---:|---:|\n" +
-         rows;
-}
+std::string stagesMarkdown(const Summary& s) { return stagesSection(reportTables(s).stages); }
 
 std::string sensitivityMarkdown(const Summary& s, const std::string& chart_file) {
-  if (s.variants.empty()) return "";
-  std::string md = "\n## Physics sensitivity: outcome flips against `" + mdEscape(s.reference_variant) + "`\n\n";
-  md += "Every trial ran under every physics variant on the same trial key (same terrain, start and plan); the "
-        "tables above are the reference variant's. *lost*: paired trials the reference passed and the variant "
-        "failed; *gained*: the reverse; *p*: exact two-sided McNemar; *flip rate*: (lost + gained) / paired.\n\n";
-  md += "Variants:\n\n";
-  for (const auto& line : s.variant_params) md += "- `" + mdEscape(line) + "`\n";
-  md += "\n| terrain | policy | variant | success | paired | lost | gained | p | flip rate |\n"
-        "|---|---|---|---:|---:|---:|---:|---:|---:|\n";
-  auto p_str = [](double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); };
-  std::vector<std::string> stable, unstable;
-  for (const auto& c : s.sensitivity) {
-    double worst = 0.0;
-    for (const auto& v : c.variants) {
-      const bool ref = v.variant == s.reference_variant;
-      md += fmt::format("| {} | {} | {}{} | {} % ({}/{}) | {} | {} | {} | {} | {} |\n", mdEscape(c.terrain),
-                        mdEscape(c.policy), mdEscape(v.variant), ref ? " (reference)" : "", pct(v.rate), v.successes,
-                        v.n, v.paired, ref ? "-" : std::to_string(v.lost), ref ? "-" : std::to_string(v.gained),
-                        ref ? "-" : p_str(v.p), ref ? "-" : pct(v.flip_rate) + " %");
-      if (!ref && std::isfinite(v.flip_rate)) worst = std::max(worst, v.flip_rate);
-    }
-    (worst <= kPhysicsStableFlipRate + 1e-12 ? stable : unstable)
-        .push_back(fmt::format("{}/{} ({} %)", c.terrain, c.policy, pct(worst)));
-  }
-  auto list = [](const std::vector<std::string>& v) {
-    std::string o;
-    for (const auto& x : v) o += (o.empty() ? "" : ", ") + x;
-    return o.empty() ? std::string("none") : o;
-  };
-  md += fmt::format("\nPhysics-stable (every variant's flip rate <= {:.0f} %): {}.\n\nNot physics-stable (largest "
-                    "flip rate): {}.\n",
-                    100.0 * kPhysicsStableFlipRate, list(stable), list(unstable));
-  if (!chart_file.empty()) md += "\n![outcome flips](" + chart_file + ")\n";
-  return md;
+  const ReportTables t = reportTables(s);
+  return t.sensitivity ? sensitivitySection(*t.sensitivity, chart_file) : "";
+}
+
+std::string levelSearchMarkdown(const LevelSearchSummary& s, const std::string& chart_file) {
+  return levelSearchSection(levelSearchTable(s), chart_file);
 }
 
 std::string sensitivityCsv(const Summary& s) {
@@ -307,9 +308,10 @@ std::string summaryCsv(const Summary& s) {
 }
 
 std::string tableTex(const Summary& s) {
+  const ReportTables tables = reportTables(s);
   std::string tex;
   tex += fmt::format("% gecco-bench: suite {}, revision {}, {}.\n% Requires \\usepackage{{booktabs}}.\n",
-                     s.suite_name, s.revision, countsLine(s));
+                     s.suite_name, s.revision, mdCounts(tables.counts));
   tex += "\\begin{table}[t]\n\\centering\n";
   const std::string trials = s.seeds > 0 && s.trials_per_seed > 0
                                  ? fmt::format("{}$\\times${} trials", s.seeds, s.trials_per_seed)
@@ -328,23 +330,23 @@ std::string tableTex(const Summary& s) {
     double best_rate = -1.0;
     for (const auto& p : s.policies)
       if (const CellSummary* c = s.find(t, p)) {
-        ++printed[pct(c->mean_rate)];
+        const std::string& m = tables.find(t, p)->mean;
+        ++printed[m];
         if (c->mean_rate > best_rate) {
           best_rate = c->mean_rate;
-          best = pct(c->mean_rate);
+          best = m;
         }
       }
-    const bool has_best = s.policies.size() > 1 && !best.empty() && printed[best] == 1 && best != pct(0.0);
+    const bool has_best = s.policies.size() > 1 && !best.empty() && printed[best] == 1 && best != percentText(0.0);
     tex += texEscape(displayName(t));
     for (const auto& p : s.policies) {
-      const CellSummary* c = s.find(t, p);
+      const CellRow* c = tables.find(t, p);
       if (!c) {
         tex += " & --";
         continue;
       }
-      const std::string m = pct(c->mean_rate);
-      const std::string mean = has_best && m == best ? "\\textbf{" + m + "}" : m;
-      tex += " & " + mean + (std::isfinite(c->std_rate) ? " $\\pm$ " + pct(c->std_rate) : std::string());
+      const std::string mean = has_best && c->mean == best ? "\\textbf{" + c->mean + "}" : c->mean;
+      tex += " & " + mean + (c->stddev.empty() ? std::string() : " $\\pm$ " + c->stddev);
     }
     tex += " \\\\\n";
   }

@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "gecco/core/error.hpp"
+#include "gecco/report/html.hpp"
 #include "gecco/report/level_search.hpp"
+#include "gecco/report/report.hpp"
 #include "gecco/report/summary.hpp"
 
 using namespace gecco;
@@ -109,4 +111,54 @@ TEST(LevelSearchReport, AnUnfinishedSearchHasNoPassingLevelAndSaysSo) {
   EXPECT_TRUE(nlohmann::json::parse(levelSearchJson(ls)).at("pairs")[0].at("passing").is_null());
   EXPECT_NE(levelSearchMarkdown(ls, "").find("(search not finished)"), std::string::npos);
   EXPECT_THROW(summarizeLevelSearch(h, summarize(h, t), {"friction_ground", 0.8}, {1.0, 0.5}), Error);
+}
+
+namespace {
+
+// The report.md and report.html of a run whose level search is `spec` over header()'s levels.
+std::pair<std::string, std::string> bothPages(const std::vector<eval::TrialResult>& t, const eval::LevelSearchSpec& spec) {
+  const eval::RunHeader h = header();
+  Summary s = summarize(h, t);
+  s.level_search = summarizeLevelSearch(h, s, spec, {1.0, 0.5, 0.2, 0.1, 0.05});
+  return {reportMarkdown(s, ""), reportHtml(s, {}, HtmlOptions{})};
+}
+
+}  // namespace
+
+// A threshold of 87.5 % read "88 %" in report.md (no decimals) and "87.5 %" in report.html.
+TEST(LevelSearchReport, ReportMdAndReportHtmlStateTheThresholdAlikeWithTheDecimalsItHas) {
+  std::vector<eval::TrialResult> t;
+  add(t, "a", "friction_ground=0.2", 9);
+  add(t, "a", "friction_ground=0.1", 9);
+  add(t, "a", "friction_ground=0.05", 8);
+  add(t, "b", "friction_ground=0.2", 9);
+  add(t, "b", "friction_ground=0.1", 9);
+  add(t, "b", "friction_ground=0.05", 8);
+  const auto [md, html] = bothPages(t, {"friction_ground", 0.875});
+  EXPECT_NE(md.find("a level passes at success >= 87.5 %"), std::string::npos) << md;
+  EXPECT_NE(html.find("is at least 87.5 %"), std::string::npos) << html;
+  const auto [md80, html80] = bothPages(t, {"friction_ground", 0.8});
+  EXPECT_NE(md80.find("a level passes at success >= 80 %"), std::string::npos) << md80;
+  EXPECT_NE(html80.find("is at least 80 %"), std::string::npos) << html80;
+}
+
+// report.html listed a level with some of its trials as if complete, said "(not finished)" where
+// report.md said "(search not finished)", and "-" where report.md said "(hardest passed)".
+TEST(LevelSearchReport, ReportMdAndReportHtmlMarkPartialLevelsUnfinishedSearchesAndTheHardestPassedAlike) {
+  std::vector<eval::TrialResult> t;
+  // a: pending at 0.05 (4 of 10 trials); b: 0.2, 0.1 and 0.05 pass, the hardest level passes.
+  add(t, "a", "friction_ground=0.2", 9);
+  add(t, "a", "friction_ground=0.05", 1, 4);
+  add(t, "b", "friction_ground=0.2", 9);
+  add(t, "b", "friction_ground=0.1", 9);
+  add(t, "b", "friction_ground=0.05", 9);
+  const auto [md, html] = bothPages(t, {"friction_ground", 0.8});
+  EXPECT_NE(md.find("| a | flat | · | · | 90.0 | · | 25.0 (partial) |"), std::string::npos) << md;
+  EXPECT_NE(html.find("0.2: 90.0; 0.05: 25.0 (partial)"), std::string::npos) << html;
+  EXPECT_NE(md.find("| a | flat | (search not finished) | - | - | - |"), std::string::npos) << md;
+  EXPECT_NE(html.find("<td>(search not finished)</td>"), std::string::npos) << html;
+  EXPECT_NE(md.find("| b | flat | `0.05` | 90.0 % [59.6, 98.2] (9/10) | (hardest passed) | - |"), std::string::npos) << md;
+  EXPECT_NE(html.find("<td>0.05</td><td class=\"num\">90.0 [59.6, 98.2] (9/10)</td><td>(hardest passed)</td>"),
+            std::string::npos)
+      << html;
 }

@@ -11,6 +11,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
 #include "gecco/report/compare.hpp"
+#include "gecco/report/html.hpp"
 #include "gecco/report/report.hpp"
 #include "gecco/report/summary.hpp"
 
@@ -110,6 +111,20 @@ TEST(PhysicsSensitivity, ReportMarkdownListsStableAndUnstableCells) {
   // Flip rate 10 % > 5 %: not physics-stable.
   EXPECT_NE(md.find("Physics-stable (every variant's flip rate <= 5 %): none."), std::string::npos) << md;
   EXPECT_NE(md.find("Not physics-stable (largest flip rate): stairs_up/contact_ref (10.0 %)."), std::string::npos) << md;
+}
+
+// report.md wrote McNemar's p with four decimals (scientific below 1e-4) and report.html with four
+// significant digits: the same cell read 0.5000 on one page and 0.5 on the other.
+TEST(PhysicsSensitivity, ReportMdAndReportHtmlShowAVariantsMcNemarPAlike) {
+  for (const auto& [lost, p] : {std::pair<int, const char*>{2, "0.5000"}, {20, "1.9e-06"}}) {
+    auto all = trials("bullet", 0);
+    const auto soft = trials("soft", lost);
+    all.insert(all.end(), soft.begin(), soft.end());
+    const Summary s = summarize(header(true), all);
+    const std::string md = reportMarkdown(s), html = reportHtml(s, {}, HtmlOptions{});
+    EXPECT_NE(md.find(std::string("| ") + p + " |"), std::string::npos) << md;
+    EXPECT_NE(html.find(std::string("<td class=\"num\">") + p + "</td>"), std::string::npos) << html;
+  }
 }
 
 TEST(PhysicsSensitivity, ALossWithinThePhysicsFlipsDoesNotFailUnlessStrict) {
