@@ -9,6 +9,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/report/stats.hpp"
+#include "gecco/report/tables.hpp"
 
 namespace gecco::report {
 
@@ -201,8 +202,7 @@ std::string identityMarkdown(const GateResult& r) {
 
 std::string gateMarkdown(const GateResult& r, const std::string& ref_label, const Summary& ref,
                          const std::string& cand_label, const Summary& cand) {
-  auto pct = [](double v) { return fmt::format("{:.1f} %", 100.0 * v); };
-  auto p_str = [](double p) { return p < 1e-4 ? fmt::format("{:.1e}", p) : fmt::format("{:.4f}", p); };
+  auto pct = [](double v) { return percentText(v) + " %"; };
   std::string md;
   const int n_reg = r.regressions();
   const int n_phys = r.withinPhysics();
@@ -239,7 +239,7 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
     md += fmt::format("| {} | {} | {} | {} | {:+.1f} pp | {} | {} | {} | {} | {} | {} |\n", c.terrain, c.policy,
                       pct(c.ref_rate), pct(c.cand_rate), 100.0 * c.delta,
                       c.paired ? std::to_string(c.shared) : fmt::format("{} / {} *unpaired*", c.n_ref, c.n_cand),
-                      c.paired ? std::to_string(c.b) : "-", c.paired ? std::to_string(c.c) : "-", p_str(c.p),
+                      c.paired ? std::to_string(c.b) : "-", c.paired ? std::to_string(c.c) : "-", pValueText(c.p),
                       detectable, verdict);
   }
   md += fmt::format(
@@ -267,7 +267,7 @@ std::string gateMarkdown(const GateResult& r, const std::string& ref_label, cons
     for (const auto& c : r.cells) {
       if (!c.paired) continue;
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.terrain, c.policy, pct(c.ref_rate),
-                        pct(c.cand_rate), c.shared, c.b, c.c, p_str(c.p),
+                        pct(c.cand_rate), c.shared, c.b, c.c, pValueText(c.p),
                         c.shared > 0 ? pct(double(c.b + c.c) / double(c.shared)) : std::string("-"));
     }
   }
