@@ -62,7 +62,7 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
     return {};
   }
   auto ids = suiteIdentities(s);
-  for (auto& id : ids) id.recorded = "report";
+  for (auto& id : ids) id.recorded = policy::IdentitySource::Report;
   return ids;
 }
 

@@ -62,6 +62,14 @@ PolicyIdentity identify(const std::string& role, const PolicySpec& spec) {
   return id;
 }
 
+const char* identitySourceName(IdentitySource source) {
+  switch (source) {
+    case IdentitySource::Run: return "run";
+    case IdentitySource::Report: return "report";
+  }
+  return "?";
+}
+
 std::string PolicyIdentity::line() const {
   std::string s = fmt::format("{}: {} {} sha256 {}", role, kind, policy_file, policy_sha256);
   if (!has_checkpoint) return s + " | no checkpoint (reference controller)";
@@ -70,7 +78,7 @@ std::string PolicyIdentity::line() const {
     s += " | producer " + (producer.empty() ? std::string("?") : producer) +
          (producer_version.empty() ? "" : " " + producer_version);
   s += metadata.empty() ? " | no metadata" : fmt::format(" | metadata {} keys", metadata.size());
-  if (recorded != "run") s += " | computed at " + recorded + " time";
+  if (recorded != IdentitySource::Run) s += fmt::format(" | computed at {} time", identitySourceName(recorded));
   return s;
 }
 
@@ -96,7 +104,7 @@ std::string identitiesToJson(const std::vector<PolicyIdentity>& ids) {
     } else {
       j["checkpoint"] = nullptr;
     }
-    j["recorded"] = id.recorded;
+    j["recorded"] = identitySourceName(id.recorded);
     a.push_back(j);
   }
   return a.dump();
@@ -113,9 +121,10 @@ std::vector<PolicyIdentity> identitiesFromJson(const JsonValue& a) {
     id.kind = j.at("kind").asString();
     id.policy_file = j.at("policy_file").asString();
     id.policy_sha256 = j.at("policy_sha256").asString();
-    id.recorded = j.at("recorded").asString();
-    if (id.recorded != "run" && id.recorded != "report")
-      j.at("recorded").fail("expected \"run\" or \"report\", got '" + id.recorded + "'");
+    const std::string recorded = j.at("recorded").asString();
+    if (recorded == identitySourceName(IdentitySource::Run)) id.recorded = IdentitySource::Run;
+    else if (recorded == identitySourceName(IdentitySource::Report)) id.recorded = IdentitySource::Report;
+    else j.at("recorded").fail("expected \"run\" or \"report\", got '" + recorded + "'");
     const JsonValue ck = j.at("checkpoint");  // null for a reference controller
     if (!ck.isNull()) {
       id.has_checkpoint = true;

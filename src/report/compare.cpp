@@ -178,7 +178,7 @@ std::string idLine(const policy::PolicyIdentity* id) {
     if (!id->producer.empty() || !id->producer_version.empty())
       s += ", producer " + id->producer + (id->producer_version.empty() ? "" : " " + id->producer_version);
   }
-  if (id->recorded != "run") s += " (computed at report time)";
+  if (id->recorded != policy::IdentitySource::Run) s += " (computed at report time)";
   return s;
 }
 

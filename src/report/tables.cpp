@@ -68,7 +68,7 @@ IdentityTable identityTable(const Summary& s) {
   }
   bool later = false;
   for (const auto& id : s.identities) {
-    later |= id.recorded != "run";
+    later |= id.recorded != policy::IdentitySource::Run;
     IdentityRow r;
     r.role = id.role;
     r.kind = id.kind;

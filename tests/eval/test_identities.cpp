@@ -107,7 +107,7 @@ TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
   EXPECT_EQ(a.producer_version, "1.13.0");
   ASSERT_EQ(a.metadata.size(), 2u);
   EXPECT_EQ(a.metadata[0].first, "joint_names");  // file order kept
-  EXPECT_EQ(a.recorded, "run");
+  EXPECT_EQ(a.recorded, gecco::policy::IdentitySource::Run);
   const auto& b = back.identities[1];
   EXPECT_FALSE(b.has_checkpoint);
   EXPECT_EQ(b.kind, "contact_trot");
@@ -184,4 +184,34 @@ TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
   EXPECT_EQ(id.policy_sha256, test::readFile(dir / "sum.txt").substr(0, 64));
   EXPECT_FALSE(id.has_checkpoint);
   EXPECT_EQ(id.policy_file, fs::weakly_canonical(f).generic_string());
+}
+
+// Who computed an identity is data (policy::IdentitySource); its text in headers and summaries is
+// "run" or "report", as committed results carry it, and any other word is refused naming the key.
+TEST(PolicyIdentity, WhoComputedAnIdentityIsWrittenAsRunOrReportAndAnyOtherWordIsRefused) {
+  policy::PolicyIdentity id;
+  id.role = "p";
+  id.kind = "onnx";
+  id.policy_file = "policies/p.yaml";
+  id.policy_sha256 = std::string(64, 'a');
+  id.has_checkpoint = true;
+  id.checkpoint = "${GECCO_SHARED_DIR}/p.onnx";
+  id.checkpoint_sha256 = std::string(64, 'b');
+  id.recorded = policy::IdentitySource::Report;
+  const std::string text = policy::identitiesToJson({id});
+  EXPECT_NE(text.find("\"recorded\":\"report\""), std::string::npos) << text;
+  EXPECT_EQ(policy::identitiesFromJson(JsonValue::parse(text, "ids.json"))[0].recorded, policy::IdentitySource::Report);
+  EXPECT_NE(id.line().find(" | computed at report time"), std::string::npos) << id.line();
+  id.recorded = policy::IdentitySource::Run;
+  EXPECT_EQ(id.line().find("computed at"), std::string::npos) << id.line();
+  std::string later = text;
+  later.replace(later.find("\"report\""), 8, "\"later\"");
+  try {
+    policy::identitiesFromJson(JsonValue::parse(later, "ids.json"));
+    ADD_FAILURE() << "accepted recorded: later";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ids.json:1: key '[0].recorded': expected \"run\" or \"report\", got 'later'"),
+              std::string::npos)
+        << e.what();
+  }
 }

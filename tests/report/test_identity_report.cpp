@@ -96,7 +96,7 @@ TEST(ReportTimeIdentities, ComputedFromAMatchingSuiteAndMarkedAsSuch) {
   EXPECT_EQ(s.identities[0].policy_sha256, sha256sum(contact, d));
   EXPECT_EQ(s.identities[1].policy_sha256, sha256sum(stairs, d));
   EXPECT_FALSE(s.identities[1].has_checkpoint);
-  EXPECT_EQ(s.identities[0].recorded, "report");
+  EXPECT_EQ(s.identities[0].recorded, policy::IdentitySource::Report);
   const std::string md = slurp(d / "out" / "report.md");
   EXPECT_NE(md.find("Computed at report time, not by the run"), std::string::npos) << md;
   EXPECT_NE(md.find("`" + sha256sum(stairs, d) + "`"), std::string::npos) << md;

@@ -217,7 +217,7 @@ TEST(ReportTables, IdentitiesNotRecordedOrComputedAtReportTimeSayWhyInTheNote) {
   EXPECT_EQ(reportTables(s).identities.note, "Not recorded: no suite file 'x.yaml'.");
   policy::PolicyIdentity later;
   later.role = "gecco";
-  later.recorded = "report";
+  later.recorded = policy::IdentitySource::Report;
   s.identities = {later};
   EXPECT_EQ(reportTables(s).identities.note, "Computed at report time, not by the run: no suite file 'x.yaml'.");
 }

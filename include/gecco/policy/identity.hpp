@@ -19,6 +19,15 @@
 
 namespace gecco::policy {
 
+/// Who computed an identity.
+enum class IdentitySource {
+  Run,     ///< the run that wrote the trials, from the files it loaded
+  Report,  ///< `report`, later, for a results header that predates identities: the trials cannot
+           ///< prove that these were the bytes run
+};
+/// "run" or "report": the identity's "recorded" value in results headers and summary.json.
+const char* identitySourceName(IdentitySource source);
+
 struct PolicyIdentity {
   std::string role;                 ///< the policy's name in the suite
   std::string kind;                 ///< "onnx" or a reference controller's kind
@@ -30,10 +39,7 @@ struct PolicyIdentity {
   std::string checkpoint_sha256;
   std::string producer, producer_version;                   ///< ONNX ModelProto fields ("" if absent)
   std::vector<std::pair<std::string, std::string>> metadata; ///< ONNX metadata_props, file order
-  /// Who computed it: "run" (the run that wrote the trials, from the files it loaded) or "report"
-  /// (`report` hashed the files later for a results header that predates identities; the trials
-  /// cannot prove that these were the bytes run).
-  std::string recorded = "run";
+  IdentitySource recorded = IdentitySource::Run;  ///< who computed it
 
   /// One line: "role: policies/x.yaml sha256 ab12... | checkpoint ${GECCO_SHARED_DIR}/... 1234 bytes
   /// sha256 cd34... producer pytorch 2.1 | metadata 3 keys". Digests in full.
