@@ -134,11 +134,9 @@ void info(const PolicyArgs& a) {
   const auto& am = lp.action_map;
   std::printf("action map: q_des[robot joint] = offset + scale * %s\n",
               am.hasClip() ? ("clip(a, " + range(am.clipLo(), am.clipHi()) + ")").c_str() : "a");
-  const bool order_from_metadata =
-      std::find(lp.from_metadata.begin(), lp.from_metadata.end(), "joint_order from joint_names") != lp.from_metadata.end();
   std::printf("  joint order: checkpoint %s\n",
               s.joint_order.empty()  ? "= robot policy order"
-              : order_from_metadata ? "given by the checkpoint's metadata (joint_names), mapped by name"
+              : lp.metadata_supplied.joint_order ? "given by the checkpoint's metadata (joint_names), mapped by name"
                                     : "given by the policy file, mapped by name");
   const auto& names = robot.config.joint_order;
   for (int i = 0; i < am.size(); ++i) {

@@ -35,28 +35,6 @@ std::string values(const VecX& v, std::size_t per_line, const std::string& inden
   return s;
 }
 
-/// The actuator's describe() with file paths cut to their file names: a results header compared
-/// across machines (shards, resume) must not depend on where the checkout lives.
-std::string withoutDirectories(const std::string& d) {
-  std::string out;
-  std::size_t i = 0;
-  while (i < d.size()) {
-    const std::size_t eq = d.find('=', i);
-    if (eq == std::string::npos) {
-      out += d.substr(i);
-      break;
-    }
-    out += d.substr(i, eq + 1 - i);
-    const std::size_t end = d.find(' ', eq + 1);
-    std::string v = d.substr(eq + 1, end == std::string::npos ? std::string::npos : end - eq - 1);
-    if (v.find('/') != std::string::npos) v = std::filesystem::path(v).filename().string();
-    out += v;
-    if (end == std::string::npos) break;
-    i = end;
-  }
-  return out;
-}
-
 }  // namespace
 
 PolicyContract policyContract(const robot::Robot& robot_in, const policy::LoadedPolicy& lp,
@@ -80,13 +58,8 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   c.joint_dynamics = rc.joint_dynamics.describe(rc.joint_order);
   c.metadata = lp.metadata.props;
   c.from_metadata = lp.from_metadata;
-  {
-    bool meta_actuator = false;
-    for (const auto& f : lp.from_metadata)
-      if (f.rfind("actuator ", 0) == 0 && f.find("agrees") == std::string::npos) meta_actuator = true;
-    c.actuator_source = meta_actuator ? "the checkpoint's metadata over " : "";
-    c.actuator_source += lp.spec.actuator_node ? "the policy file over robot.yaml" : "robot.yaml";
-  }
+  c.actuator_source = lp.metadata_supplied.actuator ? "the checkpoint's metadata over " : "";
+  c.actuator_source += lp.spec.actuator_node ? "the policy file over robot.yaml" : "robot.yaml";
 
   sim::World world(robot, o.world, sim::makeActuator(rc.actuator, nj));
   const terrain::Geometry ground = flatGround();
@@ -94,7 +67,7 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   world.setActuationDelay(lp.spec.delays.actuation);
   const Vec3 spawn(0, 0, rc.spawn_height);
   world.reset(spawn, quatFromYaw(o.spawn_yaw), rc.default_joint_pos);
-  c.actuator = world.actuator().describe();
+  c.actuator = world.actuator().info();
   robot::RobotState s;
   world.readState(s);
 
@@ -178,7 +151,7 @@ std::string PolicyContract::text() const {
   s += fmt::format("  robot: {} ({})\n", robot, robot_file.string());
   s += fmt::format("rates: physics dt {} s x decimation {} = policy step {} s ({} Hz)\n", num(physics_dt), decimation,
                    num(policyDt()), num(policyHz()));
-  s += fmt::format("actuator ({}): {}\n", actuator_source, actuator);
+  s += fmt::format("actuator ({}): {}\n", actuator_source, sim::describeActuator(actuator));
   s += fmt::format("joint dynamics: {}\n", joint_dynamics);
   s += fmt::format("delays: actuation {} physics steps ({} s), observation {} physics steps ({} s)\n", delays.actuation,
                    num(delays.actuation * physics_dt), delays.observation, num(delays.observation * physics_dt));
@@ -234,7 +207,8 @@ std::string PolicyContract::line() const {
   return fmt::format(
       "{}: dt {} s x {} = {} Hz | actuator {} | joint dynamics {} | delays actuation {}, observation {} physics steps "
       "| joints {} | default pose [{}] | q_des = offset ({}) + {} * a, clip {} | observation {}: {} | metadata {}",
-      policy, num(physics_dt), decimation, num(policyHz()), withoutDirectories(actuator), joint_dynamics,
+      policy, num(physics_dt), decimation, num(policyHz()),
+      sim::describeActuator(actuator, sim::NetworkPath::FileName), joint_dynamics,
       delays.actuation, delays.observation, joints_text, values(pose, 1000, ""), offset_text, scale_text, action_clip,
       observation_size, terms, meta);
 }

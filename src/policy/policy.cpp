@@ -346,11 +346,13 @@ std::vector<MetadataNumber> perJoint(const CheckpointMetadata& m, const char* ke
 }
 
 /// joint_order, before the joint map is built.
-void mergeJointOrder(PolicySpec& spec, const CheckpointMetadata& m, std::vector<std::string>& from) {
+void mergeJointOrder(PolicySpec& spec, const CheckpointMetadata& m, std::vector<std::string>& from,
+                     LoadedPolicy::MetadataSupplied& supplied) {
   if (m.joint_names.empty()) return;
   if (spec.joint_order.empty()) {
     spec.joint_order = m.joint_names;
     from.push_back("joint_order from joint_names");
+    supplied.joint_order = true;
     return;
   }
   if (spec.joint_order == m.joint_names) {
@@ -372,7 +374,8 @@ void mergeJointOrder(PolicySpec& spec, const CheckpointMetadata& m, std::vector<
 
 /// action.scale and the default pose, once the checkpoint's joints are known.
 void mergeActionAndPose(PolicySpec& spec, const CheckpointMetadata& m, const robot::RobotConfig& robot,
-                        const std::vector<int>& ckpt_to_robot, std::vector<std::string>& from) {
+                        const std::vector<int>& ckpt_to_robot, std::vector<std::string>& from,
+                        LoadedPolicy::MetadataSupplied& supplied) {
   const std::size_t n = ckpt_to_robot.size();
   const auto scale = perJoint(m, "action_scale", m.action_scale, n, true);
   if (!scale.empty()) {
@@ -382,6 +385,7 @@ void mergeActionAndPose(PolicySpec& spec, const CheckpointMetadata& m, const rob
       else
         for (const auto& x : scale) spec.action.scale.push_back(x.value);
       from.push_back("action.scale from action_scale");
+      supplied.action_scale = true;
     } else if (spec.action.scale.size() == 1 || spec.action.scale.size() == n) {
       for (std::size_t i = 0; i < n; ++i) {
         const double f = spec.action.scale.size() == 1 ? spec.action.scale[0] : spec.action.scale[i];
@@ -423,7 +427,7 @@ void mergeActionAndPose(PolicySpec& spec, const CheckpointMetadata& m, const rob
 
 /// The drive gains, on top of the effective actuator.
 void mergeActuator(robot::ActuatorConfig& a, const PolicySpec& spec, const CheckpointMetadata& m, std::size_t n,
-                   std::vector<std::string>& from) {
+                   std::vector<std::string>& from, LoadedPolicy::MetadataSupplied& supplied) {
   if (m.joint_stiffness.empty() && m.joint_damping.empty()) return;
   const std::optional<ConfigNode>& node = spec.actuator_node;
   const bool file_type = node && node->has("type");
@@ -449,6 +453,7 @@ void mergeActuator(robot::ActuatorConfig& a, const PolicySpec& spec, const Check
                                 m.file.string(), meta_key, v[0].text, v[i].text, i, key, *m.raw(meta_key)));
     target = v[0].value;
     from.push_back(fmt::format("actuator {} {} from {}", key, v[0].text, meta_key));
+    supplied.actuator = true;
   };
   gain("joint_stiffness", m.joint_stiffness, "kp", a.kp);
   gain("joint_damping", m.joint_damping, "kd", a.kd);
@@ -456,6 +461,7 @@ void mergeActuator(robot::ActuatorConfig& a, const PolicySpec& spec, const Check
     // mjlab's drives are MuJoCo position actuators, which its implicit integrator solves in the step.
     a.type = "implicit_pd";
     from.push_back("actuator type implicit_pd (the metadata's drive gains are a simulator-solved PD)");
+    supplied.actuator = true;
   }
 }
 
@@ -470,7 +476,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
   // A missing checkpoint is reported by the kind's factory, with the other checks in their order.
   if (spec.kind == "onnx" && isRegularFile(spec.checkpoint))
     lp.metadata = readCheckpointMetadata(spec.checkpoint);
-  mergeJointOrder(spec, lp.metadata, lp.from_metadata);
+  mergeJointOrder(spec, lp.metadata, lp.from_metadata, lp.metadata_supplied);
   if (!spec.joint_order.empty()) {
     // A policy file written for another robot (a Go2 file on ANYmal C) names joints this robot does
     // not have: say so with both files, at the first such joint, rather than as a bad joint name.
@@ -498,7 +504,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
                 std::to_string(robot.default_joint_pos.size()) + " values for " +
                 std::to_string(nj) + " joints");
 
-  mergeActionAndPose(spec, lp.metadata, robot, lp.checkpoint_to_robot, lp.from_metadata);
+  mergeActionAndPose(spec, lp.metadata, robot, lp.checkpoint_to_robot, lp.from_metadata, lp.metadata_supplied);
 
   // Action map, in checkpoint order.
   VecX scale(nj), offset(nj);
@@ -523,7 +529,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
   lp.action_map = ActionMap(scale, offset, lp.checkpoint_to_robot, clip.first, clip.second);
   lp.observation = ObservationBuilder(spec.layout, robot, lp.checkpoint_to_robot);
   lp.actuator = effectiveActuator(robot.actuator, spec.actuator_node);
-  mergeActuator(lp.actuator, spec, lp.metadata, lp.checkpoint_to_robot.size(), lp.from_metadata);
+  mergeActuator(lp.actuator, spec, lp.metadata, lp.checkpoint_to_robot.size(), lp.from_metadata, lp.metadata_supplied);
   lp.joint_dynamics = spec.joint_dynamics_node
                           ? robot::parseJointDynamics(*spec.joint_dynamics_node, robot.joint_order, robot.joint_dynamics)
                           : robot.joint_dynamics;

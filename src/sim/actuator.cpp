@@ -37,6 +37,20 @@ double dcMotorClip(double tau, double qd, double sat, double effort_limit, doubl
   return std::clamp(tau, lower, upper);
 }
 
+namespace {
+
+// The fields of the models whose law is a PD (the DC motor's before its clip).
+ActuatorInfo pdLawInfo(ActuatorKind kind, double kp, double kd, double effort_limit) {
+  ActuatorInfo a;
+  a.kind = kind;
+  a.kp = kp;
+  a.kd = kd;
+  a.effort_limit = effort_limit;
+  return a;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 PdActuator::PdActuator(int n, double kp, double kd, double effort_limit)
     : n_(n), kp_(kp), kd_(kd), effort_limit_(effort_limit) {
@@ -50,9 +64,7 @@ void PdActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX&
     tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_limit_, effort_limit_);
 }
 
-std::string PdActuator::describe() const {
-  return fmt::format("pd kp={} kd={} effort_limit={}", kp_, kd_, effort_limit_);
-}
+ActuatorInfo PdActuator::info() const { return pdLawInfo(ActuatorKind::Pd, kp_, kd_, effort_limit_); }
 
 // ---------------------------------------------------------------------------------------------
 DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, double effort_limit,
@@ -69,9 +81,11 @@ void DcMotorActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, 
     tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_limit_, vlim_);
 }
 
-std::string DcMotorActuator::describe() const {
-  return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", kp_,
-                     kd_, sat_, effort_limit_, vlim_);
+ActuatorInfo DcMotorActuator::info() const {
+  ActuatorInfo a = pdLawInfo(ActuatorKind::DcMotor, kp_, kd_, effort_limit_);
+  a.saturation_effort = sat_;
+  a.velocity_limit = vlim_;
+  return a;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -351,11 +365,18 @@ std::unique_ptr<Actuator> LstmActuator::clone() const {
   return a;
 }
 
-std::string LstmActuator::describe() const {
-  return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
-                     "saturation_effort={} effort_limit={} velocity_limit={}",
-                     source_, w_.layers.size(), w_.hidden, w_.in_scale[0], w_.in_scale[1], w_.out_scale,
-                     sat_, effort_limit_, vlim_);
+ActuatorInfo LstmActuator::info() const {
+  ActuatorInfo a;
+  a.kind = ActuatorKind::Lstm;
+  a.network = source_;
+  a.layers = w_.layers.size();
+  a.hidden = w_.hidden;
+  a.in_scale = w_.in_scale;
+  a.out_scale = w_.out_scale;
+  a.saturation_effort = sat_;
+  a.effort_limit = effort_limit_;
+  a.velocity_limit = vlim_;
+  return a;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -371,9 +392,39 @@ void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& ta
   tau.setZero();
 }
 
-std::string ImplicitPdActuator::describe() const {
-  return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", drive_.kp, drive_.kd,
-                     drive_.effort_limit);
+ActuatorInfo ImplicitPdActuator::info() const {
+  return pdLawInfo(ActuatorKind::ImplicitPd, drive_.kp, drive_.kd, drive_.effort_limit);
+}
+
+// ---------------------------------------------------------------------------------------------
+const char* actuatorKindName(ActuatorKind kind) {
+  switch (kind) {
+    case ActuatorKind::Pd: return "pd";
+    case ActuatorKind::DcMotor: return "dc_motor";
+    case ActuatorKind::Lstm: return "lstm";
+    case ActuatorKind::ImplicitPd: return "implicit_pd";
+  }
+  return "?";
+}
+
+std::string describeActuator(const ActuatorInfo& a, NetworkPath path) {
+  switch (a.kind) {
+    case ActuatorKind::Pd:
+      return fmt::format("pd kp={} kd={} effort_limit={}", a.kp, a.kd, a.effort_limit);
+    case ActuatorKind::DcMotor:
+      return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", a.kp, a.kd,
+                         a.saturation_effort, a.effort_limit, a.velocity_limit);
+    case ActuatorKind::Lstm:
+      return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
+                         "saturation_effort={} effort_limit={} velocity_limit={}",
+                         path == NetworkPath::FileName ? std::filesystem::path(a.network).filename().string() : a.network,
+                         a.layers, a.hidden, a.in_scale[0], a.in_scale[1], a.out_scale, a.saturation_effort,
+                         a.effort_limit, a.velocity_limit);
+    case ActuatorKind::ImplicitPd:
+      return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", a.kp, a.kd,
+                         a.effort_limit);
+  }
+  return actuatorKindName(a.kind);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -51,11 +51,18 @@ TEST(PolicyContract, TheIsaacLabFlatPolicyGetsWhatItsReadmeSays) {
   EXPECT_NEAR(c.policyHz(), 50.0, 1e-9);
 
   // The ANYdrive LSTM followed by IsaacLab's DC clip: 120 N m saturation, 80 N m limit, 7.5 rad/s.
-  EXPECT_TRUE(has(c.actuator, "lstm")) << c.actuator;
-  EXPECT_TRUE(has(c.actuator, "anydrive_v3_lstm.onnx")) << c.actuator;
-  EXPECT_TRUE(has(c.actuator, "saturation_effort=120")) << c.actuator;
-  EXPECT_TRUE(has(c.actuator, "effort_limit=80")) << c.actuator;
-  EXPECT_TRUE(has(c.actuator, "velocity_limit=7.5")) << c.actuator;
+  EXPECT_EQ(c.actuator.kind, sim::ActuatorKind::Lstm);
+  EXPECT_EQ(std::filesystem::path(c.actuator.network).filename(), "anydrive_v3_lstm.onnx");
+  EXPECT_DOUBLE_EQ(c.actuator.saturation_effort, 120.0);
+  EXPECT_DOUBLE_EQ(c.actuator.effort_limit, 80.0);
+  EXPECT_DOUBLE_EQ(c.actuator.velocity_limit, 7.5);
+  // Its line in a results header, as the committed runs of bench/validation.yaml carry it: the
+  // network by its file name only, so that checkouts in other folders resume and merge each other.
+  EXPECT_TRUE(has(c.line(), " | actuator lstm network=anydrive_v3_lstm.onnx layers=2 hidden=8 in_scale=(2, 0.25) "
+                            "out_scale=20 saturation_effort=120 effort_limit=80 velocity_limit=7.5 | "))
+      << c.line();
+  EXPECT_TRUE(has(c.text(), "actuator (the policy file over robot.yaml): lstm network=" + c.actuator.network + " "))
+      << c.text();
   EXPECT_EQ(c.joint_dynamics, "none");
   EXPECT_EQ(c.delays.actuation, 0);
   EXPECT_EQ(c.delays.observation, 0);
@@ -149,7 +156,12 @@ TEST(PolicyContract, ShowsThePolicyFilesJointDynamicsAndDelays) {
   const robot::Robot robot = projectRobot();
   const gp::LoadedPolicy lp = gp::loadPolicy(f, robot.config);
   const ge::PolicyContract c = ge::policyContract(robot, lp);
-  EXPECT_TRUE(has(c.actuator, "implicit_pd kp=300 kd=10")) << c.actuator;
+  EXPECT_EQ(c.actuator.kind, sim::ActuatorKind::ImplicitPd);
+  EXPECT_DOUBLE_EQ(c.actuator.kp, 300.0);
+  EXPECT_DOUBLE_EQ(c.actuator.kd, 10.0);
+  EXPECT_EQ(c.actuator_source, "the policy file over robot.yaml");
+  EXPECT_TRUE(has(c.line(), " | actuator implicit_pd kp=300 kd=10 effort_limit=80 (solved in the physics step) | "))
+      << c.line();
   EXPECT_EQ(c.delays.actuation, 2);
   EXPECT_EQ(c.delays.observation, 1);
   for (const auto& j : c.joints) {
@@ -165,4 +177,21 @@ TEST(PolicyContract, ShowsThePolicyFilesJointDynamicsAndDelays) {
                                 "\ncommand: velocity\ndelay: {observation: 41}\n");
   const gp::LoadedPolicy lg = gp::loadPolicy(g, robot.config);
   EXPECT_THROW(ge::policyContract(robot, lg), gecco::ConfigError);
+}
+
+// Where the actuator's settings came from is read from what loading recorded (LoadedPolicy::
+// metadata_supplied), not from the wording of its notes: gains the metadata only confirmed leave
+// the policy file as the source.
+TEST(PolicyContract, TheActuatorsSourceNamesTheMetadataOnlyWhenItSuppliedTheGains) {
+  const auto f = gp::testing::outDir() / "contract_source.yaml";
+  gp::testing::writeText(f, "kind: test_constant\nlayout: " +
+                                sourceFile("policies/layouts/isaaclab_velocity_flat_48.yaml").string() +
+                                "\ncommand: velocity\n");
+  const robot::Robot robot = projectRobot();
+  gp::LoadedPolicy lp = gp::loadPolicy(f, robot.config);
+  EXPECT_EQ(ge::policyContract(robot, lp).actuator_source, "robot.yaml");
+  lp.from_metadata = {"actuator kp agrees with joint_stiffness"};
+  EXPECT_EQ(ge::policyContract(robot, lp).actuator_source, "robot.yaml");
+  lp.metadata_supplied.actuator = true;
+  EXPECT_EQ(ge::policyContract(robot, lp).actuator_source, "the checkpoint's metadata over robot.yaml");
 }

@@ -150,6 +150,10 @@ TEST(CheckpointMetadata, APolicyFileNamingOnlyCheckpointLayoutAndCommandTakesThe
   EXPECT_DOUBLE_EQ(lp.actuator.kd, 10.0);
   EXPECT_DOUBLE_EQ(lp.actuator.effort_limit, rc.actuator.effort_limit);
   EXPECT_EQ(lp.metadata.run_path, "tests/mjw_anymal");
+  // What the metadata set, as data (the policy contract reads it to name the actuator's source).
+  EXPECT_TRUE(lp.metadata_supplied.joint_order);
+  EXPECT_TRUE(lp.metadata_supplied.action_scale);
+  EXPECT_TRUE(lp.metadata_supplied.actuator);
   EXPECT_EQ(lp.metadata.observation_names.size(), 7u);
 
   // And it runs: a zero observation through the network gives 12 finite actions, which the action
@@ -179,6 +183,10 @@ TEST(CheckpointMetadata, APolicyFileThatAgreesWithTheMetadataLoadsAsBefore) {
   const auto& f = lp.from_metadata;
   EXPECT_NE(std::find(f.begin(), f.end(), "joint_order agrees with joint_names"), f.end());
   EXPECT_NE(std::find(f.begin(), f.end(), "action.scale agrees with action_scale"), f.end());
+  // Confirmed, not supplied: the policy file stays the source of each.
+  EXPECT_FALSE(lp.metadata_supplied.joint_order);
+  EXPECT_FALSE(lp.metadata_supplied.action_scale);
+  EXPECT_FALSE(lp.metadata_supplied.actuator);
 }
 
 TEST(CheckpointMetadata, AContradictingPolicyFileIsRefusedWithBothValuesInOneMessage) {

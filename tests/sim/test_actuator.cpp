@@ -368,3 +368,34 @@ TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
     EXPECT_NE(msg.find("output_scale 10"), std::string::npos) << msg;
   }
 }
+
+// Committed results headers carry these lines and resume and merge compare them byte for byte:
+// the text describe() makes of each model's fields (sim::ActuatorInfo) is pinned here.
+TEST(Actuator, DescribeWritesEachModelsFieldsAsCommittedResultsCarryThem) {
+  EXPECT_EQ(PdActuator(12, 150, 4, 80).describe(), "pd kp=150 kd=4 effort_limit=80");
+  EXPECT_EQ(DcMotorActuator(12, 25, 0.5, 23.5, 23.5, 30).describe(),
+            "dc_motor kp=25 kd=0.5 saturation_effort=23.5 effort_limit=23.5 velocity_limit=30");
+  EXPECT_EQ(ImplicitPdActuator(12, 300, 10, 80).describe(),
+            "implicit_pd kp=300 kd=10 effort_limit=80 (solved in the physics step)");
+  LstmWeights w;
+  w.hidden = 1;
+  w.input = 2;
+  w.layers.push_back({MatX::Zero(4, 2), MatX::Zero(4, 1), VecX::Zero(4)});
+  w.layers.push_back({MatX::Zero(4, 1), MatX::Zero(4, 1), VecX::Zero(4)});
+  w.head_w = VecX::Zero(1);
+  w.in_scale = Vec2(2.0, 0.25);
+  w.out_scale = 20.0;
+  const LstmActuator lstm(12, w, 120, 80, 7.5, "/somewhere/actuators/anydrive_v3_lstm.onnx");
+  EXPECT_EQ(lstm.describe(),
+            "lstm network=/somewhere/actuators/anydrive_v3_lstm.onnx layers=2 hidden=1 in_scale=(2, 0.25) out_scale=20 "
+            "saturation_effort=120 effort_limit=80 velocity_limit=7.5");
+  // A results header names the network by its file name, wherever the checkout is.
+  EXPECT_EQ(describeActuator(lstm.info(), NetworkPath::FileName),
+            "lstm network=anydrive_v3_lstm.onnx layers=2 hidden=1 in_scale=(2, 0.25) out_scale=20 "
+            "saturation_effort=120 effort_limit=80 velocity_limit=7.5");
+  const ActuatorInfo pd = PdActuator(12, 150, 4, 80).info();
+  EXPECT_EQ(pd.kind, ActuatorKind::Pd);
+  EXPECT_STREQ(actuatorKindName(pd.kind), "pd");
+  EXPECT_DOUBLE_EQ(pd.kp, 150.0);
+  EXPECT_EQ(describeActuator(pd, NetworkPath::FileName), "pd kp=150 kd=4 effort_limit=80");
+}

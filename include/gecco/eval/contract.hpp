@@ -40,7 +40,7 @@ struct PolicyContract {
   double policyDt() const { return physics_dt * decimation; }
   double policyHz() const { return 1.0 / policyDt(); }
 
-  std::string actuator;                   ///< sim::Actuator::describe() of the actuator the World runs
+  sim::ActuatorInfo actuator;             ///< the actuator the World runs
   std::string actuator_source;            ///< where its settings came from
   std::string joint_dynamics;             ///< robot::JointDynamics::describe()
   policy::Delays delays;                  ///< physics steps

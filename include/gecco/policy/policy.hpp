@@ -118,6 +118,13 @@ struct LoadedPolicy {
   CheckpointMetadata metadata;
   /// What the metadata supplied or confirmed, one phrase each ("joint_order from joint_names", ...).
   std::vector<std::string> from_metadata;
+  /// What the metadata set rather than only confirmed, as data (the phrases say it to people).
+  struct MetadataSupplied {
+    bool joint_order = false;   ///< from joint_names
+    bool action_scale = false;  ///< from action_scale
+    bool actuator = false;      ///< drive gains (joint_stiffness, joint_damping) or the implicit drive's type
+  };
+  MetadataSupplied metadata_supplied;
   /// LoadOptions::run, as given (empty: the caller did not say how it runs the policy).
   std::optional<RunSettings> run;
 };

@@ -28,6 +28,35 @@ struct ImplicitDrive {
   double effort_limit = 0.0;  ///< N m
 };
 
+/// The actuator models, by robot.yaml's `type`.
+enum class ActuatorKind { Pd, DcMotor, Lstm, ImplicitPd };
+/// "pd", "dc_motor", "lstm" or "implicit_pd".
+const char* actuatorKindName(ActuatorKind kind);
+
+/// What an actuator model is, as data: its kind and every parameter it runs with (the fields its
+/// kind does not have stay at their defaults). Actuator::describe() is its one text form, and what
+/// reads an actuator's provenance (the policy contract) reads these fields, not that text.
+struct ActuatorInfo {
+  ActuatorKind kind = ActuatorKind::Pd;
+  double kp = 0.0;                 ///< N m / rad (pd, dc_motor, implicit_pd)
+  double kd = 0.0;                 ///< N m s / rad (pd, dc_motor, implicit_pd)
+  double effort_limit = 0.0;       ///< N m
+  double saturation_effort = 0.0;  ///< N m (dc_motor, lstm)
+  double velocity_limit = 0.0;     ///< rad/s (dc_motor, lstm)
+  std::string network;             ///< lstm: the network file, as it was loaded
+  std::size_t layers = 0;          ///< lstm
+  int hidden = 0;                  ///< lstm
+  Vec2 in_scale = Vec2::Ones();    ///< lstm: on (q_des - q, qd)
+  double out_scale = 1.0;          ///< lstm
+};
+
+/// How describeActuator names a network file: as loaded, or by its file name alone (a results
+/// header is compared across checkouts, shards and resumes: it must not say where one lives).
+enum class NetworkPath { AsLoaded, FileName };
+/// One line naming the model and every parameter, e.g. "pd kp=80 kd=2 effort_limit=80". Results
+/// headers carry these lines and resume and merge compare them: the format never changes.
+std::string describeActuator(const ActuatorInfo& info, NetworkPath path = NetworkPath::AsLoaded);
+
 class Actuator {
  public:
   virtual ~Actuator() = default;
@@ -36,8 +65,10 @@ class Actuator {
   /// Joint torques `tau` (resized by the caller to num_joints) from the position targets `q_des`,
   /// the joint positions `q` and velocities `qd`. Position targets only: the velocity target is 0.
   virtual void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) = 0;
-  /// One line naming the model and every parameter, for result files.
-  virtual std::string describe() const = 0;
+  /// The model and its parameters.
+  virtual ActuatorInfo info() const = 0;
+  /// describeActuator(info()): one line naming the model and every parameter, for result files.
+  std::string describe() const { return describeActuator(info()); }
   virtual int numJoints() const = 0;
   /// The same model with the same parameters in its reset state: what a new World needs, without
   /// reading the network file again (one prototype per suite, a clone per trial).
@@ -53,7 +84,7 @@ class ImplicitPdActuator final : public Actuator {
  public:
   ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
-  std::string describe() const override;
+  ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
   std::unique_ptr<Actuator> clone() const override { return std::make_unique<ImplicitPdActuator>(*this); }
   const ImplicitDrive* implicitDrive() const override { return &drive_; }
@@ -75,7 +106,7 @@ class PdActuator final : public Actuator {
  public:
   PdActuator(int num_joints, double kp, double kd, double effort_limit);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
-  std::string describe() const override;
+  ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
   std::unique_ptr<Actuator> clone() const override { return std::make_unique<PdActuator>(*this); }
 
@@ -90,7 +121,7 @@ class DcMotorActuator final : public Actuator {
   DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, double effort_limit,
                   double velocity_limit);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
-  std::string describe() const override;
+  ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
   std::unique_ptr<Actuator> clone() const override { return std::make_unique<DcMotorActuator>(*this); }
 
@@ -136,7 +167,7 @@ class LstmActuator final : public Actuator {
                double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
   void reset() override;
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
-  std::string describe() const override;
+  ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
   std::unique_ptr<Actuator> clone() const override;
   /// The network torque before the DC clip, for tests.
