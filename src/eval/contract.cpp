@@ -35,29 +35,52 @@ std::string values(const VecX& v, std::size_t per_line, const std::string& inden
   return s;
 }
 
-/// The actuator's describe() with file paths cut to their file names: a results header compared
-/// across machines (shards, resume) must not depend on where the checkout lives.
-std::string withoutDirectories(const std::string& d) {
-  std::string out;
-  std::size_t i = 0;
-  while (i < d.size()) {
-    const std::size_t eq = d.find('=', i);
-    if (eq == std::string::npos) {
-      out += d.substr(i);
-      break;
-    }
-    out += d.substr(i, eq + 1 - i);
-    const std::size_t end = d.find(' ', eq + 1);
-    std::string v = d.substr(eq + 1, end == std::string::npos ? std::string::npos : end - eq - 1);
-    if (v.find('/') != std::string::npos) v = std::filesystem::path(v).filename().string();
-    out += v;
-    if (end == std::string::npos) break;
-    i = end;
+/// The policy's robot (`robot`, robotForPolicy's) on a flat box, reset at robot.yaml's spawn pose, at
+/// rest: its actuator's describe() and the observation the first policy step of a trial there builds.
+struct ResetScene {
+  sim::ActuatorInfo actuator;
+  VecX observation;
+};
+
+ResetScene resetScene(const robot::Robot& robot, const policy::LoadedPolicy& lp, const ContractOptions& o) {
+  const robot::RobotConfig& rc = robot.config;
+  const int nj = static_cast<int>(rc.joint_order.size());
+  sim::World world(robot, o.world, sim::makeActuator(rc.actuator, nj));
+  const terrain::Geometry ground = flatGround();
+  world.addTerrain(ground);
+  world.setActuationDelay(lp.spec.delays.actuation);
+  world.reset(Vec3(0, 0, rc.spawn_height), quatFromYaw(o.spawn_yaw), rc.default_joint_pos);
+  robot::RobotState s;
+  world.readState(s);
+
+  const terrain::SurfaceMap surface(ground);
+  const policy::SurfaceMapScanner scanner(surface);
+  plan::VelocityCommand cmd{o.command.x(), o.command.y(), o.command.z()};
+  plan::TrackerOutput tracker;
+  for (const auto& f : s.feet) {
+    tracker.error_B.push_back(Vec3::Zero());
+    tracker.satisfied.push_back(true);
+    tracker.in_contact.push_back(f.contact);
   }
-  return out;
+  const VecX last_action = VecX::Zero(lp.action_map.size());
+  policy::ObservationContext ctx;
+  ctx.state = &s;
+  ctx.velocity_command = &cmd;
+  ctx.tracker = &tracker;
+  ctx.last_action = &last_action;
+  ctx.height_scanner = &scanner;
+  ctx.robot = &rc;
+  policy::ObservationBuilder builder = lp.observation;
+  MatX obs(1, builder.size());
+  builder.build(ctx, obs, 0);
+  return {world.actuator().info(), obs.row(0).transpose()};
 }
 
 }  // namespace
+
+VecX resetObservation(const robot::Robot& robot, const policy::LoadedPolicy& lp, const ContractOptions& o) {
+  return resetScene(robotForPolicy(robot, lp), lp, o).observation;
+}
 
 PolicyContract policyContract(const robot::Robot& robot_in, const policy::LoadedPolicy& lp,
                               const ContractOptions& o) {
@@ -65,6 +88,7 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   const robot::Robot robot = robotForPolicy(robot_in, lp);
   const robot::RobotConfig& rc = robot.config;
   const int nj = static_cast<int>(rc.joint_order.size());
+  const ResetScene scene = resetScene(robot, lp, o);
 
   PolicyContract c;
   c.policy = lp.spec.name;
@@ -80,23 +104,10 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   c.joint_dynamics = rc.joint_dynamics.describe(rc.joint_order);
   c.metadata = lp.metadata.props;
   c.from_metadata = lp.from_metadata;
-  {
-    bool meta_actuator = false;
-    for (const auto& f : lp.from_metadata)
-      if (f.rfind("actuator ", 0) == 0 && f.find("agrees") == std::string::npos) meta_actuator = true;
-    c.actuator_source = meta_actuator ? "the checkpoint's metadata over " : "";
-    c.actuator_source += lp.spec.actuator_node ? "the policy file over robot.yaml" : "robot.yaml";
-  }
+  c.actuator_source = lp.metadata_supplied.actuator ? "the checkpoint's metadata over " : "";
+  c.actuator_source += lp.spec.actuator_node ? "the policy file over robot.yaml" : "robot.yaml";
 
-  sim::World world(robot, o.world, sim::makeActuator(rc.actuator, nj));
-  const terrain::Geometry ground = flatGround();
-  world.addTerrain(ground);
-  world.setActuationDelay(lp.spec.delays.actuation);
-  const Vec3 spawn(0, 0, rc.spawn_height);
-  world.reset(spawn, quatFromYaw(o.spawn_yaw), rc.default_joint_pos);
-  c.actuator = world.actuator().describe();
-  robot::RobotState s;
-  world.readState(s);
+  c.actuator = scene.actuator;
 
   const auto& am = lp.action_map;
   for (int i = 0; i < am.size(); ++i) {
@@ -116,41 +127,20 @@ PolicyContract policyContract(const robot::Robot& robot_in, const policy::Loaded
   }
   c.action_clip = am.hasClip() ? fmt::format("[{}, {}]", am.clipLo(), am.clipHi()) : "none";
 
-  // The reset observation, as the first policy step of a trial on flat ground computes it.
-  const terrain::SurfaceMap surface(ground);
-  const policy::SurfaceMapScanner scanner(surface);
-  plan::VelocityCommand cmd{o.command.x(), o.command.y(), o.command.z()};
-  plan::TrackerOutput tracker;
-  for (const auto& f : s.feet) {
-    tracker.error_B.push_back(Vec3::Zero());
-    tracker.satisfied.push_back(true);
-    tracker.in_contact.push_back(f.contact);
-  }
-  const VecX last_action = VecX::Zero(am.size());
-  policy::ObservationContext ctx;
-  ctx.state = &s;
-  ctx.velocity_command = &cmd;
-  ctx.tracker = &tracker;
-  ctx.last_action = &last_action;
-  ctx.height_scanner = &scanner;
-  ctx.robot = &rc;
-  policy::ObservationBuilder builder = lp.observation;
-  MatX obs(1, builder.size());
-  builder.build(ctx, obs, 0);
-  const auto& layout = builder.layout();
-  c.observation_size = builder.size();
+  const auto& layout = lp.observation.layout();
+  c.observation_size = static_cast<int>(scene.observation.size());
   for (std::size_t t = 0; t < layout.terms.size(); ++t) {
     PolicyContract::Term term;
     term.name = layout.terms[t].name;
     term.begin = layout.offsetOf(t);
     term.size = layout.terms[t].size;
-    term.values = obs.row(0).segment(term.begin, term.size).transpose();
+    term.values = scene.observation.segment(term.begin, term.size);
     c.observation.push_back(term);
   }
   c.reset_note = fmt::format(
       "layout {} ({}), at reset on flat ground: base at ({}, {}, {}) m, yaw {} rad, robot.yaml's default pose, at "
       "rest; command ({}, {}, {}); last action 0{}",
-      layout.name, layout.file.filename().string(), num(spawn.x()), num(spawn.y()), num(spawn.z()), num(o.spawn_yaw),
+      layout.name, layout.file.filename().string(), num(0.0), num(0.0), num(rc.spawn_height), num(o.spawn_yaw),
       num(o.command.x()), num(o.command.y()), num(o.command.z()),
       lp.spec.command == policy::CommandKind::ContactPlan ? "; every foot on its first contact target (zero error)"
                                                            : "");
@@ -178,7 +168,7 @@ std::string PolicyContract::text() const {
   s += fmt::format("  robot: {} ({})\n", robot, robot_file.string());
   s += fmt::format("rates: physics dt {} s x decimation {} = policy step {} s ({} Hz)\n", num(physics_dt), decimation,
                    num(policyDt()), num(policyHz()));
-  s += fmt::format("actuator ({}): {}\n", actuator_source, actuator);
+  s += fmt::format("actuator ({}): {}\n", actuator_source, sim::describeActuator(actuator));
   s += fmt::format("joint dynamics: {}\n", joint_dynamics);
   s += fmt::format("delays: actuation {} physics steps ({} s), observation {} physics steps ({} s)\n", delays.actuation,
                    num(delays.actuation * physics_dt), delays.observation, num(delays.observation * physics_dt));
@@ -234,7 +224,8 @@ std::string PolicyContract::line() const {
   return fmt::format(
       "{}: dt {} s x {} = {} Hz | actuator {} | joint dynamics {} | delays actuation {}, observation {} physics steps "
       "| joints {} | default pose [{}] | q_des = offset ({}) + {} * a, clip {} | observation {}: {} | metadata {}",
-      policy, num(physics_dt), decimation, num(policyHz()), withoutDirectories(actuator), joint_dynamics,
+      policy, num(physics_dt), decimation, num(policyHz()),
+      sim::describeActuator(actuator, sim::NetworkPath::FileName), joint_dynamics,
       delays.actuation, delays.observation, joints_text, values(pose, 1000, ""), offset_text, scale_text, action_clip,
       observation_size, terms, meta);
 }

@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include <unistd.h>
 
@@ -18,11 +17,11 @@
 #include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
 namespace fs = std::filesystem;
-using gecco::test::errorOf;
 
 namespace {
 
@@ -101,7 +100,7 @@ TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
   EXPECT_EQ(a.producer_version, "1.13.0");
   ASSERT_EQ(a.metadata.size(), 2u);
   EXPECT_EQ(a.metadata[0].first, "joint_names");  // file order kept
-  EXPECT_EQ(a.recorded, "run");
+  EXPECT_EQ(a.recorded, gecco::policy::IdentitySource::Run);
   const auto& b = back.identities[1];
   EXPECT_FALSE(b.has_checkpoint);
   EXPECT_EQ(b.kind, "contact_trot");
@@ -129,7 +128,7 @@ TEST(PolicyIdentity, ResumeWithAnotherCheckpointIsRefusedNamingBoth) {
   { ResultsWriter w(d, header(), false); }
   RunHeader now = header();
   now.identities[0].checkpoint_sha256 = std::string(64, 'd');
-  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, now, true); });
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'c')), std::string::npos) << msg;
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'd')), std::string::npos) << msg;
   EXPECT_NE(msg.find("new output folder"), std::string::npos) << msg;
@@ -147,7 +146,7 @@ TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
   h.shard = {1, 2};
   h.identities[1].policy_sha256 = std::string(64, 'e');
   writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
-  const std::string msg = errorOf([&] { merge({p0, p1}, fresh("m_out")); });
+  const std::string msg = test::errorOf([&] { merge({p0, p1}, fresh("m_out")); });
   EXPECT_NE(msg.find("different policy identity"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
@@ -158,7 +157,7 @@ TEST(PolicyIdentity, HeaderWithAnIdentityOfAnotherPolicyIsRefusedNamingTheKey) {
   RunHeader h = header();
   std::swap(h.identities[0], h.identities[1]);
   writeResultsFile(d / kTrialsFileName, h, {});
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("identities"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'contact_ref'"), std::string::npos) << msg;
@@ -178,4 +177,34 @@ TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
   EXPECT_EQ(id.policy_sha256, test::readFile(dir / "sum.txt").substr(0, 64));
   EXPECT_FALSE(id.has_checkpoint);
   EXPECT_EQ(id.policy_file, fs::weakly_canonical(f).generic_string());
+}
+
+// Who computed an identity is data (policy::IdentitySource); its text in headers and summaries is
+// "run" or "report", as committed results carry it, and any other word is refused naming the key.
+TEST(PolicyIdentity, WhoComputedAnIdentityIsWrittenAsRunOrReportAndAnyOtherWordIsRefused) {
+  policy::PolicyIdentity id;
+  id.role = "p";
+  id.kind = "onnx";
+  id.policy_file = "policies/p.yaml";
+  id.policy_sha256 = std::string(64, 'a');
+  id.has_checkpoint = true;
+  id.checkpoint = "${GECCO_SHARED_DIR}/p.onnx";
+  id.checkpoint_sha256 = std::string(64, 'b');
+  id.recorded = policy::IdentitySource::Report;
+  const std::string text = policy::identitiesToJson({id});
+  EXPECT_NE(text.find("\"recorded\":\"report\""), std::string::npos) << text;
+  EXPECT_EQ(policy::identitiesFromJson(JsonValue::parse(text, "ids.json"))[0].recorded, policy::IdentitySource::Report);
+  EXPECT_NE(id.line().find(" | computed at report time"), std::string::npos) << id.line();
+  id.recorded = policy::IdentitySource::Run;
+  EXPECT_EQ(id.line().find("computed at"), std::string::npos) << id.line();
+  std::string later = text;
+  later.replace(later.find("\"report\""), 8, "\"later\"");
+  try {
+    policy::identitiesFromJson(JsonValue::parse(later, "ids.json"));
+    ADD_FAILURE() << "accepted recorded: later";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ids.json:1: key '[0].recorded': expected \"run\" or \"report\", got 'later'"),
+              std::string::npos)
+        << e.what();
+  }
 }

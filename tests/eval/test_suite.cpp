@@ -9,7 +9,7 @@
 #include "gecco/core/error.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/terrain/terrain.hpp"
-#include "test_files.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;

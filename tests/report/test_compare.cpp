@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -16,6 +15,7 @@
 #include "gecco/report/compare.hpp"
 #include "gecco/report/report.hpp"
 #include "report_fixture.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::report;
@@ -23,18 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-eval::RunHeader gateHeader(std::uint32_t trials) {
-  eval::RunHeader h;
-  h.suite_name = "gate";
-  h.suite_digest = "g1";
-  h.revision = "r1";
-  h.sim_params = "dt=0.005";
-  h.terrains = {"stairs_up", "narrow_beam"};
-  h.policies = {"gecco", "baseline"};
-  h.seeds = 3;
-  h.trials = trials;
-  return h;
-}
+eval::RunHeader gateHeader(std::uint32_t trials) { return test::runHeader("gate", "g1", "narrow_beam", trials); }
 
 // Every cell succeeds on trials where (seed * 7 + trial) % 10 < 8 (80 %); `fail(terrain, policy,
 // seed, trial)` can force extra failures (a weakened policy). `suite_seed` changes every key.
@@ -91,15 +80,6 @@ std::pair<Summary, Summary> pairTable(int both, int ref_only, int cand_only, int
   add(neither, false, false);
   h.trials = k;
   return {summarize(h, ref), summarize(h, cand)};
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace
@@ -199,15 +179,15 @@ TEST(Gate, BadInputIsRefused) {
   no_beam.erase(std::remove_if(no_beam.begin(), no_beam.end(),
                                [](const eval::TrialResult& t) { return t.terrain == "narrow_beam"; }),
                 no_beam.end());
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, summarize(h, no_beam), {}); })
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, summarize(h, no_beam), {}); })
                 .find("no trials for reference cell(s) narrow_beam/gecco, narrow_beam/baseline"),
             std::string::npos);
   auto h2 = h;
   h2.suite_name = "other";
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, summarize(h2, gateTrials(h2, noFail)), {}); }).find("suite 'other'"),
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, summarize(h2, gateTrials(h2, noFail)), {}); }).find("suite 'other'"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05, {}}); }).find("--tolerance"), std::string::npos);
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0, {}}); }).find("--alpha"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, ref, {1.5, 0.05, {}}); }).find("--tolerance"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, ref, {0.05, 0.0, {}}); }).find("--alpha"), std::string::npos);
 }
 
 TEST(Gate, MarkdownVerdictListsEveryCell) {
@@ -225,12 +205,7 @@ TEST(Gate, MarkdownVerdictListsEveryCell) {
 
 namespace {
 
-fs::path writeRunDir(const fs::path& d, const eval::RunHeader& h, const std::vector<eval::TrialResult>& trials) {
-  fs::remove_all(d);
-  eval::ResultsWriter w(d, h, false);
-  for (const auto& t : trials) w.append(t);
-  return d;
-}
+using test::writeRun;
 
 struct CliRun {
   int code;
@@ -253,9 +228,9 @@ CliRun cli(const std::string& args) {
 TEST(GateCli, ExitCodesZeroOneTwo) {
   const fs::path base = test::outputDir("gate_cli");
   const auto h = gateHeader(50);
-  const fs::path ref = writeRunDir(base / "ref", h, gateTrials(h, noFail));
-  const fs::path same = writeRunDir(base / "same", h, gateTrials(h, noFail));
-  const fs::path weak = writeRunDir(base / "weak", h, gateTrials(h, [](const std::string& t, const std::string& p,
+  const fs::path ref = writeRun(base / "ref", h, gateTrials(h, noFail));
+  const fs::path same = writeRun(base / "same", h, gateTrials(h, noFail));
+  const fs::path weak = writeRun(base / "weak", h, gateTrials(h, [](const std::string& t, const std::string& p,
                                                                        std::uint32_t s, std::uint32_t k) {
                                       return t == "stairs_up" && p == "baseline" && (s * 7 + k) % 10 < 3;
                                     }));
@@ -305,14 +280,14 @@ TEST(GateCli, ExitCodesZeroOneTwo) {
   partial.erase(std::remove_if(partial.begin(), partial.end(),
                                [](const eval::TrialResult& t) { return t.policy == "baseline"; }),
                 partial.end());
-  const fs::path part = writeRunDir(base / "partial", h, partial);
+  const fs::path part = writeRun(base / "partial", h, partial);
   r = cli("compare --reference " + (ref / "summary.json").string() + " --candidate " + part.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("stairs_up/baseline"), std::string::npos) << r.out;
 
   auto h_other = h;
   h_other.suite_name = "smoke";
-  const fs::path other = writeRunDir(base / "other", h_other, gateTrials(h_other, noFail));
+  const fs::path other = writeRun(base / "other", h_other, gateTrials(h_other, noFail));
   r = cli("compare --reference " + (ref / "summary.json").string() + " --candidate " + other.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("suite 'smoke'"), std::string::npos) << r.out;
@@ -329,7 +304,7 @@ TEST(MergeCli, JoinsShardsAndRefusesMismatchedOnes) {
     std::vector<eval::TrialResult> mine;
     for (std::size_t k = 0; k < all.size(); ++k)
       if (hs.shard.owns(k)) mine.push_back(all[k]);
-    parts.push_back(writeRunDir(base / ("part" + std::to_string(i)), hs, mine).string());
+    parts.push_back(writeRun(base / ("part" + std::to_string(i)), hs, mine).string());
   }
   CliRun r = cli("merge " + parts[0] + " " + parts[1] + " " + parts[2] + " --out " + (base / "merged").string());
   ASSERT_EQ(r.code, 0) << r.out;
@@ -382,5 +357,5 @@ TEST(Gate, PolicyOptionGatesOneCheckpointAgainstAReferenceOfSeveral) {
   EXPECT_EQ(r.cells[0].policy, "gecco");
   EXPECT_FALSE(r.regression());
   opt.policies = {"nonexistent"};
-  EXPECT_NE(errorOf([&] { compareSummaries(ref, cand, opt); }).find("--policy 'nonexistent'"), std::string::npos);
+  EXPECT_NE(test::errorOf([&] { compareSummaries(ref, cand, opt); }).find("--policy 'nonexistent'"), std::string::npos);
 }
