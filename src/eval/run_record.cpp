@@ -168,7 +168,7 @@ Suite suiteOfRun(const fs::path& dir, const std::string& suite_file) {
     throw Error(dir.string() + ": the run's suite, " + source + ", has digest " + suite.digest() +
                 " and the run has " + header.suite_digest +
                 ": the suite file, or a robot, terrain or policy file it names, changed since the run" +
-                (suite_file.empty() ? "" : " (or the run had overrides)") +
+                (suite_file.empty() ? "" : " (or the run had overrides: name its suite with --suite)") +
                 "; its trials would not be the run's");
   return suite;
 }
