@@ -10,6 +10,7 @@
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/core/suggest.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/terrain/terrain.hpp"
 
 namespace gecco::eval {
@@ -40,6 +41,27 @@ std::string resolveTerrainSpec(const ConfigNode& at, const std::string& spec) {
             ".yaml; known: " + known + ")");
   }
   return named.string();
+}
+
+// The suite's planner keys whose default is the robot's (plan::robotPlannerDefaults).
+const std::vector<std::string>& robotSizedPlannerKeys() {
+  static const std::vector<std::string> keys{"step_length_min", "step_length_max", "stance_width", "stance_length",
+                                             "base_height"};
+  return keys;
+}
+
+/// `suite`'s planner with the robot-sized values of `robot`, except those the suite file gives.
+plan::EvaluationPlannerParams plannerFor(const Suite& suite, const robot::Robot& robot) {
+  plan::EvaluationPlannerParams p = plan::robotPlannerDefaults(robot, suite.planner);
+  auto given = [&](const char* key) {
+    return std::find(suite.planner_keys.begin(), suite.planner_keys.end(), key) != suite.planner_keys.end();
+  };
+  if (given("step_length_min")) p.step_length_min = suite.planner.step_length_min;
+  if (given("step_length_max")) p.step_length_max = suite.planner.step_length_max;
+  if (given("stance_width")) p.stance_width = suite.planner.stance_width;
+  if (given("stance_length")) p.stance_length = suite.planner.stance_length;
+  if (given("base_height")) p.base_height = suite.planner.base_height;
+  return p;
 }
 
 std::string fileDigest(const fs::path& p) {
@@ -92,6 +114,8 @@ Suite loadSuite(const fs::path& file) {
   s.trials_per_seed = static_cast<int>(cfg.getInt("trials", 500, 1, 1000000));
   s.robot = cfg.has("robot") ? resolveSuitePath(cfg.at("robot"), cfg.getString("robot"))
                              : findProjectFile("robots/anymal_c/robot.yaml");
+  // Before the planner: block, whose keys override the robot's values and are bounded by them.
+  s.planner = plan::robotPlannerDefaults(robot::loadRobot(s.robot));
   s.success_distance = cfg.getDouble("success_distance", 5.0, 0.1, 1000.0);
   s.time_limit = cfg.getDouble("time_limit", 60.0, 0.1, 3600.0);
   s.stall_time = cfg.getDouble("stall_time", 8.0, 0.1, 3600.0);
@@ -148,6 +172,8 @@ Suite loadSuite(const fs::path& file) {
     p->allowKeys({"gait", "step_length_min", "step_length_max", "stance_width", "duration",
                   "initial_duration", "edge_margin", "base_height", "radius", "stance_length"});
     auto& pl = s.planner;
+    for (const std::string& k : robotSizedPlannerKeys())
+      if (p->has(k)) s.planner_keys.push_back(k);
     if (p->has("gait")) {
       try {
         pl.gait = plan::gaitFromName(p->getString("gait"));
@@ -307,6 +333,11 @@ void applyOverrides(Suite& suite, const SuiteOverrides& o) {
     const fs::path f = findProjectFile(o.robot);
     if (!isRegularFile(f)) throw Error("--robot " + o.robot + ": robot file not found");
     suite.robot = f;
+    suite.planner = plannerFor(suite, robot::loadRobot(f));
+    if (suite.planner.step_length_max < suite.planner.step_length_min)
+      throw Error(fmt::format("--robot {}: with its planner: values under the suite's planner: keys, step_length_max "
+                              "{} is below step_length_min {}",
+                              o.robot, suite.planner.step_length_max, suite.planner.step_length_min));
   }
   // The same bounds as the suite file's keys (loadSuite).
   suite.trials_per_seed = checkedCount(o.trials_per_seed, suite.trials_per_seed, 1, 1000000, "--trials");

@@ -23,6 +23,60 @@ double courseOffset(const terrain::Course& course, const Vec3& p_W) {
   return (xy(p_W) - xy(course.start)).dot(Vec2(-f.y(), f.x()));
 }
 
+EvaluationPlannerParams robotPlannerDefaults(const robot::Robot& robot, EvaluationPlannerParams P) {
+  const robot::RobotConfig& c = robot.config;
+  const robot::PlannerNominal& n = c.planner;
+  auto lineOf = [&](const std::string& key) {
+    const auto it = c.key_lines.find(key);
+    return it == c.key_lines.end() ? 0 : it->second;
+  };
+  // A missing key is named where it belongs: in the planner: block, or at the top when there is none.
+  auto missing = [&](const char* key, const std::string& why) -> double {
+    const int line = c.key_lines.count("planner") ? lineOf("planner") : lineOf("");
+    throw ConfigError(c.file.string(), line, std::string("planner.") + key,
+                      "required key is missing: " + why + " (a suite's planner: block can override it, not replace it)");
+  };
+  const char* no_rule = "the evaluation planner takes it from the robot, and no rule derives it";
+  P.step_length_min = n.step_length_min ? *n.step_length_min : missing("step_length_min", no_rule);
+  P.step_length_max = n.step_length_max ? *n.step_length_max : missing("step_length_max", no_rule);
+  P.stance_width = n.stance_width ? *n.stance_width : missing("stance_width", no_rule);
+  if (n.stance_length) {
+    P.stance_length = *n.stance_length;
+  } else {
+    double fore = 0.0, hind = 0.0;
+    int nfore = 0, nhind = 0;
+    for (std::size_t i = 0; i < c.feet.size(); ++i) {
+      const double x = robot::footPositionInBase(robot, i, c.default_joint_pos).x();
+      if (footRole(c.feet[i].name).fore) fore += x, ++nfore;
+      else hind += x, ++nhind;
+    }
+    if (nfore == 0 || nhind == 0) missing("stance_length", "the robot has no fore and hind feet to measure it between");
+    P.stance_length = fore / nfore - hind / nhind;
+  }
+  if (n.base_height) {
+    P.base_height = *n.base_height;
+  } else {
+    if (!c.key_lines.count("nominal_base_height"))
+      missing("base_height", "it is nominal_base_height when robot.yaml gives that, and it does not");
+    P.base_height = c.nominal_base_height;
+  }
+  if (n.contact_height) {
+    P.contact_height = *n.contact_height;
+  } else {
+    if (c.feet.empty()) missing("contact_height", "it is the feet's radius, and robot.yaml lists no feet");
+    for (std::size_t i = 1; i < c.feet.size(); ++i)
+      if (c.feet[i].radius != c.feet[0].radius) {
+        const std::string key = "feet[" + std::to_string(i) + "].radius";
+        throw ConfigError(c.file.string(), lineOf(key), key,
+                          fmt::format("radius {} differs from feet[0]'s {}: the planner's contact height is one "
+                                      "value for every foot; give planner.contact_height",
+                                      c.feet[i].radius, c.feet[0].radius));
+      }
+    P.contact_height = c.feet[0].radius;
+  }
+  return P;
+}
+
 double drawStepLength(const TrialKey& key, const EvaluationPlannerParams& p) {
   Rng rng = Rng::forKey(key, "plan");
   return rng.uniform(p.step_length_min, p.step_length_max);

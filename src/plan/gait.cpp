@@ -32,7 +32,12 @@ std::vector<Gait> allGaits() { return {Gait::Trot, Gait::Pace, Gait::Bound, Gait
 FootRole footRole(const std::string& name) {
   if (name.size() >= 2 && (name[0] == 'L' || name[0] == 'R') && (name[1] == 'F' || name[1] == 'H'))
     return FootRole{name[0] == 'L', name[1] == 'F'};
-  throw Error("foot '" + name + "': cannot tell its leg (gaits need names starting LF, LH, RF or RH)");
+  // Unitree's order of the letters (front/rear, then left/right): no name is read both ways, since
+  // ANYbotics' second letter is F or H and Unitree's L or R.
+  if (name.size() >= 2 && (name[0] == 'F' || name[0] == 'R') && (name[1] == 'L' || name[1] == 'R'))
+    return FootRole{name[1] == 'L', name[0] == 'F'};
+  throw Error("foot '" + name + "': cannot tell its leg (gaits need names starting LF, LH, RF or RH, or FL, FR, "
+              "RL or RR)");
 }
 
 namespace {

@@ -155,10 +155,11 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   if (!root.isMap()) root.fail("robot.yaml must be a map");
   root.allowKeys({"name", "urdf", "package_paths", "base", "joint_order", "default_joint_pos", "feet",
                   "termination_bodies", "spawn_height", "nominal_base_height", "foot_contact_threshold",
-                  "foot_contact", "actuator", "joint_dynamics"});
+                  "foot_contact", "actuator", "joint_dynamics", "planner"});
   RobotConfig c;
   c.file = file;
   auto remember = [&](const ConfigNode& n) { c.key_lines[n.keyPath()] = n.line(); };
+  c.key_lines[""] = root.line();
 
   c.name = root.getString("name");
   {
@@ -225,6 +226,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
       fc.offset_F = Vec3(v[0], v[1], v[2]);
     }
     fc.radius = f.getDouble("radius", fc.radius, 1e-4, 1.0);
+    if (auto r = f.find("radius")) remember(*r);
     for (const auto& other : c.feet)
       if (other.name == fc.name) f.at("name").fail("foot '" + fc.name + "' listed twice");
     c.feet.push_back(fc);
@@ -240,6 +242,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   }
   c.spawn_height = root.getDouble("spawn_height", c.spawn_height, 0.0, 100.0);
   c.nominal_base_height = root.getDouble("nominal_base_height", c.nominal_base_height, 0.0, 100.0);
+  if (auto n = root.find("nominal_base_height")) remember(*n);
   c.foot_contact_threshold = root.getDouble("foot_contact_threshold", c.foot_contact_threshold, 0.0);
   c.foot_contact = root.getEnum("foot_contact", {"sphere", "link"}, "sphere") == "link" ? FootContact::Link
                                                                                      : FootContact::Sphere;
@@ -251,6 +254,26 @@ RobotConfig loadRobotConfig(const fs::path& file) {
     c.joint_dynamics.damping = VecX::Zero(nj);
   }
   if (auto jd = root.find("joint_dynamics")) c.joint_dynamics = parseJointDynamics(*jd, c.joint_order, c.joint_dynamics);
+  if (auto p = root.find("planner")) {
+    if (!p->isMap()) p->fail("expected a map of the evaluation planner's values (step_length_min, ...)");
+    p->allowKeys({"step_length_min", "step_length_max", "stance_width", "stance_length", "base_height",
+                  "contact_height"});
+    remember(*p);
+    // The bounds a suite's planner: block has for the same keys (eval::loadSuite).
+    auto value = [&](const char* key, double lo, double hi) -> std::optional<double> {
+      const auto n = p->find(key);
+      if (!n) return std::nullopt;
+      remember(*n);
+      return n->asDouble(lo, hi);
+    };
+    PlannerNominal& pl = c.planner;
+    pl.step_length_min = value("step_length_min", 0.01, 1.0);
+    pl.step_length_max = value("step_length_max", pl.step_length_min.value_or(0.01), 1.0);
+    pl.stance_width = value("stance_width", 0.0, 1.0);
+    pl.stance_length = value("stance_length", 0.1, 2.0);
+    pl.base_height = value("base_height", 0.1, 2.0);
+    pl.contact_height = value("contact_height", 0.0, 1.0);
+  }
   return c;
 }
 

@@ -106,6 +106,51 @@ TEST(Suite, PlannerStanceLengthIsReadRangeCheckedAndChangesTheDigest) {
             std::string::npos);
 }
 
+TEST(Suite, PlannerSizesComeFromTheRobotUnderTheSuitesKeys) {
+  const std::string pol = policyFile();
+  const std::string go2 = std::string(GECCO_SOURCE_DIR) + "/robots/go2/robot.yaml";
+  const std::string body = "terrains: [flat]\npolicies:\n  a: " + pol + "\n";
+  // Without planner: keys, the Go2's robot.yaml values and rules (0.104-0.139 m steps, 0.139 m wide,
+  // its default pose's 0.4486 m stance, nominal_base_height 0.319, feet of radius 0.022).
+  const Suite g = loadSuite(writeSuite("go2_plain.yaml", "name: t\nrobot: " + go2 + "\n" + body));
+  EXPECT_EQ(g.planner.step_length_min, 0.104);
+  EXPECT_EQ(g.planner.step_length_max, 0.139);
+  EXPECT_EQ(g.planner.stance_width, 0.139);
+  EXPECT_NEAR(g.planner.stance_length, 0.4486, 1e-4);
+  EXPECT_EQ(g.planner.base_height, 0.319);
+  EXPECT_EQ(g.planner.contact_height, 0.022);
+  // A suite key wins over the robot's value; the others stay the robot's.
+  const Suite w = loadSuite(writeSuite("go2_wide.yaml", "name: t\nrobot: " + go2 + "\n" + body +
+                                                            "planner:\n  gait: trot\n  stance_width: 0.2\n"));
+  EXPECT_EQ(w.planner.stance_width, 0.2);
+  EXPECT_EQ(w.planner.step_length_min, 0.104);
+  EXPECT_NE(g.digest(), w.digest());
+  // The suite's step_length_max is bounded below by the robot's step_length_min.
+  EXPECT_NE(expectConfigError(writeSuite("go2_short.yaml", "name: t\nrobot: " + go2 + "\n" + body +
+                                                               "planner:\n  step_length_max: 0.1\n"))
+                .find("planner.step_length_max"),
+            std::string::npos);
+  // --robot replaces the robot's values, never the suite's keys.
+  Suite a = loadSuite(writeSuite("anymal_wide.yaml", "name: t\n" + body + "planner:\n  stance_width: 0.25\n"));
+  EXPECT_EQ(a.planner.step_length_min, 0.15);
+  SuiteOverrides o;
+  o.robot = go2;
+  applyOverrides(a, o);
+  EXPECT_EQ(a.planner.stance_width, 0.25);
+  EXPECT_EQ(a.planner.step_length_min, 0.104);
+  EXPECT_EQ(a.planner.step_length_max, 0.139);
+  EXPECT_EQ(a.planner.base_height, 0.319);
+  EXPECT_EQ(a.planner.contact_height, 0.022);
+  // A suite step_length_min above the new robot's step_length_max is refused naming --robot.
+  Suite b = loadSuite(writeSuite("anymal_long.yaml", "name: t\n" + body + "planner:\n  step_length_min: 0.18\n"));
+  try {
+    applyOverrides(b, o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--robot"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Suite, CommandLineOverrides) {
   const std::string pol = policyFile();
   Suite s = loadSuite(writeSuite("o.yaml", "name: t\nterrains: [flat, stairs_up]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
@@ -210,7 +255,7 @@ TEST(Suite, ARobotOverrideReplacesTheRobotFileAndChangesTheDigest) {
     std::ifstream in(s.robot);
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
-  text = std::regex_replace(text, std::regex("urdf: anymal_c.urdf"), "urdf: " + (s.robot.parent_path() / "anymal_c.urdf").string());
+  text = std::regex_replace(text, std::regex("urdf: anymal_c.urdf"), "urdf: " + (fs::absolute(s.robot).parent_path() / "anymal_c.urdf").string());
   {
     std::ofstream out(copy);
     out << text << "foot_contact: link\n";

@@ -44,6 +44,22 @@ TEST(Gait, NamesAndBadInput) {
   EXPECT_THROW(gaitPhases(Gait::Trot, {"LF_FOOT", "LH_FOOT", "RF_FOOT"}), Error);
   EXPECT_THROW(gaitPhases(Gait::Trot, {"LF_FOOT", "LF_FOOT", "RF_FOOT", "RH_FOOT"}), Error);
   EXPECT_THROW(footRole("foot1"), Error);
+  EXPECT_THROW(footRole("LL_foot"), Error);
+}
+
+TEST(Gait, UnitreeFootNamesGiveTheirLegs) {
+  // Front/rear first, then left/right: the Go2's robot.yaml order FL, FR, RL, RR.
+  const std::vector<std::string> go2{"FL_foot", "FR_foot", "RL_foot", "RR_foot"};
+  const FootRole fl = footRole("FL_foot"), fr = footRole("FR_foot"), rl = footRole("RL_foot"), rr = footRole("RR_foot");
+  EXPECT_TRUE(fl.fore && fl.left);
+  EXPECT_TRUE(fr.fore && !fr.left);
+  EXPECT_TRUE(!rl.fore && rl.left);
+  EXPECT_TRUE(!rr.fore && !rr.left);
+  // A trot moves FL with RR, then FR with RL.
+  EXPECT_EQ(gaitPhases(Gait::Trot, go2), (std::vector<std::vector<int>>{{0, 3}, {1, 2}}));
+  // ANYmal's names keep their reading (RF is right fore, not rear-something).
+  EXPECT_TRUE(footRole("RF_FOOT").fore && !footRole("RF_FOOT").left);
+  EXPECT_TRUE(!footRole("RH_FOOT").fore && !footRole("RH_FOOT").left);
 }
 
 TEST(Gait, LayoutGeometry) {

@@ -74,8 +74,12 @@ struct Suite {
   /// threshold. Not part of the digest: it chooses which trials run, not what any trial does, so
   /// a search's records are those of a full grid run of the same suite.
   std::optional<LevelSearchSpec> search;
-  /// The fixed evaluation planner, the same for every trial (contact-plan policies).
+  /// The fixed evaluation planner, the same for every trial (contact-plan policies): the robot's
+  /// sizes (robot.yaml `planner:`, plan::robotPlannerDefaults) under the suite's `planner:` keys.
   plan::EvaluationPlannerParams planner;
+  /// Which robot-sized keys (step_length_min/max, stance_width, stance_length, base_height) the
+  /// suite's `planner:` gives: the others follow the robot, also when `--robot` replaces it.
+  std::vector<std::string> planner_keys;
   /// The suite file has a `planner:` block; without one, `planner` is the defaults (the single-step gait),
   /// which the plan commands say.
   bool planner_given = false;

@@ -6,10 +6,14 @@
 // - The options' default gait is the single-step gait (one foot at a time, LH LF RH RF): the paper's
 //   "stepping gait" read literally, three feet on the ground at every moment. Every shipped suite
 //   sets `gait: trot` (bench/*.yaml), the plans the shipped contact_ref follows.
+// - The robot-sized values (step lengths, stance, base and contact height) are the robot's
+//   (robot.yaml `planner:`, robotPlannerDefaults); a suite's `planner:` keys override them. The
+//   struct's defaults below are ANYmal C's, as robots/anymal_c/robot.yaml states them, for code that
+//   plans without a robot (tests, tools).
 // - Step length: drawn once per trial, uniform in [0.15, 0.20] m, from Rng::forKey(key, "plan").
 // - Stance width 0.2 m: left footholds 0.10 m left of the course line, right ones 0.10 m right.
 //   Stance length 0.9054 m: ANYmal C's fore/hind foot x (+-0.4527 m, foot-sphere centres at the
-//   default joint pose, measured by forward kinematics of the published URDF).
+//   default joint pose, measured by forward kinematics of the published URDF, rounded to 0.1 mm).
 // - Edge margin 0.05 m: the 0.30 m beam leaves the +-0.10 m feet exactly 0.05 m from its edges, and
 //   a 0.25 m stair tread keeps its footholds 0.05 m from both the nosing and the next riser.
 // - A foothold is projected onto the nearest horizontal surface (SurfaceMap::nearestFoothold) within
@@ -28,6 +32,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/plan/contact_plan.hpp"
 #include "gecco/plan/gait.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/terrain/geometry.hpp"
 #include "gecco/terrain/surface_map.hpp"
 
@@ -77,6 +82,14 @@ struct EvaluationPlannerParams {
   double merge_distance = 1.0;    ///< m, travel over which a start offset converges to the course line
   double beyond_goal = 0.5;       ///< m, the last base target lies this far past the goal
 };
+
+/// `base` with the robot-sized values taken from `robot` (robot.yaml `planner:`): each key robot.yaml
+/// gives, else its rule: stance_length = the mean x of the fore feet minus that of the hind feet
+/// (contact-sphere centres, base frame, at the default pose: forward kinematics of the URDF);
+/// base_height = nominal_base_height; contact_height = the feet's radius (all feet alike).
+/// step_length_min, step_length_max and stance_width have no rule. Throws ConfigError naming
+/// robot.yaml, the line and the key for a value it neither gives nor can derive.
+EvaluationPlannerParams robotPlannerDefaults(const robot::Robot& robot, EvaluationPlannerParams base = {});
 
 struct StartPose {
   Vec3 p_W = Vec3::Zero();  ///< ground point under the base origin at the start

@@ -4,8 +4,8 @@
 // planner and the training-style sampler both start from here.
 //
 // Feet are identified by their role (left/right, fore/hind), read from the foot names' first two
-// letters (LF_FOOT, LH_FOOT, RF_FOOT, RH_FOOT: robot.yaml's order), so a plan with another foot order
-// still gets the right legs.
+// letters (ANYmal's LF_FOOT, LH_FOOT, RF_FOOT, RH_FOOT; the Go2's FL_foot, FR_foot, RL_foot, RR_foot),
+// so a plan with another foot order still gets the right legs.
 #include <string>
 #include <vector>
 
@@ -24,7 +24,8 @@ struct FootRole {
   bool left = true;  ///< +y side of the body
   bool fore = true;  ///< +x side of the body
 };
-/// Role of a foot from its name ("LF...", "LH...", "RF...", "RH..."); throws gecco::Error otherwise.
+/// Role of a foot from its name ("LF...", "LH...", "RF...", "RH...", or Unitree's "FL...", "FR...",
+/// "RL...", "RR..."); throws gecco::Error otherwise.
 FootRole footRole(const std::string& name);
 
 /// The feet (indices into `foot_names`) that move in each stage of one gait cycle:

@@ -3,6 +3,7 @@
 // the policy joint order, default pose, feet, termination bodies, nominal heights and the actuator.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,20 @@ struct JointDynamics {
 JointDynamics parseJointDynamics(const ConfigNode& node, const std::vector<std::string>& joint_order,
                                  const JointDynamics& defaults = {});
 
+/// robot.yaml `planner:`: the evaluation planner's robot-sized values (plan::EvaluationPlannerParams),
+/// which a suite's `planner:` keys override. A key left out is derived where robot.yaml holds what
+/// it follows from (plan::robotPlannerDefaults: stance_length by forward kinematics of the default
+/// pose, base_height = nominal_base_height, contact_height = the feet's radius) and is an error
+/// otherwise. Explicit keys exist so that a robot keeps values chosen before any rule (ANYmal C's).
+struct PlannerNominal {
+  std::optional<double> step_length_min;  ///< m
+  std::optional<double> step_length_max;  ///< m
+  std::optional<double> stance_width;     ///< m, left-right foothold distance
+  std::optional<double> stance_length;    ///< m, fore-hind foothold distance
+  std::optional<double> base_height;      ///< m, base origin above the mean foothold
+  std::optional<double> contact_height;   ///< m, target centre above the surface
+};
+
 struct RobotConfig {
   std::filesystem::path file;             ///< the robot.yaml it was read from
   std::string name;
@@ -82,8 +97,11 @@ struct RobotConfig {
   FootContact foot_contact = FootContact::Sphere;
   ActuatorConfig actuator;
   JointDynamics joint_dynamics;           ///< sized for joint_order (zeros unless robot.yaml says)
+  PlannerNominal planner;                 ///< robot.yaml `planner:` (every key optional here)
   /// Line in robot.yaml of every name-valued key ("base", "joint_order[3]", "feet[1].frame", ...), so
-  /// that validateAgainstModel can name the line of a name the URDF lacks.
+  /// that validateAgainstModel can name the line of a name the URDF lacks; also of "planner" and each
+  /// of its keys, "feet[i].radius" and "nominal_base_height" when given, which the planner's
+  /// defaults are taken from (and "" for the file's first line).
   std::map<std::string, int> key_lines;
 };
 
