@@ -157,6 +157,8 @@ void info(const PolicyArgs& a) {
   else
     std::printf(" kp %g kd %g, effort limit %g N m%s\n", act.kp, act.kd, act.effort_limit,
                 act.type == "dc_motor" ? " (DC torque-speed clip)" : "");
+  if (act.effort_limits.size() > 0)
+    std::printf("  effort limit per joint (robot order, N m): %s\n", act.describeEffort(names).c_str());
   if (lp.metadata.empty()) {
     std::printf("checkpoint metadata: none\n");
   } else {

@@ -94,6 +94,8 @@ void info(const std::string& file, const std::vector<std::string>& package_paths
   std::printf("actuator %s: kp %.2f kd %.2f effort %.1f saturation %.1f velocity %.2f%s%s\n", a.type.c_str(), a.kp,
               a.kd, a.effort_limit, a.saturation_effort, a.velocity_limit, a.network.empty() ? "" : " network ",
               a.network.string().c_str());
+  if (a.effort_limits.size() > 0)
+    std::printf("  effort limit per joint (N m): %s\n", a.describeEffort(c.joint_order).c_str());
   printWarnings(r.model);
 }
 

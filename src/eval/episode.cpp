@@ -460,11 +460,11 @@ std::string SuiteEnvironmentFactory::simParameters() const {
   for (std::size_t i = 0; i < policies_.size(); ++i) {
     const auto& a = policies_[i]->actuator;
     // The LSTM network has no gains: printing the config's unused kp/kd defaults said it ran a PD law.
+    const std::string effort = a.describeEffort(robot_.config.joint_order);
     if (a.type == "lstm")
-      s += fmt::format(" | {}: actuator={} effort={}", suite_.policies[i].name, a.type, a.effort_limit);
+      s += fmt::format(" | {}: actuator={} effort={}", suite_.policies[i].name, a.type, effort);
     else
-      s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd,
-                       a.effort_limit);
+      s += fmt::format(" | {}: actuator={} kp={} kd={} effort={}", suite_.policies[i].name, a.type, a.kp, a.kd, effort);
     // Only what differs from the plain robot, so that the line of a run without them is unchanged.
     const auto& jd = policies_[i]->joint_dynamics;
     if (jd.any()) s += " joint_dynamics=" + jd.describe(robot_.config.joint_order);

@@ -282,7 +282,7 @@ namespace {
 
 // robot::parseActuatorConfig reads the same keys, but resolves `network` without ${NAME} expansion
 // and checks it at once, so a ${GECCO_SHARED_DIR} path would fail there.
-robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
+robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base, const std::vector<std::string>& joint_order,
                                         const std::optional<ConfigNode>& node) {
   robot::ActuatorConfig a = base;
   if (!node) return a;
@@ -290,7 +290,7 @@ robot::ActuatorConfig effectiveActuator(const robot::ActuatorConfig& base,
   if (n.has("type")) a.type = n.getEnum("type", robot::actuatorTypes());
   a.kp = n.getDouble("kp", a.kp, 0.0);
   a.kd = n.getDouble("kd", a.kd, 0.0);
-  a.effort_limit = n.getDouble("effort_limit", a.effort_limit, 0.0);
+  if (auto e = n.find("effort_limit")) robot::parseEffortLimit(*e, joint_order, &a);
   a.saturation_effort = n.getDouble("saturation_effort", a.saturation_effort, 0.0);
   a.velocity_limit = n.getDouble("velocity_limit", a.velocity_limit, 1e-9);
   if (auto net = n.find("network")) {
@@ -522,7 +522,7 @@ LoadedPolicy loadPolicy(PolicySpec spec, const robot::Robot& loaded_robot, const
                                                              std::numeric_limits<double>::infinity()));
   lp.action_map = ActionMap(scale, offset, lp.checkpoint_to_robot, clip.first, clip.second);
   lp.observation = ObservationBuilder(spec.layout, robot, lp.checkpoint_to_robot);
-  lp.actuator = effectiveActuator(robot.actuator, spec.actuator_node);
+  lp.actuator = effectiveActuator(robot.actuator, robot.joint_order, spec.actuator_node);
   mergeActuator(lp.actuator, spec, lp.metadata, lp.checkpoint_to_robot.size(), lp.from_metadata);
   lp.joint_dynamics = spec.joint_dynamics_node
                           ? robot::parseJointDynamics(*spec.joint_dynamics_node, robot.joint_order, robot.joint_dynamics)

@@ -19,14 +19,15 @@ const std::vector<std::string>& actuatorTypes() {
   return types;
 }
 
-ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults) {
+ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults,
+                                   const std::vector<std::string>& joint_order) {
   node.allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit", "network",
                   "input_scale_pos", "input_scale_vel", "output_scale"});
   ActuatorConfig a = defaults;
   a.type = node.getEnum("type", actuatorTypes(), defaults.type);
   a.kp = node.getDouble("kp", defaults.kp, 0.0);
   a.kd = node.getDouble("kd", defaults.kd, 0.0);
-  a.effort_limit = node.getDouble("effort_limit", defaults.effort_limit, 0.0);
+  if (auto e = node.find("effort_limit")) parseEffortLimit(*e, joint_order, &a);
   a.saturation_effort = node.getDouble("saturation_effort", defaults.saturation_effort, 0.0);
   a.velocity_limit = node.getDouble("velocity_limit", defaults.velocity_limit, 1e-9);
   a.input_scale_pos = node.getDouble("input_scale_pos", defaults.input_scale_pos);
@@ -43,6 +44,16 @@ ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig&
     node.fail("saturation_effort must be >= effort_limit for a DC motor");
   }
   return a;
+}
+
+std::string ActuatorConfig::describeEffort(const std::vector<std::string>& joint_order) const {
+  if (effort_limits.size() == 0) return fmt::format("{}", effort_limit);
+  std::string out;
+  for (Eigen::Index i = 0; i < effort_limits.size(); ++i)
+    out += fmt::format("{}{}:{}", i ? "," : "",
+                       i < static_cast<Eigen::Index>(joint_order.size()) ? joint_order[static_cast<std::size_t>(i)] : "?",
+                       effort_limits[i]);
+  return out;
 }
 
 bool JointDynamics::any() const {
@@ -93,12 +104,14 @@ bool globMatch(const std::string& pattern, const std::string& name) {
   return p == pattern.size();
 }
 
-VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const VecX& defaults, const char* unit) {
+VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const VecX& defaults, const char* unit,
+              bool positive = false) {
   const auto nj = static_cast<Eigen::Index>(order.size());
   VecX v = defaults.size() == nj ? defaults : VecX::Zero(nj);
   auto value = [&](const ConfigNode& x) {
     const double d = x.asDouble();
-    if (!(d >= 0.0) || !std::isfinite(d)) x.fail(fmt::format("must be a finite number >= 0 ({})", unit));
+    if (!(positive ? d > 0.0 : d >= 0.0) || !std::isfinite(d))
+      x.fail(fmt::format("must be a finite number {} 0 ({})", positive ? ">" : ">=", unit));
     return d;
   };
   if (n.isScalar()) {
@@ -134,6 +147,25 @@ VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const 
 }
 
 }  // namespace
+
+void parseEffortLimit(const ConfigNode& node, const std::vector<std::string>& joint_order, ActuatorConfig* a) {
+  if (node.isScalar()) {
+    const double e = node.asDouble();
+    if (!(e >= 0.0) || !std::isfinite(e)) node.fail("must be a finite number >= 0 (N m)");
+    a->effort_limit = e;
+    a->effort_limits = VecX();
+    return;
+  }
+  if (!node.isMap()) node.fail("expected a number (N m, every joint) or a map joint name or pattern: N m");
+  if (joint_order.empty()) node.fail("a per-joint effort_limit needs the robot's joint_order to name joints by");
+  const auto nj = static_cast<Eigen::Index>(joint_order.size());
+  const VecX start = a->effort_limits.size() == nj ? a->effort_limits : VecX(VecX::Constant(nj, a->effort_limit));
+  const VecX v = perJoint(node, joint_order, start, "N m", true);
+  a->effort_limit = v.maxCoeff();
+  // One value for every joint is the scalar form, so that its actuator and result lines are the same.
+  if ((v.array() == v[0]).all()) a->effort_limits = VecX();
+  else a->effort_limits = v;
+}
 
 JointDynamics parseJointDynamics(const ConfigNode& node, const std::vector<std::string>& joint_order,
                                  const JointDynamics& defaults) {
@@ -246,7 +278,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   c.foot_contact_threshold = root.getDouble("foot_contact_threshold", c.foot_contact_threshold, 0.0);
   c.foot_contact = root.getEnum("foot_contact", {"sphere", "link"}, "sphere") == "link" ? FootContact::Link
                                                                                      : FootContact::Sphere;
-  if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator);
+  if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator, c.joint_order);
   {
     const auto nj = static_cast<Eigen::Index>(c.joint_order.size());
     c.joint_dynamics.armature = VecX::Zero(nj);

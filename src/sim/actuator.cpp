@@ -38,40 +38,64 @@ double dcMotorClip(double tau, double qd, double sat, double effort_limit, doubl
 }
 
 // ---------------------------------------------------------------------------------------------
+namespace {
+
+// One limit per joint; a scalar is every joint's (n <= 0 is the constructors' own error).
+VecX everyJoint(int n, double effort_limit) { return VecX::Constant(std::max(n, 0), effort_limit); }
+
+// The per-joint limits as a result line shows them: one number when they are all alike, so that a
+// robot with one limit keeps the line it always had.
+std::string effortText(const VecX& e) {
+  if (e.size() == 0 || (e.array() == e[0]).all()) return fmt::format("{}", e.size() ? e[0] : 0.0);
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < e.size(); ++i) s += fmt::format("{}{}", i ? " " : "", e[i]);
+  return s + "]";
+}
+
+bool positiveLimits(const VecX& e, int n) { return e.size() == n && (e.array() > 0.0).all(); }
+
+}  // namespace
+
 PdActuator::PdActuator(int n, double kp, double kd, double effort_limit)
-    : n_(n), kp_(kp), kd_(kd), effort_limit_(effort_limit) {
-  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0))
-    throw Error(fmt::format("pd actuator: need joints > 0, kp >= 0, kd >= 0, effort_limit > 0 "
-                            "(got {}, {}, {}, {})", n, kp, kd, effort_limit));
+    : PdActuator(n, kp, kd, everyJoint(n, effort_limit)) {}
+
+PdActuator::PdActuator(int n, double kp, double kd, const VecX& effort_limits)
+    : n_(n), kp_(kp), kd_(kd), effort_(effort_limits) {
+  if (n <= 0 || kp < 0 || kd < 0 || !positiveLimits(effort_, n))
+    throw Error(fmt::format("pd actuator: need joints > 0, kp >= 0, kd >= 0, effort_limit > 0 for each joint "
+                            "(got {}, {}, {}, {})", n, kp, kd, effortText(effort_)));
 }
 
 void PdActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   for (int i = 0; i < n_; ++i)
-    tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_limit_, effort_limit_);
+    tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_[i], effort_[i]);
 }
 
 std::string PdActuator::describe() const {
-  return fmt::format("pd kp={} kd={} effort_limit={}", kp_, kd_, effort_limit_);
+  return fmt::format("pd kp={} kd={} effort_limit={}", kp_, kd_, effortText(effort_));
 }
 
 // ---------------------------------------------------------------------------------------------
 DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, double effort_limit,
                                  double vlim)
-    : n_(n), kp_(kp), kd_(kd), sat_(sat), effort_limit_(effort_limit), vlim_(vlim) {
-  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0) || !(sat > 0) || !(vlim > 0))
+    : DcMotorActuator(n, kp, kd, sat, everyJoint(n, effort_limit), vlim) {}
+
+DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, const VecX& effort_limits, double vlim)
+    : n_(n), kp_(kp), kd_(kd), sat_(sat), effort_(effort_limits), vlim_(vlim) {
+  if (n <= 0 || kp < 0 || kd < 0 || !positiveLimits(effort_, n) || !(sat > 0) || !(vlim > 0))
     throw Error(fmt::format("dc_motor actuator: need joints > 0, kp, kd >= 0 and positive "
-                            "saturation_effort, effort_limit, velocity_limit (got {}, {}, {}, {}, {}, {})",
-                            n, kp, kd, sat, effort_limit, vlim));
+                            "saturation_effort, effort_limit (each joint), velocity_limit (got {}, {}, {}, {}, {}, {})",
+                            n, kp, kd, sat, effortText(effort_), vlim));
 }
 
 void DcMotorActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   for (int i = 0; i < n_; ++i)
-    tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_limit_, vlim_);
+    tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_[i], vlim_);
 }
 
 std::string DcMotorActuator::describe() const {
   return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", kp_,
-                     kd_, sat_, effort_limit_, vlim_);
+                     kd_, sat_, effortText(effort_), vlim_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -270,10 +294,15 @@ int kernelWidth(LstmActuator::Kernel kernel) {
 
 LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
                            std::string source, Kernel kernel)
-    : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)),
+    : LstmActuator(n, std::move(weights), sat, everyJoint(n, effort_limit), vlim, std::move(source), kernel) {}
+
+LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, const VecX& effort_limits, double vlim,
+                           std::string source, Kernel kernel)
+    : n_(n), w_(std::move(weights)), sat_(sat), effort_(effort_limits), vlim_(vlim), source_(std::move(source)),
       width_(kernelWidth(kernel)) {
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
+  if (effort_.size() != n) throw Error(fmt::format("lstm actuator: {} effort limits for {} joints", effort_.size(), n));
   const int H = w_.hidden;
   const double sigmoid_scale = -static_cast<double>(kLog2e), tanh_scale = 2.0 * sigmoid_scale;
   auto net = std::make_shared<NetworkF>();
@@ -341,7 +370,7 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
   for (int j = 0; j < n_; ++j) {
     raw_[j] = poisoned_[j] ? std::numeric_limits<double>::quiet_NaN()
                            : (static_cast<double>(out_[j]) + w_.head_b) * w_.out_scale;
-    tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_limit_, vlim_);
+    tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_[j], vlim_);
   }
 }
 
@@ -355,15 +384,24 @@ std::string LstmActuator::describe() const {
   return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
                      "saturation_effort={} effort_limit={} velocity_limit={}",
                      source_, w_.layers.size(), w_.hidden, w_.in_scale[0], w_.in_scale[1], w_.out_scale,
-                     sat_, effort_limit_, vlim_);
+                     sat_, effortText(effort_), vlim_);
 }
 
 // ---------------------------------------------------------------------------------------------
 ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit)
-    : n_(num_joints), drive_{kp, kd, effort_limit} {
+    : n_(num_joints), drive_{kp, kd, effort_limit, VecX()} {
   if (num_joints <= 0) throw Error("implicit_pd actuator: needs at least one joint");
   if (!(kp >= 0) || !(kd >= 0) || !(effort_limit >= 0))
     throw Error(fmt::format("implicit_pd actuator: kp {}, kd {}, effort_limit {} must be >= 0", kp, kd, effort_limit));
+}
+
+ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, const VecX& effort_limits)
+    : ImplicitPdActuator(num_joints, kp, kd, effort_limits.size() > 0 ? effort_limits.maxCoeff() : 0.0) {
+  if (effort_limits.size() != num_joints || !(effort_limits.array() >= 0.0).all())
+    throw Error(fmt::format("implicit_pd actuator: {} effort limits for {} joints, each must be >= 0",
+                            effort_limits.size(), num_joints));
+  // Alike limits stay the scalar drive, which every engine has always been handed.
+  if (!(effort_limits.array() == effort_limits[0]).all()) drive_.effort_limits = effort_limits;
 }
 
 void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& tau) {
@@ -373,15 +411,19 @@ void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& ta
 
 std::string ImplicitPdActuator::describe() const {
   return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", drive_.kp, drive_.kd,
-                     drive_.effort_limit);
+                     drive_.effort_limits.size() ? effortText(drive_.effort_limits) : fmt::format("{}", drive_.effort_limit));
 }
 
 // ---------------------------------------------------------------------------------------------
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num_joints) {
-  if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  if (cfg.effort_limits.size() > 0 && cfg.effort_limits.size() != num_joints)
+    throw Error(fmt::format("{} actuator: {} per-joint effort limits for {} joints", cfg.type, cfg.effort_limits.size(),
+                            num_joints));
+  const VecX effort = cfg.effort_limits.size() > 0 ? cfg.effort_limits : everyJoint(num_joints, cfg.effort_limit);
+  if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, effort);
   if (cfg.type == "dc_motor")
-    return std::make_unique<DcMotorActuator>(num_joints, cfg.kp, cfg.kd, cfg.saturation_effort,
-                                             cfg.effort_limit, cfg.velocity_limit);
+    return std::make_unique<DcMotorActuator>(num_joints, cfg.kp, cfg.kd, cfg.saturation_effort, effort,
+                                             cfg.velocity_limit);
   if (cfg.type == "lstm") {
     if (cfg.network.empty()) throw Error("lstm actuator: no network file given (actuator.network)");
     const auto file = findProjectFile(cfg.network);
@@ -397,10 +439,10 @@ std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num
                               "(input_scale_pos {}, input_scale_vel {}, output_scale {})",
                               file.string(), w.in_scale[0], w.in_scale[1], w.out_scale, cfg.input_scale_pos,
                               cfg.input_scale_vel, cfg.output_scale));
-    return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, cfg.effort_limit,
+    return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, effort,
                                           cfg.velocity_limit, file.string());
   }
-  if (cfg.type == "implicit_pd") return std::make_unique<ImplicitPdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  if (cfg.type == "implicit_pd") return std::make_unique<ImplicitPdActuator>(num_joints, cfg.kp, cfg.kd, effort);
   throw Error(fmt::format("unknown actuator type '{}' (expected pd, dc_motor, lstm or implicit_pd)", cfg.type));
 }
 

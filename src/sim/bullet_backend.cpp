@@ -670,7 +670,7 @@ void BulletBackend::installJointRows() {
       r.a = value(jd.armature, i);  // part of the inertia the drive moves
       r.kp = drive->kp;
       r.kd = drive->kd;
-      r.limit = drive->effort_limit;
+      r.limit = drive->limit(i);
       rows.push_back(r);
     }
   }

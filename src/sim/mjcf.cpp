@@ -218,7 +218,8 @@ struct Writer {
           "biasprm=\"0 {} {}\" ctrllimited=\"false\" forcelimited=\"{}\"{}/>\n",
           mjcfActuatorName(static_cast<int>(i)), mjcfJointName(b), on ? d->kp : 0.0, on ? -d->kp : 0.0,
           on ? -d->kd : 0.0, on ? "true" : "false",
-          on ? fmt::format(" forcerange=\"{} {}\"", -d->effort_limit, d->effort_limit) : std::string());
+          on ? fmt::format(" forcerange=\"{} {}\"", -d->limit(static_cast<int>(i)), d->limit(static_cast<int>(i)))
+             : std::string());
     }
     out += "  </actuator>\n";
   }

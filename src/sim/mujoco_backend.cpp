@@ -433,7 +433,9 @@ class MujocoBackend final : public Backend {
     return a.armature == b.armature && a.friction == b.friction && a.damping == b.damping;
   }
   static bool same(const ImplicitDrive& a, const ImplicitDrive& b) {
-    return a.kp == b.kp && a.kd == b.kd && a.effort_limit == b.effort_limit;
+    return a.kp == b.kp && a.kd == b.kd && a.effort_limit == b.effort_limit &&
+           a.effort_limits.size() == b.effort_limits.size() &&
+           (a.effort_limits.size() == 0 || a.effort_limits == b.effort_limits);
   }
 
   // MuJoCo keeps heightfield data as float in [0, 1], scaled by the field's elevation range: a
@@ -521,8 +523,8 @@ class MujocoBackend final : public Backend {
       bias[1] = on ? -drive_.kp : 0.0;
       bias[2] = on ? -drive_.kd : 0.0;
       m->actuator_forcelimited[i] = on ? 1 : 0;
-      m->actuator_forcerange[2 * i] = on ? -drive_.effort_limit : 0.0;
-      m->actuator_forcerange[2 * i + 1] = on ? drive_.effort_limit : 0.0;
+      m->actuator_forcerange[2 * i] = on ? -drive_.limit(i) : 0.0;
+      m->actuator_forcerange[2 * i + 1] = on ? drive_.limit(i) : 0.0;
     }
   }
 

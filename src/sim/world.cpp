@@ -177,7 +177,7 @@ const ImplicitDrive* World::scaledDrive() {
   const ImplicitDrive* drive = actuator_->implicitDrive();
   if (!drive) return nullptr;
   const double k = options_.motor_strength;
-  scaled_drive_ = {k * drive->kp, k * drive->kd, k * drive->effort_limit};
+  scaled_drive_ = {k * drive->kp, k * drive->kd, k * drive->effort_limit, k * drive->effort_limits};
   return &scaled_drive_;
 }
 

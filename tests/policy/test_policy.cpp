@@ -642,3 +642,25 @@ TEST(PolicyFile, AnAnymalPolicyOnTheGo2NamesBothFilesAndTheFirstForeignJoint) {
   EXPECT_NE(e.find("go2/robot.yaml:" + std::to_string(robot_line)), std::string::npos) << e;
   EXPECT_NE(e.find("joint 'LF_HAA'"), std::string::npos) << e;
 }
+
+TEST(PolicyFile, APerJointEffortLimitIsReadByJointNameOnTheRobotsOrder) {
+  // The policy file lists the Go2's joints leg by leg (MuJoCo Warp's order); its limits are named,
+  // so they land on robot.yaml's order whatever the file's: calves 45.43, the rest 23.7.
+  const auto robot = gecco::robot::loadRobotConfig(sourceFile("robots/go2/robot.yaml"));
+  const auto f = writePolicyFile(
+      "go2_effort", "kind: test_constant\nlayout: " + layoutPath("isaaclab_velocity_flat_48") +
+                        "\nparams: {value: 0.0}\njoint_order: [FL_hip_joint, FL_thigh_joint, FL_calf_joint, FR_hip_joint, "
+                        "FR_thigh_joint, FR_calf_joint, RL_hip_joint, RL_thigh_joint, RL_calf_joint, RR_hip_joint, "
+                        "RR_thigh_joint, RR_calf_joint]\nactuator:\n  type: implicit_pd\n  kp: 50\n  kd: 1\n"
+                        "  effort_limit: {'*_hip_joint': 23.7, '*_thigh_joint': 23.7, '*_calf_joint': 45.43}\n");
+  const auto lp = gp::loadPolicy(f, robot);
+  ASSERT_EQ(lp.actuator.effort_limits.size(), 12);
+  for (int i = 0; i < 12; ++i)
+    EXPECT_EQ(lp.actuator.effort_limits[i], robot.joint_order[i].find("calf") != std::string::npos ? 45.43 : 23.7)
+        << robot.joint_order[i];
+  const auto bad = writePolicyFile("go2_effort_bad", "kind: test_constant\nlayout: " + layoutPath("isaaclab_velocity_flat_48") +
+                                                         "\nparams: {value: 0.0}\nactuator:\n  effort_limit: {LF_KFE: 80}\n");
+  const std::string e = expectError([&] { gp::loadPolicy(bad, robot); });
+  EXPECT_NE(e.find("go2_effort_bad.yaml:5"), std::string::npos) << e;
+  EXPECT_NE(e.find("effort_limit.LF_KFE"), std::string::npos) << e;
+}

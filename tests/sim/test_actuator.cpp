@@ -10,7 +10,9 @@
 #include <limits>
 #include <string>
 
+#include "gecco/core/config.hpp"
 #include "gecco/core/error.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/sim/actuator.hpp"
 #include "support/shared_data.hpp"
 
@@ -367,4 +369,108 @@ TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
     EXPECT_NE(msg.find("differ from the actuator config"), std::string::npos) << msg;
     EXPECT_NE(msg.find("output_scale 10"), std::string::npos) << msg;
   }
+}
+
+// ---- per-joint effort limits -------------------------------------------------------------------
+namespace {
+
+const std::filesystem::path kGo2Yaml = std::filesystem::path(GECCO_SOURCE_DIR) / "robots/go2/robot.yaml";
+
+/// An `actuator:` block as a policy file gives it, over the Go2's robot.yaml actuator.
+robot::ActuatorConfig go2Actuator(const robot::Robot& go2, const std::string& block) {
+  const ConfigNode n = ConfigNode::loadString(block, "policy.yaml");
+  return robot::parseActuatorConfig(n, go2.config.actuator, go2.config.joint_order);
+}
+
+// The Go2's URDF limits by joint kind, in the quoting YAML needs for a key starting with '*'.
+const char* kUrdfLimits = "effort_limit: {'*_hip_joint': 23.7, '*_thigh_joint': 23.7, '*_calf_joint': 45.43}";
+
+}  // namespace
+
+TEST(PerJointEffortLimit, TheGo2sCalvesSaturateAt45_43AndItsHipsAndThighsAt23_7) {
+  const robot::Robot go2 = robot::loadRobot(kGo2Yaml);
+  const auto& order = go2.config.joint_order;
+  const int nj = static_cast<int>(order.size());
+  // The published numbers themselves, so that the check below compares against the URDF.
+  auto urdfLimit = [&](int i) { return go2.model.bodies[go2.model.bodyOfJoint(order[i])].effort_limit; };
+  for (int i = 0; i < nj; ++i) EXPECT_EQ(urdfLimit(i), order[i].find("calf") != std::string::npos ? 45.43 : 23.7) << order[i];
+  for (const std::string type : {"pd", "dc_motor"}) {
+    SCOPED_TRACE(type);
+    // kp 50 at 2 rad asks 100 N m of every joint; the DC motor's saturation above every limit and
+    // qd = 0 leave its curve at the limit itself.
+    const auto cfg = go2Actuator(go2, "type: " + type + "\nkp: 50\nkd: 1\nsaturation_effort: 50\n" + kUrdfLimits + "\n");
+    EXPECT_EQ(cfg.effort_limit, 45.43);  // the largest
+    auto act = makeActuator(cfg, nj);
+    const VecX q = go2.config.default_joint_pos, qd = VecX::Zero(nj);
+    VecX tau(nj);
+    for (const double sign : {1.0, -1.0}) {
+      act->compute(q + VecX::Constant(nj, sign * 2.0), q, qd, tau);
+      for (int i = 0; i < nj; ++i) EXPECT_EQ(tau[i], sign * urdfLimit(i)) << order[i];
+    }
+    // Below its limit a joint is not clipped: 0.3 rad x 50 = 15 N m.
+    act->compute(q + VecX::Constant(nj, 0.3), q, qd, tau);
+    for (int i = 0; i < nj; ++i) EXPECT_NEAR(tau[i], 15.0, 1e-12) << order[i];
+  }
+  // The implicit drive carries them per joint for the engine (test_joint_dynamics steps them).
+  const auto imp = makeActuator(go2Actuator(go2, std::string("type: implicit_pd\nkp: 50\nkd: 1\n") + kUrdfLimits), nj);
+  ASSERT_NE(imp->implicitDrive(), nullptr);
+  for (int i = 0; i < nj; ++i) EXPECT_EQ(imp->implicitDrive()->limit(i), urdfLimit(i)) << order[i];
+}
+
+TEST(PerJointEffortLimit, ExactNamesBeatPatternsAndOneNumberStaysTheScalarForm) {
+  const robot::Robot go2 = robot::loadRobot(kGo2Yaml);
+  const auto& order = go2.config.joint_order;
+  // type pd: robot.yaml's DC motor saturates at 23.5 N m, below these limits.
+  const auto cfg = go2Actuator(go2, "type: pd\neffort_limit: {'*_calf_joint': 45.43, FL_calf_joint: 40.0}");
+  ASSERT_EQ(cfg.effort_limits.size(), 12);
+  for (int i = 0; i < 12; ++i) {
+    const double want = order[i] == "FL_calf_joint" ? 40.0 : order[i].find("calf") != std::string::npos ? 45.43 : 23.5;
+    EXPECT_EQ(cfg.effort_limits[i], want) << order[i];  // unnamed joints keep robot.yaml's 23.5
+  }
+  // A number over per-joint limits is every joint's again.
+  const ConfigNode n = ConfigNode::loadString("effort_limit: 30", "policy.yaml");
+  const auto flat = robot::parseActuatorConfig(n, cfg, order);
+  EXPECT_EQ(flat.effort_limits.size(), 0);
+  EXPECT_EQ(flat.effort_limit, 30.0);
+  // A map giving every joint one value is that value, not a vector (the same actuator and lines).
+  const auto alike = go2Actuator(go2, "type: pd\neffort_limit: {'*': 23.7}");
+  EXPECT_EQ(alike.effort_limits.size(), 0);
+  EXPECT_EQ(alike.effort_limit, 23.7);
+  // ANYmal's one number: the actuator and its line exactly as before per-joint limits.
+  const robot::Robot anymal = robot::loadRobot(std::filesystem::path(GECCO_SOURCE_DIR) / "robots/anymal_c/robot.yaml");
+  EXPECT_EQ(anymal.config.actuator.effort_limits.size(), 0);
+  EXPECT_EQ(makeActuator(anymal.config.actuator, 12)->describe(), "pd kp=80 kd=2 effort_limit=80");
+  EXPECT_EQ(anymal.config.actuator.describeEffort(anymal.config.joint_order), "80");
+  EXPECT_EQ(cfg.describeEffort(order).rfind("FL_hip_joint:23.5,FR_hip_joint:23.5,", 0), 0u) << cfg.describeEffort(order);
+}
+
+TEST(PerJointEffortLimit, BadLimitsNameTheFileLineAndKey) {
+  const robot::Robot go2 = robot::loadRobot(kGo2Yaml);
+  auto errorOf = [&](const std::string& block) -> ConfigError {
+    try {
+      go2Actuator(go2, block);
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no ConfigError for " << block;
+    return ConfigError("", 0, "", "");
+  };
+  const ConfigError unknown = errorOf("kp: 20\neffort_limit: {'*_knee_joint': 45.43}");
+  EXPECT_EQ(unknown.file(), "policy.yaml");
+  EXPECT_EQ(unknown.line(), 2);
+  EXPECT_EQ(unknown.key(), "effort_limit.*_knee_joint");
+  EXPECT_EQ(errorOf("effort_limit: {'*_calf_joint': 0}").key(), "effort_limit.*_calf_joint");
+  EXPECT_EQ(errorOf("effort_limit: [23.7, 45.43]").key(), "effort_limit");  // a list: in whose joint order?
+  EXPECT_EQ(errorOf("effort_limit: -1").key(), "effort_limit");
+  // Without a joint order (no robot to name joints by) only a number is read.
+  try {
+    robot::parseActuatorConfig(ConfigNode::loadString(kUrdfLimits, "robot.yaml"));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "effort_limit");
+  }
+  // Per-joint limits for another joint count never reach an actuator.
+  robot::ActuatorConfig wrong = go2.config.actuator;
+  wrong.effort_limits = VecX::Constant(3, 10.0);
+  EXPECT_THROW(makeActuator(wrong, 12), Error);
 }

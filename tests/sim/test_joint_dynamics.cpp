@@ -456,3 +456,35 @@ TEST(JointDynamicsConfig, ANumberAListAndAMapWithPatternsGiveOneValuePerJoint) {
   const robot::JointDynamics none{VecX::Zero(3), VecX::Zero(3), VecX::Zero(3)};
   EXPECT_FALSE(none.any());
 }
+
+// The implicit drive's per-joint limits in each engine (Bullet's drive rows, MuJoCo's forcerange):
+// the Go2 on a fixed base, every target 1 rad away at kp 50 (50 N m asked of each joint), one step
+// from rest. The URDF's limits bind: 45.43 N m at the calves, 23.7 N m at the hips and thighs.
+TEST_P(JointDynamicsOn, PerJointEffortLimitsBoundTheGo2sCalvesAndHipsApart) {
+  robot::Robot go2 = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/go2/robot.yaml");
+  const auto& order = go2.config.joint_order;
+  const int nj = static_cast<int>(order.size());
+  go2.config.actuator = robot::parseActuatorConfig(
+      ConfigNode::loadString("type: implicit_pd\nkp: 50\nkd: 1\n"
+                             "effort_limit: {'*_hip_joint': 23.7, '*_thigh_joint': 23.7, '*_calf_joint': 45.43}",
+                             "policy.yaml"),
+      go2.config.actuator, order);
+  // The MuJoCo Warp checkpoint's 0.1 kg m^2 of armature (about 2.2 rad/s after the step at the calf's
+  // limit): without it a calf (0.19 kg) passes 4.57 rad/s within the step, where kd qd takes the 50 N m
+  // asked below 45.43, and Bullet's drive, exact over the step, leaves the limit part of the step.
+  go2.config.joint_dynamics.armature = VecX::Constant(nj, 0.1);
+  World w(go2, rigOptions(GetParam(), 0.0));
+  const VecX q0 = go2.config.default_joint_pos;
+  for (const double sign : {1.0, -1.0}) {
+    SCOPED_TRACE(sign);
+    w.reset(Vec3(0, 0, 1), Quat::Identity(), q0);
+    w.setJointTargets(q0 + VecX::Constant(nj, sign));
+    w.step();
+    const auto s = w.state();
+    for (int i = 0; i < nj; ++i) {
+      const double urdf = go2.model.bodies[go2.model.bodyOfJoint(order[i])].effort_limit;
+      EXPECT_EQ(urdf, order[i].find("calf") != std::string::npos ? 45.43 : 23.7) << order[i];
+      EXPECT_NEAR(s.tau[i], sign * urdf, 1e-9) << order[i];
+    }
+  }
+}

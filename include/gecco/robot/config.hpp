@@ -38,7 +38,14 @@ struct ActuatorConfig {
   std::string type = "pd";
   double kp = 80.0;                 ///< pd, dc_motor, implicit_pd: N m / rad
   double kd = 2.0;                  ///< pd, dc_motor, implicit_pd: N m s / rad
-  double effort_limit = 80.0;       ///< N m
+  double effort_limit = 80.0;       ///< N m, every joint; with per-joint limits, the largest of them
+  /// Per-joint limits, N m, in robot.yaml's joint_order (`effort_limit:` as a map joint name or
+  /// pattern -> N m, e.g. the Go2's "*_calf_joint": 45.43); empty: effort_limit for every joint.
+  VecX effort_limits;
+  /// Joint i's limit (robot.yaml joint_order).
+  double effortLimit(int i) const { return effort_limits.size() > 0 ? effort_limits[i] : effort_limit; }
+  /// "80" for one limit for every joint, else "FL_hip_joint:23.7,FR_hip_joint:23.7,...".
+  std::string describeEffort(const std::vector<std::string>& joint_order) const;
   double saturation_effort = 120.0; ///< dc_motor and lstm's output clip
   double velocity_limit = 7.5;      ///< rad/s (dc_motor and lstm's output clip)
   std::filesystem::path network;    ///< lstm: ONNX file of the actuator network
@@ -107,8 +114,15 @@ struct RobotConfig {
 
 /// Reads an `actuator:` map (robot.yaml, or a policy yaml overriding the robot's actuator) on top
 /// of `defaults`; keys absent from the map keep their default. A relative `network` path is resolved
-/// against the file the node comes from.
-ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults = {});
+/// against the file the node comes from. `joint_order` (robot.yaml's) names the joints an
+/// `effort_limit:` map may name; without it only a number is accepted.
+ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults = {},
+                                   const std::vector<std::string>& joint_order = {});
+/// Reads `effort_limit:` (the node itself) into `a`: a number (> 0) for every joint, or a map joint
+/// name or pattern with '*' -> N m over `a`'s current limits (exact names before patterns, as
+/// joint_dynamics; a key naming no joint of `joint_order` is an error). A list is refused: its order
+/// would be ambiguous in a policy file whose joint_order differs from robot.yaml's.
+void parseEffortLimit(const ConfigNode& node, const std::vector<std::string>& joint_order, ActuatorConfig* a);
 
 /// Reads and validates robot.yaml (unknown keys, wrong types, bad ranges are ConfigErrors).
 RobotConfig loadRobotConfig(const std::filesystem::path& file);

@@ -25,7 +25,10 @@ namespace gecco::sim {
 struct ImplicitDrive {
   double kp = 0.0;            ///< N m / rad
   double kd = 0.0;            ///< N m s / rad
-  double effort_limit = 0.0;  ///< N m
+  double effort_limit = 0.0;  ///< N m, every joint; with per-joint limits, the largest of them
+  VecX effort_limits;         ///< N m per joint (policy order); empty: effort_limit for every joint
+  /// Joint i's limit.
+  double limit(int i) const { return effort_limits.size() > 0 ? effort_limits[i] : effort_limit; }
 };
 
 class Actuator {
@@ -52,6 +55,8 @@ class Actuator {
 class ImplicitPdActuator final : public Actuator {
  public:
   ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit);
+  /// Per-joint limits (policy order, one per joint).
+  ImplicitPdActuator(int num_joints, double kp, double kd, const VecX& effort_limits);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
   int numJoints() const override { return n_; }
@@ -74,6 +79,8 @@ double dcMotorClip(double tau, double qd, double saturation_effort, double effor
 class PdActuator final : public Actuator {
  public:
   PdActuator(int num_joints, double kp, double kd, double effort_limit);
+  /// Per-joint limits (policy order, one per joint).
+  PdActuator(int num_joints, double kp, double kd, const VecX& effort_limits);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
   int numJoints() const override { return n_; }
@@ -81,13 +88,17 @@ class PdActuator final : public Actuator {
 
  private:
   int n_;
-  double kp_, kd_, effort_limit_;
+  double kp_, kd_;
+  VecX effort_;  // per joint
 };
 
 /// IsaacLab's DCMotor: the PD law of PdActuator, then dcMotorClip.
 class DcMotorActuator final : public Actuator {
  public:
   DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, double effort_limit,
+                  double velocity_limit);
+  /// Per-joint limits (policy order, one per joint).
+  DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, const VecX& effort_limits,
                   double velocity_limit);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
@@ -96,7 +107,9 @@ class DcMotorActuator final : public Actuator {
 
  private:
   int n_;
-  double kp_, kd_, sat_, effort_limit_, vlim_;
+  double kp_, kd_, sat_;
+  VecX effort_;  // per joint
+  double vlim_;
 };
 
 /// Weights of a stacked single-direction LSTM followed by Linear(hidden -> 1), as read from ONNX.
@@ -134,6 +147,9 @@ class LstmActuator final : public Actuator {
   enum class Kernel { Fastest, Avx2, Sse2 };
   LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, double effort_limit,
                double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
+  /// Per-joint limits (policy order, one per joint).
+  LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, const VecX& effort_limits,
+               double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
   void reset() override;
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   std::string describe() const override;
@@ -147,7 +163,9 @@ class LstmActuator final : public Actuator {
  private:
   int n_;
   LstmWeights w_;
-  double sat_, effort_limit_, vlim_;
+  double sat_;
+  VecX effort_;  // per joint
+  double vlim_;
   std::string source_;
   int width_ = 4;  // floats per vector of the kernel in use
   // Evaluated in float32, as the network was trained and exported (the reference torques are
@@ -177,8 +195,9 @@ class LstmActuator final : public Actuator {
   VecX raw_;
 };
 
-/// The model robot.yaml asks for ("pd", "dc_motor", "lstm" or "implicit_pd"). A relative `network` path is
-/// resolved through gecco::findProjectFile. Throws gecco::Error for an unknown type or a bad file.
+/// The model robot.yaml asks for ("pd", "dc_motor", "lstm" or "implicit_pd"), with its per-joint effort
+/// limits when it has them. A relative `network` path is resolved through gecco::findProjectFile.
+/// Throws gecco::Error for an unknown type, a bad file, or per-joint limits for another joint count.
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& config, int num_joints);
 
 }  // namespace gecco::sim
