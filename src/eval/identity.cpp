@@ -1,6 +1,7 @@
 #include "gecco/eval/identity.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
@@ -15,18 +16,22 @@ std::vector<policy::PolicyIdentity> suiteIdentities(const Suite& suite) {
   return out;
 }
 
-std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, const fs::path& suite_file,
-                                                         std::string* problem) {
+namespace {
+
+// The suite of `suite_file` narrowed to the run's terrains, policies and counts, when that has the
+// run's digest (so its robot.yaml and policy files are the bytes the run read); else none and
+// `*problem` says why.
+std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, std::string* problem) {
   *problem = "";
   std::error_code ec;
   if (!fs::is_regular_file(suite_file, ec)) {
     *problem = "no suite file '" + suite_file.string() + "' to compute them from (name it with --suite)";
-    return {};
+    return std::nullopt;
   }
   Suite s = loadSuite(suite_file);
   if (s.name != h.suite_name) {
     *problem = suite_file.string() + " is suite '" + s.name + "', the run is of suite '" + h.suite_name + "'";
-    return {};
+    return std::nullopt;
   }
   // The run may have narrowed the suite (--terrain, --policy NAME, --trials, --seeds): narrow the
   // file the same way before comparing digests.
@@ -52,18 +57,38 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
     return true;
   };
   if (!narrow(s.terrains, h.terrains, "terrain", "terrains") || !narrow(s.policies, h.policies, "policy", "policies"))
-    return {};
+    return std::nullopt;
   if (h.seeds > 0) s.num_seeds = static_cast<int>(h.seeds);
   if (h.trials > 0) s.trials_per_seed = static_cast<int>(h.trials);
   if (s.digest() != h.suite_digest) {
     *problem = suite_file.string() + " (narrowed to the run's terrains, policies and counts) has suite digest " +
                s.digest() + ", the run has " + h.suite_digest +
                ": its settings, robot, terrain or policy files changed since the run";
-    return {};
+    return std::nullopt;
   }
-  auto ids = suiteIdentities(s);
+  return s;
+}
+
+}  // namespace
+
+std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, const fs::path& suite_file,
+                                                         std::string* problem) {
+  const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
+  if (!s) return {};
+  auto ids = suiteIdentities(*s);
   for (auto& id : ids) id.recorded = "report";
   return ids;
+}
+
+RobotIdentity reportTimeRobot(const RunHeader& h, const fs::path& suite_file, std::string* problem) {
+  const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
+  if (!s) return {};
+  RobotIdentity id = identifyRobot(robot::loadRobot(s->robot));
+  id.recorded = "report";
+  id.note = "the run's header predates robot identities; " + policy::displayPath(suite_file) + " has the run's suite "
+            "digest " + h.suite_digest + " (which covers robot.yaml's bytes, not the URDF's), so robot.yaml is the one "
+            "run; the URDF was hashed as found when `report` ran";
+  return id;
 }
 
 }  // namespace gecco::eval

@@ -124,6 +124,7 @@ RunHeader headerFromJson(const JsonValue& j) {
         (*ids)[i].fail("identity " + std::to_string(i) + " is of policy '" + h.identities[i].role +
                        "', the header's policy " + std::to_string(i) + " is '" + h.policies[i] + "'");
   }
+  if (const auto r = j.find("robot")) h.robot = robotIdentityFromJson(*r);
   if (const auto v = j.find("variants")) {
     h.variants = v->asStringVector();
     if (h.variants.empty()) v->fail("expected at least one physics variant");
@@ -320,6 +321,7 @@ std::string headerToJson(const RunHeader& h) {
   // Written only when known, so that a header without contracts reads and writes as it always did.
   if (!h.contracts.empty()) j["contracts"] = h.contracts;
   if (!h.identities.empty()) j["identities"] = nlohmann::ordered_json::parse(policy::identitiesToJson(h.identities));
+  if (!h.robot.name.empty()) j["robot"] = nlohmann::ordered_json::parse(robotIdentityToJson(h.robot));
   if (!h.variants.empty()) {
     j["variants"] = h.variants;
     j["reference_variant"] = h.reference_variant;

@@ -30,6 +30,7 @@ RunHeader runHeader(const SuiteEnvironmentFactory& factory, const Shard& shard) 
     }
     header.identities.push_back(std::move(id));
   }
+  header.robot = identifyRobot(factory.robot());
   header.shard = shard;
   for (const auto& t : suite.terrains) header.terrains.push_back(t.name);
   for (const auto& p : suite.policies) header.policies.push_back(p.name);

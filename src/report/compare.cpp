@@ -86,6 +86,15 @@ GateResult compareSummaries(const Summary& ref, const Summary& cand, const GateO
     r.notes.push_back("The suite digests differ (reference `" + ref.suite_digest + "`, candidate `" +
                       cand.suite_digest + "`): expected when the candidate swaps a policy checkpoint; trials are "
                       "still paired by trial key.");
+  // Paired trial keys do not make two robots comparable: say so when both are known and differ.
+  const bool robots_differ = !ref.robot.name.empty() && !cand.robot.name.empty() &&
+                             (ref.robot.name != cand.robot.name ||
+                              (ref.robot.known() && cand.robot.known() &&
+                               (ref.robot.robot_yaml_sha256 != cand.robot.robot_yaml_sha256 ||
+                                ref.robot.urdf_sha256 != cand.robot.urdf_sha256)));
+  if (robots_differ)
+    r.notes.push_back("The robots differ (reference: " + ref.robot.line() + "; candidate: " + cand.robot.line() +
+                      "): the same trial keys on another robot are not the same trials.");
   if (cand.expected_trials > 0 && cand.total_trials < cand.expected_trials)
     r.notes.push_back(fmt::format("The candidate run is incomplete ({} of {} trials): it is judged on the trials it "
                                   "has.", cand.total_trials, cand.expected_trials));

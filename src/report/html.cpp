@@ -378,6 +378,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"digest", esc(s.suite_digest)},
                {"revision", esc(s.revision)},
                {"sim_params", esc(s.sim_params.empty() ? "-" : s.sim_params)},
+               {"robot", esc(s.robot.line())},
                {"counts", countsLine(s)},
                {"success_table", successTable(s)},
                {"chart", chart},

@@ -167,8 +167,9 @@ std::string identitiesMarkdown(const Summary& s) {
 std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
   std::string md;
   md += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
-  md += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
-                    s.suite_digest, s.revision, s.sim_params.empty() ? "-" : s.sim_params, countsLine(s));
+  md += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- robot: {}\n- {}\n\n",
+                    s.suite_name, s.suite_digest, s.revision, s.sim_params.empty() ? "-" : s.sim_params,
+                    mdEscape(s.robot.line()), countsLine(s));
   // Only with perturbations, so that every other report is as before.
   if (!s.perturbations.empty()) {
     md.insert(md.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
@@ -424,6 +425,14 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
                           "are those run; the checkpoints were hashed as found when `report` ran.";
       log::info("{}: policy identities computed at report time from {}", rf.path.string(), suite.string());
     }
+  }
+  if (!s.robot.known()) {
+    // A header from before robot identities: the suite's robot, if it provably is the one run.
+    const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);
+    std::string problem;
+    eval::RobotIdentity later = eval::reportTimeRobot(rf.header, suite, &problem);
+    if (!later.name.empty()) s.robot = later;
+    else if (!problem.empty()) s.robot.note += "; not computable now: " + problem;
   }
   const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
   const ReportFiles files = writeReport(s, out);

@@ -156,6 +156,9 @@ Summary summarize(const eval::RunHeader& header, const std::vector<eval::TrialRe
   }
   Summary s;
   s.identities = header.identities;
+  s.robot = header.robot.name.empty()
+                ? eval::robotFromSimParams(header.sim_params, "the run's header predates robot identities")
+                : header.robot;
   s.suite_name = header.suite_name;
   s.suite_digest = header.suite_digest;
   s.revision = header.revision;
@@ -246,6 +249,7 @@ std::string summaryToJson(const Summary& s) {
   // Only when known, so that a summary of an old run reads and writes as it did.
   if (!s.identities.empty()) j["identities"] = oj::parse(policy::identitiesToJson(s.identities));
   if (!s.identities_note.empty()) j["identities_note"] = s.identities_note;
+  if (!s.robot.name.empty()) j["robot"] = oj::parse(eval::robotIdentityToJson(s.robot));
   // Only with perturbations, so that every other summary is byte for byte as before.
   if (!s.perturbations.empty()) j["perturbations"] = s.perturbations;
   j["notes"] = "rates are fractions; mean_rate and std_rate are over the per-seed rates (sample std, ddof=1); "
@@ -375,6 +379,7 @@ Summary parseSummaryJson(const std::string& text, const std::string& file) {
         (*ids)[i].fail("identity of policy '" + s.identities[i].role + "', which 'policies' does not list");
   }
   if (const auto note = root.find("identities_note")) s.identities_note = note->asString();
+  if (const auto r = root.find("robot")) s.robot = eval::robotIdentityFromJson(*r);
   if (const auto p = root.find("perturbations")) s.perturbations = p->asStringVector();
 
   std::map<std::string, std::vector<std::uint64_t>> keys;

@@ -1,5 +1,5 @@
-// Policy identities in results headers: written, read, old headers still read, and a resume or
-// merge of other bytes refused naming both identities. No ../shared needed (policy files only).
+// Policy and robot identities in results headers: written, read, old headers still read, and a resume
+// or merge of other bytes refused naming both identities. No ../shared needed (project files only).
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -14,6 +14,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/identity.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/robot_identity.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
 
@@ -184,4 +185,89 @@ TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
   EXPECT_EQ(id.policy_sha256, test::readFile(dir / "sum.txt").substr(0, 64));
   EXPECT_FALSE(id.has_checkpoint);
   EXPECT_EQ(id.policy_file, fs::weakly_canonical(f).generic_string());
+}
+
+// ---- the robot ------------------------------------------------------------------------------------
+namespace {
+
+RobotIdentity go2Identity() {
+  RobotIdentity r;
+  r.name = "go2";
+  r.mass_kg = 16.087;
+  r.robot_yaml = "robots/go2/robot.yaml";
+  r.robot_yaml_sha256 = std::string(64, '1');
+  r.urdf = "robots/go2/go2.urdf";
+  r.urdf_sha256 = std::string(64, '2');
+  return r;
+}
+
+}  // namespace
+
+TEST(RobotIdentity, RoundTripsThroughTheResultsHeaderAndAnOldHeaderReadsWithoutOne) {
+  const fs::path d = fresh("robot_roundtrip");
+  RunHeader h = header();
+  h.robot = go2Identity();
+  { ResultsWriter w(d, h, false); }
+  const RunHeader back = readResults(d).header;
+  EXPECT_EQ(back.robot.name, "go2");
+  EXPECT_EQ(back.robot.mass_kg, 16.087);
+  EXPECT_EQ(back.robot.robot_yaml, "robots/go2/robot.yaml");
+  EXPECT_EQ(back.robot.robot_yaml_sha256, std::string(64, '1'));
+  EXPECT_EQ(back.robot.urdf_sha256, std::string(64, '2'));
+  EXPECT_EQ(back.robot.recorded, "run");
+  EXPECT_EQ(back.robot.line(), "go2, 16.087 kg | robots/go2/robot.yaml sha256 " + std::string(64, '1') +
+                                   " | robots/go2/go2.urdf sha256 " + std::string(64, '2'));
+  // A header from before robot identities: no key written, read as an unknown robot, and resumed by
+  // a binary that records one (the file keeps its header).
+  const fs::path o = fresh("robot_old");
+  { ResultsWriter w(o, header(), false); }
+  EXPECT_EQ(test::readFile(o / kTrialsFileName).find("\"robot\""), std::string::npos);
+  EXPECT_TRUE(readResults(o).header.robot.name.empty());
+  EXPECT_EQ(readResults(o).header.robot.line(), "unknown");
+  ResultsWriter w(o, h, true);
+  w.append(trial("learned", 0));
+}
+
+TEST(RobotIdentity, AHeaderWithAnIncompleteRobotIsRefusedNamingTheKey) {
+  const fs::path d = fresh("robot_bad");
+  RunHeader h = header();
+  h.robot = go2Identity();
+  writeResultsFile(d / kTrialsFileName, h, {});
+  std::string text = test::readFile(d / kTrialsFileName);
+  const std::string from = ",\"urdf_sha256\":\"" + std::string(64, '2') + "\"";
+  ASSERT_NE(text.find(from), std::string::npos) << text;
+  text.replace(text.find(from), from.size(), "");
+  test::writeFile(d, kTrialsFileName, text);
+  const std::string msg = errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("robot.urdf_sha256"), std::string::npos) << msg;
+}
+
+TEST(RobotIdentity, IdentifyHashesBothFilesAsSha256sumDoesAndWeighsTheUrdf) {
+  const robot::Robot go2 = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/go2/robot.yaml");
+  const RobotIdentity id = identifyRobot(go2);
+  const fs::path dir = fresh("robot_sum");
+  auto sum = [&](const std::string& rel) {
+    const fs::path out = dir / "sum.txt";
+    EXPECT_EQ(test::shell("sha256sum '" + std::string(GECCO_SOURCE_DIR) + "/" + rel + "' > '" + out.string() + "'"), 0);
+    return test::readFile(out).substr(0, 64);
+  };
+  EXPECT_EQ(id.name, "go2");
+  EXPECT_EQ(id.robot_yaml, "robots/go2/robot.yaml");
+  EXPECT_EQ(id.robot_yaml_sha256, sum("robots/go2/robot.yaml"));
+  EXPECT_EQ(id.urdf, "robots/go2/go2.urdf");
+  EXPECT_EQ(id.urdf_sha256, sum("robots/go2/go2.urdf"));
+  EXPECT_NEAR(id.mass_kg, 16.087, 1e-9);  // Unitree's description: inertial masses summing to 16.087 kg
+}
+
+TEST(RobotIdentity, AnOldHeadersRobotIsTheNameItsSimulatorLineGives) {
+  const RobotIdentity r = robotFromSimParams(
+      "bullet 324 double; dt=0.005 no joint motors decimation=4 robot=anymal_c (robot.yaml) foot_contact=sphere | "
+      "contact_ref: actuator=pd kp=150",
+      "old");
+  EXPECT_EQ(r.name, "anymal_c");
+  EXPECT_EQ(r.recorded, "sim_params");
+  EXPECT_FALSE(r.known());
+  EXPECT_EQ(r.line(), "anymal_c (robot.yaml and URDF digests unknown: old)");
+  EXPECT_TRUE(robotFromSimParams("dt=0.005", "old").name.empty());
 }

@@ -13,7 +13,10 @@
 #include "gecco/eval/results_file.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/report/html.hpp"
+#include "gecco/report/compare.hpp"
 #include "gecco/report/report.hpp"
+#include "gecco/report/summary.hpp"
+#include "report_fixture.hpp"
 
 using namespace gecco;
 namespace fs = std::filesystem;
@@ -174,4 +177,66 @@ TEST(ReportHtmlIdentities, ACheckpointRowCarriesItsPathSizeDigestProducerAndEsca
   EXPECT_NE(tr.find("run_path, &lt;script&gt;"), std::string::npos) << tr;
   EXPECT_EQ(html.find("<script>"), std::string::npos);
   EXPECT_EQ(html.find("Computed at report time"), std::string::npos);
+}
+
+// The robot in report.md, report.html and summary.json: the run's own, or for a header from before
+// robot identities the suite's (when its digest is the run's), else the name its simulator line gives.
+TEST(ReportRobot, AnOldHeadersRobotIsComputedFromAMatchingSuiteOrNamedFromItsSimulatorLine) {
+  const fs::path d = fresh("robot");
+  const std::string contact = kSrc + "/policies/contact_ref.yaml";
+  const fs::path suite = d / "idsuite.yaml";
+  std::ofstream(suite) << suiteYaml("  contact_ref: " + contact + "\n");
+  eval::RunHeader h;
+  h.suite_name = "idsuite";
+  h.suite_digest = eval::loadSuite(suite).digest();
+  h.revision = "old";
+  h.sim_params = "dt=0.005 decimation=4 robot=anymal_c (robot.yaml) foot_contact=sphere";
+  h.terrains = {"flat"};
+  h.policies = {"contact_ref"};
+  h.seeds = 1;
+  h.trials = 9;
+  report::RunReportOptions o;
+  o.suite_file = suite.string();
+  const report::Summary s = report::writeRunReport(writeRun(d / "run", h), d / "out", o);
+  EXPECT_EQ(s.robot.name, "anymal_c");
+  EXPECT_EQ(s.robot.recorded, "report");
+  EXPECT_EQ(s.robot.robot_yaml_sha256, sha256sum(kSrc + "/robots/anymal_c/robot.yaml", d));
+  EXPECT_EQ(s.robot.urdf_sha256, sha256sum(kSrc + "/robots/anymal_c/anymal_c.urdf", d));
+  const std::string md = slurp(d / "out" / "report.md");
+  EXPECT_NE(md.find("- robot: anymal_c, 52.135 kg \\| robots/anymal_c/robot.yaml sha256 " + s.robot.robot_yaml_sha256),
+            std::string::npos)
+      << md;
+  EXPECT_NE(slurp(d / "out" / "report.html").find("<li>robot: anymal_c, 52.135 kg | robots/anymal_c/robot.yaml"),
+            std::string::npos);
+  const report::Summary back = report::readSummaryJson(d / "out" / "summary.json");
+  EXPECT_EQ(back.robot.urdf_sha256, s.robot.urdf_sha256);
+  EXPECT_EQ(back.robot.recorded, "report");
+
+  // The suite no longer has the run's digest: only the name, and why.
+  h.suite_digest = "0123456789abcdef";
+  const report::Summary old = report::writeRunReport(writeRun(d / "run_old", h), d / "out_old", o);
+  EXPECT_EQ(old.robot.name, "anymal_c");
+  EXPECT_FALSE(old.robot.known());
+  EXPECT_NE(slurp(d / "out_old" / "report.md")
+                .find("- robot: anymal_c (robot.yaml and URDF digests unknown: the run's header predates robot identities"),
+            std::string::npos);
+  EXPECT_EQ(report::readSummaryJson(d / "out_old" / "summary.json").robot.recorded, "sim_params");
+}
+
+TEST(ReportRobot, TheGateNotesTwoRobotsAndNotOneRobotRecordedTwoWays) {
+  report::Summary a = report::summarize(test::fixtureHeader(), test::fixtureTrials());
+  report::Summary b = a;
+  a.robot = eval::robotFromSimParams("decimation=4 robot=anymal_c (robot.yaml)", "old");
+  ASSERT_EQ(a.robot.name, "anymal_c");
+  b.robot.name = "anymal_c";
+  b.robot.robot_yaml_sha256 = std::string(64, 'a');
+  b.robot.urdf_sha256 = std::string(64, 'b');
+  auto robotNotes = [](const report::GateResult& r) {
+    int n = 0;
+    for (const auto& note : r.notes) n += note.find("The robots differ") != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(robotNotes(report::compareSummaries(a, b, {})), 0);  // an old reference: the same name
+  b.robot.name = "go2";
+  EXPECT_EQ(robotNotes(report::compareSummaries(a, b, {})), 1);
 }

@@ -25,4 +25,9 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& header
                                                          const std::filesystem::path& suite_file,
                                                          std::string* problem);
 
+/// For a header without a robot identity: the robot of `suite_file` under the same condition as
+/// reportTimeIdentities (its digest is the run's), recorded "report"; an empty name and `*problem`
+/// set otherwise.
+RobotIdentity reportTimeRobot(const RunHeader& header, const std::filesystem::path& suite_file, std::string* problem);
+
 }  // namespace gecco::eval

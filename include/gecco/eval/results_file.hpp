@@ -12,7 +12,8 @@
 //            "perturbations":[...one line per axis: Perturbations::describe()...] (only in a run of a suite
 //            with perturbations; then every trial line ends with "perturbation":{axis: value, ...}) and
 //            "levels":[...level labels...] (only with levels; then every trial line carries "level" after
-//            "policy" and "variant")
+//            "policy" and "variant"), "robot":{name, mass_kg, robot_yaml(_sha256), urdf(_sha256), recorded}
+//            (eval::RobotIdentity; optional: headers from before it are read as an unknown robot)
 //   line 2.. one JSON object per finished trial (TrialResult), appended and flushed as the trial ends
 //
 // A killed run therefore keeps every finished line; at worst its last line is cut short, which the
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "gecco/core/unique_fd.hpp"
+#include "gecco/eval/robot_identity.hpp"
 #include "gecco/eval/trial_result.hpp"
 #include "gecco/policy/identity.hpp"
 
@@ -78,6 +80,8 @@ struct RunHeader {
   /// headers written before identities existed; a resume or merge compares them only when both
   /// sides have them, and refuses differing digests naming both identities.
   std::vector<policy::PolicyIdentity> identities;
+  /// The robot the run simulated; its name is empty in headers written before robot identities.
+  RobotIdentity robot;
   Shard shard;
   std::string created;            ///< UTC, ISO 8601; filled by ResultsWriter when empty
   std::vector<std::string> terrains;  ///< suite order: the canonical order of terrains

@@ -101,6 +101,9 @@ struct Summary {
   std::vector<policy::PolicyIdentity> identities;
   /// Why `identities` is empty or computed later (e.g. the suite file changed since the run).
   std::string identities_note;
+  /// The robot that ran (the run header's; for an older header its name from the simulator line,
+  /// or computed at report time: RobotIdentity::recorded says which).
+  eval::RobotIdentity robot;
   std::vector<CellSummary> cells;     ///< cells with at least one trial, canonical order; with physics
                                       ///< variants, the REFERENCE variant's trials only
   /// Physics variants of the run (RunHeader::variants; empty without), the reference among them.
