@@ -18,9 +18,10 @@ joint_order: [FL_hip_joint, FL_thigh_joint, FL_calf_joint, FR_hip_joint, FR_thig
               RL_hip_joint, RL_thigh_joint, RL_calf_joint, RR_hip_joint, RR_thigh_joint, RR_calf_joint]
 # go2.yaml mjw_joint_stiffness / damping / armature: a joint-space PD drive of 50 N m/rad and
 # 1 N m s/rad that the simulator solves (MuJoCo position actuators), on joints with 0.1 kg m^2 of
-# armature. The source gives no torque limit; the harness's drive takes one limit for all joints, and
-# 23.7 N m is the URDF's hip and thigh limit (the calves' 45.43 N m is not representable per joint
-# here; docs/checkpoints.md has both figures).
+# armature. The source gives no torque limit; 23.7 N m, the URDF's hip and thigh limit, on every
+# joint, as this file has said since it was written. A per-joint limit could now state the URDF's
+# 45.43 N m at the calves ({'*_hip_joint': 23.7, '*_thigh_joint': 23.7, '*_calf_joint': 45.43}), but
+# the source does not say the training used it; docs/checkpoints.md has the walk with both.
 actuator:
   type: implicit_pd
   kp: 50.0

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -149,6 +150,88 @@ TEST(Suite, PlannerSizesComeFromTheRobotUnderTheSuitesKeys) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--robot"), std::string::npos) << e.what();
   }
+}
+
+TEST(Suite, TheGo2SuitesAreThePapersScaledByTheLegLengthRatio) {
+  // k by hand from the two URDFs: thigh + shank in the sagittal plane (docs/go2.md).
+  const double k = (0.213 + std::hypot(0.002, 0.213)) / (0.285 + std::hypot(0.08795, 0.33797 - 0.0225));
+  auto scaled = [&](double go2, double anymal, const char* what) {
+    EXPECT_NEAR(go2, anymal * k, 0.0005 + 1e-12) << what << ": " << go2 << " against " << anymal << " x " << k;
+  };
+  const fs::path src(GECCO_SOURCE_DIR);
+  const Suite paper = loadSuite(src / "bench/paper.yaml");
+  const Suite go2 = loadSuite(src / "bench/go2_paper.yaml");
+  EXPECT_EQ(go2.robot.filename(), "robot.yaml");
+  EXPECT_EQ(go2.robot.parent_path().filename(), "go2");
+  ASSERT_EQ(go2.terrains.size(), paper.terrains.size());
+  for (std::size_t i = 0; i < go2.terrains.size(); ++i) {
+    SCOPED_TRACE(go2.terrains[i].name);
+    EXPECT_EQ(go2.terrains[i].name, paper.terrains[i].name);  // the tables line up row by row
+    const terrain::TerrainSpec a = terrain::loadTerrainSpec(paper.terrains[i].spec);
+    const terrain::TerrainSpec g = terrain::loadTerrainSpec(go2.terrains[i].spec);
+    ASSERT_EQ(g.generator, a.generator);
+    EXPECT_EQ(g.course.goal_distance, a.course.goal_distance);
+    switch (g.generator) {
+      case terrain::Generator::Flat:
+      case terrain::Generator::Slope:
+        // Angles are kept: the shipped file itself.
+        EXPECT_EQ(fs::weakly_canonical(go2.terrains[i].spec), fs::weakly_canonical(paper.terrains[i].spec));
+        break;
+      case terrain::Generator::Stairs:
+        EXPECT_EQ(g.stairs.direction, a.stairs.direction);
+        scaled(g.stairs.tread, a.stairs.tread, "tread");
+        scaled(g.stairs.riser, a.stairs.riser, "riser");
+        break;
+      case terrain::Generator::SteppingStones:
+        scaled(g.stones.stone_length, a.stones.stone_length, "stone_length");
+        scaled(g.stones.stone_width, a.stones.stone_width, "stone_width");
+        scaled(g.stones.gap, a.stones.gap, "gap");
+        scaled(g.stones.gap_y, a.stones.gap_y, "gap_y");
+        EXPECT_EQ(g.stones.columns, a.stones.columns);
+        scaled(g.stones.height_range, a.stones.height_range, "height_range");
+        scaled(g.stones.jitter, a.stones.jitter, "jitter");
+        break;
+      case terrain::Generator::Beam:
+        scaled(g.beam.width, a.beam.width, "beam width");
+        EXPECT_EQ(g.beam.height, a.beam.height);
+        break;
+      case terrain::Generator::Rough:
+        scaled(g.rough.spacing, a.rough.spacing, "rough spacing");
+        scaled(g.rough.noise_min, a.rough.noise_min, "noise_min");
+        scaled(g.rough.noise_max, a.rough.noise_max, "noise_max");
+        scaled(g.rough.noise_step, a.rough.noise_step, "noise_step");
+        EXPECT_EQ(g.rough.border_samples, a.rough.border_samples);
+        break;
+      default:
+        ADD_FAILURE() << "a generator the paper's suite does not use";
+    }
+  }
+  // The planner: the robot's gait sizes, the paper's lengths x k; the rest the paper's.
+  scaled(go2.planner.step_length_min, paper.planner.step_length_min, "step_length_min");
+  scaled(go2.planner.step_length_max, paper.planner.step_length_max, "step_length_max");
+  scaled(go2.planner.stance_width, paper.planner.stance_width, "stance_width");
+  scaled(go2.planner.edge_margin, paper.planner.edge_margin, "edge_margin");
+  scaled(go2.planner.radius, paper.planner.radius, "radius");
+  scaled(go2.start_xy_jitter, paper.start_xy_jitter, "start_xy_jitter");
+  EXPECT_EQ(go2.planner.gait, paper.planner.gait);
+  EXPECT_EQ(go2.planner.duration, paper.planner.duration);
+  EXPECT_EQ(go2.planner.initial_duration, paper.planner.initial_duration);
+  EXPECT_EQ(go2.command.speed, paper.command.speed);
+  EXPECT_EQ(go2.success_distance, paper.success_distance);
+  EXPECT_EQ(go2.time_limit, paper.time_limit);
+  EXPECT_EQ(go2.stall_time, paper.stall_time);
+  EXPECT_EQ(go2.start_yaw_jitter, paper.start_yaw_jitter);
+  EXPECT_EQ(go2.num_seeds, paper.num_seeds);
+  EXPECT_EQ(go2.trials_per_seed, paper.trials_per_seed);
+  // The validation suite: its terrains are the go2_paper ones of the same names.
+  const Suite val = loadSuite(src / "bench/go2_validation.yaml");
+  EXPECT_EQ(val.robot, go2.robot);
+  for (const auto& t : val.terrains) {
+    const auto it = std::find_if(go2.terrains.begin(), go2.terrains.end(), [&](const SuiteTerrain& x) { return x.name == t.name; });
+    ASSERT_NE(it, go2.terrains.end()) << t.name;
+    EXPECT_EQ(fs::weakly_canonical(it->spec), fs::weakly_canonical(t.spec)) << t.name;
+  }
+  scaled(val.start_xy_jitter, loadSuite(src / "bench/validation.yaml").start_xy_jitter, "validation start_xy_jitter");
 }
 
 TEST(Suite, CommandLineOverrides) {

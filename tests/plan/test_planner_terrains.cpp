@@ -8,6 +8,7 @@
 
 #include "gecco/plan/evaluation_planner.hpp"
 #include "gecco/plan/plan_io.hpp"
+#include "gecco/robot/config.hpp"
 #include "gecco/terrain/terrain.hpp"
 
 using namespace gecco;
@@ -63,6 +64,22 @@ void checkPlan(const ContactPlan& p, const terrain::Terrain& t, const Evaluation
   ++st.plans;
 }
 
+/// Of a plan's targets in the terrain's feature section, how many stand on a surface of kind `want`,
+/// and how many there are.
+std::pair<int, int> feetOnFeature(const ContactPlan& p, const terrain::Terrain& t, const EvaluationPlannerParams& P,
+                                  terrain::SurfaceKind want) {
+  int on_feature = 0, in_section = 0;
+  for (const auto& s : p.stages)
+    for (const auto& f : s.feet) {
+      const Vec3 g = f.center_W - Vec3(0, 0, P.contact_height);
+      if (g.x() < t.course.feature_start + 1e-9 || g.x() > t.course.feature_end - 1e-9) continue;
+      ++in_section;
+      const auto sup = t.surface.supportAt(g, 1e-6);
+      on_feature += sup && sup->kind == want;
+    }
+  return {on_feature, in_section};
+}
+
 }  // namespace
 
 TEST(EvaluationPlannerOnTerrains, EverySuiteTerrainThousandKeys) {
@@ -97,15 +114,39 @@ TEST(EvaluationPlannerOnTerrains, BeamAndStonesFeetOnTheirFeatures) {
       const TrialKey key{1, name, 0, k};
       const auto t = terrain::generate(spec, key);
       const auto p = planForTrial(key, t.course, t.surface, P);
-      int on_feature = 0, in_section = 0;
-      for (const auto& s : p.stages)
-        for (const auto& f : s.feet) {
-          const Vec3 g = f.center_W - Vec3(0, 0, P.contact_height);
-          if (g.x() < t.course.feature_start + 1e-9 || g.x() > t.course.feature_end - 1e-9) continue;
-          ++in_section;
-          const auto sup = t.surface.supportAt(g, 1e-6);
-          on_feature += sup && sup->kind == want;
-        }
+      const auto [on_feature, in_section] = feetOnFeature(p, t, P, want);
+      EXPECT_GT(in_section, 20);
+      EXPECT_EQ(on_feature, in_section) << key.str();
+    }
+  }
+}
+
+// The Go2 suites' planner (robots/go2/robot.yaml with bench/go2_paper.yaml's edge margin and target
+// radius) on the Go2's scaled terrains (terrains/go2/): the same checks as on ANYmal's, and the feet of
+// the beam, the stones and the stairs on their feature.
+TEST(EvaluationPlannerOnTerrains, TheGo2sPlansOnItsScaledTerrains) {
+  EvaluationPlannerParams P = robotPlannerDefaults(robot::loadRobot(std::string(GECCO_SOURCE_DIR) + "/robots/go2/robot.yaml"));
+  P.gait = Gait::Trot;
+  P.edge_margin = 0.035;
+  P.radius = 0.07;
+  const std::vector<std::string> feet{"FL_foot", "FR_foot", "RL_foot", "RR_foot"};
+  for (const char* name : {"rough", "stairs_up", "stairs_down", "stepping_stones_easy", "stepping_stones", "narrow_beam"}) {
+    SCOPED_TRACE(name);
+    const auto spec = terrain::loadTerrainSpec(std::string(GECCO_SOURCE_DIR) + "/terrains/go2/" + name + ".yaml");
+    const std::string n(name);
+    const auto want = n.find("beam") != std::string::npos    ? terrain::SurfaceKind::Beam
+                      : n.find("stone") != std::string::npos ? terrain::SurfaceKind::Stone
+                      : n.find("stairs") != std::string::npos ? terrain::SurfaceKind::Stair
+                                                              : terrain::SurfaceKind::Ground;
+    Stats st;
+    for (std::uint32_t k = 0; k < 100; ++k) {
+      const TrialKey key{2026, name, k % 3, k};
+      const terrain::Terrain t = terrain::generate(spec, key);
+      const ContactPlan p = planForTrial(key, t.course, t.surface, P, std::nullopt, feet);
+      checkPlan(p, t, P, st, key.str());
+      if (::testing::Test::HasFatalFailure()) return;
+      if (want == terrain::SurfaceKind::Ground) continue;
+      const auto [on_feature, in_section] = feetOnFeature(p, t, P, want);
       EXPECT_GT(in_section, 20);
       EXPECT_EQ(on_feature, in_section) << key.str();
     }

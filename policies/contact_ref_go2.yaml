@@ -1,0 +1,19 @@
+# contact_ref (policies/contact_ref.yaml) on the Unitree Go2 (robots/go2/robot.yaml): the same
+# controller and parameters, only what a robot must say changed, nothing tuned for the Go2. Its body
+# height is robot.yaml's (nominal_base_height - the feet's radius), its legs' kinematics the URDF's;
+# its other sizes (reach, clearance, swing) are still the ANYmal-sized constants of
+# include/gecco/policy/reference/contact_ref.hpp (docs/go2.md says what that costs on the Go2).
+name: contact_ref_go2
+kind: contact_ref
+layout: layouts/gecco_actor_77.yaml
+command: contact_plan
+# q_des = default pose + 0.5 * action, as on ANYmal (IsaacLab's JointPositionAction).
+action:
+  scale: 0.5
+  offset: default_pose
+# robot.yaml's order (IsaacLab's, joint type by type). Mapped by name.
+joint_order: [FL_hip_joint, FR_hip_joint, RL_hip_joint, RR_hip_joint,
+              FL_thigh_joint, FR_thigh_joint, RL_thigh_joint, RR_thigh_joint,
+              FL_calf_joint, FR_calf_joint, RL_calf_joint, RR_calf_joint]
+# No actuator block: robot.yaml's, IsaacLab's stock Go2 drive (DC motor 25 / 0.5, 23.5 N m). The
+# ANYmal file's PD 150 / 4 is ANYmal's; choosing gains for the Go2 would be tuning.
