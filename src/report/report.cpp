@@ -34,6 +34,11 @@ std::string csvNumber(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string();
 }
 
+/// For values that span many decades (McNemar's p reaches 1e-42): fixed decimals would print 0.
+std::string csvSignificant(double v, int digits) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string();
+}
+
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -278,7 +283,7 @@ std::string sensitivityCsv(const Summary& s) {
     for (const auto& v : c.variants)
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.terrain), csvField(c.policy),
                          csvField(v.variant), v.variant == s.reference_variant ? 1 : 0, v.n, v.successes,
-                         csvNumber(v.rate, 6), v.paired, v.lost, v.gained, csvNumber(v.p, 6),
+                         csvNumber(v.rate, 6), v.paired, v.lost, v.gained, csvSignificant(v.p, 6),
                          csvNumber(v.flip_rate, 6));
   return csv;
 }

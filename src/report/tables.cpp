@@ -24,9 +24,13 @@ std::string intervalText(const Interval& i) { return fmt::format("[{}, {}]", per
 CountsLine countsLine(const Summary& s) {
   CountsLine c;
   c.trials = fmt::format("{} trials", s.total_trials);
-  if (s.seeds > 0 && s.trials_per_seed > 0)
-    c.shape = {fmt::format("{} terrains", s.terrains.size()), fmt::format("{} policies", s.policies.size()),
-               fmt::format("{} seeds", s.seeds), fmt::format("{} trials", s.trials_per_seed)};
+  if (s.seeds > 0 && s.trials_per_seed > 0) {
+    c.shape = {fmt::format("{} terrains", s.terrains.size()), fmt::format("{} policies", s.policies.size())};
+    // A variant run's total counts every variant's trials, so the shape must name them to multiply out.
+    if (s.variants.size() > 1) c.shape.push_back(fmt::format("{} physics variants", s.variants.size()));
+    c.shape.push_back(fmt::format("{} seeds", s.seeds));
+    c.shape.push_back(fmt::format("{} trials", s.trials_per_seed));
+  }
   if (s.level_search) {
     c.note = fmt::format("a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
   } else if (s.expected_trials > 0 && s.total_trials < s.expected_trials) {

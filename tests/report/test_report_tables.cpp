@@ -282,3 +282,25 @@ TEST(ReportTables, ALevelSearchRowNamesThePassingAndNextLevelsWithTheirRates) {
   EXPECT_EQ(r.passing_index, 1);
   EXPECT_EQ(r.levels_run, "0.5: 90.0; 0.2: 70.0; 0.1: 25.0 (partial)");
 }
+
+TEST(ReportTables, AVariantRunsCountsLineNamesItsVariantsSoTheShapeMultipliesToTheTotal) {
+  // 2 terrains x 2 policies x 3 seeds x 10 trials under 3 physics: 360 trial lines.
+  Summary s = fixtureSummary();
+  s.total_trials = 360;
+  s.variants = {"bullet", "soft", "mujoco"};
+  s.reference_variant = "bullet";
+  EXPECT_EQ(reportTables(s).counts.text(" x ", "**", "**"),
+            "360 trials (2 terrains x 2 policies x 3 physics variants x 3 seeds x 10 trials)");
+  s.variants = {"bullet"};  // a reference alone multiplies by one: not named
+  s.total_trials = 120;
+  EXPECT_EQ(reportTables(s).counts.text(" x ", "**", "**"), "120 trials (2 terrains x 2 policies x 3 seeds x 10 trials)");
+}
+
+TEST(ReportTables, SensitivityCsvKeepsAMcNemarPFarBelowOneInAMillion) {
+  // 0 lost, 44 gained: p = 2 * 0.5^44 = 1.137e-13, which six fixed decimals would write as 0.000000.
+  Summary s = withVariant(flips(0, 44, 2.0 * std::pow(0.5, 44)));
+  const std::string csv = sensitivityCsv(s);
+  EXPECT_NE(csv.find(",0,44,1.13687e-13,"), std::string::npos) << csv;
+  s = withVariant(flips(4, 4, 1.0));
+  EXPECT_NE(sensitivityCsv(s).find(",4,4,1,"), std::string::npos) << sensitivityCsv(s);
+}
