@@ -76,7 +76,7 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
   const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
   if (!s) return {};
   auto ids = suiteIdentities(*s);
-  for (auto& id : ids) id.recorded = "report";
+  for (auto& id : ids) id.recorded = policy::IdentitySource::Report;
   return ids;
 }
 

@@ -54,6 +54,24 @@ std::string effortText(const VecX& e) {
 
 bool positiveLimits(const VecX& e, int n) { return e.size() == n && (e.array() > 0.0).all(); }
 
+// Alike limits are the scalar form (ActuatorInfo::effort_limits empty), as robot.yaml's parser and
+// ImplicitDrive keep them, so that a robot with one limit describes itself as it always did.
+void setEffortLimits(ActuatorInfo& a, const VecX& e) {
+  if (e.size() == 0) return;
+  a.effort_limit = e.maxCoeff();
+  if (!(e.array() == e[0]).all()) a.effort_limits = e;
+}
+
+// The fields of the models whose law is a PD (the DC motor's before its clip).
+ActuatorInfo pdLawInfo(ActuatorKind kind, double kp, double kd, const VecX& effort_limits) {
+  ActuatorInfo a;
+  a.kind = kind;
+  a.kp = kp;
+  a.kd = kd;
+  setEffortLimits(a, effort_limits);
+  return a;
+}
+
 }  // namespace
 
 PdActuator::PdActuator(int n, double kp, double kd, double effort_limit)
@@ -71,9 +89,7 @@ void PdActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX&
     tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_[i], effort_[i]);
 }
 
-std::string PdActuator::describe() const {
-  return fmt::format("pd kp={} kd={} effort_limit={}", kp_, kd_, effortText(effort_));
-}
+ActuatorInfo PdActuator::info() const { return pdLawInfo(ActuatorKind::Pd, kp_, kd_, effort_); }
 
 // ---------------------------------------------------------------------------------------------
 DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, double effort_limit,
@@ -93,9 +109,11 @@ void DcMotorActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, 
     tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_[i], vlim_);
 }
 
-std::string DcMotorActuator::describe() const {
-  return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", kp_,
-                     kd_, sat_, effortText(effort_), vlim_);
+ActuatorInfo DcMotorActuator::info() const {
+  ActuatorInfo a = pdLawInfo(ActuatorKind::DcMotor, kp_, kd_, effort_);
+  a.saturation_effort = sat_;
+  a.velocity_limit = vlim_;
+  return a;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -380,26 +398,36 @@ std::unique_ptr<Actuator> LstmActuator::clone() const {
   return a;
 }
 
-std::string LstmActuator::describe() const {
-  return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
-                     "saturation_effort={} effort_limit={} velocity_limit={}",
-                     source_, w_.layers.size(), w_.hidden, w_.in_scale[0], w_.in_scale[1], w_.out_scale,
-                     sat_, effortText(effort_), vlim_);
+ActuatorInfo LstmActuator::info() const {
+  ActuatorInfo a;
+  a.kind = ActuatorKind::Lstm;
+  a.network = source_;
+  a.layers = w_.layers.size();
+  a.hidden = w_.hidden;
+  a.in_scale = w_.in_scale;
+  a.out_scale = w_.out_scale;
+  a.saturation_effort = sat_;
+  setEffortLimits(a, effort_);
+  a.velocity_limit = vlim_;
+  return a;
 }
 
 // ---------------------------------------------------------------------------------------------
 ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit)
     : n_(num_joints), drive_{kp, kd, effort_limit, VecX()} {
   if (num_joints <= 0) throw Error("implicit_pd actuator: needs at least one joint");
-  if (!(kp >= 0) || !(kd >= 0) || !(effort_limit >= 0))
-    throw Error(fmt::format("implicit_pd actuator: kp {}, kd {}, effort_limit {} must be >= 0", kp, kd, effort_limit));
+  // A zero limit would be a drive that never pushes (MuJoCo's backend leaves it out): refused, as pd does.
+  if (!(kp >= 0) || !(kd >= 0) || !(effort_limit > 0))
+    throw Error(fmt::format("implicit_pd actuator: need kp >= 0, kd >= 0, effort_limit > 0 (got {}, {}, {})", kp, kd,
+                            effort_limit));
 }
 
 ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, const VecX& effort_limits)
     : ImplicitPdActuator(num_joints, kp, kd, effort_limits.size() > 0 ? effort_limits.maxCoeff() : 0.0) {
-  if (effort_limits.size() != num_joints || !(effort_limits.array() >= 0.0).all())
-    throw Error(fmt::format("implicit_pd actuator: {} effort limits for {} joints, each must be >= 0",
-                            effort_limits.size(), num_joints));
+  // As the scalar form: a joint whose limit is 0 would be one the drive never pushes.
+  if (!positiveLimits(effort_limits, num_joints))
+    throw Error(fmt::format("implicit_pd actuator: {} effort limits for {} joints, each must be > 0 (got {})",
+                            effort_limits.size(), num_joints, effortText(effort_limits)));
   // Alike limits stay the scalar drive, which every engine has always been handed.
   if (!(effort_limits.array() == effort_limits[0]).all()) drive_.effort_limits = effort_limits;
 }
@@ -409,9 +437,40 @@ void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& ta
   tau.setZero();
 }
 
-std::string ImplicitPdActuator::describe() const {
-  return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", drive_.kp, drive_.kd,
-                     drive_.effort_limits.size() ? effortText(drive_.effort_limits) : fmt::format("{}", drive_.effort_limit));
+ActuatorInfo ImplicitPdActuator::info() const {
+  return pdLawInfo(ActuatorKind::ImplicitPd, drive_.kp, drive_.kd,
+                   drive_.effort_limits.size() > 0 ? drive_.effort_limits : everyJoint(n_, drive_.effort_limit));
+}
+
+// ---------------------------------------------------------------------------------------------
+const char* actuatorKindName(ActuatorKind kind) {
+  switch (kind) {
+    case ActuatorKind::Pd: return "pd";
+    case ActuatorKind::DcMotor: return "dc_motor";
+    case ActuatorKind::Lstm: return "lstm";
+    case ActuatorKind::ImplicitPd: return "implicit_pd";
+  }
+  return "?";
+}
+
+std::string describeActuator(const ActuatorInfo& a, NetworkPath path) {
+  const std::string effort = a.effort_limits.size() > 0 ? effortText(a.effort_limits) : fmt::format("{}", a.effort_limit);
+  switch (a.kind) {
+    case ActuatorKind::Pd:
+      return fmt::format("pd kp={} kd={} effort_limit={}", a.kp, a.kd, effort);
+    case ActuatorKind::DcMotor:
+      return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", a.kp, a.kd,
+                         a.saturation_effort, effort, a.velocity_limit);
+    case ActuatorKind::Lstm:
+      return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
+                         "saturation_effort={} effort_limit={} velocity_limit={}",
+                         path == NetworkPath::FileName ? std::filesystem::path(a.network).filename().string() : a.network,
+                         a.layers, a.hidden, a.in_scale[0], a.in_scale[1], a.out_scale, a.saturation_effort, effort,
+                         a.velocity_limit);
+    case ActuatorKind::ImplicitPd:
+      return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", a.kp, a.kd, effort);
+  }
+  return actuatorKindName(a.kind);
 }
 
 // ---------------------------------------------------------------------------------------------

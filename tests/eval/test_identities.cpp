@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include <unistd.h>
 
@@ -17,6 +16,7 @@
 #include "gecco/eval/robot_identity.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
+#include "support/errors.hpp"
 
 using namespace gecco;
 using namespace gecco::eval;
@@ -81,15 +81,6 @@ TrialResult trial(const std::string& policy, std::uint32_t t) {
   return r;
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 }  // namespace
 
 TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
@@ -108,7 +99,7 @@ TEST(PolicyIdentity, RoundTripsThroughTheResultsHeader) {
   EXPECT_EQ(a.producer_version, "1.13.0");
   ASSERT_EQ(a.metadata.size(), 2u);
   EXPECT_EQ(a.metadata[0].first, "joint_names");  // file order kept
-  EXPECT_EQ(a.recorded, "run");
+  EXPECT_EQ(a.recorded, gecco::policy::IdentitySource::Run);
   const auto& b = back.identities[1];
   EXPECT_FALSE(b.has_checkpoint);
   EXPECT_EQ(b.kind, "contact_trot");
@@ -136,7 +127,7 @@ TEST(PolicyIdentity, ResumeWithAnotherCheckpointIsRefusedNamingBoth) {
   { ResultsWriter w(d, header(), false); }
   RunHeader now = header();
   now.identities[0].checkpoint_sha256 = std::string(64, 'd');
-  const std::string msg = errorOf([&] { ResultsWriter w(d, now, true); });
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, now, true); });
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'c')), std::string::npos) << msg;
   EXPECT_NE(msg.find("sha256 " + std::string(64, 'd')), std::string::npos) << msg;
   EXPECT_NE(msg.find("new output folder"), std::string::npos) << msg;
@@ -154,7 +145,7 @@ TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
   h.shard = {1, 2};
   h.identities[1].policy_sha256 = std::string(64, 'e');
   writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
-  const std::string msg = errorOf([&] { merge({p0, p1}, fresh("m_out")); });
+  const std::string msg = test::errorOf([&] { merge({p0, p1}, fresh("m_out")); });
   EXPECT_NE(msg.find("other policy files or checkpoints"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
@@ -165,7 +156,7 @@ TEST(PolicyIdentity, HeaderWithAnIdentityOfAnotherPolicyIsRefusedNamingTheKey) {
   RunHeader h = header();
   std::swap(h.identities[0], h.identities[1]);
   writeResultsFile(d / kTrialsFileName, h, {});
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("identities"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'contact_ref'"), std::string::npos) << msg;
@@ -215,15 +206,12 @@ TEST(RobotIdentity, RoundTripsThroughTheResultsHeaderAndAnOldHeaderReadsWithoutO
   EXPECT_EQ(back.robot.robot_yaml_sha256, std::string(64, '1'));
   EXPECT_EQ(back.robot.urdf_sha256, std::string(64, '2'));
   EXPECT_EQ(back.robot.recorded, "run");
-  EXPECT_EQ(back.robot.line(), "go2, 16.087 kg | robots/go2/robot.yaml sha256 " + std::string(64, '1') +
-                                   " | robots/go2/go2.urdf sha256 " + std::string(64, '2'));
   // A header from before robot identities: no key written, read as an unknown robot, and resumed by
   // a binary that records one (the file keeps its header).
   const fs::path o = fresh("robot_old");
   { ResultsWriter w(o, header(), false); }
   EXPECT_EQ(test::readFile(o / kTrialsFileName).find("\"robot\""), std::string::npos);
   EXPECT_TRUE(readResults(o).header.robot.name.empty());
-  EXPECT_EQ(readResults(o).header.robot.line(), "unknown");
   ResultsWriter w(o, h, true);
   w.append(trial("learned", 0));
 }
@@ -238,7 +226,7 @@ TEST(RobotIdentity, AHeaderWithAnIncompleteRobotIsRefusedNamingTheKey) {
   ASSERT_NE(text.find(from), std::string::npos) << text;
   text.replace(text.find(from), from.size(), "");
   test::writeFile(d, kTrialsFileName, text);
-  const std::string msg = errorOf([&] { readResults(d); });
+  const std::string msg = test::errorOf([&] { readResults(d); });
   EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("robot.urdf_sha256"), std::string::npos) << msg;
 }
@@ -268,6 +256,36 @@ TEST(RobotIdentity, AnOldHeadersRobotIsTheNameItsSimulatorLineGives) {
   EXPECT_EQ(r.name, "anymal_c");
   EXPECT_EQ(r.recorded, "sim_params");
   EXPECT_FALSE(r.known());
-  EXPECT_EQ(r.line(), "anymal_c (robot.yaml and URDF digests unknown: old)");
+  EXPECT_EQ(r.note, "old");
   EXPECT_TRUE(robotFromSimParams("dt=0.005", "old").name.empty());
+}
+
+// Who computed an identity is data (policy::IdentitySource); its text in headers and summaries is
+// "run" or "report", as committed results carry it, and any other word is refused naming the key.
+TEST(PolicyIdentity, WhoComputedAnIdentityIsWrittenAsRunOrReportAndAnyOtherWordIsRefused) {
+  policy::PolicyIdentity id;
+  id.role = "p";
+  id.kind = "onnx";
+  id.policy_file = "policies/p.yaml";
+  id.policy_sha256 = std::string(64, 'a');
+  id.has_checkpoint = true;
+  id.checkpoint = "${GECCO_SHARED_DIR}/p.onnx";
+  id.checkpoint_sha256 = std::string(64, 'b');
+  id.recorded = policy::IdentitySource::Report;
+  const std::string text = policy::identitiesToJson({id});
+  EXPECT_NE(text.find("\"recorded\":\"report\""), std::string::npos) << text;
+  EXPECT_EQ(policy::identitiesFromJson(JsonValue::parse(text, "ids.json"))[0].recorded, policy::IdentitySource::Report);
+  EXPECT_NE(id.line().find(" | computed at report time"), std::string::npos) << id.line();
+  id.recorded = policy::IdentitySource::Run;
+  EXPECT_EQ(id.line().find("computed at"), std::string::npos) << id.line();
+  std::string later = text;
+  later.replace(later.find("\"report\""), 8, "\"later\"");
+  try {
+    policy::identitiesFromJson(JsonValue::parse(later, "ids.json"));
+    ADD_FAILURE() << "accepted recorded: later";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ids.json:1: key '[0].recorded': expected \"run\" or \"report\", got 'later'"),
+              std::string::npos)
+        << e.what();
+  }
 }

@@ -3,11 +3,15 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "gecco/core/error.hpp"
 #include "gecco/policy/onnx_policy.hpp"
 #include "gecco/policy/policy.hpp"
 #include "policy_test_support.hpp"
+#include "support/errors.hpp"
 #include "support/shared_data.hpp"
 
 namespace gp = gecco::policy;
@@ -24,16 +28,6 @@ nlohmann::json referenceIo() {
   std::ifstream in(std::filesystem::path(GECCO_SHARED_DIR) /
                    "checkpoints/isaaclab_anymal_c_flat/reference_io.json");
   return nlohmann::json::parse(in);
-}
-
-std::string expectError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const gecco::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no gecco::Error thrown";
-  return {};
 }
 
 /// A policy file next to the test outputs, with the layouts of the source tree.
@@ -131,7 +125,7 @@ TEST(PolicyFile, CheckpointOverrideReplacesThePath) {
   gp::testing::useSharedDir();
   gp::LoadOptions opt;
   opt.checkpoint = outDir() / "does_not_exist.onnx";
-  const std::string msg = expectError([&] { gp::loadPolicy(kFlatPolicy, anymalConfig(), opt); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(kFlatPolicy, anymalConfig(), opt); });
   EXPECT_NE(msg.find("does_not_exist.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("checkpoint not found"), std::string::npos) << msg;
 }
@@ -190,7 +184,7 @@ TEST(OnnxPolicy, LibraryWriterProducesNetworksOpenCvEvaluatesLikeEigen) {
 TEST(PolicyErrors, MissingCheckpointNamesTheFile) {
   const auto f = writePolicyFile("missing_ckpt", "kind: onnx\ncheckpoint: nowhere/missing.onnx\nlayout: " +
                                                      layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("missing.onnx"), std::string::npos) << msg;
   EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
 }
@@ -203,7 +197,7 @@ TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
   std::ofstream(ckpt) << "not read";
   const auto f = writePolicyFile("copied_out", "kind: onnx\ncheckpoint: " + ckpt.string() +
                                                    "\nlayout: layouts/isaaclab_velocity_flat_48.yaml\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find(f.string() + ":3: key 'layout'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("observation layout not found"), std::string::npos) << msg;
   EXPECT_NE(msg.find("relative to the folder of " + f.string()), std::string::npos) << msg;
@@ -211,7 +205,7 @@ TEST(PolicyErrors, AMissingLayoutNamesThePolicyFileLineAndKey) {
 
 TEST(PolicyErrors, AnUnknownKindSuggestsTheClosestKnownOne) {
   const auto f = writePolicyFile("typo_kind", "kind: onxx\nlayout: " + layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find("did you mean 'onnx'?"), std::string::npos) << msg;
 }
 
@@ -220,7 +214,7 @@ TEST(PolicyErrors, AFileThatIsNotOnnxIsRefused) {
   gp::testing::writeText(bogus, "this is a text file, not a protobuf\n");
   const auto f = writePolicyFile("not_onnx", "kind: onnx\ncheckpoint: not_a_model.onnx\nlayout: " +
                                                  layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("not an ONNX model"), std::string::npos) << msg;
   EXPECT_NE(msg.find("not_a_model.onnx"), std::string::npos) << msg;
 }
@@ -244,12 +238,12 @@ TEST(PolicyErrors, ADimensionBeyondIntIsRefusedNamingTheFileAndTheTensor) {
   auto dims = [](onnx::ValueInfoProto* v) { return v->mutable_type()->mutable_tensor_type()->mutable_shape(); };
 
   rewrite([&](onnx::GraphProto& g) { dims(g.mutable_input(0))->mutable_dim(1)->set_dim_value(99999999999LL); });
-  std::string msg = expectError([&] { gp::inspectOnnx(file); });
+  std::string msg = test::errorOf([&] { gp::inspectOnnx(file); });
   EXPECT_NE(msg.find("huge_dim.onnx: the ONNX graph's input 'obs' declares 99999999999 values"), std::string::npos)
       << msg;
 
   rewrite([&](onnx::GraphProto& g) { dims(g.mutable_output(0))->mutable_dim(1)->set_dim_param("4294967296"); });
-  msg = expectError([&] { gp::inspectOnnx(file); });
+  msg = test::errorOf([&] { gp::inspectOnnx(file); });
   EXPECT_NE(msg.find("output 'actions' declares 4294967296 values"), std::string::npos) << msg;
 
   // A batch beyond int64 is still a fixed batch (not dynamic), and the sizes still read.
@@ -267,7 +261,7 @@ TEST(PolicyErrors, WrongInputSizeSaysBothNumbers) {
       "wrong_inputs", "kind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
                           "/checkpoints/isaaclab_anymal_c_flat/physx_anymal.onnx\nlayout: " +
                           layoutPath("gecco_actor_77") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("48"), std::string::npos) << msg;
   EXPECT_NE(msg.find("77"), std::string::npos) << msg;
 }
@@ -277,7 +271,7 @@ TEST(PolicyErrors, WrongOutputSizeSaysBothNumbers) {
   gp::testing::writeOnnx(gp::testing::randomMlp({48, 8, 10}, false, 5), net);
   const auto f = writePolicyFile("wrong_outputs", "kind: onnx\ncheckpoint: ten_outputs.onnx\nlayout: " +
                                                       layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, anymalConfig()); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, anymalConfig()); });
   EXPECT_NE(msg.find("returns 10"), std::string::npos) << msg;
   EXPECT_NE(msg.find("12"), std::string::npos) << msg;
 }
@@ -304,17 +298,17 @@ TEST(PolicyErrors, JointOrderNamingAnUnknownJointIsRefused) {
   const auto f = writePolicyFile("bad_joints", "kind: test_constant\nlayout: " +
                                                    layoutPath("isaaclab_velocity_flat_48") +
                                                    "\njoint_order: " + order + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicy(f, robot); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicy(f, robot); });
   EXPECT_NE(msg.find("XX_KNEE"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad_joints.yaml"), std::string::npos) << msg;
 }
 
 TEST(PolicyErrors, UnknownKeysAndKindsAreConfigErrors) {
   const auto f1 = writePolicyFile("bad_key", "kind: onnx\nchekpoint: x.onnx\nlayout: x.yaml\n");
-  const std::string m1 = expectError([&] { gp::loadPolicySpec(f1); });
+  const std::string m1 = test::errorOf([&] { gp::loadPolicySpec(f1); });
   EXPECT_NE(m1.find("chekpoint"), std::string::npos) << m1;
   const auto f2 = writePolicyFile("bad_kind", "kind: tensorflow\nlayout: x.yaml\n");
-  const std::string m2 = expectError([&] { gp::loadPolicySpec(f2); });
+  const std::string m2 = test::errorOf([&] { gp::loadPolicySpec(f2); });
   EXPECT_NE(m2.find("tensorflow"), std::string::npos) << m2;
 }
 
@@ -439,6 +433,25 @@ TEST(PolicyCli, CheckWithNothingToCompareExitsNonZero) {
   const int rc = runCli("policy check '" + std::string(GECCO_SOURCE_DIR) + "/policies/contact_ref.yaml'", &out);
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find("NOT CHECKED"), std::string::npos) << out;
+}
+
+// The observation `policy check` runs is the reset observation `policy contract` lists: with
+// IsaacLab's rough layout every height-scan ray reads the base's spawn height over flat ground less
+// the layout's 0.5 m offset, 0.6 - 0.5 = 0.1 (robot.yaml's 0.6 m; a robot standing at its nominal
+// 0.549 m would read 0.049), and the gravity term is straight down.
+TEST(PolicyCli, CheckRunsTheObservationAtResetOnFlatGround) {
+  const auto f = writePolicyFile("check_rough", "kind: test_constant\nlayout: " + layoutPath("isaaclab_velocity_rough_235") + "\n");
+  std::string out;
+  EXPECT_EQ(runCli("policy check '" + f.string() + "'", &out), 1) << out;  // no reference: NOT CHECKED
+  const auto at = out.find("observation (235):");
+  ASSERT_NE(at, std::string::npos) << out;
+  std::istringstream in(out.substr(at + std::string("observation (235):").size()));
+  std::vector<double> v(235);
+  for (double& x : v) ASSERT_TRUE(in >> x) << out;
+  EXPECT_NEAR(v[6], 0.0, 1e-9);
+  EXPECT_NEAR(v[7], 0.0, 1e-9);
+  EXPECT_NEAR(v[8], -1.0, 1e-9);
+  for (int k = 48; k < 235; ++k) EXPECT_NEAR(v[static_cast<std::size_t>(k)], 0.1, 1e-4) << "ray " << k - 48;
 }
 
 TEST(PolicyCli, InfoPrintsIndexRangesAndTheJointMapping) {
@@ -574,14 +587,14 @@ TEST(PolicyErrors, ACheckpointBeyondTheSizeLimitIsRefusedBeforeItIsRead) {
   std::filesystem::resize_file(big, bytes);
   for (const auto& load : std::vector<std::function<void()>>{[&] { gp::inspectOnnx(big); },
                                                               [&] { gp::OnnxPolicy::load(big, 48, 12); }}) {
-    const std::string msg = expectError(load);
+    const std::string msg = test::errorOf(load);
     EXPECT_NE(msg.find(big.string() + ": the checkpoint is 268435457 bytes, more than the 256 MiB an ONNX policy may have"),
               std::string::npos)
         << msg;
   }
   // At the limit itself the size is no reason: the bytes are read and refused for what they are.
   std::filesystem::resize_file(big, bytes - 1);
-  const std::string at = expectError([&] { gp::inspectOnnx(big); });
+  const std::string at = test::errorOf([&] { gp::inspectOnnx(big); });
   EXPECT_EQ(at.find("MiB an ONNX policy may have"), std::string::npos) << at;
   std::filesystem::remove(big);
 }
@@ -592,7 +605,7 @@ TEST(PolicyErrors, APathTooLongForTheSystemIsNotFoundAtItsKey) {
   const std::string huge(300, 'y');
   const auto f = writePolicyFile("long_checkpoint", "kind: onnx\ncheckpoint: " + huge + ".onnx\nlayout: " +
                                                         layoutPath("isaaclab_velocity_flat_48") + "\n");
-  const std::string msg = expectError([&] { gp::loadPolicySpec(f); });
+  const std::string msg = test::errorOf([&] { gp::loadPolicySpec(f); });
   EXPECT_NE(msg.find(f.string() + ":2: key 'checkpoint'"), std::string::npos) << msg;
   EXPECT_NE(msg.find(huge + ".onnx: checkpoint not found"), std::string::npos) << msg;
 }
@@ -660,7 +673,7 @@ TEST(PolicyFile, APerJointEffortLimitIsReadByJointNameOnTheRobotsOrder) {
         << robot.joint_order[i];
   const auto bad = writePolicyFile("go2_effort_bad", "kind: test_constant\nlayout: " + layoutPath("isaaclab_velocity_flat_48") +
                                                          "\nparams: {value: 0.0}\nactuator:\n  effort_limit: {LF_KFE: 80}\n");
-  const std::string e = expectError([&] { gp::loadPolicy(bad, robot); });
+  const std::string e = test::errorOf([&] { gp::loadPolicy(bad, robot); });
   EXPECT_NE(e.find("go2_effort_bad.yaml:5"), std::string::npos) << e;
   EXPECT_NE(e.find("effort_limit.LF_KFE"), std::string::npos) << e;
 }

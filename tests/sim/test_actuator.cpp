@@ -353,6 +353,23 @@ TEST(MakeActuator, RejectsUnknownTypesAndMissingNetworks) {
   }
 }
 
+// An effort limit of 0 is a drive that can push nothing: every model with a limit refuses it.
+TEST(MakeActuator, EveryModelRefusesAZeroEffortLimitNamingIt) {
+  for (const char* type : {"pd", "dc_motor", "implicit_pd"}) {
+    robot::ActuatorConfig cfg;
+    cfg.type = type;
+    cfg.effort_limit = 0.0;
+    try {
+      makeActuator(cfg, 12);
+      ADD_FAILURE() << type << " accepted effort_limit 0";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(std::string(type) + " actuator"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("effort_limit"), std::string::npos) << msg;
+    }
+  }
+}
+
 TEST(MakeActuator, RejectsAConfigWhoseScalesContradictTheNetwork) {
   GECCO_REQUIRE_SHARED();
   robot::ActuatorConfig cfg;
@@ -473,4 +490,61 @@ TEST(PerJointEffortLimit, BadLimitsNameTheFileLineAndKey) {
   robot::ActuatorConfig wrong = go2.config.actuator;
   wrong.effort_limits = VecX::Constant(3, 10.0);
   EXPECT_THROW(makeActuator(wrong, 12), Error);
+}
+
+// Committed results headers carry these lines and resume and merge compare them byte for byte:
+// the text describe() makes of each model's fields (sim::ActuatorInfo) is pinned here.
+TEST(Actuator, DescribeWritesEachModelsFieldsAsCommittedResultsCarryThem) {
+  EXPECT_EQ(PdActuator(12, 150, 4, 80).describe(), "pd kp=150 kd=4 effort_limit=80");
+  EXPECT_EQ(DcMotorActuator(12, 25, 0.5, 23.5, 23.5, 30).describe(),
+            "dc_motor kp=25 kd=0.5 saturation_effort=23.5 effort_limit=23.5 velocity_limit=30");
+  EXPECT_EQ(ImplicitPdActuator(12, 300, 10, 80).describe(),
+            "implicit_pd kp=300 kd=10 effort_limit=80 (solved in the physics step)");
+  LstmWeights w;
+  w.hidden = 1;
+  w.input = 2;
+  w.layers.push_back({MatX::Zero(4, 2), MatX::Zero(4, 1), VecX::Zero(4)});
+  w.layers.push_back({MatX::Zero(4, 1), MatX::Zero(4, 1), VecX::Zero(4)});
+  w.head_w = VecX::Zero(1);
+  w.in_scale = Vec2(2.0, 0.25);
+  w.out_scale = 20.0;
+  const LstmActuator lstm(12, w, 120, 80, 7.5, "/somewhere/actuators/anydrive_v3_lstm.onnx");
+  EXPECT_EQ(lstm.describe(),
+            "lstm network=/somewhere/actuators/anydrive_v3_lstm.onnx layers=2 hidden=1 in_scale=(2, 0.25) out_scale=20 "
+            "saturation_effort=120 effort_limit=80 velocity_limit=7.5");
+  // A results header names the network by its file name, wherever the checkout is.
+  EXPECT_EQ(describeActuator(lstm.info(), NetworkPath::FileName),
+            "lstm network=anydrive_v3_lstm.onnx layers=2 hidden=1 in_scale=(2, 0.25) out_scale=20 "
+            "saturation_effort=120 effort_limit=80 velocity_limit=7.5");
+  const ActuatorInfo pd = PdActuator(12, 150, 4, 80).info();
+  EXPECT_EQ(pd.kind, ActuatorKind::Pd);
+  EXPECT_STREQ(actuatorKindName(pd.kind), "pd");
+  EXPECT_DOUBLE_EQ(pd.kp, 150.0);
+  EXPECT_EQ(describeActuator(pd, NetworkPath::FileName), "pd kp=150 kd=4 effort_limit=80");
+}
+
+// Per-joint limits are fields of ActuatorInfo too, and a line that differs per joint lists them in
+// policy order; alike ones stay the scalar form above, so ANYmal's lines do not move.
+TEST(Actuator, DescribeWritesPerJointEffortLimitsInPolicyOrder) {
+  VecX e(4);
+  e << 23.7, 23.7, 45.43, 23.7;
+  const ActuatorInfo pd = PdActuator(4, 20, 0.5, e).info();
+  EXPECT_DOUBLE_EQ(pd.effort_limit, 45.43);  // the largest
+  ASSERT_EQ(pd.effort_limits.size(), 4);
+  EXPECT_EQ(pd.effort_limits, e);
+  EXPECT_EQ(describeActuator(pd), "pd kp=20 kd=0.5 effort_limit=[23.7 23.7 45.43 23.7]");
+  EXPECT_EQ(DcMotorActuator(4, 20, 0.5, 50, e, 30).describe(),
+            "dc_motor kp=20 kd=0.5 saturation_effort=50 effort_limit=[23.7 23.7 45.43 23.7] velocity_limit=30");
+  EXPECT_EQ(ImplicitPdActuator(4, 20, 0.5, e).describe(),
+            "implicit_pd kp=20 kd=0.5 effort_limit=[23.7 23.7 45.43 23.7] (solved in the physics step)");
+  const ActuatorInfo alike = PdActuator(4, 20, 0.5, VecX::Constant(4, 23.7)).info();
+  EXPECT_EQ(alike.effort_limits.size(), 0);
+  EXPECT_EQ(describeActuator(alike), "pd kp=20 kd=0.5 effort_limit=23.7");
+  EXPECT_EQ(ImplicitPdActuator(4, 20, 0.5, VecX::Constant(4, 80.0)).describe(),
+            "implicit_pd kp=20 kd=0.5 effort_limit=80 (solved in the physics step)");
+  // A zero among per-joint limits is refused as the scalar 0 is: a joint the drive never pushes.
+  VecX zero = e;
+  zero[2] = 0.0;
+  EXPECT_THROW(ImplicitPdActuator(4, 20, 0.5, zero), Error);
+  EXPECT_THROW(PdActuator(4, 20, 0.5, zero), Error);
 }

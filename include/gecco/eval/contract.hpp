@@ -40,7 +40,7 @@ struct PolicyContract {
   double policyDt() const { return physics_dt * decimation; }
   double policyHz() const { return 1.0 / policyDt(); }
 
-  std::string actuator;                   ///< sim::Actuator::describe() of the actuator the World runs
+  sim::ActuatorInfo actuator;             ///< the actuator the World runs
   std::string actuator_source;            ///< where its settings came from
   std::string joint_dynamics;             ///< robot::JointDynamics::describe()
   policy::Delays delays;                  ///< physics steps
@@ -81,6 +81,12 @@ struct PolicyContract {
 /// gecco::Error as the run would (bad delays, an actuator that cannot be built).
 PolicyContract policyContract(const robot::Robot& robot, const policy::LoadedPolicy& policy,
                               const ContractOptions& options = {});
+
+/// The observation a trial of `policy` on flat ground builds at its first policy step, as
+/// policyContract lists it term by term: the World reset at robot.yaml's spawn pose (yaw
+/// options.spawn_yaw), at rest, the command options.command, the last action 0, and for a
+/// contact-plan layout every foot on its first target. What `policy check` runs through the network.
+VecX resetObservation(const robot::Robot& robot, const policy::LoadedPolicy& policy, const ContractOptions& options = {});
 
 class SuiteEnvironmentFactory;
 /// Every policy's contract in a suite's order, with the suite's world settings and decimation.

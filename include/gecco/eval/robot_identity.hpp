@@ -24,10 +24,8 @@ struct RobotIdentity {
   /// Why the digests are unknown or were computed later ("" for a run's own).
   std::string note;
 
+  /// Its text for reports and the gate is report::robotText's (report/tables.hpp).
   bool known() const { return !robot_yaml_sha256.empty(); }
-  /// "go2, 15.019 kg | robots/go2/robot.yaml sha256 ab12... | robots/go2/go2.urdf sha256 cd34...", or
-  /// "anymal_c (robot.yaml and URDF digests unknown: <note>)"; "unknown" without a name.
-  std::string line() const;
 };
 
 /// The identity of a loaded robot: its files hashed (throws gecco::Error naming a file it cannot read).
