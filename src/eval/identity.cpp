@@ -84,7 +84,7 @@ RobotIdentity reportTimeRobot(const RunHeader& h, const fs::path& suite_file, st
   const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
   if (!s) return {};
   RobotIdentity id = identifyRobot(robot::loadRobot(s->robot));
-  id.recorded = "report";
+  id.recorded = RobotSource::Report;
   id.note = "the run's header predates robot identities; " + policy::displayPath(suite_file) + " has the run's suite "
             "digest " + h.suite_digest + " (which covers robot.yaml's bytes, not the URDF's), so robot.yaml is the one "
             "run; the URDF was hashed as found when `report` ran";

@@ -7,6 +7,15 @@
 
 namespace gecco::eval {
 
+const char* robotSourceName(RobotSource source) {
+  switch (source) {
+    case RobotSource::Run: return "run";
+    case RobotSource::Report: return "report";
+    case RobotSource::SimParams: return "sim_params";
+  }
+  return "?";
+}
+
 RobotIdentity identifyRobot(const robot::Robot& robot) {
   RobotIdentity id;
   id.name = robot.config.name;
@@ -26,7 +35,7 @@ std::string robotIdentityToJson(const RobotIdentity& id) {
   j["robot_yaml_sha256"] = id.robot_yaml_sha256;
   j["urdf"] = id.urdf;
   j["urdf_sha256"] = id.urdf_sha256;
-  j["recorded"] = id.recorded;
+  j["recorded"] = robotSourceName(id.recorded);
   if (!id.note.empty()) j["note"] = id.note;
   return j.dump();
 }
@@ -42,16 +51,18 @@ RobotIdentity robotIdentityFromJson(const JsonValue& j) {
   id.robot_yaml_sha256 = j.at("robot_yaml_sha256").asString();
   id.urdf = j.at("urdf").asString();
   id.urdf_sha256 = j.at("urdf_sha256").asString();
-  id.recorded = j.at("recorded").asString();
-  if (id.recorded != "run" && id.recorded != "report" && id.recorded != "sim_params")
-    j.at("recorded").fail("expected \"run\", \"report\" or \"sim_params\", got '" + id.recorded + "'");
+  const std::string recorded = j.at("recorded").asString();
+  bool found = false;
+  for (const RobotSource r : {RobotSource::Run, RobotSource::Report, RobotSource::SimParams})
+    if (recorded == robotSourceName(r)) id.recorded = r, found = true;
+  if (!found) j.at("recorded").fail("expected \"run\", \"report\" or \"sim_params\", got '" + recorded + "'");
   if (const auto n = j.find("note")) id.note = n->asString();
   return id;
 }
 
 RobotIdentity robotFromSimParams(const std::string& sim_params, const std::string& note) {
   RobotIdentity id;
-  id.recorded = "sim_params";
+  id.recorded = RobotSource::SimParams;
   id.note = note;
   // SuiteEnvironmentFactory::simParameters writes " robot=NAME (FILE)".
   const std::string tag = " robot=";

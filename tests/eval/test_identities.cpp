@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include <unistd.h>
 
@@ -205,7 +206,7 @@ TEST(RobotIdentity, RoundTripsThroughTheResultsHeaderAndAnOldHeaderReadsWithoutO
   EXPECT_EQ(back.robot.robot_yaml, "robots/go2/robot.yaml");
   EXPECT_EQ(back.robot.robot_yaml_sha256, std::string(64, '1'));
   EXPECT_EQ(back.robot.urdf_sha256, std::string(64, '2'));
-  EXPECT_EQ(back.robot.recorded, "run");
+  EXPECT_EQ(back.robot.recorded, RobotSource::Run);
   // A header from before robot identities: no key written, read as an unknown robot, and resumed by
   // a binary that records one (the file keeps its header).
   const fs::path o = fresh("robot_old");
@@ -231,6 +232,25 @@ TEST(RobotIdentity, AHeaderWithAnIncompleteRobotIsRefusedNamingTheKey) {
   EXPECT_NE(msg.find("robot.urdf_sha256"), std::string::npos) << msg;
 }
 
+// Who computed a robot's identity is data (RobotSource), written as the words committed results
+// carry; any other word is refused naming the key.
+TEST(RobotIdentity, WhoComputedItIsWrittenAsRunReportOrSimParamsAndAnyOtherWordIsRefused) {
+  RobotIdentity id = go2Identity();
+  for (const auto& [source, word] : {std::pair{RobotSource::Run, "run"}, std::pair{RobotSource::Report, "report"},
+                                     std::pair{RobotSource::SimParams, "sim_params"}}) {
+    id.recorded = source;
+    const std::string text = robotIdentityToJson(id);
+    EXPECT_NE(text.find(std::string("\"recorded\":\"") + word + "\""), std::string::npos) << text;
+    EXPECT_EQ(robotIdentityFromJson(JsonValue::parse(text, "robot.json")).recorded, source) << word;
+  }
+  std::string later = robotIdentityToJson(id);
+  later.replace(later.find("\"sim_params\""), 12, "\"later\"");
+  const std::string msg = test::errorOf([&] { robotIdentityFromJson(JsonValue::parse(later, "robot.json")); });
+  EXPECT_NE(msg.find("robot.json:1: key 'recorded': expected \"run\", \"report\" or \"sim_params\", got 'later'"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(RobotIdentity, IdentifyHashesBothFilesAsSha256sumDoesAndWeighsTheUrdf) {
   const robot::Robot go2 = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/go2/robot.yaml");
   const RobotIdentity id = identifyRobot(go2);
@@ -254,7 +274,7 @@ TEST(RobotIdentity, AnOldHeadersRobotIsTheNameItsSimulatorLineGives) {
       "contact_ref: actuator=pd kp=150",
       "old");
   EXPECT_EQ(r.name, "anymal_c");
-  EXPECT_EQ(r.recorded, "sim_params");
+  EXPECT_EQ(r.recorded, RobotSource::SimParams);
   EXPECT_FALSE(r.known());
   EXPECT_EQ(r.note, "old");
   EXPECT_TRUE(robotFromSimParams("dt=0.005", "old").name.empty());

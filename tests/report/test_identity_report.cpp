@@ -199,7 +199,7 @@ TEST(ReportRobot, AnOldHeadersRobotIsComputedFromAMatchingSuiteOrNamedFromItsSim
   o.suite_file = suite.string();
   const report::Summary s = report::writeRunReport(writeRun(d / "run", h), d / "out", o);
   EXPECT_EQ(s.robot.name, "anymal_c");
-  EXPECT_EQ(s.robot.recorded, "report");
+  EXPECT_EQ(s.robot.recorded, eval::RobotSource::Report);
   EXPECT_EQ(s.robot.robot_yaml_sha256, sha256sum(kSrc + "/robots/anymal_c/robot.yaml", d));
   EXPECT_EQ(s.robot.urdf_sha256, sha256sum(kSrc + "/robots/anymal_c/anymal_c.urdf", d));
   const std::string md = slurp(d / "out" / "report.md");
@@ -210,7 +210,7 @@ TEST(ReportRobot, AnOldHeadersRobotIsComputedFromAMatchingSuiteOrNamedFromItsSim
             std::string::npos);
   const report::Summary back = report::readSummaryJson(d / "out" / "summary.json");
   EXPECT_EQ(back.robot.urdf_sha256, s.robot.urdf_sha256);
-  EXPECT_EQ(back.robot.recorded, "report");
+  EXPECT_EQ(back.robot.recorded, eval::RobotSource::Report);
 
   // The suite no longer has the run's digest: only the name, and why.
   h.suite_digest = "0123456789abcdef";
@@ -220,7 +220,7 @@ TEST(ReportRobot, AnOldHeadersRobotIsComputedFromAMatchingSuiteOrNamedFromItsSim
   EXPECT_NE(slurp(d / "out_old" / "report.md")
                 .find("- robot: anymal_c (robot.yaml and URDF digests unknown: the run's header predates robot identities"),
             std::string::npos);
-  EXPECT_EQ(report::readSummaryJson(d / "out_old" / "summary.json").robot.recorded, "sim_params");
+  EXPECT_EQ(report::readSummaryJson(d / "out_old" / "summary.json").robot.recorded, eval::RobotSource::SimParams);
 }
 
 TEST(ReportRobot, TheGateNotesTwoRobotsAndNotOneRobotRecordedTwoWays) {

@@ -10,6 +10,16 @@
 
 namespace gecco::eval {
 
+/// Who computed a robot's identity (as policy::IdentitySource does a policy's, plus the name alone
+/// of a header from before robot identities).
+enum class RobotSource {
+  Run,        ///< the run, from the files it loaded
+  Report,     ///< `report`, from a suite file with the run's digest
+  SimParams,  ///< a header from before robot identities: the name from its simulator line, nothing else
+};
+/// "run", "report" or "sim_params": the identity's "recorded" value in results headers and summary.json.
+const char* robotSourceName(RobotSource source);
+
 struct RobotIdentity {
   std::string name;               ///< robot.yaml `name`; "" in a header from before robot identities
   double mass_kg = 0.0;           ///< the URDF's total mass (no payload), kg; 0 when not known
@@ -17,10 +27,7 @@ struct RobotIdentity {
   std::string robot_yaml_sha256;  ///< "" when not known
   std::string urdf;               ///< display path
   std::string urdf_sha256;        ///< "" when not known
-  /// "run" (hashed by the run from the files it loaded), "report" (hashed when `report` ran, from a
-  /// suite file with the run's digest) or "sim_params" (a header from before robot identities: the
-  /// name from its simulator line, nothing else known).
-  std::string recorded = "run";
+  RobotSource recorded = RobotSource::Run;
   /// Why the digests are unknown or were computed later ("" for a run's own).
   std::string note;
 
