@@ -323,6 +323,7 @@ std::string reportHtml(const Summary& s, const std::vector<eval::TrialResult>& t
                {"digest", esc(s.suite_digest)},
                {"revision", esc(s.revision)},
                {"sim_params", esc(t.simulator)},
+               {"robot", esc(t.robot.text())},
                {"counts", t.counts.text(" × ", "<span class=\"incomplete\">", "</span>")},
                {"success_table", successTable(t)},
                {"chart", chart},

@@ -226,8 +226,8 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
   const ReportTables t = reportTables(s);
   std::string out;
   out += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
-  out += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
-                     s.suite_digest, s.revision, t.simulator, mdCounts(t.counts));
+  out += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- robot: {}\n- {}\n\n",
+                     s.suite_name, s.suite_digest, s.revision, t.simulator, md(t.robot.text()), mdCounts(t.counts));
   // Only with perturbations, so that every other report is as before.
   if (!s.perturbations.empty()) {
     out.insert(out.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
@@ -431,6 +431,14 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
                           "are those run; the checkpoints were hashed as found when `report` ran.";
       log::info("{}: policy identities computed at report time from {}", rf.path.string(), suite.string());
     }
+  }
+  if (!s.robot.known()) {
+    // A header from before robot identities: the suite's robot, if it provably is the one run.
+    const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);
+    std::string problem;
+    eval::RobotIdentity later = eval::reportTimeRobot(rf.header, suite, &problem);
+    if (!later.name.empty()) s.robot = later;
+    else if (!problem.empty()) s.robot.note += "; not computable now: " + problem;
   }
   const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
   const ReportFiles files = writeReport(s, out);

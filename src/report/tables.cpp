@@ -159,6 +159,29 @@ std::string CountsLine::text(const std::string& times, const std::string& open, 
   return line;
 }
 
+RobotText robotText(const eval::RobotIdentity& id) {
+  RobotText r;
+  r.name = id.name;
+  if (id.known()) {
+    r.mass = fmt::format("{:.3f} kg", id.mass_kg);
+    r.robot_yaml = id.robot_yaml;
+    r.robot_yaml_sha256 = id.robot_yaml_sha256;
+    r.urdf = id.urdf;
+    r.urdf_sha256 = id.urdf_sha256;
+  } else {
+    r.note = id.note;
+  }
+  return r;
+}
+
+std::string RobotText::text() const {
+  if (name.empty()) return "unknown";
+  if (robot_yaml_sha256.empty())
+    return name + " (robot.yaml and URDF digests unknown" + (note.empty() ? std::string() : ": " + note) + ")";
+  return fmt::format("{}, {} | {} sha256 {} | {} sha256 {}", name, mass, robot_yaml, robot_yaml_sha256, urdf,
+                     urdf_sha256);
+}
+
 const CellRow* ReportTables::find(const std::string& terrain, const std::string& policy) const {
   for (const auto& c : cells)
     if (c.terrain == terrain && c.policy == policy) return &c;
@@ -169,6 +192,7 @@ ReportTables reportTables(const Summary& s) {
   ReportTables t;
   t.simulator = s.sim_params.empty() ? "-" : s.sim_params;
   t.counts = countsLine(s);
+  t.robot = robotText(s.robot);
   t.terrains = s.terrains;
   t.policies = s.policies;
   for (const auto& c : s.cells) {

@@ -19,14 +19,15 @@ const std::vector<std::string>& actuatorTypes() {
   return types;
 }
 
-ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults) {
+ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig& defaults,
+                                   const std::vector<std::string>& joint_order) {
   node.allowKeys({"type", "kp", "kd", "effort_limit", "saturation_effort", "velocity_limit", "network",
                   "input_scale_pos", "input_scale_vel", "output_scale"});
   ActuatorConfig a = defaults;
   a.type = node.getEnum("type", actuatorTypes(), defaults.type);
   a.kp = node.getDouble("kp", defaults.kp, 0.0);
   a.kd = node.getDouble("kd", defaults.kd, 0.0);
-  a.effort_limit = node.getDouble("effort_limit", defaults.effort_limit, 0.0);
+  if (auto e = node.find("effort_limit")) parseEffortLimit(*e, joint_order, &a);
   a.saturation_effort = node.getDouble("saturation_effort", defaults.saturation_effort, 0.0);
   a.velocity_limit = node.getDouble("velocity_limit", defaults.velocity_limit, 1e-9);
   a.input_scale_pos = node.getDouble("input_scale_pos", defaults.input_scale_pos);
@@ -43,6 +44,16 @@ ActuatorConfig parseActuatorConfig(const ConfigNode& node, const ActuatorConfig&
     node.fail("saturation_effort must be >= effort_limit for a DC motor");
   }
   return a;
+}
+
+std::string ActuatorConfig::describeEffort(const std::vector<std::string>& joint_order) const {
+  if (effort_limits.size() == 0) return fmt::format("{}", effort_limit);
+  std::string out;
+  for (Eigen::Index i = 0; i < effort_limits.size(); ++i)
+    out += fmt::format("{}{}:{}", i ? "," : "",
+                       i < static_cast<Eigen::Index>(joint_order.size()) ? joint_order[static_cast<std::size_t>(i)] : "?",
+                       effort_limits[i]);
+  return out;
 }
 
 bool JointDynamics::any() const {
@@ -93,12 +104,14 @@ bool globMatch(const std::string& pattern, const std::string& name) {
   return p == pattern.size();
 }
 
-VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const VecX& defaults, const char* unit) {
+VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const VecX& defaults, const char* unit,
+              bool positive = false) {
   const auto nj = static_cast<Eigen::Index>(order.size());
   VecX v = defaults.size() == nj ? defaults : VecX::Zero(nj);
   auto value = [&](const ConfigNode& x) {
     const double d = x.asDouble();
-    if (!(d >= 0.0) || !std::isfinite(d)) x.fail(fmt::format("must be a finite number >= 0 ({})", unit));
+    if (!(positive ? d > 0.0 : d >= 0.0) || !std::isfinite(d))
+      x.fail(fmt::format("must be a finite number {} 0 ({})", positive ? ">" : ">=", unit));
     return d;
   };
   if (n.isScalar()) {
@@ -135,6 +148,25 @@ VecX perJoint(const ConfigNode& n, const std::vector<std::string>& order, const 
 
 }  // namespace
 
+void parseEffortLimit(const ConfigNode& node, const std::vector<std::string>& joint_order, ActuatorConfig* a) {
+  if (node.isScalar()) {
+    const double e = node.asDouble();
+    if (!(e >= 0.0) || !std::isfinite(e)) node.fail("must be a finite number >= 0 (N m)");
+    a->effort_limit = e;
+    a->effort_limits = VecX();
+    return;
+  }
+  if (!node.isMap()) node.fail("expected a number (N m, every joint) or a map joint name or pattern: N m");
+  if (joint_order.empty()) node.fail("a per-joint effort_limit needs the robot's joint_order to name joints by");
+  const auto nj = static_cast<Eigen::Index>(joint_order.size());
+  const VecX start = a->effort_limits.size() == nj ? a->effort_limits : VecX(VecX::Constant(nj, a->effort_limit));
+  const VecX v = perJoint(node, joint_order, start, "N m", true);
+  a->effort_limit = v.maxCoeff();
+  // One value for every joint is the scalar form, so that its actuator and result lines are the same.
+  if ((v.array() == v[0]).all()) a->effort_limits = VecX();
+  else a->effort_limits = v;
+}
+
 JointDynamics parseJointDynamics(const ConfigNode& node, const std::vector<std::string>& joint_order,
                                  const JointDynamics& defaults) {
   if (!node.isMap()) node.fail("expected a map with armature, friction and/or damping");
@@ -155,10 +187,11 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   if (!root.isMap()) root.fail("robot.yaml must be a map");
   root.allowKeys({"name", "urdf", "package_paths", "base", "joint_order", "default_joint_pos", "feet",
                   "termination_bodies", "spawn_height", "nominal_base_height", "foot_contact_threshold",
-                  "foot_contact", "actuator", "joint_dynamics"});
+                  "foot_contact", "actuator", "joint_dynamics", "planner"});
   RobotConfig c;
   c.file = file;
   auto remember = [&](const ConfigNode& n) { c.key_lines[n.keyPath()] = n.line(); };
+  c.key_lines[""] = root.line();
 
   c.name = root.getString("name");
   {
@@ -225,6 +258,7 @@ RobotConfig loadRobotConfig(const fs::path& file) {
       fc.offset_F = Vec3(v[0], v[1], v[2]);
     }
     fc.radius = f.getDouble("radius", fc.radius, 1e-4, 1.0);
+    if (auto r = f.find("radius")) remember(*r);
     for (const auto& other : c.feet)
       if (other.name == fc.name) f.at("name").fail("foot '" + fc.name + "' listed twice");
     c.feet.push_back(fc);
@@ -240,10 +274,11 @@ RobotConfig loadRobotConfig(const fs::path& file) {
   }
   c.spawn_height = root.getDouble("spawn_height", c.spawn_height, 0.0, 100.0);
   c.nominal_base_height = root.getDouble("nominal_base_height", c.nominal_base_height, 0.0, 100.0);
+  if (auto n = root.find("nominal_base_height")) remember(*n);
   c.foot_contact_threshold = root.getDouble("foot_contact_threshold", c.foot_contact_threshold, 0.0);
   c.foot_contact = root.getEnum("foot_contact", {"sphere", "link"}, "sphere") == "link" ? FootContact::Link
                                                                                      : FootContact::Sphere;
-  if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator);
+  if (auto a = root.find("actuator")) c.actuator = parseActuatorConfig(*a, c.actuator, c.joint_order);
   {
     const auto nj = static_cast<Eigen::Index>(c.joint_order.size());
     c.joint_dynamics.armature = VecX::Zero(nj);
@@ -251,6 +286,26 @@ RobotConfig loadRobotConfig(const fs::path& file) {
     c.joint_dynamics.damping = VecX::Zero(nj);
   }
   if (auto jd = root.find("joint_dynamics")) c.joint_dynamics = parseJointDynamics(*jd, c.joint_order, c.joint_dynamics);
+  if (auto p = root.find("planner")) {
+    if (!p->isMap()) p->fail("expected a map of the evaluation planner's values (step_length_min, ...)");
+    p->allowKeys({"step_length_min", "step_length_max", "stance_width", "stance_length", "base_height",
+                  "contact_height"});
+    remember(*p);
+    // The bounds a suite's planner: block has for the same keys (eval::loadSuite).
+    auto value = [&](const char* key, double lo, double hi) -> std::optional<double> {
+      const auto n = p->find(key);
+      if (!n) return std::nullopt;
+      remember(*n);
+      return n->asDouble(lo, hi);
+    };
+    PlannerNominal& pl = c.planner;
+    pl.step_length_min = value("step_length_min", 0.01, 1.0);
+    pl.step_length_max = value("step_length_max", pl.step_length_min.value_or(0.01), 1.0);
+    pl.stance_width = value("stance_width", 0.0, 1.0);
+    pl.stance_length = value("stance_length", 0.1, 2.0);
+    pl.base_height = value("base_height", 0.1, 2.0);
+    pl.contact_height = value("contact_height", 0.0, 1.0);
+  }
   return c;
 }
 

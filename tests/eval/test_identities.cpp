@@ -1,11 +1,12 @@
-// Policy identities in results headers: written, read, old headers still read, and a resume or
-// merge of other bytes refused naming both identities. No ../shared needed (policy files only).
+// Policy and robot identities in results headers: written, read, old headers still read, and a resume
+// or merge of other bytes refused naming both identities. No ../shared needed (project files only).
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/identity.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/robot_identity.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
 #include "support/errors.hpp"
@@ -175,6 +177,107 @@ TEST(PolicyIdentity, IdentifyHashesThePolicyFileAsSha256sumDoes) {
   EXPECT_EQ(id.policy_sha256, test::readFile(dir / "sum.txt").substr(0, 64));
   EXPECT_FALSE(id.has_checkpoint);
   EXPECT_EQ(id.policy_file, fs::weakly_canonical(f).generic_string());
+}
+
+// ---- the robot ------------------------------------------------------------------------------------
+namespace {
+
+RobotIdentity go2Identity() {
+  RobotIdentity r;
+  r.name = "go2";
+  r.mass_kg = 16.087;
+  r.robot_yaml = "robots/go2/robot.yaml";
+  r.robot_yaml_sha256 = std::string(64, '1');
+  r.urdf = "robots/go2/go2.urdf";
+  r.urdf_sha256 = std::string(64, '2');
+  return r;
+}
+
+}  // namespace
+
+TEST(RobotIdentity, RoundTripsThroughTheResultsHeaderAndAnOldHeaderReadsWithoutOne) {
+  const fs::path d = fresh("robot_roundtrip");
+  RunHeader h = header();
+  h.robot = go2Identity();
+  { ResultsWriter w(d, h, false); }
+  const RunHeader back = readResults(d).header;
+  EXPECT_EQ(back.robot.name, "go2");
+  EXPECT_EQ(back.robot.mass_kg, 16.087);
+  EXPECT_EQ(back.robot.robot_yaml, "robots/go2/robot.yaml");
+  EXPECT_EQ(back.robot.robot_yaml_sha256, std::string(64, '1'));
+  EXPECT_EQ(back.robot.urdf_sha256, std::string(64, '2'));
+  EXPECT_EQ(back.robot.recorded, RobotSource::Run);
+  // A header from before robot identities: no key written, read as an unknown robot, and resumed by
+  // a binary that records one (the file keeps its header).
+  const fs::path o = fresh("robot_old");
+  { ResultsWriter w(o, header(), false); }
+  EXPECT_EQ(test::readFile(o / kTrialsFileName).find("\"robot\""), std::string::npos);
+  EXPECT_TRUE(readResults(o).header.robot.name.empty());
+  ResultsWriter w(o, h, true);
+  w.append(trial("learned", 0));
+}
+
+TEST(RobotIdentity, AHeaderWithAnIncompleteRobotIsRefusedNamingTheKey) {
+  const fs::path d = fresh("robot_bad");
+  RunHeader h = header();
+  h.robot = go2Identity();
+  writeResultsFile(d / kTrialsFileName, h, {});
+  std::string text = test::readFile(d / kTrialsFileName);
+  const std::string from = ",\"urdf_sha256\":\"" + std::string(64, '2') + "\"";
+  ASSERT_NE(text.find(from), std::string::npos) << text;
+  text.replace(text.find(from), from.size(), "");
+  test::writeFile(d, kTrialsFileName, text);
+  const std::string msg = test::errorOf([&] { readResults(d); });
+  EXPECT_NE(msg.find("trials.jsonl:1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("robot.urdf_sha256"), std::string::npos) << msg;
+}
+
+// Who computed a robot's identity is data (RobotSource), written as the words committed results
+// carry; any other word is refused naming the key.
+TEST(RobotIdentity, WhoComputedItIsWrittenAsRunReportOrSimParamsAndAnyOtherWordIsRefused) {
+  RobotIdentity id = go2Identity();
+  for (const auto& [source, word] : {std::pair{RobotSource::Run, "run"}, std::pair{RobotSource::Report, "report"},
+                                     std::pair{RobotSource::SimParams, "sim_params"}}) {
+    id.recorded = source;
+    const std::string text = robotIdentityToJson(id);
+    EXPECT_NE(text.find(std::string("\"recorded\":\"") + word + "\""), std::string::npos) << text;
+    EXPECT_EQ(robotIdentityFromJson(JsonValue::parse(text, "robot.json")).recorded, source) << word;
+  }
+  std::string later = robotIdentityToJson(id);
+  later.replace(later.find("\"sim_params\""), 12, "\"later\"");
+  const std::string msg = test::errorOf([&] { robotIdentityFromJson(JsonValue::parse(later, "robot.json")); });
+  EXPECT_NE(msg.find("robot.json:1: key 'recorded': expected \"run\", \"report\" or \"sim_params\", got 'later'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(RobotIdentity, IdentifyHashesBothFilesAsSha256sumDoesAndWeighsTheUrdf) {
+  const robot::Robot go2 = robot::loadRobot(fs::path(GECCO_SOURCE_DIR) / "robots/go2/robot.yaml");
+  const RobotIdentity id = identifyRobot(go2);
+  const fs::path dir = fresh("robot_sum");
+  auto sum = [&](const std::string& rel) {
+    const fs::path out = dir / "sum.txt";
+    EXPECT_EQ(test::shell("sha256sum '" + std::string(GECCO_SOURCE_DIR) + "/" + rel + "' > '" + out.string() + "'"), 0);
+    return test::readFile(out).substr(0, 64);
+  };
+  EXPECT_EQ(id.name, "go2");
+  EXPECT_EQ(id.robot_yaml, "robots/go2/robot.yaml");
+  EXPECT_EQ(id.robot_yaml_sha256, sum("robots/go2/robot.yaml"));
+  EXPECT_EQ(id.urdf, "robots/go2/go2.urdf");
+  EXPECT_EQ(id.urdf_sha256, sum("robots/go2/go2.urdf"));
+  EXPECT_NEAR(id.mass_kg, 16.087, 1e-9);  // Unitree's description: inertial masses summing to 16.087 kg
+}
+
+TEST(RobotIdentity, AnOldHeadersRobotIsTheNameItsSimulatorLineGives) {
+  const RobotIdentity r = robotFromSimParams(
+      "bullet 324 double; dt=0.005 no joint motors decimation=4 robot=anymal_c (robot.yaml) foot_contact=sphere | "
+      "contact_ref: actuator=pd kp=150",
+      "old");
+  EXPECT_EQ(r.name, "anymal_c");
+  EXPECT_EQ(r.recorded, RobotSource::SimParams);
+  EXPECT_FALSE(r.known());
+  EXPECT_EQ(r.note, "old");
+  EXPECT_TRUE(robotFromSimParams("dt=0.005", "old").name.empty());
 }
 
 // Who computed an identity is data (policy::IdentitySource); its text in headers and summaries is
