@@ -5,6 +5,8 @@
 #include <optional>
 #include <utility>
 
+#include <fmt/format.h>
+
 namespace gecco::eval {
 
 namespace {
@@ -46,6 +48,15 @@ Values firstLine(const std::vector<std::string>& a, const std::vector<std::strin
 }
 
 Values number(const std::uint32_t& a, const std::uint32_t& b) { return scalar(std::to_string(a), std::to_string(b)); }
+
+// Name, mass and the digests' first 12 digits: enough to tell two robots (or two versions of one) apart.
+std::string robotLine(const RobotIdentity& r) {
+  std::string s = r.name;
+  if (r.mass_kg > 0.0) s += fmt::format(" {:.3f} kg", r.mass_kg);
+  if (r.known())
+    s += " (robot.yaml " + r.robot_yaml_sha256.substr(0, 12) + ", URDF " + r.urdf_sha256.substr(0, 12) + ")";
+  return s;
+}
 
 // A header from before contracts (identities) has none: it is compared only with one that has them too.
 Values recordedLines(const std::vector<std::string>& a, const std::vector<std::string>& b) {
@@ -90,6 +101,17 @@ const std::vector<Row>& table() {
                             i < b.identities.size() ? b.identities[i].line() : "(none)"}};
          }
          return {};
+       }},
+      {"robot", "robot", Rule::Same, Rule::Same, Rule::Noted,
+       "the same trial keys on another robot are not the same trials",
+       [](const RunHeader& a, const RunHeader& b) -> Values {
+         // A header from before robot identities names no robot: nothing to compare.
+         if (a.robot.name.empty() || b.robot.name.empty()) return {};
+         const bool differ = a.robot.name != b.robot.name ||
+                             (a.robot.known() && b.robot.known() &&
+                              (a.robot.robot_yaml_sha256 != b.robot.robot_yaml_sha256 ||
+                               a.robot.urdf_sha256 != b.robot.urdf_sha256));
+         return differ ? Values{{robotLine(a.robot), robotLine(b.robot)}} : Values{};
        }},
       {"sim_params", "simulator parameters", Rule::Same, Rule::Same, Rule::Noted,
        "outcome changes mix the physics with the policy (the physics table counts the flips)",

@@ -102,6 +102,7 @@ std::string headerToJson(const RunHeader& h) {
   // Each written only when present, so that a header without them reads and writes as it always did.
   if (!h.contracts.empty()) j.set("contracts", h.contracts);
   if (!h.identities.empty()) j.set("identities", JsonOut::parsed(policy::identitiesToJson(h.identities)));
+  if (!h.robot.name.empty()) j.set("robot", JsonOut::parsed(robotIdentityToJson(h.robot)));
   if (!h.variants.empty())
     j.set("variants", h.variants).set("reference_variant", h.reference_variant).set("variant_params", h.variant_params);
   if (!h.perturbations.empty()) j.set("perturbations", h.perturbations);
@@ -147,6 +148,7 @@ RunHeader headerFromJson(const JsonValue& j) {
         (*ids)[i].fail("identity " + std::to_string(i) + " is of policy '" + h.identities[i].role +
                        "', the header's policy " + std::to_string(i) + " is '" + h.policies[i] + "'");
   }
+  if (const auto r = j.find("robot")) h.robot = robotIdentityFromJson(*r);
   if (const auto v = j.find("variants")) {
     h.variants = v->asStringVector();
     if (h.variants.empty()) v->fail("expected at least one physics variant");

@@ -84,6 +84,7 @@ eval::RunHeader headerOf(const Summary& s) {
   h.seeds = s.seeds;
   h.trials = s.trials_per_seed;
   h.identities = s.identities;
+  h.robot = s.robot;
   h.variants = s.variants;
   h.reference_variant = s.reference_variant;
   h.variant_params = s.variant_params;

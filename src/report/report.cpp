@@ -34,6 +34,11 @@ std::string csvNumber(double v, int decimals) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string();
 }
 
+/// For values that span many decades (McNemar's p reaches 1e-42): fixed decimals would print 0.
+std::string csvSignificant(double v, int digits) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string();
+}
+
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -221,8 +226,8 @@ std::string reportMarkdown(const Summary& s, const std::string& chart_file) {
   const ReportTables t = reportTables(s);
   std::string out;
   out += fmt::format("# gecco-bench report: {}\n\n", s.suite_name);
-  out += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- {}\n\n", s.suite_name,
-                     s.suite_digest, s.revision, t.simulator, mdCounts(t.counts));
+  out += fmt::format("- suite `{}`, digest `{}`\n- binary revision `{}`\n- simulator: {}\n- robot: {}\n- {}\n\n",
+                     s.suite_name, s.suite_digest, s.revision, t.simulator, md(t.robot.text()), mdCounts(t.counts));
   // Only with perturbations, so that every other report is as before.
   if (!s.perturbations.empty()) {
     out.insert(out.size() - 1, "- perturbations (docs/robustness.md; a cell `terrain @ level` ran that level):\n");
@@ -278,7 +283,7 @@ std::string sensitivityCsv(const Summary& s) {
     for (const auto& v : c.variants)
       csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.terrain), csvField(c.policy),
                          csvField(v.variant), v.variant == s.reference_variant ? 1 : 0, v.n, v.successes,
-                         csvNumber(v.rate, 6), v.paired, v.lost, v.gained, csvNumber(v.p, 6),
+                         csvNumber(v.rate, 6), v.paired, v.lost, v.gained, csvSignificant(v.p, 6),
                          csvNumber(v.flip_rate, 6));
   return csv;
 }
@@ -420,6 +425,14 @@ Summary writeRunReport(const fs::path& run_dir, const fs::path& out_dir, const R
                           "are those run; the checkpoints were hashed as found when `report` ran.";
       log::info("{}: policy identities computed at report time from {}", rf.path.string(), suite.string());
     }
+  }
+  if (!s.robot.known()) {
+    // A header from before robot identities: the suite's robot, if it provably is the one run.
+    const fs::path suite = findProjectFile(options.suite_file.empty() ? defaultSuiteFile(s) : options.suite_file);
+    std::string problem;
+    eval::RobotIdentity later = eval::reportTimeRobot(rf.header, suite, &problem);
+    if (!later.name.empty()) s.robot = later;
+    else if (!problem.empty()) s.robot.note += "; not computable now: " + problem;
   }
   const fs::path out = out_dir.empty() ? rf.path.parent_path() : out_dir;
   const ReportFiles files = writeReport(s, out);

@@ -24,9 +24,13 @@ std::string intervalText(const Interval& i) { return fmt::format("[{}, {}]", per
 CountsLine countsLine(const Summary& s) {
   CountsLine c;
   c.trials = fmt::format("{} trials", s.total_trials);
-  if (s.seeds > 0 && s.trials_per_seed > 0)
-    c.shape = {fmt::format("{} terrains", s.terrains.size()), fmt::format("{} policies", s.policies.size()),
-               fmt::format("{} seeds", s.seeds), fmt::format("{} trials", s.trials_per_seed)};
+  if (s.seeds > 0 && s.trials_per_seed > 0) {
+    c.shape = {fmt::format("{} terrains", s.terrains.size()), fmt::format("{} policies", s.policies.size())};
+    // A variant run's total counts every variant's trials, so the shape must name them to multiply out.
+    if (s.variants.size() > 1) c.shape.push_back(fmt::format("{} physics variants", s.variants.size()));
+    c.shape.push_back(fmt::format("{} seeds", s.seeds));
+    c.shape.push_back(fmt::format("{} trials", s.trials_per_seed));
+  }
   if (s.level_search) {
     c.note = fmt::format("a level search: {} of the full grid's {} trials", s.total_trials, s.expected_trials);
   } else if (s.expected_trials > 0 && s.total_trials < s.expected_trials) {
@@ -155,6 +159,29 @@ std::string CountsLine::text(const std::string& times, const std::string& open, 
   return line;
 }
 
+RobotText robotText(const eval::RobotIdentity& id) {
+  RobotText r;
+  r.name = id.name;
+  if (id.known()) {
+    r.mass = fmt::format("{:.3f} kg", id.mass_kg);
+    r.robot_yaml = id.robot_yaml;
+    r.robot_yaml_sha256 = id.robot_yaml_sha256;
+    r.urdf = id.urdf;
+    r.urdf_sha256 = id.urdf_sha256;
+  } else {
+    r.note = id.note;
+  }
+  return r;
+}
+
+std::string RobotText::text() const {
+  if (name.empty()) return "unknown";
+  if (robot_yaml_sha256.empty())
+    return name + " (robot.yaml and URDF digests unknown" + (note.empty() ? std::string() : ": " + note) + ")";
+  return fmt::format("{}, {} | {} sha256 {} | {} sha256 {}", name, mass, robot_yaml, robot_yaml_sha256, urdf,
+                     urdf_sha256);
+}
+
 const CellRow* ReportTables::find(const std::string& terrain, const std::string& policy) const {
   for (const auto& c : cells)
     if (c.terrain == terrain && c.policy == policy) return &c;
@@ -165,6 +192,7 @@ ReportTables reportTables(const Summary& s) {
   ReportTables t;
   t.simulator = s.sim_params.empty() ? "-" : s.sim_params;
   t.counts = countsLine(s);
+  t.robot = robotText(s.robot);
   t.terrains = s.terrains;
   t.policies = s.policies;
   for (const auto& c : s.cells) {

@@ -37,52 +37,80 @@ double dcMotorClip(double tau, double qd, double sat, double effort_limit, doubl
   return std::clamp(tau, lower, upper);
 }
 
+// ---------------------------------------------------------------------------------------------
 namespace {
 
+// One limit per joint; a scalar is every joint's (n <= 0 is the constructors' own error).
+VecX everyJoint(int n, double effort_limit) { return VecX::Constant(std::max(n, 0), effort_limit); }
+
+// The per-joint limits as a result line shows them: one number when they are all alike, so that a
+// robot with one limit keeps the line it always had.
+std::string effortText(const VecX& e) {
+  if (e.size() == 0 || (e.array() == e[0]).all()) return fmt::format("{}", e.size() ? e[0] : 0.0);
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < e.size(); ++i) s += fmt::format("{}{}", i ? " " : "", e[i]);
+  return s + "]";
+}
+
+bool positiveLimits(const VecX& e, int n) { return e.size() == n && (e.array() > 0.0).all(); }
+
+// Alike limits are the scalar form (ActuatorInfo::effort_limits empty), as robot.yaml's parser and
+// ImplicitDrive keep them, so that a robot with one limit describes itself as it always did.
+void setEffortLimits(ActuatorInfo& a, const VecX& e) {
+  if (e.size() == 0) return;
+  a.effort_limit = e.maxCoeff();
+  if (!(e.array() == e[0]).all()) a.effort_limits = e;
+}
+
 // The fields of the models whose law is a PD (the DC motor's before its clip).
-ActuatorInfo pdLawInfo(ActuatorKind kind, double kp, double kd, double effort_limit) {
+ActuatorInfo pdLawInfo(ActuatorKind kind, double kp, double kd, const VecX& effort_limits) {
   ActuatorInfo a;
   a.kind = kind;
   a.kp = kp;
   a.kd = kd;
-  a.effort_limit = effort_limit;
+  setEffortLimits(a, effort_limits);
   return a;
 }
 
 }  // namespace
 
-// ---------------------------------------------------------------------------------------------
 PdActuator::PdActuator(int n, double kp, double kd, double effort_limit)
-    : n_(n), kp_(kp), kd_(kd), effort_limit_(effort_limit) {
-  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0))
-    throw Error(fmt::format("pd actuator: need joints > 0, kp >= 0, kd >= 0, effort_limit > 0 "
-                            "(got {}, {}, {}, {})", n, kp, kd, effort_limit));
+    : PdActuator(n, kp, kd, everyJoint(n, effort_limit)) {}
+
+PdActuator::PdActuator(int n, double kp, double kd, const VecX& effort_limits)
+    : n_(n), kp_(kp), kd_(kd), effort_(effort_limits) {
+  if (n <= 0 || kp < 0 || kd < 0 || !positiveLimits(effort_, n))
+    throw Error(fmt::format("pd actuator: need joints > 0, kp >= 0, kd >= 0, effort_limit > 0 for each joint "
+                            "(got {}, {}, {}, {})", n, kp, kd, effortText(effort_)));
 }
 
 void PdActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   for (int i = 0; i < n_; ++i)
-    tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_limit_, effort_limit_);
+    tau[i] = std::clamp(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], -effort_[i], effort_[i]);
 }
 
-ActuatorInfo PdActuator::info() const { return pdLawInfo(ActuatorKind::Pd, kp_, kd_, effort_limit_); }
+ActuatorInfo PdActuator::info() const { return pdLawInfo(ActuatorKind::Pd, kp_, kd_, effort_); }
 
 // ---------------------------------------------------------------------------------------------
 DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, double effort_limit,
                                  double vlim)
-    : n_(n), kp_(kp), kd_(kd), sat_(sat), effort_limit_(effort_limit), vlim_(vlim) {
-  if (n <= 0 || kp < 0 || kd < 0 || !(effort_limit > 0) || !(sat > 0) || !(vlim > 0))
+    : DcMotorActuator(n, kp, kd, sat, everyJoint(n, effort_limit), vlim) {}
+
+DcMotorActuator::DcMotorActuator(int n, double kp, double kd, double sat, const VecX& effort_limits, double vlim)
+    : n_(n), kp_(kp), kd_(kd), sat_(sat), effort_(effort_limits), vlim_(vlim) {
+  if (n <= 0 || kp < 0 || kd < 0 || !positiveLimits(effort_, n) || !(sat > 0) || !(vlim > 0))
     throw Error(fmt::format("dc_motor actuator: need joints > 0, kp, kd >= 0 and positive "
-                            "saturation_effort, effort_limit, velocity_limit (got {}, {}, {}, {}, {}, {})",
-                            n, kp, kd, sat, effort_limit, vlim));
+                            "saturation_effort, effort_limit (each joint), velocity_limit (got {}, {}, {}, {}, {}, {})",
+                            n, kp, kd, sat, effortText(effort_), vlim));
 }
 
 void DcMotorActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) {
   for (int i = 0; i < n_; ++i)
-    tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_limit_, vlim_);
+    tau[i] = dcMotorClip(kp_ * (q_des[i] - q[i]) - kd_ * qd[i], qd[i], sat_, effort_[i], vlim_);
 }
 
 ActuatorInfo DcMotorActuator::info() const {
-  ActuatorInfo a = pdLawInfo(ActuatorKind::DcMotor, kp_, kd_, effort_limit_);
+  ActuatorInfo a = pdLawInfo(ActuatorKind::DcMotor, kp_, kd_, effort_);
   a.saturation_effort = sat_;
   a.velocity_limit = vlim_;
   return a;
@@ -284,10 +312,15 @@ int kernelWidth(LstmActuator::Kernel kernel) {
 
 LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, double effort_limit, double vlim,
                            std::string source, Kernel kernel)
-    : n_(n), w_(std::move(weights)), sat_(sat), effort_limit_(effort_limit), vlim_(vlim), source_(std::move(source)),
+    : LstmActuator(n, std::move(weights), sat, everyJoint(n, effort_limit), vlim, std::move(source), kernel) {}
+
+LstmActuator::LstmActuator(int n, LstmWeights weights, double sat, const VecX& effort_limits, double vlim,
+                           std::string source, Kernel kernel)
+    : n_(n), w_(std::move(weights)), sat_(sat), effort_(effort_limits), vlim_(vlim), source_(std::move(source)),
       width_(kernelWidth(kernel)) {
   if (n <= 0 || w_.layers.empty() || w_.input != 2)
     throw Error("lstm actuator: need joints > 0 and a network with 2 inputs per joint");
+  if (effort_.size() != n) throw Error(fmt::format("lstm actuator: {} effort limits for {} joints", effort_.size(), n));
   const int H = w_.hidden;
   const double sigmoid_scale = -static_cast<double>(kLog2e), tanh_scale = 2.0 * sigmoid_scale;
   auto net = std::make_shared<NetworkF>();
@@ -355,7 +388,7 @@ void LstmActuator::compute(const VecX& q_des, const VecX& q, const VecX& qd, Vec
   for (int j = 0; j < n_; ++j) {
     raw_[j] = poisoned_[j] ? std::numeric_limits<double>::quiet_NaN()
                            : (static_cast<double>(out_[j]) + w_.head_b) * w_.out_scale;
-    tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_limit_, vlim_);
+    tau[j] = dcMotorClip(raw_[j], qd[j], sat_, effort_[j], vlim_);
   }
 }
 
@@ -374,19 +407,29 @@ ActuatorInfo LstmActuator::info() const {
   a.in_scale = w_.in_scale;
   a.out_scale = w_.out_scale;
   a.saturation_effort = sat_;
-  a.effort_limit = effort_limit_;
+  setEffortLimits(a, effort_);
   a.velocity_limit = vlim_;
   return a;
 }
 
 // ---------------------------------------------------------------------------------------------
 ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit)
-    : n_(num_joints), drive_{kp, kd, effort_limit} {
+    : n_(num_joints), drive_{kp, kd, effort_limit, VecX()} {
   if (num_joints <= 0) throw Error("implicit_pd actuator: needs at least one joint");
   // A zero limit would be a drive that never pushes (MuJoCo's backend leaves it out): refused, as pd does.
   if (!(kp >= 0) || !(kd >= 0) || !(effort_limit > 0))
     throw Error(fmt::format("implicit_pd actuator: need kp >= 0, kd >= 0, effort_limit > 0 (got {}, {}, {})", kp, kd,
                             effort_limit));
+}
+
+ImplicitPdActuator::ImplicitPdActuator(int num_joints, double kp, double kd, const VecX& effort_limits)
+    : ImplicitPdActuator(num_joints, kp, kd, effort_limits.size() > 0 ? effort_limits.maxCoeff() : 0.0) {
+  // As the scalar form: a joint whose limit is 0 would be one the drive never pushes.
+  if (!positiveLimits(effort_limits, num_joints))
+    throw Error(fmt::format("implicit_pd actuator: {} effort limits for {} joints, each must be > 0 (got {})",
+                            effort_limits.size(), num_joints, effortText(effort_limits)));
+  // Alike limits stay the scalar drive, which every engine has always been handed.
+  if (!(effort_limits.array() == effort_limits[0]).all()) drive_.effort_limits = effort_limits;
 }
 
 void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& tau) {
@@ -395,7 +438,8 @@ void ImplicitPdActuator::compute(const VecX&, const VecX&, const VecX&, VecX& ta
 }
 
 ActuatorInfo ImplicitPdActuator::info() const {
-  return pdLawInfo(ActuatorKind::ImplicitPd, drive_.kp, drive_.kd, drive_.effort_limit);
+  return pdLawInfo(ActuatorKind::ImplicitPd, drive_.kp, drive_.kd,
+                   drive_.effort_limits.size() > 0 ? drive_.effort_limits : everyJoint(n_, drive_.effort_limit));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -410,31 +454,35 @@ const char* actuatorKindName(ActuatorKind kind) {
 }
 
 std::string describeActuator(const ActuatorInfo& a, NetworkPath path) {
+  const std::string effort = a.effort_limits.size() > 0 ? effortText(a.effort_limits) : fmt::format("{}", a.effort_limit);
   switch (a.kind) {
     case ActuatorKind::Pd:
-      return fmt::format("pd kp={} kd={} effort_limit={}", a.kp, a.kd, a.effort_limit);
+      return fmt::format("pd kp={} kd={} effort_limit={}", a.kp, a.kd, effort);
     case ActuatorKind::DcMotor:
       return fmt::format("dc_motor kp={} kd={} saturation_effort={} effort_limit={} velocity_limit={}", a.kp, a.kd,
-                         a.saturation_effort, a.effort_limit, a.velocity_limit);
+                         a.saturation_effort, effort, a.velocity_limit);
     case ActuatorKind::Lstm:
       return fmt::format("lstm network={} layers={} hidden={} in_scale=({}, {}) out_scale={} "
                          "saturation_effort={} effort_limit={} velocity_limit={}",
                          path == NetworkPath::FileName ? std::filesystem::path(a.network).filename().string() : a.network,
-                         a.layers, a.hidden, a.in_scale[0], a.in_scale[1], a.out_scale, a.saturation_effort,
-                         a.effort_limit, a.velocity_limit);
+                         a.layers, a.hidden, a.in_scale[0], a.in_scale[1], a.out_scale, a.saturation_effort, effort,
+                         a.velocity_limit);
     case ActuatorKind::ImplicitPd:
-      return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", a.kp, a.kd,
-                         a.effort_limit);
+      return fmt::format("implicit_pd kp={} kd={} effort_limit={} (solved in the physics step)", a.kp, a.kd, effort);
   }
   return actuatorKindName(a.kind);
 }
 
 // ---------------------------------------------------------------------------------------------
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num_joints) {
-  if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  if (cfg.effort_limits.size() > 0 && cfg.effort_limits.size() != num_joints)
+    throw Error(fmt::format("{} actuator: {} per-joint effort limits for {} joints", cfg.type, cfg.effort_limits.size(),
+                            num_joints));
+  const VecX effort = cfg.effort_limits.size() > 0 ? cfg.effort_limits : everyJoint(num_joints, cfg.effort_limit);
+  if (cfg.type == "pd") return std::make_unique<PdActuator>(num_joints, cfg.kp, cfg.kd, effort);
   if (cfg.type == "dc_motor")
-    return std::make_unique<DcMotorActuator>(num_joints, cfg.kp, cfg.kd, cfg.saturation_effort,
-                                             cfg.effort_limit, cfg.velocity_limit);
+    return std::make_unique<DcMotorActuator>(num_joints, cfg.kp, cfg.kd, cfg.saturation_effort, effort,
+                                             cfg.velocity_limit);
   if (cfg.type == "lstm") {
     if (cfg.network.empty()) throw Error("lstm actuator: no network file given (actuator.network)");
     const auto file = findProjectFile(cfg.network);
@@ -450,10 +498,10 @@ std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& cfg, int num
                               "(input_scale_pos {}, input_scale_vel {}, output_scale {})",
                               file.string(), w.in_scale[0], w.in_scale[1], w.out_scale, cfg.input_scale_pos,
                               cfg.input_scale_vel, cfg.output_scale));
-    return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, cfg.effort_limit,
+    return std::make_unique<LstmActuator>(num_joints, std::move(w), cfg.saturation_effort, effort,
                                           cfg.velocity_limit, file.string());
   }
-  if (cfg.type == "implicit_pd") return std::make_unique<ImplicitPdActuator>(num_joints, cfg.kp, cfg.kd, cfg.effort_limit);
+  if (cfg.type == "implicit_pd") return std::make_unique<ImplicitPdActuator>(num_joints, cfg.kp, cfg.kd, effort);
   throw Error(fmt::format("unknown actuator type '{}' (expected pd, dc_motor, lstm or implicit_pd)", cfg.type));
 }
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -107,6 +108,133 @@ TEST(Suite, PlannerStanceLengthIsReadRangeCheckedAndChangesTheDigest) {
             std::string::npos);
 }
 
+TEST(Suite, PlannerSizesComeFromTheRobotUnderTheSuitesKeys) {
+  const std::string pol = policyFile();
+  const std::string go2 = std::string(GECCO_SOURCE_DIR) + "/robots/go2/robot.yaml";
+  const std::string body = "terrains: [flat]\npolicies:\n  a: " + pol + "\n";
+  // Without planner: keys, the Go2's robot.yaml values and rules (0.104-0.139 m steps, 0.139 m wide,
+  // its default pose's 0.4486 m stance, nominal_base_height 0.319, feet of radius 0.022).
+  const Suite g = loadSuite(writeSuite("go2_plain.yaml", "name: t\nrobot: " + go2 + "\n" + body));
+  EXPECT_EQ(g.planner.step_length_min, 0.104);
+  EXPECT_EQ(g.planner.step_length_max, 0.139);
+  EXPECT_EQ(g.planner.stance_width, 0.139);
+  EXPECT_NEAR(g.planner.stance_length, 0.4486, 1e-4);
+  EXPECT_EQ(g.planner.base_height, 0.319);
+  EXPECT_EQ(g.planner.contact_height, 0.022);
+  // A suite key wins over the robot's value; the others stay the robot's.
+  const Suite w = loadSuite(writeSuite("go2_wide.yaml", "name: t\nrobot: " + go2 + "\n" + body +
+                                                            "planner:\n  gait: trot\n  stance_width: 0.2\n"));
+  EXPECT_EQ(w.planner.stance_width, 0.2);
+  EXPECT_EQ(w.planner.step_length_min, 0.104);
+  EXPECT_NE(g.digest(), w.digest());
+  // The suite's step_length_max is bounded below by the robot's step_length_min.
+  EXPECT_NE(expectConfigError(writeSuite("go2_short.yaml", "name: t\nrobot: " + go2 + "\n" + body +
+                                                               "planner:\n  step_length_max: 0.1\n"))
+                .find("planner.step_length_max"),
+            std::string::npos);
+  // --robot replaces the robot's values, never the suite's keys.
+  Suite a = loadSuite(writeSuite("anymal_wide.yaml", "name: t\n" + body + "planner:\n  stance_width: 0.25\n"));
+  EXPECT_EQ(a.planner.step_length_min, 0.15);
+  SuiteOverrides o;
+  o.robot = go2;
+  applyOverrides(a, o);
+  EXPECT_EQ(a.planner.stance_width, 0.25);
+  EXPECT_EQ(a.planner.step_length_min, 0.104);
+  EXPECT_EQ(a.planner.step_length_max, 0.139);
+  EXPECT_EQ(a.planner.base_height, 0.319);
+  EXPECT_EQ(a.planner.contact_height, 0.022);
+  // A suite step_length_min above the new robot's step_length_max is refused naming --robot.
+  Suite b = loadSuite(writeSuite("anymal_long.yaml", "name: t\n" + body + "planner:\n  step_length_min: 0.18\n"));
+  try {
+    applyOverrides(b, o);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--robot"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Suite, TheGo2SuitesAreThePapersScaledByTheLegLengthRatio) {
+  // k by hand from the two URDFs: thigh + shank in the sagittal plane (docs/go2.md).
+  const double k = (0.213 + std::hypot(0.002, 0.213)) / (0.285 + std::hypot(0.08795, 0.33797 - 0.0225));
+  auto scaled = [&](double go2, double anymal, const char* what) {
+    EXPECT_NEAR(go2, anymal * k, 0.0005 + 1e-12) << what << ": " << go2 << " against " << anymal << " x " << k;
+  };
+  const fs::path src(GECCO_SOURCE_DIR);
+  const Suite paper = loadSuite(src / "bench/paper.yaml");
+  const Suite go2 = loadSuite(src / "bench/go2_paper.yaml");
+  EXPECT_EQ(go2.robot.filename(), "robot.yaml");
+  EXPECT_EQ(go2.robot.parent_path().filename(), "go2");
+  ASSERT_EQ(go2.terrains.size(), paper.terrains.size());
+  for (std::size_t i = 0; i < go2.terrains.size(); ++i) {
+    SCOPED_TRACE(go2.terrains[i].name);
+    EXPECT_EQ(go2.terrains[i].name, paper.terrains[i].name);  // the tables line up row by row
+    const terrain::TerrainSpec a = terrain::loadTerrainSpec(paper.terrains[i].spec);
+    const terrain::TerrainSpec g = terrain::loadTerrainSpec(go2.terrains[i].spec);
+    ASSERT_EQ(g.generator, a.generator);
+    EXPECT_EQ(g.course.goal_distance, a.course.goal_distance);
+    switch (g.generator) {
+      case terrain::Generator::Flat:
+      case terrain::Generator::Slope:
+        // Angles are kept: the shipped file itself.
+        EXPECT_EQ(fs::weakly_canonical(go2.terrains[i].spec), fs::weakly_canonical(paper.terrains[i].spec));
+        break;
+      case terrain::Generator::Stairs:
+        EXPECT_EQ(g.stairs.direction, a.stairs.direction);
+        scaled(g.stairs.tread, a.stairs.tread, "tread");
+        scaled(g.stairs.riser, a.stairs.riser, "riser");
+        break;
+      case terrain::Generator::SteppingStones:
+        scaled(g.stones.stone_length, a.stones.stone_length, "stone_length");
+        scaled(g.stones.stone_width, a.stones.stone_width, "stone_width");
+        scaled(g.stones.gap, a.stones.gap, "gap");
+        scaled(g.stones.gap_y, a.stones.gap_y, "gap_y");
+        EXPECT_EQ(g.stones.columns, a.stones.columns);
+        scaled(g.stones.height_range, a.stones.height_range, "height_range");
+        scaled(g.stones.jitter, a.stones.jitter, "jitter");
+        break;
+      case terrain::Generator::Beam:
+        scaled(g.beam.width, a.beam.width, "beam width");
+        EXPECT_EQ(g.beam.height, a.beam.height);
+        break;
+      case terrain::Generator::Rough:
+        scaled(g.rough.spacing, a.rough.spacing, "rough spacing");
+        scaled(g.rough.noise_min, a.rough.noise_min, "noise_min");
+        scaled(g.rough.noise_max, a.rough.noise_max, "noise_max");
+        scaled(g.rough.noise_step, a.rough.noise_step, "noise_step");
+        EXPECT_EQ(g.rough.border_samples, a.rough.border_samples);
+        break;
+      default:
+        ADD_FAILURE() << "a generator the paper's suite does not use";
+    }
+  }
+  // The planner: the robot's gait sizes, the paper's lengths x k; the rest the paper's.
+  scaled(go2.planner.step_length_min, paper.planner.step_length_min, "step_length_min");
+  scaled(go2.planner.step_length_max, paper.planner.step_length_max, "step_length_max");
+  scaled(go2.planner.stance_width, paper.planner.stance_width, "stance_width");
+  scaled(go2.planner.edge_margin, paper.planner.edge_margin, "edge_margin");
+  scaled(go2.planner.radius, paper.planner.radius, "radius");
+  scaled(go2.start_xy_jitter, paper.start_xy_jitter, "start_xy_jitter");
+  EXPECT_EQ(go2.planner.gait, paper.planner.gait);
+  EXPECT_EQ(go2.planner.duration, paper.planner.duration);
+  EXPECT_EQ(go2.planner.initial_duration, paper.planner.initial_duration);
+  EXPECT_EQ(go2.command.speed, paper.command.speed);
+  EXPECT_EQ(go2.success_distance, paper.success_distance);
+  EXPECT_EQ(go2.time_limit, paper.time_limit);
+  EXPECT_EQ(go2.stall_time, paper.stall_time);
+  EXPECT_EQ(go2.start_yaw_jitter, paper.start_yaw_jitter);
+  EXPECT_EQ(go2.num_seeds, paper.num_seeds);
+  EXPECT_EQ(go2.trials_per_seed, paper.trials_per_seed);
+  // The validation suite: its terrains are the go2_paper ones of the same names.
+  const Suite val = loadSuite(src / "bench/go2_validation.yaml");
+  EXPECT_EQ(val.robot, go2.robot);
+  for (const auto& t : val.terrains) {
+    const auto it = std::find_if(go2.terrains.begin(), go2.terrains.end(), [&](const SuiteTerrain& x) { return x.name == t.name; });
+    ASSERT_NE(it, go2.terrains.end()) << t.name;
+    EXPECT_EQ(fs::weakly_canonical(it->spec), fs::weakly_canonical(t.spec)) << t.name;
+  }
+  scaled(val.start_xy_jitter, loadSuite(src / "bench/validation.yaml").start_xy_jitter, "validation start_xy_jitter");
+}
+
 TEST(Suite, CommandLineOverrides) {
   const std::string pol = policyFile();
   Suite s = loadSuite(writeSuite("o.yaml", "name: t\nterrains: [flat, stairs_up]\npolicies:\n  a: " + pol + "\n  b: " + pol + "\n"));
@@ -211,7 +339,7 @@ TEST(Suite, ARobotOverrideReplacesTheRobotFileAndChangesTheDigest) {
     std::ifstream in(s.robot);
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
-  text = std::regex_replace(text, std::regex("urdf: anymal_c.urdf"), "urdf: " + (s.robot.parent_path() / "anymal_c.urdf").string());
+  text = std::regex_replace(text, std::regex("urdf: anymal_c.urdf"), "urdf: " + (fs::absolute(s.robot).parent_path() / "anymal_c.urdf").string());
   {
     std::ofstream out(copy);
     out << text << "foot_contact: link\n";

@@ -131,6 +131,35 @@ TEST(ReportTables, AnUnknownSimulatorReadsAsADash) {
   EXPECT_EQ(reportTables(s).simulator, "-");
 }
 
+// The robot's line under the title, of report.md and report.html and in the gate's notes.
+TEST(ReportTables, TheRobotLineNamesItsMassAndBothDigestsOrWhyTheyAreUnknown) {
+  eval::RobotIdentity r;
+  r.name = "go2";
+  r.mass_kg = 16.087;
+  r.robot_yaml = "robots/go2/robot.yaml";
+  r.robot_yaml_sha256 = std::string(64, '1');
+  r.urdf = "robots/go2/go2.urdf";
+  r.urdf_sha256 = std::string(64, '2');
+  const RobotText t = robotText(r);
+  EXPECT_EQ(t.mass, "16.087 kg");
+  EXPECT_EQ(t.text(), "go2, 16.087 kg | robots/go2/robot.yaml sha256 " + std::string(64, '1') +
+                          " | robots/go2/go2.urdf sha256 " + std::string(64, '2'));
+  const eval::RobotIdentity old = eval::robotFromSimParams("decimation=4 robot=anymal_c (robot.yaml) x", "old");
+  EXPECT_EQ(robotText(old).mass, "");  // not weighed: the URDF is not known to be the run's
+  EXPECT_EQ(robotText(old).text(), "anymal_c (robot.yaml and URDF digests unknown: old)");
+  EXPECT_EQ(robotText(eval::RobotIdentity{}).text(), "unknown");
+
+  // report.md (its '|' escaped for a Markdown line) and report.html both show the model's line.
+  Summary s = fixtureSummary();
+  s.robot = r;
+  const std::string line = reportTables(s).robot.text();
+  std::string md_line = line;
+  for (std::size_t at = md_line.find('|'); at != std::string::npos; at = md_line.find('|', at + 2))
+    md_line.replace(at, 1, "\\|");
+  EXPECT_NE(reportMarkdown(s).find("- robot: " + md_line + "\n"), std::string::npos) << reportMarkdown(s);
+  EXPECT_NE(reportHtml(s, {}, HtmlOptions{}).find("<li>robot: " + line + "</li>"), std::string::npos);
+}
+
 TEST(ReportTables, McNemarsPHasFourDecimalsAndTurnsScientificBelowOneIn10000) {
   EXPECT_EQ(pValueText(1.0), "1.0000");
   EXPECT_EQ(pValueText(0.5), "0.5000");
@@ -281,4 +310,26 @@ TEST(ReportTables, ALevelSearchRowNamesThePassingAndNextLevelsWithTheirRates) {
   EXPECT_EQ(r.levels, (std::vector<std::string>{"·", "90.0", "70.0", "25.0 (partial)"}));
   EXPECT_EQ(r.passing_index, 1);
   EXPECT_EQ(r.levels_run, "0.5: 90.0; 0.2: 70.0; 0.1: 25.0 (partial)");
+}
+
+TEST(ReportTables, AVariantRunsCountsLineNamesItsVariantsSoTheShapeMultipliesToTheTotal) {
+  // 2 terrains x 2 policies x 3 seeds x 10 trials under 3 physics: 360 trial lines.
+  Summary s = fixtureSummary();
+  s.total_trials = 360;
+  s.variants = {"bullet", "soft", "mujoco"};
+  s.reference_variant = "bullet";
+  EXPECT_EQ(reportTables(s).counts.text(" x ", "**", "**"),
+            "360 trials (2 terrains x 2 policies x 3 physics variants x 3 seeds x 10 trials)");
+  s.variants = {"bullet"};  // a reference alone multiplies by one: not named
+  s.total_trials = 120;
+  EXPECT_EQ(reportTables(s).counts.text(" x ", "**", "**"), "120 trials (2 terrains x 2 policies x 3 seeds x 10 trials)");
+}
+
+TEST(ReportTables, SensitivityCsvKeepsAMcNemarPFarBelowOneInAMillion) {
+  // 0 lost, 44 gained: p = 2 * 0.5^44 = 1.137e-13, which six fixed decimals would write as 0.000000.
+  Summary s = withVariant(flips(0, 44, 2.0 * std::pow(0.5, 44)));
+  const std::string csv = sensitivityCsv(s);
+  EXPECT_NE(csv.find(",0,44,1.13687e-13,"), std::string::npos) << csv;
+  s = withVariant(flips(4, 4, 1.0));
+  EXPECT_NE(sensitivityCsv(s).find(",4,4,1,"), std::string::npos) << sensitivityCsv(s);
 }

@@ -18,6 +18,7 @@
 //   variants, variant_params    same           same                -  (a reference of variants is the physics-sensitive gate)
 //   perturbations               same           same                -
 //   contracts, identities       same when both record them         -  (the verdict lists both sides' identities)
+//   robot                       same when both record it           noted: other robot, not the same trials
 //   sim_params                  same           same                noted: outcome changes mix physics and policy
 //   revision                    same           same                noted: information
 //   suite_digest                same           same                noted: a swapped checkpoint changes it

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "gecco/eval/robot_identity.hpp"
 #include "gecco/report/level_search.hpp"
 #include "gecco/report/summary.hpp"
 
@@ -68,6 +69,20 @@ struct StageRow {
   std::string stages, plan_stages;  ///< means, one decimal
   std::string share;                ///< percent of its plan a trial completed
 };
+
+/// The robot that ran (eval::RobotIdentity): the line under a report's title and in the gate's notes.
+struct RobotText {
+  std::string name;                    ///< robot.yaml's `name`; empty: not known
+  std::string mass;                    ///< "52.135 kg", the URDF's; empty with the digests unknown
+  std::string robot_yaml, robot_yaml_sha256;  ///< display path and SHA-256; the digest empty: not known
+  std::string urdf, urdf_sha256;
+  std::string note;                    ///< why the digests are unknown; empty with them known
+  /// "anymal_c, 52.135 kg | robots/anymal_c/robot.yaml sha256 3a9b... | robots/anymal_c/anymal_c.urdf
+  /// sha256 d8b6...", "anymal_c (robot.yaml and URDF digests unknown: <note>)", or "unknown".
+  std::string text() const;
+};
+
+RobotText robotText(const eval::RobotIdentity& id);
 
 /// One policy's files (policy::PolicyIdentity).
 struct IdentityRow {
@@ -140,6 +155,7 @@ struct LevelSearchTable {
 struct ReportTables {
   std::string simulator;             ///< the run's simulator line; "-" when not known
   CountsLine counts;
+  RobotText robot;
   std::vector<std::string> terrains, policies;  ///< the success table's rows and columns
   std::vector<CellRow> cells;        ///< Summary::cells order
   std::vector<StageRow> stages;      ///< the plan-following cells

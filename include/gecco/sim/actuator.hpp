@@ -25,7 +25,10 @@ namespace gecco::sim {
 struct ImplicitDrive {
   double kp = 0.0;            ///< N m / rad
   double kd = 0.0;            ///< N m s / rad
-  double effort_limit = 0.0;  ///< N m
+  double effort_limit = 0.0;  ///< N m, every joint; with per-joint limits, the largest of them
+  VecX effort_limits;         ///< N m per joint (policy order); empty: effort_limit for every joint
+  /// Joint i's limit.
+  double limit(int i) const { return effort_limits.size() > 0 ? effort_limits[i] : effort_limit; }
 };
 
 /// The actuator models, by robot.yaml's `type`.
@@ -40,7 +43,10 @@ struct ActuatorInfo {
   ActuatorKind kind = ActuatorKind::Pd;
   double kp = 0.0;                 ///< N m / rad (pd, dc_motor, implicit_pd)
   double kd = 0.0;                 ///< N m s / rad (pd, dc_motor, implicit_pd)
-  double effort_limit = 0.0;       ///< N m
+  double effort_limit = 0.0;       ///< N m, every joint; with per-joint limits, the largest of them
+  /// N m per joint (policy order) when they differ; empty: effort_limit for every joint. Alike
+  /// limits are always the scalar form, so that one limit describes itself as "effort_limit=80".
+  VecX effort_limits;
   double saturation_effort = 0.0;  ///< N m (dc_motor, lstm)
   double velocity_limit = 0.0;     ///< rad/s (dc_motor, lstm)
   std::string network;             ///< lstm: the network file, as it was loaded
@@ -53,8 +59,9 @@ struct ActuatorInfo {
 /// How describeActuator names a network file: as loaded, or by its file name alone (a results
 /// header is compared across checkouts, shards and resumes: it must not say where one lives).
 enum class NetworkPath { AsLoaded, FileName };
-/// One line naming the model and every parameter, e.g. "pd kp=80 kd=2 effort_limit=80". Results
-/// headers carry these lines and resume and merge compare them: the format never changes.
+/// One line naming the model and every parameter, e.g. "pd kp=80 kd=2 effort_limit=80", per-joint
+/// limits as "effort_limit=[23.7 23.7 45.43 ...]" (policy order). Results headers carry these lines
+/// and resume and merge compare them: the format never changes.
 std::string describeActuator(const ActuatorInfo& info, NetworkPath path = NetworkPath::AsLoaded);
 
 class Actuator {
@@ -83,6 +90,8 @@ class Actuator {
 class ImplicitPdActuator final : public Actuator {
  public:
   ImplicitPdActuator(int num_joints, double kp, double kd, double effort_limit);
+  /// Per-joint limits (policy order, one per joint).
+  ImplicitPdActuator(int num_joints, double kp, double kd, const VecX& effort_limits);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
@@ -105,6 +114,8 @@ double dcMotorClip(double tau, double qd, double saturation_effort, double effor
 class PdActuator final : public Actuator {
  public:
   PdActuator(int num_joints, double kp, double kd, double effort_limit);
+  /// Per-joint limits (policy order, one per joint).
+  PdActuator(int num_joints, double kp, double kd, const VecX& effort_limits);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   ActuatorInfo info() const override;
   int numJoints() const override { return n_; }
@@ -112,13 +123,17 @@ class PdActuator final : public Actuator {
 
  private:
   int n_;
-  double kp_, kd_, effort_limit_;
+  double kp_, kd_;
+  VecX effort_;  // per joint
 };
 
 /// IsaacLab's DCMotor: the PD law of PdActuator, then dcMotorClip.
 class DcMotorActuator final : public Actuator {
  public:
   DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, double effort_limit,
+                  double velocity_limit);
+  /// Per-joint limits (policy order, one per joint).
+  DcMotorActuator(int num_joints, double kp, double kd, double saturation_effort, const VecX& effort_limits,
                   double velocity_limit);
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   ActuatorInfo info() const override;
@@ -127,7 +142,9 @@ class DcMotorActuator final : public Actuator {
 
  private:
   int n_;
-  double kp_, kd_, sat_, effort_limit_, vlim_;
+  double kp_, kd_, sat_;
+  VecX effort_;  // per joint
+  double vlim_;
 };
 
 /// Weights of a stacked single-direction LSTM followed by Linear(hidden -> 1), as read from ONNX.
@@ -165,6 +182,9 @@ class LstmActuator final : public Actuator {
   enum class Kernel { Fastest, Avx2, Sse2 };
   LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, double effort_limit,
                double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
+  /// Per-joint limits (policy order, one per joint).
+  LstmActuator(int num_joints, LstmWeights weights, double saturation_effort, const VecX& effort_limits,
+               double velocity_limit, std::string source = {}, Kernel kernel = Kernel::Fastest);
   void reset() override;
   void compute(const VecX& q_des, const VecX& q, const VecX& qd, VecX& tau) override;
   ActuatorInfo info() const override;
@@ -178,7 +198,9 @@ class LstmActuator final : public Actuator {
  private:
   int n_;
   LstmWeights w_;
-  double sat_, effort_limit_, vlim_;
+  double sat_;
+  VecX effort_;  // per joint
+  double vlim_;
   std::string source_;
   int width_ = 4;  // floats per vector of the kernel in use
   // Evaluated in float32, as the network was trained and exported (the reference torques are
@@ -208,8 +230,9 @@ class LstmActuator final : public Actuator {
   VecX raw_;
 };
 
-/// The model robot.yaml asks for ("pd", "dc_motor", "lstm" or "implicit_pd"). A relative `network` path is
-/// resolved through gecco::findProjectFile. Throws gecco::Error for an unknown type or a bad file.
+/// The model robot.yaml asks for ("pd", "dc_motor", "lstm" or "implicit_pd"), with its per-joint effort
+/// limits when it has them. A relative `network` path is resolved through gecco::findProjectFile.
+/// Throws gecco::Error for an unknown type, a bad file, or per-joint limits for another joint count.
 std::unique_ptr<Actuator> makeActuator(const robot::ActuatorConfig& config, int num_joints);
 
 }  // namespace gecco::sim
