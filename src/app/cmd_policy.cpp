@@ -146,8 +146,11 @@ void info(const PolicyArgs& a) {
                 names[r].c_str(), am.scale()[i], am.offset()[i]);
   }
   const auto& act = lp.actuator;
-  std::printf("actuator (%s): %s", s.actuator_node ? "policy file over robot.yaml" : "robot.yaml",
-              act.type.c_str());
+  const char* actuator_source = lp.metadata_supplied.actuator
+                                    ? (s.actuator_node ? "checkpoint metadata over the policy file over robot.yaml"
+                                                       : "checkpoint metadata over robot.yaml")
+                                    : (s.actuator_node ? "policy file over robot.yaml" : "robot.yaml");
+  std::printf("actuator (%s): %s", actuator_source, act.type.c_str());
   if (act.type == "lstm")
     std::printf(" network %s, inputs x (%g, %g), output x %g, then DC clip %g/%g N m at %g rad/s\n",
                 act.network.string().c_str(), act.input_scale_pos, act.input_scale_vel,

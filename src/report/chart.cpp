@@ -10,6 +10,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/report/report.hpp"
+#include "gecco/report/tables.hpp"
 
 namespace gecco::report {
 
@@ -221,7 +222,7 @@ cv::Mat drawBars(const Summary& s, const ChartText& text) {
         cv::line(img, {cx - cap, yhi}, {cx + cap, yhi}, kBlack, 2, cv::LINE_AA);
         label_y = std::min(label_y, yhi);
       }
-      const std::string val = fmt::format("{:.1f}", 100.0 * c->mean_rate);
+      const std::string val = percentText(c->mean_rate);
       double vs = 0.45;
       while (vs > 0.3 && textSize(val, vs, 1).width > bar_w + 4) vs -= 0.03;
       textCentered(img, val, cx, label_y - 7, vs, 1, kText);

@@ -676,6 +676,29 @@ TEST(ResultsWriter, ResumeRefusesOtherTerrainsPoliciesOrCountsNamingTheKey) {
   EXPECT_EQ(readResults(d).trials.size(), 3u);  // untouched
 }
 
+// The suite digest covers robot.yaml's bytes but not the URDF's: a run continued on another URDF
+// (or a header naming another robot) would mix two robots' trials under one header.
+TEST(ResultsWriter, ResumeRefusesAnotherRobotButNotAHeaderThatNamesNone) {
+  RunHeader h = header();
+  h.robot.name = "anymal_c";
+  h.robot.mass_kg = 50.0;
+  h.robot.robot_yaml_sha256 = std::string(64, 'a');
+  h.robot.urdf_sha256 = std::string(64, 'b');
+  const fs::path d = freshDir("resume_robot");
+  { ResultsWriter w(d, h, false); }
+  RunHeader other_urdf = h;
+  other_urdf.robot.urdf_sha256 = std::string(64, 'c');
+  const std::string msg = test::errorOf([&] { ResultsWriter w(d, other_urdf, true); });
+  EXPECT_NE(msg.find("cannot resume"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("robot 'anymal_c 50.000 kg (robot.yaml aaaaaaaaaaaa, URDF bbbbbbbbbbbb)', this run has "
+                     "'anymal_c 50.000 kg (robot.yaml aaaaaaaaaaaa, URDF cccccccccccc)'"),
+            std::string::npos)
+      << msg;
+  RunHeader unnamed = h;
+  unnamed.robot = {};
+  EXPECT_NO_THROW({ ResultsWriter w(d, unnamed, true); });
+}
+
 TEST(Merge, RefusesPartsOfOtherTerrainsOrCountsNamingTheKey) {
   const fs::path p0 = freshDir("mk_p0"), p1 = freshDir("mk_p1");
   RunHeader h0 = header("digest-A", {0, 2}), h1 = header("digest-A", {1, 2});

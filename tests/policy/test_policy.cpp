@@ -551,6 +551,38 @@ TEST(PolicyCli, WalkTakesAHeightScanLayoutAndMetadataThatDoesNotParseExitsNonZer
   }
 }
 
+// Gains the checkpoint's metadata supplies are what the drive runs with, and `policy info` says
+// where they came from (it once named the policy file while printing the metadata's kp and kd).
+TEST(PolicyCli, InfoNamesTheCheckpointMetadataWhenItSuppliesTheDrivesGains) {
+  GECCO_REQUIRE_SHARED();
+  onnx::ModelProto model;
+  {
+    std::ifstream in(std::filesystem::path(GECCO_SHARED_DIR) / "checkpoints/mjw_anymal_c_flat/mjw_anymal.onnx",
+                     std::ios::binary);
+    ASSERT_TRUE(model.ParseFromIstream(&in));
+  }
+  for (const char* key : {"joint_stiffness", "joint_damping"}) {
+    auto* e = model.add_metadata_props();
+    e->set_key(key);
+    std::string v;
+    for (int j = 0; j < 12; ++j) v += std::string(j ? "," : "") + (key[6] == 's' ? "123.000" : "4.000");
+    e->set_value(v);
+  }
+  const auto ckpt = outDir() / "cli_gain_metadata.onnx";
+  {
+    std::ofstream o(ckpt, std::ios::binary);
+    ASSERT_TRUE(model.SerializeToOstream(&o));
+  }
+  const auto f = writePolicyFile("cli_gain_metadata", "kind: onnx\ncheckpoint: " + ckpt.string() +
+                                                          "\nlayout: " + layoutPath("isaaclab_velocity_flat_48") +
+                                                          "\nactuator: {type: implicit_pd}\n");
+  std::string out;
+  ASSERT_EQ(runCli("policy info '" + f.string() + "'", &out), 0) << out;
+  EXPECT_NE(out.find("actuator (checkpoint metadata over the policy file over robot.yaml): implicit_pd kp 123 kd 4"),
+            std::string::npos)
+      << out;
+}
+
 TEST(OnnxPolicy, BatchedResultsAreBitIdenticalToOneRowAtATime) {
   GECCO_REQUIRE_SHARED();
   // Trial results must not depend on how the runner batches environments.
