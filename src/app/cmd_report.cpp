@@ -5,12 +5,14 @@
 #include <optional>
 
 #include "command.hpp"
+#include "verdict_options.hpp"
 #include "gecco/core/error.hpp"
 #include "gecco/core/fs_query.hpp"
 #include "gecco/core/log.hpp"
 #include "gecco/core/paths.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
 #include "gecco/eval/run_record.hpp"
 #include "gecco/eval/suite.hpp"
 #include "gecco/eval/trace.hpp"
@@ -40,17 +42,14 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
   const report::Summary s = report::summarize(rf);
   // The suite as it ran: run.json's file and overrides (a run with --policy, --terrain or --trials
   // is not the suite file's); --suite, or bench/<name>.yaml for a folder from before run.json.
-  const std::optional<eval::RunRecord> rec = a.suite.empty() ? eval::readRunRecord(rf.path.parent_path()) : std::nullopt;
-  const std::string suite_file = rec ? rec->suite : a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
-  const fs::path suite_path = findProjectFile(suite_file);
-  if (!isRegularFile(suite_path))
+  const fs::path run = rf.path.parent_path();
+  const bool recorded = a.suite.empty() && isRegularFile(run / eval::kRunRecordFile);
+  const std::string suite_file = recorded ? "" : a.suite.empty() ? report::defaultSuiteFile(s) : a.suite;
+  if (!recorded && !isRegularFile(findProjectFile(suite_file)))
     throw Error("--gallery re-runs trials of the run's suite: no file '" + suite_file + "' (name it with --suite)");
-  const eval::Suite suite = rec ? eval::suiteOf(*rec) : eval::loadSuite(suite_path);
-  if (suite.digest() != rf.header.suite_digest)
-    throw Error("--gallery re-runs trials of the run's suite, but " + suite_path.string() +
-                (rec ? " with run.json's overrides" : "") + " has digest " + suite.digest() + " and the run " +
-                rf.header.suite_digest + " (the suite file changed since the run" +
-                (rec ? "" : ", or the run had overrides: name its suite with --suite") + ")");
+  const eval::Suite suite = eval::suiteOfRun(run, suite_file);
+  const std::string suite_label =
+      recorded ? "the suite of " + (run / eval::kRunRecordFile).string() : "suite " + suite.file.string();
   const auto trials = report::galleryTrials(s, rf.trials, a.gallery);
   if (trials.empty()) return;
   eval::SuiteEnvironmentFactory factory(suite);
@@ -64,7 +63,7 @@ void drawGallery(const ReportArgs& a, const fs::path& out) {
     const eval::TrialTrace tr = eval::traceTrial(factory, spec);
     // A picture of another trial would mislead: the re-run must give the run's record.
     if (eval::trialToJson(tr.result) != eval::trialToJson(r))
-      throw Error("re-running " + eval::TrialId::of(r).str() + " with suite " + suite_path.string() +
+      throw Error("re-running " + eval::TrialId::of(r).str() + " with " + suite_label +
                   " gives another record than the run's (is it the run's suite, binary and robot?)\n  run:    " +
                   eval::trialToJson(r) + "\n  re-run: " + eval::trialToJson(tr.result));
     const terrain::Terrain terrain = terrain::generate(factory.terrainSpec(spec.terrain_index), spec.key);
@@ -89,11 +88,8 @@ struct MergeArgs {
 struct CompareArgs {
   std::string reference;
   std::string candidate;
-  double tolerance = 0.05;
-  double alpha = 0.05;
-  std::string markdown_out;
-  bool strict_physics = false;
   std::vector<std::string> policies;
+  gecco::app::VerdictArgs verdict;
 };
 
 gecco::app::RegisterCommand reg_report(70, [](CLI::App& root) {
@@ -150,29 +146,17 @@ gecco::app::RegisterCommand reg_compare(72, [](CLI::App& root) {
       "Exit 0: no regression, 1: regression, 2: bad input");
   cmd->add_option("--reference", args->reference, "Reference summary.json (or run folder)")->required();
   cmd->add_option("--candidate", args->candidate, "Candidate run folder (or its summary.json)")->required();
-  cmd->add_option("--tolerance", args->tolerance,
-                  "Largest allowed drop of a cell's success rate, as a fraction (0.05 = 5 percentage points)")
-      ->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "Significance level of the paired McNemar test")->capture_default_str();
   cmd->add_option("--policy", args->policies,
                   "Judge only this policy's cells (repeatable; default: every cell of the reference)");
-  cmd->add_option("--markdown", args->markdown_out, "Also write the verdict to this file (e.g. for a CI comment)");
-  cmd->add_flag("--strict-physics", args->strict_physics,
-                "A regression within the reference's physics sensitivity fails too (docs/ci.md)");
+  gecco::app::addVerdictOptions(cmd, args->verdict);
   cmd->callback([args] {
+    report::GateOptions opt = args->verdict.options();
+    opt.policies = args->policies;
     const report::Summary ref = report::loadSummary(args->reference);
     const report::Summary cand = report::loadSummary(args->candidate);
-    report::GateOptions opt{args->tolerance, args->alpha, args->policies};
-    opt.strict_physics = args->strict_physics;
     const report::GateResult r = report::compareSummaries(ref, cand, opt);
-    const std::string md = report::gateMarkdown(r, args->reference, ref, args->candidate, cand);
-    std::printf("%s", md.c_str());
-    if (!args->markdown_out.empty()) {
-      std::ofstream out(args->markdown_out, std::ios::binary | std::ios::trunc);
-      out << md;
-      if (!out) throw Error("cannot write '" + args->markdown_out + "'");
-    }
-    gecco::app::exitCode() = r.regression() ? 1 : 0;
+    gecco::app::exitCode() = gecco::app::reportVerdict(
+        r, report::gateMarkdown(r, args->reference, ref, args->candidate, cand), args->verdict);
   });
 });
 

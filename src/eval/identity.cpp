@@ -5,6 +5,7 @@
 
 #include "gecco/core/error.hpp"
 #include "gecco/core/paths.hpp"
+#include "gecco/terrain/terrain.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,7 +22,7 @@ namespace {
 // The suite of `suite_file` narrowed to the run's terrains, policies and counts, when that has the
 // run's digest (so its robot.yaml and policy files are the bytes the run read); else none and
 // `*problem` says why.
-std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, std::string* problem) {
+std::optional<Suite> narrowedSuite(const RunHeader& h, const fs::path& suite_file, std::string* problem) {
   *problem = "";
   std::error_code ec;
   if (!fs::is_regular_file(suite_file, ec)) {
@@ -36,8 +37,9 @@ std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, 
   // The run may have narrowed the suite (--terrain, --policy NAME, --trials, --seeds): narrow the
   // file the same way before comparing digests.
   // Each name of the run from the suite file, or else the shipped file of that name (added with
-  // --terrain NAME or --policy NAME=policies/NAME.yaml; the digest below checks it).
-  auto narrow = [&](auto& entries, const std::vector<std::string>& names, const char* what, const char* folder) {
+  // --terrain NAME or --policy NAME=policies/NAME.yaml; the digest below checks it). A terrain name
+  // is looked up as every terrain name is (terrain::findTerrainFile).
+  auto narrow = [&](auto& entries, const std::vector<std::string>& names, const char* what, auto shipped) {
     std::remove_reference_t<decltype(entries)> out;
     for (const auto& name : names) {
       auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.name == name; });
@@ -45,10 +47,10 @@ std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, 
         out.push_back(*it);
         continue;
       }
-      const fs::path f = findProjectFile(std::string(folder) + "/" + name + ".yaml");
-      if (!fs::is_regular_file(f, ec)) {
-        *problem = suite_file.string() + " has no " + what + " '" + name + "' the run has, nor " + folder + "/" +
-                   name + ".yaml";
+      std::string missing;
+      const fs::path f = shipped(name, &missing);
+      if (f.empty()) {
+        *problem = suite_file.string() + " has no " + what + " '" + name + "' the run has, and " + missing;
         return false;
       }
       out.push_back({name, f});
@@ -56,7 +58,21 @@ std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, 
     entries = std::move(out);
     return true;
   };
-  if (!narrow(s.terrains, h.terrains, "terrain", "terrains") || !narrow(s.policies, h.policies, "policy", "policies"))
+  auto shippedTerrain = [](const std::string& name, std::string* missing) {
+    try {
+      return terrain::findTerrainFile(name);
+    } catch (const Error& e) {
+      *missing = e.what();
+      return fs::path();
+    }
+  };
+  auto shippedPolicy = [&](const std::string& name, std::string* missing) {
+    const fs::path f = findProjectFile("policies/" + name + ".yaml");
+    if (fs::is_regular_file(f, ec)) return f;
+    *missing = "there is no policies/" + name + ".yaml";
+    return fs::path();
+  };
+  if (!narrow(s.terrains, h.terrains, "terrain", shippedTerrain) || !narrow(s.policies, h.policies, "policy", shippedPolicy))
     return std::nullopt;
   if (h.seeds > 0) s.num_seeds = static_cast<int>(h.seeds);
   if (h.trials > 0) s.trials_per_seed = static_cast<int>(h.trials);
@@ -73,7 +89,7 @@ std::optional<Suite> suiteOfRun(const RunHeader& h, const fs::path& suite_file, 
 
 std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, const fs::path& suite_file,
                                                          std::string* problem) {
-  const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
+  const std::optional<Suite> s = narrowedSuite(h, suite_file, problem);
   if (!s) return {};
   auto ids = suiteIdentities(*s);
   for (auto& id : ids) id.recorded = policy::IdentitySource::Report;
@@ -81,7 +97,7 @@ std::vector<policy::PolicyIdentity> reportTimeIdentities(const RunHeader& h, con
 }
 
 RobotIdentity reportTimeRobot(const RunHeader& h, const fs::path& suite_file, std::string* problem) {
-  const std::optional<Suite> s = suiteOfRun(h, suite_file, problem);
+  const std::optional<Suite> s = narrowedSuite(h, suite_file, problem);
   if (!s) return {};
   RobotIdentity id = identifyRobot(robot::loadRobot(s->robot));
   id.recorded = RobotSource::Report;

@@ -14,6 +14,8 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/identity.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/robot_identity.hpp"
 #include "gecco/eval/suite.hpp"
 #include "test_files.hpp"
@@ -147,7 +149,7 @@ TEST(PolicyIdentity, MergeOfPartsWithOtherPolicyFilesIsRefused) {
   h.identities[1].policy_sha256 = std::string(64, 'e');
   writeResultsFile(p1 / kTrialsFileName, h, {trial("learned", 1), trial("contact_ref", 1)});
   const std::string msg = test::errorOf([&] { merge({p0, p1}, fresh("m_out")); });
-  EXPECT_NE(msg.find("other policy files or checkpoints"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("different policy identity"), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'b')), std::string::npos) << msg;
   EXPECT_NE(msg.find(std::string(64, 'e')), std::string::npos) << msg;
 }

@@ -9,6 +9,8 @@
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/episode.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_merge.hpp"
+#include "gecco/eval/results_writer.hpp"
 #include "gecco/eval/suite.hpp"
 #include "support/errors.hpp"
 #include "support/shared_data.hpp"
@@ -87,7 +89,7 @@ TEST(ResultsSimLine, MergeOfPartsUnderDifferentSimulatorLinesIsRefusedNamingBoth
     w.append(trial(1));
   }
   const std::string msg = test::errorOf([&] { merge({a, b}, out); });
-  EXPECT_NE(msg.find("is from a different simulator setup ('dt=0.004')"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("is from a different simulator parameters ('dt=0.004')"), std::string::npos) << msg;
   EXPECT_NE(msg.find("('dt=0.005'); refusing to join them"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out / kTrialsFileName));
 }

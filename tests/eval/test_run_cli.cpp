@@ -479,3 +479,89 @@ TEST(RunCli, AnUnknownEngineOrABulletOptionOnMujocoInASuiteNamesFileLineAndKey) 
     EXPECT_FALSE(fs::exists(d)) << file;
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// One home for each rule (issue 39)
+
+namespace {
+
+// bench/smoke.yaml with its relative paths made absolute, so that a copy anywhere loads.
+std::string smokeSuiteText() {
+  std::string text = test::readFile(kSmoke);
+  for (std::size_t at = text.find("../"); at != std::string::npos; at = text.find("../", at))
+    text.replace(at, 3, std::string(GECCO_SOURCE_DIR) + "/");
+  return text;
+}
+
+}  // namespace
+
+// trace --run re-runs a trial of the suite as the run ran it; a suite file edited since would trace
+// another trial than the run's, so it is refused naming both digests, as report --gallery refuses it.
+TEST(RunCli, TraceOfARunWhoseSuiteFileChangedIsRefusedNamingBothDigests) {
+  const fs::path d = fresh("trace_changed"), suite = kOut / "trace_changed.yaml";
+  std::string text = smokeSuiteText();
+  std::ofstream(suite) << text;
+  ASSERT_EQ(run("run " + suite.string() + " --only velocity_ref" + kTiny + " -q --out " + d.string()).code, 0);
+  const std::string digest = eval::readResults(d).header.suite_digest;
+  text.replace(text.find("seed: 2026"), 10, "seed: 2027");
+  std::ofstream(suite) << text;
+  const fs::path csv = kOut / "trace_changed.csv";
+  fs::remove(csv);
+  const Cli r = run("trace --run " + d.string() + " --terrain flat --policy velocity_ref --out " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find(digest), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("changed since the run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+}
+
+// `--terrain x.yml` is a file wherever it is given: in a run (from the folder that holds it) and in
+// the resume of that run (from run.json, from any folder), one rule for a name and a path.
+TEST(RunCli, ATerrainFileGivenWithoutASlashIsAFileInTheRunAndInItsResume) {
+  const fs::path cwd = fresh("terrain_cwd"), d = fresh("terrain_file_run"), whole = fresh("terrain_file_whole");
+  fs::create_directories(cwd);
+  fs::copy_file(std::string(GECCO_SOURCE_DIR) + "/terrains/flat.yaml", cwd / "x.yml");
+  const std::string args = " --only velocity_ref --seeds 1 --trials 3 --time-limit 0.5 -j 1 --no-report -q --terrain x.yml";
+  const Cli first = capture("cd '" + cwd.string() + "' && " + kExe + " run " + kSmoke + args + " --out " + d.string());
+  ASSERT_EQ(first.code, 0) << first.err;
+  ASSERT_EQ(capture("cd '" + cwd.string() + "' && " + kExe + " run " + kSmoke + args + " --out " + whole.string()).code, 0);
+  const auto expected = trialLines(whole);
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_NE(expected[0].find("\"terrain\":\"x\""), std::string::npos) << expected[0];
+  // Keep the header and one trial, as a killed run would, then resume from elsewhere.
+  std::ifstream in(d / "trials.jsonl");
+  std::string header, one;
+  std::getline(in, header);
+  std::getline(in, one);
+  in.close();
+  std::ofstream(d / "trials.jsonl", std::ios::trunc) << header << "\n" << one << "\n";
+  const Cli resumed = asPrinted(kExe + " run --resume --out " + d.string() + " -q");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(trialLines(d), expected);
+}
+
+// compare and gate are one judgement: their shared options read the same, and a bad value is
+// refused before either reads a file, with the message `power` gives for it too.
+TEST(RunCli, CompareAndGateShareTheirOptionsAndTheirValidation) {
+  const Cli compare_help = run("compare --help"), gate_help = run("gate --help");
+  for (const std::string option : {"--tolerance", "--alpha", "--markdown", "--strict-physics"}) {
+    auto line = [&](const std::string& help) {
+      const auto at = help.find("  " + option);
+      return at == std::string::npos ? std::string("(none)") : help.substr(at, help.find('\n', at) - at);
+    };
+    EXPECT_EQ(line(compare_help.out), line(gate_help.out)) << option;
+  }
+  const std::string missing = (kOut / "no_such_summary.json").string();
+  std::vector<std::string> messages;
+  for (const std::string cmd : {"compare", "gate"}) {
+    const Cli r = run(cmd + " --reference " + missing + " --candidate " + missing + " --tolerance 1.5");
+    EXPECT_EQ(r.code, 2) << cmd;
+    messages.push_back(r.err);
+  }
+  messages.push_back(run("power --tolerance 1.5").err);
+  for (const auto& m : messages) {
+    EXPECT_NE(m.find("--tolerance 1.5: expected a fraction in [0, 1)"), std::string::npos) << m;
+    EXPECT_EQ(m, messages.front());
+  }
+  const Cli alpha = run("gate --reference " + missing + " --candidate " + missing + " --alpha 0");
+  EXPECT_EQ(alpha.err, run("power --alpha 0").err);
+}

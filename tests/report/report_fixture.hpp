@@ -11,6 +11,7 @@
 
 #include "gecco/core/rng.hpp"
 #include "gecco/eval/results_file.hpp"
+#include "gecco/eval/results_writer.hpp"
 
 namespace gecco::test {
 
