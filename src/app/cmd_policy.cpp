@@ -33,6 +33,7 @@ struct PolicyArgs {
   std::string actuator;
   double kp = -1, kd = -1;
   double yaw_deg = 0.0, seconds = 10.0;
+  double heading_stiffness = 0.0;
   std::vector<double> command = {1.0, 0.0, 0.0};
   int decimation = 4;
   // contract
@@ -222,6 +223,7 @@ void walk(const PolicyArgs& a) {
   o.decimation = a.decimation;
   if (a.command.size() != 3) throw Error("--command takes three numbers: vx vy wz");
   o.command = Vec3(a.command[0], a.command[1], a.command[2]);
+  o.heading_stiffness = a.heading_stiffness;
   if (!a.actuator.empty() || a.kp >= 0 || a.kd >= 0) {
     robot::ActuatorConfig act = lp.actuator;
     if (!a.actuator.empty()) act.type = a.actuator;
@@ -233,6 +235,9 @@ void walk(const PolicyArgs& a) {
   std::printf("policy %s on flat ground, command (%g, %g, %g), spawn yaw %g deg, %g s, policy every %d "
               "physics steps\n", lp.spec.name.c_str(), o.command.x(), o.command.y(), o.command.z(),
               a.yaw_deg, a.seconds, a.decimation);
+  if (o.heading_stiffness > 0.0)
+    std::printf("  yaw rate: IsaacLab's heading command, wz = clip(%g x (spawn yaw - yaw), +-1 rad/s), not %g\n",
+                o.heading_stiffness, o.command.z());
   std::printf("  actuator: %s\n  joint dynamics: %s\n  delays: actuation %d, observation %d physics steps\n"
               "  world: %s\n", r.actuator.c_str(), r.joint_dynamics.c_str(), r.delays.actuation,
               r.delays.observation, r.world.c_str());
@@ -285,6 +290,11 @@ RegisterCommand reg(60, [](CLI::App& root) {
   w->add_option("--yaw", args->yaw_deg, "Spawn yaw, degrees")->capture_default_str();
   w->add_option("--seconds", args->seconds, "Duration, s")->capture_default_str();
   w->add_option("--command", args->command, "vx vy wz")->expected(3);
+  w->add_option("--heading-stiffness", args->heading_stiffness,
+                "> 0: steer back to the spawn heading as IsaacLab's heading command does, wz = clip(k x heading "
+                "error, +-1 rad/s), in place of the command's wz (IsaacLab trains with 0.5; the acceptance is "
+                "judged with the command as given)")
+      ->capture_default_str();
   w->add_option("--decimation", args->decimation, "Physics steps per policy step")->capture_default_str();
   w->add_option("--engine", args->engine, "Physics engine: bullet or mujoco")->capture_default_str();
   w->add_option("--mujoco-integrator", args->mujoco_integrator, "MuJoCo integrator: euler (default), implicit, rk4");

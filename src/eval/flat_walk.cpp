@@ -82,6 +82,9 @@ const robot::RobotState& ObservationDelayLine::observed(const robot::RobotState&
 FlatWalkResult runFlatWalk(const robot::Robot& robot_in, policy::LoadedPolicy& lp, const FlatWalkOptions& o) {
   if (lp.spec.command != policy::CommandKind::Velocity)
     throw Error(lp.spec.file.string() + ": a flat walk needs a velocity policy");
+  if (!(o.heading_stiffness >= 0.0) || !std::isfinite(o.heading_stiffness))
+    throw Error("flat walk: heading stiffness must be >= 0 (0: the command's own yaw rate), got " +
+                std::to_string(o.heading_stiffness));
   policy::checkDelays(lp.spec, o.decimation);
   const robot::Robot robot = robotForPolicy(robot_in, lp, o.actuator);
   const int nj = static_cast<int>(robot.config.joint_order.size());
@@ -122,6 +125,11 @@ FlatWalkResult runFlatWalk(const robot::Robot& robot_in, policy::LoadedPolicy& l
     if (k == 0) delayed.reset(s);
     r.samples.push_back(sample(robot, s, carries_foot));
     ctx.state = &delayed.observed(s);
+    // Steered back to the walk's own heading, from the robot's true yaw (IsaacLab's command manager
+    // reads the simulator's state, not a delayed observation).
+    if (o.heading_stiffness > 0.0)
+      cmd.wz = std::clamp(o.heading_stiffness * wrapAngle(o.spawn_yaw - yawOf(s.q_WB)), -1.0, 1.0);
+    r.samples.back().wz_command = cmd.wz;
     obs_builder.build(ctx, obs, 0);
     lp.policy->act(obs, act);
     if (!policy::allFinite(act.row(0))) {
@@ -139,6 +147,7 @@ FlatWalkResult runFlatWalk(const robot::Robot& robot_in, policy::LoadedPolicy& l
   }
   world.readState(s);
   r.samples.push_back(sample(robot, s, carries_foot));
+  r.samples.back().wz_command = cmd.wz;
 
   const WalkSample& a = r.samples.front();
   const WalkSample& b = r.samples.back();

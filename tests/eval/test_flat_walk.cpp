@@ -210,3 +210,35 @@ TEST(FlatWalk, AnMjlabStyleCheckpointWalksFromItsMetadataAsTheShippedPolicyFileW
   for (std::size_t k = 0; k < a.samples.size(); ++k) ASSERT_EQ(a.samples[k].p_WB, b.samples[k].p_WB) << "step " << k;
   EXPECT_GT(a.distance_along_heading, 9.0);
 }
+
+TEST(FlatWalk, WithoutAHeadingStiffnessThePolicyIsGivenTheCommandAsWritten) {
+  registerRecorder();
+  recorded()->clear();
+  const robot::Robot robot = projectRobot();
+  gp::LoadedPolicy lp =
+      gp::loadPolicy(policyFile("walk_command", "test_recording", "isaaclab_velocity_flat_48"), robot.config);
+  ge::FlatWalkOptions o;
+  o.seconds = 0.5;
+  o.spawn_yaw = 0.7;
+  o.command = Vec3(0.5, 0.1, 0.3);
+  const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, o);
+  ASSERT_EQ(recorded()->size(), 25u);
+  ASSERT_EQ(r.samples.size(), 26u);
+  for (std::size_t k = 0; k < recorded()->size(); ++k) {
+    const VecX& obs = (*recorded())[k];
+    EXPECT_EQ(obs[9], 0.5);
+    EXPECT_EQ(obs[10], 0.1);
+    EXPECT_EQ(obs[11], 0.3) << "step " << k;
+    EXPECT_EQ(r.samples[k].wz_command, 0.3);
+  }
+}
+
+TEST(FlatWalk, RefusesANegativeHeadingStiffness) {
+  registerRecorder();
+  const robot::Robot robot = projectRobot();
+  gp::LoadedPolicy lp =
+      gp::loadPolicy(policyFile("walk_bad_heading", "test_recording", "isaaclab_velocity_flat_48"), robot.config);
+  ge::FlatWalkOptions o;
+  o.heading_stiffness = -0.5;
+  EXPECT_THROW(ge::runFlatWalk(robot, lp, o), gecco::Error);
+}

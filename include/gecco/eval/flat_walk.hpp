@@ -26,6 +26,10 @@ namespace gecco::eval {
 struct FlatWalkOptions {
   double seconds = 10.0;
   Vec3 command = Vec3(1.0, 0.0, 0.0);     ///< (vx, vy, wz)
+  /// > 0: the yaw-rate command is IsaacLab's heading command instead of command.z(),
+  /// wz = clip(heading_stiffness * wrap(spawn_yaw - yaw), -1, 1) every policy step (its velocity
+  /// task trains every environment so, stiffness 0.5, range +-1 rad/s). 0: command.z() throughout.
+  double heading_stiffness = 0.0;
   double spawn_yaw = 0.0;                 ///< rad
   int decimation = 4;                     ///< physics steps per policy step (5 ms each: 50 Hz)
   /// Replaces the policy's actuator (to compare actuator models); nullopt = the policy's own.
@@ -44,6 +48,9 @@ struct WalkSample {
   double min_origin_z = 0.0;
   /// Lowest collision-shape centre (RobotState::body_min_z) of the bodies that carry no foot.
   double min_shape_z_no_feet = 0.0;
+  /// The yaw-rate command the policy was given at this step (FlatWalkOptions::heading_stiffness); the
+  /// final state, where no policy step follows, repeats the last one.
+  double wz_command = 0.0;
 };
 
 struct FlatWalkResult {
