@@ -7,7 +7,9 @@
 // Unitree Go2 (nominal 0.319 m) for shapes above 0.1 x 0.319 / 0.549 = 0.0581 m, the base above 0.1595 m.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "gecco/eval/flat_walk.hpp"
 #include "gecco/policy/policy.hpp"
@@ -340,4 +342,103 @@ TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyTurnsAwayAtTheHipAndThighTorqueLimit
 TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyTurnsAwayFromSpawnYawNinetyDegrees) {
   GECCO_REQUIRE_SHARED();
   expectMujocoWarpGo2TurnsAway(walkGo2("policies/mjw_go2_flat.yaml", 90.0));
+}
+
+// --- Why the Go2 checkpoints turn: the checkpoint, not the simulated robot ----------------------------
+
+namespace {
+
+/// Signed displacement to the left of the spawn heading (drift is its magnitude).
+double lateralOffset(const ge::FlatWalkResult& r, double yaw0) {
+  const Vec2 h(std::cos(yaw0), std::sin(yaw0));
+  const Vec2 d = (r.samples.back().p_WB - r.samples.front().p_WB).head<2>();
+  return h.x() * d.y() - h.y() * d.x();
+}
+
+/// policies/mjw_go2_flat.yaml seen in a mirror (the x-z plane of the base): the checkpoint's left legs
+/// are the robot's right ones, and every observed and commanded value that changes sign in a mirror
+/// (lateral velocity, roll and yaw rates, gravity's y, the lateral and yaw commands, the hip angles,
+/// rates and actions) is negated on the way in and out. All of it is data in the policy file and its
+/// layout; a simulation that is left-right symmetric walks it as the mirror image of the original.
+std::filesystem::path mirroredMujocoWarpGo2PolicyFile() {
+  const auto dir = gp::testing::outDir();
+  const std::string hips = "[-1, 1, 1, -1, 1, 1, -1, 1, 1, -1, 1, 1]";  // leg by leg: hip, thigh, calf
+  gp::testing::writeText(dir / "mjw_go2_mirror_layout.yaml",
+                         "name: mjw_go2_mirror\nterms:\n"
+                         "  - {name: base_lin_vel, size: 3, scale: [1, -1, 1]}\n"
+                         "  - {name: base_ang_vel, size: 3, scale: [-1, 1, -1]}\n"
+                         "  - {name: projected_gravity, size: 3, scale: [1, -1, 1]}\n"
+                         "  - {name: velocity_commands, size: 3, scale: [1, -1, -1]}\n"
+                         "  - {name: joint_pos_rel, size: 12, scale: " + hips + "}\n"
+                         "  - {name: joint_vel, size: 12, scale: " + hips + "}\n"
+                         "  - {name: last_action, size: 12}\n");
+  const auto file = dir / "mjw_go2_mirror.yaml";
+  gp::testing::writeText(
+      file, "name: mjw_go2_mirror\nkind: onnx\ncheckpoint: " + std::string(GECCO_SHARED_DIR) +
+                "/checkpoints/mjw_go2_flat/mjw_go2.onnx\nlayout: " + (dir / "mjw_go2_mirror_layout.yaml").string() +
+                "\ncommand: velocity\n"
+                "action: {scale: [-0.25, 0.25, 0.25, -0.25, 0.25, 0.25, -0.25, 0.25, 0.25, -0.25, 0.25, 0.25], "
+                "offset: default_pose}\n"
+                "joint_order: [FR_hip_joint, FR_thigh_joint, FR_calf_joint, FL_hip_joint, FL_thigh_joint, "
+                "FL_calf_joint, RR_hip_joint, RR_thigh_joint, RR_calf_joint, RL_hip_joint, RL_thigh_joint, "
+                "RL_calf_joint]\n"
+                "actuator: {type: implicit_pd, kp: 50.0, kd: 1.0, effort_limit: 23.7}\n"
+                "joint_dynamics: {armature: 0.1}\n");
+  return file;
+}
+
+}  // namespace
+
+// The MuJoCo Warp Go2 checkpoint turns right by a radian in 10 s on both engines. Mirrored, it turns
+// left by as much and drifts as far the other way: the simulated Go2 (description, joint map, drive,
+// observation, contact) is left-right symmetric to within a few hundredths of a radian, so the turn
+// is the checkpoint's own (its actions at the symmetric reset state are far from mirror images).
+TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyMirroredTurnsTheOtherWayAsFar) {
+  GECCO_REQUIRE_SHARED();
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/go2/robot.yaml"));
+  for (const sim::Engine engine : {sim::Engine::Bullet, sim::Engine::Mujoco}) {
+    ge::FlatWalkOptions o;
+    o.world.engine = engine;
+    gp::LoadedPolicy plain = gp::loadPolicy(gp::testing::sourceFile("policies/mjw_go2_flat.yaml"), robot.config);
+    gp::LoadedPolicy mirror = gp::loadPolicy(mirroredMujocoWarpGo2PolicyFile(), robot.config);
+    const ge::FlatWalkResult a = ge::runFlatWalk(robot, plain, o);
+    const ge::FlatWalkResult b = ge::runFlatWalk(robot, mirror, o);
+    ASSERT_FALSE(a.invalid_action || b.invalid_action);
+    std::printf("%s: yaw change %+.3f / mirrored %+.3f rad, lateral %+.2f / %+.2f m, distance %.2f / %.2f m\n",
+                sim::engineName(engine), a.yaw_change, b.yaw_change, lateralOffset(a, 0.0), lateralOffset(b, 0.0),
+                a.distance_along_heading, b.distance_along_heading);
+    EXPECT_LT(a.yaw_change, -0.5) << sim::engineName(engine);
+    EXPECT_NEAR(b.yaw_change, -a.yaw_change, 0.06) << sim::engineName(engine);
+    EXPECT_LT(lateralOffset(a, 0.0), -2.0) << sim::engineName(engine);
+    EXPECT_NEAR(lateralOffset(b, 0.0), -lateralOffset(a, 0.0), 0.3) << sim::engineName(engine);
+    EXPECT_NEAR(b.distance_along_heading, a.distance_along_heading, 0.2) << sim::engineName(engine);
+  }
+}
+
+// IsaacLab's velocity task never asks for a yaw rate of its own: every environment gets a heading
+// command, wz = clip(0.5 x heading error, +-1). Under it the MuJoCo Warp Go2 checkpoint holds a
+// steady heading error instead of turning away (an open-loop yaw-rate bias the training never had to
+// remove), and still drifts sideways along that error, so the acceptance (fixed command) stays failed.
+TEST(RealPolicyWalks, TheMujocoWarpGo2PolicyHoldsAHeadingErrorUnderIsaacLabsHeadingCommand) {
+  GECCO_REQUIRE_SHARED();
+  gp::testing::useSharedDir();
+  const robot::Robot robot = robot::loadRobot(gp::testing::sourceFile("robots/go2/robot.yaml"));
+  gp::LoadedPolicy lp = gp::loadPolicy(gp::testing::sourceFile("policies/mjw_go2_flat.yaml"), robot.config);
+  ge::FlatWalkOptions o;
+  o.heading_stiffness = 0.5;
+  const ge::FlatWalkResult r = ge::runFlatWalk(robot, lp, o);
+  ASSERT_EQ(r.samples.size(), 501u);
+  double most = 0.0;
+  for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    ASSERT_NEAR(s.wz_command, std::clamp(0.5 * wrapAngle(0.0 - s.yaw), -1.0, 1.0), 1e-12) << "step " << k;
+    most = std::max(most, s.wz_command);
+  }
+  std::printf("heading command: yaw change %+.3f rad, drift %.2f m, %.2f m, largest wz command %.3f rad/s\n",
+              r.yaw_change, r.lateral_drift, r.distance_along_heading, most);
+  EXPECT_GT(most, 0.1);                   // it was steered left, against its right turn
+  EXPECT_GT(r.yaw_change, -0.5);          // without the heading command: -1.36 rad
+  EXPECT_LT(r.yaw_change, -0.1);          // a standing heading error, not zero
+  EXPECT_GT(r.lateral_drift, 0.5);
 }
