@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -97,7 +98,8 @@ struct Block {
 };
 
 fs::path writeBlock(const std::string& name, const Block& blk) {
-  const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "sim_robustness_axes" / name;
+  // Per process, as test::writeRig: the engines' instances of a test run at once under ctest.
+  const fs::path dir = fs::path(GECCO_TEST_OUTPUT_DIR) / "sim_robustness_axes" / ("p" + std::to_string(::getpid())) / name;
   fs::create_directories(dir);
   const Mat3 I = blk.inertia();
   std::ofstream(dir / "block.urdf") << fmt::format(R"(<robot name="block">

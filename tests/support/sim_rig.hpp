@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 #include <ostream>
 #include <string>
 
@@ -28,10 +29,12 @@ struct Rig {
 };
 
 /// Writes the rig's URDF and robot.yaml (with `extra_yaml`, e.g. its actuator) into
-/// GECCO_TEST_OUTPUT_DIR/<folder>/<name>; returns the robot.yaml.
+/// GECCO_TEST_OUTPUT_DIR/<folder>/p<pid>/<name>; returns the robot.yaml. Per process, because ctest
+/// runs an engine-parametrised test's instances at once: one rewrote the files the other was parsing.
 inline std::filesystem::path writeRig(const std::string& folder, const std::string& name, const Rig& rig,
                                       const std::string& extra_yaml) {
-  const std::filesystem::path dir = std::filesystem::path(GECCO_TEST_OUTPUT_DIR) / folder / name;
+  const std::filesystem::path dir =
+      std::filesystem::path(GECCO_TEST_OUTPUT_DIR) / folder / ("p" + std::to_string(::getpid())) / name;
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "rig.urdf") << fmt::format(R"(<robot name="rig">
   <link name="base"><inertial><origin xyz="0 0 0"/><mass value="10"/>
