@@ -5,7 +5,6 @@
 #include <optional>
 #include <utility>
 
-#include <fmt/format.h>
 
 namespace gecco::eval {
 
@@ -48,15 +47,6 @@ Values firstLine(const std::vector<std::string>& a, const std::vector<std::strin
 }
 
 Values number(const std::uint32_t& a, const std::uint32_t& b) { return scalar(std::to_string(a), std::to_string(b)); }
-
-// Name, mass and the digests' first 12 digits: enough to tell two robots (or two versions of one) apart.
-std::string robotLine(const RobotIdentity& r) {
-  std::string s = r.name;
-  if (r.mass_kg > 0.0) s += fmt::format(" {:.3f} kg", r.mass_kg);
-  if (r.known())
-    s += " (robot.yaml " + r.robot_yaml_sha256.substr(0, 12) + ", URDF " + r.urdf_sha256.substr(0, 12) + ")";
-  return s;
-}
 
 // A header from before contracts (identities) has none: it is compared only with one that has them too.
 Values recordedLines(const std::vector<std::string>& a, const std::vector<std::string>& b) {
@@ -111,7 +101,7 @@ const std::vector<Row>& table() {
                              (a.robot.known() && b.robot.known() &&
                               (a.robot.robot_yaml_sha256 != b.robot.robot_yaml_sha256 ||
                                a.robot.urdf_sha256 != b.robot.urdf_sha256));
-         return differ ? Values{{robotLine(a.robot), robotLine(b.robot)}} : Values{};
+         return differ ? Values{{a.robot.line(), b.robot.line()}} : Values{};
        }},
       {"sim_params", "simulator parameters", Rule::Same, Rule::Same, Rule::Noted,
        "outcome changes mix the physics with the policy (the physics table counts the flips)",

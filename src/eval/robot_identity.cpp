@@ -1,5 +1,6 @@
 #include "gecco/eval/robot_identity.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "gecco/core/digest.hpp"
@@ -14,6 +15,13 @@ const char* robotSourceName(RobotSource source) {
     case RobotSource::SimParams: return "sim_params";
   }
   return "?";
+}
+
+std::string RobotIdentity::line() const {
+  if (name.empty()) return "unknown";
+  if (!known()) return name + " (robot.yaml and URDF digests unknown" + (note.empty() ? std::string() : ": " + note) + ")";
+  return fmt::format("{}, {:.3f} kg | {} sha256 {} | {} sha256 {}", name, mass_kg, robot_yaml, robot_yaml_sha256, urdf,
+                     urdf_sha256);
 }
 
 RobotIdentity identifyRobot(const robot::Robot& robot) {

@@ -162,6 +162,7 @@ std::string CountsLine::text(const std::string& times, const std::string& open, 
 RobotText robotText(const eval::RobotIdentity& id) {
   RobotText r;
   r.name = id.name;
+  r.line = id.line();
   if (id.known()) {
     r.mass = fmt::format("{:.3f} kg", id.mass_kg);
     r.robot_yaml = id.robot_yaml;
@@ -172,14 +173,6 @@ RobotText robotText(const eval::RobotIdentity& id) {
     r.note = id.note;
   }
   return r;
-}
-
-std::string RobotText::text() const {
-  if (name.empty()) return "unknown";
-  if (robot_yaml_sha256.empty())
-    return name + " (robot.yaml and URDF digests unknown" + (note.empty() ? std::string() : ": " + note) + ")";
-  return fmt::format("{}, {} | {} sha256 {} | {} sha256 {}", name, mass, robot_yaml, robot_yaml_sha256, urdf,
-                     urdf_sha256);
 }
 
 const CellRow* ReportTables::find(const std::string& terrain, const std::string& policy) const {

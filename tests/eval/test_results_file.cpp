@@ -690,10 +690,10 @@ TEST(ResultsWriter, ResumeRefusesAnotherRobotButNotAHeaderThatNamesNone) {
   other_urdf.robot.urdf_sha256 = std::string(64, 'c');
   const std::string msg = test::errorOf([&] { ResultsWriter w(d, other_urdf, true); });
   EXPECT_NE(msg.find("cannot resume"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("robot 'anymal_c 50.000 kg (robot.yaml aaaaaaaaaaaa, URDF bbbbbbbbbbbb)', this run has "
-                     "'anymal_c 50.000 kg (robot.yaml aaaaaaaaaaaa, URDF cccccccccccc)'"),
-            std::string::npos)
+  EXPECT_NE(msg.find("robot 'anymal_c, 50.000 kg |"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sha256 " + std::string(64, 'b') + "', this run has 'anymal_c, 50.000 kg |"), std::string::npos)
       << msg;
+  EXPECT_NE(msg.find("sha256 " + std::string(64, 'c') + "'"), std::string::npos) << msg;
   RunHeader unnamed = h;
   unnamed.robot = {};
   EXPECT_NO_THROW({ ResultsWriter w(d, unnamed, true); });

@@ -233,7 +233,7 @@ TEST(ReportRobot, TheGateNotesTwoRobotsAndNotOneRobotRecordedTwoWays) {
   b.robot.urdf_sha256 = std::string(64, 'b');
   auto robotNotes = [](const report::GateResult& r) {
     int n = 0;
-    for (const auto& note : r.notes) n += note.find("The runs differ in their robot (reference `anymal_c`") != std::string::npos;
+    for (const auto& note : r.notes) n += note.find("The runs differ in their robot (reference `anymal_c") != std::string::npos;
     return n;
   };
   EXPECT_EQ(robotNotes(report::compareSummaries(a, b, {})), 0);  // an old reference: the same name

@@ -31,8 +31,11 @@ struct RobotIdentity {
   /// Why the digests are unknown or were computed later ("" for a run's own).
   std::string note;
 
-  /// Its text for reports and the gate is report::robotText's (report/tables.hpp).
   bool known() const { return !robot_yaml_sha256.empty(); }
+  /// "anymal_c, 52.135 kg | robots/anymal_c/robot.yaml sha256 3a9b... | robots/anymal_c/anymal_c.urdf
+  /// sha256 d8b6...", "anymal_c (robot.yaml and URDF digests unknown: <note>)", or "unknown": the one
+  /// text of a robot in reports, header refusals and the gate's notes.
+  std::string line() const;
 };
 
 /// The identity of a loaded robot: its files hashed (throws gecco::Error naming a file it cannot read).

@@ -77,9 +77,8 @@ struct RobotText {
   std::string robot_yaml, robot_yaml_sha256;  ///< display path and SHA-256; the digest empty: not known
   std::string urdf, urdf_sha256;
   std::string note;                    ///< why the digests are unknown; empty with them known
-  /// "anymal_c, 52.135 kg | robots/anymal_c/robot.yaml sha256 3a9b... | robots/anymal_c/anymal_c.urdf
-  /// sha256 d8b6...", "anymal_c (robot.yaml and URDF digests unknown: <note>)", or "unknown".
-  std::string text() const;
+  std::string line;                    ///< eval::RobotIdentity::line()
+  const std::string& text() const { return line; }
 };
 
 RobotText robotText(const eval::RobotIdentity& id);
