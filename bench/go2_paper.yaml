@@ -8,7 +8,8 @@
 # Policies: the two published Go2 checkpoints, each through the policy file that states what it
 # was trained with (../shared/checkpoints; they fall short of the flat acceptance: docs/checkpoints.md),
 # and the reference controllers through Go2 policy files with no per-robot tuning (robot.yaml's
-# actuator, the same parameters as on ANYmal; docs/go2.md says what they can and cannot do here).
+# actuator; their sizes ANYmal's times the same leg length ratio, computed from the URDF, and their
+# times and gains ANYmal's; docs/go2.md says what they can and cannot do here).
 # 3 seeds x 500 trials, as the paper. Needs ../shared (or GECCO_SHARED_DIR) for the checkpoints.
 name: go2_paper
 seed: 2026

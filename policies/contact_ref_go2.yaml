@@ -1,8 +1,9 @@
 # contact_ref (policies/contact_ref.yaml) on the Unitree Go2 (robots/go2/robot.yaml): the same
 # controller and parameters, only what a robot must say changed, nothing tuned for the Go2. Its body
-# height is robot.yaml's (nominal_base_height - the feet's radius), its legs' kinematics the URDF's;
-# its other sizes (reach, clearance, swing) are still the ANYmal-sized constants of
-# include/gecco/policy/reference/contact_ref.hpp (docs/go2.md says what that costs on the Go2).
+# height is robot.yaml's (nominal_base_height - the feet's radius), its legs' kinematics the URDF's,
+# its other sizes (reach, clearance, swing, ...) the design's (ANYmal C's) times the leg length ratio 0.6955
+# (legScale: this robot's leg over ANYmal C's, docs/reference_controllers.md); times, speeds and
+# gains are the design's.
 name: contact_ref_go2
 kind: contact_ref
 layout: layouts/gecco_actor_77.yaml

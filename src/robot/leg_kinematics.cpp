@@ -234,4 +234,10 @@ Vec3 QuadrupedKinematics::centerOfMass(const VecX& q_policy) const {
   return total_mass_ > 0 ? Vec3(sum / total_mass_) : Vec3::Zero();
 }
 
+double QuadrupedKinematics::meanLegLength() const {
+  double sum = 0.0;
+  for (int i = 0; i < numLegs(); ++i) sum += legLength(i);
+  return numLegs() > 0 ? sum / numLegs() : 0.0;
+}
+
 }  // namespace gecco::robot

@@ -229,7 +229,7 @@ int liftOffLf(C& c, ReferenceInput& in) {
   in.contact[0] = false;
   return lifted;
 }
-const int kSettleSteps = static_cast<int>(std::ceil(C::kSettleTime / kDt)) + 1;
+const int kSettleSteps = static_cast<int>(std::ceil(ContactRefParams{}.settle_time / kDt)) + 1;
 }  // namespace
 
 TEST(ContactRefReachDown, AStanceFootWithoutContactIsSentStraightDownFromWhereItIs) {
@@ -266,19 +266,19 @@ TEST(ContactRefSwing, TheReachCapIsMeasuredFromTheFootsDefaultPlaceUnderThePitch
   ASSERT_TRUE(kin().isFront(leg) && kin().isLeft(leg));
   const Vec3 nominal_H = R_HB * in.foot_B[leg];
   const Vec3 target_H = nominal_H - Vec3(0.15, 0, 0);
-  ASSERT_GT((target_H.head<2>() - in.foot_B[leg].head<2>()).norm(), C::kMaxReach + 0.1);
+  ASSERT_GT((target_H.head<2>() - in.foot_B[leg].head<2>()).norm(), ContactRefParams{}.max_reach + 0.1);
   in.error_B[leg] = R_HB.transpose() * target_H - in.foot_B[leg];
   in.satisfied[leg] = false;
 
   liftOffLf(c, in);
   ASSERT_TRUE(c.swinging(leg)) << "LF never lifted off";
-  const int steps = static_cast<int>(std::lround(C::kSwingTime / kDt));
+  const int steps = static_cast<int>(std::lround(ContactRefParams{}.swing_time / kDt));
   VecX q_des;
   for (int s = 1; s < steps; ++s) q_des = c.step(in);
   const Vec3 goal_H = R_HB * commandedFoot(q_des, leg);
   // Only the Raibert correction (capped at max_correction) separates goal and target.
-  EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), C::kMaxCorrection + 1e-6);
-  EXPECT_NEAR(goal_H.z(), target_H.z(), C::kLandSpeed * kDt + 1e-3);
+  EXPECT_LT((goal_H.head<2>() - target_H.head<2>()).norm(), ContactRefParams{}.max_correction + 1e-6);
+  EXPECT_NEAR(goal_H.z(), target_H.z(), ContactRefParams{}.land_speed * kDt + 1e-3);
 }
 
 namespace {
@@ -303,7 +303,7 @@ TEST(ContactRefSwing, ALongStepGetsALongerSwingAndAShortOneTheNormalTime) {
       const VecX q = c.step(in);
       const Vec3 d = commandedFoot(q, 0) - commandedFoot(prev, 0);
       prev = q;
-      if (std::abs(d.z() + C::kLandSpeed * kDt) < 1e-6) return k;
+      if (std::abs(d.z() + ContactRefParams{}.land_speed * kDt) < 1e-6) return k;
     }
     return -1;
   };
@@ -322,7 +322,7 @@ TEST(ContactRefSwing, TheSwingsEndLeansBackAgainstTheFootsOwnVelocity) {
   C a(kin(), ikOnly(), kTiming), b(kin(), ikOnly(), kTiming);
   ReferenceInput ia = lfStepsAhead(a, 0.15), ib = lfStepsAhead(b, 0.15);
   ASSERT_TRUE(a.swinging(0) && b.swinging(0));
-  const int steps = static_cast<int>(std::lround(C::kSwingTime / kDt));
+  const int steps = static_cast<int>(std::lround(ContactRefParams{}.swing_time / kDt));
   for (int s = 2; s <= steps; ++s) {  // the lift-off step was s = 1 (0.1 of the swing)
     const Vec3 qd_leg = numericJacobian(0, kin().legJoints(0, ia.q)).inverse() * Vec3(0.5, 0, 0);
     kin().setLegJoints(0, qd_leg, &ia.qd);

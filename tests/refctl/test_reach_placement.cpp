@@ -107,7 +107,7 @@ TEST(ContactRefParamsFile, TheTableSetsTheKeysGivenKeepsTheRestAndNamesABadKey) 
   EXPECT_DOUBLE_EQ(with.push_gain, 5.0);
   EXPECT_DOUBLE_EQ(with.max_push, 0.05);
   EXPECT_DOUBLE_EQ(with.capture_tolerance, 0.006);
-  for (const char* bad : {"max_pitch_up: 1.5\n", "max_pitch: 0.4\n"}) {
+  for (const char* bad : {"max_pitch_up: 1.5\n", "max_pitch_down: 0.4\n"}) {
     try {
       readParams(ConfigNode::loadString(bad, "p.yaml"), contactRefParamTable(), d);
       FAIL() << "taken: " << bad;

@@ -71,6 +71,11 @@ class QuadrupedKinematics {
   /// Centre of mass of the whole robot in the base frame, joints in policy order.
   Vec3 centerOfMass(const VecX& q_policy) const;
   double totalMass() const { return total_mass_; }
+  /// Thigh + shank of leg `leg` in its sagittal plane: HFE origin to KFE origin plus KFE origin to
+  /// the foot point, each in base-frame (x, z) at q = 0 (lateral offsets are not leg length).
+  double legLength(int leg) const { return legs_[leg].l1.norm() + legs_[leg].l2.norm(); }
+  /// The mean of legLength over the legs.
+  double meanLegLength() const;
 
  private:
   struct Leg {

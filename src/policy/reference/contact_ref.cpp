@@ -7,12 +7,58 @@ namespace gecco::policy::reference {
 
 const std::vector<Param<ContactRefParams>>& contactRefParamTable() {
   using P = ContactRefParams;
+  // length 1: a size (m), 2: an area (m^2); both scale with the robot's legs (legScale).
   static const std::vector<Param<P>> table = {
-      {"capture_tolerance", &P::capture_tolerance, 0.0, 0.5, "m"},
+      {"capture_tolerance", &P::capture_tolerance, 0.0, 0.5, "m", 1},
       {"shift_timeout", &P::shift_timeout, 0.0, 10.0, "s"},
       {"max_pitch_up", &P::max_pitch_up, 0.0, 1.2, "rad"},
       {"push_gain", &P::push_gain, 0.0, 50.0, "1/s"},
       {"max_push", &P::max_push, 0.0, 1.0, "share of the weight"},
+      {"swing_time", &P::swing_time, 0.05, 2.0, "s"},
+      {"clearance", &P::clearance, 0.0, 0.5, "m", 1},
+      {"position_gain", &P::position_gain, 0.0, 50.0, "1/s"},
+      {"max_speed", &P::max_speed, 0.0, 5.0, "m/s"},
+      {"yaw_gain", &P::yaw_gain, 0.0, 50.0, "1/s"},
+      {"max_yaw_rate", &P::max_yaw_rate, 0.0, 5.0, "rad/s"},
+      {"raibert_gain", &P::raibert_gain, 0.0, 2.0, "s"},
+      {"max_correction", &P::max_correction, 0.0, 0.5, "m", 1},
+      {"step_tolerance", &P::step_tolerance, 0.0, 0.5, "m", 1},
+      {"max_reach", &P::max_reach, 0.0, 2.0, "m", 1},
+      {"min_stand_time", &P::min_stand_time, 0.0, 2.0, "s"},
+      {"land_speed", &P::land_speed, 0.0, 5.0, "m/s"},
+      {"max_land_depth", &P::max_land_depth, 0.0, 1.0, "m", 1},
+      {"velocity_gain", &P::velocity_gain, 0.0, 20.0, ""},
+      {"velocity_integral", &P::velocity_integral, 0.0, 50.0, "1/s"},
+      {"max_integral", &P::max_integral, 0.0, 5.0, "m/s"},
+      {"max_pitch", &P::max_pitch, 0.0, 1.2, "rad"},
+      {"settle_time", &P::settle_time, 0.0, 10.0, "s"},
+      {"shift_gain", &P::shift_gain, 0.0, 200.0, "1/s"},
+      {"max_shift_speed", &P::max_shift_speed, 0.0, 5.0, "m/s"},
+      {"aim_gain", &P::aim_gain, 0.0, 1.0, ""},
+      {"max_aim", &P::max_aim, 0.0, 0.5, "m", 1},
+      {"speed_filter", &P::speed_filter, 0.0, 10.0, "s"},
+      {"target_filter", &P::target_filter, 0.0, 10.0, "s"},
+      {"slip_guard", &P::slip_guard, 0.0, 2.0, "friction coefficient"},
+      {"reach_down", &P::reach_down, 0.0, 0.1, "m per step", 1},
+      {"long_step", &P::long_step, 0.0, 2.0, "m", 1},
+      {"long_step_speed", &P::long_step_speed, 0.01, 10.0, "m/s"},
+      {"max_swing_time", &P::max_swing_time, 0.05, 5.0, "s"},
+      {"landing_damping", &P::landing_damping, 0.0, 1.0, "s"},
+      {"lift_reach", &P::lift_reach, 0.0, 2.0, "m", 1},
+      {"touchdown_share", &P::touchdown_share, 0.0, 1.0, "share of the swing"},
+      {"drive_max_translation", &P::drive_max_translation, 0.001, 0.5, "m per step", 1},
+      {"stairs_spread", &P::stairs_spread, 0.0, 2.0, "m", 1},
+      {"stairs_leg_max", &P::stairs_leg_max, 0.0, 3.0, "m", 1},
+      {"stairs_placement_gain", &P::stairs_placement_gain, 0.0, 50.0, "1/s"},
+      {"stairs_step_down_travel_end", &P::stairs_step_down_travel_end, 0.1, 1.0, "share of the swing"},
+      {"stairs_step_down", &P::stairs_step_down, 0.0, 1.0, "m", 1},
+      {"stairs_outward", &P::stairs_outward, 0.0, 0.5, "m", 1},
+      {"stairs_outward_rise", &P::stairs_outward_rise, 0.0, 1.0, "m", 1},
+      {"stairs_max_pitch", &P::stairs_max_pitch, 0.0, 1.2, "rad"},
+      {"stairs_max_pitch_up", &P::stairs_max_pitch_up, 0.0, 1.2, "rad"},
+      {"stairs_max_shift", &P::stairs_max_shift, 0.0, 1.0, "m", 1},
+      {"stairs_pitch_weight", &P::stairs_pitch_weight, 0.0, 100.0, "m^2/rad^2", 2},
+      {"stairs_shift_weight", &P::stairs_shift_weight, 0.0, 100.0, ""},
   };
   return table;
 }
@@ -50,13 +96,13 @@ ContactRefController::BodyGoal ContactRefController::planBody(const Sensed&, con
     else hind += target[i], ++nhind;
   }
   g.centre /= n;
-  g.v = clampNorm(Vec2(kPositionGain * (g.centre.head<2>() - nominal_xy_)), kMaxSpeed);
+  g.v = clampNorm(Vec2(p_.position_gain * (g.centre.head<2>() - nominal_xy_)), p_.max_speed);
   if (nfore > 0 && nhind > 0) {
     g.has_axis = true;
     const Vec3 axis = fore / nfore - hind / nhind;
-    g.w = std::clamp(kYawGain * std::atan2(axis.y(), axis.x()), -kMaxYawRate, kMaxYawRate);
+    g.w = std::clamp(p_.yaw_gain * std::atan2(axis.y(), axis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
     // Nose down is positive; a climb may want more nose-up pitch than a descent nose-down.
-    g.pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch_up, kMaxPitch);
+    g.pitch = std::clamp(std::atan2(-axis.z(), axis.head<2>().norm()), -p_.max_pitch_up, p_.max_pitch);
   }
   return g;
 }
@@ -69,14 +115,14 @@ ContactRefController::BodyPose ContactRefController::filterBody(const Sensed& s,
   z_base_ += s.v_H.z() * dt;
   const double ground_w = z_base_ + goal.centre.z();
   if (!filt_init_) ground_filt_ = ground_w, pitch_filt_ = goal.pitch, filt_init_ = true;
-  const double a = std::min(1.0, dt / kTargetFilter);
+  const double a = std::min(1.0, dt / p_.target_filter);
   ground_filt_ += a * (ground_w - ground_filt_);
   pitch_filt_ += a * (goal.pitch - pitch_filt_);
   out.ground = ground_filt_ - z_base_;
   out.pitch = pitch_filt_;
   // The targets' centre jumps half a step at every stage: filtered, the body walks at the plan's
   // mean pace instead of lurching (a lurch on a diagonal support tips it about the diagonal).
-  const double alpha = std::min(1.0, dt / kSpeedFilter);
+  const double alpha = std::min(1.0, dt / p_.speed_filter);
   v_filt_ += alpha * (goal.v - v_filt_);
   out.v_plan = v_filt_;
   return out;
@@ -112,11 +158,11 @@ Vec2 ContactRefController::gait(const ReferenceInput& in, const Sensed& s, const
     supportLine(1 - swing_pair, &dir, &nrm, &dist);
     return dir * dir.dot(v_plan);
   }
-  if (settling || stand_time_ < kMinStandTime - 1e-9) return v_des;
+  if (settling || stand_time_ < p_.min_stand_time - 1e-9) return v_des;
   std::vector<bool> need(n, false);
   double score[2] = {0.0, 0.0};
   for (int i = 0; i < n; ++i) {
-    need[i] = !in.satisfied[i] && in.error_B[i].norm() > kStepTolerance;
+    need[i] = !in.satisfied[i] && in.error_B[i].norm() > p_.step_tolerance;
     if (need[i]) score[pairOf(i)] += in.error_B[i].norm();
   }
   if (!(score[0] > 0.0 || score[1] > 0.0)) return v_des;
@@ -124,7 +170,7 @@ Vec2 ContactRefController::gait(const ReferenceInput& in, const Sensed& s, const
   Vec2 dir, nrm;
   double dist;
   supportLine(1 - pair, &dir, &nrm, &dist);
-  const Vec2 shift = clampNorm(-kShiftGain * dist * nrm, kMaxShiftSpeed);
+  const Vec2 shift = clampNorm(-p_.shift_gain * dist * nrm, p_.max_shift_speed);
   v_des = dir * dir.dot(v_plan) + shift;
   // A goal far fore or aft of its foot's place is a body lagging the plan: stepping then lands the
   // foot at full reach, unloaded. The place has the legs plumb under the pitched body; sideways
@@ -133,7 +179,7 @@ Vec2 ContactRefController::gait(const ReferenceInput& in, const Sensed& s, const
   for (int i = 0; i < n; ++i) {
     if (!need[i] || pairOf(i) != pair) continue;
     const Vec3 place = s.R_HB * Vec3(nominal_B_[i].x(), nominal_B_[i].y(), 0.0);
-    in_reach = in_reach && std::abs(target[i].x() - place.x()) <= kLiftReach;
+    in_reach = in_reach && std::abs(target[i].x() - place.x()) <= p_.lift_reach;
   }
   if ((std::abs(dist) <= p_.capture_tolerance && in_reach) || stand_time_ >= p_.shift_timeout) {
     for (int i = 0; i < n; ++i) {
@@ -160,7 +206,7 @@ void ContactRefController::swing(const ReferenceInput& in, const Sensed& s, cons
                                  std::vector<bool>* stance) {
   const double dt = timing_.dt;
   const Mat3& R_HB = s.R_HB;
-  const Vec2 corr = clampNorm(Vec2(kRaibertGain * (s.v_H.head<2>() - v_des)), kMaxCorrection);
+  const Vec2 corr = clampNorm(Vec2(p_.raibert_gain * (s.v_H.head<2>() - v_des)), p_.max_correction);
   for (int i = 0; i < kin_->numLegs(); ++i) {
     LegState& L = legs_[i];
     if (!L.swing) continue;
@@ -169,15 +215,15 @@ void ContactRefController::swing(const ReferenceInput& in, const Sensed& s, cons
     // The reach is measured from the default foot place under the body as it is pitched.
     const Vec2 hip = (R_HB * nominal_B_[i]).head<2>();
     Vec2 off = goal.head<2>() - hip;
-    if (off.norm() > kMaxReach) goal.head<2>() = hip + off * (kMaxReach / off.norm());
+    if (off.norm() > p_.max_reach) goal.head<2>() = hip + off * (p_.max_reach / off.norm());
     Vec3 aimed = goal;
     if (goal_body.apply_aim) aimed.x() += L.aim;
     if (L.apex < 0.0) {
       L.d0 = s.p[i] - aimed;
-      L.apex = swingApex(L.d0.z(), kClearance);
+      L.apex = swingApex(L.d0.z(), p_.clearance);
       // A long step at the normal swing time arrives fast and overshoots: it gets extra time.
-      const double extra = std::max(0.0, L.d0.head<2>().norm() - kLongStep) / kLongStepSpeed;
-      L.duration = std::min(kSwingTime + extra, std::max(kSwingTime, kMaxSwingTime));
+      const double extra = std::max(0.0, L.d0.head<2>().norm() - p_.long_step) / p_.long_step_speed;
+      L.duration = std::min(p_.swing_time + extra, std::max(p_.swing_time, p_.max_swing_time));
     }
     L.t += dt;
     const double sw = L.t / L.duration;
@@ -187,22 +233,22 @@ void ContactRefController::swing(const ReferenceInput& in, const Sensed& s, cons
     if (L.landing || sw > kSwingTravelEnd) {
       const Vec3 q_leg = kin_->legJoints(i, in.q), qd_leg = kin_->legJoints(i, in.qd);
       const Vec3 v_foot = s.v_H + s.w_H.cross(s.p[i]) + R_HB * (kin_->footJacobian(i, q_leg) * qd_leg);
-      lean.head<2>() = -kLandingDamping * v_foot.head<2>();
+      lean.head<2>() = -p_.landing_damping * v_foot.head<2>();
     }
-    const bool touched = in.contact[i] && sw > kTouchdownShare;
+    const bool touched = in.contact[i] && sw > p_.touchdown_share;
     // Each leg learns its systematic fore-aft landing miss (PD lag and impact overshoot) and aims
     // short by it; the sideways miss is mostly the balance correction and is left alone.
     auto land = [&] {
       L.swing = L.landing = false;
-      L.aim = std::clamp(L.aim + kAimGain * (goal.x() - s.p[i].x()), -kMaxAim, kMaxAim);
+      L.aim = std::clamp(L.aim + p_.aim_gain * (goal.x() - s.p[i].x()), -p_.max_aim, p_.max_aim);
     };
     if (L.landing || sw >= 1.0) {
-      if (touched || L.depth >= kMaxLandDepth) {
+      if (touched || L.depth >= p_.max_land_depth) {
         land();
         continue;
       }
       L.landing = true;
-      L.depth = std::min(L.depth + kLandSpeed * dt, kMaxLandDepth);
+      L.depth = std::min(L.depth + p_.land_speed * dt, p_.max_land_depth);
       (*stance)[i] = false;
       (*cmd)[i] = R_HB.transpose() * (aimed - Vec3(0, 0, L.depth) + lean);
       continue;
@@ -223,7 +269,7 @@ void ContactRefController::reachDown(const ReferenceInput& in, const Sensed& s, 
   for (int i = 0; i < kin_->numLegs(); ++i) {
     legs_[i].air = (stance[i] && !in.contact[i]) ? legs_[i].air + 1 : 0;
     if (!settling && legs_[i].air >= kReachDelay)
-      (*cmd)[i] = s.R_HB.transpose() * (s.p[i] - Vec3(0, 0, kReachDown));
+      (*cmd)[i] = s.R_HB.transpose() * (s.p[i] - Vec3(0, 0, p_.reach_down));
   }
 }
 
@@ -235,7 +281,7 @@ Vec2 ContactRefController::push(const Vec2& e_v) const {
 
 VecX ContactRefController::step(const ReferenceInput& in) {
   const int n = kin_->numLegs();
-  const bool settling = tick(kSettleTime);
+  const bool settling = tick(p_.settle_time);
   const Sensed s = sense(in);
   const std::vector<Vec3> target = targets(in, s);
   BodyGoal goal = planBody(s, target);
@@ -245,7 +291,7 @@ VecX ContactRefController::step(const ReferenceInput& in) {
 
   const Vec2 e_v = v_des - s.v_H.head<2>();
   const double e_w = goal.w - s.w_H.z();
-  if (!settling) integrate(e_v, e_w, kVelocityIntegral, kMaxIntegral);
+  if (!settling) integrate(e_v, e_w, p_.velocity_integral, p_.max_integral);
 
   std::vector<Vec3> cmd(n);
   std::vector<bool> stance(n, true);
@@ -254,10 +300,10 @@ VecX ContactRefController::step(const ReferenceInput& in) {
   Vec2 v_ref = Vec2::Zero();
   double w_ref = 0.0;
   if (!settling) {
-    v_ref = v_des + kVelocityGain * e_v + integral_.head<2>();
-    w_ref = goal.w + kVelocityGain * e_w + integral_.z();
+    v_ref = v_des + p_.velocity_gain * e_v + integral_.head<2>();
+    w_ref = goal.w + p_.velocity_gain * e_w + integral_.z();
   }
-  carry(drive(p_.base_height), s, v_ref, w_ref, pose.ground, pose.pitch, stance, settling, &cmd);
+  carry(drive(p_.base_height, p_.drive_max_translation), s, v_ref, w_ref, pose.ground, pose.pitch, stance, settling, &cmd);
   reachDown(in, s, stance, settling, &cmd);
 
   const bool forces = !settling && p_.feedforward_stiffness > 0;
@@ -266,7 +312,7 @@ VecX ContactRefController::step(const ReferenceInput& in) {
   if (forces) {
     std::vector<bool> held(n);
     for (int i = 0; i < n; ++i) held[i] = stance[i] && in.contact[i];
-    limitToFriction(*kin_, in.q, in.g_B, timing_.gravity, held, kSlipGuard, p_.feedforward_stiffness, &q_des);
+    limitToFriction(*kin_, in.q, in.g_B, timing_.gravity, held, p_.slip_guard, p_.feedforward_stiffness, &q_des);
   }
   return q_des;
 }
@@ -276,11 +322,11 @@ VecX ContactRefController::step(const ReferenceInput& in) {
 ContactRefStairsController::ContactRefStairsController(const QuadrupedKinematics& kin, ContactRefParams params,
                                                        ControlTiming timing)
     : ContactRefController(kin, params, timing), reach_(defaultReachQuery(kin)) {
-  reach_.max_pitch = 0.5;
-  reach_.max_pitch_up = 0.7;
-  reach_.max_shift = 0.15;
-  reach_.pitch_weight = 0.5;
-  reach_.shift_weight = 0.02;
+  reach_.max_pitch = p_.stairs_max_pitch;
+  reach_.max_pitch_up = p_.stairs_max_pitch_up;
+  reach_.max_shift = p_.stairs_max_shift;
+  reach_.pitch_weight = p_.stairs_pitch_weight;
+  reach_.shift_weight = p_.stairs_shift_weight;
 }
 
 ContactRefController::BodyGoal ContactRefStairsController::planBody(const Sensed& s,
@@ -297,14 +343,14 @@ ContactRefController::BodyGoal ContactRefStairsController::planBody(const Sensed
     zlo = std::min(zlo, target[i].z());
     zhi = std::max(zhi, target[i].z());
   }
-  if (!(longest > kLegMax && zhi - zlo > kSpread)) return g;
+  if (!(longest > p_.stairs_leg_max && zhi - zlo > p_.stairs_spread)) return g;
   ReachQuery q = reach_;
   q.feet_H = target;
   q.pitch_ref = g.pitch;
   const ReachPose rp = reachPlacement(q);
   g.pitch = rp.pitch;
   g.centre.z() = rp.height - p_.base_height;
-  g.v.x() += kShiftGain * rp.shift;
+  g.v.x() += p_.stairs_placement_gain * rp.shift;
   // The learnt aim is learnt on level steps; on a flight it puts a step-down onto the nosing.
   g.apply_aim = false;
   // The heading from where the feet stand (and the swinging ones' targets): on a flight the
@@ -316,16 +362,16 @@ ContactRefController::BodyGoal ContactRefStairsController::planBody(const Sensed
     (kin_->isFront(i) ? nfore : nhind) += 1;
   }
   const Vec3 saxis = sfore / nfore - shind / nhind;
-  g.w = std::clamp(kYawGain * std::atan2(saxis.y(), saxis.x()), -kMaxYawRate, kMaxYawRate);
+  g.w = std::clamp(p_.yaw_gain * std::atan2(saxis.y(), saxis.x()), -p_.max_yaw_rate, p_.max_yaw_rate);
   return g;
 }
 
 SwingProfile ContactRefStairsController::swingProfile(int leg, const LegState& L) const {
   SwingProfile prof = ContactRefController::swingProfile(leg, L);
-  if (L.d0.z() > kStepDown) prof.travel_end = kStepDownTravelEnd;
+  if (L.d0.z() > p_.stairs_step_down) prof.travel_end = p_.stairs_step_down_travel_end;
   // Onto a higher foothold under a pitched body the leg's plane needs more abduction than the joint
   // has; bulging the path outwards keeps it inside. Not on the way down (it lands outside).
-  if (-L.d0.z() > kOutwardRise) prof.bulge_y = (kin_->isLeft(leg) ? 1.0 : -1.0) * kOutward;
+  if (-L.d0.z() > p_.stairs_outward_rise) prof.bulge_y = (kin_->isLeft(leg) ? 1.0 : -1.0) * p_.stairs_outward;
   return prof;
 }
 

@@ -1,6 +1,7 @@
 #include "gecco/policy/reference/reference_policy.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "gecco/core/error.hpp"
@@ -139,9 +140,12 @@ std::shared_ptr<const Shared> makeShared(const robot::Robot& robot, const Loaded
   ObservationDecoder decoder(spec.layout, who);
   decoder.require(terms);
   auto kin = std::make_shared<const QuadrupedKinematics>(robot.model, robot.config);
+  char sizes[160];
+  std::snprintf(sizes, sizeof sizes, "; sizes x %.4f of the design's (leg %.4f m over ANYmal C's %.4f m)",
+                legScale(*kin), kin->meanLegLength(), kDesignLegLength);
   return std::make_shared<const Shared>(Shared{kin, lp.action_map, lp.action_map.checkpointToRobot(), decoder,
                                                ControlTiming{lp.run->control_dt, lp.run->gravity},
-                                               spec.layout.size(), description});
+                                               spec.layout.size(), description + sizes});
 }
 
 // The feedforward divides torques by the actuator's stiffness (0 for a non-PD actuator: none).
@@ -151,7 +155,8 @@ double feedforwardStiffness(const LoadedPolicy& lp) {
 
 template <class P>
 P robotParams(const robot::Robot& robot, const LoadedPolicy& lp, const std::vector<Param<P>>& table) {
-  P p;
+  // Sizes the policy file leaves out follow the robot's legs; one it gives is in this robot's metres.
+  P p = scaleLengths(P{}, table, legScale(QuadrupedKinematics(robot.model, robot.config)));
   p.feedforward_stiffness = feedforwardStiffness(lp);
   p.base_height = robot.config.nominal_base_height - robot.config.feet.front().radius;
   if (lp.spec.params) p = readParams(*lp.spec.params, table, p);
@@ -164,11 +169,18 @@ constexpr std::initializer_list<const char*> kContactTerms = {
 
 }  // namespace
 
+ContactRefParams contactRefParams(const robot::Robot& robot, const LoadedPolicy& lp) {
+  return robotParams(robot, lp, contactRefParamTable());
+}
+VelocityRefParams velocityRefParams(const robot::Robot& robot, const LoadedPolicy& lp) {
+  return robotParams(robot, lp, velocityRefParamTable());
+}
+
 std::unique_ptr<Policy> makeContactRefPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
   auto shared = makeShared(robot, lp, "contact_ref", "contact_ref (model-based trot steered by the contact plan)",
                            kContactTerms);
   return std::make_unique<ReferencePolicy<ContactRefController, ContactRefParams>>(
-      shared, robotParams(robot, lp, contactRefParamTable()));
+      shared, contactRefParams(robot, lp));
 }
 
 std::unique_ptr<Policy> makeContactRefStairsPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
@@ -176,11 +188,11 @@ std::unique_ptr<Policy> makeContactRefStairsPolicy(const robot::Robot& robot, co
                            "contact_ref_stairs (contact_ref with the body placed for the legs' reach on flights)",
                            kContactTerms);
   return std::make_unique<ReferencePolicy<ContactRefStairsController, ContactRefParams>>(
-      shared, robotParams(robot, lp, contactRefParamTable()));
+      shared, contactRefParams(robot, lp));
 }
 
 std::unique_ptr<Policy> makeVelocityRefPolicy(const robot::Robot& robot, const LoadedPolicy& lp) {
-  const VelocityRefParams p = robotParams(robot, lp, velocityRefParamTable());
+  const VelocityRefParams p = velocityRefParams(robot, lp);
   auto shared = makeShared(robot, lp, "velocity_ref",
                            "velocity_ref (blind Raibert trot), swing " + std::to_string(p.swing_time) + " s",
                            {"projected_gravity", "velocity_commands", "joint_pos_rel", "base_lin_vel"});

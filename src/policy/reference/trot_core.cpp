@@ -88,6 +88,12 @@ ReachPose reachPlacement(const ReachQuery& q) {
   return best;
 }
 
+double legScale(const QuadrupedKinematics& kin) {
+  // To 0.1 mm: the URDFs' digits, and a ratio of exactly 1 on the design robot, whose kinematics
+  // give 0.6125000x m through the frame transforms.
+  return std::round(kin.meanLegLength() * 1e4) / 1e4 / kDesignLegLength;
+}
+
 ReachQuery defaultReachQuery(const QuadrupedKinematics& kin) {
   ReachQuery q;
   for (int i = 0; i < kin.numLegs(); ++i) {

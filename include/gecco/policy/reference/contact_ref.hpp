@@ -23,53 +23,69 @@
 namespace gecco::policy::reference {
 
 /// What a policy file may change (params: of the policy file, read through contactRefParamTable).
+/// The sizes (unit m) are the design robot's (ANYmal C, kDesignLegLength); a robot gets them times
+/// legScale unless its policy file gives them, in its own metres. The values and the reasons for
+/// them: docs/reference_controllers_record.md.
 struct ContactRefParams {
   double base_height = 0.52;        ///< m, base above the targets' mean (robot.yaml's nominal height less the foot radius)
   double feedforward_stiffness = 0; ///< N m/rad, the actuator's kp the feedforward is divided by (0: no feedforward)
   double capture_tolerance = 0.006; ///< m: lift off when the capture point is this close to the support line
   double shift_timeout = 1.0;       ///< s: lift off anyway after this long in double support
-  double max_pitch_up = 0.35;       ///< rad, nose-up cap of the body pitch (nose down: kMaxPitch)
+  double max_pitch_up = 0.35;       ///< rad, nose-up cap of the body pitch (nose down: max_pitch)
   double push_gain = 5.0;           ///< 1/s: horizontal stance force per kg and m/s of velocity error
   double max_push = 0.05;           ///< the push's cap, share of the weight
+  double swing_time = 0.2;          ///< s (0.3 tips the body about the diagonal)
+  double clearance = 0.08;          ///< m, apex above the higher end of a swing
+  double position_gain = 2.0;       ///< 1/s, body speed per m of offset from the targets' centre
+  double max_speed = 0.4;           ///< m/s
+  double yaw_gain = 2.0;            ///< 1/s per rad of heading error to the targets' axis
+  double max_yaw_rate = 0.5;        ///< rad/s
+  double raibert_gain = 0.15;       ///< s, foothold shift per m/s of velocity error
+  double max_correction = 0.02;     ///< m (more puts feet over stone edges; the planner keeps 0.05)
+  double step_tolerance = 0.06;     ///< m, an unsatisfied foot farther than this from its target steps
+  double max_reach = 0.32;          ///< m, foothold cap from the default place under the pitched body
+  double min_stand_time = 0.04;     ///< s of double support between swings
+  double land_speed = 0.3;          ///< m/s, descent after the swing until contact
+  double max_land_depth = 0.1;      ///< m
+  double velocity_gain = 2.0;       ///< stance drive: reference = desired + this x error
+  double velocity_integral = 1.0;   ///< 1/s
+  double max_integral = 0.1;        ///< m/s (more winds up on the diagonal stances' lateral error)
+  double max_pitch = 0.35;          ///< rad, nose-down cap of the body pitch
+  double settle_time = 0.4;         ///< s, all feet held after a reset
+  double shift_gain = 12.0;         ///< 1/s, double-support speed per m of capture-point offset
+  double max_shift_speed = 0.5;     ///< m/s
+  double aim_gain = 0.3;            ///< share of each fore-aft landing miss added to the aim
+  double max_aim = 0.06;            ///< m
+  double speed_filter = 0.6;        ///< s, low-pass on the desired body velocity
+  double target_filter = 0.5;       ///< s, low-pass on the body's height and pitch targets
+  double slip_guard = 0.4;          ///< friction coefficient the held feet's forces are kept to
+  double reach_down = 0.005;        ///< m per step a stance foot without contact is sent down
+  double long_step = 0.22;          ///< m, a longer swing (horizontally) gets extra time ...
+  double long_step_speed = 0.9;     ///< ... (length - long_step) / this, m/s
+  double max_swing_time = 0.5;      ///< s, the cap of a stretched swing
+  double landing_damping = 0.05;    ///< s, the swing's end and landing lean back by this x the foot's velocity
+  double lift_reach = 0.2;          ///< m, a pair waits while a goal lies farther fore-aft from its plumb place
+  double touchdown_share = 0.7;     ///< a contact after this share of the swing ends it
+  double drive_max_translation = 0.05;  ///< m per step, the stance drive's cap
+  // contact_ref_stairs only.
+  double stairs_spread = 0.15;          ///< m, highest minus lowest target
+  double stairs_leg_max = 0.58;         ///< m, hip (HFE origin) to target
+  double stairs_placement_gain = 2.0;   ///< 1/s, body speed per m of the placement's shift
+  double stairs_step_down_travel_end = 0.65;  ///< share of a step-down swing (> stairs_step_down) by which it has travelled
+  double stairs_step_down = 0.05;       ///< m
+  double stairs_outward = 0.1;          ///< m, bulge of a swing onto a foothold more than stairs_outward_rise up
+  double stairs_outward_rise = 0.05;    ///< m
+  double stairs_max_pitch = 0.5;        ///< rad, the placement's nose-down search range
+  double stairs_max_pitch_up = 0.7;     ///< rad, its nose-up range
+  double stairs_max_shift = 0.15;       ///< m, its fore-aft range
+  double stairs_pitch_weight = 0.5;     ///< m^2/rad^2, its pitch cost (scaled by legScale squared)
+  double stairs_shift_weight = 0.02;    ///< its shift cost, m^2/m^2
 };
 const std::vector<Param<ContactRefParams>>& contactRefParamTable();
 
 class ContactRefController : protected TrotCore {
  public:
-  // Constants no shipped file or test changes (values and reasons: the record in docs/).
-  static constexpr double kSwingTime = 0.2;        ///< s (0.3 tips the body about the diagonal)
-  static constexpr double kClearance = 0.08;       ///< m, apex above the higher end of a swing
-  static constexpr double kPositionGain = 2.0;     ///< 1/s, body speed per m of offset from the targets' centre
-  static constexpr double kMaxSpeed = 0.4;         ///< m/s
-  static constexpr double kYawGain = 2.0;          ///< 1/s per rad of heading error to the targets' axis
-  static constexpr double kMaxYawRate = 0.5;       ///< rad/s
-  static constexpr double kRaibertGain = 0.15;     ///< s, foothold shift per m/s of velocity error
-  static constexpr double kMaxCorrection = 0.02;   ///< m (more puts feet over stone edges; the planner keeps 0.05)
-  static constexpr double kStepTolerance = 0.06;   ///< m, an unsatisfied foot farther than this from its target steps
-  static constexpr double kMaxReach = 0.32;        ///< m, foothold cap from the default place under the pitched body
-  static constexpr double kMinStandTime = 0.04;    ///< s of double support between swings
-  static constexpr double kLandSpeed = 0.3;        ///< m/s, descent after the swing until contact
-  static constexpr double kMaxLandDepth = 0.1;     ///< m
-  static constexpr double kVelocityGain = 2.0;     ///< stance drive: reference = desired + this x error
-  static constexpr double kVelocityIntegral = 1.0; ///< 1/s
-  static constexpr double kMaxIntegral = 0.1;      ///< m/s (more winds up on the diagonal stances' lateral error)
-  static constexpr double kMaxPitch = 0.35;        ///< rad, nose-down cap of the body pitch
-  static constexpr double kSettleTime = 0.4;       ///< s, all feet held after a reset
-  static constexpr double kShiftGain = 12.0;       ///< 1/s, double-support speed per m of capture-point offset
-  static constexpr double kMaxShiftSpeed = 0.5;    ///< m/s
-  static constexpr double kAimGain = 0.3;          ///< share of each fore-aft landing miss added to the aim
-  static constexpr double kMaxAim = 0.06;          ///< m
-  static constexpr double kSpeedFilter = 0.6;      ///< s, low-pass on the desired body velocity
-  static constexpr double kTargetFilter = 0.5;     ///< s, low-pass on the body's height and pitch targets
-  static constexpr double kSlipGuard = 0.4;        ///< friction coefficient the held feet's forces are kept to
-  static constexpr double kReachDown = 0.005;      ///< m per step a stance foot without contact is sent down
-  static constexpr int kReachDelay = 1;            ///< steps without contact before it is
-  static constexpr double kLongStep = 0.22;        ///< m, a longer swing (horizontally) gets extra time ...
-  static constexpr double kLongStepSpeed = 0.9;    ///< ... (length - kLongStep) / this, m/s
-  static constexpr double kMaxSwingTime = 0.5;     ///< s, the cap of a stretched swing
-  static constexpr double kLandingDamping = 0.05;  ///< s, the swing's end and landing lean back by this x the foot's velocity
-  static constexpr double kLiftReach = 0.2;        ///< m, a pair waits while a goal lies farther fore-aft from its plumb place
-  static constexpr double kTouchdownShare = 0.7;   ///< a contact after this share of the swing ends it
+  static constexpr int kReachDelay = 1;  ///< policy steps without contact before a stance foot reaches down
 
   ContactRefController(const QuadrupedKinematics& kin, ContactRefParams params, ControlTiming timing);
   virtual ~ContactRefController() = default;
@@ -121,7 +137,7 @@ class ContactRefController : protected TrotCore {
   /// Swinging feet's commands (B) and stance flags (false for a foot in the air).
   void swing(const ReferenceInput& in, const Sensed& s, const std::vector<Vec3>& target, const Vec2& v_des,
              const BodyGoal& goal, std::vector<Vec3>* cmd, std::vector<bool>* stance);
-  /// A stance foot without contact for kReachDelay steps is sent kReachDown below where it is.
+  /// A stance foot without contact for kReachDelay steps is sent reach_down below where it is.
   void reachDown(const ReferenceInput& in, const Sensed& s, const std::vector<bool>& stance, bool settling,
                  std::vector<Vec3>* cmd);
   /// Horizontal stance force (N, H) for the velocity error, capped at max_push of the weight.
@@ -146,20 +162,12 @@ class ContactRefController : protected TrotCore {
 };
 
 /// contact_ref_stairs (kind "contact_ref_stairs", policies/contact_ref_stairs.yaml): contact_ref
-/// that, where the targets' heights spread more than kSpread and the usual placement leaves a hip
-/// farther than kLegMax from its target, places the body by reachPlacement (and then leaves out the
+/// that, where the targets' heights spread more than stairs_spread and the usual placement leaves a
+/// hip farther than stairs_leg_max from its target, places the body by reachPlacement (and then leaves out the
 /// learnt aim and heads by where the feet stand); step-down swings travel before they descend and
 /// step-up swings bulge outwards (the abduction joints otherwise sat at their limit).
 class ContactRefStairsController final : public ContactRefController {
  public:
-  static constexpr double kSpread = 0.15;        ///< m, highest minus lowest target
-  static constexpr double kLegMax = 0.58;        ///< m, hip (HFE origin) to target
-  static constexpr double kShiftGain = 2.0;      ///< 1/s, body speed per m of the placement's shift
-  static constexpr double kStepDownTravelEnd = 0.65;  ///< share of a step-down swing (> kStepDown) by which it has travelled
-  static constexpr double kStepDown = 0.05;      ///< m
-  static constexpr double kOutward = 0.1;        ///< m, bulge of a swing onto a foothold more than kOutwardRise up
-  static constexpr double kOutwardRise = 0.05;   ///< m
-
   ContactRefStairsController(const QuadrupedKinematics& kin, ContactRefParams params, ControlTiming timing);
   BodyGoal planBody(const Sensed& s, const std::vector<Vec3>& target) const override;
   SwingProfile swingProfile(int leg, const LegState& L) const override;

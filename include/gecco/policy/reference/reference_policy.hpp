@@ -14,6 +14,8 @@
 #include <string>
 
 #include "gecco/policy/policy.hpp"
+#include "gecco/policy/reference/contact_ref.hpp"
+#include "gecco/policy/reference/velocity_ref.hpp"
 
 namespace gecco::policy::reference {
 
@@ -25,5 +27,11 @@ void addReferenceKinds(const std::function<void(const std::string&, PolicyFactor
 std::unique_ptr<Policy> makeContactRefPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
 std::unique_ptr<Policy> makeContactRefStairsPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
 std::unique_ptr<Policy> makeVelocityRefPolicy(const robot::Robot& robot, const LoadedPolicy& loaded);
+
+/// The parameters a factory gives its controllers on `robot`: the sizes the policy file leaves out
+/// are the design robot's times legScale, the body height robot.yaml's nominal height less the foot
+/// radius, the feedforward stiffness the actuator's kp, then the file's `params:` as given.
+ContactRefParams contactRefParams(const robot::Robot& robot, const LoadedPolicy& loaded);
+VelocityRefParams velocityRefParams(const robot::Robot& robot, const LoadedPolicy& loaded);
 
 }  // namespace gecco::policy::reference

@@ -40,14 +40,33 @@ struct ControlTiming {
 };
 
 /// One row of a controller's parameter table: the policy file key, the field it sets, its
-/// inclusive range and unit. Each parameter is written once, here; defaults are the fields'.
+/// inclusive range and unit, and whether it is a size of the robot (`length`: the power of the
+/// robot's scale its unit carries, 1 for m, 2 for m^2; its default is the design robot's, scaled by
+/// legScale to that power). Each parameter is written once, here; defaults are the fields'.
 template <class P>
 struct Param {
   const char* key;
   double P::*field;
   double lo, hi;
   const char* unit;
+  int length = 0;
 };
+
+/// The leg the controllers' sizes (clearances, reaches, caps) were chosen on: ANYmal C's, thigh +
+/// shank in the leg's sagittal plane, hip to knee to the foot-sphere centre (0.285 m + |(0.08795,
+/// 0.31547)| m), to 0.1 mm. The suites scale their courses by the same ratio (docs/go2.md).
+constexpr double kDesignLegLength = 0.6125;
+/// This robot's sizes over the design's: its mean leg length (QuadrupedKinematics::meanLegLength)
+/// to 0.1 mm, over kDesignLegLength. ANYmal C's is exactly 1, so its sizes are the design's to the bit.
+double legScale(const QuadrupedKinematics& kin);
+/// `p` with every size row of `table` times `scale` to its power (angles, times, speeds and gains
+/// as they are: the suites keep the paper's speed and times on every robot too).
+template <class P>
+P scaleLengths(P p, const std::vector<Param<P>>& table, double scale) {
+  for (const Param<P>& t : table)
+    for (int k = 0; k < t.length; ++k) p.*t.field *= scale;
+  return p;
+}
 /// Reads `node` (a policy file's `params:`) through `table` into `p`: unknown keys, wrong types and
 /// out-of-range values are ConfigErrors naming the file, line and key.
 template <class P>
@@ -184,8 +203,11 @@ class TrotCore {
   };
   TrotCore(const QuadrupedKinematics& kin, ControlTiming timing);
   /// Both trots' stance drive at `base_height`: feet commanded 0.04 s ahead along the reference
-  /// motion, gain 1.5, at most 5 cm and 0.1 rad per step (no file has changed them).
-  static StanceDrive drive(double base_height) { return StanceDrive{base_height, 0.04, 1.5, 0.05, 0.1}; }
+  /// motion, gain 1.5, at most `max_translation` (the params' drive_max_translation) and 0.1 rad
+  /// per step.
+  static StanceDrive drive(double base_height, double max_translation) {
+    return StanceDrive{base_height, 0.04, 1.5, max_translation, 0.1};
+  }
   const QuadrupedKinematics& kinematics() const { return *kin_; }
   const ControlTiming& timing() const { return timing_; }
   /// Feet at the default pose, B.

@@ -11,25 +11,26 @@
 
 namespace gecco::policy::reference {
 
+/// What a policy file may change (params:, through velocityRefParamTable). Sizes (m) are the
+/// design robot's times legScale unless the policy file gives them (as contact_ref's).
 struct VelocityRefParams {
   double base_height = 0.52;         ///< m, base above the stance feet (robot.yaml's nominal height less the foot radius)
   double feedforward_stiffness = 0;  ///< N m/rad, the actuator's kp (0: no feedforward)
   double swing_time = 0.3;           ///< s; a pair's stance lasts as long (no flight, no four-foot stance)
+  double clearance = 0.08;           ///< m, swing apex above the ground estimate
+  double raibert_gain = 0.15;        ///< s, foothold shift per m/s of velocity error
+  double velocity_gain = 1.0;        ///< stance drive: reference = command + this x error
+  double velocity_integral = 2.0;    ///< 1/s
+  double max_integral = 0.6;         ///< m/s
+  double max_step = 0.25;            ///< m, a foothold's cap from under the hip
+  double settle_time = 0.6;          ///< s, stand still after a reset
+  double stand_speed = 0.05;         ///< m/s (and rad/s): below this commanded speed and yaw rate the robot stands
+  double drive_max_translation = 0.05;  ///< m per step, the stance drive's cap
 };
 const std::vector<Param<VelocityRefParams>>& velocityRefParamTable();
 
 class VelocityRefController : protected TrotCore {
  public:
-  // Constants no shipped file or test changes.
-  static constexpr double kClearance = 0.08;       ///< m, swing apex above the ground estimate
-  static constexpr double kRaibertGain = 0.15;     ///< s, foothold shift per m/s of velocity error
-  static constexpr double kVelocityGain = 1.0;     ///< stance drive: reference = command + this x error
-  static constexpr double kVelocityIntegral = 2.0; ///< 1/s
-  static constexpr double kMaxIntegral = 0.6;      ///< m/s
-  static constexpr double kMaxStep = 0.25;         ///< m, a foothold's cap from under the hip
-  static constexpr double kSettleTime = 0.6;       ///< s, stand still after a reset
-  static constexpr double kStandSpeed = 0.05;      ///< below this commanded speed (and yaw rate) the robot stands
-
   VelocityRefController(const QuadrupedKinematics& kin, VelocityRefParams params, ControlTiming timing);
   void reset();
   VecX step(const ReferenceInput& in);
